@@ -1,0 +1,110 @@
+/* libniff: read, check, write and evaluate Nintendo 64 NIFF 1.0 / 2.0 files.
+ *
+ *   niff_error err;
+ *   niff_file *f = niff_read_file("arm.niff", NULL, &err);
+ *   if (!f) { fprintf(stderr, "%s\n", err.message); return 1; }
+ *   for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++)
+ *       printf("%u tris\n", f->envelope_list.envelope[i].envelope_tri_num);
+ *   niff_free(f);
+ *
+ * One entry, one result, one free; options structs where all-zero means the
+ * defaults; errors are objects with a code, a message, a byte offset and a
+ * field path. */
+#ifndef NIFF_NIFF_H
+#define NIFF_NIFF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "niff/codes.h"
+#include "niff/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define NIFF_VERSION_MAJOR 0
+#define NIFF_VERSION_MINOR 1
+#define NIFF_VERSION_PATCH 0
+const char *niff_version_string(void);
+
+/* ---- errors ---------------------------------------------------------- */
+
+#define NIFF_PATH_MAX 256
+#define NIFF_MESSAGE_MAX 256
+
+/* A diagnostic: what went wrong, and where. `offset` is the byte offset in
+ * the file (for a built model: where the field would be written) and is
+ * meaningful when has_offset is non-zero. `path` names the field the way the
+ * spec does, e.g. "EnvelopeList.envelope[0].weighted_part[2].weight_group_index[1]". */
+typedef struct niff_error {
+    niff_code code;
+    niff_severity severity;
+    int has_offset;
+    uint32_t offset;
+    char path[NIFF_PATH_MAX];
+    char message[NIFF_MESSAGE_MAX];
+} niff_error;
+
+/* Stable printable code, e.g. "E0105" or "W0503". */
+const char *niff_code_name(niff_code code, char buf[8]);
+niff_severity niff_code_severity(niff_code code);
+const char *niff_code_summary(niff_code code);
+
+/* ---- reading --------------------------------------------------------- */
+
+#define NIFF_DEFAULT_MAX_FILE_SIZE ((size_t)256 << 20) /* 256 MiB */
+#define NIFF_DEFAULT_MAX_COUNT ((uint32_t)1 << 24)     /* elements in one array */
+#define NIFF_DEFAULT_MAX_ALLOC ((size_t)1 << 30)       /* 1 GiB for one model */
+
+typedef struct niff_read_opts {
+    size_t max_file_size; /* 0: NIFF_DEFAULT_MAX_FILE_SIZE */
+    uint32_t max_count;   /* 0: NIFF_DEFAULT_MAX_COUNT */
+    size_t max_alloc;     /* 0: NIFF_DEFAULT_MAX_ALLOC */
+} niff_read_opts;
+
+/* Parse a whole NIFF file. Returns NULL and fills *err (if err is not NULL)
+ * on failure. The model does not point into `data`. */
+niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts *opts,
+                            niff_error *err);
+niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_error *err);
+
+/* Free a model from niff_read_* or niff_new (NULL is fine). */
+void niff_free(niff_file *file);
+
+/* ---- writing --------------------------------------------------------- */
+
+enum {
+    /* Write even if the checker finds errors (for producing test damage). */
+    NIFF_WRITE_NO_CHECK = 1u << 0
+};
+
+typedef struct niff_write_opts {
+    uint32_t flags; /* NIFF_WRITE_* */
+} niff_write_opts;
+
+/* Serialise `file`, computing every size field. Writes at most `capacity`
+ * bytes to `buffer` and returns the file's full size, or 0 on error. Pass
+ * buffer = NULL to learn the size. */
+size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, void *buffer,
+                         size_t capacity, niff_error *err);
+
+/* Write to `path` atomically (a temporary file beside it, then rename).
+ * Returns 0 on success, -1 on error. */
+int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
+                    niff_error *err);
+
+/* ---- names ------------------------------------------------------------- */
+
+/* Spec name of a list ("EnvelopeList"), its tag, and the spec field name of
+ * its FileHeader byte count ("envelope_list_num_byte"). */
+const char *niff_list_name(niff_list_id id);
+uint32_t niff_list_tag(niff_list_id id);
+/* Elements in a list (for ColorList/VectorList: tri + vtx groups). */
+uint32_t niff_list_count(const niff_file *file, niff_list_id id);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
