@@ -1,0 +1,209 @@
+# niff: library, CLI, tests, benchmarks and fuzz programs.
+# Sources are globbed with CONFIGURE_DEPENDS, so adding a file to src/, cli/,
+# tests/, bench/ or fuzz/ needs no edit here; the next build re-globs.
+
+# 3.15: CMAKE_CROSSCOMPILING_EMULATOR may be a list (command + arguments).
+cmake_minimum_required(VERSION 3.15)
+project(niff VERSION 0.1.0 DESCRIPTION "Nintendo 64 NIFF file format library" LANGUAGES C)
+
+option(NIFF_WERROR "Treat compiler warnings as errors" OFF)
+option(NIFF_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NIFF_BUILD_CLI "Build the niff command-line tool" ON)
+option(NIFF_BUILD_TESTS "Build the tests and register them with ctest" ON)
+option(NIFF_BUILD_BENCH "Build the benchmarks (configure with -DCMAKE_BUILD_TYPE=Release to measure)" ON)
+option(NIFF_BUILD_FUZZ "Build the fuzz targets as corpus replay programs" OFF)
+option(NIFF_LIBFUZZER "With NIFF_BUILD_FUZZ and clang, also build libFuzzer programs" ON)
+
+include(GNUInstallDirs)
+
+# Strict C11 without GNU extensions: the library must build with any C11 compiler.
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+
+# Directory-wide, so tests, benchmarks and fuzz programs are held to the same bar as the library.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(NIFF_WERROR)
+    add_compile_options(-Werror)
+endif()
+if(NIFF_SANITIZE)
+    set(NIFF_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_compile_options(${NIFF_SANITIZE_FLAGS})
+    add_link_options(${NIFF_SANITIZE_FLAGS})
+endif()
+
+set(NIFF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+# Tests that run the CLI prefix it with this (space-separated, "" when native):
+# under qemu-user, a program that the test execs through the shell runs on the host.
+set(NIFF_EMULATOR "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " NIFF_EMULATOR)
+endif()
+
+# ---------------------------------------------------------------- library
+file(GLOB NIFF_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.c")
+file(GLOB NIFF_PRIVATE_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.h")
+file(GLOB NIFF_PUBLIC_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/niff/*.h")
+if(NOT NIFF_SOURCES)
+    message(FATAL_ERROR "src/ has no .c files: there is no library to build yet")
+endif()
+
+add_library(niff ${NIFF_SOURCES} ${NIFF_PRIVATE_HEADERS} ${NIFF_PUBLIC_HEADERS})
+add_library(niff::niff ALIAS niff)
+target_include_directories(niff
+    PUBLIC
+        "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+        "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
+    PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_compile_definitions(niff PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+# PUBLIC so that programs on a shared libniff (tests use fabs) get libm as well.
+target_link_libraries(niff PUBLIC m)
+# Before 1.0 a minor release may break the ABI, so the soname carries major.minor.
+set_target_properties(niff PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
+# A program built in this tree that may reach into the library's internals
+# (tests, benchmarks, fuzz replay) and find the sample data.
+function(niff_add_internal_program name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE niff)
+    target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/src")
+    target_compile_definitions(${name} PRIVATE
+        NIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        NIFF_SHARED_DIR="${NIFF_SHARED_DIR}")
+endfunction()
+
+# ---------------------------------------------------------------- CLI
+# The target is niff_cli because the library owns the target name niff; the file is still niff.
+if(NIFF_BUILD_CLI)
+    file(GLOB NIFF_CLI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cli/*.c")
+    file(GLOB NIFF_CLI_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cli/*.h")
+    # Warn rather than fail, so the library and its tests build while cli/ is still being written.
+    if(NIFF_CLI_SOURCES)
+        add_executable(niff_cli ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS})
+        set_target_properties(niff_cli PROPERTIES OUTPUT_NAME niff)
+        # Public API only: no src/ on the include path.
+        target_link_libraries(niff_cli PRIVATE niff)
+        target_compile_definitions(niff_cli PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+    else()
+        message(WARNING "cli/ has no .c files: the niff CLI is not built")
+    endif()
+endif()
+
+# ---------------------------------------------------------------- tests
+if(NIFF_BUILD_TESTS)
+    enable_testing()
+    file(GLOB NIFF_TEST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/test_*.c")
+    foreach(source IN LISTS NIFF_TEST_SOURCES)
+        get_filename_component(name "${source}" NAME_WE)
+        niff_add_internal_program(${name} "${source}")
+        # NIFF_CLI_PATH is "" without the CLI, so a test can skip instead of failing to compile.
+        if(TARGET niff_cli)
+            target_compile_definitions(${name} PRIVATE NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>")
+            add_dependencies(${name} niff_cli)
+        else()
+            target_compile_definitions(${name} PRIVATE NIFF_CLI_PATH="")
+        endif()
+        target_compile_definitions(${name} PRIVATE NIFF_EMULATOR="${NIFF_EMULATOR}")
+        add_test(NAME ${name} COMMAND ${name})
+        set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+    endforeach()
+endif()
+
+# ---------------------------------------------------------------- benchmarks
+# -O3 applies to the benchmark's own file; the library follows CMAKE_BUILD_TYPE,
+# so build with -DCMAKE_BUILD_TYPE=Release before reading any numbers.
+if(NIFF_BUILD_BENCH)
+    file(GLOB NIFF_BENCH_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/bench/*.c")
+    foreach(source IN LISTS NIFF_BENCH_SOURCES)
+        get_filename_component(name "${source}" NAME_WE)
+        string(REGEX REPLACE "^bench_" "" name "${name}")
+        niff_add_internal_program(bench_${name} "${source}")
+        target_compile_options(bench_${name} PRIVATE -O3)
+    endforeach()
+endif()
+
+# ---------------------------------------------------------------- fuzzing
+# fuzz/fuzz_<x>.c defines LLVMFuzzerTestOneInput. The program fuzz_<x> replays files
+# through it via fuzz/replay_main.c (no fuzzer needed, so it also runs under qemu);
+# fuzz_<x>_libfuzzer is the coverage-guided fuzzer. The glob fuzz_*.c never matches
+# replay_main.c, and an empty fuzz/ simply defines nothing.
+if(NIFF_BUILD_FUZZ)
+    file(GLOB NIFF_FUZZ_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/fuzz/fuzz_*.c")
+    set(NIFF_FUZZ_REPLAY_MAIN "${PROJECT_SOURCE_DIR}/fuzz/replay_main.c")
+    if(NIFF_FUZZ_SOURCES AND NOT EXISTS "${NIFF_FUZZ_REPLAY_MAIN}")
+        message(FATAL_ERROR "fuzz/ has fuzz targets but no replay_main.c")
+    endif()
+
+    set(NIFF_BUILD_LIBFUZZER OFF)
+    if(NIFF_LIBFUZZER AND NIFF_FUZZ_SOURCES AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+        set(NIFF_BUILD_LIBFUZZER ON)
+        # libFuzzer only sees coverage in code built with its instrumentation,
+        # so the fuzzers get their own build of the library.
+        set(NIFF_FUZZER_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+        add_library(niff_libfuzzer STATIC ${NIFF_SOURCES})
+        target_include_directories(niff_libfuzzer
+            PUBLIC "${PROJECT_SOURCE_DIR}/include" "${PROJECT_SOURCE_DIR}/src")
+        target_compile_definitions(niff_libfuzzer PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+        target_compile_options(niff_libfuzzer PRIVATE ${NIFF_FUZZER_FLAGS})
+        target_link_libraries(niff_libfuzzer PUBLIC m)
+    endif()
+
+    foreach(source IN LISTS NIFF_FUZZ_SOURCES)
+        get_filename_component(name "${source}" NAME_WE)
+        niff_add_internal_program(${name} "${source}" "${NIFF_FUZZ_REPLAY_MAIN}")
+
+        if(NIFF_BUILD_LIBFUZZER)
+            add_executable(${name}_libfuzzer "${source}")
+            target_compile_definitions(${name}_libfuzzer PRIVATE
+                NIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                NIFF_SHARED_DIR="${NIFF_SHARED_DIR}")
+            target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+            target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+            target_link_libraries(${name}_libfuzzer PRIVATE niff_libfuzzer)
+        endif()
+
+        set(corpus "${PROJECT_SOURCE_DIR}/fuzz/corpus/${name}")
+        if(NIFF_BUILD_TESTS AND IS_DIRECTORY "${corpus}")
+            add_test(NAME fuzz_replay_${name} COMMAND ${name} "${corpus}")
+            set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 600)
+        endif()
+    endforeach()
+endif()
+
+# ---------------------------------------------------------------- install
+include(CMakePackageConfigHelpers)
+set(NIFF_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/niff")
+
+install(TARGETS niff EXPORT niffTargets
+    ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/niff"
+    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+    FILES_MATCHING PATTERN "*.h")
+if(TARGET niff_cli)
+    install(TARGETS niff_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
+
+install(EXPORT niffTargets NAMESPACE niff:: DESTINATION "${NIFF_CMAKE_DIR}")
+configure_package_config_file(cmake/niffConfig.cmake.in
+    "${PROJECT_BINARY_DIR}/niffConfig.cmake"
+    INSTALL_DESTINATION "${NIFF_CMAKE_DIR}")
+# Before 1.0 only the same minor version is promised to be compatible.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/niffConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/niffConfig.cmake" "${PROJECT_BINARY_DIR}/niffConfigVersion.cmake"
+    DESTINATION "${NIFF_CMAKE_DIR}")
+
+# pkg-config wants absolute paths; GNUInstallDirs may give relative or absolute ones.
+foreach(dir LIBDIR INCLUDEDIR)
+    if(IS_ABSOLUTE "${CMAKE_INSTALL_${dir}}")
+        set(NIFF_PC_${dir} "${CMAKE_INSTALL_${dir}}")
+    else()
+        set(NIFF_PC_${dir} "\${prefix}/${CMAKE_INSTALL_${dir}}")
+    endif()
+endforeach()
+configure_file(niff.pc.in "${PROJECT_BINARY_DIR}/niff.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/niff.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
