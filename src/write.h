@@ -1,0 +1,24 @@
+#ifndef NIFFI_WRITE_H
+#define NIFFI_WRITE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "niff/niff.h"
+
+enum {
+    /* Compute every *_header_size instead of keeping stored non-zero values
+     * (the checker compares a model against this canonical form). */
+    NIFFI_WRITE_CANONICAL_HEADER_SIZES = 1u << 0
+};
+
+/* Serialise without checking. *out is malloc'd; the caller frees it. */
+int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t *out_size,
+                       niff_error *err);
+
+/* Serialise as niff_write_* do: refused when the checker finds errors,
+ * unless opts has NIFF_WRITE_NO_CHECK. */
+int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
+                        size_t *out_size, niff_error *err);
+
+#endif
