@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "error.h"
@@ -75,6 +76,8 @@ int niff_write_file(const niff_file *file, const char *path, const niff_write_op
         free(tmp);
         return -1;
     }
+    /* mkstemp creates the file 0600; a written model is an ordinary file */
+    (void)fchmod(fd, 0644);
     size_t done = 0;
     int ok = 1;
     while (done < size) {
