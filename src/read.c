@@ -471,6 +471,17 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
             *(void **)member(elem, f->member) = arr;
         }
         niffi_path_pop(&r->path);
+        if (niffi_record_is_flat(f->type)) {
+            /* the struct is the record's words in order: decode in one pass
+             * (the count check above made sure they are all there) */
+            size_t words = (size_t)n * (rb / 4);
+            for (size_t i = 0; i < words; i++) {
+                uint32_t word = niffi_be32(r->data + r->pos + 4 * i);
+                memcpy(arr + 4 * i, &word, 4);
+            }
+            r->pos += 4 * words;
+            return 1;
+        }
         for (uint32_t i = 0; i < n; i++) {
             niffi_path_push(&r->path, f->name, i);
             if (!read_struct(r, f->type, arr + i * f->type->struct_size)) return 0;

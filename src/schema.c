@@ -883,3 +883,11 @@ uint32_t niffi_field_count(const niffi_field *f, const void *elem)
     }
     return n;
 }
+
+int niffi_record_is_flat(const niffi_type *t)
+{
+    size_t n = 0;
+    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++, n++)
+        if ((f->kind != NIFFI_U32 && f->kind != NIFFI_F32) || f->member != 4 * n) return 0;
+    return t->struct_size == 4 * n;
+}

@@ -115,6 +115,10 @@ static inline uint32_t niffi_get_u32(const void *elem, uint16_t off)
     return *(const uint32_t *)niffi_member(elem, off);
 }
 
+/* A record whose struct is exactly its words in file order (every record
+ * type is; the check guards the fast paths of reader and writer). */
+int niffi_record_is_flat(const niffi_type *t);
+
 /* Is the file NIFF 2.0 (decides whether NIFF 2.0 NEB fields are present)? */
 static inline int niffi_is_niff2(const niff_file *f)
 {

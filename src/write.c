@@ -293,6 +293,17 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
             break;
         }
         niffi_path_pop(&w->path);
+        if (niffi_record_is_flat(f->type)) {
+            size_t words = (size_t)n * (f->type->struct_size / 4);
+            if (!reserve(w, 4 * words)) return 0;
+            for (size_t i = 0; i < words; i++) {
+                uint32_t v;
+                memcpy(&v, arr + 4 * i, 4);
+                niffi_put_be32(w->buf + w->size + 4 * i, v);
+            }
+            w->size += 4 * words;
+            return 1;
+        }
         for (uint32_t i = 0; i < n && ok; i++) {
             wctx sub;
             niffi_path_push(&w->path, f->name, i);
