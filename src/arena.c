@@ -47,7 +47,18 @@ void niffi_arena_free(niffi_arena *a)
 int niffi_arena_over_budget(const niffi_arena *a) { return a->over_budget; }
 size_t niffi_arena_used(const niffi_arena *a) { return a->total; }
 
+static void *arena_take(niffi_arena *a, size_t size);
+
 void *niffi_arena_alloc(niffi_arena *a, size_t size)
+{
+    void *p = arena_take(a, size);
+    if (p) memset(p, 0, size ? size : 1);
+    return p;
+}
+
+void *niffi_arena_alloc_uninit(niffi_arena *a, size_t size) { return arena_take(a, size); }
+
+static void *arena_take(niffi_arena *a, size_t size)
 {
     if (size == 0) size = 1;
     if (size > SIZE_MAX - ARENA_ALIGN) return NULL;
@@ -75,7 +86,6 @@ void *niffi_arena_alloc(niffi_arena *a, size_t size)
     }
     uint8_t *p = (uint8_t *)b + header_size() + b->used;
     b->used += size;
-    memset(p, 0, size);
     return p;
 }
 

@@ -15,6 +15,8 @@ void niffi_arena_free(niffi_arena *a);
 /* Zeroed memory aligned for any type; NULL when the budget or malloc fails
  * (niffi_arena_over_budget tells which). */
 void *niffi_arena_alloc(niffi_arena *a, size_t size);
+/* The same, not zeroed: for arrays the caller fills completely. */
+void *niffi_arena_alloc_uninit(niffi_arena *a, size_t size);
 int niffi_arena_over_budget(const niffi_arena *a);
 size_t niffi_arena_used(const niffi_arena *a);
 

@@ -74,14 +74,17 @@ static int get_u32(rd *r, uint32_t *v)
     return 1;
 }
 
-static void *alloc(rd *r, size_t n, size_t size)
+/* Model memory for n items of `size` bytes; zeroed unless the caller fills
+ * every byte (words, blobs, records). */
+static void *alloc_as(rd *r, size_t n, size_t size, int zeroed)
 {
     size_t bytes;
     if (!niffi_mul_size(n, size, &bytes)) {
         fail_at(r, NIFF_E_LIMIT_ALLOC, r->pos, "allocation size overflows");
         return NULL;
     }
-    void *p = niffi_alloc(r->f, bytes);
+    void *p = zeroed ? niffi_arena_alloc(r->f->arena_, bytes)
+                     : niffi_arena_alloc_uninit(r->f->arena_, bytes);
     if (!p) {
         if (niffi_arena_over_budget(r->f->arena_))
             fail_at(r, NIFF_E_LIMIT_ALLOC, r->pos, "model would need more than the max_alloc limit");
@@ -90,6 +93,9 @@ static void *alloc(rd *r, size_t n, size_t size)
     }
     return p;
 }
+
+static void *alloc(rd *r, size_t n, size_t size) { return alloc_as(r, n, size, 1); }
+static void *alloc_filled(rd *r, size_t n, size_t size) { return alloc_as(r, n, size, 0); }
 
 /* A count is sane if it is within the limit and its items (at least
  * `min_item_bytes` each) fit in the bytes that remain. */
@@ -112,7 +118,7 @@ static int read_blob(rd *r, niff_blob *b, size_t n)
     b->size = (uint32_t)n;
     b->data = NULL;
     if (n) {
-        b->data = alloc(r, n, 1);
+        b->data = alloc_filled(r, n, 1);
         if (!b->data) return 0;
         memcpy(b->data, r->data + r->pos, n);
     }
@@ -125,7 +131,7 @@ static int read_words(rd *r, uint32_t **out, uint32_t n)
     *out = NULL;
     if (!check_count(r, n, 4)) return 0;
     if (!n) return 1;
-    uint32_t *a = alloc(r, n, 4);
+    uint32_t *a = alloc_filled(r, n, 4);
     if (!a) return 0;
     for (uint32_t i = 0; i < n; i++) a[i] = niffi_be32(r->data + r->pos + 4 * (size_t)i);
     r->pos += 4 * (size_t)n;
@@ -352,7 +358,7 @@ static int rest_before_ext(rd *r, const sctx *c, size_t *n)
 
 static int read_rest_words(rd *r, const niffi_field *f, void *elem, const sctx *c)
 {
-    size_t n;
+    size_t n = 0;
     if (!rest_before_ext(r, c, &n)) return 0;
     if (n % 4)
         return fail_at(r, NIFF_E_ELEMENT_SIZE, r->pos, "%zu bytes left for %s, not whole words",
@@ -466,7 +472,8 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
         if (f->kind == NIFFI_RECS) {
             *(void **)arr = NULL;
             if (!n) break;
-            arr = alloc(r, n, f->type->struct_size);
+            arr = niffi_record_is_flat(f->type) ? alloc_filled(r, n, f->type->struct_size)
+                                                : alloc(r, n, f->type->struct_size);
             if (!arr) return 0;
             *(void **)member(elem, f->member) = arr;
         }
@@ -516,7 +523,7 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
         niffi_path_pop(&r->path);
         return read_tex_area(r, f, elem);
     case NIFFI_REST_BYTES: {
-        size_t n;
+        size_t n = 0;
         if (!rest_before_ext(r, c, &n) || !read_blob(r, member(elem, f->member), n)) return 0;
         break;
     }

@@ -361,8 +361,11 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
 
 static int write_struct(wr *w, const niffi_type *t, const void *elem, wctx *c)
 {
-    memset(c, 0, sizeof *c);
+    /* field_at is written before it is read; the rest starts empty */
     c->start = w->size;
+    c->size_at = c->hsize_at = c->neb_at = 0;
+    c->has_size = c->hsize_pending = c->has_neb = 0;
+    c->sa_n = 0;
     for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) {
         if (f->kind == NIFFI_NEB) {
             size_t neb_start = w->size;

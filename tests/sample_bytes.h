@@ -16,7 +16,7 @@ typedef struct sb {
     size_t n, cap;
 } sb;
 
-static void sb_bytes(sb *s, const void *p, size_t n)
+static inline void sb_bytes(sb *s, const void *p, size_t n)
 {
     if (s->n + n > s->cap) {
         s->cap = (s->cap + n) * 2;
@@ -26,20 +26,20 @@ static void sb_bytes(sb *s, const void *p, size_t n)
     s->n += n;
 }
 
-static void sb_w(sb *s, uint32_t v)
+static inline void sb_w(sb *s, uint32_t v)
 {
     uint8_t q[4] = {(uint8_t)(v >> 24), (uint8_t)(v >> 16), (uint8_t)(v >> 8), (uint8_t)v};
     sb_bytes(s, q, 4);
 }
 
-static void sb_f(sb *s, float f)
+static inline void sb_f(sb *s, float f)
 {
     uint32_t v;
     memcpy(&v, &f, 4);
     sb_w(s, v);
 }
 
-static void sb_ws(sb *s, int n, const uint32_t *v)
+static inline void sb_ws(sb *s, int n, const uint32_t *v)
 {
     for (int i = 0; i < n; i++) sb_w(s, v[i]);
 }
@@ -49,27 +49,27 @@ static void sb_ws(sb *s, int n, const uint32_t *v)
         sb_ws(s, (int)(sizeof w_ / sizeof w_[0]), w_);                        \
     } while (0)
 
-static void sb_patch(sb *s, size_t at, uint32_t v)
+static inline void sb_patch(sb *s, size_t at, uint32_t v)
 {
     s->b[at] = (uint8_t)(v >> 24), s->b[at + 1] = (uint8_t)(v >> 16);
     s->b[at + 2] = (uint8_t)(v >> 8), s->b[at + 3] = (uint8_t)v;
 }
 
-static uint32_t sb_get(const sb *s, size_t at)
+static inline uint32_t sb_get(const sb *s, size_t at)
 {
     return (uint32_t)s->b[at] << 24 | (uint32_t)s->b[at + 1] << 16 | (uint32_t)s->b[at + 2] << 8 |
            s->b[at + 3];
 }
 
 /* A reserved word to be patched with a size later. */
-static size_t sb_hole(sb *s)
+static inline size_t sb_hole(sb *s)
 {
     size_t at = s->n;
     sb_w(s, 0);
     return at;
 }
 
-static void sb_fill_size(sb *s, size_t hole, size_t start) { sb_patch(s, hole, (uint32_t)(s->n - start)); }
+static inline void sb_fill_size(sb *s, size_t hole, size_t start) { sb_patch(s, hole, (uint32_t)(s->n - start)); }
 
 /* Generic list (§2.3) with one count; the caller writes elements, the
  * sizes array is patched by sb_list_elem_done. */
@@ -79,7 +79,7 @@ typedef struct sb_list {
     size_t elem_start;
 } sb_list;
 
-static sb_list sb_list_begin(sb *s, uint32_t tag, uint32_t n)
+static inline sb_list sb_list_begin(sb *s, uint32_t tag, uint32_t n)
 {
     sb_list l = {s->n, 0, 0, n, 0, 0};
     sb_w(s, tag);
@@ -93,22 +93,22 @@ static sb_list sb_list_begin(sb *s, uint32_t tag, uint32_t n)
     return l;
 }
 
-static void sb_elem_begin(sb *s, sb_list *l) { l->elem_start = s->n; }
+static inline void sb_elem_begin(sb *s, sb_list *l) { l->elem_start = s->n; }
 
-static void sb_elem_end(sb *s, sb_list *l)
+static inline void sb_elem_end(sb *s, sb_list *l)
 {
     sb_patch(s, l->sizes_at + 4 * l->i, (uint32_t)(s->n - l->elem_start));
     l->i++;
 }
 
-static void sb_list_end(sb *s, sb_list *l) { sb_fill_size(s, l->size_hole, l->start); }
+static inline void sb_list_end(sb *s, sb_list *l) { sb_fill_size(s, l->size_hole, l->start); }
 
 /* An element: tag, this index, size (patched by sb_el_end). */
 typedef struct sb_el {
     size_t start, size_hole;
 } sb_el;
 
-static sb_el sb_el_begin(sb *s, uint32_t tag, uint32_t index)
+static inline sb_el sb_el_begin(sb *s, uint32_t tag, uint32_t index)
 {
     sb_el e;
     e.start = s->n;
@@ -118,9 +118,9 @@ static sb_el sb_el_begin(sb *s, uint32_t tag, uint32_t index)
     return e;
 }
 
-static void sb_el_end(sb *s, sb_el e) { sb_fill_size(s, e.size_hole, e.start); }
+static inline void sb_el_end(sb *s, sb_el e) { sb_fill_size(s, e.size_hole, e.start); }
 
-static void sb_name(sb *s, uint32_t tag, uint32_t index, const char *str, uint32_t pad)
+static inline void sb_name(sb *s, uint32_t tag, uint32_t index, const char *str, uint32_t pad)
 {
     size_t start = s->n;
     sb_w(s, tag);
@@ -137,7 +137,7 @@ static void sb_name(sb *s, uint32_t tag, uint32_t index, const char *str, uint32
 
 /* The FileHeader; returns the position of its first list-size word so the
  * caller can patch the per-list counts. */
-static size_t sb_file_header(sb *s, uint32_t version, int niff2)
+static inline size_t sb_file_header(sb *s, uint32_t version, int niff2)
 {
     sb_w(s, version);
     sb_w(s, 0); /* file_size */
@@ -165,13 +165,13 @@ enum {
     H_EFFECTOR, H_EXTERNAL_NAME
 };
 
-static void sb_set_count(sb *s, size_t counts, int h, size_t list_start)
+static inline void sb_set_count(sb *s, size_t counts, int h, size_t list_start)
 {
     size_t at = h < 19 ? counts + 4 * (size_t)h : counts + 4 * 19 + 8 + 4 * (size_t)(h - 19);
     sb_patch(s, at, (uint32_t)(s->n - list_start));
 }
 
-static void sb_scene(sb *s, int niff2)
+static inline void sb_scene(sb *s, int niff2)
 {
     size_t start = s->n;
     SB_W(s, 0x00010000, 44);
@@ -184,7 +184,7 @@ static void sb_scene(sb *s, int niff2)
     sb_fill_size(s, hole, start);
 }
 
-static void sb_generic_lists_niff1(sb *s, size_t counts, int niff2)
+static inline void sb_generic_lists_niff1(sb *s, size_t counts, int niff2)
 {
     size_t ls;
     sb_list l;
@@ -466,12 +466,12 @@ static void sb_generic_lists_niff1(sb *s, size_t counts, int niff2)
     sb_set_count(s, counts, H_TEX_IMG, ls);
 }
 
-static void sb_anim_trs(sb *s, float base)
+static inline void sb_anim_trs(sb *s, float base)
 {
     for (int i = 0; i < 10; i++) sb_f(s, base + (float)i);
 }
 
-static void sb_anim_list(sb *s, size_t counts, int niff2)
+static inline void sb_anim_list(sb *s, size_t counts, int niff2)
 {
     size_t ls = s->n;
     sb_list l = sb_list_begin(s, 0x000c0000, 2);
@@ -525,7 +525,7 @@ static void sb_anim_list(sb *s, size_t counts, int niff2)
     sb_set_count(s, counts, H_ANIM, ls);
 }
 
-static void sb_tail_lists_niff1(sb *s, size_t counts)
+static inline void sb_tail_lists_niff1(sb *s, size_t counts)
 {
     size_t ls;
     sb_list l;
@@ -567,7 +567,7 @@ static void sb_tail_lists_niff1(sb *s, size_t counts)
     sb_set_count(s, counts, H_NAME, ls);
 }
 
-static void sb_ik_node(sb *s, uint32_t tag, uint32_t index, int kind)
+static inline void sb_ik_node(sb *s, uint32_t tag, uint32_t index, int kind)
 {
     sb_el e = sb_el_begin(s, tag, index);
     if (kind == 0) SB_W(s, 1, 0, 1, 1, 0, 0);                      /* ChainRoot */
@@ -581,7 +581,7 @@ static void sb_ik_node(sb *s, uint32_t tag, uint32_t index, int kind)
     sb_el_end(s, e);
 }
 
-static void sb_niff2_lists(sb *s, size_t counts)
+static inline void sb_niff2_lists(sb *s, size_t counts)
 {
     size_t ls;
     sb_list l;
@@ -705,7 +705,7 @@ static void sb_niff2_lists(sb *s, size_t counts)
 
 /* A complete NIFF 2.0 (niff2 = 1) or NIFF 1.0 file. *size receives the
  * length; the caller frees the result. */
-static uint8_t *sample_file(int niff2, size_t *size)
+static inline uint8_t *sample_file(int niff2, size_t *size)
 {
     sb s = {0};
     size_t counts = sb_file_header(&s, niff2 ? 0x02010200u : 0x05000100u, niff2);
