@@ -269,6 +269,16 @@ int niff_check_memory(const void *data, size_t size, const niff_check_opts *opts
     return rc;
 }
 
+int niffi_check_serialised(const void *data, size_t size, const niff_check_opts *opts,
+                           niff_check_result *out)
+{
+    niffi_check c;
+    init(&c, opts, out);
+    c.serialised = 1;
+    check_bytes(&c, data, size);
+    return finish(&c);
+}
+
 const niff_error *niff_check_first_error(const niff_check_result *r)
 {
     if (!r) return NULL;

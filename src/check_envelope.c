@@ -229,14 +229,17 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
                               VTX_F(envelope_part_index), v->envelope_part_index);
     if (!g) return NULL;
     int wp = v->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART;
+    /* per-node groups (and table entries) are aligned, or an alignment error
+     * says so: an index any of them holds is not reported again */
+    int multi = v->kind_of_envelope_part != NIFF_TAG_FULL_WEIGHTED_PART;
     snprintf(owner, sizeof owner, "%s %u", kind_word(v->kind_of_envelope_part),
              v->envelope_part_index);
 #define IN(m, gl, use_max) \
     niffi_check_in_group(x->c, NIFF_E_ENV_VTX_INDEX, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, use_max, owner)
-    IN(vtx_index, vtx, 0);
-    IN(st_index, st, 0);
-    IN(vtx_nv_index, vtx_nv, 0);
-    IN(vtx_color_index, vtx_color, wp); /* R11: the filled group */
+    IN(vtx_index, vtx, multi);
+    IN(st_index, st, multi);
+    IN(vtx_nv_index, vtx_nv, multi);
+    IN(vtx_color_index, vtx_color, multi); /* R11: the filled group */
 #undef IN
     if (v->vtx_nv_index != v->vtx_index && x->r10_num++ == 0) x->r10_tri = t, x->r10_vtx = j;
     if (!wp) {
@@ -252,10 +255,10 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
                           "0xffffffff, but the vertex is in %s: needs its index in the "
                           "WeightGroups",
                           owner);
-    else if (g->weight.state == NIFFI_GLEN_OK && v->weight_index >= g->weight.min)
+    else if (g->weight.state == NIFFI_GLEN_OK && v->weight_index >= g->weight.max)
         niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX, va, VTX_F(weight_index), NIFF_NONE,
                           "%s outside the WeightGroups of %s (%u weights)",
-                          niffi_check_value(v->weight_index, b), owner, g->weight.min);
+                          niffi_check_value(v->weight_index, b), owner, g->weight.max);
     return g;
 }
 
@@ -270,10 +273,11 @@ static void env_tri(env_ctx *x, uint32_t t)
     if (og) {
         snprintf(owner, sizeof owner, "%s %u", kind_word(r->kind_of_envelope_for_tri),
                  r->envelope_part_index_for_tri);
+        int multi = r->kind_of_envelope_for_tri != NIFF_TAG_FULL_WEIGHTED_PART;
         niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_nv_index), NIFF_NONE,
-                             r->tri_nv_index, &og->tri_nv, 0, owner);
+                             r->tri_nv_index, &og->tri_nv, multi, owner);
         niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_color_index), NIFF_NONE,
-                             r->tri_color_index, &og->tri_color, 0, owner);
+                             r->tri_color_index, &og->tri_color, multi, owner);
     }
     uint32_t base = 0;
     niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r, offsetof(niff_envelope_tri, envelope_vtx),
@@ -308,19 +312,19 @@ static void env_tri(env_ctx *x, uint32_t t)
                               "0xffffffff, but envelope_vtx[%u] is in WeightedPart %u: needs an "
                               "index in its WeightGroups",
                               last_j, p);
-        else if (last_wp->weight.state == NIFFI_GLEN_OK && w >= last_wp->weight.min &&
-                 !(owner_wp && og->weight.state == NIFFI_GLEN_OK && w < og->weight.min))
+        else if (last_wp->weight.state == NIFFI_GLEN_OK && w >= last_wp->weight.max &&
+                 !(owner_wp && og->weight.state == NIFFI_GLEN_OK && w < og->weight.max))
             niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
                               NIFF_NONE, "%s outside the WeightGroups of WeightedPart %u (%u weights)",
-                              niffi_check_value(w, b), p, last_wp->weight.min);
+                              niffi_check_value(w, b), p, last_wp->weight.max);
     } else if (owner_wp) {
         /* no vertex to take the index from: 0xffffffff, as real files write;
          * an index into the owner's WeightGroups is what the English page
          * suggests ("when this triangle is a WeightedPart"), also accepted */
-        if (w != NIFF_NONE && og->weight.state == NIFFI_GLEN_OK && w >= og->weight.min)
+        if (w != NIFF_NONE && og->weight.state == NIFFI_GLEN_OK && w >= og->weight.max)
             niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
                               NIFF_NONE, "%s outside the WeightGroups of %s (%u weights)",
-                              niffi_check_value(w, b), owner, og->weight.min);
+                              niffi_check_value(w, b), owner, og->weight.max);
     } else if (w != NIFF_NONE) {
         niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri), NIFF_NONE,
                           "%s, but no vertex of the triangle is in a WeightedPart: must be "
