@@ -10,15 +10,33 @@
  * - No branches in the bodies: the zero-normal case is a bit mask, and
  *   1/sqrt is a Newton-refined estimate, because sqrtf() may set errno and
  *   so is never vectorised unless the build uses -fno-math-errno.
- * - Weighted parts run block by block (NIFFI_SKIN_BLOCK vertices), node by
- *   node inside a block, accumulating into the output block while it is in
- *   L1; the compiled data is one sequential stream. */
+ * - Weighted parts run block by block (NIFFI_SKIN_BLOCK vertices) and, inside
+ *   a block, two nodes at a time (one matrix pair in registers), accumulating
+ *   into the output block while it is in L1; the compiled data is read front
+ *   to back. Pairs beat one node per pass by 5-10 % (fewer accumulator
+ *   loads and stores); a fully fused 4-node loop was slower (register
+ *   pressure: 4 x 21 matrix entries), so it is not kept.
+ * - Multiply-adds go through MADD, which is fmaf() when <math.h> says it is
+ *   fast (FP_FAST_FMAF, e.g. with -march=native on x86-64): GCC in ISO C mode
+ *   does not contract a*b+c into an FMA by itself (-ffp-contract=off). */
 #include "skin.h"
 
 #include <math.h>
 #include <string.h>
 
 #define PADMASK (~(uint32_t)(NIFFI_SKIN_PAD - 1u))
+
+#if defined(FP_FAST_FMAF)
+#define MADD(a, b, c) fmaf(a, b, c)
+#else
+#define MADD(a, b, c) ((a) * (b) + (c))
+#endif
+
+/* Row r of a 3x4 matrix p (locals p##r##0 ...) applied to (x, y, z, w), and
+ * of a 3x3 matrix to (x, y, z). */
+#define ROW4(p, r, x, y, z, w) MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3 * (w))))
+#define ROW3(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, p##r##2 * (z)))
+#define ROWP(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3)))
 
 /* 1/sqrt(s) for s > 0, 0 for s == 0 (and for s < 0, which a sum of squares
  * never is); NaN stays NaN. The bit-trick estimate (relative error < 3.5e-2)
@@ -32,9 +50,9 @@ static inline float rsqrt_or_zero(float s)
     memcpy(&u, &s, sizeof u);
     u = 0x5f375a86u - (u >> 1);
     memcpy(&y, &u, sizeof y);
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
+    y = y * MADD(-(h * y), y, 1.5f);
+    y = y * MADD(-(h * y), y, 1.5f);
+    y = y * MADD(-(h * y), y, 1.5f);
     mask = 0u - (uint32_t)(s > 0.0f);
     memcpy(&u, &y, sizeof u);
     u &= mask;
@@ -74,9 +92,9 @@ static void rigid_pos(const niffi_mat34 *m, uint32_t n, const float *restrict px
 #define BODY                                                  \
     {                                                         \
         float x = px[i], y = py[i], z = pz[i];                \
-        ox[i] = a00 * x + a01 * y + a02 * z + a03;            \
-        oy[i] = a10 * x + a11 * y + a12 * z + a13;            \
-        oz[i] = a20 * x + a21 * y + a22 * z + a23;            \
+        ox[i] = ROWP(a, 0, x, y, z);                          \
+        oy[i] = ROWP(a, 1, x, y, z);                          \
+        oz[i] = ROWP(a, 2, x, y, z);                          \
     }
     for (i = 0; i < nv; i++) BODY
     for (; i < n; i++) BODY
@@ -92,10 +110,10 @@ static void rigid_nrm(const niffi_mat34 *nm, uint32_t n, const float *restrict n
 #define BODY                                                  \
     {                                                         \
         float x = nx[i], y = ny[i], z = nz[i];                \
-        float tx = b00 * x + b01 * y + b02 * z;               \
-        float ty = b10 * x + b11 * y + b12 * z;               \
-        float tz = b20 * x + b21 * y + b22 * z;               \
-        float inv = rsqrt_or_zero(tx * tx + ty * ty + tz * tz); \
+        float tx = ROW3(b, 0, x, y, z);                       \
+        float ty = ROW3(b, 1, x, y, z);                       \
+        float tz = ROW3(b, 2, x, y, z);                       \
+        float inv = rsqrt_or_zero(MADD(tx, tx, MADD(ty, ty, tz * tz))); \
         ox[i] = tx * inv;                                     \
         oy[i] = ty * inv;                                     \
         oz[i] = tz * inv;                                     \
@@ -211,16 +229,16 @@ static void wnode_pos(const niffi_mat34 *m, const float *d, uint32_t nb, uint32_
     if (first) {
         for (i = 0; i < cnt; i++) {
             float x = wx[i], y = wy[i], z = wz[i], w = ww[i];
-            ox[i] = a00 * x + a01 * y + a02 * z + a03 * w;
-            oy[i] = a10 * x + a11 * y + a12 * z + a13 * w;
-            oz[i] = a20 * x + a21 * y + a22 * z + a23 * w;
+            ox[i] = ROW4(a, 0, x, y, z, w);
+            oy[i] = ROW4(a, 1, x, y, z, w);
+            oz[i] = ROW4(a, 2, x, y, z, w);
         }
     } else {
         for (i = 0; i < cnt; i++) {
             float x = wx[i], y = wy[i], z = wz[i], w = ww[i];
-            ox[i] += a00 * x + a01 * y + a02 * z + a03 * w;
-            oy[i] += a10 * x + a11 * y + a12 * z + a13 * w;
-            oz[i] += a20 * x + a21 * y + a22 * z + a23 * w;
+            ox[i] += ROW4(a, 0, x, y, z, w);
+            oy[i] += ROW4(a, 1, x, y, z, w);
+            oz[i] += ROW4(a, 2, x, y, z, w);
         }
     }
 }
@@ -236,18 +254,79 @@ static void wnode_nrm(const niffi_mat34 *nm, const float *d, uint32_t nb, uint32
     if (first) {
         for (i = 0; i < cnt; i++) {
             float x = wx[i], y = wy[i], z = wz[i];
-            ox[i] = b00 * x + b01 * y + b02 * z;
-            oy[i] = b10 * x + b11 * y + b12 * z;
-            oz[i] = b20 * x + b21 * y + b22 * z;
+            ox[i] = ROW3(b, 0, x, y, z);
+            oy[i] = ROW3(b, 1, x, y, z);
+            oz[i] = ROW3(b, 2, x, y, z);
         }
     } else {
         for (i = 0; i < cnt; i++) {
             float x = wx[i], y = wy[i], z = wz[i];
-            ox[i] += b00 * x + b01 * y + b02 * z;
-            oy[i] += b10 * x + b11 * y + b12 * z;
-            oz[i] += b20 * x + b21 * y + b22 * z;
+            ox[i] += ROW3(b, 0, x, y, z);
+            oy[i] += ROW3(b, 1, x, y, z);
+            oz[i] += ROW3(b, 2, x, y, z);
         }
     }
+}
+
+/* Two nodes per pass: d0 and d1 are the two node records (arrays nb floats
+ * apart), so each pass reads and writes the accumulators once for two
+ * nodes. first != 0 stores instead of adding. */
+static void wpair_pos(const niffi_mat34 *m0, const niffi_mat34 *m1, const float *d0,
+                      const float *d1, uint32_t nb, uint32_t cnt, int first,
+                      float *restrict ox, float *restrict oy, float *restrict oz)
+{
+    const float *restrict ax = d0, *restrict ay = d0 + nb, *restrict az = d0 + 2 * (size_t)nb,
+                          *restrict aw = d0 + 3 * (size_t)nb;
+    const float *restrict bx = d1, *restrict by = d1 + nb, *restrict bz = d1 + 2 * (size_t)nb,
+                          *restrict bw = d1 + 3 * (size_t)nb;
+    LOAD_M(a, m0);
+    LOAD_M(b, m1);
+    uint32_t i;
+    cnt &= PADMASK;
+#define PAIR(r) (ROW4(a, r, ax[i], ay[i], az[i], aw[i]) + ROW4(b, r, bx[i], by[i], bz[i], bw[i]))
+    if (first) {
+        for (i = 0; i < cnt; i++) {
+            ox[i] = PAIR(0);
+            oy[i] = PAIR(1);
+            oz[i] = PAIR(2);
+        }
+    } else {
+        for (i = 0; i < cnt; i++) {
+            ox[i] += PAIR(0);
+            oy[i] += PAIR(1);
+            oz[i] += PAIR(2);
+        }
+    }
+#undef PAIR
+}
+
+static void wpair_nrm(const niffi_mat34 *n0, const niffi_mat34 *n1, const float *d0,
+                      const float *d1, uint32_t nb, uint32_t cnt, int first,
+                      float *restrict ox, float *restrict oy, float *restrict oz)
+{
+    const float *restrict ax = d0 + 4 * (size_t)nb, *restrict ay = d0 + 5 * (size_t)nb,
+                          *restrict az = d0 + 6 * (size_t)nb;
+    const float *restrict bx = d1 + 4 * (size_t)nb, *restrict by = d1 + 5 * (size_t)nb,
+                          *restrict bz = d1 + 6 * (size_t)nb;
+    LOAD_N(a, n0);
+    LOAD_N(b, n1);
+    uint32_t i;
+    cnt &= PADMASK;
+#define PAIR(r) (ROW3(a, r, ax[i], ay[i], az[i]) + ROW3(b, r, bx[i], by[i], bz[i]))
+    if (first) {
+        for (i = 0; i < cnt; i++) {
+            ox[i] = PAIR(0);
+            oy[i] = PAIR(1);
+            oz[i] = PAIR(2);
+        }
+    } else {
+        for (i = 0; i < cnt; i++) {
+            ox[i] += PAIR(0);
+            oy[i] += PAIR(1);
+            oz[i] += PAIR(2);
+        }
+    }
+#undef PAIR
 }
 
 static void normalise_soa(uint32_t n, float *restrict x, float *restrict y, float *restrict z)
@@ -255,7 +334,7 @@ static void normalise_soa(uint32_t n, float *restrict x, float *restrict y, floa
     uint32_t i, nv = n & PADMASK;
 #define BODY                                                             \
     {                                                                    \
-        float inv = rsqrt_or_zero(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]); \
+        float inv = rsqrt_or_zero(MADD(x[i], x[i], MADD(y[i], y[i], z[i] * z[i]))); \
         x[i] *= inv;                                                     \
         y[i] *= inv;                                                     \
         z[i] *= inv;                                                     \
@@ -272,9 +351,16 @@ static void wblock(const niffi_skin_weighted_part *p, const float *blk, uint32_t
                    int do_nrm, float *ox, float *oy, float *oz, float *onx, float *ony,
                    float *onz)
 {
+    size_t rec = (size_t)p->stride * nb; /* floats per node record */
     uint32_t j;
-    for (j = 0; j < p->node_num; j++) {
-        const float *d = blk + (size_t)j * p->stride * nb + off;
+    for (j = 0; j + 1 < p->node_num; j += 2) {
+        const float *d = blk + j * rec + off;
+        wpair_pos(&node_m[j], &node_m[j + 1], d, d + rec, nb, cnt, j == 0, ox, oy, oz);
+        if (do_nrm)
+            wpair_nrm(&node_nm[j], &node_nm[j + 1], d, d + rec, nb, cnt, j == 0, onx, ony, onz);
+    }
+    if (j < p->node_num) { /* odd node count: the last node alone */
+        const float *d = blk + j * rec + off;
         wnode_pos(&node_m[j], d, nb, cnt, j == 0, ox, oy, oz);
         if (do_nrm) wnode_nrm(&node_nm[j], d, nb, cnt, j == 0, onx, ony, onz);
     }
@@ -404,10 +490,11 @@ static void morph_pos(const niffi_mat34 *m, uint32_t n, float frac, const float 
     uint32_t i, nv = n & PADMASK;
 #define BODY                                                                      \
     {                                                                             \
-        float x = g * ax[i] + f * bx[i], y = g * ay[i] + f * by[i], z = g * az[i] + f * bz[i]; \
-        ox[i] = a00 * x + a01 * y + a02 * z + a03;                                \
-        oy[i] = a10 * x + a11 * y + a12 * z + a13;                                \
-        oz[i] = a20 * x + a21 * y + a22 * z + a23;                                \
+        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]);      \
+        float z = MADD(g, az[i], f * bz[i]);                                      \
+        ox[i] = ROWP(a, 0, x, y, z);                                              \
+        oy[i] = ROWP(a, 1, x, y, z);                                              \
+        oz[i] = ROWP(a, 2, x, y, z);                                              \
     }
     for (i = 0; i < nv; i++) BODY
     for (; i < n; i++) BODY
@@ -424,11 +511,12 @@ static void morph_nrm(const niffi_mat34 *nm, uint32_t n, float frac, const float
     uint32_t i, nv = n & PADMASK;
 #define BODY                                                                      \
     {                                                                             \
-        float x = g * ax[i] + f * bx[i], y = g * ay[i] + f * by[i], z = g * az[i] + f * bz[i]; \
-        float tx = b00 * x + b01 * y + b02 * z;                                   \
-        float ty = b10 * x + b11 * y + b12 * z;                                   \
-        float tz = b20 * x + b21 * y + b22 * z;                                   \
-        float inv = rsqrt_or_zero(tx * tx + ty * ty + tz * tz);                   \
+        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]);      \
+        float z = MADD(g, az[i], f * bz[i]);                                      \
+        float tx = ROW3(b, 0, x, y, z);                                           \
+        float ty = ROW3(b, 1, x, y, z);                                           \
+        float tz = ROW3(b, 2, x, y, z);                                           \
+        float inv = rsqrt_or_zero(MADD(tx, tx, MADD(ty, ty, tz * tz)));          \
         ox[i] = tx * inv;                                                         \
         oy[i] = ty * inv;                                                         \
         oz[i] = tz * inv;                                                         \
