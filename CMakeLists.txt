@@ -91,6 +91,11 @@ if(NIFF_BUILD_CLI)
     endif()
 endif()
 
+# ---------------------------------------------------------------- examples
+# make_examples OUTDIR writes arm.niff and cube_niff1.niff (examples/README.md) with the builder.
+add_executable(make_examples "${PROJECT_SOURCE_DIR}/examples/make_examples.c")
+target_link_libraries(make_examples PRIVATE niff)
+
 # ---------------------------------------------------------------- tests
 if(NIFF_BUILD_TESTS)
     enable_testing()
