@@ -1,0 +1,650 @@
+/* The niff CLI, run as a program (NIFF_CLI_PATH, under NIFF_EMULATOR when
+ * cross-built) on the example models: exact `info --json` output computed
+ * from the file's bytes, field values in `dump`, exit codes, diagnostics
+ * with offset and path, byte-identical `rewrite`. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <niff/niff.h>
+
+#include "test.h"
+
+#define NIFF_EXAMPLES_NO_MAIN
+#include "../examples/make_examples.c"
+
+static char tmpdir[256];
+
+typedef struct buf {
+    char *data;
+    size_t size;
+} buf;
+
+typedef struct run_result {
+    int status; /* exit code, or -1 if the program did not exit normally */
+    buf out, err;
+} run_result;
+
+static buf slurp(const char *path)
+{
+    buf b = {NULL, 0};
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return b;
+    size_t cap = 4096;
+    b.data = malloc(cap + 1);
+    while (b.data) {
+        size_t n = fread(b.data + b.size, 1, cap - b.size, fp);
+        b.size += n;
+        if (n == 0) break;
+        if (b.size == cap) {
+            char *p = realloc(b.data, 2 * cap + 1);
+            if (!p) break;
+            b.data = p;
+            cap *= 2;
+        }
+    }
+    if (b.data) b.data[b.size] = '\0';
+    fclose(fp);
+    return b;
+}
+
+static int spit(const char *path, const void *data, size_t size)
+{
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return -1;
+    size_t n = fwrite(data, 1, size, fp);
+    return fclose(fp) == 0 && n == size ? 0 : -1;
+}
+
+static void tmp_path(char *out, size_t size, const char *name)
+{
+    snprintf(out, size, "%s/%s", tmpdir, name);
+}
+
+/* Appends arg to cmd in single quotes (a ' becomes '\''). */
+static void append_quoted(char *cmd, size_t cap, const char *arg)
+{
+    size_t n = strlen(cmd);
+    if (n + 4 < cap) cmd[n++] = ' ', cmd[n++] = '\'';
+    for (; *arg && n + 6 < cap; arg++) {
+        if (*arg == '\'') {
+            memcpy(cmd + n, "'\\''", 4);
+            n += 4;
+        } else {
+            cmd[n++] = *arg;
+        }
+    }
+    if (n + 2 < cap) cmd[n++] = '\'';
+    cmd[n] = '\0';
+}
+
+static void free_result(run_result *r)
+{
+    free(r->out.data);
+    free(r->err.data);
+    memset(r, 0, sizeof *r);
+}
+
+/* Runs the CLI with the NULL-terminated arguments. */
+static run_result run_cli(const char *const *args)
+{
+    char cmd[8192], out[512], err[512];
+    run_result r;
+    memset(&r, 0, sizeof r);
+    tmp_path(out, sizeof out, "stdout.txt");
+    tmp_path(err, sizeof err, "stderr.txt");
+    snprintf(cmd, sizeof cmd, "%s", NIFF_EMULATOR);
+    append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
+    for (; *args; args++) append_quoted(cmd, sizeof cmd, *args);
+    strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
+    append_quoted(cmd, sizeof cmd, out);
+    strncat(cmd, " 2>", sizeof cmd - strlen(cmd) - 1);
+    append_quoted(cmd, sizeof cmd, err);
+    int rc = system(cmd);
+    r.status = rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+}
+
+#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
+
+static int have_cli(void)
+{
+    return NIFF_CLI_PATH[0] != '\0';
+}
+
+#define NEED_CLI()                                     \
+    do {                                               \
+        if (!have_cli()) SKIP("the CLI is not built"); \
+    } while (0)
+
+static int contains(const buf *b, const char *s)
+{
+    return b->data && strstr(b->data, s) != NULL;
+}
+
+static int starts_with(const buf *b, const char *s)
+{
+    return b->data && strncmp(b->data, s, strlen(s)) == 0;
+}
+
+/* Writes a model from make_examples.c into the temporary directory. */
+static int write_example(const char *name, niff_file *(*make)(niff_error *), char *path,
+                         size_t size)
+{
+    niff_error err;
+    tmp_path(path, size, name);
+    niff_file *f = make(&err);
+    int rc = f ? niff_write_file(f, path, NULL, &err) : -1;
+    if (rc != 0) TEST_FAIL_("writing %s: %s: %s", name, err.path, err.message);
+    niff_free(f);
+    return rc;
+}
+
+/* ---- a small JSON syntax checker (RFC 8259) ----------------------------------- */
+
+static const char *json_ws(const char *p)
+{
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+    return p;
+}
+
+static const char *json_value(const char *p, int depth);
+
+static const char *json_string_end(const char *p)
+{
+    if (*p++ != '"') return NULL;
+    for (; *p != '"'; p++) {
+        if ((unsigned char)*p < 0x20) return NULL;
+        if (*p == '\\') {
+            p++;
+            if (*p == 'u') {
+                for (int i = 1; i <= 4; i++)
+                    if (!strchr("0123456789abcdefABCDEF", p[i]) || !p[i]) return NULL;
+                p += 4;
+            } else if (!*p || !strchr("\"\\/bfnrt", *p)) {
+                return NULL;
+            }
+        }
+    }
+    return p + 1;
+}
+
+static const char *json_number_end(const char *p)
+{
+    const char *start;
+    if (*p == '-') p++;
+    if (*p == '0')
+        p++;
+    else if (*p >= '1' && *p <= '9')
+        while (*p >= '0' && *p <= '9') p++;
+    else
+        return NULL;
+    if (*p == '.') {
+        start = ++p;
+        while (*p >= '0' && *p <= '9') p++;
+        if (p == start) return NULL;
+    }
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        start = p;
+        while (*p >= '0' && *p <= '9') p++;
+        if (p == start) return NULL;
+    }
+    return p;
+}
+
+static const char *json_container(const char *p, int depth, char close, int keyed)
+{
+    p = json_ws(p + 1);
+    if (*p == close) return p + 1;
+    for (;;) {
+        if (keyed) {
+            p = json_string_end(json_ws(p));
+            if (!p) return NULL;
+            p = json_ws(p);
+            if (*p++ != ':') return NULL;
+        }
+        p = json_value(p, depth + 1);
+        if (!p) return NULL;
+        p = json_ws(p);
+        if (*p == close) return p + 1;
+        if (*p++ != ',') return NULL;
+    }
+}
+
+static const char *json_value(const char *p, int depth)
+{
+    p = json_ws(p);
+    if (depth > 100) return NULL;
+    switch (*p) {
+    case '{': return json_container(p, depth, '}', 1);
+    case '[': return json_container(p, depth, ']', 0);
+    case '"': return json_string_end(p);
+    case 't': return strncmp(p, "true", 4) == 0 ? p + 4 : NULL;
+    case 'f': return strncmp(p, "false", 5) == 0 ? p + 5 : NULL;
+    case 'n': return strncmp(p, "null", 4) == 0 ? p + 4 : NULL;
+    default: return json_number_end(p);
+    }
+}
+
+static int json_valid(const char *s)
+{
+    const char *p = s ? json_value(s, 0) : NULL;
+    return p && *json_ws(p) == '\0';
+}
+
+static void test_json_checker(void)
+{
+    CHECK(json_valid("{\"a\":[1,-2.5e+3,null,true,\"x\\u00e9\"],\"b\":{}}\n"));
+    CHECK(!json_valid("{\"a\":[1,]}"));
+    CHECK(!json_valid("{\"a\":nan}"));
+    CHECK(!json_valid("{\"a\":1}{"));
+    CHECK(!json_valid("[01]"));
+}
+
+/* ---- info ------------------------------------------------------------------------- */
+
+static uint32_t be32(const uint8_t *p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+static void append(char *out, size_t cap, const char *fmt, ...)
+{
+    size_t n = strlen(out);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(out + n, cap - n, fmt, ap);
+    va_end(ap);
+}
+
+/* The `info --json` text for the file at `path`, computed from its bytes
+ * (list offsets, sizes and counts from each list header) with the model
+ * only for list names and envelope counts. */
+static char *expected_info_json(const char *path)
+{
+    buf b = slurp(path);
+    niff_error err;
+    niff_file *f = niff_read_file(path, NULL, &err);
+    size_t cap = 16384;
+    char *out = calloc(1, cap);
+    if (!f || !out || b.size < 8) {
+        TEST_FAIL_("cannot read %s", path);
+        niff_free(f);
+        free(b.data);
+        return out;
+    }
+    const uint8_t *d = (const uint8_t *)b.data;
+    uint32_t v = be32(d);
+    append(out, cap,
+           "{\"file\":\"%s\",\"version\":%u,\"creator\":%u,\"tool\":%u,\"niff_version\":\"%u.%u\","
+           "\"file_size\":%u,\"lists\":[",
+           path, v, v >> 24, v >> 16 & 0xff, v >> 8 & 0xff, v & 0xff, be32(d + 4));
+    uint32_t pos = be32(d + 12); /* file_header_num_byte */
+    for (uint32_t k = 0; k < f->list_order_num && pos + 20 <= b.size; k++) {
+        uint32_t tag = be32(d + pos), size = be32(d + pos + 8), count;
+        if (tag == NIFF_TAG_SCENE_LIST)
+            count = 1;
+        else if (tag == NIFF_TAG_COLOR_LIST || tag == NIFF_TAG_VECTOR_LIST)
+            count = be32(d + pos + 12) + be32(d + pos + 16);
+        else
+            count = be32(d + pos + 12);
+        CHECK_EQ_U32(niff_list_tag(f->list_order[k]), tag);
+        append(out, cap, "%s{\"name\":\"%s\",\"tag\":%u,\"offset\":%u,\"size\":%u,\"count\":%u}",
+               k ? "," : "", niff_list_name(f->list_order[k]), tag, pos, size, count);
+        pos += size;
+    }
+    CHECK_EQ_U64(pos, b.size);
+    append(out, cap, "],\"envelopes\":[");
+    for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
+        const niff_envelope *e = &f->envelope_list.envelope[i];
+        append(out, cap,
+               "%s{\"index\":%u,\"name\":\"%s\",\"full_weighted_part_num\":%u,"
+               "\"weighted_part_num\":%u,\"morph_part_num\":%u,\"envelope_tri_num\":%u}",
+               i ? "," : "", i, f->name_list.name[e->envelope_name_index].name,
+               e->full_weighted_part_num, e->weighted_part_num, e->morph_part_num,
+               e->envelope_tri_num);
+    }
+    append(out, cap, "]}\n");
+    niff_free(f);
+    free(b.data);
+    return out;
+}
+
+static void check_info_json(const char *path)
+{
+    run_result r = run_cli(ARGS("info", path, "--json"));
+    char *want = expected_info_json(path);
+    CHECK_EQ_INT(r.status, 0);
+    CHECK_STR(r.out.data, want);
+    CHECK_EQ_U64(r.err.size, 0);
+    CHECK(json_valid(r.out.data));
+    free(want);
+    free_result(&r);
+}
+
+static void test_info_json(void)
+{
+    char arm[512], cube[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm) ||
+        write_example("cube_niff1.niff", make_cube_niff1, cube, sizeof cube))
+        return;
+    check_info_json(arm);
+    check_info_json(cube);
+    /* the exact lists of the arm, as examples/README.md lists them */
+    run_result r = run_cli(ARGS("info", "--json", arm));
+    CHECK(r.out.data && strstr(r.out.data, "{\"name\":\"EnvelopeList\",\"tag\":2228224,"
+                                           "\"offset\":9680,\"size\":6112,\"count\":1}"));
+    CHECK(r.out.data && strstr(r.out.data, "\"envelopes\":[{\"index\":0,\"name\":\"arm_envelope\","
+                                           "\"full_weighted_part_num\":2,\"weighted_part_num\":1,"
+                                           "\"morph_part_num\":1,\"envelope_tri_num\":48}]"));
+    free_result(&r);
+}
+
+static void test_info_real_file(void)
+{
+    char path[1024];
+    NEED_CLI();
+    snprintf(path, sizeof path, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
+    if (access(path, R_OK) != 0) SKIP("no ../shared/real/env_animal.niff");
+    check_info_json(path);
+}
+
+static void test_info_text(void)
+{
+    char arm[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
+    run_result r = run_cli(ARGS("info", arm));
+    char first[1024];
+    snprintf(first, sizeof first,
+             "%s: NIFF 2.0, version 0x7f000200 (creator 0x7f, tool 0x00), 16064 bytes\n", arm);
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(starts_with(&r.out, first));
+    CHECK(r.out.data && strstr(r.out.data, "lists (28, in file order):\n"));
+    CHECK(r.out.data &&
+          strstr(r.out.data, "  EnvelopeList       0x00220000 0x000025d0       6112        1\n"));
+    CHECK(r.out.data && strstr(r.out.data, "  envelope[0] arm_envelope: full_weighted_part_num 2, "
+                                           "weighted_part_num 1, morph_part_num 1, "
+                                           "envelope_tri_num 48\n"));
+    free_result(&r);
+}
+
+/* ---- dump ------------------------------------------------------------------------ */
+
+static void test_dump_json(void)
+{
+    char arm[512], want[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
+    niff_error err;
+    niff_file *f = niff_read_file(arm, NULL, &err);
+    if (!f) return;
+    run_result r = run_cli(ARGS("dump", "--json", arm));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(json_valid(r.out.data));
+    CHECK(starts_with(&r.out, "{\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,"
+                              "\"version\":2130706944,\"file_size\":16064,"));
+    /* the first vertex of the first VtxGroup, 24 bytes into the group */
+    snprintf(want, sizeof want,
+             "\"vtx_num\":8,\"vtx\":[{\"_type\":\"Vtx\",\"_offset\":%u,\"x_coordinate\":0,"
+             "\"y_coordinate\":0.5,\"z_coordinate\":0},",
+             f->vtx_list.vtx_group[0].offset + 24);
+    CHECK(contains(&r.out, want));
+    /* table 4 of the MorphPart: floats printed with %.9g */
+    const niff_vtx *t4 = &f->vtx_list.vtx_group[7].vtx[0];
+    snprintf(want, sizeof want, "\"x_coordinate\":%.9g,\"y_coordinate\":%.9g,\"z_coordinate\":0}",
+             (double)t4->x_coordinate, (double)t4->y_coordinate);
+    CHECK(contains(&r.out, want));
+    CHECK(contains(&r.out, "\"x_coordinate\":1.64644659,\"y_coordinate\":0.353553385,"));
+    CHECK(contains(&r.out, "\"weight_num\":8,\"nintendo_extension_block_size\":0,"
+                           "\"user_extension_block_size\":0,"
+                           "\"weight\":[75,75,75,75,25,25,25,25]"));
+    CHECK(contains(&r.out, "\"name\":\"shoulder\",\"name_pad\":4}"));
+    CHECK(contains(&r.out, "\"envelope_tri_num\":48,"));
+    CHECK(contains(&r.out, "\"table_num\":9,"));
+    CHECK(contains(&r.out, "\"nintendo_extension_block\":\"\""));
+    free_result(&r);
+    niff_free(f);
+}
+
+static void test_dump_text(void)
+{
+    char arm[512], want[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
+    niff_error err;
+    niff_file *f = niff_read_file(arm, NULL, &err);
+    if (!f) return;
+    run_result r = run_cli(ARGS("dump", arm));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(starts_with(&r.out, "FileHeader (FileHeader) @0x000000\n"
+                              "  version = 2130706944 (0x7f000200)\n"
+                              "  file_size = 16064\n"));
+    snprintf(want, sizeof want,
+             "  vtx_group[0] (VtxGroup) @0x%06x\n    vtx_group_tag = 262400 (0x00040100)\n",
+             f->vtx_list.vtx_group[0].offset);
+    CHECK(contains(&r.out, want));
+    CHECK(contains(&r.out, "      x_coordinate = 0\n      y_coordinate = 0.5\n"));
+    CHECK(contains(&r.out, "    name = \"elbow\"\n    name_pad = 3\n"));
+    CHECK(contains(&r.out, "  scene_obj_link_index[1] = 2\n  scene_env_link_index = []\n"));
+    CHECK(contains(&r.out, "    obj_parent_link = 4294967295 (0xffffffff)\n"));
+    free_result(&r);
+    niff_free(f);
+}
+
+/* NaN and infinity have no JSON number: null, bits under "_nonfinite". */
+static void test_dump_nonfinite(void)
+{
+    char path[512];
+    NEED_CLI();
+    niff_error err;
+    niff_file *f = make_arm(&err);
+    if (!f) return;
+    static const uint32_t nan_bits = 0x7fc00001u, inf_bits = 0xff800000u;
+    niff_anim *a = &f->anim_list.anim_group[0].anim[0];
+    memcpy(&a->translate_x, &nan_bits, 4);
+    memcpy(&a->rotate_axis_y, &inf_bits, 4);
+    tmp_path(path, sizeof path, "nonfinite.niff");
+    niff_write_opts opts = {NIFF_WRITE_NO_CHECK};
+    CHECK_EQ_INT(niff_write_file(f, path, &opts, &err), 0);
+    niff_free(f);
+    run_result r = run_cli(ARGS("dump", "--json", path));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(json_valid(r.out.data));
+    CHECK(contains(&r.out, "\"translate_x\":null,"));
+    CHECK(contains(&r.out, "\"rotate_axis_y\":null,"));
+    CHECK(contains(&r.out, "\"scale_z\":1,\"_nonfinite\":{\"translate_x\":2143289345,"
+                           "\"rotate_axis_y\":4286578688}}"));
+    free_result(&r);
+    r = run_cli(ARGS("dump", path));
+    CHECK(contains(&r.out, "      translate_x = nan (0x7fc00001)\n"));
+    CHECK(contains(&r.out, "      rotate_axis_y = -inf (0xff800000)\n"));
+    free_result(&r);
+}
+
+/* ---- errors and usage ------------------------------------------------------------ */
+
+static void test_truncated(void)
+{
+    char arm[512], cut[512], out[512], want[2048], code[8];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
+    buf b = slurp(arm);
+    tmp_path(cut, sizeof cut, "truncated.niff");
+    tmp_path(out, sizeof out, "truncated_out.niff");
+    CHECK_EQ_INT(spit(cut, b.data, 9000), 0);
+    niff_error err;
+    niff_file *f = niff_read_memory(b.data, 9000, NULL, &err);
+    CHECK(f == NULL);
+    niff_free(f);
+    CHECK(err.has_offset);
+    CHECK(err.path[0] != '\0');
+    snprintf(want, sizeof want, "%s:0x%06x: error %s %s: %s\n", cut, err.offset,
+             niff_code_name(err.code, code), err.path, err.message);
+    static const char *const commands[3] = {"info", "dump", "rewrite"};
+    for (int i = 0; i < 3; i++) {
+        run_result r = i < 2 ? run_cli(ARGS(commands[i], cut)) : run_cli(ARGS("rewrite", cut, out));
+        CHECK_EQ_INT(r.status, 1);
+        CHECK_STR(r.err.data, want);
+        CHECK_EQ_U64(r.out.size, 0);
+        free_result(&r);
+    }
+    CHECK(access(out, F_OK) != 0); /* nothing written */
+    free(b.data);
+}
+
+static void test_missing_file(void)
+{
+    char path[512];
+    NEED_CLI();
+    tmp_path(path, sizeof path, "no_such_file.niff");
+    run_result r = run_cli(ARGS("info", path));
+    CHECK_EQ_INT(r.status, 1);
+    CHECK(starts_with(&r.err, path));
+    CHECK(contains(&r.err, ": error E0205"));
+    free_result(&r);
+}
+
+static void check_usage(const char *const *args)
+{
+    run_result r = run_cli(args);
+    if (r.status != 2) TEST_FAIL_("niff %s ...: exit %d, want 2", args[0] ? args[0] : "", r.status);
+    CHECK(r.err.size > 0);
+    CHECK_EQ_U64(r.out.size, 0);
+    free_result(&r);
+}
+
+static void test_usage_errors(void)
+{
+    char arm[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
+    check_usage((const char *const[]){NULL});
+    check_usage(ARGS("frobnicate"));
+    check_usage(ARGS("--frobnicate"));
+    check_usage(ARGS("info"));
+    check_usage(ARGS("info", arm, arm));
+    check_usage(ARGS("info", "--xml", arm));
+    check_usage(ARGS("dump", "--json"));
+    check_usage(ARGS("rewrite", arm));
+    check_usage(ARGS("rewrite", arm, "a", "b"));
+    run_result r = run_cli(ARGS("info", "--bogus", arm));
+    CHECK(
+        contains(&r.err, "niff info: unknown option '--bogus'\nusage: niff info FILE [--json]\n"));
+    free_result(&r);
+}
+
+static void test_help_and_version(void)
+{
+    NEED_CLI();
+    run_result r = run_cli(ARGS("--help"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(contains(&r.out, "\n  info "));
+    CHECK(contains(&r.out, "\n  dump "));
+    CHECK(contains(&r.out, "\n  rewrite "));
+    free_result(&r);
+    static const char *const commands[3] = {"info", "dump", "rewrite"};
+    for (int i = 0; i < 3; i++) {
+        char want[64];
+        r = run_cli(ARGS(commands[i], "--help"));
+        snprintf(want, sizeof want, "usage: niff %s ", commands[i]);
+        CHECK_EQ_INT(r.status, 0);
+        CHECK(starts_with(&r.out, want));
+        free_result(&r);
+    }
+    r = run_cli(ARGS("--version"));
+    char want[128];
+    snprintf(want, sizeof want, "(libniff %s)\n", niff_version_string());
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(starts_with(&r.out, "niff "));
+    CHECK(contains(&r.out, want));
+    free_result(&r);
+}
+
+/* ---- rewrite ------------------------------------------------------------------ */
+
+static void check_rewrite(const char *in)
+{
+    char out[512];
+    tmp_path(out, sizeof out, "rewritten.niff");
+    remove(out);
+    run_result r = run_cli(ARGS("rewrite", in, out));
+    buf a = slurp(in), b = slurp(out);
+    CHECK_EQ_INT(r.status, 0);
+    CHECK_EQ_U64(r.out.size + r.err.size, 0);
+    CHECK(a.size > 0);
+    CHECK_EQ_U64(b.size, a.size);
+    if (a.size == b.size && a.size) CHECK_MEM(a.data, b.data, a.size);
+    free(a.data);
+    free(b.data);
+    free_result(&r);
+    remove(out);
+}
+
+static void test_rewrite(void)
+{
+    char arm[512], cube[512], real[1024];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm) ||
+        write_example("cube_niff1.niff", make_cube_niff1, cube, sizeof cube))
+        return;
+    check_rewrite(arm);
+    check_rewrite(cube);
+    snprintf(real, sizeof real, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
+    if (access(real, R_OK) == 0) check_rewrite(real);
+    /* in place */
+    buf before = slurp(cube);
+    run_result r = run_cli(ARGS("rewrite", cube, cube));
+    buf after = slurp(cube);
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(before.size == after.size && memcmp(before.data, after.data, after.size) == 0);
+    free(before.data);
+    free(after.data);
+    free_result(&r);
+}
+
+/* ---- main ------------------------------------------------------------------------- */
+
+static void remove_tmpdir(void)
+{
+    static const char *const files[] = {"arm.niff",       "cube_niff1.niff",    "nonfinite.niff",
+                                        "truncated.niff", "truncated_out.niff", "rewritten.niff",
+                                        "stdout.txt",     "stderr.txt"};
+    char path[512];
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        tmp_path(path, sizeof path, files[i]);
+        remove(path);
+    }
+    rmdir(tmpdir);
+}
+
+int main(void)
+{
+    const char *base = getenv("TMPDIR");
+    snprintf(tmpdir, sizeof tmpdir, "%s/niff_test_cli_XXXXXX", base && *base ? base : "/tmp");
+    if (!mkdtemp(tmpdir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    RUN(test_json_checker);
+    RUN(test_info_json);
+    RUN(test_info_real_file);
+    RUN(test_info_text);
+    RUN(test_dump_json);
+    RUN(test_dump_text);
+    RUN(test_dump_nonfinite);
+    RUN(test_truncated);
+    RUN(test_missing_file);
+    RUN(test_usage_errors);
+    RUN(test_help_and_version);
+    RUN(test_rewrite);
+    remove_tmpdir();
+    return test_summary();
+}
