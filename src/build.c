@@ -816,25 +816,28 @@ static const char *bad_weighted_node(const niff_file *f, const niff_weighted_nod
     return NULL;
 }
 
-/* A copy of member `m` of every node (NULL on failure with *err set). */
-#define NODE_ARRAY_(f, node, n, m, err, out)                                              \
-    do {                                                                                  \
-        (out) = niffi_alloc((f), (size_t)(n) * sizeof(uint32_t));                         \
-        if (!(out)) return fail_alloc((f), (err), "EnvelopeList.envelope.weighted_part"); \
-        for (uint32_t j_ = 0; j_ < (n); j_++) (out)[j_] = (node)[j_].m;                   \
+/* out = member `m` of each of the n records, in a new array; on failure
+ * returns NIFF_NONE from the calling function (`what` names the part). */
+#define GATHER_(f, rec, n, m, what, err, out)                          \
+    do {                                                               \
+        (out) = niffi_alloc((f), (size_t)(n) * sizeof(uint32_t));      \
+        if (!(out)) return fail_alloc((f), (err), (what));             \
+        for (uint32_t j_ = 0; j_ < (n); j_++) (out)[j_] = (rec)[j_].m; \
     } while (0)
 
+/* The per-node arrays of p from node[]: 0, or NIFF_NONE when out of memory. */
 static uint32_t fill_weighted_part(niff_file *f, niff_weighted_part *p,
                                    const niff_weighted_node *node, uint32_t n, niff_error *err)
 {
-    NODE_ARRAY_(f, node, n, kind_of_affected_node, err, p->kind_of_affected_node);
-    NODE_ARRAY_(f, node, n, affected_node_index, err, p->affected_node_index);
-    NODE_ARRAY_(f, node, n, weight_group_index, err, p->weight_group_index);
-    NODE_ARRAY_(f, node, n, weight_vtx_group_index, err, p->weight_vtx_group_index);
-    NODE_ARRAY_(f, node, n, weight_vtx_nv_group_index, err, p->weight_vtx_nv_group_index);
-    NODE_ARRAY_(f, node, n, weight_tri_nv_group_index, err, p->weight_tri_nv_group_index);
-    NODE_ARRAY_(f, node, n, weight_vtx_color_group_index, err, p->weight_vtx_color_group_index);
-    NODE_ARRAY_(f, node, n, weight_tri_color_group_index, err, p->weight_tri_color_group_index);
+    const char *what = "EnvelopeList.envelope.weighted_part";
+    GATHER_(f, node, n, kind_of_affected_node, what, err, p->kind_of_affected_node);
+    GATHER_(f, node, n, affected_node_index, what, err, p->affected_node_index);
+    GATHER_(f, node, n, weight_group_index, what, err, p->weight_group_index);
+    GATHER_(f, node, n, weight_vtx_group_index, what, err, p->weight_vtx_group_index);
+    GATHER_(f, node, n, weight_vtx_nv_group_index, what, err, p->weight_vtx_nv_group_index);
+    GATHER_(f, node, n, weight_tri_nv_group_index, what, err, p->weight_tri_nv_group_index);
+    GATHER_(f, node, n, weight_vtx_color_group_index, what, err, p->weight_vtx_color_group_index);
+    GATHER_(f, node, n, weight_tri_color_group_index, what, err, p->weight_tri_color_group_index);
     p->affected_node_num = n;
     return 0;
 }
@@ -909,14 +912,16 @@ static const char *bad_morph_tables(const niff_file *f, const niff_morph_table *
     return NULL;
 }
 
+/* The per-table arrays of p from table[]: 0, or NIFF_NONE when out of memory. */
 static uint32_t fill_morph_tables(niff_file *f, niff_morph_part *p, const niff_morph_table *table,
                                   uint32_t n, niff_error *err)
 {
-    NODE_ARRAY_(f, table, n, morph_vtx_group_index, err, p->morph_vtx_group_index);
-    NODE_ARRAY_(f, table, n, morph_vtx_nv_group_index, err, p->morph_vtx_nv_group_index);
-    NODE_ARRAY_(f, table, n, morph_tri_nv_group_index, err, p->morph_tri_nv_group_index);
-    NODE_ARRAY_(f, table, n, morph_vtx_color_group_index, err, p->morph_vtx_color_group_index);
-    NODE_ARRAY_(f, table, n, morph_tri_color_group_index, err, p->morph_tri_color_group_index);
+    const char *what = "EnvelopeList.envelope.morph_part";
+    GATHER_(f, table, n, morph_vtx_group_index, what, err, p->morph_vtx_group_index);
+    GATHER_(f, table, n, morph_vtx_nv_group_index, what, err, p->morph_vtx_nv_group_index);
+    GATHER_(f, table, n, morph_tri_nv_group_index, what, err, p->morph_tri_nv_group_index);
+    GATHER_(f, table, n, morph_vtx_color_group_index, what, err, p->morph_vtx_color_group_index);
+    GATHER_(f, table, n, morph_tri_color_group_index, what, err, p->morph_tri_color_group_index);
     p->table_num = n;
     return 0;
 }
