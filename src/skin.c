@@ -9,7 +9,8 @@
  *   be a multiple of the vector width.
  * - No branches in the bodies: the zero-normal case is a bit mask, and
  *   1/sqrt is a Newton-refined estimate, because sqrtf() may set errno and
- *   so is never vectorised unless the build uses -fno-math-errno.
+ *   so is never vectorised unless the build uses -fno-math-errno (and a
+ *   division would cost more than the estimate).
  * - Weighted parts run block by block (NIFFI_SKIN_BLOCK vertices) and, inside
  *   a block, two nodes at a time (one matrix pair in registers), accumulating
  *   into the output block while it is in L1; the compiled data is read front
@@ -21,6 +22,7 @@
  *   does not contract a*b+c into an FMA by itself (-ffp-contract=off). */
 #include "skin.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -38,22 +40,24 @@
 #define ROW3(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, p##r##2 * (z)))
 #define ROWP(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3)))
 
-/* 1/sqrt(s) for s > 0, 0 for s == 0 (and for s < 0, which a sum of squares
- * never is); NaN stays NaN. The bit-trick estimate (relative error < 3.5e-2)
- * and three Newton steps reach float precision (about 2 ulp). Written with
- * memcpy and a mask so both compilers vectorise it; (h*y)*y keeps y*y from
- * overflowing for denormal s. */
+/* 1/sqrt(s) for a normal float s (s >= FLT_MIN), else 0: a zero normal
+ * stays zero, and so does one shorter than 1.1e-19 (whose s is denormal,
+ * where the bit-trick estimate is wrong); NaN stays NaN. The estimate uses
+ * the tuned constants of J. Kadlec's fast inverse square root (relative
+ * error 6.5e-4 after its first step), then one Newton step: the maximum
+ * relative error over all normal floats is 7.7e-7 (the reference's
+ * 1/sqrtf: 9e-8). Written with memcpy and a mask, and with no division,
+ * so that both compilers vectorise it even under -fmath-errno. */
 static inline float rsqrt_or_zero(float s)
 {
     uint32_t u, mask;
-    float y, h = 0.5f * s;
+    float y, ks = 0.703952253f * s, h = 0.5f * s;
     memcpy(&u, &s, sizeof u);
-    u = 0x5f375a86u - (u >> 1);
+    u = 0x5f1ffff9u - (u >> 1);
     memcpy(&y, &u, sizeof y);
+    y = y * MADD(-(ks * y), y, 1.68191391f); /* 0.703952253 * 2.38924456 */
     y = y * MADD(-(h * y), y, 1.5f);
-    y = y * MADD(-(h * y), y, 1.5f);
-    y = y * MADD(-(h * y), y, 1.5f);
-    mask = 0u - (uint32_t)(s > 0.0f);
+    mask = 0u - (uint32_t)(s >= FLT_MIN);
     memcpy(&u, &y, sizeof u);
     u &= mask;
     memcpy(&y, &u, sizeof y);

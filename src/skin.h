@@ -14,11 +14,13 @@
  * - Normals are optional: pass NULL for the input nx (or the output onx) and
  *   no normal is read or written; the normal matrix may then be NULL too.
  * - Normals are transformed by the normal matrix (niffi_mat34_normal) and
- *   renormalised; a normal that comes out as (0, 0, 0) stays (0, 0, 0).
+ *   renormalised; a normal that comes out as (0, 0, 0) stays (0, 0, 0), no
+ *   NaN. The optimised kernels also give (0, 0, 0) for a transformed normal
+ *   shorter than 1.1e-19 (the reference kernels still normalise it).
  * - Optimised and reference kernels agree to about 1e-6 relative; they are
- *   not bit-identical (different summation order, and the optimised kernels
- *   use a Newton-refined reciprocal square root that vectorises where
- *   1/sqrtf does not under the default -fmath-errno). */
+ *   not bit-identical (summation order, FMA where the target has it, and a
+ *   Newton-refined reciprocal square root that vectorises where 1/sqrtf
+ *   does not under the default -fmath-errno). */
 #ifndef NIFF_SKIN_H
 #define NIFF_SKIN_H
 

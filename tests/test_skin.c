@@ -164,6 +164,21 @@ static void test_rigid_scaled_normal(void)
     outs_free(&o);
 }
 
+/* Below |n| = 1.1e-19 (|n|^2 denormal) the optimised kernels give (0, 0, 0),
+ * as skin.h documents; just above it they still normalise. */
+static void test_rigid_tiny_normal(void)
+{
+    niffi_mat34 m;
+    float z[2] = {0, 0}, n[2] = {1e-20f, 1e-18f};
+    outs o;
+    niffi_mat34_identity(&m);
+    outs_init(&o, 2);
+    niffi_skin_rigid(&m, &m, 2, z, z, z, n, z, z, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
+    CHECK_NRM(&o, 0, 0, 0, 0);
+    CHECK_NRM(&o, 1, 1, 0, 0);
+    outs_free(&o);
+}
+
 static void test_rigid_no_normals(void)
 {
     enum { N = 20 };
@@ -660,6 +675,7 @@ int main(void)
 {
     RUN(test_rigid_known);
     RUN(test_rigid_scaled_normal);
+    RUN(test_rigid_tiny_normal);
     RUN(test_rigid_no_normals);
     RUN(test_rigid_vs_ref);
     RUN(test_weighted_known);
