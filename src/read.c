@@ -23,6 +23,12 @@ typedef struct rd {
     size_t pos;
     size_t end;          /* current bound */
     niff_code end_code;  /* what running past `end` means */
+    /* The size word that set `end`, if one did: a fixed word that does not
+     * fit is reported there (docs/decisions.md), with the path of the
+     * structure at depth end_depth plus end_size_name. */
+    const char *end_size_name;
+    size_t end_size_at;
+    int end_depth;
     niff_file *f;
     niff_error *err;
     uint32_t max_count;
@@ -30,6 +36,15 @@ typedef struct rd {
     int failed;
     niffi_path path;
 } rd;
+
+/* The bound of the cursor, saved while a structure narrows it. */
+typedef struct bound {
+    size_t end;
+    niff_code code;
+    const char *size_name;
+    size_t size_at;
+    int depth;
+} bound;
 
 static int fail_at(rd *r, niff_code code, size_t offset, const char *fmt, ...) NIFFI_PRINTF(4, 5);
 
@@ -59,11 +74,22 @@ static int out_of_bytes(rd *r, size_t need)
                    need, what, r->end - r->pos);
 }
 
+/* A fixed word runs past the size of its structure: the size is too small. */
+static int size_too_small(rd *r, size_t n)
+{
+    size_t pos = r->pos, left = r->end - r->pos;
+    r->path.depth = r->end_depth;
+    niffi_path_push(&r->path, r->end_size_name, NIFFI_PATH_NO_INDEX);
+    return fail_at(r, r->end_code, r->end_size_at,
+                   "too small: it ends at 0x%zx, %zu bytes into a %zu-byte field at 0x%zx",
+                   r->end, left, n, pos);
+}
+
 static int need(rd *r, size_t n)
 {
     if (r->failed) return 0;
-    if (r->end - r->pos < n) return out_of_bytes(r, n);
-    return 1;
+    if (r->end - r->pos >= n) return 1;
+    return r->end_size_name ? size_too_small(r, n) : out_of_bytes(r, n);
 }
 
 static int get_u32(rd *r, uint32_t *v)
@@ -139,6 +165,16 @@ static int read_words(rd *r, uint32_t **out, uint32_t n)
     return 1;
 }
 
+/* read_words for an array that is not a field of the schema: its name goes
+ * on the path for the errors. */
+static int read_named_words(rd *r, const char *name, uint32_t **out, uint32_t n)
+{
+    niffi_path_push(&r->path, name, NIFFI_PATH_NO_INDEX);
+    if (!read_words(r, out, n)) return 0;
+    niffi_path_pop(&r->path);
+    return 1;
+}
+
 static size_t record_bytes(const niffi_type *t)
 {
     size_t n = 0;
@@ -150,11 +186,12 @@ static size_t record_bytes(const niffi_type *t)
 typedef struct sctx {
     size_t start;
     uint32_t neb, ueb;
+    size_t neb_at, ueb_at; /* where the extension block size words are */
     int bounded;          /* its size field narrowed the cursor */
     uint32_t size;
     size_t size_offset;   /* where the size field is */
-    size_t saved_end;
-    niff_code saved_code;
+    const char *size_name;
+    bound saved;
     int sa_n;             /* pending list-header size arrays */
     uint16_t sa_member[2];
     const char *sa_name[2];
@@ -194,7 +231,9 @@ static int read_elems(rd *r, const niffi_field *f, void *elem, sctx *c)
     void **slot = member(elem, f->member);
     *slot = NULL;
     /* every element has at least a tag, an index and a size */
+    niffi_path_push(&r->path, f->name, NIFFI_PATH_NO_INDEX);
     if (!check_count(r, n, f->kind == NIFFI_RAW_ELEMS ? 1 : 12)) return 0;
+    niffi_path_pop(&r->path);
     const uint32_t *sizes = NULL;
     const char *sa_name = NULL;
     size_t sa_offset = 0;
@@ -210,6 +249,13 @@ static int read_elems(rd *r, const niffi_field *f, void *elem, sctx *c)
     *slot = arr;
     for (uint32_t i = 0; i < n; i++) {
         size_t start = r->pos;
+        if (f->kind == NIFFI_RAW_ELEMS && sizes[i] > r->end - r->pos) {
+            /* a raw element's only size is its size array entry */
+            niffi_path_push(&r->path, sa_name, i);
+            return fail_at(r, NIFF_E_SIZE_ARRAY, sa_offset + 4 * (size_t)i,
+                           "says %u bytes, but only %zu are left for %s[%u]", sizes[i],
+                           r->end - r->pos, f->name, i);
+        }
         niffi_path_push(&r->path, f->name, i);
         if (!read_one_elem(r, f, arr + i * item, sizes, i)) return 0;
         niffi_path_pop(&r->path);
@@ -256,9 +302,7 @@ static int read_ref_area(rd *r, const niffi_field *f, void *elem)
         if (!get_u32(r, &a->anim_key_num)) return 0;
         niffi_path_pop(&r->path);
         snprintf(name, sizeof name, "%s_anim_key", f->name);
-        niffi_path_push(&r->path, name, NIFFI_PATH_NO_INDEX);
-        if (!read_words(r, &a->anim_key, a->anim_key_num)) return 0;
-        niffi_path_pop(&r->path);
+        if (!read_named_words(r, name, &a->anim_key, a->anim_key_num)) return 0;
         n = a->anim_key_num;
     } else {
         n = niffi_ref_area_count(g, full);
@@ -269,26 +313,30 @@ static int read_ref_area(rd *r, const niffi_field *f, void *elem)
         }
     }
     snprintf(name, sizeof name, "%s_group_index", f->name);
-    niffi_path_push(&r->path, name, NIFFI_PATH_NO_INDEX);
-    if (!read_words(r, &a->group_index, n)) return 0;
-    niffi_path_pop(&r->path);
-    return 1;
+    return read_named_words(r, name, &a->group_index, n);
 }
 
-/* Narrow the cursor to `n` bytes from here; `code` names what ran out. */
-static int narrow(rd *r, size_t n, niff_code code, size_t *saved_end, niff_code *saved_code)
+/* Narrow the cursor to `n` bytes from here; `code` names what ran out.
+ * `size_name` (NULL: none) is the size word at `size_at` that says so, a
+ * field of the structure whose path has `depth` entries. */
+static void narrow(rd *r, size_t n, niff_code code, const char *size_name, size_t size_at,
+                   int depth, bound *saved)
 {
-    *saved_end = r->end;
-    *saved_code = r->end_code;
+    *saved = (bound){r->end, r->end_code, r->end_size_name, r->end_size_at, r->end_depth};
     r->end = r->pos + n;
     r->end_code = code;
-    return 1;
+    r->end_size_name = size_name;
+    r->end_size_at = size_at;
+    r->end_depth = depth;
 }
 
-static void widen(rd *r, size_t saved_end, niff_code saved_code)
+static void widen(rd *r, const bound *saved)
 {
-    r->end = saved_end;
-    r->end_code = saved_code;
+    r->end = saved->end;
+    r->end_code = saved->code;
+    r->end_size_name = saved->size_name;
+    r->end_size_at = saved->size_at;
+    r->end_depth = saved->depth;
 }
 
 /* The TexDataArea, static or animated by tex_anim (§3.12), checked against
@@ -298,15 +346,16 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
     const niff_tex *t = elem;
     niff_tex_data_area *a = member(elem, f->member);
     uint32_t declared = niffi_get_u32(elem, f->count);
-    size_t start = r->pos, saved_end;
-    niff_code saved_code;
+    size_t start = r->pos;
+    bound saved;
     if (declared > r->end - r->pos) {
         niffi_path_push(&r->path, "tex_data_area_size", NIFFI_PATH_NO_INDEX);
         return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36,
                        "%u runs past the Tex (%zu bytes left)", declared, r->end - r->pos);
     }
     niffi_path_push(&r->path, f->name, NIFFI_PATH_NO_INDEX);
-    narrow(r, declared, NIFF_E_AREA_SIZE, &saved_end, &saved_code);
+    narrow(r, declared, NIFF_E_AREA_SIZE, "tex_data_area_size", t->offset + 36,
+           r->path.depth - 1, &saved);
     if (!get_u32(r, &a->tex_img_width) || !get_u32(r, &a->tex_img_height)) return 0;
     if (t->tex_anim == 0) {
         a->tex_tile_scale_num = a->tex_tile_offset_num = a->tex_tile_img_num = 1;
@@ -323,14 +372,16 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
         if (!get_u32(r, &a->tex_tile_scale_num) || !get_u32(r, &a->tex_tile_offset_num) ||
             !get_u32(r, &a->tex_tile_img_num))
             return 0;
-        if (!read_words(r, &a->tex_tile_scale_key, a->tex_tile_scale_num) ||
-            !read_words(r, &a->tex_tile_width, a->tex_tile_scale_num) ||
-            !read_words(r, &a->tex_tile_height, a->tex_tile_scale_num) ||
-            !read_words(r, &a->tex_tile_offset_key, a->tex_tile_offset_num) ||
-            !read_words(r, &a->tex_tile_offset_x, a->tex_tile_offset_num) ||
-            !read_words(r, &a->tex_tile_offset_y, a->tex_tile_offset_num) ||
-            !read_words(r, &a->tex_tile_img_key, a->tex_tile_img_num) ||
-            !read_words(r, &a->tex_tile_img_index, a->tex_tile_img_num))
+        uint32_t ns = a->tex_tile_scale_num, no = a->tex_tile_offset_num,
+                 ni = a->tex_tile_img_num;
+        if (!read_named_words(r, "tex_tile_scale_key", &a->tex_tile_scale_key, ns) ||
+            !read_named_words(r, "tex_tile_width", &a->tex_tile_width, ns) ||
+            !read_named_words(r, "tex_tile_height", &a->tex_tile_height, ns) ||
+            !read_named_words(r, "tex_tile_offset_key", &a->tex_tile_offset_key, no) ||
+            !read_named_words(r, "tex_tile_offset_x", &a->tex_tile_offset_x, no) ||
+            !read_named_words(r, "tex_tile_offset_y", &a->tex_tile_offset_y, no) ||
+            !read_named_words(r, "tex_tile_img_key", &a->tex_tile_img_key, ni) ||
+            !read_named_words(r, "tex_tile_img_index", &a->tex_tile_img_index, ni))
             return 0;
     }
     if (r->pos != r->end) {
@@ -339,19 +390,29 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
         return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36, "says %u bytes, the area takes %zu",
                        declared, r->pos - start);
     }
-    widen(r, saved_end, saved_code);
+    widen(r, &saved);
     niffi_path_pop(&r->path);
     return 1;
+}
+
+/* An extension block size that runs past its structure, at its size word. */
+static int ext_too_big(rd *r, const sctx *c, int neb, size_t left)
+{
+    niffi_path_push(&r->path, neb ? "nintendo_extension_block_size" : "user_extension_block_size",
+                    NIFFI_PATH_NO_INDEX);
+    return fail_at(r, NIFF_E_EXT_SIZE, neb ? c->neb_at : c->ueb_at,
+                   "%u + %u bytes of extension blocks do not fit in the %zu bytes left at 0x%zx",
+                   c->neb, c->ueb, left, r->pos);
 }
 
 /* Bytes of a structure left before its extension blocks. */
 static int rest_before_ext(rd *r, const sctx *c, size_t *n)
 {
     size_t left = r->end - r->pos;
-    if ((size_t)c->neb + c->ueb > left)
-        return fail_at(r, NIFF_E_EXT_SIZE, r->pos,
-                       "extension blocks of %u + %u bytes do not fit in the %zu bytes left",
-                       c->neb, c->ueb, left);
+    if ((size_t)c->neb + c->ueb > left) {
+        niffi_path_pop(&r->path); /* not the field being read: the size word is to blame */
+        return ext_too_big(r, c, c->neb > left, left);
+    }
     *n = left - c->neb - c->ueb;
     return 1;
 }
@@ -390,20 +451,16 @@ static int read_name(rd *r, const niffi_field *f, void *elem)
 static int read_neb(rd *r, const niffi_type *t, const niffi_field **pf, void *elem, sctx *c)
 {
     const niffi_field *f = *pf;
-    if (c->neb > r->end - r->pos) {
-        niffi_path_push(&r->path, "nintendo_extension_block_size", NIFFI_PATH_NO_INDEX);
-        return fail_at(r, NIFF_E_EXT_SIZE, r->pos,
-                       "%u runs past the structure (%zu bytes left)", c->neb, r->end - r->pos);
-    }
-    size_t saved_end;
-    niff_code saved_code;
-    narrow(r, c->neb, NIFF_E_NEB_SHORT, &saved_end, &saved_code);
+    if (c->neb > r->end - r->pos) return ext_too_big(r, c, 1, r->end - r->pos);
+    bound saved;
+    /* a cut-off NIFF 2.0 field is reported where it would be */
+    narrow(r, c->neb, NIFF_E_NEB_SHORT, NULL, 0, 0, &saved);
     for (f++; f->kind != NIFFI_NEB_END; f++)
         if (r->niff2 && !read_field(r, t, f, elem, c)) return 0;
     niffi_path_push(&r->path, f->name, NIFFI_PATH_NO_INDEX);
     if (!read_blob(r, member(elem, f->member), r->end - r->pos)) return 0;
     niffi_path_pop(&r->path);
-    widen(r, saved_end, saved_code);
+    widen(r, &saved);
     *pf = f;
     return 1;
 }
@@ -421,7 +478,8 @@ static int read_size_field(rd *r, const niffi_type *t, const niffi_field *f, voi
     c->bounded = 1;
     c->size = v;
     c->size_offset = at;
-    narrow(r, c->start + v - r->pos, t->size_code, &c->saved_end, &c->saved_code);
+    c->size_name = f->name;
+    narrow(r, c->start + v - r->pos, t->size_code, f->name, at, r->path.depth - 1, &c->saved);
     return 1;
 }
 
@@ -449,8 +507,8 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     case NIFFI_UEBSIZE:
         if (!get_u32(r, &v)) return 0;
         *(uint32_t *)member(elem, f->member) = v;
-        if (f->kind == NIFFI_NEBSIZE) c->neb = v;
-        else c->ueb = v;
+        if (f->kind == NIFFI_NEBSIZE) c->neb = v, c->neb_at = r->pos - 4;
+        else c->ueb = v, c->ueb_at = r->pos - 4;
         break;
     case NIFFI_SIZE:
         if (!read_size_field(r, t, f, elem, c)) return 0;
@@ -510,10 +568,10 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     case NIFFI_NEB_END:
         break;
     case NIFFI_UEB:
-        if (c->ueb > r->end - r->pos)
-            return fail_at(r, NIFF_E_EXT_SIZE, r->pos,
-                           "user_extension_block_size %u runs past the structure (%zu bytes left)",
-                           c->ueb, r->end - r->pos);
+        if (c->ueb > r->end - r->pos) {
+            niffi_path_pop(&r->path);
+            return ext_too_big(r, c, 0, r->end - r->pos);
+        }
         if (!read_blob(r, member(elem, f->member), c->ueb)) return 0;
         break;
     case NIFFI_REFAREA:
@@ -554,11 +612,13 @@ static int read_struct(rd *r, const niffi_type *t, void *elem)
         if (!read_field(r, t, f, elem, &c)) return 0;
     }
     if (c.bounded) {
-        if (r->pos != r->end)
+        if (r->pos != r->end) {
+            niffi_path_push(&r->path, c.size_name, NIFFI_PATH_NO_INDEX);
             return fail_at(r, t->size_code, c.size_offset,
                            "%s size says %u bytes, its contents take %zu", t->name, c.size,
                            r->pos - c.start);
-        widen(r, c.saved_end, c.saved_code);
+        }
+        widen(r, &c.saved);
     }
     return 1;
 }
