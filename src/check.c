@@ -227,6 +227,8 @@ static void check_bytes(niffi_check *c, const void *data, size_t size)
         niffi_check_add_error(c, &err);
         return;
     }
+    c->data = data;
+    c->size = size;
     run_rules(c, g);
     niff_free(g);
 }

@@ -63,9 +63,9 @@ static void aligned(env_ctx *x, const niffi_at *at, niff_code err, niff_code cod
             *ref_len = len;
         } else if (len != *ref_len) {
             niffi_check_field(x->c, err, at, member, name, k,
-                              "group %u has %u entries, but %s %u's has %u (%s must be "
-                              "index-aligned)",
-                              idx[k], len, what, *ref_slot, *ref_len,
+                              "%s %u has %u %s, but %s %u's has %u (%s must be index-aligned)",
+                              niffi_group_kind(code), idx[k], len, niffi_group_unit(code), what,
+                              *ref_slot, *ref_len,
                               what[0] == 't' ? "the table entries" : "per-node groups");
             return;
         }
@@ -110,8 +110,8 @@ static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weigh
         } else if (l != filled_len) {
             niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ALIGN, at,
                               NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), k,
-                              "group %u has %u colours, but slot %u's has %u (per-node groups "
-                              "must be index-aligned)",
+                              "VtxColorGroup %u has %u colours, but slot %u's has %u (per-node "
+                              "groups must be index-aligned)",
                               g, l, filled, filled_len);
             return;
         }
@@ -119,7 +119,7 @@ static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weigh
     if (filled != NIFF_NONE && empty != NIFF_NONE)
         niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ONE, at,
                           NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), empty,
-                          "group %u is empty while slot %u's has %u colours; the spec wants them "
+                          "VtxColorGroup %u is empty while slot %u's has %u colours; the spec wants them "
                           "aligned, some real files fill only one (R11: colours come from the "
                           "filled group)",
                           p->weight_vtx_color_group_index[empty], filled, filled_len);
@@ -404,7 +404,7 @@ static void envelope(niffi_check *c, uint32_t i)
         niffi_at_set_record(&va, base + 28 * x.r10_vtx, "%s.envelope_tri[%u].envelope_vtx[%u]",
                             x.at.path, x.r10_tri, x.r10_vtx);
         niffi_check_field(c, NIFF_E_VTX_NV_INDEX, &va, VTX_F(vtx_nv_index), NIFF_NONE,
-                          "%u differs from vtx_index %u (%u vertices of this Envelope differ); "
+                          "%u differs from vtx_index %u (%u EnvelopeVtx of this Envelope differ); "
                           "the spec wants them equal, some real files index normals separately "
                           "(R10)",
                           v->vtx_nv_index, v->vtx_index, x.r10_num);

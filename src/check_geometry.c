@@ -43,7 +43,7 @@ static const char *group_path(niff_code code)
     }
 }
 
-static const char *group_kind(niff_code code)
+const char *niffi_group_kind(niff_code code)
 {
     switch (code) {
     case NIFF_E_REF_VTX_GROUP: return "VtxGroup";
@@ -57,7 +57,7 @@ static const char *group_kind(niff_code code)
     }
 }
 
-static const char *group_unit(niff_code code)
+const char *niffi_group_unit(niff_code code)
 {
     switch (code) {
     case NIFF_E_REF_VTX_GROUP: return "vertices";
@@ -109,25 +109,25 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
             niffi_check_field(c, code, at, member, name, index,
                               "%s, but %s has no %s (its group index is 0xffffffff): must be "
                               "0xffffffff",
-                              niffi_check_value(value, b), owner, group_kind(g->code));
+                              niffi_check_value(value, b), owner, niffi_group_kind(g->code));
         return;
     }
     uint32_t lim = use_max ? g->max : g->min;
     if (value == NIFF_NONE) {
         niffi_check_field(c, NIFF_E_NONE_NOT_ALLOWED, at, member, name, index,
-                          "0xffffffff not allowed here: %s has a %s", owner, group_kind(g->code));
+                          "0xffffffff not allowed here: %s has a %s", owner, niffi_group_kind(g->code));
         return;
     }
     if (value < lim) return;
     if (g->n == 1)
         niffi_check_field(c, code, at, member, name, index, "%s outside %s[%u] (%u %s)",
                           niffi_check_value(value, b), group_path(g->code), g->group, lim,
-                          group_unit(g->code));
+                          niffi_group_unit(g->code));
     else
         niffi_check_field(c, code, at, member, name, index,
                           "%s outside the %u %ss of %s (the %s has %u %s)",
-                          niffi_check_value(value, b), g->n, group_kind(g->code), owner,
-                          use_max ? "longest" : "shortest", lim, group_unit(g->code));
+                          niffi_check_value(value, b), g->n, niffi_group_kind(g->code), owner,
+                          use_max ? "longest" : "shortest", lim, niffi_group_unit(g->code));
 }
 
 /* ---- TriGroups ---------------------------------------------------------------- */
@@ -283,12 +283,9 @@ static void parts(niffi_check *c, const uint32_t *part_shape)
         const niff_part *p = &f->part_list.part[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", i);
-        if (part_shape[i] == NIFF_NONE) {
-            /* no Shape says what tri_index counts: only tri_group_index can be checked */
-            niffi_check_ref(c, &at, NIFFI_F(niff_part, tri_group_index), NIFF_NONE,
-                            p->tri_group_index, NIFF_E_REF_TRI_GROUP, 1);
-            continue;
-        }
+        /* no Shape says what tri_index counts (and R12: tri_group_index is
+         * only meaningful next to the Shape's link): nothing to check */
+        if (part_shape[i] == NIFF_NONE) continue;
         const niff_shape *s = &f->shape_list.shape[part_shape[i]];
         uint32_t kind = shape_kind(c, s);
         const char *what;
@@ -305,9 +302,13 @@ static void parts(niffi_check *c, const uint32_t *part_shape)
         if (p->tri_group_index == NIFF_NONE)
             niffi_check_field(c, NIFF_E_PART_TRI_GROUP_NONE, &at,
                               NIFFI_F(niff_part, tri_group_index), NIFF_NONE,
-                              "0xffffffff; the rule says %u, Shape %u's shape_tri_link; real files "
-                              "write 0xffffffff for %s geometry (R12)",
-                              s->shape_tri_link, part_shape[i], geometry_name(kind));
+                              kind == NIFF_TAG_TRI_GROUP
+                                  ? "0xffffffff; the rule says %u (Shape %u's shape_tri_link); "
+                                    "readers take the geometry from the Shape (R12)"
+                                  : "0xffffffff; the rule says %u (Shape %u's shape_tri_link); "
+                                    "real files write 0xffffffff for Envelope and ClusterShape "
+                                    "geometry (R12)",
+                              s->shape_tri_link, part_shape[i]);
         else
             niffi_check_field(c, NIFF_E_PART_TRI_GROUP, &at, NIFFI_F(niff_part, tri_group_index),
                               NIFF_NONE, "%s, but Shape %u's shape_tri_link is %s",

@@ -20,6 +20,8 @@ typedef struct niffi_check {
     const niff_file *f; /* the model the rules look at (read from bytes) */
     int niff2;          /* NIFF 2.0 fields present */
     int serialised;     /* the bytes came from our writer (niff_check), not from a file */
+    const uint8_t *data; /* the bytes f was read from */
+    size_t size;
     float weight_sum_tolerance;
     uint32_t flags;
     niff_check_result *out;
@@ -165,6 +167,9 @@ void niffi_glen_add(const niff_file *f, niffi_glen *g, uint32_t group_index);
 /* Length of group `index` of the list of `code` (REF_VTX_GROUP ...
  * REF_WEIGHT_GROUP); 0 if out of range. */
 uint32_t niffi_group_len(const niff_file *f, niff_code code, uint32_t index);
+/* "VtxGroup", "vertices" for a REF_* group code. */
+const char *niffi_group_kind(niff_code code);
+const char *niffi_group_unit(niff_code code);
 /* `value` must index every group of *g (use_max: at least one, R11); an
  * index into "no such data" must be 0xffffffff. `owner` names what the groups
  * belong to ("TriGroup 0", "WeightedPart 1 of Envelope 0"). */

@@ -184,8 +184,9 @@ int niffi_check_kind(niffi_check *c, const niffi_at *at, size_t member, const ch
         if (w < 0) break;
         len += (size_t)w;
     }
-    niffi_check_field(c, NIFF_E_KIND, at, member, name, index, "%s is not one of %s",
-                      niffi_check_value(kind, b), list);
+    (void)b;
+    niffi_check_field(c, NIFF_E_KIND, at, member, name, index, "0x%08x is not one of %s", kind,
+                      list);
     return 0;
 }
 

@@ -78,12 +78,17 @@ static void joints(niffi_check *c)
         if (next != eff) continue;
         niffi_at at;
         niffi_at_set(&at, &niffi_t_joint, j, "JointList.joint[%u]", i);
-        niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index), NIFF_NONE,
-                          next ? "links Joint %u and Effector %u; a Joint links the next Joint "
-                                 "or the Effector, not both"
-                               : "and effector_index are both 0xffffffff (%u, %u): the chain "
-                                 "ends without an Effector",
-                          j->joint_index, j->effector_index);
+        if (next)
+            niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index),
+                              NIFF_NONE,
+                              "%u, and effector_index is %u: a Joint links the next Joint or the "
+                              "Effector, not both",
+                              j->joint_index, j->effector_index);
+        else
+            niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index),
+                              NIFF_NONE,
+                              "0xffffffff, and effector_index too: the chain ends without an "
+                              "Effector");
     }
 }
 

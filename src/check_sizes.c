@@ -68,6 +68,11 @@ void niffi_check_sizes(niffi_check *c)
         niffi_check_add_error(c, &err);
         return;
     }
+    /* the usual case: the file already is its canonical rewrite */
+    if (c->data && size == c->size && memcmp(buf, c->data, size) == 0) {
+        free(buf);
+        return;
+    }
     niff_file *canon = niff_read_memory(buf, size, NULL, &err);
     free(buf);
     if (!canon) {

@@ -717,8 +717,13 @@ niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts 
     niffi_arena *arena = niffi_arena_new(o.max_alloc);
     niff_file *f = arena ? niffi_arena_alloc(arena, sizeof *f) : NULL;
     if (!f) {
+        if (arena && niffi_arena_over_budget(arena))
+            niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                            "max_alloc %zu is less than the model's own %zu bytes", o.max_alloc,
+                            sizeof *f);
+        else
+            niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
         niffi_arena_free(arena);
-        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
         return NULL;
     }
     f->arena_ = arena;

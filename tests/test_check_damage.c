@@ -1,0 +1,125 @@
+/* Damaged input is reported, never a crash: every 4-byte word of the arm
+ * example patched in turn with 0 and with 0xffffffff, each copy checked
+ * (niff_check_memory), and -- when the damaged bytes still read -- the model
+ * checked and handed to the writer, which must either write it or refuse it
+ * with the checker's first error. Meant to run under ASan + UBSan (CI stage
+ * 4); the invariants of every result are checked too. */
+#define NIFF_EXAMPLES_NO_MAIN
+#include "../examples/make_examples.c"
+
+#include <stdlib.h>
+#include <time.h>
+
+#include "niff/check.h"
+#include "test.h"
+#include "write.h"
+
+static void result_invariants(const niff_check_result *r, int rc)
+{
+    CHECK_EQ_INT(rc, r->error_num ? 1 : 0);
+    CHECK(r->diag_num <= r->error_num + r->warning_num);
+    CHECK(r->diag_num <= NIFF_CHECK_MAX_DIAG);
+    for (uint32_t i = 0; i < r->diag_num; i++) {
+        const niff_error *d = &r->diag[i];
+        CHECK(d->code != NIFF_E_OK);
+        CHECK(d->severity == niff_code_severity(d->code));
+        CHECK(memchr(d->path, 0, sizeof d->path) != NULL);
+        CHECK(memchr(d->message, 0, sizeof d->message) != NULL);
+        if (i) {
+            uint32_t a = r->diag[i - 1].has_offset ? r->diag[i - 1].offset : 0;
+            uint32_t b = d->has_offset ? d->offset : 0;
+            CHECK(a <= b);
+        }
+    }
+}
+
+/* Check one damaged copy. */
+static void check_one(const uint8_t *data, size_t size, int deep)
+{
+    niff_check_result r;
+    int rc = niff_check_memory(data, size, NULL, &r);
+    result_invariants(&r, rc);
+    if (!deep) {
+        niff_check_result_free(&r);
+        return;
+    }
+    niff_error err;
+    niff_file *f = niff_read_memory(data, size, NULL, &err);
+    if (f) {
+        niff_check_result m;
+        result_invariants(&m, niff_check(f, NULL, &m));
+        /* the writer refuses exactly what the checker of its own output rejects */
+        size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+        const niff_error *first = niff_check_first_error(&m);
+        if (first) {
+            CHECK_EQ_U64(n, 0);
+            CHECK_EQ_INT(err.code, first->code);
+            CHECK_EQ_U32(err.offset, first->offset);
+        } else {
+            CHECK(n > 0);
+        }
+        niff_check_result_free(&m);
+        niff_free(f);
+    }
+    niff_check_result_free(&r);
+}
+
+static void test_every_word(void)
+{
+    niff_error err;
+    niff_file *f = make_arm(&err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint8_t *data = NULL;
+    size_t size = 0;
+    CHECK_EQ_INT(niffi_write_buffer(f, 0, &data, &size, &err), 0);
+    niff_free(f);
+    uint8_t *copy = malloc(size);
+    CHECK(copy != NULL);
+    if (!copy) {
+        free(data);
+        return;
+    }
+    clock_t start = clock();
+    static const uint32_t values[2] = {0, 0xffffffffu};
+    for (size_t at = 0; at + 4 <= size; at += 4) {
+        for (int v = 0; v < 2; v++) {
+            memcpy(copy, data, size);
+            for (int k = 0; k < 4; k++) copy[at + (size_t)k] = (uint8_t)(values[v] >> (24 - 8 * k));
+            /* the model and writer round on every 8th word keeps the run short */
+            check_one(copy, size, at % 32 == 0);
+        }
+    }
+    printf("%zu words x 2 values checked in %.1f s\n", size / 4,
+           (double)(clock() - start) / CLOCKS_PER_SEC);
+    free(copy);
+    free(data);
+}
+
+/* Truncations at every word boundary: reader diagnostics, never a crash. */
+static void test_truncated(void)
+{
+    niff_error err;
+    niff_file *f = make_arm(&err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint8_t *data = NULL;
+    size_t size = 0;
+    CHECK_EQ_INT(niffi_write_buffer(f, 0, &data, &size, &err), 0);
+    niff_free(f);
+    for (size_t n = 0; n < size; n += 4) {
+        niff_check_result r;
+        int rc = niff_check_memory(data, n, NULL, &r);
+        result_invariants(&r, rc);
+        CHECK_EQ_INT(rc, 1);
+        niff_check_result_free(&r);
+    }
+    free(data);
+}
+
+int main(void)
+{
+    RUN(test_every_word);
+    RUN(test_truncated);
+    return test_summary();
+}
