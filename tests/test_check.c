@@ -1211,6 +1211,37 @@ static void test_sorted_and_formatted(void)
     bytes_free(&b);
 }
 
+/* docs/codes.md has a row for every code of the table. */
+static void test_codes_documented(void)
+{
+    uint8_t *doc = NULL;
+    size_t size = 0;
+    if (!read_whole(NIFF_SOURCE_DIR "/docs/codes.md", &doc, &size)) {
+        free(doc);
+        TEST_FAIL_("docs/codes.md is missing");
+        return;
+    }
+    char *text = malloc(size + 1);
+    if (!text) {
+        free(doc);
+        return;
+    }
+    memcpy(text, doc, size);
+    text[size] = 0;
+    static const niff_code all[] = {
+#define CODE_(name, num, sev, summary) NIFF_E_##name,
+        NIFF_CODES(CODE_)
+#undef CODE_
+    };
+    for (size_t i = 1; i < sizeof all / sizeof all[0]; i++) {
+        char code[8], row[16];
+        snprintf(row, sizeof row, "| %s |", niff_code_name(all[i], code));
+        if (!strstr(text, row)) TEST_FAIL_("docs/codes.md has no row %s", row);
+    }
+    free(text);
+    free(doc);
+}
+
 int main(void)
 {
     niff_file *a = arm(), *c = cube();
@@ -1299,6 +1330,7 @@ int main(void)
     RUN(test_joint_link);
     RUN(test_anim_constraint);
     RUN(test_sorted_and_formatted);
+    RUN(test_codes_documented);
 
     niff_check_result_free(&base_arm);
     niff_check_result_free(&base_cube);
