@@ -16,7 +16,7 @@
  *   case         run only the cases whose name contains this (rigid,
  *                weighted, "weighted 4", morph); "all" or absent: every case
  *   vertices     one size instead of 10k, 100k and 1M */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,9 +50,11 @@ static float rnd(float lo, float hi)
     return lo + (hi - lo) * (float)(lcg >> 8) * (1.0f / 16777216.0f);
 }
 
+/* Every array 64-byte aligned, as skin.h recommends for the SoA inputs and
+ * the outputs (the compiled weighted data aligns itself). */
 static void *xmalloc(size_t bytes)
 {
-    void *p = malloc(bytes ? bytes : 1);
+    void *p = aligned_alloc(64, (bytes + 63) & ~(size_t)63);
     if (!p) {
         fprintf(stderr, "bench_skin: out of memory (%zu bytes)\n", bytes);
         exit(1);

@@ -27,6 +27,9 @@
 #include <string.h>
 
 #define PADMASK (~(uint32_t)(NIFFI_SKIN_PAD - 1u))
+/* floats of slack in a compiled weighted buffer, so that its data can start
+ * on a 64-byte boundary wherever the caller's buffer starts */
+#define ALIGN_SLACK 15u
 
 #if defined(FP_FAST_FMAF)
 #define MADD(a, b, c) fmaf(a, b, c)
@@ -171,8 +174,19 @@ int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_norma
     if (node_num != 0 && per_vtx > SIZE_MAX / node_num) return 0;
     per_vtx *= node_num;
     if (per_vtx != 0 && pad > SIZE_MAX / per_vtx) return 0;
-    *floats = pad * per_vtx;
+    if (pad * per_vtx == 0) return 1; /* nothing to store, no slack either */
+    if (pad * per_vtx > SIZE_MAX - ALIGN_SLACK) return 0;
+    *floats = pad * per_vtx + ALIGN_SLACK;
     return 1;
+}
+
+/* The part's data starts at the first 64-byte boundary in buf: misaligned
+ * 32- and 64-byte vector loads (AVX2, AVX-512) cross a cache line every or
+ * every other time, which cost GCC's AVX-512 code up to half its speed. */
+static float *align64(float *buf)
+{
+    uintptr_t a = (uintptr_t)buf;
+    return buf + ((64u - (unsigned)(a & 63u)) & 63u) / sizeof(float);
 }
 
 int niffi_skin_weighted_build(niffi_skin_weighted_part *part, float *buf, size_t buf_floats,
@@ -184,6 +198,7 @@ int niffi_skin_weighted_build(niffi_skin_weighted_part *part, float *buf, size_t
     memset(part, 0, sizeof *part);
     if (!niffi_skin_weighted_size(node_num, vtx_num, nrm != NULL, &need) || need > buf_floats)
         return 0;
+    if (need != 0) buf = align64(buf);
     pad = (uint32_t)(((size_t)vtx_num + (NIFFI_SKIN_PAD - 1u)) & ~(size_t)(NIFFI_SKIN_PAD - 1u));
     for (b0 = 0; need != 0 && b0 < pad; b0 += NIFFI_SKIN_BLOCK) {
         uint32_t nb = pad - b0 < NIFFI_SKIN_BLOCK ? pad - b0 : NIFFI_SKIN_BLOCK, j, i;

@@ -63,8 +63,10 @@ void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t 
  *   w·x, w·y, w·z, w, w·nx, w·ny, w·nz   (stride 7: with normals)
  * with w = w_ij / 100. Per node the kernel then computes
  *   p += M3x3 · (w·v) + w · t   and   n += N3x3 · (w·n)
- * with one matrix held in registers while it sweeps a block. With a
- * 64-byte-aligned buffer every array is 64-byte aligned. */
+ * with two nodes' matrices held in registers while it sweeps a block.
+ * The data starts at the first 64-byte boundary of the caller's buffer
+ * (niffi_skin_weighted_size counts 15 floats of slack for that), so every
+ * array is 64-byte aligned whatever the allocator returned. */
 #define NIFFI_SKIN_BLOCK 512u
 #define NIFFI_SKIN_PAD 16u
 
@@ -76,8 +78,9 @@ typedef struct niffi_skin_weighted_part {
     uint32_t stride;    /* arrays per node record: 7 with normals, 4 without */
 } niffi_skin_weighted_part;
 
-/* Floats that the compiled buffer needs. Returns 0 (and *floats = 0) when
- * the size does not fit in size_t, else 1. */
+/* Floats that the compiled buffer needs (the layout above plus 15 floats of
+ * alignment slack; 0 for a part with no vertices or no nodes). Returns 0
+ * (and *floats = 0) when the size does not fit in size_t, else 1. */
 int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals,
                              size_t *floats);
 
@@ -87,7 +90,8 @@ int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_norma
  *   nrm       NULL (no normals), or nrm[j]: vtx_num xyz triples (VtxNvGroup)
  *   weight[j] vtx_num percents (WeightGroup)
  * Returns 1, or 0 (part zeroed, buf untouched) if buf is too small or the
- * size overflows. part->data points into buf, which must outlive it. */
+ * size overflows. part->data points into buf (at its first 64-byte
+ * boundary), and buf must outlive the part. buf needs no alignment. */
 int niffi_skin_weighted_build(niffi_skin_weighted_part *part, float *buf, size_t buf_floats,
                               uint32_t node_num, uint32_t vtx_num,
                               const float *const *pos, const float *const *nrm,

@@ -259,15 +259,20 @@ static void plain_free(plain *p)
 }
 
 /* Compile p into a fresh buffer (the caller frees *buf). */
-static int compile(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf)
+static int compile_at(const plain *p, int with_normals, niffi_skin_weighted_part *part,
+                      float **buf, size_t shift)
 {
     size_t floats;
     if (!niffi_skin_weighted_size(p->nodes, p->n, with_normals, &floats)) return 0;
-    *buf = falloc(floats);
-    return niffi_skin_weighted_build(part, *buf, floats, p->nodes, p->n,
+    *buf = falloc(floats + shift);
+    return niffi_skin_weighted_build(part, *buf + shift, floats, p->nodes, p->n,
                                      (const float *const *)p->pos,
                                      with_normals ? (const float *const *)p->nrm : NULL,
                                      (const float *const *)p->w);
+}
+static int compile(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf)
+{
+    return compile_at(p, with_normals, part, buf, 0);
 }
 
 /* Two nodes: node0 = identity, node1 = 90° about Z then + (0, 0, 4). Every
@@ -378,7 +383,7 @@ static void test_weighted_layout(void)
     enum { N = 20 };
     plain p;
     niffi_skin_weighted_part part;
-    float *buf;
+    float *buf, *raw;
     size_t floats;
     uint32_t i, j;
     plain_alloc(&p, 2, N);
@@ -393,11 +398,13 @@ static void test_weighted_layout(void)
             p.w[j][i] = j ? 25.0f : 75.0f;
         }
     CHECK(niffi_skin_weighted_size(2, N, 1, &floats));
-    CHECK_EQ_U64(floats, 2 * 7 * 32);
+    CHECK_EQ_U64(floats, 2 * 7 * 32 + 15); /* + alignment slack */
     CHECK(niffi_skin_weighted_size(2, N, 0, &floats));
-    CHECK_EQ_U64(floats, 2 * 4 * 32);
-    CHECK(compile(&p, 1, &part, &buf));
-    CHECK(part.data == buf);
+    CHECK_EQ_U64(floats, 2 * 4 * 32 + 15);
+    CHECK(compile(&p, 1, &part, &raw));
+    buf = (float *)part.data;
+    CHECK((uintptr_t)buf % 64 == 0);
+    CHECK(buf >= raw && buf < raw + 16);
     /* node 1 (w = 0.25), vertex 3, in a 32-vertex block */
     CHECK_EQ_INT(buf[7 * 32 + 0 * 32 + 3], 1); /* 0.25 · 4 */
     CHECK(buf[7 * 32 + 1 * 32 + 3] == 0.5f);   /* 0.25 · 2 */
@@ -411,12 +418,13 @@ static void test_weighted_layout(void)
     /* padding vertices 20..31 are all zero */
     for (j = 0; j < 2 * 7; j++)
         for (i = N; i < 32; i++) CHECK(buf[j * 32 + i] == 0.0f);
-    free(buf);
+    free(raw);
     /* without normals: stride 4, node 1 starts at 4 · 32 */
-    CHECK(compile(&p, 0, &part, &buf));
+    CHECK(compile(&p, 0, &part, &raw));
+    buf = (float *)part.data;
     CHECK_EQ_U32(part.stride, 4);
     CHECK(buf[4 * 32 + 3 * 32 + 3] == 0.25f);
-    free(buf);
+    free(raw);
     plain_free(&p);
 }
 
@@ -425,7 +433,7 @@ static void test_weighted_build_limits(void)
     size_t floats = 7;
     niffi_skin_weighted_part part;
     plain p;
-    float buf[4 * 16 - 1];
+    float buf[4 * 16 + 15 - 1];
     const float *none[1] = {NULL};
     /* overflow */
     CHECK_EQ_INT(niffi_skin_weighted_size(1000, 1000000, 1, &floats), /* 7e9 floats */
@@ -488,7 +496,8 @@ static void weighted_random_case(uint32_t nodes, uint32_t n, int with_normals, i
         if (unit_sum)
             for (j = 0; j < nodes; j++) p.w[j][i] *= 100.0f / sum;
     }
-    if (!compile(&p, with_normals, &part, &buf)) {
+    /* any start address works: shift the caller's buffer by 0..15 floats */
+    if (!compile_at(&p, with_normals, &part, &buf, (size_t)(n % 16))) {
         TEST_FAIL_("compile failed for %u nodes, %u vertices", (unsigned)nodes, (unsigned)n);
         plain_free(&p);
         return;
