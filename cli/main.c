@@ -14,7 +14,8 @@
     X(info, "version, lists (offset, size, count) and envelopes of a file") \
     X(dump, "every field of a file, as text or JSON")                       \
     X(rewrite, "read a file and write it again (atomically)")               \
-    X(check, "check a file against the NIFF rules (compiler-style diagnostics)")
+    X(check, "check a file against the NIFF rules (compiler-style diagnostics)") \
+    X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);
 CLI_COMMANDS(CLI_DECLARE_)

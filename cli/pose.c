@@ -1,0 +1,538 @@
+/* niff pose FILE ...: evaluate the node transforms and the envelopes of a
+ * file at a time, with overrides, and print them as JSON or write the
+ * deformed skin as a Wavefront OBJ. Public API only (niff/eval.h); the
+ * options and outputs are described in docs/eval.md. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <niff/eval.h>
+
+#include "cli.h"
+#include "json.h"
+
+#define POSE_USAGE                                                                                 \
+    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n"           \
+    "       [--scale NODE=sx,sy,sz] [--no-ik] [--morph-angle=axis-dot|interior]\n"                 \
+    "       [--morph-interp=linear|nearest] (-o OUT.obj | --json)"
+
+static const char pose_help[] =
+    "Evaluates every node's world matrix (Obj, ChainRoot, Joint, Effector) and\n"
+    "deforms the envelopes at time T (frames, default 0: the file's own pose).\n"
+    "\n"
+    "  --envelope N        only envelope N (default: all)\n"
+    "  --time T            frame to sample the animation at (key units)\n"
+    "  --rotate NODE=rx,ry,rz     set the node's local rotation, degrees about\n"
+    "                      its X, Y, Z axes in its own rotation order\n"
+    "  --translate NODE=x,y,z     set the node's local translation\n"
+    "  --scale NODE=sx,sy,sz      set the node's local scale\n"
+    "                      NODE: a name from the NameList, or obj:I,\n"
+    "                      chain_root:I, joint:I, effector:I (repeatable)\n"
+    "  --no-ik             evaluate IK chains forward from the joints' animation\n"
+    "  --morph-angle=A     MorphPart angle: axis-dot (default, as the N64\n"
+    "                      runtime: acos of the two nodes' X axes, straight = 0)\n"
+    "                      or interior (angle at the joint, straight = 180)\n"
+    "  --morph-interp=I    linear (default) or nearest table entry\n"
+    "  -o OUT.obj          write the deformed envelopes as Wavefront OBJ\n"
+    "                      (atomically: a temporary file, then a rename)\n"
+    "  --json              print nodes and deformed parts as JSON\n";
+
+/* One --rotate / --translate / --scale. */
+typedef struct pose_override {
+    int what; /* 'r', 't', 's' */
+    const char *arg;
+} pose_override;
+
+typedef struct pose_args {
+    const char *file, *out;
+    int json, no_ik, have_envelope;
+    uint32_t envelope;
+    float time;
+    niff_eval_opts eval;
+    pose_override *ov;
+    int ov_num;
+} pose_args;
+
+static int parse_float(const char *s, float *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || fabs(v) > 3.4e38) return 0;
+    *out = (float)v;
+    return 1;
+}
+
+static int parse_u32(const char *s, uint32_t *out)
+{
+    char *end;
+    unsigned long v;
+    if (*s < '0' || *s > '9') return 0;
+    errno = 0;
+    v = strtoul(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE || v > 0xffffffffUL) return 0;
+    *out = (uint32_t)v;
+    return 1;
+}
+
+/* "a,b,c" */
+static int parse_vec3(const char *s, float v[3])
+{
+    char buf[128];
+    char *p = buf, *comma;
+    size_t len = strlen(s);
+    if (len >= sizeof buf) return 0;
+    memcpy(buf, s, len + 1);
+    for (int k = 0; k < 3; k++) {
+        comma = strchr(p, ',');
+        if ((k < 2) != (comma != NULL)) return 0;
+        if (comma) *comma = '\0';
+        if (!parse_float(p, &v[k])) return 0;
+        p = comma ? comma + 1 : p;
+    }
+    return 1;
+}
+
+static int usage(const char *fmt, const char *arg)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, fmt, arg);
+    return cli_usage_error("pose", POSE_USAGE, "%s", msg);
+}
+
+/* Options take their value as --opt=VALUE or --opt VALUE. */
+static int parse_args(int argc, char **argv, pose_args *a)
+{
+    int operands = 0, done = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = NULL, *eq;
+        char name[32];
+        if (done || arg[0] != '-' || arg[1] == '\0') {
+            if (operands++) return usage("unexpected argument '%s'", arg);
+            a->file = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            done = 1;
+            continue;
+        }
+        if (cli_is_help(arg)) {
+            printf("usage: niff pose %s\n\n%s", POSE_USAGE, pose_help);
+            return CLI_HELP_SHOWN;
+        }
+        eq = strchr(arg, '=');
+        if (eq && (size_t)(eq - arg) < sizeof name) {
+            memcpy(name, arg, (size_t)(eq - arg));
+            name[eq - arg] = '\0';
+            val = eq + 1;
+        } else {
+            snprintf(name, sizeof name, "%s", arg);
+        }
+        if (strcmp(name, "--json") == 0 || strcmp(name, "--no-ik") == 0) {
+            if (val) return usage("option '%s' takes no value", name);
+            if (name[2] == 'j') a->json = 1;
+            else a->no_ik = 1;
+            continue;
+        }
+        static const char *const valued[] = {"--envelope", "--time", "--rotate", "--translate",
+                                             "--scale", "--morph-angle", "--morph-interp",
+                                             "-o", "--output", NULL};
+        int known = 0;
+        for (int k = 0; valued[k]; k++) known |= strcmp(name, valued[k]) == 0;
+        if (!known) return usage("unknown option '%s'", arg);
+        if (!val) {
+            if (i + 1 >= argc) return usage("option '%s' needs a value", name);
+            val = argv[++i];
+        }
+        if (strcmp(name, "--envelope") == 0) {
+            if (!parse_u32(val, &a->envelope)) return usage("--envelope: '%s' is not a number", val);
+            a->have_envelope = 1;
+        } else if (strcmp(name, "--time") == 0) {
+            if (!parse_float(val, &a->time)) return usage("--time: '%s' is not a number", val);
+        } else if (strcmp(name, "--morph-angle") == 0) {
+            if (strcmp(val, "axis-dot") == 0) a->eval.morph_angle = NIFF_MORPH_ANGLE_AXIS_DOT;
+            else if (strcmp(val, "interior") == 0) a->eval.morph_angle = NIFF_MORPH_ANGLE_INTERIOR;
+            else return usage("--morph-angle: '%s' is neither axis-dot nor interior", val);
+        } else if (strcmp(name, "--morph-interp") == 0) {
+            if (strcmp(val, "linear") == 0) a->eval.morph_interp = NIFF_MORPH_INTERP_LINEAR;
+            else if (strcmp(val, "nearest") == 0) a->eval.morph_interp = NIFF_MORPH_INTERP_NEAREST;
+            else return usage("--morph-interp: '%s' is neither linear nor nearest", val);
+        } else if (name[1] == 'o' || strcmp(name, "--output") == 0) {
+            a->out = val;
+        } else {
+            a->ov[a->ov_num].what = name[2] == 'r' ? 'r' : name[2] == 't' ? 't' : 's';
+            a->ov[a->ov_num++].arg = val;
+        }
+    }
+    if (!a->file) return usage("missing %s", "FILE");
+    if (!a->out && !a->json) return usage("%s", "give -o OUT.obj or --json");
+    return CLI_OK;
+}
+
+/* Applies the overrides; a usage error for a bad NODE=VALUES. */
+static int apply_overrides(const pose_args *a, const niff_file *f, niff_pose *pose)
+{
+    static const float deg = 3.14159265358979323846f / 180.0f;
+    for (int k = 0; k < a->ov_num; k++) {
+        const char *arg = a->ov[k].arg, *eq = strrchr(arg, '=');
+        char node_name[256];
+        float v[3];
+        uint32_t node;
+        if (!eq || eq == arg || (size_t)(eq - arg) >= sizeof node_name)
+            return usage("'%s' is not NODE=VALUES", arg);
+        memcpy(node_name, arg, (size_t)(eq - arg));
+        node_name[eq - arg] = '\0';
+        if (!parse_vec3(eq + 1, v)) return usage("'%s': expected three numbers a,b,c", arg);
+        node = niff_node_find(f, node_name);
+        if (node == NIFF_NONE) return usage("no node '%s' in the file", node_name);
+        if (a->ov[k].what == 'r') {
+            for (int c = 0; c < 3; c++) v[c] *= deg;
+            niff_pose_set_rotate(pose, node, v);
+        } else if (a->ov[k].what == 't') {
+            niff_pose_set_translate(pose, node, v);
+        } else {
+            niff_pose_set_scale(pose, node, v);
+        }
+    }
+    return CLI_OK;
+}
+
+/* ------------------------------------------------------------------ JSON */
+
+static void json_xyz_list(json_writer *w, const char *key, const float *out, size_t x, size_t y,
+                          size_t z, uint32_t n)
+{
+    json_begin_array(w, key);
+    for (uint32_t i = 0; i < n; i++) {
+        json_begin_array(w, NULL);
+        json_f32(w, NULL, out[x + i]);
+        json_f32(w, NULL, out[y + i]);
+        json_f32(w, NULL, out[z + i]);
+        json_end_array(w);
+    }
+    json_end_array(w);
+}
+
+static const char *name_of(const niff_file *f, uint32_t name_index)
+{
+    if (name_index < f->name_list.name_num && f->name_list.name[name_index].name)
+        return f->name_list.name[name_index].name;
+    return NULL;
+}
+
+static void json_name(json_writer *w, const niff_file *f, uint32_t name_index)
+{
+    const char *s = name_of(f, name_index);
+    if (s) json_string(w, "name", s);
+    else json_null(w, "name");
+}
+
+static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose)
+{
+    json_begin_array(w, "nodes");
+    for (uint32_t id = 0; id < pose->node_num; id++) {
+        uint32_t index;
+        niff_node_kind(f, id, &index);
+        json_begin_object(w, NULL);
+        json_string(w, "kind", niff_node_kind_name(f, id));
+        json_u32(w, "index", index);
+        json_string(w, "name", niff_node_name(f, id));
+        json_u32(w, "id", id);
+        if (pose->parent[id] == NIFF_NONE) json_null(w, "parent");
+        else json_u32(w, "parent", pose->parent[id]);
+        json_begin_array(w, "world");
+        for (int r = 0; r < 4; r++) {
+            json_begin_array(w, NULL);
+            for (int c = 0; c < 4; c++)
+                json_f32(w, NULL, r < 3 ? pose->world[id].m[r][c] : (c == 3 ? 1.0f : 0.0f));
+            json_end_array(w);
+        }
+        json_end_array(w);
+        json_end_object(w);
+    }
+    json_end_array(w);
+}
+
+static void json_parts(json_writer *w, const niff_file *f, const niff_compiled_envelope *env,
+                       const float *out, uint32_t kind, const char *key)
+{
+    json_begin_array(w, key);
+    for (uint32_t k = 0; k < env->part_num; k++) {
+        const niff_eval_part *p = &env->part[k];
+        if (p->kind != kind) continue;
+        json_begin_object(w, NULL);
+        json_u32(w, "index", p->index);
+        json_name(w, f, p->name_index);
+        json_begin_array(w, "nodes");
+        for (uint32_t j = 0; j < p->node_num; j++) json_u32(w, NULL, p->node[j]);
+        json_end_array(w);
+        if (kind == NIFF_TAG_MORPH_PART) json_f32(w, "angle", out[p->angle]);
+        json_xyz_list(w, "positions", out, p->x, p->y, p->z, p->vtx_num);
+        json_xyz_list(w, "normals", out, p->nx, p->ny, p->nz, p->nv_num);
+        json_end_object(w);
+    }
+    json_end_array(w);
+}
+
+/* ------------------------------------------------------------------- OBJ */
+
+/* %.6f without "-0.000000". */
+static void obj_num(FILE *o, float v)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.6f", (double)v);
+    if (strcmp(buf, "-0.000000") == 0) snprintf(buf, sizeof buf, "0.000000");
+    fprintf(o, " %s", buf);
+}
+
+static uint32_t part_st_group(const niff_envelope *e, const niff_eval_part *p)
+{
+    switch (p->kind) {
+    case NIFF_TAG_FULL_WEIGHTED_PART: return e->full_weighted_part[p->index].full_weighted_st_group_index;
+    case NIFF_TAG_WEIGHTED_PART: return e->weighted_part[p->index].weight_st_group_index;
+    default: return e->morph_part[p->index].morph_st_group_index;
+    }
+}
+
+/* Index of part (kind, index) in env->part, or -1. */
+static long part_slot(const niff_compiled_envelope *env, uint32_t kind, uint32_t index)
+{
+    const niff_eval_part *p = niff_envelope_part(env, kind, index);
+    return p ? (long)(p - env->part) : -1;
+}
+
+/* Running 1-based OBJ indices of the part arrays. */
+typedef struct obj_bases {
+    unsigned long v, vt, vn;
+} obj_bases;
+
+/* Writes one envelope; returns 0, or -1 after printing why (bad EnvelopeTri). */
+static int obj_envelope(FILE *o, const char *file, const niff_file *f,
+                        const niff_compiled_envelope *env, const float *out, obj_bases *base)
+{
+    const niff_envelope *e = &f->envelope_list.envelope[env->envelope_index];
+    obj_bases *pb = calloc(env->part_num ? env->part_num : 1, sizeof *pb);
+    uint32_t *st_num = calloc(env->part_num ? env->part_num : 1, sizeof *st_num);
+    const char *name = name_of(f, e->envelope_name_index);
+    int rc = 0;
+    if (!pb || !st_num) {
+        fprintf(stderr, "niff pose: out of memory\n");
+        free(pb);
+        free(st_num);
+        return -1;
+    }
+    if (name) fprintf(o, "o %s\n", name);
+    else fprintf(o, "o envelope_%u\n", (unsigned)env->envelope_index);
+    for (uint32_t k = 0; k < env->part_num; k++) {
+        const niff_eval_part *p = &env->part[k];
+        pb[k].v = base->v;
+        base->v += p->vtx_num;
+        for (uint32_t i = 0; i < p->vtx_num; i++) {
+            fputc('v', o);
+            obj_num(o, out[p->x + i]);
+            obj_num(o, out[p->y + i]);
+            obj_num(o, out[p->z + i]);
+            fputc('\n', o);
+        }
+    }
+    for (uint32_t k = 0; k < env->part_num; k++) {
+        uint32_t g = part_st_group(e, &env->part[k]);
+        pb[k].vt = base->vt;
+        if (g >= f->st_list.st_group_num) continue;
+        const niff_st_group *sg = &f->st_list.st_group[g];
+        st_num[k] = sg->st_num;
+        base->vt += sg->st_num;
+        for (uint32_t i = 0; i < sg->st_num; i++) {
+            fputs("vt", o);
+            obj_num(o, sg->st[i].s_texture_coordinate);
+            obj_num(o, sg->st[i].t_texture_coordinate);
+            fputc('\n', o);
+        }
+    }
+    for (uint32_t k = 0; k < env->part_num; k++) {
+        const niff_eval_part *p = &env->part[k];
+        pb[k].vn = base->vn;
+        base->vn += p->nv_num;
+        for (uint32_t i = 0; i < p->nv_num; i++) {
+            fputs("vn", o);
+            obj_num(o, out[p->nx + i]);
+            obj_num(o, out[p->ny + i]);
+            obj_num(o, out[p->nz + i]);
+            fputc('\n', o);
+        }
+    }
+    for (uint32_t t = 0; t < e->envelope_tri_num && rc == 0; t++) {
+        unsigned long v[3], vt[3], vn[3];
+        int all_vt = 1, all_vn = 1;
+        for (int c = 0; c < 3; c++) {
+            const niff_envelope_vtx *x = &e->envelope_tri[t].envelope_vtx[c];
+            long s = part_slot(env, x->kind_of_envelope_part, x->envelope_part_index);
+            if (s < 0 || x->vtx_index >= env->part[s].vtx_num) {
+                fprintf(stderr,
+                        "%s: error: EnvelopeList.envelope[%u].envelope_tri[%u].envelope_vtx[%d]: "
+                        "no such part or vertex\n",
+                        file, (unsigned)env->envelope_index, (unsigned)t, c);
+                rc = -1;
+                break;
+            }
+            v[c] = pb[s].v + x->vtx_index;
+            all_vt &= x->st_index < st_num[s];
+            vt[c] = pb[s].vt + x->st_index;
+            all_vn &= x->vtx_nv_index < env->part[s].nv_num;
+            vn[c] = pb[s].vn + x->vtx_nv_index;
+        }
+        if (rc) break;
+        fputc('f', o);
+        for (int c = 0; c < 3; c++) {
+            if (all_vt && all_vn) fprintf(o, " %lu/%lu/%lu", v[c], vt[c], vn[c]);
+            else if (all_vn) fprintf(o, " %lu//%lu", v[c], vn[c]);
+            else if (all_vt) fprintf(o, " %lu/%lu", v[c], vt[c]);
+            else fprintf(o, " %lu", v[c]);
+        }
+        fputc('\n', o);
+    }
+    free(pb);
+    free(st_num);
+    return rc;
+}
+
+/* Opens a new temporary file beside `path` ("wx": never an existing one). */
+static FILE *open_temp(const char *path, char *tmp, size_t size)
+{
+    for (unsigned k = 0; k < 1000; k++) {
+        FILE *o;
+        snprintf(tmp, size, "%s.%u.tmp", path, k);
+        o = fopen(tmp, "wx");
+        if (o) return o;
+        if (errno != EEXIST) return NULL;
+    }
+    return NULL;
+}
+
+/* ------------------------------------------------------------------ main */
+
+int cli_pose(int argc, char **argv)
+{
+    pose_args a;
+    niff_file *f = NULL;
+    niff_pose *pose = NULL;
+    niff_compiled_envelope **env = NULL;
+    float **out = NULL;
+    uint32_t first = 0, count = 0, k;
+    int rc;
+    niff_error err;
+    memset(&a, 0, sizeof a);
+    memset(&err, 0, sizeof err);
+    a.ov = calloc((size_t)(argc > 0 ? argc : 1), sizeof *a.ov);
+    if (!a.ov) return CLI_INVALID;
+    rc = parse_args(argc, argv, &a);
+    if (rc != CLI_OK) {
+        free(a.ov);
+        return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
+    }
+    f = cli_read(a.file);
+    if (!f) {
+        free(a.ov);
+        return CLI_INVALID;
+    }
+    rc = CLI_INVALID;
+    niff_pose_opts po = {a.no_ik ? NIFF_POSE_NO_IK : 0u};
+    pose = niff_pose_create(f, &po, &err);
+    if (!pose) {
+        cli_print_diagnostic(stderr, a.file, &err);
+        goto done;
+    }
+    niff_pose_set_time(pose, a.time);
+    if ((rc = apply_overrides(&a, f, pose)) != CLI_OK) goto done;
+    rc = CLI_INVALID;
+    niff_pose_update(pose);
+    for (k = 0; k < pose->warning_num; k++) cli_print_diagnostic(stderr, a.file, &pose->warning[k]);
+
+    count = f->envelope_list.envelope_num;
+    if (a.have_envelope) {
+        if (a.envelope >= count) {
+            char msg[64];
+            snprintf(msg, sizeof msg, "%u", (unsigned)count);
+            rc = usage("--envelope: the file has %s envelopes", msg);
+            goto done;
+        }
+        first = a.envelope;
+        count = 1;
+    }
+    env = calloc(count ? count : 1, sizeof *env);
+    out = calloc(count ? count : 1, sizeof *out);
+    if (!env || !out) goto done;
+    for (k = 0; k < count; k++) {
+        env[k] = niff_envelope_compile(f, first + k, &a.eval, &err);
+        if (!env[k]) {
+            cli_print_diagnostic(stderr, a.file, &err);
+            goto done;
+        }
+        out[k] = malloc(niff_envelope_output_floats(env[k]) * sizeof(float) + 1);
+        if (!out[k]) goto done;
+        niff_envelope_evaluate(env[k], pose->world, out[k]);
+    }
+
+    if (a.out) {
+        char tmp[4096];
+        FILE *o = open_temp(a.out, tmp, sizeof tmp);
+        obj_bases base = {1, 1, 1};
+        int bad = 0;
+        if (!o) {
+            fprintf(stderr, "%s: error: cannot create a temporary file beside it: %s\n", a.out,
+                    strerror(errno));
+            goto done;
+        }
+        fprintf(o, "# niff pose %s, time %.9g\n", a.file, (double)a.time);
+        for (k = 0; k < count && !bad; k++) bad = obj_envelope(o, a.file, f, env[k], out[k], &base) != 0;
+        if (ferror(o)) bad = 1;
+        if (fclose(o) != 0) bad = 1;
+        if (bad || rename(tmp, a.out) != 0) {
+            if (!bad) fprintf(stderr, "%s: error: cannot write: %s\n", a.out, strerror(errno));
+            remove(tmp);
+            goto done;
+        }
+    }
+    if (a.json) {
+        json_writer w;
+        json_init(&w, stdout);
+        json_begin_object(&w, NULL);
+        json_string(&w, "file", a.file);
+        json_f32(&w, "time", a.time);
+        json_string(&w, "morph_angle",
+                    a.eval.morph_angle == NIFF_MORPH_ANGLE_INTERIOR ? "interior" : "axis-dot");
+        json_string(&w, "morph_interp",
+                    a.eval.morph_interp == NIFF_MORPH_INTERP_NEAREST ? "nearest" : "linear");
+        json_nodes(&w, f, pose);
+        json_begin_array(&w, "envelopes");
+        for (k = 0; k < count; k++) {
+            const niff_envelope *e = &f->envelope_list.envelope[first + k];
+            json_begin_object(&w, NULL);
+            json_u32(&w, "index", first + k);
+            json_name(&w, f, e->envelope_name_index);
+            json_parts(&w, f, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART, "full_weighted_parts");
+            json_parts(&w, f, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
+            json_parts(&w, f, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
+            json_end_object(&w);
+        }
+        json_end_array(&w);
+        json_end_object(&w);
+        json_finish(&w);
+        if (fflush(stdout) != 0) goto done;
+    }
+    rc = CLI_OK;
+done:
+    for (k = 0; env && out && k < count; k++) {
+        niff_envelope_free(env[k]);
+        free(out[k]);
+    }
+    free(env);
+    free(out);
+    niff_pose_free(pose);
+    niff_free(f);
+    free(a.ov);
+    return rc;
+}

@@ -1,0 +1,287 @@
+/* Evaluating a NIFF file: node transforms (pose) and Envelope skinning.
+ *
+ *   niff_pose *pose = niff_pose_create(f, NULL, &err);        // the file's pose: time 0
+ *   niff_pose_set_time(pose, 12.0f);                           // or any frame
+ *   niff_pose_set_rotate(pose, niff_node_find(f, "elbow"), r); // override a node
+ *   niff_pose_update(pose);                                    // pose->world[] is ready
+ *
+ *   niff_compiled_envelope *env = niff_envelope_compile(f, 0, NULL, &err);  // once
+ *   float *out = malloc(niff_envelope_output_floats(env) * sizeof(float));
+ *   niff_envelope_evaluate(env, pose->world, out);             // per frame: no allocation
+ *   const niff_eval_part *p = &env->part[0];
+ *   printf("%g %g %g\n", out[p->x], out[p->y], out[p->z]);     // vertex 0 of part 0
+ *
+ * Conventions (docs/eval.md, docs/decisions.md):
+ *  - Matrices are 3x4, row-major, for column vectors: m[r][c], translation in
+ *    column 3, implicit last row (0 0 0 1). A point maps to M·p; in A·B the
+ *    matrix B applies first; world = parent · local.
+ *  - A node's local transform is M = T · R · S (spec §3.14): scale first,
+ *    then the rotation about the local X, Y, Z axes in the order
+ *    anim_rot_mtx_order names (XYZ: X first, R = Rz·Ry·Rx), then the
+ *    translation. Angles are radians, as in the file.
+ *  - Time is in frames, the unit of the file's keys (key, next_key); the
+ *    AnimGroup's frame_rate is not applied, and times outside the keys clamp
+ *    to the first / last key.
+ *
+ * The nodes an envelope can name (Obj, ChainRoot, Joint, Effector) share one
+ * flat numbering, the node id: the Objs first (id = Obj index), then the
+ * ChainRoots, the Joints and the Effectors, each in list order. */
+#ifndef NIFF_EVAL_H
+#define NIFF_EVAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "niff/model.h"
+#include "niff/niff.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* 3x4 affine matrix, conventions above. */
+typedef struct niff_mat34 {
+    float m[3][4];
+} niff_mat34;
+
+/* ---- nodes ----------------------------------------------------------------- */
+
+/* Number of nodes: obj_num + chain_root_num + joint_num + effector_num. */
+uint32_t niff_node_num(const niff_file *f);
+
+/* Node id of element `index` of the list `kind` names: NIFF_TAG_OBJ_LIST,
+ * NIFF_TAG_CHAIN_ROOT_LIST, NIFF_TAG_JOINT_LIST or NIFF_TAG_EFFECTOR_LIST
+ * (the values of the file's kind_of_* fields). NIFF_NONE when the kind is
+ * not one of these or the index is out of range. */
+uint32_t niff_node_id(const niff_file *f, uint32_t kind, uint32_t index);
+
+/* The list tag of node `node` (one of the four above), and its index in
+ * that list in *index (may be NULL). NIFF_NONE for an id out of range. */
+uint32_t niff_node_kind(const niff_file *f, uint32_t node, uint32_t *index);
+
+/* The node's name from the NameList, or "" when its name index is out of
+ * range. Never NULL. */
+const char *niff_node_name(const niff_file *f, uint32_t node);
+
+/* Short kind word: "obj", "chain_root", "joint", "effector" ("" when out of
+ * range). */
+const char *niff_node_kind_name(const niff_file *f, uint32_t node);
+
+/* Finds a node by "obj:I", "chain_root:I", "joint:I", "effector:I" (I
+ * decimal), or else by its name (the first node in id order with that name).
+ * NIFF_NONE when nothing matches. */
+uint32_t niff_node_find(const niff_file *f, const char *spec);
+
+/* ---- pose: node transforms ------------------------------------------------- */
+
+/* A node's local transform, as sampled from its AnimGroup (docs/eval.md):
+ *   local = T(translate) · rotate_matrix · R(rotate, anim_rot_mtx_order) · S(scale)
+ * and the node's own geometry (envelope vertices bound to it) additionally
+ * gets S(unique_scale), which children do not inherit. rotate_matrix is the
+ * identity unless the NIFF 2.0 RotateAxis / OrientationXY channels are used.
+ * NIFF 1.0 Anim scale and the NIFF 2.0 ClassicalScale channel go to
+ * `scale`; the UniqueScale channel to `unique_scale`. */
+typedef struct niff_local_transform {
+    float translate[3];
+    float rotate[3]; /* radians about the local X, Y, Z axes */
+    uint32_t anim_rot_mtx_order;
+    float rotate_matrix[3][3];
+    float scale[3];
+    float unique_scale[3];
+} niff_local_transform;
+
+enum {
+    /* Evaluate IK chains forward from the Joints' own animation instead of
+     * solving them for the Effector (docs/eval.md, "IK"). */
+    NIFF_POSE_NO_IK = 1u << 0,
+    /* Ignore the NIFF 2.0 orientation and position constraints. */
+    NIFF_POSE_NO_CONSTRAINTS = 1u << 1
+};
+
+typedef struct niff_pose_opts {
+    uint32_t flags; /* NIFF_POSE_* */
+} niff_pose_opts;
+
+/* Override bits (niff_pose.override_mask): a channel set by the caller,
+ * which niff_pose_set_time keeps. */
+enum {
+    NIFF_POSE_OVERRIDE_TRANSLATE = 1u << 0,
+    NIFF_POSE_OVERRIDE_ROTATE = 1u << 1,
+    NIFF_POSE_OVERRIDE_SCALE = 1u << 2
+};
+
+#define NIFF_POSE_WARNING_MAX 16
+
+/* Node transforms of one file. Plain data: read `world` after
+ * niff_pose_update; `local` may also be changed directly before an update
+ * (the setters below also mark the override so that a later
+ * niff_pose_set_time keeps it, and so that an IK chain whose Joint rotation
+ * is overridden is evaluated forward). The pose refers to the niff_file it
+ * was made from, which must outlive it and not change. */
+typedef struct niff_pose {
+    const niff_file *file;
+    uint32_t node_num;
+    uint32_t flags;                /* NIFF_POSE_* from the options */
+    float time;                    /* frame last sampled */
+    niff_local_transform *local;   /* node_num */
+    uint32_t *override_mask;       /* node_num, NIFF_POSE_OVERRIDE_* */
+    /* The hierarchy, from obj_child_link, obj_lod_link, obj_chain_root_link,
+     * the IK links and the IK nodes' obj_index, then obj_parent_link for
+     * Objs nothing else places (spec R13). NIFF_NONE for a root. */
+    uint32_t *parent;              /* node_num */
+    /* World matrix of each node, unique scale included: the matrix the
+     * envelope vertices bound to the node use. */
+    niff_mat34 *world;             /* node_num */
+    /* Problems met while building the hierarchy or evaluating (cycles, a
+     * node with two parents, an unknown rotation order, an unsupported IK
+     * chain, ...), as warnings; at most NIFF_POSE_WARNING_MAX are kept,
+     * warning_count counts them all. */
+    uint32_t warning_num, warning_count;
+    niff_error warning[NIFF_POSE_WARNING_MAX];
+    struct niffi_pose *internal_;
+} niff_pose;
+
+/* Builds the hierarchy, samples the animation at time 0 (the file's own
+ * pose) and updates the world matrices. Problems in the file's links become
+ * warnings in the pose, never failures; NULL with *err set only when memory
+ * runs out (or f is NULL). */
+niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff_error *err);
+
+/* Samples every node's AnimGroup at `frame` into pose->local, keeping the
+ * overridden channels; does not update world (call niff_pose_update). */
+void niff_pose_set_time(niff_pose *pose, float frame);
+
+/* Override one channel of a node's local transform (node out of range:
+ * ignored). Rotation in radians about the node's own X, Y, Z axes, applied in
+ * its own anim_rot_mtx_order; it replaces the file's rotation, including
+ * any RotateAxis / OrientationXY channel (rotate_matrix becomes the
+ * identity). niff_pose_set_scale sets `scale` and resets unique_scale to 1. */
+void niff_pose_set_translate(niff_pose *pose, uint32_t node, const float translate[3]);
+void niff_pose_set_rotate(niff_pose *pose, uint32_t node, const float radians[3]);
+void niff_pose_set_scale(niff_pose *pose, uint32_t node, const float scale[3]);
+/* Forget every override (the next niff_pose_set_time restores the file). */
+void niff_pose_clear_overrides(niff_pose *pose);
+
+/* Computes pose->world from pose->local: hierarchy, then the NIFF 2.0
+ * orientation / position constraints, then 2-bone IK (docs/eval.md). No
+ * allocation. */
+void niff_pose_update(niff_pose *pose);
+
+void niff_pose_free(niff_pose *pose);
+
+/* ---- IK ------------------------------------------------------------------------ */
+
+/* Two-bone IK in one plane (docs/eval.md, "IK"). All vectors are in the
+ * space of the chain's parent (the ChainRoot): `target` is the goal
+ * relative to the first joint's origin, `axis` the plane normal
+ * (Joint0's resplane_axis), l0 and l1 the bone lengths (each bone runs along
+ * its joint's local +X), `bend` the sign (+1 or -1) of the second joint's
+ * angle about the axis. Writes joint 0's rotation (columns: its X, Y, Z
+ * axes; Z is the axis made perpendicular to the target direction) and joint
+ * 1's angle about its local Z in radians. A target out of reach gives the
+ * straight (or fully folded) chain pointing at it. Returns 1 if the target
+ * is reached, 0 if not (or if the input is degenerate: zero-length target
+ * or bones; then rot0 = identity, angle1 = 0). */
+int niff_ik_two_bone(const float target[3], const float axis[3], float l0, float l1, int bend,
+                     float rot0[3][3], float *angle1);
+
+/* ---- Envelope evaluation ------------------------------------------------------ */
+
+typedef enum niff_morph_angle {
+    /* NVF runtime: acos(x̂0 · x̂1) of the two nodes' world X axes; straight
+     * limb = 0°. The default (docs/decisions.md). */
+    NIFF_MORPH_ANGLE_AXIS_DOT = 0,
+    /* Spec appendix figure: the angle at the joint between the bones,
+     * angle(−x̂0, x̂1) = 180° − axis-dot; straight limb = 180°. */
+    NIFF_MORPH_ANGLE_INTERIOR = 1
+} niff_morph_angle;
+
+typedef enum niff_morph_interp {
+    NIFF_MORPH_INTERP_LINEAR = 0, /* blend the two neighbouring table entries (default) */
+    NIFF_MORPH_INTERP_NEAREST = 1 /* the nearest entry (halves round up) */
+} niff_morph_interp;
+
+typedef struct niff_eval_opts {
+    uint32_t morph_angle;  /* niff_morph_angle; 0 = NIFF_MORPH_ANGLE_AXIS_DOT */
+    uint32_t morph_interp; /* niff_morph_interp; 0 = linear */
+} niff_eval_opts;
+
+/* One part of a compiled envelope and where evaluate writes its results.
+ * Offsets count floats from the start of the output buffer; every array
+ * starts at a multiple of 16 floats, so with a 64-byte aligned buffer every
+ * array is 64-byte aligned. */
+typedef struct niff_eval_part {
+    uint32_t kind;    /* NIFF_TAG_FULL_WEIGHTED_PART, _WEIGHTED_PART or _MORPH_PART */
+    uint32_t index;   /* among the envelope's parts of that kind */
+    uint32_t name_index;
+    /* Positions: the part's VtxGroup (WeightedPart: the length of its
+     * aligned per-node VtxGroups; MorphPart: of one table entry), in world
+     * space. Position i is vertex i, i.e. EnvelopeVtx.vtx_index. */
+    uint32_t vtx_num;
+    /* Normals: the part's VtxNvGroup, indexed independently by
+     * EnvelopeVtx.vtx_nv_index (R10); 0 when the part has none. Unit length
+     * (or 0 0 0 for a zero input). */
+    uint32_t nv_num;
+    /* The nodes (ids) the part uses: 1 for a FullWeightedPart, node0 and
+     * node1 for a MorphPart, the affected nodes of a WeightedPart. */
+    uint32_t node_num;
+    const uint32_t *node;
+    size_t x, y, z;    /* vtx_num floats each */
+    size_t nx, ny, nz; /* nv_num floats each */
+    size_t angle;      /* MorphPart: the angle used, degrees (after the convention); else 0 */
+} niff_eval_part;
+
+/* An envelope compiled into flat structure-of-arrays buffers; independent
+ * of the niff_file after niff_envelope_compile returns. Read-only while
+ * evaluating, so one compiled envelope may be evaluated by several threads
+ * at once, each with its own output buffer. */
+typedef struct niff_compiled_envelope {
+    uint32_t envelope_index;
+    /* Matrices evaluate reads: niff_node_num() of the file, indexed by node id. */
+    uint32_t node_num;
+    niff_eval_opts opts;
+    uint32_t full_weighted_part_num, weighted_part_num, morph_part_num;
+    /* Every part: the FullWeightedParts, then the WeightedParts, then the
+     * MorphParts, each in file order. */
+    uint32_t part_num;
+    const niff_eval_part *part;
+    /* Floats the output buffer holds: the results, then working space. */
+    size_t output_floats;
+    struct niffi_compiled_envelope *internal_;
+} niff_compiled_envelope;
+
+/* Checks envelope `envelope_index` and copies what evaluation needs into
+ * flat buffers. Errors (NULL, *err set, err may be NULL): an index out of
+ * range (E04xx with the field path), per-node or per-table groups that are
+ * not aligned (E0503, E0504, E0508), table_num not 9/17/33/65 (E0502), a
+ * kind_of_* that is not a node list (E0441), an external node (E0443: not
+ * supported), out of memory. */
+niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envelope_index,
+                                              const niff_eval_opts *opts, niff_error *err);
+
+/* Floats the output buffer of niff_envelope_evaluate needs (= output_floats). */
+size_t niff_envelope_output_floats(const niff_compiled_envelope *env);
+
+/* The part of `kind` (NIFF_TAG_*_PART) and index, or NULL. */
+const niff_eval_part *niff_envelope_part(const niff_compiled_envelope *env, uint32_t kind,
+                                         uint32_t index);
+
+/* Deforms every part: node_world[id] is the world matrix of node id
+ * (env->node_num of them, e.g. pose->world); `out` holds output_floats
+ * floats and must not overlap node_world. Writes the positions, normals and
+ * morph angles at the offsets of env->part[]. No allocation, no checks. */
+void niff_envelope_evaluate(const niff_compiled_envelope *env, const niff_mat34 *node_world,
+                            float *out);
+
+void niff_envelope_free(niff_compiled_envelope *env);
+
+/* The VtxColorGroup to take a WeightedPart's vertex colours from: the first
+ * per-node weight_vtx_color_group_index whose group is non-empty (real files
+ * may fill only one, R11); NIFF_NONE if none is. */
+uint32_t niff_weighted_part_vtx_color_group(const niff_file *f, const niff_weighted_part *part);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
