@@ -256,8 +256,36 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
     json_end_array(w);
 }
 
-static void json_parts(json_writer *w, const niff_file *f, const niff_compiled_envelope *env,
-                       const float *out, uint32_t kind, const char *key)
+/* WeightedPart only: for each affected node j, every vertex of node j's own
+ * VtxGroup moved by node j's world matrix (M_j · v_j, unweighted). The
+ * copies of one vertex coincide where the pose is the one the skin was
+ * bound in, which makes this a check of the node transforms. */
+static void json_node_copies(json_writer *w, const niff_file *f, const niff_pose *pose,
+                             const niff_envelope *e, const niff_eval_part *p)
+{
+    const niff_weighted_part *wp = &e->weighted_part[p->index];
+    json_begin_array(w, "node_copies");
+    for (uint32_t j = 0; j < p->node_num; j++) {
+        const niff_mat34 *m = &pose->world[p->node[j]];
+        uint32_t g = wp->weight_vtx_group_index[j];
+        json_begin_array(w, NULL);
+        for (uint32_t i = 0; g < f->vtx_list.vtx_group_num && i < p->vtx_num; i++) {
+            const niff_vtx *v = &f->vtx_list.vtx_group[g].vtx[i];
+            json_begin_array(w, NULL);
+            for (int r = 0; r < 3; r++)
+                json_f32(w, NULL,
+                         m->m[r][0] * v->x_coordinate + m->m[r][1] * v->y_coordinate +
+                             m->m[r][2] * v->z_coordinate + m->m[r][3]);
+            json_end_array(w);
+        }
+        json_end_array(w);
+    }
+    json_end_array(w);
+}
+
+static void json_parts(json_writer *w, const niff_file *f, const niff_pose *pose,
+                       const niff_compiled_envelope *env, const float *out, uint32_t kind,
+                       const char *key)
 {
     json_begin_array(w, key);
     for (uint32_t k = 0; k < env->part_num; k++) {
@@ -272,6 +300,8 @@ static void json_parts(json_writer *w, const niff_file *f, const niff_compiled_e
         if (kind == NIFF_TAG_MORPH_PART) json_f32(w, "angle", out[p->angle]);
         json_xyz_list(w, "positions", out, p->x, p->y, p->z, p->vtx_num);
         json_xyz_list(w, "normals", out, p->nx, p->ny, p->nz, p->nv_num);
+        if (kind == NIFF_TAG_WEIGHTED_PART)
+            json_node_copies(w, f, pose, &f->envelope_list.envelope[env->envelope_index], p);
         json_end_object(w);
     }
     json_end_array(w);
@@ -513,9 +543,9 @@ int cli_pose(int argc, char **argv)
             json_begin_object(&w, NULL);
             json_u32(&w, "index", first + k);
             json_name(&w, f, e->envelope_name_index);
-            json_parts(&w, f, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART, "full_weighted_parts");
-            json_parts(&w, f, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
-            json_parts(&w, f, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
+            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART, "full_weighted_parts");
+            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
+            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
             json_end_object(&w);
         }
         json_end_array(&w);

@@ -83,6 +83,7 @@ static uint32_t list_num(const niff_file *f, int kind)
 static int split_id(const niff_file *f, uint32_t node, uint32_t *index)
 {
     uint32_t base = 0;
+    *index = 0;
     for (int k = 0; k < KIND_NUM; k++) {
         uint32_t n = list_num(f, k);
         if (node - base < n) {

@@ -764,6 +764,7 @@ static void test_cli_arm_json(void)
                     "\"positions\":[[0,0.5,0],[0,0,0.5],") != NULL);
     CHECK(strstr(j, "\"weighted_parts\":[{\"index\":0,\"name\":\"elbow_blend\",\"nodes\":[0,1],"
                     "\"positions\":[[1.5,0.25,0],") != NULL);
+    CHECK(strstr(j, "\"node_copies\":[[[1.5,0.5,0],") != NULL); /* shoulder's copy of vertex 0 */
     CHECK(strstr(j, "\"morph_parts\":[{\"index\":0,\"name\":\"elbow_morph\",\"nodes\":[0,1],"
                     "\"angle\":90,\"positions\":[[") != NULL);
     CHECK(j[strlen(j) - 1] == '\n');
