@@ -119,6 +119,10 @@ void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_
                        const char *name, uint32_t index, const char *fmt, ...)
 {
     if (!niffi_check_wants(c, code)) return;
+    if (c->out->diag_num >= NIFF_CHECK_MAX_DIAG) {
+        new_diag(c, code); /* counted, not stored: skip the offset walk */
+        return;
+    }
     char path[NIFF_PATH_MAX];
     if (index == NIFF_NONE)
         snprintf(path, sizeof path, "%s%s%s", at->path, at->path[0] ? "." : "", name);

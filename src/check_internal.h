@@ -80,7 +80,7 @@ void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t of
 /* Report a diagnostic that came from elsewhere (the reader, the writer). */
 void niffi_check_add_error(niffi_check *c, const niff_error *e);
 
-/* ---- references ---- */
+/* ---- references (check_refs.c) ---- */
 
 /* Number of elements a REF_* code's target list has (0 for codes whose
  * count depends on context). */
@@ -180,7 +180,7 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
 /* ---- rule passes, one per file ---- */
 void niffi_check_structure(niffi_check *c);   /* check_structure.c: lists, this_*_index */
 void niffi_check_sizes(niffi_check *c);       /* check_sizes.c: canonical-rewrite diff */
-void niffi_check_refs(niffi_check *c);        /* check_refs.c: links and externals */
+void niffi_check_refs(niffi_check *c);        /* check_links.c: links between lists */
 void niffi_check_geometry(niffi_check *c);    /* check_geometry.c: TriGroups, Shapes, Parts, Clusters */
 void niffi_check_hierarchy(niffi_check *c);   /* check_hierarchy.c: Obj parent/child graph */
 void niffi_check_envelope(niffi_check *c);    /* check_envelope.c: Envelope System rules */

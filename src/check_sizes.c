@@ -14,6 +14,7 @@
 
 #include "check_internal.h"
 #include "diff.h"
+#include "layout.h"
 #include "write.h"
 
 static int ends_with(const char *s, const char *tail)
@@ -56,11 +57,74 @@ static void on_diff(void *user, const char *path, uint32_t offset, niff_value_ki
         niffi_check_add(c, NIFF_E_SIZE_FIELD, 1, offset, path, "%u, but the data needs %u", va, vb);
 }
 
+/* ---- the quick test: are the sizes already canonical? -------------------------
+ * Walks every structure once, without writing: each *_header_size against
+ * the value the writer would compute (the schema's fixed value, or for a
+ * list header the bytes up to its elements) and each FileHeader
+ * *_list_num_byte against its list. Only when something differs is the
+ * canonical rewrite made and compared, and that comparison is what reports. */
+
+static int header_sizes_canonical(const niff_file *f, const niffi_type *t, const void *e, int depth)
+{
+    if (depth > 8) return 0; /* no NIFF structure nests this deep: let the diff decide */
+    for (const niffi_field *fl = t->fields; fl->kind != NIFFI_END; fl++) {
+        if (fl->kind == NIFFI_HSIZE) {
+            uint32_t want = fl->arg, got = niffi_get_u32(e, fl->member);
+            if (want == 0) {
+                /* a list header: up to its first element array */
+                const niffi_field *el = fl;
+                while (el->kind != NIFFI_END && el->kind != NIFFI_ELEMS &&
+                       el->kind != NIFFI_VARIANT && el->kind != NIFFI_RAW_ELEMS)
+                    el++;
+                uint32_t at = 0;
+                if (el->kind == NIFFI_END || !niffi_field_offset(f, t, e, el->member, 0, &at))
+                    return 0;
+                want = at - niffi_get_u32(e, t->offset_member);
+            }
+            if (got != want) return 0;
+        } else if (fl->kind == NIFFI_ELEMS || fl->kind == NIFFI_VARIANT) {
+            uint32_t n = niffi_field_count(fl, e);
+            const uint8_t *arr = *(const uint8_t *const *)niffi_member(e, fl->member);
+            size_t item = niffi_item_size(fl);
+            for (uint32_t i = 0; arr && i < n; i++) {
+                const niffi_type *et = niffi_elem_type(fl, arr + i * item);
+                if (!et || !header_sizes_canonical(f, et, arr + i * item, depth + 1)) return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+static int sizes_canonical(const niffi_check *c)
+{
+    const niff_file *f = c->f;
+    int present[NIFF_LIST_COUNT] = {0};
+    for (uint32_t k = 0; k < f->list_order_num; k++)
+        if ((unsigned)f->list_order[k] < NIFF_LIST_COUNT) present[f->list_order[k]] = 1;
+    for (int id = 0; id < NIFF_LIST_COUNT; id++) {
+        const niffi_list_desc *d = &niffi_lists[id];
+        if (!c->niff2 && id >= NIFF_LIST_FIRST_NIFF2) continue;
+        const void *list = (const uint8_t *)f + d->model_member;
+        uint32_t want = 0;
+        if (present[id]) {
+            const niffi_field *fl = d->type->fields;
+            while (fl->kind != NIFFI_END && fl->kind != NIFFI_SIZE) fl++;
+            if (fl->kind == NIFFI_END) return 0;
+            want = niffi_get_u32(list, fl->member);
+            if (!header_sizes_canonical(f, d->type, list, 0)) return 0;
+        }
+        if (*(const uint32_t *)((const uint8_t *)&f->file_header + d->header_member) != want)
+            return 0;
+    }
+    return 1;
+}
+
 void niffi_check_sizes(niffi_check *c)
 {
     /* a model the checker serialised itself has computed list sizes, so
      * with warnings off there is nothing left to find */
     if (c->serialised && (c->flags & NIFF_CHECK_NO_WARNINGS)) return;
+    if (sizes_canonical(c)) return;
     uint8_t *buf = NULL;
     size_t size = 0;
     niff_error err;
@@ -68,7 +132,7 @@ void niffi_check_sizes(niffi_check *c)
         niffi_check_add_error(c, &err);
         return;
     }
-    /* the usual case: the file already is its canonical rewrite */
+    /* the rewrite may still be byte-identical (then nothing differs) */
     if (c->data && size == c->size && memcmp(buf, c->data, size) == 0) {
         free(buf);
         return;

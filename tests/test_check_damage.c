@@ -1,5 +1,5 @@
 /* Damaged input is reported, never a crash: every 4-byte word of the arm
- * example patched in turn with 0 and with 0xffffffff, each copy checked
+ * example (and of the NIFF 1.0 cube) patched in turn with 0 and with 0xffffffff, each copy checked
  * (niff_check_memory), and -- when the damaged bytes still read -- the model
  * checked and handed to the writer, which must either write it or refuse it
  * with the checker's first error. Meant to run under ASan + UBSan (CI stage
@@ -64,10 +64,10 @@ static void check_one(const uint8_t *data, size_t size, int deep)
     niff_check_result_free(&r);
 }
 
-static void test_every_word(void)
+static void sweep(const char *what, niff_file *(*make)(niff_error *), uint32_t deep_every)
 {
     niff_error err;
-    niff_file *f = make_arm(&err);
+    niff_file *f = make(&err);
     CHECK(f != NULL);
     if (!f) return;
     uint8_t *data = NULL;
@@ -86,15 +86,18 @@ static void test_every_word(void)
         for (int v = 0; v < 2; v++) {
             memcpy(copy, data, size);
             for (int k = 0; k < 4; k++) copy[at + (size_t)k] = (uint8_t)(values[v] >> (24 - 8 * k));
-            /* the model and writer round on every 8th word keeps the run short */
-            check_one(copy, size, at % 32 == 0);
+            /* the model and writer round on every few words keeps the run short */
+            check_one(copy, size, (at / 4) % deep_every == 0);
         }
     }
-    printf("%zu words x 2 values checked in %.1f s\n", size / 4,
+    printf("%s: %zu words x 2 values checked in %.1f s\n", what, size / 4,
            (double)(clock() - start) / CLOCKS_PER_SEC);
     free(copy);
     free(data);
 }
+
+static void test_every_word_arm(void) { sweep("arm", make_arm, 16); }
+static void test_every_word_cube(void) { sweep("cube_niff1", make_cube_niff1, 1); }
 
 /* Truncations at every word boundary: reader diagnostics, never a crash. */
 static void test_truncated(void)
@@ -119,7 +122,8 @@ static void test_truncated(void)
 
 int main(void)
 {
-    RUN(test_every_word);
+    RUN(test_every_word_arm);
+    RUN(test_every_word_cube);
     RUN(test_truncated);
     return test_summary();
 }
