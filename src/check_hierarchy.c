@@ -5,7 +5,8 @@
  * so that is a warning; a parent link to an Obj that does not link the
  * child is an error. Objs hung under IK nodes (ChainRoot/Joint/Effector
  * obj_index) are linked by no Obj and have obj_parent_link 0xffffffff in
- * real files. Links into a Switch (0x80000000 | N) are not Obj edges. */
+ * real files. Links into a Switch (0x80000000 | N) are not Obj edges. An
+ * Obj listed by one parent both as child and as LOD has one parent. */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -55,7 +56,7 @@ static void parents(niffi_check *c, link *by)
     FOR_EACH_EDGE(f, p, child, l, {
         if (by[child].from == NIFF_NONE) {
             by[child] = l;
-        } else {
+        } else if (by[child].from != p) { /* one Obj may list it as child and LOD */
             at_obj(&at, f, p);
             niffi_check_field(c, NIFF_E_OBJ_MULTI_PARENT, &at, link_member(&l), link_name(&l), l.k,
                               "links Obj %u, which Obj %u already links (%s[%u])", child,
