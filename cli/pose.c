@@ -98,7 +98,7 @@ static int parse_vec3(const char *s, float v[3])
 
 static int usage(const char *fmt, const char *arg)
 {
-    char msg[256];
+    char msg[512]; /* a command-line argument may be cut, a node name (< 256) never */
     snprintf(msg, sizeof msg, fmt, arg);
     return cli_usage_error("pose", POSE_USAGE, "%s", msg);
 }
