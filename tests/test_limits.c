@@ -55,7 +55,7 @@ static int load_samples(sample *s, int cap)
     while (d && (e = readdir(d)) != NULL && n < cap) {
         size_t len = strlen(e->d_name);
         if (len < 6 || strcmp(e->d_name + len - 5, ".niff") != 0) continue;
-        snprintf(s[n].name, sizeof s[n].name, "examples/%s", e->d_name);
+        snprintf(s[n].name, sizeof s[n].name, "examples/%.200s", e->d_name);
         snprintf(s[n].path, sizeof s[n].path, "%s/%s", EXAMPLES_DIR, e->d_name);
         if ((s[n].b = load(s[n].path, &s[n].n)) != NULL) n++;
     }
