@@ -7,7 +7,9 @@
  *   cc -Iinclude -o /tmp/make_seeds fuzz/make_seeds.c
  *   /tmp/make_seeds fuzz/corpus/fuzz_read fuzz/corpus/fuzz_roundtrip ...
  *
- * The output is deterministic. */
+ * The output is deterministic. tests/test_damage.c includes this file (with
+ * MAKE_SEEDS_NO_MAIN) and damages every seed, so it is compiled and its
+ * files are read on every test run. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +79,7 @@ static uint8_t *empty_file(uint32_t version, int creator3, size_t *size)
     return s.b;
 }
 
+#ifndef MAKE_SEEDS_NO_MAIN
 static int write_seed(const char *dir, const char *name, const uint8_t *b, size_t n)
 {
     char path[4096];
@@ -88,29 +91,46 @@ static int write_seed(const char *dir, const char *name, const uint8_t *b, size_
     }
     return 0;
 }
+#endif
 
+typedef struct seed {
+    const char *name;
+    uint8_t *b;
+    size_t n;
+} seed;
+
+#define SEED_NUM 4
+
+static void make_seeds(seed s[SEED_NUM])
+{
+    s[0].name = "hand_sample_niff1.niff";
+    s[0].b = sample_file(0, &s[0].n);
+    s[1].name = "hand_sample_niff2.niff";
+    s[1].b = sample_file(1, &s[1].n);
+    s[2].name = "hand_empty_niff1.niff";
+    s[2].b = empty_file(0x05000100, 0, &s[2].n);
+    s[3].name = "hand_empty_niff2_creator3.niff";
+    s[3].b = empty_file(0x03000200, 1, &s[3].n);
+}
+
+static void free_seeds(seed s[SEED_NUM])
+{
+    for (int i = 0; i < SEED_NUM; i++) free(s[i].b);
+}
+
+#ifndef MAKE_SEEDS_NO_MAIN
 int main(int argc, char **argv)
 {
     if (argc < 2) {
         fprintf(stderr, "usage: %s OUTDIR...\n", argv[0]);
         return 2;
     }
-    struct {
-        const char *name;
-        uint8_t *b;
-        size_t n;
-    } seeds[4];
-    seeds[0].name = "hand_sample_niff1.niff";
-    seeds[0].b = sample_file(0, &seeds[0].n);
-    seeds[1].name = "hand_sample_niff2.niff";
-    seeds[1].b = sample_file(1, &seeds[1].n);
-    seeds[2].name = "hand_empty_niff1.niff";
-    seeds[2].b = empty_file(0x05000100, 0, &seeds[2].n);
-    seeds[3].name = "hand_empty_niff2_creator3.niff";
-    seeds[3].b = empty_file(0x03000200, 1, &seeds[3].n);
+    seed s[SEED_NUM];
+    make_seeds(s);
     int failed = 0;
     for (int d = 1; d < argc; d++)
-        for (int i = 0; i < 4; i++) failed |= write_seed(argv[d], seeds[i].name, seeds[i].b, seeds[i].n);
-    for (int i = 0; i < 4; i++) free(seeds[i].b);
+        for (int i = 0; i < SEED_NUM; i++) failed |= write_seed(argv[d], s[i].name, s[i].b, s[i].n);
+    free_seeds(s);
     return failed;
 }
+#endif

@@ -4,8 +4,9 @@
  * or a valid model, never crash, leak or hang (CI runs this under ASan and
  * UBSan); a model they return must write and read back.
  *
- * Files: the hand-written samples with every structure (tests/sample_bytes.h),
- * every examples/<name>.niff, ../shared/real/env_animal.niff (skipped when
+ * Files: the fuzz seeds of fuzz/make_seeds.c (the hand-written samples with
+ * every structure of tests/sample_bytes.h, and two minimal files), every
+ * examples/<name>.niff, ../shared/real/env_animal.niff (skipped when
  * absent) and every crash input kept in tests/regress/.
  *
  * What is asserted beyond "no crash":
@@ -20,7 +21,7 @@
  *  - a damaged file that reads gives a model that writes, reads back and
  *    checks (niff_check returns 0 or 1).
  *
- * Sampling. Files up to 8 KiB (the samples, cube_niff1.niff) are damaged at
+ * Sampling. Files up to 8 KiB (the seeds, cube_niff1.niff) are damaged at
  * every byte and every word. A larger file is damaged at every offset of its
  * first 512 bytes, at every offset within 8 bytes of a list boundary (the end
  * of the FileHeader, each list start, the end of the data), and elsewhere at
@@ -39,9 +40,11 @@
 
 #include "niff/check.h"
 #include "niff/niff.h"
-#include "sample_bytes.h"
 #include "schema.h"
 #include "test.h"
+/* the fuzz seeds: tests/sample_bytes.h's two files and two minimal ones */
+#define MAKE_SEEDS_NO_MAIN
+#include "../fuzz/make_seeds.c"
 
 #define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
 #define EXAMPLES_DIR NIFF_SOURCE_DIR "/examples"
@@ -300,14 +303,12 @@ static void damage_file(const char *name, const uint8_t *b, size_t n)
            (double)(t2 - t1) / CLOCKS_PER_SEC, s.reads, s.failed_checks);
 }
 
-static void test_samples(void)
+static void test_seeds(void)
 {
-    for (int niff2 = 0; niff2 <= 1; niff2++) {
-        size_t n;
-        uint8_t *b = sample_file(niff2, &n);
-        damage_file(niff2 ? "sample_file(1)" : "sample_file(0)", b, n);
-        free(b);
-    }
+    seed s[SEED_NUM];
+    make_seeds(s);
+    for (int i = 0; i < SEED_NUM; i++) damage_file(s[i].name, s[i].b, s[i].n);
+    free_seeds(s);
 }
 
 static void test_examples(void)
@@ -370,7 +371,7 @@ static void test_regress_inputs(void)
 
 int main(void)
 {
-    RUN(test_samples);
+    RUN(test_seeds);
     RUN(test_examples);
     RUN(test_real_file);
     RUN(test_regress_inputs);
