@@ -17,9 +17,10 @@
 #define NEBSIZE                                                                            \
     {.kind = NIFFI_NEBSIZE, .name = "nintendo_extension_block_size",                      \
      .member = M(nintendo_extension_block_size), .count = NO, .count2 = NO}
+/* `count` names the block itself, whose length the writer puts here */
 #define UEBSIZE                                                                            \
     {.kind = NIFFI_UEBSIZE, .name = "user_extension_block_size",                          \
-     .member = M(user_extension_block_size), .count = NO, .count2 = NO}
+     .member = M(user_extension_block_size), .count = M(user_extension_block), .count2 = NO}
 #define AU32(x, c) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
 #define AU32_2(x, c, c2) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = M(c2)}
 #define AU32_FN(x, fn) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .count_fn = fn}

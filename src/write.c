@@ -268,14 +268,9 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
         c->neb_at = w->size;
         ok = put_u32(w, 0);
         break;
-    case NIFFI_UEBSIZE: {
-        /* the UEB follows the NEB; its size is that of its blob */
-        const niff_blob *ueb = NULL;
-        for (const niffi_field *g = t->fields; g->kind != NIFFI_END; g++)
-            if (g->kind == NIFFI_UEB) ueb = member(elem, g->member);
-        ok = put_u32(w, ueb ? ueb->size : 0);
+    case NIFFI_UEBSIZE: /* the UEB's length, from the blob the field names */
+        ok = put_u32(w, ((const niff_blob *)member(elem, f->count))->size);
         break;
-    }
     case NIFFI_ARR_U32:
     case NIFFI_ARR_F32:
         ok = put_words(w, f, *(const uint32_t *const *)member(elem, f->member),
@@ -408,6 +403,8 @@ int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t
     w.err = err;
     w.flags = flags;
     w.niff2 = niffi_is_niff2(f);
+    /* a model read from a file says how large it will be */
+    if (f->file_header.file_size && !reserve(&w, f->file_header.file_size)) return -1;
     uint32_t niff = NIFF_VERSION_NIFF(f->file_header.version);
     if (niff != NIFF_VERSION_1_0 && niff != NIFF_VERSION_2_0) {
         niffi_error_set(err, NIFF_E_VERSION, 1, 0, "FileHeader.version",
