@@ -2,14 +2,19 @@
  *
  * For each case (rigid, 2-node and 4-node weighted, morph; positions and
  * normals) and size (10k, 100k, 1M vertices) it prints, single-threaded:
- *   opt   the optimised kernel
+ *   opt   the optimised kernel (median; "opt best" = its fastest call, which
+ *         shows how much a busy machine slowed the median down)
  *   ref   the plain per-vertex reference kernel (baseline a)
  *   mem   memcpy moving the same traffic as the kernel (baseline b): the
  *         kernel reads R and writes W bytes, so memcpy copies (R + W) / 2
  *         bytes (reading and writing R + W in all); reported as the Mvert/s
  *         the kernel would reach if it ran at memcpy speed
- * and the ratios opt/ref and opt/mem. Every figure is the median of at least
- * 51 timed calls and of enough calls to fill 0.2 s (CLOCK_MONOTONIC).
+ * and the ratios opt/ref and opt/mem (of medians), and the bytes per second
+ * the kernel moves (B/v = bytes read + written per vertex). Every figure is
+ * the median of at least 51 timed calls and of enough calls to fill 0.2 s
+ * (CLOCK_MONOTONIC). All arrays are 64-byte aligned, as skin.h recommends
+ * (malloc's 16-byte alignment costs AVX2 / AVX-512 builds a cache-line split
+ * on every other or every vector load).
  *
  * Usage: bench_skin [min_seconds [case [vertices]]]
  *   min_seconds  time per measurement, default 0.2
@@ -82,7 +87,8 @@ typedef struct subject {
     void *ctx;
 } subject;
 
-static double median_seconds(subject s)
+/* Median time of one call; *best (if not NULL) gets the fastest. */
+static double median_seconds(subject s, double *best)
 {
     static double t[MAX_RUNS];
     double start, total = 0.0;
@@ -97,6 +103,7 @@ static double median_seconds(subject s)
         runs++;
     }
     qsort(t, (size_t)runs, sizeof t[0], cmp_double);
+    if (best) *best = t[0];
     return t[runs / 2];
 }
 
@@ -217,23 +224,23 @@ static void report(const char *name, uint32_t n, double bytes_per_vtx, subject o
 {
     copy_ctx cc;
     subject copy = {run_copy, &cc};
-    double t_opt, t_ref, t_mem, v_opt, v_ref, v_mem;
+    double t_opt, t_best, t_ref, t_mem, v_opt, v_ref, v_mem;
     cc.bytes = (size_t)(bytes_per_vtx * (double)n / 2.0);
     cc.src = (unsigned char *)xmalloc(cc.bytes);
     cc.dst = (unsigned char *)xmalloc(cc.bytes);
     memset(cc.src, 1, cc.bytes);
     memset(cc.dst, 2, cc.bytes);
-    t_opt = median_seconds(opt);
-    t_ref = median_seconds(ref);
-    t_mem = median_seconds(copy);
+    t_opt = median_seconds(opt, &t_best);
+    t_ref = median_seconds(ref, NULL);
+    t_mem = median_seconds(copy, NULL);
     free(cc.src);
     free(cc.dst);
     v_opt = (double)n / t_opt * 1e-6;
     v_ref = (double)n / t_ref * 1e-6;
     v_mem = (double)n / t_mem * 1e-6;
-    printf("| %-11s | %9lu | %4.0f | %8.0f | %8.0f | %8.0f | %6.2f | %6.2f | %8.1f |\n", name,
-           (unsigned long)n, bytes_per_vtx, v_opt, v_ref, v_mem, v_opt / v_ref, v_opt / v_mem,
-           v_opt * bytes_per_vtx * 1e-3);
+    printf("| %-11s | %9lu | %4.0f | %8.0f | %8.0f | %8.0f | %8.0f | %6.2f | %6.2f | %8.1f |\n",
+           name, (unsigned long)n, bytes_per_vtx, v_opt, (double)n / t_best * 1e-6, v_ref, v_mem,
+           v_opt / v_ref, v_opt / v_mem, v_opt * bytes_per_vtx * 1e-3);
     fflush(stdout);
 }
 
@@ -353,8 +360,8 @@ int main(int argc, char **argv)
            "",
 #endif
            (unsigned)NIFFI_SKIN_BLOCK);
-    printf("| case        |  vertices | B/v  |      opt |  ref (a) |  mem (b) |  opt/a |  opt/b | opt GB/s |\n");
-    printf("|-------------|-----------|------|----------|----------|----------|--------|--------|----------|\n");
+    printf("| case        |  vertices | B/v  |      opt | opt best |  ref (a) |  mem (b) |  opt/a |  opt/b | opt GB/s |\n");
+    printf("|-------------|-----------|------|----------|----------|----------|----------|--------|--------|----------|\n");
     for (s = 0; s < nsizes; s++) {
         bench_rigid(sizes[s]);
         bench_weighted(sizes[s], 2);
