@@ -9,8 +9,12 @@
  *
  * Common rules:
  * - Output arrays must not overlap any input array (the kernels use
- *   restrict). Arrays need no particular alignment; 64-byte aligned ones
- *   are a little faster.
+ *   restrict). Arrays need no particular alignment, but give the SoA inputs
+ *   and the outputs 64-byte alignment where you can: AVX2 / AVX-512 builds
+ *   otherwise split a cache line on every other or every vector access.
+ *   (The compiled weighted data aligns itself.) No stack scratch beyond
+ *   384 bytes; the kernels are reentrant and thread-safe on distinct
+ *   outputs.
  * - Normals are optional: pass NULL for the input nx (or the output onx) and
  *   no normal is read or written; the normal matrix may then be NULL too.
  * - Normals are transformed by the normal matrix (niffi_mat34_normal) and
