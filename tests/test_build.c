@@ -1,6 +1,7 @@
 /* The builder (niff/build.h) and the example models of examples/make_examples.c:
  * exact counts, coordinates, weights and indices after a write and a read,
  * deterministic bytes, byte-identical rewrites, argument checks. */
+#define _POSIX_C_SOURCE 200809L /* for test_util.h */
 #include <stdlib.h>
 
 #include <niff/build.h>
@@ -8,6 +9,7 @@
 #include <niff/niff.h>
 
 #include "test.h"
+#include "test_util.h"
 
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
@@ -46,21 +48,6 @@ static niff_file *round_trip(const niff_file *f, bytes *out)
     else
         free(b.data);
     return g;
-}
-
-static bytes read_bytes(const char *path)
-{
-    bytes b = {NULL, 0};
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return b;
-    if (fseek(fp, 0, SEEK_END) == 0) {
-        long n = ftell(fp);
-        rewind(fp);
-        b.data = n > 0 ? malloc((size_t)n) : NULL;
-        if (b.data && fread(b.data, 1, (size_t)n, fp) == (size_t)n) b.size = (size_t)n;
-    }
-    fclose(fp);
-    return b;
 }
 
 #define CHECK_VTX(v, x, y, z)                                        \
@@ -857,7 +844,8 @@ static void test_committed_examples(void)
         char path[1024];
         niff_error err;
         snprintf(path, sizeof path, "%s/examples/%s", NIFF_SOURCE_DIR, files[i]);
-        bytes disk = read_bytes(path);
+        bytes disk = {NULL, 0};
+        disk.data = read_file(path, &disk.size);
         niff_file *f = make[i](&err);
         bytes built = f ? write_model(f) : (bytes){NULL, 0};
         if (disk.size != built.size || memcmp(disk.data, built.data, built.size) != 0)

@@ -7,6 +7,7 @@
  * Offsets are found with the layout (niffi_field_offset on the model read
  * back from the bytes), and every patched word is read back at that offset
  * to prove the offset names the field. */
+#define _POSIX_C_SOURCE 200809L /* for test_util.h */
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
 
@@ -16,6 +17,7 @@
 #include "niff/check.h"
 #include "schema.h"
 #include "test.h"
+#include "test_util.h"
 #include "write.h"
 
 /* ---- fixtures ---------------------------------------------------------------- */
@@ -240,19 +242,6 @@ static void test_examples_clean(void)
     niff_free(c);
 }
 
-static int read_whole(const char *path, uint8_t **data, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return 0;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    rewind(fp);
-    *data = malloc(n > 0 ? (size_t)n : 1);
-    *size = *data ? fread(*data, 1, (size_t)n, fp) : 0;
-    fclose(fp);
-    return *data != NULL && *size == (size_t)n;
-}
-
 static void test_example_files_clean(void)
 {
     static const char *const names[] = {"arm.niff", "cube_niff1.niff"};
@@ -260,12 +249,9 @@ static void test_example_files_clean(void)
     for (int i = 0; i < 2; i++) {
         char path[1024];
         snprintf(path, sizeof path, "%s/examples/%s", NIFF_SOURCE_DIR, names[i]);
-        uint8_t *data = NULL;
         size_t size = 0;
-        if (!read_whole(path, &data, &size)) {
-            free(data);
-            continue;
-        }
+        uint8_t *data = read_file(path, &size);
+        if (!data) continue;
         found++;
         niff_check_result r;
         CHECK_EQ_INT(niff_check_memory(data, size, NULL, &r), 0);
@@ -280,12 +266,9 @@ static void test_example_files_clean(void)
 /* The SDK sample: no errors, and exactly these warnings (see docs/codes.md). */
 static void test_env_animal(void)
 {
-    uint8_t *data = NULL;
     size_t size = 0;
-    if (!read_whole(NIFF_SHARED_DIR "/real/env_animal.niff", &data, &size)) {
-        free(data);
-        SKIP("../shared/real/env_animal.niff is absent");
-    }
+    uint8_t *data = read_file(NIFF_SHARED_DIR "/real/env_animal.niff", &size);
+    if (!data) SKIP("../shared/real/env_animal.niff is absent");
     static const want w[] = {
         {NIFF_E_OBJ_PARENT_NONE, 0x000318, "ObjList.obj[1].obj_parent_link"},
         {NIFF_E_OBJ_PARENT_NONE, 0x000560, "ObjList.obj[6].obj_parent_link"},
@@ -1214,20 +1197,11 @@ static void test_sorted_and_formatted(void)
 /* docs/codes.md has a row for every code of the table. */
 static void test_codes_documented(void)
 {
-    uint8_t *doc = NULL;
-    size_t size = 0;
-    if (!read_whole(NIFF_SOURCE_DIR "/docs/codes.md", &doc, &size)) {
-        free(doc);
+    char *text = read_file(NIFF_SOURCE_DIR "/docs/codes.md", NULL);
+    if (!text) {
         TEST_FAIL_("docs/codes.md is missing");
         return;
     }
-    char *text = malloc(size + 1);
-    if (!text) {
-        free(doc);
-        return;
-    }
-    memcpy(text, doc, size);
-    text[size] = 0;
     static const niff_code all[] = {
 #define CODE_(name, num, sev, summary) NIFF_E_##name,
         NIFF_CODES(CODE_)
@@ -1239,7 +1213,6 @@ static void test_codes_documented(void)
         if (!strstr(text, row)) TEST_FAIL_("docs/codes.md has no row %s", row);
     }
     free(text);
-    free(doc);
 }
 
 int main(void)

@@ -5,50 +5,15 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
 #include <stdlib.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <niff/niff.h>
 
 #include "test.h"
+#include "test_util.h"
 
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
-
-static char tmpdir[256];
-
-typedef struct buf {
-    char *data;
-    size_t size;
-} buf;
-
-typedef struct run_result {
-    int status; /* exit code, or -1 if the program did not exit normally */
-    buf out, err;
-} run_result;
-
-static buf slurp(const char *path)
-{
-    buf b = {NULL, 0};
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return b;
-    size_t cap = 4096;
-    b.data = malloc(cap + 1);
-    while (b.data) {
-        size_t n = fread(b.data + b.size, 1, cap - b.size, fp);
-        b.size += n;
-        if (n == 0) break;
-        if (b.size == cap) {
-            char *p = realloc(b.data, 2 * cap + 1);
-            if (!p) break;
-            b.data = p;
-            cap *= 2;
-        }
-    }
-    if (b.data) b.data[b.size] = '\0';
-    fclose(fp);
-    return b;
-}
 
 static int spit(const char *path, const void *data, size_t size)
 {
@@ -58,75 +23,12 @@ static int spit(const char *path, const void *data, size_t size)
     return fclose(fp) == 0 && n == size ? 0 : -1;
 }
 
-static void tmp_path(char *out, size_t size, const char *name)
-{
-    snprintf(out, size, "%s/%s", tmpdir, name);
-}
-
-/* Appends arg to cmd in single quotes (a ' becomes '\''). */
-static void append_quoted(char *cmd, size_t cap, const char *arg)
-{
-    size_t n = strlen(cmd);
-    if (n + 4 < cap) cmd[n++] = ' ', cmd[n++] = '\'';
-    for (; *arg && n + 6 < cap; arg++) {
-        if (*arg == '\'') {
-            memcpy(cmd + n, "'\\''", 4);
-            n += 4;
-        } else {
-            cmd[n++] = *arg;
-        }
-    }
-    if (n + 2 < cap) cmd[n++] = '\'';
-    cmd[n] = '\0';
-}
-
-static void free_result(run_result *r)
-{
-    free(r->out.data);
-    free(r->err.data);
-    memset(r, 0, sizeof *r);
-}
-
-/* Runs the CLI with the NULL-terminated arguments. */
-static run_result run_cli(const char *const *args)
-{
-    char cmd[8192], out[512], err[512];
-    run_result r;
-    memset(&r, 0, sizeof r);
-    tmp_path(out, sizeof out, "stdout.txt");
-    tmp_path(err, sizeof err, "stderr.txt");
-    snprintf(cmd, sizeof cmd, "%s", NIFF_EMULATOR);
-    append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
-    for (; *args; args++) append_quoted(cmd, sizeof cmd, *args);
-    strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
-    append_quoted(cmd, sizeof cmd, out);
-    strncat(cmd, " 2>", sizeof cmd - strlen(cmd) - 1);
-    append_quoted(cmd, sizeof cmd, err);
-    int rc = system(cmd);
-    r.status = rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
-#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
-
-static int have_cli(void)
-{
-    return NIFF_CLI_PATH[0] != '\0';
-}
-
-#define NEED_CLI()                                     \
-    do {                                               \
-        if (!have_cli()) SKIP("the CLI is not built"); \
-    } while (0)
-
-static int contains(const buf *b, const char *s)
+static int contains(const test_buf *b, const char *s)
 {
     return b->data && strstr(b->data, s) != NULL;
 }
 
-static int starts_with(const buf *b, const char *s)
+static int starts_with(const test_buf *b, const char *s)
 {
     return b->data && strncmp(b->data, s, strlen(s)) == 0;
 }
@@ -268,7 +170,7 @@ static void append(char *out, size_t cap, const char *fmt, ...)
  * only for list names and envelope counts. */
 static char *expected_info_json(const char *path)
 {
-    buf b = slurp(path);
+    test_buf b = slurp(path);
     niff_error err;
     niff_file *f = niff_read_file(path, NULL, &err);
     size_t cap = 16384;
@@ -325,7 +227,7 @@ static void check_info_json(const char *path)
     CHECK_EQ_U64(r.err.size, 0);
     CHECK(json_valid(r.out.data));
     free(want);
-    free_result(&r);
+    run_free(&r);
 }
 
 static void test_info_json(void)
@@ -344,7 +246,7 @@ static void test_info_json(void)
     CHECK(r.out.data && strstr(r.out.data, "\"envelopes\":[{\"index\":0,\"name\":\"arm_envelope\","
                                            "\"full_weighted_part_num\":2,\"weighted_part_num\":1,"
                                            "\"morph_part_num\":1,\"envelope_tri_num\":48}]"));
-    free_result(&r);
+    run_free(&r);
 }
 
 static void test_info_real_file(void)
@@ -373,7 +275,7 @@ static void test_info_text(void)
     CHECK(r.out.data && strstr(r.out.data, "  envelope[0] arm_envelope: full_weighted_part_num 2, "
                                            "weighted_part_num 1, morph_part_num 1, "
                                            "envelope_tri_num 48\n"));
-    free_result(&r);
+    run_free(&r);
 }
 
 /* ---- dump ------------------------------------------------------------------------ */
@@ -410,7 +312,7 @@ static void test_dump_json(void)
     CHECK(contains(&r.out, "\"envelope_tri_num\":48,"));
     CHECK(contains(&r.out, "\"table_num\":9,"));
     CHECK(contains(&r.out, "\"nintendo_extension_block\":\"\""));
-    free_result(&r);
+    run_free(&r);
     niff_free(f);
 }
 
@@ -435,7 +337,7 @@ static void test_dump_text(void)
     CHECK(contains(&r.out, "    name = \"elbow\"\n    name_pad = 3\n"));
     CHECK(contains(&r.out, "  scene_obj_link_index[1] = 2\n  scene_env_link_index = []\n"));
     CHECK(contains(&r.out, "    obj_parent_link = 4294967295 (0xffffffff)\n"));
-    free_result(&r);
+    run_free(&r);
     niff_free(f);
 }
 
@@ -462,11 +364,11 @@ static void test_dump_nonfinite(void)
     CHECK(contains(&r.out, "\"rotate_axis_y\":null,"));
     CHECK(contains(&r.out, "\"scale_z\":1,\"_nonfinite\":{\"translate_x\":2143289345,"
                            "\"rotate_axis_y\":4286578688}}"));
-    free_result(&r);
+    run_free(&r);
     r = run_cli(ARGS("dump", path));
     CHECK(contains(&r.out, "      translate_x = nan (0x7fc00001)\n"));
     CHECK(contains(&r.out, "      rotate_axis_y = -inf (0xff800000)\n"));
-    free_result(&r);
+    run_free(&r);
 }
 
 /* ---- errors and usage ------------------------------------------------------------ */
@@ -476,7 +378,7 @@ static void test_truncated(void)
     char arm[512], cut[512], out[512], want[2048], code[8];
     NEED_CLI();
     if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
-    buf b = slurp(arm);
+    test_buf b = slurp(arm);
     tmp_path(cut, sizeof cut, "truncated.niff");
     tmp_path(out, sizeof out, "truncated_out.niff");
     CHECK_EQ_INT(spit(cut, b.data, 9000), 0);
@@ -494,7 +396,7 @@ static void test_truncated(void)
         CHECK_EQ_INT(r.status, 1);
         CHECK_STR(r.err.data, want);
         CHECK_EQ_U64(r.out.size, 0);
-        free_result(&r);
+        run_free(&r);
     }
     CHECK(access(out, F_OK) != 0); /* nothing written */
     free(b.data);
@@ -509,7 +411,7 @@ static void test_missing_file(void)
     CHECK_EQ_INT(r.status, 1);
     CHECK(starts_with(&r.err, path));
     CHECK(contains(&r.err, ": error E0205"));
-    free_result(&r);
+    run_free(&r);
 }
 
 static void check_usage(const char *const *args)
@@ -518,7 +420,7 @@ static void check_usage(const char *const *args)
     if (r.status != 2) TEST_FAIL_("niff %s ...: exit %d, want 2", args[0] ? args[0] : "", r.status);
     CHECK(r.err.size > 0);
     CHECK_EQ_U64(r.out.size, 0);
-    free_result(&r);
+    run_free(&r);
 }
 
 static void test_usage_errors(void)
@@ -538,7 +440,7 @@ static void test_usage_errors(void)
     run_result r = run_cli(ARGS("info", "--bogus", arm));
     CHECK(
         contains(&r.err, "niff info: unknown option '--bogus'\nusage: niff info FILE [--json]\n"));
-    free_result(&r);
+    run_free(&r);
 }
 
 static void test_help_and_version(void)
@@ -549,7 +451,7 @@ static void test_help_and_version(void)
     CHECK(contains(&r.out, "\n  info "));
     CHECK(contains(&r.out, "\n  dump "));
     CHECK(contains(&r.out, "\n  rewrite "));
-    free_result(&r);
+    run_free(&r);
     static const char *const commands[3] = {"info", "dump", "rewrite"};
     for (int i = 0; i < 3; i++) {
         char want[64];
@@ -557,7 +459,7 @@ static void test_help_and_version(void)
         snprintf(want, sizeof want, "usage: niff %s ", commands[i]);
         CHECK_EQ_INT(r.status, 0);
         CHECK(starts_with(&r.out, want));
-        free_result(&r);
+        run_free(&r);
     }
     r = run_cli(ARGS("--version"));
     char want[128];
@@ -565,7 +467,7 @@ static void test_help_and_version(void)
     CHECK_EQ_INT(r.status, 0);
     CHECK(starts_with(&r.out, "niff "));
     CHECK(contains(&r.out, want));
-    free_result(&r);
+    run_free(&r);
 }
 
 /* ---- rewrite ------------------------------------------------------------------ */
@@ -576,7 +478,7 @@ static void check_rewrite(const char *in)
     tmp_path(out, sizeof out, "rewritten.niff");
     remove(out);
     run_result r = run_cli(ARGS("rewrite", in, out));
-    buf a = slurp(in), b = slurp(out);
+    test_buf a = slurp(in), b = slurp(out);
     CHECK_EQ_INT(r.status, 0);
     CHECK_EQ_U64(r.out.size + r.err.size, 0);
     CHECK(a.size > 0);
@@ -584,7 +486,7 @@ static void check_rewrite(const char *in)
     if (a.size == b.size && a.size) CHECK_MEM(a.data, b.data, a.size);
     free(a.data);
     free(b.data);
-    free_result(&r);
+    run_free(&r);
     remove(out);
 }
 
@@ -600,39 +502,21 @@ static void test_rewrite(void)
     snprintf(real, sizeof real, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
     if (access(real, R_OK) == 0) check_rewrite(real);
     /* in place */
-    buf before = slurp(cube);
+    test_buf before = slurp(cube);
     run_result r = run_cli(ARGS("rewrite", cube, cube));
-    buf after = slurp(cube);
+    test_buf after = slurp(cube);
     CHECK_EQ_INT(r.status, 0);
     CHECK(before.size == after.size && memcmp(before.data, after.data, after.size) == 0);
     free(before.data);
     free(after.data);
-    free_result(&r);
+    run_free(&r);
 }
 
 /* ---- main ------------------------------------------------------------------------- */
 
-static void remove_tmpdir(void)
-{
-    static const char *const files[] = {"arm.niff",       "cube_niff1.niff",    "nonfinite.niff",
-                                        "truncated.niff", "truncated_out.niff", "rewritten.niff",
-                                        "stdout.txt",     "stderr.txt"};
-    char path[512];
-    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-        tmp_path(path, sizeof path, files[i]);
-        remove(path);
-    }
-    rmdir(tmpdir);
-}
-
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    snprintf(tmpdir, sizeof tmpdir, "%s/niff_test_cli_XXXXXX", base && *base ? base : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    if (make_tmpdir("niff_test_cli") != 0) return 1;
     RUN(test_json_checker);
     RUN(test_info_json);
     RUN(test_info_real_file);

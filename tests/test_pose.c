@@ -9,13 +9,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "niff/build.h"
 #include "niff/eval.h"
 #include "niff/niff.h"
 #include "test.h"
+#include "test_util.h"
 
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
@@ -593,39 +592,20 @@ static void test_ik_unsupported_chain(void)
 
 /* --------------------------------------------------------------------- CLI */
 
-static char tmpdir[256];
-
-static char *slurp(const char *path)
+/* The exit status of `niff ARGS...`; the output is not looked at. */
+static int cli_status(const char *const *args)
 {
-    FILE *fp = fopen(path, "rb");
-    char *data;
-    long n;
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    data = malloc((size_t)n + 1);
-    if (data && fread(data, 1, (size_t)n, fp) != (size_t)n) n = 0;
-    if (data) data[n] = '\0';
-    fclose(fp);
-    return data;
-}
-
-/* Runs `niff pose ARGS` (a shell-ready string); stdout to tmpdir/out.txt. */
-static int run_pose(const char *args)
-{
-    char cmd[4096];
-    snprintf(cmd, sizeof cmd, "%s '%s' pose %s >'%s/out.txt' 2>'%s/err.txt'", NIFF_EMULATOR,
-             NIFF_CLI_PATH, args, tmpdir, tmpdir);
-    int rc = system(cmd);
-    return rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    run_result r = run_cli(args);
+    int status = r.status;
+    run_free(&r);
+    return status;
 }
 
 static int write_arm(char *path, size_t size)
 {
     niff_error err;
     niff_file *f = make_arm(&err);
-    snprintf(path, size, "%s/arm.niff", tmpdir);
+    tmp_path(path, size, "arm.niff");
     int rc = f ? niff_write_file(f, path, NULL, &err) : -1;
     niff_free(f);
     return rc;
@@ -701,14 +681,14 @@ static void test_cli_arm_obj(void)
         int deg;
         const char *const *want;
     } cases[] = {{0, &arm_v0}, {90, &arm_v90}, {180, &arm_v180}};
-    char arm[512], args[2048], obj[512];
-    if (NIFF_CLI_PATH[0] == '\0') SKIP("the CLI is not built");
+    char arm[512], rotate[64], obj[512];
+    NEED_CLI();
     CHECK_EQ_INT(write_arm(arm, sizeof arm), 0);
-    snprintf(obj, sizeof obj, "%s/arm.obj", tmpdir);
+    tmp_path(obj, sizeof obj, "arm.obj");
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        snprintf(args, sizeof args, "'%s' --rotate elbow=0,0,%d -o '%s'", arm, cases[i].deg, obj);
-        CHECK_EQ_INT(run_pose(args), 0);
-        char *text = slurp(obj), *v = text ? vertex_lines(text) : NULL;
+        snprintf(rotate, sizeof rotate, "elbow=0,0,%d", cases[i].deg);
+        CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--rotate", rotate, "-o", obj)), 0);
+        char *text = read_file(obj, NULL), *v = text ? vertex_lines(text) : NULL;
         CHECK(v != NULL);
         if (v && strcmp(v, *cases[i].want) != 0)
             TEST_FAIL_("elbow %d°: vertex lines\n%s\nwant\n%s", cases[i].deg, v, *cases[i].want);
@@ -728,17 +708,16 @@ static void test_cli_arm_obj(void)
         free(text);
     }
     /* the same by node id, and the morph angle convention changes the morph ring */
-    snprintf(args, sizeof args, "'%s' --rotate obj:1=0,0,90 --morph-angle=interior -o '%s'", arm,
-             obj);
-    CHECK_EQ_INT(run_pose(args), 0);
-    char *text = slurp(obj), *v = text ? vertex_lines(text) : NULL;
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--rotate", "obj:1=0,0,90", "--morph-angle=interior",
+                                 "-o", obj)),
+                 0);
+    char *text = read_file(obj, NULL), *v = text ? vertex_lines(text) : NULL;
     /* interior angle 90 as well: the same table entry */
     CHECK(v && strcmp(v, arm_v90) == 0);
     free(v);
     free(text);
-    snprintf(args, sizeof args, "'%s' --morph-angle interior -o '%s'", arm, obj);
-    CHECK_EQ_INT(run_pose(args), 0);
-    text = slurp(obj);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--morph-angle", "interior", "-o", obj)), 0);
+    text = read_file(obj, NULL);
     /* straight arm read as 180° (entry 8: the ring turned by 90°) */
     CHECK(text && strstr(text, "\nv 1.500000 0.000000 0.000000\n") != NULL);
     free(text);
@@ -746,15 +725,17 @@ static void test_cli_arm_obj(void)
 
 static void test_cli_arm_json(void)
 {
-    char arm[512], args[2048], path[512];
-    if (NIFF_CLI_PATH[0] == '\0') SKIP("the CLI is not built");
+    char arm[512];
+    NEED_CLI();
     CHECK_EQ_INT(write_arm(arm, sizeof arm), 0);
-    snprintf(args, sizeof args, "'%s' --rotate elbow=0,0,90 --json", arm);
-    CHECK_EQ_INT(run_pose(args), 0);
-    snprintf(path, sizeof path, "%s/out.txt", tmpdir);
-    char *j = slurp(path);
+    run_result r = run_cli(ARGS("pose", arm, "--rotate", "elbow=0,0,90", "--json"));
+    CHECK_EQ_INT(r.status, 0);
+    char *j = r.out.data;
     CHECK(j != NULL);
-    if (!j) return;
+    if (!j) {
+        run_free(&r);
+        return;
+    }
     CHECK(strstr(j, "\"nodes\":[{\"kind\":\"obj\",\"index\":0,\"name\":\"shoulder\"") != NULL);
     CHECK(strstr(j, "{\"kind\":\"obj\",\"index\":1,\"name\":\"elbow\",\"id\":1,\"parent\":0,"
                     "\"world\":[[") != NULL);
@@ -768,53 +749,35 @@ static void test_cli_arm_json(void)
     CHECK(strstr(j, "\"morph_parts\":[{\"index\":0,\"name\":\"elbow_morph\",\"nodes\":[0,1],"
                     "\"angle\":90,\"positions\":[[") != NULL);
     CHECK(j[strlen(j) - 1] == '\n');
-    free(j);
+    run_free(&r);
 }
 
 static void test_cli_exit_codes(void)
 {
-    char arm[512], args[2048];
-    if (NIFF_CLI_PATH[0] == '\0') SKIP("the CLI is not built");
+    char arm[512], missing[512], no_dir[512];
+    NEED_CLI();
     CHECK_EQ_INT(write_arm(arm, sizeof arm), 0);
-    snprintf(args, sizeof args, "'%s'", arm);
-    CHECK_EQ_INT(run_pose(args), 2); /* neither -o nor --json */
-    snprintf(args, sizeof args, "'%s' --json --bogus", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s' --json --rotate nobody=1,2,3", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s' --json --rotate elbow=1,2", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s' --json --time abc", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s' --json --envelope 1", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s' --json --morph-angle=sideways", arm);
-    CHECK_EQ_INT(run_pose(args), 2);
-    snprintf(args, sizeof args, "'%s/missing.niff' --json", tmpdir);
-    CHECK_EQ_INT(run_pose(args), 1);
-    snprintf(args, sizeof args, "'%s' --json --envelope=0 --time=2 --morph-interp nearest", arm);
-    CHECK_EQ_INT(run_pose(args), 0);
-    CHECK_EQ_INT(run_pose("--help"), 0);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm)), 2); /* neither -o nor --json */
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--bogus")), 2);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--rotate", "nobody=1,2,3")), 2);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--rotate", "elbow=1,2")), 2);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--time", "abc")), 2);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--envelope", "1")), 2);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--morph-angle=sideways")), 2);
+    tmp_path(missing, sizeof missing, "missing.niff");
+    CHECK_EQ_INT(cli_status(ARGS("pose", missing, "--json")), 1);
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "--json", "--envelope=0", "--time=2",
+                                 "--morph-interp", "nearest")),
+                 0);
+    CHECK_EQ_INT(cli_status(ARGS("pose", "--help")), 0);
     /* an output directory that does not exist: 1, and no file appears */
-    snprintf(args, sizeof args, "'%s' -o '%s/no/such/dir/x.obj'", arm, tmpdir);
-    CHECK_EQ_INT(run_pose(args), 1);
-}
-
-static void cleanup(void)
-{
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (tmpdir[0] && system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
+    tmp_path(no_dir, sizeof no_dir, "no/such/dir/x.obj");
+    CHECK_EQ_INT(cli_status(ARGS("pose", arm, "-o", no_dir)), 1);
 }
 
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    snprintf(tmpdir, sizeof tmpdir, "%s/niff_test_pose_XXXXXX", base && *base ? base : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 2;
-    }
+    if (make_tmpdir("niff_test_pose") != 0) return 2;
     RUN(test_node_ids_and_names);
     RUN(test_hierarchy);
     RUN(test_hierarchy_cycle);
@@ -832,6 +795,6 @@ int main(void)
     RUN(test_cli_arm_obj);
     RUN(test_cli_arm_json);
     RUN(test_cli_exit_codes);
-    cleanup();
+    remove_tmpdir();
     return test_summary();
 }

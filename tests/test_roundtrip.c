@@ -1,6 +1,7 @@
 /* Read -> write round trips: hand-written files with every structure, NIFF
  * 1.0 and 2.0, and the real SDK file; offsets reported by the visitor agree
  * with the bytes. */
+#define _POSIX_C_SOURCE 200809L /* for test_util.h */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,26 +12,10 @@
 #include "sample_bytes.h"
 #include "schema.h"
 #include "test.h"
+#include "test_util.h"
 #include "write.h"
 
 #define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
-
-static uint8_t *load(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    rewind(fp);
-    uint8_t *b = malloc((size_t)n);
-    if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(fp);
-    *size = (size_t)n;
-    return b;
-}
 
 /* write(read(bytes)) must give the same bytes, and reading those again the
  * same model. */
@@ -300,7 +285,7 @@ static void test_write_recomputes_sizes(void)
 static void test_real_file_roundtrip(void)
 {
     size_t size;
-    uint8_t *b = load(REAL_FILE, &size);
+    uint8_t *b = read_file(REAL_FILE, &size);
     if (!b) SKIP("../shared/real/env_animal.niff is absent");
     CHECK_EQ_U64(size, 68056);
     check_roundtrip(b, size);
