@@ -42,6 +42,7 @@
 #include "niff/niff.h"
 #include "schema.h"
 #include "test.h"
+#include "test_util.h"
 /* the fuzz seeds: tests/sample_bytes.h's two files and two minimal ones */
 #define MAKE_SEEDS_NO_MAIN
 #include "../fuzz/make_seeds.c"
@@ -54,23 +55,6 @@
 #define MEDIUM_FILE 32768
 #define LARGE_HEAD 512
 #define NEAR_BOUNDARY 8
-
-static uint8_t *load(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    uint8_t *b = NULL;
-    long n = -1;
-    if (fseek(fp, 0, SEEK_END) == 0) n = ftell(fp);
-    if (n >= 0 && fseek(fp, 0, SEEK_SET) == 0) b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(fp);
-    *size = b ? (size_t)n : 0;
-    return b;
-}
 
 static uint32_t be32(const uint8_t *p)
 {
@@ -323,7 +307,7 @@ static void test_examples(void)
         char path[1024];
         snprintf(path, sizeof path, "%s/%s", EXAMPLES_DIR, e->d_name);
         size_t n;
-        uint8_t *b = load(path, &n);
+        uint8_t *b = read_file(path, &n);
         CHECK(b != NULL);
         if (b) damage_file(e->d_name, b, n);
         free(b);
@@ -336,7 +320,7 @@ static void test_examples(void)
 static void test_real_file(void)
 {
     size_t n;
-    uint8_t *b = load(REAL_FILE, &n);
+    uint8_t *b = read_file(REAL_FILE, &n);
     if (!b) SKIP("../shared/real/env_animal.niff is absent");
     damage_file("env_animal.niff", b, n);
     free(b);
@@ -354,7 +338,7 @@ static void test_regress_inputs(void)
         char path[1024];
         snprintf(path, sizeof path, "%s/%s", REGRESS_DIR, e->d_name);
         size_t n;
-        uint8_t *b = load(path, &n);
+        uint8_t *b = read_file(path, &n);
         if (!b) continue; /* a directory */
         subject s;
         memset(&s, 0, sizeof s);

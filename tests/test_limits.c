@@ -12,26 +12,10 @@
 #include "niff/visit.h"
 #include "sample_bytes.h"
 #include "test.h"
+#include "test_util.h"
 
 #define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
 #define EXAMPLES_DIR NIFF_SOURCE_DIR "/examples"
-
-static uint8_t *load(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    uint8_t *b = NULL;
-    long n = -1;
-    if (fseek(fp, 0, SEEK_END) == 0) n = ftell(fp);
-    if (n >= 0 && fseek(fp, 0, SEEK_SET) == 0) b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(fp);
-    *size = b ? (size_t)n : 0;
-    return b;
-}
 
 /* The files every test runs on: the two hand-written samples with every
  * structure, the examples (examples/<name>.niff) and the real SDK file. */
@@ -57,10 +41,10 @@ static int load_samples(sample *s, int cap)
         if (len < 6 || strcmp(e->d_name + len - 5, ".niff") != 0) continue;
         snprintf(s[n].name, sizeof s[n].name, "examples/%.200s", e->d_name);
         snprintf(s[n].path, sizeof s[n].path, "%s/%s", EXAMPLES_DIR, e->d_name);
-        if ((s[n].b = load(s[n].path, &s[n].n)) != NULL) n++;
+        if ((s[n].b = read_file(s[n].path, &s[n].n)) != NULL) n++;
     }
     if (d) closedir(d);
-    if (n < cap && (s[n].b = load(REAL_FILE, &s[n].n)) != NULL) {
+    if (n < cap && (s[n].b = read_file(REAL_FILE, &s[n].n)) != NULL) {
         snprintf(s[n].name, sizeof s[n].name, "env_animal.niff");
         snprintf(s[n].path, sizeof s[n].path, "%s", REAL_FILE);
         n++;
