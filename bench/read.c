@@ -71,7 +71,7 @@ int main(void)
     uint8_t *file = make_file(2000000, 200000, &size);
     if (!file) return 1;
     uint8_t *copy = malloc(size);
-    double t_read[RUNS], t_write[RUNS], t_copy[RUNS];
+    double t_read[RUNS], t_write[RUNS], t_copy[RUNS], t_fresh[RUNS];
     niff_error err;
     niff_write_opts wo = {NIFF_WRITE_NO_CHECK};
     uint8_t *out = malloc(size);
@@ -87,18 +87,26 @@ int main(void)
         double t3 = now();
         memcpy(copy, file, size);
         double t4 = now();
-        t_read[r] = t1 - t0, t_write[r] = t2 - t1, t_copy[r] = t4 - t3;
+        /* the reader fills memory it has just allocated: the same for memcpy */
+        uint8_t *fresh = malloc(size);
+        memcpy(fresh, file, size);
+        double t5 = now();
+        if (fresh[size - 1] != file[size - 1]) return 1;
+        free(fresh);
+        t_read[r] = t1 - t0, t_write[r] = t2 - t1, t_copy[r] = t4 - t3, t_fresh[r] = t5 - t4;
     }
     qsort(t_read, RUNS, sizeof(double), cmp_double);
     qsort(t_write, RUNS, sizeof(double), cmp_double);
     qsort(t_copy, RUNS, sizeof(double), cmp_double);
+    qsort(t_fresh, RUNS, sizeof(double), cmp_double);
     double mb = (double)size / 1e6;
     double rd = mb / t_read[RUNS / 2], wrt = mb / t_write[RUNS / 2], cp = mb / t_copy[RUNS / 2];
+    double fr = mb / t_fresh[RUNS / 2];
     printf("file: %.1f MB (2,000,000 vertices + normals, 200,000 Tri elements), median of %d runs\n",
            mb, RUNS);
-    printf("read   %8.0f MB/s   %.3f x memcpy\n", rd, rd / cp);
-    printf("write  %8.0f MB/s   %.3f x memcpy\n", wrt, wrt / cp);
-    printf("memcpy %8.0f MB/s\n", cp);
+    printf("read   %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", rd, rd / cp, rd / fr);
+    printf("write  %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", wrt, wrt / cp, wrt / fr);
+    printf("memcpy %8.0f MB/s (warm destination), %.0f MB/s (freshly allocated destination)\n", cp, fr);
     free(file), free(copy), free(out);
     return 0;
 }
