@@ -8,27 +8,11 @@
 
 static const void *member(const void *elem, uint16_t off) { return (const uint8_t *)elem + off; }
 
-size_t niffi_item_size(const niffi_field *f)
-{
-    if (f->kind == NIFFI_RAW_ELEMS) return sizeof(niff_blob);
-    if (f->kind == NIFFI_VARIANT) return f->variants[0].type->struct_size;
-    return f->type->struct_size;
-}
-
 const niffi_type *niffi_elem_type(const niffi_field *f, const void *item)
 {
     if (f->kind != NIFFI_VARIANT) return f->type;
-    uint32_t tag = niffi_get_u32(item, f->variants[0].type->fields[0].member);
-    for (const niffi_variant *v = f->variants; v->type; v++)
-        if (v->tag == tag) return v->type;
-    return NULL;
-}
-
-static uint32_t record_bytes(const niffi_type *t)
-{
-    uint32_t n = 0;
-    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) n += 4;
-    return n;
+    /* a variant's first field is its stored tag */
+    return niffi_variant_type(f->variants, niffi_get_u32(item, f->variants[0].type->fields[0].member));
 }
 
 /* Size of a tagged element as the file gives it (its SIZE field). */
@@ -39,14 +23,8 @@ static uint32_t elem_bytes(const niffi_type *t, const void *e)
     return 0;
 }
 
-static uint32_t tex_area_bytes(const niff_tex *t)
+uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
 {
-    return t->tex_data_area_size;
-}
-
-uint32_t niffi_field_bytes(const niffi_field *f, const void *elem, int niff2)
-{
-    (void)niff2;
     switch (f->kind) {
     case NIFFI_TAG:
     case NIFFI_VTAG:
@@ -63,12 +41,11 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem, int niff2)
     case NIFFI_INLINE_U32:
         return 4 * f->arg;
     case NIFFI_RECS:
-        return record_bytes(f->type) * niffi_field_count(f, elem);
+        return niffi_record_bytes(f->type) * niffi_field_count(f, elem);
     case NIFFI_INLINE_RECS:
-        return record_bytes(f->type) * f->arg;
-    case NIFFI_SIZEARR: {
-        return 0; /* callers needing it use niffi_sizearr_count */
-    }
+        return niffi_record_bytes(f->type) * f->arg;
+    case NIFFI_SIZEARR:
+        return 0; /* its count is the element array's: niffi_sizearr_count */
     case NIFFI_ELEMS:
     case NIFFI_VARIANT:
     case NIFFI_RAW_ELEMS: {
@@ -103,7 +80,7 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem, int niff2)
         return 4 * niffi_ref_area_count(g, f->arg);
     }
     case NIFFI_TEXAREA:
-        return tex_area_bytes(elem);
+        return ((const niff_tex *)elem)->tex_data_area_size;
     case NIFFI_NEB:
     case NIFFI_END:
         return 0;
@@ -114,8 +91,7 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem, int niff2)
 /* Entries in a list-header size array: the count of the elements it sizes. */
 uint32_t niffi_sizearr_count(const niffi_type *t, const niffi_field *f, const void *elem)
 {
-    const niffi_field *ef = t->fields;
-    while (ef->kind != NIFFI_END && !(ef->member == f->arg && ef->kind != NIFFI_SIZEARR)) ef++;
+    const niffi_field *ef = niffi_sizearr_target(t, f);
     return ef->kind == NIFFI_END ? 0 : niffi_field_count(ef, elem);
 }
 
@@ -134,12 +110,12 @@ int niffi_field_offset(const niff_file *file, const niffi_type *type, const void
         if (in_neb && !niff2) continue;
         if (f->member == member_off && f->kind != NIFFI_SIZEARR && f->kind != NIFFI_NEB) {
             uint32_t step = 4;
-            if (f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS) step = record_bytes(f->type);
+            if (f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS) step = niffi_record_bytes(f->type);
             *out_offset = pos + step * index;
             return 1;
         }
         pos += f->kind == NIFFI_SIZEARR ? 4 * niffi_sizearr_count(type, f, elem)
-                                        : niffi_field_bytes(f, elem, niff2);
+                                        : niffi_field_bytes(f, elem);
     }
     return 0;
 }

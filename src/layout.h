@@ -5,10 +5,8 @@
 
 /* Bytes a field takes in the file (ELEMS: the sum of the elements' size
  * fields, so this is for models read from a file). */
-uint32_t niffi_field_bytes(const niffi_field *f, const void *elem, int niff2);
+uint32_t niffi_field_bytes(const niffi_field *f, const void *elem);
 uint32_t niffi_sizearr_count(const niffi_type *t, const niffi_field *f, const void *elem);
-/* Bytes of one item of an ELEMS/VARIANT/RAW_ELEMS array in memory. */
-size_t niffi_item_size(const niffi_field *f);
 /* The type of one element (VARIANT: by its stored tag; NULL if unknown). */
 const niffi_type *niffi_elem_type(const niffi_field *f, const void *item);
 

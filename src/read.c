@@ -175,13 +175,6 @@ static int read_named_words(rd *r, const char *name, uint32_t **out, uint32_t n)
     return 1;
 }
 
-static size_t record_bytes(const niffi_type *t)
-{
-    size_t n = 0;
-    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) n += 4;
-    return n;
-}
-
 /* What one structure's fields leave for the ones after them. */
 typedef struct sctx {
     size_t start;
@@ -202,13 +195,6 @@ typedef struct sctx {
 static int read_struct(rd *r, const niffi_type *t, void *elem);
 static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *elem, sctx *c);
 
-static const niffi_type *variant_type(const niffi_variant *v, uint32_t tag)
-{
-    for (; v->type; v++)
-        if (v->tag == tag) return v->type;
-    return NULL;
-}
-
 static int read_one_elem(rd *r, const niffi_field *f, uint8_t *item, const uint32_t *sizes,
                          uint32_t i)
 {
@@ -217,7 +203,7 @@ static int read_one_elem(rd *r, const niffi_field *f, uint8_t *item, const uint3
     if (f->kind == NIFFI_VARIANT) {
         if (!need(r, 4)) return 0;
         uint32_t tag = niffi_be32(r->data + r->pos);
-        t = variant_type(f->variants, tag);
+        t = niffi_variant_type(f->variants, tag);
         if (!t)
             return fail_at(r, NIFF_E_BAD_TAG, r->pos, "tag 0x%08x is not a known %s tag", tag,
                            f->variants[0].type->name);
@@ -240,9 +226,7 @@ static int read_elems(rd *r, const niffi_field *f, void *elem, sctx *c)
     for (int k = 0; k < c->sa_n; k++)
         if (c->sa_member[k] == f->member)
             sizes = c->sa_values[k], sa_name = c->sa_name[k], sa_offset = c->sa_offset[k];
-    size_t item = f->kind == NIFFI_RAW_ELEMS ? sizeof(niff_blob)
-                  : f->kind == NIFFI_VARIANT ? f->variants[0].type->struct_size
-                                             : f->type->struct_size;
+    size_t item = niffi_item_size(f);
     if (!n) return 1;
     uint8_t *arr = alloc(r, n, item);
     if (!arr) return 0;
@@ -272,9 +256,7 @@ static int read_elems(rd *r, const niffi_field *f, void *elem, sctx *c)
 static int read_size_array(rd *r, const niffi_type *t, const niffi_field *f, void *elem, sctx *c)
 {
     /* the count is that of the element array the size array describes */
-    const niffi_field *ef = t->fields;
-    while (ef->kind != NIFFI_END && !(ef->member == f->arg && ef->kind != NIFFI_SIZEARR)) ef++;
-    uint32_t n = niffi_field_count(ef, elem);
+    uint32_t n = niffi_field_count(niffi_sizearr_target(t, f), elem);
     if (c->sa_n >= 2) return fail_at(r, NIFF_E_MODEL, r->pos, "internal: too many size arrays");
     int k = c->sa_n++;
     c->sa_member[k] = (uint16_t)f->arg;
@@ -524,7 +506,7 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     case NIFFI_RECS:
     case NIFFI_INLINE_RECS: {
         uint32_t n = f->kind == NIFFI_RECS ? niffi_field_count(f, elem) : f->arg;
-        size_t rb = record_bytes(f->type);
+        size_t rb = niffi_record_bytes(f->type);
         if (!check_count(r, n, rb)) return 0;
         uint8_t *arr = member(elem, f->member);
         if (f->kind == NIFFI_RECS) {

@@ -885,6 +885,34 @@ uint32_t niffi_field_count(const niffi_field *f, const void *elem)
     return n;
 }
 
+uint32_t niffi_record_bytes(const niffi_type *t)
+{
+    uint32_t n = 0;
+    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) n += 4;
+    return n;
+}
+
+const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag)
+{
+    for (; v->type; v++)
+        if (v->tag == tag) return v->type;
+    return NULL;
+}
+
+const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr)
+{
+    const niffi_field *f = t->fields;
+    while (f->kind != NIFFI_END && !(f->member == sizearr->arg && f->kind != NIFFI_SIZEARR)) f++;
+    return f;
+}
+
+size_t niffi_item_size(const niffi_field *f)
+{
+    if (f->kind == NIFFI_RAW_ELEMS) return sizeof(niff_blob);
+    if (f->kind == NIFFI_VARIANT) return f->variants[0].type->struct_size;
+    return f->type->struct_size;
+}
+
 int niffi_record_is_flat(const niffi_type *t)
 {
     size_t n = 0;

@@ -115,6 +115,15 @@ static inline uint32_t niffi_get_u32(const void *elem, uint16_t off)
     return *(const uint32_t *)niffi_member(elem, off);
 }
 
+/* Bytes of one untagged record on disk (every field is one word). */
+uint32_t niffi_record_bytes(const niffi_type *t);
+/* The type a variant element's tag selects, or NULL. */
+const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag);
+/* The element array a list-header size array describes. */
+const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr);
+/* Bytes of one item of an ELEMS / VARIANT / RAW_ELEMS array in memory. */
+size_t niffi_item_size(const niffi_field *f);
+
 /* A record whose struct is exactly its words in file order (every record
  * type is; the check guards the fast paths of reader and writer). */
 int niffi_record_is_flat(const niffi_type *t);

@@ -112,7 +112,7 @@ static int visit_elems(vis *s, const niffi_field *f, const void *elem, uint32_t 
             pos += b->size;
         } else if (f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS) {
             rc = visit_struct(s, f->type, e, f->name, i, pos);
-            for (const niffi_field *r = f->type->fields; r->kind != NIFFI_END; r++) pos += 4;
+            pos += niffi_record_bytes(f->type);
         } else {
             const niffi_type *t = niffi_elem_type(f, e);
             rc = t ? visit_struct(s, t, e, f->name, i, 0) : 0;
@@ -126,8 +126,7 @@ static int visit_size_array(vis *s, const niffi_type *t, const niffi_field *f, c
                             uint32_t pos)
 {
     /* not stored: the sizes of the elements it describes */
-    const niffi_field *ef = t->fields;
-    while (ef->kind != NIFFI_END && !(ef->member == f->arg && ef->kind != NIFFI_SIZEARR)) ef++;
+    const niffi_field *ef = niffi_sizearr_target(t, f);
     uint32_t n = niffi_field_count(ef, elem);
     const uint8_t *arr = *(const void *const *)member(elem, ef->member);
     size_t item = niffi_item_size(ef);
@@ -221,7 +220,7 @@ static int visit_struct(vis *s, const niffi_type *t, const void *elem, const cha
         if (in_neb && !s->niff2) continue;
         if ((rc = visit_field(s, t, f, elem, pos))) return rc;
         pos += f->kind == NIFFI_SIZEARR ? 4 * niffi_sizearr_count(t, f, elem)
-                                        : niffi_field_bytes(f, elem, s->niff2);
+                                        : niffi_field_bytes(f, elem);
     }
     return CALL(s->v->end_struct, s->v->user);
 }

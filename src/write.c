@@ -112,13 +112,6 @@ static int write_struct(wr *w, const niffi_type *t, const void *elem, wctx *out_
 static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const void *elem,
                        wctx *c);
 
-static const niffi_type *variant_type(const niffi_variant *v, uint32_t tag)
-{
-    for (; v->type; v++)
-        if (v->tag == tag) return v->type;
-    return NULL;
-}
-
 static int write_elems(wr *w, const niffi_field *f, const void *elem, wctx *c)
 {
     uint32_t n = niffi_field_count(f, elem);
@@ -132,9 +125,7 @@ static int write_elems(wr *w, const niffi_field *f, const void *elem, wctx *c)
         patch(w, c->hsize_at, (uint32_t)(w->size - c->start));
         c->hsize_pending = 0;
     }
-    size_t item = f->kind == NIFFI_RAW_ELEMS ? sizeof(niff_blob)
-                  : f->kind == NIFFI_VARIANT ? f->variants[0].type->struct_size
-                                             : f->type->struct_size;
+    size_t item = niffi_item_size(f);
     for (uint32_t i = 0; i < n; i++) {
         size_t start = w->size;
         const uint8_t *e = arr + i * item;
@@ -146,7 +137,7 @@ static int write_elems(wr *w, const niffi_field *f, const void *elem, wctx *c)
             if (f->kind == NIFFI_VARIANT) {
                 /* a variant's first field is its stored tag (VTAG) */
                 uint32_t tag = *(const uint32_t *)member(e, f->variants[0].type->fields[0].member);
-                t = variant_type(f->variants, tag);
+                t = niffi_variant_type(f->variants, tag);
                 if (!t) return fail(w, NIFF_E_MODEL, "tag 0x%08x is not a known %s tag", tag,
                                     f->variants[0].type->name);
             }
@@ -314,9 +305,7 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
         niffi_path_pop(&w->path);
         return write_elems(w, f, elem, c);
     case NIFFI_SIZEARR: {
-        const niffi_field *ef = t->fields;
-        while (ef->kind != NIFFI_END && !(ef->member == f->arg && ef->kind != NIFFI_SIZEARR)) ef++;
-        uint32_t n = niffi_field_count(ef, elem);
+        uint32_t n = niffi_field_count(niffi_sizearr_target(t, f), elem);
         if (c->sa_n < 2) {
             c->sa_member[c->sa_n] = (uint16_t)f->arg;
             c->sa_at[c->sa_n++] = w->size;
