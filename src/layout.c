@@ -8,13 +8,6 @@
 
 static const void *member(const void *elem, uint16_t off) { return (const uint8_t *)elem + off; }
 
-const niffi_type *niffi_elem_type(const niffi_field *f, const void *item)
-{
-    if (f->kind != NIFFI_VARIANT) return f->type;
-    /* a variant's first field is its stored tag */
-    return niffi_variant_type(f->variants, niffi_get_u32(item, f->variants[0].type->fields[0].member));
-}
-
 /* Size of a tagged element as the file gives it (its SIZE field). */
 static uint32_t elem_bytes(const niffi_type *t, const void *e)
 {

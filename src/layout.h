@@ -7,7 +7,5 @@
  * fields, so this is for models read from a file). */
 uint32_t niffi_field_bytes(const niffi_field *f, const void *elem);
 uint32_t niffi_sizearr_count(const niffi_type *t, const niffi_field *f, const void *elem);
-/* The type of one element (VARIANT: by its stored tag; NULL if unknown). */
-const niffi_type *niffi_elem_type(const niffi_field *f, const void *item);
 
 #endif

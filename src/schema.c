@@ -899,6 +899,13 @@ const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag)
     return NULL;
 }
 
+const niffi_type *niffi_elem_type(const niffi_field *f, const void *item)
+{
+    if (f->kind != NIFFI_VARIANT) return f->type;
+    /* a variant's first field is its stored tag */
+    return niffi_variant_type(f->variants, niffi_get_u32(item, f->variants[0].type->fields[0].member));
+}
+
 const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr)
 {
     const niffi_field *f = t->fields;

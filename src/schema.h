@@ -119,6 +119,9 @@ static inline uint32_t niffi_get_u32(const void *elem, uint16_t off)
 uint32_t niffi_record_bytes(const niffi_type *t);
 /* The type a variant element's tag selects, or NULL. */
 const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag);
+/* The type of one element of an ELEMS / VARIANT array (VARIANT: by its
+ * stored tag; NULL if unknown). */
+const niffi_type *niffi_elem_type(const niffi_field *f, const void *item);
 /* The element array a list-header size array describes. */
 const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr);
 /* Bytes of one item of an ELEMS / VARIANT / RAW_ELEMS array in memory. */

@@ -133,14 +133,11 @@ static int write_elems(wr *w, const niffi_field *f, const void *elem, wctx *c)
         if (f->kind == NIFFI_RAW_ELEMS) {
             if (!put_blob(w, f, (const niff_blob *)e)) return 0;
         } else {
-            const niffi_type *t = f->type;
-            if (f->kind == NIFFI_VARIANT) {
-                /* a variant's first field is its stored tag (VTAG) */
-                uint32_t tag = *(const uint32_t *)member(e, f->variants[0].type->fields[0].member);
-                t = niffi_variant_type(f->variants, tag);
-                if (!t) return fail(w, NIFF_E_MODEL, "tag 0x%08x is not a known %s tag", tag,
-                                    f->variants[0].type->name);
-            }
+            const niffi_type *t = niffi_elem_type(f, e);
+            if (!t)
+                return fail(w, NIFF_E_MODEL, "tag 0x%08x is not a known %s tag",
+                            niffi_get_u32(e, f->variants[0].type->fields[0].member),
+                            f->variants[0].type->name);
             wctx sub;
             if (!write_struct(w, t, e, &sub)) return 0;
         }
