@@ -1,6 +1,7 @@
 # niff: library, CLI, tests, benchmarks and fuzz programs.
-# Sources are globbed with CONFIGURE_DEPENDS, so adding a file to src/, cli/,
-# tests/, bench/ or fuzz/ needs no edit here; the next build re-globs.
+# Sources are globbed with CONFIGURE_DEPENDS, so adding a file to src/ (any of its rooms), cli/,
+# tests/, bench/ or fuzz/ needs no edit here; the next build re-globs. Inside src/, includes
+# name the room: #include "format/schema.h".
 
 # 3.15: CMAKE_CROSSCOMPILING_EMULATOR may be a list (command + arguments).
 cmake_minimum_required(VERSION 3.15)
@@ -41,8 +42,8 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
 
 # ---------------------------------------------------------------- library
-file(GLOB NIFF_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.c")
-file(GLOB NIFF_PRIVATE_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.h")
+file(GLOB_RECURSE NIFF_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.c")
+file(GLOB_RECURSE NIFF_PRIVATE_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.h")
 file(GLOB NIFF_PUBLIC_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/niff/*.h")
 if(NOT NIFF_SOURCES)
     message(FATAL_ERROR "src/ has no .c files: there is no library to build yet")

@@ -1,4 +1,4 @@
-/* bench_skin: vertices per second of the skinning kernels (src/skin.c).
+/* bench_skin: vertices per second of the skinning kernels (src/eval/skin.c).
  *
  * For each case (rigid, 2-node and 4-node weighted, morph; positions and
  * normals) and size (10k, 100k, 1M vertices) it prints, single-threaded:
@@ -27,8 +27,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "mat.h"
-#include "skin.h"
+#include "eval/mat.h"
+#include "eval/skin.h"
 
 #define MIN_RUNS 51
 #define MAX_RUNS 20001

@@ -21,9 +21,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "diff.h"
+#include "format/diff.h"
 #include "niff/niff.h"
-#include "write.h"
+#include "format/write.h"
 
 static const niff_read_opts fuzz_opts = {
     .max_file_size = (size_t)16 << 20,

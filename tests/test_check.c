@@ -13,12 +13,12 @@
 
 #include <stdlib.h>
 
-#include "arena.h"
+#include "util/arena.h"
 #include "niff/check.h"
-#include "schema.h"
+#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
-#include "write.h"
+#include "format/write.h"
 
 /* ---- fixtures ---------------------------------------------------------------- */
 

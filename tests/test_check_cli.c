@@ -8,10 +8,10 @@
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
 
-#include "schema.h"
+#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
-#include "write.h"
+#include "format/write.h"
 
 /* The arm's bytes, written to tmpdir/name; *g gets the model read back for
  * offsets. */

@@ -12,7 +12,7 @@
 
 #include "niff/check.h"
 #include "test.h"
-#include "write.h"
+#include "format/write.h"
 
 static void result_invariants(const niff_check_result *r, int rc)
 {

@@ -40,7 +40,7 @@
 
 #include "niff/check.h"
 #include "niff/niff.h"
-#include "schema.h"
+#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
 /* the fuzz seeds: tests/sample_bytes.h's two files and two minimal ones */

@@ -1,5 +1,5 @@
-/* Tests for src/mat.c: exact expectations for the 3x4 affine helpers. */
-#include "../src/mat.h"
+/* Tests for src/eval/mat.c: exact expectations for the 3x4 affine helpers. */
+#include "eval/mat.h"
 #include "test.h"
 
 #define PI_F 3.14159265358979f

@@ -1,4 +1,4 @@
-/* Tests for src/pose.c and src/ik.c (include/niff/eval.h): node numbering,
+/* Tests for src/eval/pose.c and src/eval/ik.c (include/niff/eval.h): node numbering,
  * the hierarchy (child, LOD and IK links, obj_parent_link fallback, cycles),
  * the local transform M = T·R·S with every rotation order, every key
  * interpolation (NIFF 1.0 KEY and FULL Anims, NIFF 2.0 channels), unique

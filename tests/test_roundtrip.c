@@ -6,14 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "diff.h"
+#include "format/diff.h"
 #include "niff/niff.h"
 #include "niff/visit.h"
 #include "sample_bytes.h"
-#include "schema.h"
+#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
-#include "write.h"
+#include "format/write.h"
 
 #define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
 

@@ -1,9 +1,9 @@
-/* Tests for src/skin.c: analytic cases with exact expected coordinates, and
+/* Tests for src/eval/skin.c: analytic cases with exact expected coordinates, and
  * the optimised kernels against the plain reference kernels on random data. */
 #include <stdlib.h>
 
-#include "../src/mat.h"
-#include "../src/skin.h"
+#include "eval/mat.h"
+#include "eval/skin.h"
 #include "test.h"
 
 #define PI_F 3.14159265358979f

@@ -1,0 +1,310 @@
+/* niff_check: entry points, options, result and diagnostics plumbing.
+ *
+ * The rules never look at a model as built: niff_check serialises it and
+ * reads the bytes back first (niff_check_memory reads the given bytes), so a
+ * rule sees exactly what a reader of the file would see, with real offsets
+ * and real size fields, and a model the reader cannot even parse is reported
+ * with the reader's own code. The rules live in check_*.c, one job per file. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check/check_internal.h"
+#include "format/write.h"
+
+/* ---- diagnostics ---------------------------------------------------------- */
+
+int niffi_check_wants(const niffi_check *c, niff_code code)
+{
+    return !(c->flags & NIFF_CHECK_NO_WARNINGS) ||
+           niff_code_severity(code) != NIFF_SEVERITY_WARNING;
+}
+
+static niff_error *new_diag(niffi_check *c, niff_code code)
+{
+    niff_check_result *r = c->out;
+    if (niff_code_severity(code) == NIFF_SEVERITY_WARNING)
+        r->warning_num++;
+    else
+        r->error_num++;
+    if (r->diag_num >= NIFF_CHECK_MAX_DIAG) return NULL;
+    if (r->diag_num == c->diag_cap) {
+        uint32_t cap = c->diag_cap ? c->diag_cap * 2 : 32;
+        if (cap > NIFF_CHECK_MAX_DIAG) cap = NIFF_CHECK_MAX_DIAG;
+        niff_error *d = realloc(r->diag, (size_t)cap * sizeof *d);
+        if (!d) {
+            c->oom = 1;
+            return NULL;
+        }
+        r->diag = d;
+        c->diag_cap = cap;
+    }
+    niff_error *e = &r->diag[r->diag_num++];
+    memset(e, 0, sizeof *e);
+    e->code = code;
+    e->severity = niff_code_severity(code);
+    return e;
+}
+
+static void vadd(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
+                 const char *path, const char *fmt, va_list ap)
+{
+    if (!niffi_check_wants(c, code)) return;
+    niff_error *e = new_diag(c, code);
+    if (!e) return;
+    e->has_offset = has_offset;
+    e->offset = offset;
+    snprintf(e->path, sizeof e->path, "%s", path ? path : "");
+    vsnprintf(e->message, sizeof e->message, fmt, ap);
+}
+
+void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
+                     const char *path, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vadd(c, code, has_offset, offset, path, fmt, ap);
+    va_end(ap);
+}
+
+void niffi_check_add_error(niffi_check *c, const niff_error *err)
+{
+    niff_code code = err->code == NIFF_E_OK ? NIFF_E_MODEL : err->code;
+    if (!niffi_check_wants(c, code)) return;
+    niff_error *e = new_diag(c, code);
+    if (!e) return;
+    *e = *err;
+    e->code = code;
+    e->severity = niff_code_severity(code);
+}
+
+void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const char *fmt, ...)
+{
+    at->type = type;
+    at->elem = elem;
+    at->base = 0;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(at->path, sizeof at->path, fmt, ap);
+    va_end(ap);
+}
+
+void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...)
+{
+    at->type = NULL;
+    at->elem = NULL;
+    at->base = base;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(at->path, sizeof at->path, fmt, ap);
+    va_end(ap);
+}
+
+uint32_t niffi_check_offset(const niffi_check *c, const niffi_at *at, size_t member,
+                            uint32_t index)
+{
+    uint32_t off = 0;
+    if (!at->type) return at->base + (uint32_t)member + 4u * (index == NIFF_NONE ? 0 : index);
+    if (at->type && at->elem &&
+        niffi_field_offset(c->f, at->type, at->elem, member, index == NIFF_NONE ? 0 : index, &off))
+        return off;
+    /* not a field of the table (e.g. inside a record): the element itself */
+    if (at->type && at->elem && at->type->offset_member != NIFFI_NO_MEMBER)
+        return niffi_get_u32(at->elem, at->type->offset_member);
+    return 0;
+}
+
+void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_t member,
+                       const char *name, uint32_t index, const char *fmt, ...)
+{
+    if (!niffi_check_wants(c, code)) return;
+    if (c->out->diag_num >= NIFF_CHECK_MAX_DIAG) {
+        new_diag(c, code); /* counted, not stored: skip the offset walk */
+        return;
+    }
+    char path[NIFF_PATH_MAX];
+    if (index == NIFF_NONE)
+        snprintf(path, sizeof path, "%s%s%s", at->path, at->path[0] ? "." : "", name);
+    else
+        snprintf(path, sizeof path, "%s%s%s[%u]", at->path, at->path[0] ? "." : "", name, index);
+    va_list ap;
+    va_start(ap, fmt);
+    vadd(c, code, 1, niffi_check_offset(c, at, member, index), path, fmt, ap);
+    va_end(ap);
+}
+
+const char *niffi_check_value(uint32_t v, char buf[16])
+{
+    if (v >= 0x10000000u)
+        snprintf(buf, 16, "0x%08x", v);
+    else
+        snprintf(buf, 16, "%u", v);
+    return buf;
+}
+
+/* ---- result ---------------------------------------------------------------- */
+
+static uint32_t sort_key(const niff_error *e) { return e->has_offset ? e->offset : 0; }
+
+/* Stable merge sort by offset, so diagnostics at one offset keep the order
+ * in which the rules found them. */
+static int sort_diags(niff_error *d, uint32_t n)
+{
+    if (n < 2) return 1;
+    niff_error *tmp = malloc((size_t)n * sizeof *tmp);
+    if (!tmp) return 0;
+    for (uint32_t width = 1; width < n; width *= 2) {
+        for (uint32_t lo = 0; lo < n; lo += 2 * width) {
+            uint32_t mid = lo + width < n ? lo + width : n;
+            uint32_t hi = lo + 2 * width < n ? lo + 2 * width : n;
+            uint32_t i = lo, j = mid, k = lo;
+            while (i < mid && j < hi) tmp[k++] = sort_key(&d[j]) < sort_key(&d[i]) ? d[j++] : d[i++];
+            while (i < mid) tmp[k++] = d[i++];
+            while (j < hi) tmp[k++] = d[j++];
+        }
+        memcpy(d, tmp, (size_t)n * sizeof *d);
+        if (width > UINT32_MAX / 2) break;
+    }
+    free(tmp);
+    return 1;
+}
+
+static void init(niffi_check *c, const niff_check_opts *opts, niff_check_result *out)
+{
+    memset(c, 0, sizeof *c);
+    memset(out, 0, sizeof *out);
+    c->out = out;
+    c->weight_sum_tolerance = NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE;
+    if (opts) {
+        /* a negative or NaN tolerance makes no sense: keep the default */
+        if (opts->weight_sum_tolerance > 0) c->weight_sum_tolerance = opts->weight_sum_tolerance;
+        c->flags = opts->flags;
+    }
+}
+
+static int finish(niffi_check *c)
+{
+    niff_check_result *r = c->out;
+    if (!sort_diags(r->diag, r->diag_num)) c->oom = 1;
+    if (c->oom) {
+        /* report it even if warnings are off: the result is incomplete */
+        niff_error *e = NULL;
+        if (r->diag_num < c->diag_cap)
+            e = &r->diag[r->diag_num++];
+        else if (r->diag_num > 0)
+            e = &r->diag[r->diag_num - 1];
+        r->error_num++;
+        if (e) {
+            memset(e, 0, sizeof *e);
+            e->code = NIFF_E_OUT_OF_MEMORY;
+            e->severity = NIFF_SEVERITY_ERROR;
+            snprintf(e->message, sizeof e->message, "out of memory: the check is incomplete");
+        }
+        return -1;
+    }
+    return r->error_num ? 1 : 0;
+}
+
+/* Every rule, on a model read from bytes. */
+static void run_rules(niffi_check *c, const niff_file *f)
+{
+    c->f = f;
+    c->niff2 = niffi_is_niff2(f);
+    niffi_check_structure(c);
+    niffi_check_sizes(c);
+    niffi_check_refs(c);
+    niffi_check_geometry(c);
+    niffi_check_hierarchy(c);
+    niffi_check_envelope(c);
+    niffi_check_weights(c);
+    niffi_check_usage(c);
+    niffi_check_semantics(c);
+}
+
+/* Read `data`; a failure becomes the diagnostic. */
+static void check_bytes(niffi_check *c, const void *data, size_t size)
+{
+    niff_error err;
+    niff_file *g = niff_read_memory(data, size, NULL, &err);
+    if (!g) {
+        niffi_check_add_error(c, &err);
+        return;
+    }
+    c->data = data;
+    c->size = size;
+    run_rules(c, g);
+    niff_free(g);
+}
+
+int niff_check(const niff_file *file, const niff_check_opts *opts, niff_check_result *out)
+{
+    niffi_check c;
+    niff_check_result dummy;
+    if (!out) out = &dummy;
+    init(&c, opts, out);
+    if (!file) {
+        niffi_check_add(&c, NIFF_E_INVALID_ARGUMENT, 0, 0, "", "no model to check");
+    } else {
+        uint8_t *buf = NULL;
+        size_t size = 0;
+        niff_error err;
+        memset(&err, 0, sizeof err);
+        c.serialised = 1;
+        if (niffi_write_buffer(file, 0, &buf, &size, &err) != 0)
+            niffi_check_add_error(&c, &err);
+        else
+            check_bytes(&c, buf, size);
+        free(buf);
+    }
+    int rc = finish(&c);
+    if (out == &dummy) niff_check_result_free(&dummy);
+    return rc;
+}
+
+int niff_check_memory(const void *data, size_t size, const niff_check_opts *opts,
+                      niff_check_result *out)
+{
+    niffi_check c;
+    niff_check_result dummy;
+    if (!out) out = &dummy;
+    init(&c, opts, out);
+    check_bytes(&c, data, size);
+    int rc = finish(&c);
+    if (out == &dummy) niff_check_result_free(&dummy);
+    return rc;
+}
+
+int niffi_check_serialised(const void *data, size_t size, const niff_check_opts *opts,
+                           niff_check_result *out)
+{
+    niffi_check c;
+    init(&c, opts, out);
+    c.serialised = 1;
+    check_bytes(&c, data, size);
+    return finish(&c);
+}
+
+const niff_error *niff_check_first_error(const niff_check_result *r)
+{
+    if (!r) return NULL;
+    for (uint32_t i = 0; i < r->diag_num; i++)
+        if (r->diag[i].severity == NIFF_SEVERITY_ERROR) return &r->diag[i];
+    return NULL;
+}
+
+int niff_check_format(const niff_error *d, char *buf, size_t size)
+{
+    char code[8], off[16] = "";
+    if (d->has_offset) snprintf(off, sizeof off, "0x%06x: ", d->offset);
+    return snprintf(buf, size, "%s%s %s %s: %s", off,
+                    d->severity == NIFF_SEVERITY_WARNING ? "warning" : "error",
+                    niff_code_name(d->code, code), d->path[0] ? d->path : "(file)", d->message);
+}
+
+void niff_check_result_free(niff_check_result *r)
+{
+    if (!r) return;
+    free(r->diag);
+    memset(r, 0, sizeof *r);
+}

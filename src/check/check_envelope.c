@@ -1,0 +1,420 @@
+/* Envelope System rules (§4.1-§4.5, §6): envelope_type 0, table_num, the
+ * index alignment of a WeightedPart's per-node groups and of a MorphPart's
+ * table entries, every EnvelopeTri / EnvelopeVtx index inside the groups of
+ * the part it names, weight_index / weight_index_tri 0xffffffff exactly when
+ * no WeightedPart is involved, and parts that nothing references. Weight
+ * values are in check_weights.c.
+ *
+ * Real-file deviations (warnings): one filled per-node VtxColorGroup (R11,
+ * vertex colours then index the filled one), vtx_nv_index != vtx_index
+ * (R10). */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "check/check_internal.h"
+
+typedef struct part_groups {
+    niffi_glen vtx, vtx_nv, tri_nv, vtx_color, tri_color, st, weight;
+    int used;
+} part_groups;
+
+typedef struct env_ctx {
+    niffi_check *c;
+    const niff_envelope *e;
+    uint32_t index;
+    niffi_at at;
+    part_groups *fwp, *wp, *mp;
+    uint32_t r10_num, r10_tri, r10_vtx;
+} env_ctx;
+
+static void groups_init(part_groups *g)
+{
+    niffi_glen_init(&g->vtx, NIFF_E_REF_VTX_GROUP);
+    niffi_glen_init(&g->vtx_nv, NIFF_E_REF_VTX_NV_GROUP);
+    niffi_glen_init(&g->tri_nv, NIFF_E_REF_TRI_NV_GROUP);
+    niffi_glen_init(&g->vtx_color, NIFF_E_REF_VTX_COLOR_GROUP);
+    niffi_glen_init(&g->tri_color, NIFF_E_REF_TRI_COLOR_GROUP);
+    niffi_glen_init(&g->st, NIFF_E_REF_ST_GROUP);
+    niffi_glen_init(&g->weight, NIFF_E_REF_WEIGHT_GROUP);
+    g->used = 0;
+}
+
+static const char *kind_word(uint32_t kind)
+{
+    return kind == NIFF_TAG_FULL_WEIGHTED_PART ? "FullWeightedPart"
+           : kind == NIFF_TAG_WEIGHTED_PART    ? "WeightedPart"
+                                               : "MorphPart";
+}
+
+/* ---- alignment -------------------------------------------------------------------- */
+
+/* All valid groups in idx[0..n-1] (of the list of `code`) must have the
+ * length of the first valid one; report the first that differs. */
+static void aligned(env_ctx *x, const niffi_at *at, niff_code err, niff_code code, size_t member,
+                    const char *name, const uint32_t *idx, uint32_t n, uint32_t *ref_len,
+                    uint32_t *ref_slot, const char *what)
+{
+    const niff_file *f = x->c->f;
+    for (uint32_t k = 0; k < n; k++) {
+        if (idx[k] >= niffi_check_target_count(f, code)) continue;
+        uint32_t len = niffi_group_len(f, code, idx[k]);
+        if (*ref_slot == NIFF_NONE) {
+            *ref_slot = k;
+            *ref_len = len;
+        } else if (len != *ref_len) {
+            niffi_check_field(x->c, err, at, member, name, k,
+                              "%s %u has %u %s, but %s %u's has %u (%s must be index-aligned)",
+                              niffi_group_kind(code), idx[k], len, niffi_group_unit(code), what,
+                              *ref_slot, *ref_len,
+                              what[0] == 't' ? "the table entries" : "per-node groups");
+            return;
+        }
+    }
+}
+
+static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weighted_part *p)
+{
+    uint32_t n = p->affected_node_num + p->external_affected_obj_num;
+    uint32_t len = 0, slot = NIFF_NONE;
+    /* vertex i is entry i of every VtxGroup and WeightGroup: weight_num = vtx_num */
+    aligned(x, at, NIFF_E_WP_VTX_ALIGN, NIFF_E_REF_VTX_GROUP,
+            NIFFI_F(niff_weighted_part, weight_vtx_group_index), p->weight_vtx_group_index, n, &len,
+            &slot, "slot");
+    aligned(x, at, NIFF_E_WP_VTX_ALIGN, NIFF_E_REF_WEIGHT_GROUP,
+            NIFFI_F(niff_weighted_part, weight_group_index), p->weight_group_index, n, &len, &slot,
+            "slot");
+    len = 0, slot = NIFF_NONE;
+    aligned(x, at, NIFF_E_WP_VTX_NV_ALIGN, NIFF_E_REF_VTX_NV_GROUP,
+            NIFFI_F(niff_weighted_part, weight_vtx_nv_group_index), p->weight_vtx_nv_group_index,
+            n, &len, &slot, "slot");
+    len = 0, slot = NIFF_NONE;
+    aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_NV_GROUP,
+            NIFFI_F(niff_weighted_part, weight_tri_nv_group_index), p->weight_tri_nv_group_index,
+            n, &len, &slot, "slot");
+    len = 0, slot = NIFF_NONE;
+    aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_COLOR_GROUP,
+            NIFFI_F(niff_weighted_part, weight_tri_color_group_index),
+            p->weight_tri_color_group_index, n, &len, &slot, "slot");
+
+    /* vertex colours: the filled groups aligned; empty ones are R11 */
+    const niff_file *f = x->c->f;
+    uint32_t filled = NIFF_NONE, filled_len = 0, empty = NIFF_NONE;
+    for (uint32_t k = 0; k < n; k++) {
+        uint32_t g = p->weight_vtx_color_group_index[k];
+        if (g >= f->color_list.vtx_color_group_num) continue;
+        uint32_t l = niffi_group_len(f, NIFF_E_REF_VTX_COLOR_GROUP, g);
+        if (l == 0) {
+            if (empty == NIFF_NONE) empty = k;
+        } else if (filled == NIFF_NONE) {
+            filled = k, filled_len = l;
+        } else if (l != filled_len) {
+            niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ALIGN, at,
+                              NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), k,
+                              "VtxColorGroup %u has %u colours, but slot %u's has %u (per-node "
+                              "groups must be index-aligned)",
+                              g, l, filled, filled_len);
+            return;
+        }
+    }
+    if (filled != NIFF_NONE && empty != NIFF_NONE)
+        niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ONE, at,
+                          NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), empty,
+                          "VtxColorGroup %u is empty while slot %u's has %u colours; the spec wants them "
+                          "aligned, some real files fill only one (R11: colours come from the "
+                          "filled group)",
+                          p->weight_vtx_color_group_index[empty], filled, filled_len);
+}
+
+static void morph_part_check(env_ctx *x, const niffi_at *at, const niff_morph_part *p)
+{
+    uint32_t t = p->table_num;
+    if (t != 9 && t != 17 && t != 33 && t != 65)
+        niffi_check_field(x->c, NIFF_E_TABLE_NUM, at, NIFFI_F(niff_morph_part, table_num),
+                          NIFF_NONE, "%u; must be 9, 17, 33 or 65", t);
+#define ALIGN(m, code)                                                                    \
+    do {                                                                                  \
+        uint32_t len_ = 0, slot_ = NIFF_NONE;                                             \
+        aligned(x, at, NIFF_E_MORPH_ALIGN, code, NIFFI_F(niff_morph_part, m), p->m, t, &len_, \
+                &slot_, "table entry");                                                   \
+    } while (0)
+    ALIGN(morph_vtx_group_index, NIFF_E_REF_VTX_GROUP);
+    ALIGN(morph_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP);
+    ALIGN(morph_tri_nv_group_index, NIFF_E_REF_TRI_NV_GROUP);
+    ALIGN(morph_vtx_color_group_index, NIFF_E_REF_VTX_COLOR_GROUP);
+    ALIGN(morph_tri_color_group_index, NIFF_E_REF_TRI_COLOR_GROUP);
+#undef ALIGN
+}
+
+/* ---- the groups of each part ---------------------------------------------------- */
+
+static void collect(env_ctx *x)
+{
+    const niff_file *f = x->c->f;
+    const niff_envelope *e = x->e;
+    for (uint32_t k = 0; k < e->full_weighted_part_num; k++) {
+        const niff_full_weighted_part *p = &e->full_weighted_part[k];
+        part_groups *g = &x->fwp[k];
+        groups_init(g);
+        niffi_glen_add(f, &g->vtx, p->full_weighted_vtx_group_index);
+        niffi_glen_add(f, &g->vtx_nv, p->full_weighted_vtx_nv_group_index);
+        niffi_glen_add(f, &g->tri_nv, p->full_weighted_tri_nv_group_index);
+        niffi_glen_add(f, &g->vtx_color, p->full_weighted_vtx_color_group_index);
+        niffi_glen_add(f, &g->tri_color, p->full_weighted_tri_color_group_index);
+        niffi_glen_add(f, &g->st, p->full_weighted_st_group_index);
+    }
+    for (uint32_t k = 0; k < e->weighted_part_num; k++) {
+        const niff_weighted_part *p = &e->weighted_part[k];
+        part_groups *g = &x->wp[k];
+        groups_init(g);
+        for (uint32_t s = 0; s < p->affected_node_num + p->external_affected_obj_num; s++) {
+            niffi_glen_add(f, &g->vtx, p->weight_vtx_group_index[s]);
+            niffi_glen_add(f, &g->vtx_nv, p->weight_vtx_nv_group_index[s]);
+            niffi_glen_add(f, &g->tri_nv, p->weight_tri_nv_group_index[s]);
+            niffi_glen_add(f, &g->vtx_color, p->weight_vtx_color_group_index[s]);
+            niffi_glen_add(f, &g->tri_color, p->weight_tri_color_group_index[s]);
+            niffi_glen_add(f, &g->weight, p->weight_group_index[s]);
+        }
+        niffi_glen_add(f, &g->st, p->weight_st_group_index);
+    }
+    for (uint32_t k = 0; k < e->morph_part_num; k++) {
+        const niff_morph_part *p = &e->morph_part[k];
+        part_groups *g = &x->mp[k];
+        groups_init(g);
+        for (uint32_t t = 0; t < p->table_num; t++) {
+            niffi_glen_add(f, &g->vtx, p->morph_vtx_group_index[t]);
+            niffi_glen_add(f, &g->vtx_nv, p->morph_vtx_nv_group_index[t]);
+            niffi_glen_add(f, &g->tri_nv, p->morph_tri_nv_group_index[t]);
+            niffi_glen_add(f, &g->vtx_color, p->morph_vtx_color_group_index[t]);
+            niffi_glen_add(f, &g->tri_color, p->morph_tri_color_group_index[t]);
+        }
+        niffi_glen_add(f, &g->st, p->morph_st_group_index);
+    }
+}
+
+static const uint32_t part_kinds[] = {NIFF_TAG_FULL_WEIGHTED_PART, NIFF_TAG_WEIGHTED_PART,
+                                      NIFF_TAG_MORPH_PART};
+
+/* The part a kind + index names, or NULL (reported). */
+static part_groups *part_ref(env_ctx *x, const niffi_at *at, size_t km, const char *kn,
+                             uint32_t kind, size_t im, const char *in, uint32_t index)
+{
+    if (!niffi_check_kind(x->c, at, km, kn, NIFF_NONE, kind, part_kinds, 3)) return NULL;
+    const niff_envelope *e = x->e;
+    uint32_t n = kind == NIFF_TAG_FULL_WEIGHTED_PART ? e->full_weighted_part_num
+                 : kind == NIFF_TAG_WEIGHTED_PART    ? e->weighted_part_num
+                                                     : e->morph_part_num;
+    char what[64];
+    snprintf(what, sizeof what, "%ss in Envelope %u", kind_word(kind), x->index);
+    if (!niffi_check_ref_n(x->c, at, im, in, NIFF_NONE, index, NIFF_E_REF_ENVELOPE_PART, n, what,
+                           0))
+        return NULL;
+    part_groups *g = kind == NIFF_TAG_FULL_WEIGHTED_PART ? &x->fwp[index]
+                     : kind == NIFF_TAG_WEIGHTED_PART    ? &x->wp[index]
+                                                         : &x->mp[index];
+    g->used = 1;
+    return g;
+}
+
+/* ---- triangles --------------------------------------------------------------------- */
+
+#define VTX_F(m) NIFFI_F(niff_envelope_vtx, m)
+#define TRI_F(m) NIFFI_F(niff_envelope_tri, m)
+
+/* One EnvelopeVtx; returns its part's groups when it lies in a WeightedPart. */
+static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_envelope_vtx *v,
+                                  uint32_t t, uint32_t j)
+{
+    char owner[64], b[16];
+    part_groups *g = part_ref(x, va, VTX_F(kind_of_envelope_part), v->kind_of_envelope_part,
+                              VTX_F(envelope_part_index), v->envelope_part_index);
+    if (!g) return NULL;
+    int wp = v->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART;
+    /* per-node groups (and table entries) are aligned, or an alignment error
+     * says so: an index any of them holds is not reported again */
+    int multi = v->kind_of_envelope_part != NIFF_TAG_FULL_WEIGHTED_PART;
+    snprintf(owner, sizeof owner, "%s %u", kind_word(v->kind_of_envelope_part),
+             v->envelope_part_index);
+#define IN(m, gl, use_max) \
+    niffi_check_in_group(x->c, NIFF_E_ENV_VTX_INDEX, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, use_max, owner)
+    IN(vtx_index, vtx, multi);
+    IN(st_index, st, multi);
+    IN(vtx_nv_index, vtx_nv, multi);
+    IN(vtx_color_index, vtx_color, multi); /* R11: the filled group */
+#undef IN
+    if (v->vtx_nv_index != v->vtx_index && x->r10_num++ == 0) x->r10_tri = t, x->r10_vtx = j;
+    if (!wp) {
+        if (v->weight_index != NIFF_NONE)
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX, va, VTX_F(weight_index), NIFF_NONE,
+                              "%s, but the vertex is in %s, not a WeightedPart: must be "
+                              "0xffffffff",
+                              niffi_check_value(v->weight_index, b), owner);
+        return NULL;
+    }
+    if (v->weight_index == NIFF_NONE)
+        niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX, va, VTX_F(weight_index), NIFF_NONE,
+                          "0xffffffff, but the vertex is in %s: needs its index in the "
+                          "WeightGroups",
+                          owner);
+    else if (g->weight.state == NIFFI_GLEN_OK && v->weight_index >= g->weight.max)
+        niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX, va, VTX_F(weight_index), NIFF_NONE,
+                          "%s outside the WeightGroups of %s (%u weights)",
+                          niffi_check_value(v->weight_index, b), owner, g->weight.max);
+    return g;
+}
+
+static void env_tri(env_ctx *x, uint32_t t)
+{
+    const niff_envelope_tri *r = &x->e->envelope_tri[t];
+    niffi_at ta;
+    niffi_at_set(&ta, &niffi_t_envelope_tri, r, "%s.envelope_tri[%u]", x->at.path, t);
+    char owner[64], b[16];
+    part_groups *og = part_ref(x, &ta, TRI_F(kind_of_envelope_for_tri), r->kind_of_envelope_for_tri,
+                               TRI_F(envelope_part_index_for_tri), r->envelope_part_index_for_tri);
+    if (og) {
+        snprintf(owner, sizeof owner, "%s %u", kind_word(r->kind_of_envelope_for_tri),
+                 r->envelope_part_index_for_tri);
+        int multi = r->kind_of_envelope_for_tri != NIFF_TAG_FULL_WEIGHTED_PART;
+        niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_nv_index), NIFF_NONE,
+                             r->tri_nv_index, &og->tri_nv, multi, owner);
+        niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_color_index), NIFF_NONE,
+                             r->tri_color_index, &og->tri_color, multi, owner);
+    }
+    uint32_t base = 0;
+    niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r, offsetof(niff_envelope_tri, envelope_vtx),
+                       0, &base);
+    const part_groups *last_wp = NULL;
+    uint32_t last_j = 0;
+    for (uint32_t j = 0; j < 3; j++) {
+        niffi_at va;
+        niffi_at_set_record(&va, base + 28 * j, "%s.envelope_vtx[%u]", ta.path, j);
+        const part_groups *g = env_vtx(x, &va, &r->envelope_vtx[j], t, j);
+        if (g) last_wp = g, last_j = j;
+    }
+
+    /* weight_index_tri (§4.5, R8): that of the last WeightedPart vertex;
+     * 0xffffffff in a triangle a FullWeightedPart owns (it "is not a
+     * WeightedPart", and real files always write 0xffffffff there) */
+    uint32_t w = r->weight_index_tri;
+    int owner_wp = og && r->kind_of_envelope_for_tri == NIFF_TAG_WEIGHTED_PART;
+    if (og && r->kind_of_envelope_for_tri == NIFF_TAG_FULL_WEIGHTED_PART) {
+        if (w != NIFF_NONE)
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
+                              NIFF_NONE,
+                              "%s, but %s owns the triangle: must be 0xffffffff",
+                              niffi_check_value(w, b), owner);
+        return;
+    }
+    if (last_wp) {
+        uint32_t p = r->envelope_vtx[last_j].envelope_part_index;
+        if (w == NIFF_NONE)
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
+                              NIFF_NONE,
+                              "0xffffffff, but envelope_vtx[%u] is in WeightedPart %u: needs an "
+                              "index in its WeightGroups",
+                              last_j, p);
+        else if (last_wp->weight.state == NIFFI_GLEN_OK && w >= last_wp->weight.max &&
+                 !(owner_wp && og->weight.state == NIFFI_GLEN_OK && w < og->weight.max))
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
+                              NIFF_NONE, "%s outside the WeightGroups of WeightedPart %u (%u weights)",
+                              niffi_check_value(w, b), p, last_wp->weight.max);
+    } else if (owner_wp) {
+        /* no vertex to take the index from: 0xffffffff, as real files write;
+         * an index into the owner's WeightGroups is what the English page
+         * suggests ("when this triangle is a WeightedPart"), also accepted */
+        if (w != NIFF_NONE && og->weight.state == NIFFI_GLEN_OK && w >= og->weight.max)
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
+                              NIFF_NONE, "%s outside the WeightGroups of %s (%u weights)",
+                              niffi_check_value(w, b), owner, og->weight.max);
+    } else if (w != NIFF_NONE) {
+        niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri), NIFF_NONE,
+                          "%s, but no vertex of the triangle is in a WeightedPart: must be "
+                          "0xffffffff",
+                          niffi_check_value(w, b));
+    }
+}
+
+/* ---- one Envelope ------------------------------------------------------------------ */
+
+static void unreferenced(env_ctx *x, const part_groups *g, uint32_t n, const void *parts,
+                         size_t stride, const char *member, const char *word)
+{
+    for (uint32_t k = 0; k < n; k++) {
+        if (g[k].used) continue;
+        uint32_t off = *(const uint32_t *)((const uint8_t *)parts + k * stride); /* .offset */
+        char path[NIFF_PATH_MAX];
+        snprintf(path, sizeof path, "%s.%s[%u]", x->at.path, member, k);
+        niffi_check_add(x->c, NIFF_E_UNREFERENCED_NODE, 1, off, path,
+                        "no EnvelopeTri of the Envelope names this %s", word);
+    }
+}
+
+static void unreferenced_parts(env_ctx *x)
+{
+    const niff_envelope *e = x->e;
+    unreferenced(x, x->fwp, e->full_weighted_part_num, e->full_weighted_part,
+                 sizeof *e->full_weighted_part, "full_weighted_part", "FullWeightedPart");
+    unreferenced(x, x->wp, e->weighted_part_num, e->weighted_part, sizeof *e->weighted_part,
+                 "weighted_part", "WeightedPart");
+    unreferenced(x, x->mp, e->morph_part_num, e->morph_part, sizeof *e->morph_part, "morph_part",
+                 "MorphPart");
+}
+
+static void envelope(niffi_check *c, uint32_t i)
+{
+    const niff_envelope *e = &c->f->envelope_list.envelope[i];
+    env_ctx x = {0};
+    x.c = c;
+    x.e = e;
+    x.index = i;
+    niffi_at_set(&x.at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
+    if (e->envelope_type != 0)
+        niffi_check_field(c, NIFF_E_ENVELOPE_TYPE, &x.at, NIFFI_F(niff_envelope, envelope_type),
+                          NIFF_NONE, "0x%x; must be 0", e->envelope_type);
+    size_t n = (size_t)e->full_weighted_part_num + e->weighted_part_num + e->morph_part_num;
+    part_groups *all = n ? calloc(n, sizeof *all) : NULL;
+    if (n && !all) {
+        c->oom = 1;
+        return;
+    }
+    x.fwp = all;
+    x.wp = all ? all + e->full_weighted_part_num : NULL;
+    x.mp = x.wp ? x.wp + e->weighted_part_num : NULL;
+    collect(&x);
+
+    niffi_at pa;
+    for (uint32_t k = 0; k < e->weighted_part_num; k++) {
+        niffi_at_set(&pa, &niffi_t_weighted_part, &e->weighted_part[k], "%s.weighted_part[%u]",
+                     x.at.path, k);
+        weighted_part_align(&x, &pa, &e->weighted_part[k]);
+    }
+    for (uint32_t k = 0; k < e->morph_part_num; k++) {
+        niffi_at_set(&pa, &niffi_t_morph_part, &e->morph_part[k], "%s.morph_part[%u]", x.at.path,
+                     k);
+        morph_part_check(&x, &pa, &e->morph_part[k]);
+    }
+    for (uint32_t t = 0; t < e->envelope_tri_num; t++) env_tri(&x, t);
+
+    if (x.r10_num) {
+        const niff_envelope_tri *r = &e->envelope_tri[x.r10_tri];
+        const niff_envelope_vtx *v = &r->envelope_vtx[x.r10_vtx];
+        uint32_t base = 0;
+        niffi_field_offset(c->f, &niffi_t_envelope_tri, r,
+                           offsetof(niff_envelope_tri, envelope_vtx), 0, &base);
+        niffi_at va;
+        niffi_at_set_record(&va, base + 28 * x.r10_vtx, "%s.envelope_tri[%u].envelope_vtx[%u]",
+                            x.at.path, x.r10_tri, x.r10_vtx);
+        niffi_check_field(c, NIFF_E_VTX_NV_INDEX, &va, VTX_F(vtx_nv_index), NIFF_NONE,
+                          "%u differs from vtx_index %u (%u EnvelopeVtx of this Envelope differ); "
+                          "the spec wants them equal, some real files index normals separately "
+                          "(R10)",
+                          v->vtx_nv_index, v->vtx_index, x.r10_num);
+    }
+    unreferenced_parts(&x);
+    free(all);
+}
+
+void niffi_check_envelope(niffi_check *c)
+{
+    if (!c->niff2) return;
+    for (uint32_t i = 0; i < c->f->envelope_list.envelope_num; i++) envelope(c, i);
+}

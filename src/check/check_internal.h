@@ -1,0 +1,191 @@
+/* Internals shared by the checker's rule files (src/check_*.c).
+ *
+ * Every rule runs on a model that was read from bytes, so each element's
+ * `offset` is real and niffi_field_offset() finds the byte offset of any of
+ * its fields. A rule reports through niffi_check_field(): the element (its
+ * schema type, pointer and path) plus the field (member offset, spec name,
+ * array index), so the diagnostic carries offset and path without the rule
+ * computing either. */
+#ifndef NIFFI_CHECK_INTERNAL_H
+#define NIFFI_CHECK_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "niff/check.h"
+#include "niff/niff.h"
+#include "format/schema.h"
+
+typedef struct niffi_check {
+    const niff_file *f; /* the model the rules look at (read from bytes) */
+    int niff2;          /* NIFF 2.0 fields present */
+    int serialised;     /* the bytes came from our writer (niff_check), not from a file */
+    const uint8_t *data; /* the bytes f was read from */
+    size_t size;
+    float weight_sum_tolerance;
+    uint32_t flags;
+    niff_check_result *out;
+    uint32_t diag_cap;
+    int oom; /* a rule or the plumbing failed to allocate */
+} niffi_check;
+
+/* niff_check_memory for bytes that niffi_write_buffer just produced (the
+ * writer's refusal check): the size fields are computed, so with warnings
+ * off the canonical-rewrite comparison is skipped. */
+int niffi_check_serialised(const void *data, size_t size, const niff_check_opts *opts,
+                           niff_check_result *out);
+
+/* Where an element lives: its schema type, the element, and its path with
+ * the spec's names ("EnvelopeList.envelope[0].weighted_part[1]"). */
+#define NIFFI_AT_PATH_MAX 160
+typedef struct niffi_at {
+    const niffi_type *type; /* NULL for a record of plain words (EnvelopeVtx, ClusterVtx) */
+    const void *elem;
+    uint32_t base; /* without a type: file offset of the record's first word */
+    char path[NIFFI_AT_PATH_MAX];
+} niffi_at;
+
+/* A field of a model struct: its offsetof and its spec name. */
+#define NIFFI_F(st, m) offsetof(st, m), #m
+
+/* Fill *at; the path is printf-formatted. */
+#if defined(__GNUC__)
+#define NIFFI_PRINTF_(a, b) __attribute__((format(printf, a, b)))
+#else
+#define NIFFI_PRINTF_(a, b)
+#endif
+void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const char *fmt, ...)
+    NIFFI_PRINTF_(4, 5);
+
+/* A record of plain u32 words in file order (struct member offset = word
+ * position * 4) that starts at file offset `base`. */
+void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...) NIFFI_PRINTF_(3, 4);
+
+/* Byte offset of a field (entry `index` of an array field; NIFF_NONE for a
+ * scalar). Falls back to the element's own offset. */
+uint32_t niffi_check_offset(const niffi_check *c, const niffi_at *at, size_t member,
+                            uint32_t index);
+
+/* Is a diagnostic of this code wanted (warnings can be switched off)? Lets a
+ * rule skip work whose only outcome is a warning. */
+int niffi_check_wants(const niffi_check *c, niff_code code);
+
+/* Report a diagnostic on a field of an element. */
+void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_t member,
+                       const char *name, uint32_t index, const char *fmt, ...)
+    NIFFI_PRINTF_(7, 8);
+/* Report a diagnostic at an explicit offset and path. */
+void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
+                     const char *path, const char *fmt, ...) NIFFI_PRINTF_(6, 7);
+/* Report a diagnostic that came from elsewhere (the reader, the writer). */
+void niffi_check_add_error(niffi_check *c, const niff_error *e);
+
+/* ---- references (check_refs.c) ---- */
+
+/* Number of elements a REF_* code's target list has (0 for codes whose
+ * count depends on context). */
+uint32_t niffi_check_target_count(const niff_file *f, niff_code code);
+
+/* Check that `value` indexes the target of `code` (a NIFF_E_REF_* code):
+ * out of range -> `code`; 0xffffffff -> NONE_NOT_ALLOWED unless none_ok.
+ * Returns 1 when value is a usable index (in range, not none). */
+int niffi_check_ref(niffi_check *c, const niffi_at *at, size_t member, const char *name,
+                    uint32_t index, uint32_t value, niff_code code, int none_ok);
+/* The same against an explicit count; `what` describes the target, e.g.
+ * "Envelope 0 has 4 FullWeightedParts" is written as
+ * what = "FullWeightedParts in Envelope 0". */
+int niffi_check_ref_n(niffi_check *c, const niffi_at *at, size_t member, const char *name,
+                      uint32_t index, uint32_t value, niff_code code, uint32_t count,
+                      const char *what, int none_ok);
+
+/* Printable value: decimal, or hex for 0xffffffff and other large words. */
+const char *niffi_check_value(uint32_t v, char buf[16]);
+
+/* Which tag a kind_of_* value names, for messages ("TAG_JOINT_LIST"). */
+const char *niffi_check_tag_name(uint32_t tag);
+/* REF_* code of the node list a kind tag names (TAG_OBJ_LIST -> REF_OBJ);
+ * NIFF_E_OK for other values. */
+niff_code niffi_check_node_code(uint32_t kind);
+/* kind must be one of allowed[0..n-1] (NIFF_NONE may be among them);
+ * otherwise KIND. Returns 1 when allowed. */
+int niffi_check_kind(niffi_check *c, const niffi_at *at, size_t member, const char *name,
+                     uint32_t index, uint32_t kind, const uint32_t *allowed, uint32_t n);
+
+/* An external reference: two ExternalNameList indices (entry `index` of
+ * two arrays, or NIFF_NONE for two scalars). */
+typedef struct niffi_ext {
+    size_t file_member;
+    const char *file_field;
+    uint32_t file;
+    size_t name_member;
+    const char *name_field;
+    uint32_t name;
+    uint32_t index;
+} niffi_ext;
+#define NIFFI_EXT(ST, e, fm, nm) {NIFFI_F(ST, fm), (e)->fm, NIFFI_F(ST, nm), (e)->nm, NIFF_NONE}
+#define NIFFI_EXT_AT(ST, e, fm, nm, k) \
+    {NIFFI_F(ST, fm), (e)->fm[k], NIFFI_F(ST, nm), (e)->nm[k], (k)}
+/* state 1: must be external (both names given, in range); 0: must not be
+ * (both 0xffffffff; `why` says why not); -1: both or neither. Returns 1 when
+ * external with both indices in range. */
+int niffi_check_ext(niffi_check *c, const niffi_at *at, const niffi_ext *e, int state,
+                    const char *why);
+
+/* A node named by kind + index, or external (kind and index 0xffffffff,
+ * then the ExternalNameList pair). */
+typedef struct niffi_node {
+    size_t kind_member;
+    const char *kind_field;
+    uint32_t kind;
+    size_t index_member;
+    const char *index_field;
+    uint32_t index;
+    int has_ext;
+    niffi_ext ext;
+} niffi_node;
+#define NIFFI_NODE(ST, e, km, im, fm, nm) \
+    {NIFFI_F(ST, km), (e)->km, NIFFI_F(ST, im), (e)->im, 1, NIFFI_EXT(ST, e, fm, nm)}
+void niffi_check_node(niffi_check *c, const niffi_at *at, const niffi_node *n,
+                      const uint32_t *allowed, uint32_t allowed_num);
+
+/* ---- group lengths (check_geometry.c) ---- */
+
+/* The groups one index field points into: one group (a FullWeightedPart's
+ * VtxGroup), or several that must all hold the index (the per-node groups
+ * of a WeightedPart, the table entries of a MorphPart, the frames of a
+ * FULL/KEY TriGroup reference area). */
+enum { NIFFI_GLEN_NONE, NIFFI_GLEN_OK, NIFFI_GLEN_BAD };
+typedef struct niffi_glen {
+    niff_code code;     /* REF_* code of the group list */
+    int state;          /* NONE: every group index 0xffffffff (no such data); BAD: one out of range */
+    uint32_t n;         /* valid groups */
+    uint32_t min, max;  /* their lengths */
+    uint32_t group;     /* the first valid group */
+} niffi_glen;
+void niffi_glen_init(niffi_glen *g, niff_code code);
+void niffi_glen_add(const niff_file *f, niffi_glen *g, uint32_t group_index);
+/* Length of group `index` of the list of `code` (REF_VTX_GROUP ...
+ * REF_WEIGHT_GROUP); 0 if out of range. */
+uint32_t niffi_group_len(const niff_file *f, niff_code code, uint32_t index);
+/* "VtxGroup", "vertices" for a REF_* group code. */
+const char *niffi_group_kind(niff_code code);
+const char *niffi_group_unit(niff_code code);
+/* `value` must index every group of *g (use_max: at least one, R11); an
+ * index into "no such data" must be 0xffffffff. `owner` names what the groups
+ * belong to ("TriGroup 0", "WeightedPart 1 of Envelope 0"). */
+void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, size_t member,
+                          const char *name, uint32_t index, uint32_t value, const niffi_glen *g,
+                          int use_max, const char *owner);
+
+/* ---- rule passes, one per file ---- */
+void niffi_check_structure(niffi_check *c);   /* check_structure.c: lists, this_*_index */
+void niffi_check_sizes(niffi_check *c);       /* check_sizes.c: canonical-rewrite diff */
+void niffi_check_refs(niffi_check *c);        /* check_links.c: links between lists */
+void niffi_check_geometry(niffi_check *c);    /* check_geometry.c: TriGroups, Shapes, Parts, Clusters */
+void niffi_check_hierarchy(niffi_check *c);   /* check_hierarchy.c: Obj parent/child graph */
+void niffi_check_envelope(niffi_check *c);    /* check_envelope.c: Envelope System rules */
+void niffi_check_weights(niffi_check *c);     /* check_weights.c: weight values and sums */
+void niffi_check_usage(niffi_check *c);       /* check_usage.c: unreferenced groups and nodes */
+void niffi_check_semantics(niffi_check *c);   /* check_semantics.c: 06xx rules */
+
+#endif

@@ -1,0 +1,143 @@
+/* Other written rules (06xx): name characters (§3.16), obj_child_num <= 32
+ * and shape_type flags (§3.5, §3.6), Mat tex_num <= 2 (§3.11), a Joint links
+ * either the next Joint or the Effector (§4.8), and AnimGroup constraint
+ * nodes present exactly for the constraint bits that are set (§3.14). */
+#include <stdio.h>
+#include <string.h>
+
+#include "check/check_internal.h"
+
+static void name_chars(niffi_check *c, const niffi_type *t, const void *elem, size_t member,
+                       const char *s, const char *path)
+{
+    if (!s) return;
+    for (size_t i = 0; s[i]; i++) {
+        unsigned char ch = (unsigned char)s[i];
+        if (ch >= 0x21 && ch <= 0x7e) continue;
+        uint32_t off = 0;
+        niffi_field_offset(c->f, t, elem, member, 0, &off);
+        niffi_check_add(c, NIFF_E_NAME_CHARS, 1, off + (uint32_t)i, path,
+                        "byte 0x%02x at position %zu; names are ASCII 0x21-0x7e", ch, i);
+        return;
+    }
+}
+
+static void names(niffi_check *c)
+{
+    if (!niffi_check_wants(c, NIFF_E_NAME_CHARS)) return;
+    const niff_file *f = c->f;
+    char path[NIFF_PATH_MAX];
+    for (uint32_t i = 0; i < f->name_list.name_num; i++) {
+        const niff_name *n = &f->name_list.name[i];
+        snprintf(path, sizeof path, "NameList.name[%u].name", i);
+        name_chars(c, &niffi_t_name, n, offsetof(niff_name, name), n->name, path);
+    }
+    for (uint32_t i = 0; i < f->external_name_list.external_name_num; i++) {
+        const niff_external_name *n = &f->external_name_list.external_name[i];
+        snprintf(path, sizeof path, "ExternalNameList.external_name[%u].external_name", i);
+        name_chars(c, &niffi_t_external_name, n, offsetof(niff_external_name, external_name),
+                   n->external_name, path);
+    }
+}
+
+static void objs_shapes_mats(niffi_check *c)
+{
+    const niff_file *f = c->f;
+    niffi_at at;
+    for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
+        const niff_obj *o = &f->obj_list.obj[i];
+        if (o->obj_child_num <= 32) continue;
+        niffi_at_set(&at, &niffi_t_obj, o, "ObjList.obj[%u]", i);
+        niffi_check_field(c, NIFF_E_OBJ_CHILD_NUM, &at, NIFFI_F(niff_obj, obj_child_num), NIFF_NONE,
+                          "%u; an Obj has at most 32 children", o->obj_child_num);
+    }
+    for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
+        const niff_shape *s = &f->shape_list.shape[i];
+        if ((s->shape_type & 0x3u) != 0x3u) continue;
+        niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
+        niffi_check_field(c, NIFF_E_SHAPE_TYPE, &at, NIFFI_F(niff_shape, shape_type), NIFF_NONE,
+                          "0x%x sets SHAPE_TYPE_AA (0x1) and SHAPE_TYPE_RA (0x2), which exclude "
+                          "each other",
+                          s->shape_type);
+    }
+    for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
+        const niff_mat *m = &f->mat_list.mat[i];
+        if (m->tex_num <= 2) continue;
+        niffi_at_set(&at, &niffi_t_mat, m, "MatList.mat[%u]", i);
+        niffi_check_field(c, NIFF_E_MAT_TEX_NUM, &at, NIFFI_F(niff_mat, tex_num), NIFF_NONE,
+                          "%u; a Mat has 0, 1 or 2 textures", m->tex_num);
+    }
+}
+
+static void joints(niffi_check *c)
+{
+    const niff_file *f = c->f;
+    for (uint32_t i = 0; i < f->joint_list.joint_num; i++) {
+        const niff_joint *j = &f->joint_list.joint[i];
+        int next = j->joint_index != NIFF_NONE, eff = j->effector_index != NIFF_NONE;
+        if (next != eff) continue;
+        niffi_at at;
+        niffi_at_set(&at, &niffi_t_joint, j, "JointList.joint[%u]", i);
+        if (next)
+            niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index),
+                              NIFF_NONE,
+                              "%u, and effector_index is %u: a Joint links the next Joint or the "
+                              "Effector, not both",
+                              j->joint_index, j->effector_index);
+        else
+            niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index),
+                              NIFF_NONE,
+                              "0xffffffff, and effector_index too: the chain ends without an "
+                              "Effector");
+    }
+}
+
+static void anim_constraints(niffi_check *c)
+{
+    if (!niffi_check_wants(c, NIFF_E_ANIM_CONSTRAINT)) return;
+    const niff_file *f = c->f;
+#define CB(cn, bit) \
+    {#cn, bit, NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node), offsetof(niff_anim_group, external_##cn##_constraint_file_name_index)}
+    static const struct {
+        const char *name;
+        uint32_t bit;
+        size_t kind_member;
+        const char *kind_field;
+        size_t ext_member;
+    } cs[7] = {CB(orientation, NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT),
+               CB(direction, NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT),
+               CB(upvector, NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT),
+               CB(preferred_axis, NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT),
+               CB(position, NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT),
+               CB(unique_scale, NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT),
+               CB(classical_scale, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT)};
+#undef CB
+    for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
+        const niff_anim_group *g = &f->anim_list.anim_group[i];
+        niffi_at at;
+        niffi_at_set(&at, &niffi_t_anim_group, g, "AnimList.anim_group[%u]", i);
+        for (int k = 0; k < 7; k++) {
+            uint32_t kind = *(const uint32_t *)((const uint8_t *)g + cs[k].kind_member);
+            uint32_t ext = *(const uint32_t *)((const uint8_t *)g + cs[k].ext_member);
+            int node = kind != NIFF_NONE || ext != NIFF_NONE;
+            int bit = (g->use_animation_channel & cs[k].bit) != 0;
+            if (node == bit) continue;
+            niffi_check_field(c, NIFF_E_ANIM_CONSTRAINT, &at, cs[k].kind_member, cs[k].kind_field,
+                              NIFF_NONE,
+                              bit ? "no %s constraint node, but use_animation_channel 0x%x sets "
+                                    "its bit 0x%x"
+                                  : "a %s constraint node, but use_animation_channel 0x%x lacks "
+                                    "its bit 0x%x",
+                              cs[k].name, g->use_animation_channel, cs[k].bit);
+        }
+    }
+}
+
+void niffi_check_semantics(niffi_check *c)
+{
+    names(c);
+    objs_shapes_mats(c);
+    if (!c->niff2) return;
+    joints(c);
+    anim_constraints(c);
+}

@@ -1,0 +1,929 @@
+/* Every NIFF 1.0 / 2.0 structure, field by field, in file order
+ * (spec/niff-layout.md §2-§4). The tables are the single statement of the
+ * layout; read.c, write.c, visit.c and diff.c interpret them. */
+#include "format/schema.h"
+
+#include <stddef.h>
+
+#define NO NIFFI_NO_MEMBER
+#define M(x) ((uint16_t)offsetof(ST, x))
+
+#define TAG(n, t) {.kind = NIFFI_TAG, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = t}
+#define VTAG(x) {.kind = NIFFI_VTAG, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define U32(x) {.kind = NIFFI_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define F32(x) {.kind = NIFFI_F32, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define SIZE(x) {.kind = NIFFI_SIZE, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define HSIZE(x, v) {.kind = NIFFI_HSIZE, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = v}
+#define NEBSIZE                                                                            \
+    {.kind = NIFFI_NEBSIZE, .name = "nintendo_extension_block_size",                      \
+     .member = M(nintendo_extension_block_size), .count = NO, .count2 = NO}
+/* `count` names the block itself, whose length the writer puts here */
+#define UEBSIZE                                                                            \
+    {.kind = NIFFI_UEBSIZE, .name = "user_extension_block_size",                          \
+     .member = M(user_extension_block_size), .count = M(user_extension_block), .count2 = NO}
+#define AU32(x, c) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
+#define AU32_2(x, c, c2) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = M(c2)}
+#define AU32_FN(x, fn) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .count_fn = fn}
+#define AF32(x, c) {.kind = NIFFI_ARR_F32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
+#define RECS(x, c, t) {.kind = NIFFI_RECS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
+#define ELEMS(x, c, t) {.kind = NIFFI_ELEMS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
+#define VARIANT(x, c, v) {.kind = NIFFI_VARIANT, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .variants = v}
+#define RAW_ELEMS(n, x, c) {.kind = NIFFI_RAW_ELEMS, .name = n, .member = M(x), .count = M(c), .count2 = NO}
+#define SIZEARR(n, x) {.kind = NIFFI_SIZEARR, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = M(x)}
+#define INLINE_U32(x, n) {.kind = NIFFI_INLINE_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = n}
+#define INLINE_RECS(x, n, t) {.kind = NIFFI_INLINE_RECS, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = n, .type = &t}
+#define NEB {.kind = NIFFI_NEB, .name = "NintendoExtensionBlock", .member = NO, .count = NO, .count2 = NO}
+#define NEB_END                                                                            \
+    {.kind = NIFFI_NEB_END, .name = "nintendo_extension_block", .member = M(nintendo_extension_block), \
+     .count = NO, .count2 = NO}
+#define UEB                                                                                \
+    {.kind = NIFFI_UEB, .name = "user_extension_block", .member = M(user_extension_block), \
+     .count = NO, .count2 = NO}
+#define REFAREA(x, flag) {.kind = NIFFI_REFAREA, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = flag}
+#define TEXAREA(x, sz) {.kind = NIFFI_TEXAREA, .name = #x, .member = M(x), .count = M(sz), .count2 = NO}
+#define REST_BYTES(x) {.kind = NIFFI_REST_BYTES, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define REST_WORDS(x, c) {.kind = NIFFI_REST_WORDS, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
+#define NAME(x, pad) {.kind = NIFFI_NAME, .name = #x, .member = M(x), .count = M(pad), .count2 = NO}
+#define END {.kind = NIFFI_END, .name = NULL, .member = NO, .count = NO, .count2 = NO}
+
+#define ELEMENT(var, spec_name, fields_)                                         \
+    const niffi_type var = {spec_name, sizeof(ST), M(offset), NIFF_E_ELEMENT_SIZE, fields_}
+#define RECORD(var, spec_name, fields_) \
+    const niffi_type var = {spec_name, sizeof(ST), NO, NIFF_E_ELEMENT_SIZE, fields_}
+#define LIST(var, spec_name, fields_) \
+    static const niffi_type var = {spec_name, sizeof(ST), M(offset), NIFF_E_LIST_SIZE, fields_}
+
+/* ---- FileHeader ---------------------------------------------------------- */
+#define ST niff_file_header
+static const niffi_field file_header_fields[] = {
+    U32(version), U32(file_size), TAG("header_tag", NIFF_TAG_HEADER), SIZE(file_header_num_byte),
+    U32(scene_list_num_byte), U32(env_list_num_byte), U32(cam_list_num_byte),
+    U32(light_list_num_byte), U32(obj_list_num_byte), U32(shape_list_num_byte),
+    U32(vtx_list_num_byte), U32(color_list_num_byte), U32(vector_list_num_byte),
+    U32(st_list_num_byte), U32(tri_list_num_byte), U32(part_list_num_byte),
+    U32(mat_list_num_byte), U32(tex_list_num_byte), U32(tex_img_list_num_byte),
+    U32(anim_list_num_byte), U32(coll_list_num_byte), U32(switch_list_num_byte),
+    U32(name_list_num_byte), NEBSIZE, UEBSIZE,
+    NEB, U32(ci_img_list_num_byte), U32(color_palette_list_num_byte),
+    U32(envelope_list_num_byte), U32(cluster_list_num_byte), U32(weight_list_num_byte),
+    U32(chain_root_list_num_byte), U32(joint_list_num_byte), U32(effector_list_num_byte),
+    U32(external_name_list_num_byte), NEB_END, UEB, END};
+const niffi_type niffi_t_file_header = {"FileHeader", sizeof(ST), NO, NIFF_E_ELEMENT_SIZE,
+                                        file_header_fields};
+#undef ST
+
+/* ---- SceneList (one SceneHeader, §3.1) ---------------------------------- */
+#define ST niff_scene
+static const niffi_field scene_fields[] = {
+    TAG("scene_header_tag", NIFF_TAG_SCENE_HEADER), HSIZE(scene_header_size, 44), SIZE(scene_size),
+    U32(scene_cfg), U32(scene_name_index), U32(scene_obj_link_num), U32(scene_env_link_num),
+    U32(scene_cam_link_num), U32(scene_light_link_num), NEBSIZE, UEBSIZE,
+    AU32(scene_obj_link_index, scene_obj_link_num), AU32(scene_env_link_index, scene_env_link_num),
+    AU32(scene_cam_link_index, scene_cam_link_num),
+    AU32(scene_light_link_index, scene_light_link_num),
+    NEB, U32(scene_chain_root_link_num), U32(external_obj_num), U32(external_env_num),
+    U32(external_cam_num), U32(external_light_num),
+    AU32(scene_chain_root_link_index, scene_chain_root_link_num),
+    AU32(external_obj_file_name_index, external_obj_num), AU32(external_obj_name_index, external_obj_num),
+    AU32(external_env_file_name_index, external_env_num), AU32(external_env_name_index, external_env_num),
+    AU32(external_cam_file_name_index, external_cam_num), AU32(external_cam_name_index, external_cam_num),
+    AU32(external_light_file_name_index, external_light_num),
+    AU32(external_light_name_index, external_light_num), NEB_END, UEB, END};
+const niffi_type niffi_t_scene = {"SceneList", sizeof(ST), M(offset), NIFF_E_LIST_SIZE, scene_fields};
+#undef ST
+
+/* ---- Env, Cam, Light (§3.2-§3.4) ---------------------------------------- */
+#define ST niff_env
+static const niffi_field env_fields[] = {
+    TAG("env_tag", NIFF_TAG_ENV), U32(this_env_index), SIZE(env_size), U32(env_name_index),
+    U32(fog), U32(fog_color), U32(fog_near), U32(fog_far), U32(fill_color), U32(fill_depth),
+    U32(bg_sprite_img), U32(bg_sprite_depth), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_env, "Env", env_fields);
+#undef ST
+
+#define ST niff_cam
+static const niffi_field cam_fields[] = {
+    TAG("cam_tag", NIFF_TAG_CAM), U32(this_cam_index), SIZE(cam_size), U32(cam_name_index),
+    U32(cam_type), F32(cam_near_clip), F32(cam_far_clip), F32(cam_right_clip),
+    F32(cam_left_clip), F32(cam_top_clip), F32(cam_bottom_clip), F32(cam_fovy),
+    F32(cam_aspect), F32(cam_scale), U32(cam_lookat_obj), U32(cam_eye_obj), U32(cam_up_obj),
+    NEBSIZE, UEBSIZE,
+    NEB, U32(external_lookat_obj_file_name_index), U32(external_lookat_obj_name_index),
+    U32(external_eye_obj_file_name_index), U32(external_eye_obj_name_index),
+    U32(external_up_obj_file_name_index), U32(external_up_obj_name_index), NEB_END, UEB, END};
+ELEMENT(niffi_t_cam, "Cam", cam_fields);
+#undef ST
+
+#define ST niff_dir_light
+static const niffi_field dir_light_direction_fields[] = {
+    VTAG(dir_light_tag), U32(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
+    F32(dir_color_g), F32(dir_color_b), F32(dir_x), F32(dir_y), F32(dir_z), END};
+static const niffi_field dir_light_position_fields[] = {
+    VTAG(dir_light_tag), U32(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
+    F32(dir_color_g), F32(dir_color_b), F32(pos_x), F32(pos_y), F32(pos_z), F32(dir_a1),
+    F32(dir_a2), END};
+ELEMENT(niffi_t_dir_light, "DirLight", dir_light_direction_fields);
+static ELEMENT(dir_light_position, "DirLight", dir_light_position_fields);
+static const niffi_variant dir_light_variants[] = {
+    {NIFF_TAG_DIR_LIGHT_DIRECTION, &niffi_t_dir_light},
+    {NIFF_TAG_DIR_LIGHT_POSITION, &dir_light_position},
+    {0, NULL}};
+#undef ST
+
+#define ST niff_light
+static const niffi_field light_fields[] = {
+    TAG("light_tag", NIFF_TAG_LIGHT), U32(this_light_index), HSIZE(light_header_size, 48),
+    SIZE(light_size), U32(light_name_index), U32(light_type), F32(ambient_r), F32(ambient_g),
+    F32(ambient_b), U32(dir_light_num), NEBSIZE, UEBSIZE,
+    VARIANT(dir_light, dir_light_num, dir_light_variants), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_light, "Light", light_fields);
+#undef ST
+
+/* ---- Obj, Shape (§3.5, §3.6) ------------------------------------------- */
+#define ST niff_obj
+static const niffi_field obj_fields[] = {
+    TAG("obj_tag", NIFF_TAG_OBJ), U32(this_obj_index), SIZE(obj_size), U32(obj_name_index),
+    U32(obj_state), U32(obj_type), U32(obj_group), U32(obj_pri), U32(obj_render_cycle_type),
+    U32(obj_render_pri), U32(obj_render_type0), U32(obj_render_type1), U32(have_link_billboard),
+    U32(obj_lod_num), U32(obj_child_num), U32(obj_parent_link), U32(obj_shape_link),
+    U32(obj_mat_link), U32(obj_anim_link), U32(obj_coll_link), NEBSIZE, UEBSIZE,
+    AF32(obj_lod_dist, obj_lod_num), AU32(obj_lod_link, obj_lod_num),
+    AU32(obj_child_link, obj_child_num),
+    NEB, U32(obj_render_cycle_type_for_fog), U32(obj_render_pri_for_fog),
+    U32(obj_render_type0_for_fog), U32(obj_render_type1_for_fog), U32(obj_chain_root_link_num),
+    U32(external_obj_lod_num), U32(external_obj_num),
+    AU32(obj_chain_root_link, obj_chain_root_link_num),
+    AF32(external_obj_lod_dist, external_obj_lod_num),
+    AU32(external_obj_lod_file_name_index, external_obj_lod_num),
+    AU32(external_obj_lod_name_index, external_obj_lod_num),
+    AU32(external_obj_file_name_index, external_obj_num),
+    AU32(external_obj_name_index, external_obj_num), NEB_END, UEB, END};
+ELEMENT(niffi_t_obj, "Obj", obj_fields);
+#undef ST
+
+#define ST niff_shape
+static const niffi_field shape_fields[] = {
+    TAG("shape_tag", NIFF_TAG_SHAPE), U32(this_shape_index), SIZE(shape_size),
+    U32(shape_name_index), U32(shape_type), U32(shape_tri_link), U32(shape_mat_link),
+    U32(shape_part_num), NEBSIZE, UEBSIZE, AU32(shape_part_link, shape_part_num),
+    NEB, U32(kind_of_node_for_geometry), U32(external_mat_file_name_index),
+    U32(external_mat_name_index), NEB_END, UEB, END};
+ELEMENT(niffi_t_shape, "Shape", shape_fields);
+#undef ST
+
+/* ---- geometry groups (§3.7, §3.8) -------------------------------------- */
+#define ST niff_vtx
+static const niffi_field vtx_fields[] = {F32(x_coordinate), F32(y_coordinate), F32(z_coordinate), END};
+static RECORD(vtx_rec, "Vtx", vtx_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_color
+static const niffi_field color_fields[] = {F32(red_component), F32(green_component),
+                                           F32(blue_component), F32(alpha_component), END};
+static RECORD(color_rec, "Color", color_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_vector
+static const niffi_field vector_fields[] = {F32(x_vector), F32(y_vector), F32(z_vector), END};
+static RECORD(vector_rec, "Vector", vector_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_st
+static const niffi_field st_fields[] = {F32(s_texture_coordinate), F32(t_texture_coordinate), END};
+static RECORD(st_rec, "St", st_fields);
+#undef ST
+
+#define ST niff_vtx_group
+static const niffi_field vtx_group_fields[] = {
+    TAG("vtx_group_tag", NIFF_TAG_VTX_GROUP), U32(this_vtx_group_index),
+    HSIZE(vtx_group_header_size, 24), SIZE(vtx_group_size), U32(vtx_group_name_index),
+    U32(vtx_num), RECS(vtx, vtx_num, vtx_rec), END};
+ELEMENT(niffi_t_vtx_group, "VtxGroup", vtx_group_fields);
+#undef ST
+
+/* The four colour / normal groups share one shape: tag, index, header size
+ * (20), size, count, items; no name, no extension blocks. */
+#define GROUP(var, spec, ST_, tagname, tag, idx, hsz, sz, num, items, rec)           \
+    static const niffi_field var##_fields[] = {TAG(tagname, tag), U32(idx), HSIZE(hsz, 20), \
+                                               SIZE(sz), U32(num), RECS(items, num, rec), END}; \
+    ELEMENT(niffi_t_##var, spec, var##_fields)
+
+#define ST niff_tri_color_group
+GROUP(tri_color_group, "TriColorGroup", ST, "tri_color_group_tag", NIFF_TAG_TRI_COLOR_GROUP,
+      this_tri_color_group_index, tri_color_group_header_size, tri_color_group_size,
+      tri_color_num, tri_color, color_rec);
+#undef ST
+#undef LIST_TAG
+#define ST niff_vtx_color_group
+GROUP(vtx_color_group, "VtxColorGroup", ST, "vtx_color_group_tag", NIFF_TAG_VTX_COLOR_GROUP,
+      this_vtx_color_group_index, vtx_color_group_header_size, vtx_color_group_size,
+      vtx_color_num, vtx_color, color_rec);
+#undef ST
+#undef LIST_TAG
+#define ST niff_tri_nv_group
+GROUP(tri_nv_group, "TriNvGroup", ST, "tri_nv_group_tag", NIFF_TAG_TRI_NV_GROUP,
+      this_tri_nv_group_index, tri_nv_group_header_size, tri_nv_group_size, tri_nv_num,
+      tri_nv, vector_rec);
+#undef ST
+#undef LIST_TAG
+#define ST niff_vtx_nv_group
+GROUP(vtx_nv_group, "VtxNvGroup", ST, "vtx_nv_group_tag", NIFF_TAG_VTX_NV_GROUP,
+      this_vtx_nv_group_index, vtx_nv_group_header_size, vtx_nv_group_size, vtx_nv_num,
+      vtx_nv, vector_rec);
+#undef ST
+#undef LIST_TAG
+#define ST niff_st_group
+GROUP(st_group, "StGroup", ST, "st_group_tag", NIFF_TAG_ST_GROUP, this_st_group_index,
+      st_group_header_size, st_group_size, st_num, st, st_rec);
+#undef ST
+#undef GROUP
+
+/* ---- TriList (§3.9) ------------------------------------------------------ */
+#define ST niff_tri
+static const niffi_field tri_fields[] = {
+    TAG("tri_tag", NIFF_TAG_TRI), U32(this_tri_index), SIZE(tri_size), U32(tri_nv_index),
+    U32(tri_color_index), U32(vtx_index0), U32(st_index0), U32(vtx_nv_index0),
+    U32(vtx_color_index0), U32(vtx_index1), U32(st_index1), U32(vtx_nv_index1),
+    U32(vtx_color_index1), U32(vtx_index2), U32(st_index2), U32(vtx_nv_index2),
+    U32(vtx_color_index2), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_tri, "Tri", tri_fields);
+#undef ST
+
+#define ST niff_tri_group
+static const niffi_field tri_group_fields[] = {
+    TAG("tri_group_tag", NIFF_TAG_TRI_GROUP), U32(this_tri_group_index),
+    HSIZE(tri_group_header_size, 32), SIZE(tri_group_size), U32(tri_group_name_index),
+    U32(tri_anim_type), U32(tri_anim_frame_num), U32(tri_num),
+    REFAREA(vtx, NIFF_TRI_ANIM_VTX_FULL), REFAREA(tri_color, NIFF_TRI_ANIM_TRI_COLOR_FULL),
+    REFAREA(vtx_color, NIFF_TRI_ANIM_VTX_COLOR_FULL), REFAREA(tri_nv, NIFF_TRI_ANIM_TRI_NV_FULL),
+    REFAREA(vtx_nv, NIFF_TRI_ANIM_VTX_NV_FULL), REFAREA(st, NIFF_TRI_ANIM_ST_FULL),
+    ELEMS(tri, tri_num, niffi_t_tri), END};
+ELEMENT(niffi_t_tri_group, "TriGroup", tri_group_fields);
+#undef ST
+
+/* ---- Part, Mat (§3.10, §3.11) ------------------------------------------ */
+#define ST niff_part
+static const niffi_field part_fields[] = {
+    TAG("part_tag", NIFF_TAG_PART), U32(this_part_index), SIZE(part_size), U32(part_name_index),
+    U32(mat_index), U32(tri_group_index), U32(part_tri_num), NEBSIZE, UEBSIZE,
+    AU32(tri_index, part_tri_num), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_part, "Part", part_fields);
+#undef ST
+
+#define ST niff_prim_color_anim
+static const niffi_field prim_color_anim_fields[] = {
+    U32(interpolation_type), U32(key), F32(prim_color_anim_red), F32(prim_color_anim_green),
+    F32(prim_color_anim_blue), F32(prim_color_anim_alpha), END};
+static RECORD(prim_color_anim_rec, "PrimColorAnim", prim_color_anim_fields);
+#undef ST
+
+#define ST niff_mat
+static const niffi_field mat_fields[] = {
+    TAG("mat_tag", NIFF_TAG_MAT), U32(this_mat_index), SIZE(mat_size), U32(mat_name_index),
+    U32(mat_type), U32(mat_shade_type), U32(mat_color_type0), U32(mat_color_type1),
+    U32(mat_alpha_type0), U32(mat_alpha_type1), F32(prim_red), F32(prim_green), F32(prim_blue),
+    F32(prim_alpha), U32(user_flag0), U32(user_flag1), U32(user_flag2), U32(user_flag3),
+    U32(user_flag4), U32(user_flag5), U32(user_flag6), U32(user_flag7), U32(local_light_index),
+    U32(tex_num), NEBSIZE, UEBSIZE, AU32(tex_index, tex_num),
+    NEB, F32(ambient_red), F32(ambient_green), F32(ambient_blue), F32(ambient_alpha),
+    F32(emission_red), F32(emission_green), F32(emission_blue), F32(emission_alpha),
+    F32(diffuse_red), F32(diffuse_green), F32(diffuse_blue), F32(diffuse_alpha),
+    U32(mat_type_for_fog), U32(mat_color_type0_for_fog), U32(mat_color_type1_for_fog),
+    U32(mat_alpha_type0_for_fog), U32(mat_alpha_type1_for_fog), F32(prim_red_for_fog),
+    F32(prim_green_for_fog), F32(prim_blue_for_fog), F32(prim_alpha_for_fog),
+    U32(external_local_light_file_name_index), U32(external_local_light_name_index),
+    U32(external_tex_num), U32(prim_color_anim_num), U32(prim_color_anim_num_for_fog),
+    AU32(external_tex_file_name_index, external_tex_num),
+    AU32(external_tex_name_index, external_tex_num),
+    RECS(prim_color_anim, prim_color_anim_num, prim_color_anim_rec),
+    RECS(prim_color_anim_for_fog, prim_color_anim_num_for_fog, prim_color_anim_rec),
+    NEB_END, UEB, END};
+ELEMENT(niffi_t_mat, "Mat", mat_fields);
+#undef ST
+
+/* ---- Tex, TexImg (§3.12, §3.13) ---------------------------------------- */
+static uint32_t tex_palette_count(const void *elem)
+{
+    return niffi_tex_palette_count(elem);
+}
+
+#define ST niff_tex
+static const niffi_field tex_fields[] = {
+    TAG("tex_tag", NIFF_TAG_TEX), U32(this_tex_index), HSIZE(tex_header_size, 52), SIZE(tex_size),
+    U32(tex_name_index), U32(tex_type), U32(tex_wrap_s), U32(tex_wrap_t), U32(tex_anim),
+    U32(tex_data_area_size), U32(tex_anim_frame_rate), NEBSIZE, UEBSIZE,
+    TEXAREA(tex_data_area, tex_data_area_size),
+    NEB, U32(tex_filter), U32(use_perspective_correction), U32(mipmap_level),
+    U32(use_color_palette), U32(external_tex_img_num),
+    AU32_FN(color_palette_index, tex_palette_count), AU32_FN(tlut_palette_number, tex_palette_count),
+    AU32(external_tex_img_file_name_index, external_tex_img_num),
+    AU32(external_tex_img_name_index, external_tex_img_num),
+    AU32(external_color_palette_file_name_index, external_tex_img_num),
+    AU32(external_color_palette_name_index, external_tex_img_num), NEB_END, UEB, END};
+ELEMENT(niffi_t_tex, "Tex", tex_fields);
+#undef ST
+
+#define ST niff_tex_img
+static const niffi_field tex_img_fields[] = {
+    TAG("tex_img_tag", NIFF_TAG_TEX_IMG), U32(this_tex_img_index), HSIZE(tex_img_header_size, 24),
+    SIZE(tex_img_size), NEBSIZE, UEBSIZE, REST_BYTES(tex_img_data),
+    NEB, U32(mipmap_max_level), AU32(mipmap_img_offset, mipmap_max_level), NEB_END, UEB, END};
+ELEMENT(niffi_t_tex_img, "TexImg", tex_img_fields);
+#undef ST
+
+/* ---- AnimList (§3.14) ---------------------------------------------------- */
+#define ST niff_anim
+#define ANIM_TRS                                                                           \
+    F32(translate_x), F32(translate_y), F32(translate_z), F32(rotate_axis_x),             \
+        F32(rotate_axis_y), F32(rotate_axis_z), F32(rotate_expand_flag), F32(scale_x),    \
+        F32(scale_y), F32(scale_z)
+static const niffi_field anim_static_fields[] = {VTAG(anim_tag), U32(this_anim_index),
+                                                 SIZE(anim_size), ANIM_TRS, END};
+static const niffi_field anim_key_fields[] = {VTAG(anim_tag), U32(this_anim_index), SIZE(anim_size),
+                                              U32(key), U32(next_key), U32(interpolation_type),
+                                              ANIM_TRS, END};
+static const niffi_field anim_billboard_fields[] = {VTAG(anim_tag), U32(this_anim_index),
+                                                    SIZE(anim_size), U32(lookat_obj_index),
+                                                    U32(upper_obj_index), END};
+#undef ANIM_TRS
+ELEMENT(niffi_t_anim_static, "Anim", anim_static_fields);
+ELEMENT(niffi_t_anim_key, "Anim", anim_key_fields);
+ELEMENT(niffi_t_anim_billboard, "Anim", anim_billboard_fields);
+static const niffi_variant anim_variants[] = {
+    {NIFF_TAG_ANIM_STATIC, &niffi_t_anim_static},   {NIFF_TAG_ANIM_CONST, &niffi_t_anim_static},
+    {NIFF_TAG_ANIM_FULL, &niffi_t_anim_static},     {NIFF_TAG_ANIM_KEY, &niffi_t_anim_key},
+    {NIFF_TAG_ANIM_BILLBOARD_OBJ, &niffi_t_anim_billboard}, {0, NULL}};
+#undef ST
+
+#define ST niff_rotate_axis_key
+static const niffi_field rotate_axis_key_fields[] = {
+    U32(interpolation_type), U32(key), F32(axis_x), F32(axis_y), F32(axis_z),
+    F32(rotation_angle), F32(differential_axis_x), F32(differential_axis_y),
+    F32(differential_axis_z), F32(differential_rotation_angle), END};
+static RECORD(rotate_axis_key_rec, "RotateAxis", rotate_axis_key_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_rotate_key
+static const niffi_field rotate_key_fields[] = {U32(interpolation_type), U32(key), F32(rotate_angle),
+                                                F32(differential_rotate_angle), END};
+static RECORD(rotate_key_rec, "Rotate", rotate_key_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_orientation_xy_key
+static const niffi_field orientation_xy_key_fields[] = {
+    U32(interpolation_type), U32(key), F32(x_axis_x), F32(x_axis_y), F32(x_axis_z),
+    F32(y_axis_x), F32(y_axis_y), F32(y_axis_z), F32(differential_x_axis_x),
+    F32(differential_x_axis_y), F32(differential_x_axis_z), F32(differential_y_axis_x),
+    F32(differential_y_axis_y), F32(differential_y_axis_z), END};
+static RECORD(orientation_xy_key_rec, "OrientationXY", orientation_xy_key_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_translation_key
+static const niffi_field translation_key_fields[] = {
+    U32(interpolation_type), U32(key), F32(translate_x), F32(translate_y), F32(translate_z),
+    F32(differential_translate_x), F32(differential_translate_y), F32(differential_translate_z),
+    END};
+static RECORD(translation_key_rec, "Translation", translation_key_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_scale_key
+static const niffi_field scale_key_fields[] = {
+    U32(interpolation_type), U32(key), F32(scale_x), F32(scale_y), F32(scale_z),
+    F32(differential_scale_x), F32(differential_scale_y), F32(differential_scale_z), END};
+static RECORD(scale_key_rec, "Scale", scale_key_fields);
+#undef ST
+
+#define ST niff_anim_group
+static const niffi_field anim_group_fields[] = {
+    TAG("anim_group_tag", NIFF_TAG_ANIM_GROUP), U32(this_anim_group_index),
+    HSIZE(anim_group_header_size, 48), SIZE(anim_group_size), U32(anim_name_index),
+    U32(anim_type), U32(frame_rate), U32(anim_num), U32(anim_loop), U32(anim_rot_mtx_order),
+    NEBSIZE, UEBSIZE, VARIANT(anim, anim_num, anim_variants),
+    NEB, U32(use_animation_channel), U32(rotate_axis_num), U32(rotate_x_num), U32(rotate_y_num),
+    U32(rotate_z_num), U32(orientation_xy_num), U32(translation_num), U32(unique_scale_num),
+    U32(classical_scale_num),
+    U32(kind_of_orientation_constraint_node), U32(orientation_constraint_node),
+    U32(kind_of_direction_constraint_node), U32(direction_constraint_node),
+    U32(kind_of_upvector_constraint_node), U32(upvector_constraint_node),
+    U32(kind_of_preferred_axis_constraint_node), U32(preferred_axis_constraint_node),
+    U32(kind_of_position_constraint_node), U32(position_constraint_node),
+    U32(kind_of_unique_scale_constraint_node), U32(unique_scale_constraint_node),
+    U32(kind_of_classical_scale_constraint_node), U32(classical_scale_constraint_node),
+    U32(external_orientation_constraint_file_name_index),
+    U32(external_orientation_constraint_obj_name_index),
+    U32(external_direction_constraint_file_name_index),
+    U32(external_direction_constraint_obj_name_index),
+    U32(external_upvector_constraint_file_name_index),
+    U32(external_upvector_constraint_obj_name_index),
+    U32(external_preferred_axis_constraint_file_name_index),
+    U32(external_preferred_axis_constraint_obj_name_index),
+    U32(external_position_constraint_file_name_index),
+    U32(external_position_constraint_obj_name_index),
+    U32(external_unique_scale_constraint_file_name_index),
+    U32(external_unique_scale_constraint_obj_name_index),
+    U32(external_classical_scale_constraint_file_name_index),
+    U32(external_classical_scale_constraint_obj_name_index),
+    RECS(rotate_axis, rotate_axis_num, rotate_axis_key_rec),
+    RECS(rotate_x, rotate_x_num, rotate_key_rec), RECS(rotate_y, rotate_y_num, rotate_key_rec),
+    RECS(rotate_z, rotate_z_num, rotate_key_rec),
+    RECS(orientation_xy, orientation_xy_num, orientation_xy_key_rec),
+    RECS(translation, translation_num, translation_key_rec),
+    RECS(unique_scale, unique_scale_num, scale_key_rec),
+    RECS(classical_scale, classical_scale_num, scale_key_rec), NEB_END, UEB, END};
+ELEMENT(niffi_t_anim_group, "AnimGroup", anim_group_fields);
+#undef ST
+
+/* ---- Switch, Name, ExternalName (§3.15, §3.16) ------------------------- */
+#define ST niff_switch
+static const niffi_field switch_fields[] = {
+    TAG("switch_tag", NIFF_TAG_SWITCH), U32(this_switch_index), SIZE(switch_size),
+    U32(link_list_type), U32(default_link_index), U32(case_node_num), U32(switch_condition),
+    NEBSIZE, UEBSIZE, AU32(case_val, case_node_num), AU32(case_dest_index, case_node_num),
+    NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_switch, "Switch", switch_fields);
+#undef ST
+
+#define ST niff_name
+static const niffi_field name_fields[] = {TAG("name_tag", NIFF_TAG_NAME), U32(this_name_index),
+                                          HSIZE(name_header_size, 16), SIZE(name_size),
+                                          NAME(name, name_pad), END};
+ELEMENT(niffi_t_name, "Name", name_fields);
+#undef ST
+
+#define ST niff_external_name
+static const niffi_field external_name_fields[] = {
+    TAG("external_name_tag", NIFF_TAG_EXTERNAL_NAME), U32(this_external_name_index),
+    HSIZE(external_name_header_size, 16), SIZE(external_name_size),
+    NAME(external_name, external_name_pad), END};
+ELEMENT(niffi_t_external_name, "ExternalName", external_name_fields);
+#undef ST
+
+/* ---- CiImg, ColorPalette (§4.9) ---------------------------------------- */
+#define ST niff_ci_img
+static const niffi_field ci_img_fields[] = {
+    TAG("ci_img_tag", NIFF_TAG_CI_IMG), U32(this_ci_img_index), SIZE(ci_img_size),
+    U32(ci_img_name_index), U32(ci_img_width), U32(ci_img_height), U32(ci_img_pixel_depth),
+    INLINE_U32(reserved, 12), NEBSIZE, UEBSIZE,
+    REST_WORDS(pixel_index_array, pixel_index_array_num), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_ci_img, "CiImg", ci_img_fields);
+#undef ST
+
+#define ST niff_color_palette
+static const niffi_field color_palette_fields[] = {
+    TAG("color_palette_tag", NIFF_TAG_COLOR_PALETTE), U32(this_color_palette_index),
+    SIZE(color_palette_size), U32(color_palette_name_index), U32(color_num), U32(color_type),
+    INLINE_U32(reserved, 13), NEBSIZE, UEBSIZE, REST_WORDS(color_array, color_array_num),
+    NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_color_palette, "ColorPalette", color_palette_fields);
+#undef ST
+
+/* ---- EnvelopeList (§4.1-§4.5) ------------------------------------------ */
+#define ST niff_full_weighted_part
+static const niffi_field full_weighted_part_fields[] = {
+    TAG("full_weighted_part_tag", NIFF_TAG_FULL_WEIGHTED_PART),
+    U32(this_full_weighted_part_index), SIZE(full_weighted_part_size),
+    U32(full_weighted_part_name_index), U32(kind_of_transform_node_full),
+    U32(transform_node_index_full), U32(external_transform_obj_file_name_index),
+    U32(external_transform_obj_name_index), U32(full_weighted_vtx_group_index),
+    U32(full_weighted_vtx_nv_group_index), U32(full_weighted_tri_nv_group_index),
+    U32(full_weighted_vtx_color_group_index), U32(full_weighted_tri_color_group_index),
+    U32(full_weighted_st_group_index), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_full_weighted_part, "FullWeightedPart", full_weighted_part_fields);
+#undef ST
+
+#define ST niff_weighted_part
+static const niffi_field weighted_part_fields[] = {
+    TAG("weighted_part_tag", NIFF_TAG_WEIGHTED_PART), U32(this_weighted_part_index),
+    SIZE(weighted_part_size), U32(weighted_part_name_index), U32(affected_node_num),
+    U32(weight_st_group_index), U32(external_affected_obj_num), NEBSIZE, UEBSIZE,
+    AU32(kind_of_affected_node, affected_node_num), AU32(affected_node_index, affected_node_num),
+    AU32(external_affected_obj_file_name_index, external_affected_obj_num),
+    AU32(external_affected_obj_name_index, external_affected_obj_num),
+    AU32_2(weight_group_index, affected_node_num, external_affected_obj_num),
+    AU32_2(weight_vtx_group_index, affected_node_num, external_affected_obj_num),
+    AU32_2(weight_vtx_nv_group_index, affected_node_num, external_affected_obj_num),
+    AU32_2(weight_tri_nv_group_index, affected_node_num, external_affected_obj_num),
+    AU32_2(weight_vtx_color_group_index, affected_node_num, external_affected_obj_num),
+    AU32_2(weight_tri_color_group_index, affected_node_num, external_affected_obj_num),
+    NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_weighted_part, "WeightedPart", weighted_part_fields);
+#undef ST
+
+#define ST niff_morph_part
+static const niffi_field morph_part_fields[] = {
+    TAG("morph_part_tag", NIFF_TAG_MORPH_PART), U32(this_morph_part_index), SIZE(morph_part_size),
+    U32(morph_part_name_index), U32(kind_of_node0), U32(node_index0),
+    U32(external_obj0_file_name_index), U32(external_obj0_name_index), U32(kind_of_node1),
+    U32(node_index1), U32(external_obj1_file_name_index), U32(external_obj1_name_index),
+    U32(morph_st_group_index), U32(table_num), NEBSIZE, UEBSIZE,
+    AU32(morph_vtx_group_index, table_num), AU32(morph_vtx_nv_group_index, table_num),
+    AU32(morph_tri_nv_group_index, table_num), AU32(morph_vtx_color_group_index, table_num),
+    AU32(morph_tri_color_group_index, table_num), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_morph_part, "MorphPart", morph_part_fields);
+#undef ST
+
+#define ST niff_envelope_vtx
+static const niffi_field envelope_vtx_fields[] = {
+    U32(kind_of_envelope_part), U32(envelope_part_index), U32(vtx_index), U32(st_index),
+    U32(vtx_nv_index), U32(vtx_color_index), U32(weight_index), END};
+static RECORD(envelope_vtx_rec, "EnvelopeVtx", envelope_vtx_fields);
+#undef ST
+
+#define ST niff_envelope_tri
+static const niffi_field envelope_tri_fields[] = {
+    TAG("envelope_tri_tag", NIFF_TAG_ENVELOPE_TRI), U32(this_envelope_tri_index),
+    SIZE(envelope_tri_size), U32(kind_of_envelope_for_tri), U32(envelope_part_index_for_tri),
+    U32(tri_nv_index), U32(tri_color_index), U32(weight_index_tri),
+    INLINE_RECS(envelope_vtx, 3, envelope_vtx_rec), END};
+ELEMENT(niffi_t_envelope_tri, "EnvelopeTri", envelope_tri_fields);
+#undef ST
+
+#define ST niff_envelope
+static const niffi_field envelope_fields[] = {
+    TAG("envelope_tag", NIFF_TAG_ENVELOPE), U32(this_envelope_index), SIZE(envelope_size),
+    U32(envelope_name_index), U32(envelope_type), U32(full_weighted_part_num),
+    U32(weighted_part_num), U32(morph_part_num), U32(envelope_tri_num), NEBSIZE, UEBSIZE,
+    ELEMS(full_weighted_part, full_weighted_part_num, niffi_t_full_weighted_part),
+    ELEMS(weighted_part, weighted_part_num, niffi_t_weighted_part),
+    ELEMS(morph_part, morph_part_num, niffi_t_morph_part),
+    ELEMS(envelope_tri, envelope_tri_num, niffi_t_envelope_tri), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_envelope, "Envelope", envelope_fields);
+#undef ST
+
+/* ---- WeightList (§4.6) --------------------------------------------------- */
+#define ST niff_weight_group
+static const niffi_field weight_group_fields[] = {
+    TAG("weight_group_tag", NIFF_TAG_WEIGHT_GROUP), U32(this_weight_group_index),
+    SIZE(weight_group_size), U32(weight_group_name_index), U32(weight_num), NEBSIZE, UEBSIZE,
+    AF32(weight, weight_num), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_weight_group, "WeightGroup", weight_group_fields);
+#undef ST
+
+/* ---- ClusterList (§4.7) -------------------------------------------------- */
+#define ST niff_cluster
+static const niffi_field cluster_fields[] = {
+    TAG("cluster_tag", NIFF_TAG_CLUSTER), U32(this_cluster_index), SIZE(cluster_size),
+    U32(cluster_name_index), U32(kind_of_transform_node), U32(transform_node_index),
+    U32(external_transform_obj_file_name_index), U32(external_transform_obj_name_index),
+    U32(cluster_vtx_group_index), U32(cluster_vtx_nv_group_index),
+    U32(cluster_tri_nv_group_index), U32(cluster_vtx_color_group_index),
+    U32(cluster_tri_color_group_index), U32(cluster_st_group_index), END};
+ELEMENT(niffi_t_cluster, "Cluster", cluster_fields);
+#undef ST
+
+#define ST niff_cluster_vtx
+static const niffi_field cluster_vtx_fields[] = {U32(kind_of_cluster), U32(cluster_index),
+                                                 U32(vtx_index), U32(st_index),
+                                                 U32(vtx_nv_index), U32(vtx_color_index), END};
+static RECORD(cluster_vtx_rec, "ClusterVtx", cluster_vtx_fields);
+#undef ST
+
+#define ST niff_cluster_tri
+static const niffi_field cluster_tri_fields[] = {
+    TAG("cluster_tri_tag", NIFF_TAG_CLUSTER_TRI), U32(this_cluster_tri_index),
+    SIZE(cluster_tri_size), U32(kind_of_cluster_for_tri), U32(cluster_index_for_tri),
+    U32(tri_nv_index), U32(tri_color_index), INLINE_RECS(cluster_vtx, 3, cluster_vtx_rec), END};
+ELEMENT(niffi_t_cluster_tri, "ClusterTri", cluster_tri_fields);
+#undef ST
+
+#define ST niff_cluster_shape
+static const niffi_field cluster_shape_fields[] = {
+    TAG("cluster_shape_tag", NIFF_TAG_CLUSTER_SHAPE), U32(this_cluster_shape_index),
+    SIZE(cluster_shape_size), U32(cluster_shape_name_index), U32(cluster_shape_type),
+    U32(cluster_num), U32(cluster_tri_num), NEBSIZE, UEBSIZE,
+    ELEMS(cluster, cluster_num, niffi_t_cluster),
+    ELEMS(cluster_tri, cluster_tri_num, niffi_t_cluster_tri), NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_cluster_shape, "ClusterShape", cluster_shape_fields);
+#undef ST
+
+/* ---- ChainRoot, Joint, Effector (§4.8) --------------------------------- */
+#define IK_ARRAYS                                                              \
+    AU32(obj_index, obj_num), AU32(external_obj_file_name_index, external_obj_num), \
+        AU32(external_obj_name_index, external_obj_num)
+
+#define ST niff_chain_root
+static const niffi_field chain_root_fields[] = {
+    TAG("chain_root_tag", NIFF_TAG_CHAIN_ROOT), U32(this_chain_root_index), SIZE(chain_root_size),
+    U32(chain_root_name_index), U32(chain_root_type), U32(obj_num), U32(external_obj_num),
+    U32(anim_index), U32(joint_index), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_chain_root, "ChainRoot", chain_root_fields);
+#undef ST
+
+#define ST niff_joint
+static const niffi_field joint_fields[] = {
+    TAG("joint_tag", NIFF_TAG_JOINT), U32(this_joint_index), SIZE(joint_size),
+    U32(joint_name_index), U32(joint_type), F32(joint_length), F32(resplane_axis_x),
+    F32(resplane_axis_y), F32(resplane_axis_z), U32(obj_num), U32(external_obj_num),
+    U32(joint_index), U32(effector_index), U32(anim_index), NEBSIZE, UEBSIZE, IK_ARRAYS,
+    NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_joint, "Joint", joint_fields);
+#undef ST
+
+#define ST niff_effector
+static const niffi_field effector_fields[] = {
+    TAG("effector_tag", NIFF_TAG_EFFECTOR), U32(this_effector_index), SIZE(effector_size),
+    U32(effector_name_index), U32(effector_type), U32(obj_num), U32(external_obj_num),
+    U32(anim_index), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
+ELEMENT(niffi_t_effector, "Effector", effector_fields);
+#undef ST
+#undef IK_ARRAYS
+
+/* ---- the generic lists (§2.3) ------------------------------------------- */
+#define GLIST(lname, x, num, arr, szname, elem_type)                                       \
+    static const niffi_field x##_list_fields[] = {                                         \
+        TAG(#x "_list_tag", LIST_TAG), HSIZE(x##_list_header_size, 0), SIZE(x##_list_size),       \
+        U32(num), NEBSIZE, UEBSIZE, SIZEARR(szname, arr), ELEMS(arr, num, elem_type),      \
+        NEB, NEB_END, UEB, END};                                                           \
+    LIST(x##_list_type, lname, x##_list_fields)
+
+#define ST niff_env_list
+#define LIST_TAG NIFF_TAG_ENV_LIST
+GLIST("EnvList", env, env_num, env, "env_num_byte", niffi_t_env);
+#undef ST
+#undef LIST_TAG
+#define ST niff_cam_list
+#define LIST_TAG NIFF_TAG_CAM_LIST
+GLIST("CamList", cam, cam_num, cam, "cam_num_byte", niffi_t_cam);
+#undef ST
+#undef LIST_TAG
+#define ST niff_light_list
+#define LIST_TAG NIFF_TAG_LIGHT_LIST
+GLIST("LightList", light, light_num, light, "light_num_byte", niffi_t_light);
+#undef ST
+#undef LIST_TAG
+#define ST niff_obj_list
+#define LIST_TAG NIFF_TAG_OBJ_LIST
+GLIST("ObjList", obj, obj_num, obj, "obj_num_byte", niffi_t_obj);
+#undef ST
+#undef LIST_TAG
+#define ST niff_shape_list
+#define LIST_TAG NIFF_TAG_SHAPE_LIST
+GLIST("ShapeList", shape, shape_num, shape, "shape_num_byte", niffi_t_shape);
+#undef ST
+#undef LIST_TAG
+#define ST niff_vtx_list
+#define LIST_TAG NIFF_TAG_VTX_LIST
+GLIST("VtxList", vtx, vtx_group_num, vtx_group, "vtx_group_num_byte", niffi_t_vtx_group);
+#undef ST
+#undef LIST_TAG
+#define ST niff_tri_list
+#define LIST_TAG NIFF_TAG_TRI_LIST
+GLIST("TriList", tri, tri_group_num, tri_group, "tri_group_num_byte", niffi_t_tri_group);
+#undef ST
+#undef LIST_TAG
+#define ST niff_st_list
+#define LIST_TAG NIFF_TAG_ST_LIST
+GLIST("StList", st, st_group_num, st_group, "st_group_size", niffi_t_st_group);
+#undef ST
+#undef LIST_TAG
+#define ST niff_part_list
+#define LIST_TAG NIFF_TAG_PART_LIST
+GLIST("PartList", part, part_num, part, "part_num_byte", niffi_t_part);
+#undef ST
+#undef LIST_TAG
+#define ST niff_mat_list
+#define LIST_TAG NIFF_TAG_MAT_LIST
+GLIST("MatList", mat, mat_num, mat, "mat_num_byte", niffi_t_mat);
+#undef ST
+#undef LIST_TAG
+#define ST niff_tex_list
+#define LIST_TAG NIFF_TAG_TEX_LIST
+GLIST("TexList", tex, tex_num, tex, "tex_num_byte", niffi_t_tex);
+#undef ST
+#undef LIST_TAG
+#define ST niff_tex_img_list
+#define LIST_TAG NIFF_TAG_TEX_IMG_LIST
+GLIST("TexImgList", tex_img, tex_img_num, tex_img, "tex_img_num_byte", niffi_t_tex_img);
+#undef ST
+#undef LIST_TAG
+#define ST niff_anim_list
+#define LIST_TAG NIFF_TAG_ANIM_LIST
+GLIST("AnimList", anim, anim_group_num, anim_group, "anim_group_num_byte", niffi_t_anim_group);
+#undef ST
+#undef LIST_TAG
+#define ST niff_switch_list
+#define LIST_TAG NIFF_TAG_SWITCH_LIST
+GLIST("SwitchList", switch, switch_num, switch_, "switch_num_byte", niffi_t_switch);
+#undef ST
+#undef LIST_TAG
+#define ST niff_name_list
+#define LIST_TAG NIFF_TAG_NAME_LIST
+GLIST("NameList", name, name_num, name, "name_num_byte", niffi_t_name);
+#undef ST
+#undef LIST_TAG
+#define ST niff_ci_img_list
+#define LIST_TAG NIFF_TAG_CI_IMG_LIST
+GLIST("CiImgList", ci_img, ci_img_num, ci_img, "ci_img_num_byte", niffi_t_ci_img);
+#undef ST
+#undef LIST_TAG
+#define ST niff_color_palette_list
+#define LIST_TAG NIFF_TAG_COLOR_PALETTE_LIST
+GLIST("ColorPaletteList", color_palette, color_palette_num, color_palette,
+      "color_palette_num_byte", niffi_t_color_palette);
+#undef ST
+#undef LIST_TAG
+#define ST niff_envelope_list
+#define LIST_TAG NIFF_TAG_ENVELOPE_LIST
+GLIST("EnvelopeList", envelope, envelope_num, envelope, "envelope_size", niffi_t_envelope);
+#undef ST
+#undef LIST_TAG
+#define ST niff_cluster_list
+#define LIST_TAG NIFF_TAG_CLUSTER_LIST
+GLIST("ClusterList", cluster, cluster_shape_num, cluster_shape, "cluster_shape_size",
+      niffi_t_cluster_shape);
+#undef ST
+#undef LIST_TAG
+#define ST niff_weight_list
+#define LIST_TAG NIFF_TAG_WEIGHT_LIST
+GLIST("WeightList", weight, weight_group_num, weight_group, "weight_group_num_byte",
+      niffi_t_weight_group);
+#undef ST
+#undef LIST_TAG
+#define ST niff_chain_root_list
+#define LIST_TAG NIFF_TAG_CHAIN_ROOT_LIST
+GLIST("ChainRootList", chain_root, chain_root_num, chain_root, "chain_root_num_byte",
+      niffi_t_chain_root);
+#undef ST
+#undef LIST_TAG
+#define ST niff_joint_list
+#define LIST_TAG NIFF_TAG_JOINT_LIST
+GLIST("JointList", joint, joint_num, joint, "joint_num_byte", niffi_t_joint);
+#undef ST
+#undef LIST_TAG
+#define ST niff_effector_list
+#define LIST_TAG NIFF_TAG_EFFECTOR_LIST
+GLIST("EffectorList", effector, effector_num, effector, "effector_num_byte", niffi_t_effector);
+#undef ST
+#undef LIST_TAG
+#define ST niff_external_name_list
+#define LIST_TAG NIFF_TAG_EXTERNAL_NAME_LIST
+GLIST("ExternalNameList", external_name, external_name_num, external_name,
+      "external_name_num_byte", niffi_t_external_name);
+#undef ST
+#undef GLIST
+#undef LIST_TAG
+
+/* ColorList and VectorList: two counts, two size arrays, Tri groups first. */
+#define ST niff_color_list
+static const niffi_field color_list_fields[] = {
+    TAG("color_list_tag", NIFF_TAG_COLOR_LIST), HSIZE(color_list_header_size, 0), SIZE(color_list_size),
+    U32(tri_color_group_num), U32(vtx_color_group_num), NEBSIZE, UEBSIZE,
+    SIZEARR("tri_color_group_size", tri_color_group), SIZEARR("vtx_color_group_size", vtx_color_group),
+    ELEMS(tri_color_group, tri_color_group_num, niffi_t_tri_color_group),
+    ELEMS(vtx_color_group, vtx_color_group_num, niffi_t_vtx_color_group), NEB, NEB_END, UEB, END};
+LIST(color_list_type, "ColorList", color_list_fields);
+#undef ST
+#undef LIST_TAG
+#define ST niff_vector_list
+static const niffi_field vector_list_fields[] = {
+    TAG("vector_list_tag", NIFF_TAG_VECTOR_LIST), HSIZE(vector_list_header_size, 0), SIZE(vector_list_size),
+    U32(tri_nv_group_num), U32(vtx_nv_group_num), NEBSIZE, UEBSIZE,
+    SIZEARR("tri_nv_group_size", tri_nv_group), SIZEARR("vtx_nv_group_size", vtx_nv_group),
+    ELEMS(tri_nv_group, tri_nv_group_num, niffi_t_tri_nv_group),
+    ELEMS(vtx_nv_group, vtx_nv_group_num, niffi_t_vtx_nv_group), NEB, NEB_END, UEB, END};
+LIST(vector_list_type, "VectorList", vector_list_fields);
+#undef ST
+/* CollList: CollGroups kept whole as raw bytes (no real file has any). */
+#define ST niff_coll_list
+static const niffi_field coll_list_fields[] = {
+    TAG("coll_list_tag", NIFF_TAG_COLL_LIST), HSIZE(coll_list_header_size, 0), SIZE(coll_list_size),
+    U32(coll_group_num), NEBSIZE, UEBSIZE, SIZEARR("coll_group_num_byte", coll_group),
+    RAW_ELEMS("coll_group", coll_group, coll_group_num), NEB, NEB_END, UEB, END};
+LIST(coll_list_type, "CollList", coll_list_fields);
+#undef ST
+
+/* ---- list table ----------------------------------------------------------- */
+#define L(id, lname, x, type_)                                                       \
+    [id] = {lname, #x "_list_num_byte", NIFF_TAG_##id##_LIST_TAG_, offsetof(niff_file, x##_list), \
+            offsetof(niff_file_header, x##_list_num_byte), &type_}
+
+#define NIFF_TAG_NIFF_LIST_SCENE_LIST_TAG_ NIFF_TAG_SCENE_LIST
+#define NIFF_TAG_NIFF_LIST_ENV_LIST_TAG_ NIFF_TAG_ENV_LIST
+#define NIFF_TAG_NIFF_LIST_CAM_LIST_TAG_ NIFF_TAG_CAM_LIST
+#define NIFF_TAG_NIFF_LIST_LIGHT_LIST_TAG_ NIFF_TAG_LIGHT_LIST
+#define NIFF_TAG_NIFF_LIST_OBJ_LIST_TAG_ NIFF_TAG_OBJ_LIST
+#define NIFF_TAG_NIFF_LIST_SHAPE_LIST_TAG_ NIFF_TAG_SHAPE_LIST
+#define NIFF_TAG_NIFF_LIST_VTX_LIST_TAG_ NIFF_TAG_VTX_LIST
+#define NIFF_TAG_NIFF_LIST_TRI_LIST_TAG_ NIFF_TAG_TRI_LIST
+#define NIFF_TAG_NIFF_LIST_COLOR_LIST_TAG_ NIFF_TAG_COLOR_LIST
+#define NIFF_TAG_NIFF_LIST_VECTOR_LIST_TAG_ NIFF_TAG_VECTOR_LIST
+#define NIFF_TAG_NIFF_LIST_ST_LIST_TAG_ NIFF_TAG_ST_LIST
+#define NIFF_TAG_NIFF_LIST_PART_LIST_TAG_ NIFF_TAG_PART_LIST
+#define NIFF_TAG_NIFF_LIST_MAT_LIST_TAG_ NIFF_TAG_MAT_LIST
+#define NIFF_TAG_NIFF_LIST_TEX_LIST_TAG_ NIFF_TAG_TEX_LIST
+#define NIFF_TAG_NIFF_LIST_TEX_IMG_LIST_TAG_ NIFF_TAG_TEX_IMG_LIST
+#define NIFF_TAG_NIFF_LIST_ANIM_LIST_TAG_ NIFF_TAG_ANIM_LIST
+#define NIFF_TAG_NIFF_LIST_COLL_LIST_TAG_ NIFF_TAG_COLL_LIST
+#define NIFF_TAG_NIFF_LIST_SWITCH_LIST_TAG_ NIFF_TAG_SWITCH_LIST
+#define NIFF_TAG_NIFF_LIST_NAME_LIST_TAG_ NIFF_TAG_NAME_LIST
+#define NIFF_TAG_NIFF_LIST_CI_IMG_LIST_TAG_ NIFF_TAG_CI_IMG_LIST
+#define NIFF_TAG_NIFF_LIST_COLOR_PALETTE_LIST_TAG_ NIFF_TAG_COLOR_PALETTE_LIST
+#define NIFF_TAG_NIFF_LIST_ENVELOPE_LIST_TAG_ NIFF_TAG_ENVELOPE_LIST
+#define NIFF_TAG_NIFF_LIST_CLUSTER_LIST_TAG_ NIFF_TAG_CLUSTER_LIST
+#define NIFF_TAG_NIFF_LIST_WEIGHT_LIST_TAG_ NIFF_TAG_WEIGHT_LIST
+#define NIFF_TAG_NIFF_LIST_CHAIN_ROOT_LIST_TAG_ NIFF_TAG_CHAIN_ROOT_LIST
+#define NIFF_TAG_NIFF_LIST_JOINT_LIST_TAG_ NIFF_TAG_JOINT_LIST
+#define NIFF_TAG_NIFF_LIST_EFFECTOR_LIST_TAG_ NIFF_TAG_EFFECTOR_LIST
+#define NIFF_TAG_NIFF_LIST_EXTERNAL_NAME_LIST_TAG_ NIFF_TAG_EXTERNAL_NAME_LIST
+
+const niffi_list_desc niffi_lists[NIFF_LIST_COUNT] = {
+    L(NIFF_LIST_SCENE, "SceneList", scene, niffi_t_scene),
+    L(NIFF_LIST_ENV, "EnvList", env, env_list_type),
+    L(NIFF_LIST_CAM, "CamList", cam, cam_list_type),
+    L(NIFF_LIST_LIGHT, "LightList", light, light_list_type),
+    L(NIFF_LIST_OBJ, "ObjList", obj, obj_list_type),
+    L(NIFF_LIST_SHAPE, "ShapeList", shape, shape_list_type),
+    L(NIFF_LIST_VTX, "VtxList", vtx, vtx_list_type),
+    L(NIFF_LIST_TRI, "TriList", tri, tri_list_type),
+    L(NIFF_LIST_COLOR, "ColorList", color, color_list_type),
+    L(NIFF_LIST_VECTOR, "VectorList", vector, vector_list_type),
+    L(NIFF_LIST_ST, "StList", st, st_list_type),
+    L(NIFF_LIST_PART, "PartList", part, part_list_type),
+    L(NIFF_LIST_MAT, "MatList", mat, mat_list_type),
+    L(NIFF_LIST_TEX, "TexList", tex, tex_list_type),
+    L(NIFF_LIST_TEX_IMG, "TexImgList", tex_img, tex_img_list_type),
+    L(NIFF_LIST_ANIM, "AnimList", anim, anim_list_type),
+    L(NIFF_LIST_COLL, "CollList", coll, coll_list_type),
+    L(NIFF_LIST_SWITCH, "SwitchList", switch, switch_list_type),
+    L(NIFF_LIST_NAME, "NameList", name, name_list_type),
+    L(NIFF_LIST_CI_IMG, "CiImgList", ci_img, ci_img_list_type),
+    L(NIFF_LIST_COLOR_PALETTE, "ColorPaletteList", color_palette, color_palette_list_type),
+    L(NIFF_LIST_ENVELOPE, "EnvelopeList", envelope, envelope_list_type),
+    L(NIFF_LIST_CLUSTER, "ClusterList", cluster, cluster_list_type),
+    L(NIFF_LIST_WEIGHT, "WeightList", weight, weight_list_type),
+    L(NIFF_LIST_CHAIN_ROOT, "ChainRootList", chain_root, chain_root_list_type),
+    L(NIFF_LIST_JOINT, "JointList", joint, joint_list_type),
+    L(NIFF_LIST_EFFECTOR, "EffectorList", effector, effector_list_type),
+    L(NIFF_LIST_EXTERNAL_NAME, "ExternalNameList", external_name, external_name_list_type),
+};
+#undef L
+
+/* ---- counts ------------------------------------------------------------------ */
+
+uint32_t niffi_ref_area_count(const niff_tri_group *g, uint32_t full_flag)
+{
+    if (g->tri_anim_type & full_flag) return g->tri_anim_frame_num + 1u; /* R7 */
+    return 1;
+}
+
+uint32_t niffi_tex_palette_count(const niff_tex *t)
+{
+    /* Present only with palettes; one entry per tile image (R16). */
+    return t->use_color_palette ? t->tex_data_area.tex_tile_img_num : 0;
+}
+
+uint32_t niffi_field_count(const niffi_field *f, const void *elem)
+{
+    if (f->count_fn) return f->count_fn(elem);
+    if (f->count == NIFFI_NO_MEMBER) return 0;
+    uint32_t n = niffi_get_u32(elem, f->count);
+    if (f->count2 != NIFFI_NO_MEMBER) {
+        uint32_t n2 = niffi_get_u32(elem, f->count2);
+        /* n + e saturates: the reader rejects it as over any limit */
+        n = n > UINT32_MAX - n2 ? UINT32_MAX : n + n2;
+    }
+    return n;
+}
+
+uint32_t niffi_record_bytes(const niffi_type *t)
+{
+    uint32_t n = 0;
+    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) n += 4;
+    return n;
+}
+
+const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag)
+{
+    for (; v->type; v++)
+        if (v->tag == tag) return v->type;
+    return NULL;
+}
+
+const niffi_type *niffi_elem_type(const niffi_field *f, const void *item)
+{
+    if (f->kind != NIFFI_VARIANT) return f->type;
+    /* a variant's first field is its stored tag */
+    return niffi_variant_type(f->variants, niffi_get_u32(item, f->variants[0].type->fields[0].member));
+}
+
+const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr)
+{
+    const niffi_field *f = t->fields;
+    while (f->kind != NIFFI_END && !(f->member == sizearr->arg && f->kind != NIFFI_SIZEARR)) f++;
+    return f;
+}
+
+size_t niffi_item_size(const niffi_field *f)
+{
+    if (f->kind == NIFFI_RAW_ELEMS) return sizeof(niff_blob);
+    if (f->kind == NIFFI_VARIANT) return f->variants[0].type->struct_size;
+    return f->type->struct_size;
+}
+
+int niffi_record_is_flat(const niffi_type *t)
+{
+    size_t n = 0;
+    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++, n++)
+        if ((f->kind != NIFFI_U32 && f->kind != NIFFI_F32) || f->member != 4 * n) return 0;
+    return t->struct_size == 4 * n;
+}
