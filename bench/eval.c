@@ -17,7 +17,7 @@
 #include "niff/eval.h"
 #include "niff/niff.h"
 
-#define ANIMAL NIFF_SHARED_DIR "/real/env_animal.niff"
+#define ANIMAL  NIFF_SHARED_DIR "/real/env_animal.niff"
 #define BATCHES 31
 
 static double now(void)

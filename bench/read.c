@@ -1,7 +1,8 @@
 /* Reader and writer throughput on a large generated NIFF 2.0 file, against
  * memcpy of the same bytes (the memory bound) in the same run.
  *
- *   cmake -B build-rel -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel && ./build-rel/bench_read
+ *   cmake -B build-rel -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel &&
+ * ./build-rel/bench_read
  *
  * The file: the hand-written sample (every structure) plus one VtxGroup and
  * one VtxNvGroup of `verts` entries and a TriGroup of `tris` Tris (the
@@ -46,7 +47,8 @@ static uint8_t *make_file(uint32_t verts, uint32_t tris, size_t *size)
     }
     for (uint32_t i = 0; i < tris; i++) {
         t[i].this_tri_index = i;
-        t[i].vtx_index0 = i % verts, t[i].vtx_index1 = (i + 1) % verts, t[i].vtx_index2 = (i + 2) % verts;
+        t[i].vtx_index0 = i % verts, t[i].vtx_index1 = (i + 1) % verts,
+        t[i].vtx_index2 = (i + 2) % verts;
     }
     f->vtx_list.vtx_group[0].vtx = v;
     f->vtx_list.vtx_group[0].vtx_num = verts;
@@ -102,11 +104,15 @@ int main(void)
     double mb = (double)size / 1e6;
     double rd = mb / t_read[RUNS / 2], wrt = mb / t_write[RUNS / 2], cp = mb / t_copy[RUNS / 2];
     double fr = mb / t_fresh[RUNS / 2];
-    printf("file: %.1f MB (2,000,000 vertices + normals, 200,000 Tri elements), median of %d runs\n",
-           mb, RUNS);
-    printf("read   %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", rd, rd / cp, rd / fr);
-    printf("write  %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", wrt, wrt / cp, wrt / fr);
-    printf("memcpy %8.0f MB/s (warm destination), %.0f MB/s (freshly allocated destination)\n", cp, fr);
+    printf(
+        "file: %.1f MB (2,000,000 vertices + normals, 200,000 Tri elements), median of %d runs\n",
+        mb, RUNS);
+    printf("read   %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", rd, rd / cp,
+           rd / fr);
+    printf("write  %8.0f MB/s   %.3f x memcpy, %.3f x memcpy into fresh memory\n", wrt, wrt / cp,
+           wrt / fr);
+    printf("memcpy %8.0f MB/s (warm destination), %.0f MB/s (freshly allocated destination)\n", cp,
+           fr);
     free(file), free(copy), free(out);
     return 0;
 }

@@ -142,8 +142,8 @@ static void run_rigid_ref(void *p)
 {
     rigid_ctx *c = (rigid_ctx *)p;
     niffi_skin_rigid_ref(&c->m, &c->nm, c->n, c->in[0], c->in[1], c->in[2], c->in[3], c->in[4],
-                         c->in[5], c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3],
-                         c->out.o[4], c->out.o[5]);
+                         c->in[5], c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3], c->out.o[4],
+                         c->out.o[5]);
 }
 
 typedef struct weighted_ctx {
@@ -158,8 +158,8 @@ typedef struct weighted_ctx {
 static void run_weighted(void *p)
 {
     weighted_ctx *c = (weighted_ctx *)p;
-    niffi_skin_weighted(&c->part, c->m, c->nm, c->out.o[0], c->out.o[1], c->out.o[2],
-                        c->out.o[3], c->out.o[4], c->out.o[5]);
+    niffi_skin_weighted(&c->part, c->m, c->nm, c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3],
+                        c->out.o[4], c->out.o[5]);
 }
 static void run_weighted_ref(void *p)
 {
@@ -283,9 +283,8 @@ static void bench_weighted(uint32_t n, uint32_t nodes)
     }
     if (!niffi_skin_weighted_size(nodes, n, 1, &floats)) exit(1);
     c.buf = (float *)xmalloc(floats * sizeof(float));
-    if (!niffi_skin_weighted_build(&c.part, c.buf, floats, nodes, n,
-                                   (const float *const *)c.pos, (const float *const *)c.nrm,
-                                   (const float *const *)c.w))
+    if (!niffi_skin_weighted_build(&c.part, c.buf, floats, nodes, n, (const float *const *)c.pos,
+                                   (const float *const *)c.nrm, (const float *const *)c.w))
         exit(1);
     outputs_alloc(&c.out, n);
     report(name, n, 4.0 * (7 * nodes + 6), opt, ref);
@@ -360,8 +359,10 @@ int main(int argc, char **argv)
            "",
 #endif
            (unsigned)NIFFI_SKIN_BLOCK);
-    printf("| case        |  vertices | B/v  |      opt | opt best |  ref (a) |  mem (b) |  opt/a |  opt/b | opt GB/s |\n");
-    printf("|-------------|-----------|------|----------|----------|----------|----------|--------|--------|----------|\n");
+    printf("| case        |  vertices | B/v  |      opt | opt best |  ref (a) |  mem (b) |  opt/a "
+           "|  opt/b | opt GB/s |\n");
+    printf("|-------------|-----------|------|----------|----------|----------|----------|--------|"
+           "--------|----------|\n");
     for (s = 0; s < nsizes; s++) {
         bench_rigid(sizes[s]);
         bench_weighted(sizes[s], 2);

@@ -10,10 +10,10 @@
 #endif
 
 /* X(name, one-line help): cli_<name>() in cli/<name>.c. One line per command. */
-#define CLI_COMMANDS(X)                                                     \
-    X(info, "version, lists (offset, size, count) and envelopes of a file") \
-    X(dump, "every field of a file, as text or JSON")                       \
-    X(rewrite, "read a file and write it again (atomically)")               \
+#define CLI_COMMANDS(X)                                                          \
+    X(info, "version, lists (offset, size, count) and envelopes of a file")      \
+    X(dump, "every field of a file, as text or JSON")                            \
+    X(rewrite, "read a file and write it again (atomically)")                    \
     X(check, "check a file against the NIFF rules (compiler-style diagnostics)") \
     X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)")
 

@@ -13,9 +13,9 @@
 #include "cli.h"
 #include "json.h"
 
-#define POSE_USAGE                                                                                 \
-    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n"           \
-    "       [--scale NODE=sx,sy,sz] [--no-ik] [--morph-angle=axis-dot|interior]\n"                 \
+#define POSE_USAGE                                                                       \
+    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n" \
+    "       [--scale NODE=sx,sy,sz] [--no-ik] [--morph-angle=axis-dot|interior]\n"       \
     "       [--morph-interp=linear|nearest] (-o OUT.obj | --json)"
 
 static const char pose_help[] =
@@ -133,13 +133,15 @@ static int parse_args(int argc, char **argv, pose_args *a)
         }
         if (strcmp(name, "--json") == 0 || strcmp(name, "--no-ik") == 0) {
             if (val) return usage("option '%s' takes no value", name);
-            if (name[2] == 'j') a->json = 1;
-            else a->no_ik = 1;
+            if (name[2] == 'j')
+                a->json = 1;
+            else
+                a->no_ik = 1;
             continue;
         }
-        static const char *const valued[] = {"--envelope", "--time", "--rotate", "--translate",
-                                             "--scale", "--morph-angle", "--morph-interp",
-                                             "-o", "--output", NULL};
+        static const char *const valued[] = {
+            "--envelope",    "--time",         "--rotate", "--translate", "--scale",
+            "--morph-angle", "--morph-interp", "-o",       "--output",    NULL};
         int known = 0;
         for (int k = 0; valued[k]; k++) known |= strcmp(name, valued[k]) == 0;
         if (!known) return usage("unknown option '%s'", arg);
@@ -148,18 +150,25 @@ static int parse_args(int argc, char **argv, pose_args *a)
             val = argv[++i];
         }
         if (strcmp(name, "--envelope") == 0) {
-            if (!parse_u32(val, &a->envelope)) return usage("--envelope: '%s' is not a number", val);
+            if (!parse_u32(val, &a->envelope))
+                return usage("--envelope: '%s' is not a number", val);
             a->have_envelope = 1;
         } else if (strcmp(name, "--time") == 0) {
             if (!parse_float(val, &a->time)) return usage("--time: '%s' is not a number", val);
         } else if (strcmp(name, "--morph-angle") == 0) {
-            if (strcmp(val, "axis-dot") == 0) a->eval.morph_angle = NIFF_MORPH_ANGLE_AXIS_DOT;
-            else if (strcmp(val, "interior") == 0) a->eval.morph_angle = NIFF_MORPH_ANGLE_INTERIOR;
-            else return usage("--morph-angle: '%s' is neither axis-dot nor interior", val);
+            if (strcmp(val, "axis-dot") == 0)
+                a->eval.morph_angle = NIFF_MORPH_ANGLE_AXIS_DOT;
+            else if (strcmp(val, "interior") == 0)
+                a->eval.morph_angle = NIFF_MORPH_ANGLE_INTERIOR;
+            else
+                return usage("--morph-angle: '%s' is neither axis-dot nor interior", val);
         } else if (strcmp(name, "--morph-interp") == 0) {
-            if (strcmp(val, "linear") == 0) a->eval.morph_interp = NIFF_MORPH_INTERP_LINEAR;
-            else if (strcmp(val, "nearest") == 0) a->eval.morph_interp = NIFF_MORPH_INTERP_NEAREST;
-            else return usage("--morph-interp: '%s' is neither linear nor nearest", val);
+            if (strcmp(val, "linear") == 0)
+                a->eval.morph_interp = NIFF_MORPH_INTERP_LINEAR;
+            else if (strcmp(val, "nearest") == 0)
+                a->eval.morph_interp = NIFF_MORPH_INTERP_NEAREST;
+            else
+                return usage("--morph-interp: '%s' is neither linear nor nearest", val);
         } else if (name[1] == 'o' || strcmp(name, "--output") == 0) {
             a->out = val;
         } else {
@@ -226,8 +235,10 @@ static const char *name_of(const niff_file *f, uint32_t name_index)
 static void json_name(json_writer *w, const niff_file *f, uint32_t name_index)
 {
     const char *s = name_of(f, name_index);
-    if (s) json_string(w, "name", s);
-    else json_null(w, "name");
+    if (s)
+        json_string(w, "name", s);
+    else
+        json_null(w, "name");
 }
 
 static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose)
@@ -241,8 +252,10 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
         json_u32(w, "index", index);
         json_string(w, "name", niff_node_name(f, id));
         json_u32(w, "id", id);
-        if (pose->parent[id] == NIFF_NONE) json_null(w, "parent");
-        else json_u32(w, "parent", pose->parent[id]);
+        if (pose->parent[id] == NIFF_NONE)
+            json_null(w, "parent");
+        else
+            json_u32(w, "parent", pose->parent[id]);
         json_begin_array(w, "world");
         for (int r = 0; r < 4; r++) {
             json_begin_array(w, NULL);
@@ -321,7 +334,8 @@ static void obj_num(FILE *o, float v)
 static uint32_t part_st_group(const niff_envelope *e, const niff_eval_part *p)
 {
     switch (p->kind) {
-    case NIFF_TAG_FULL_WEIGHTED_PART: return e->full_weighted_part[p->index].full_weighted_st_group_index;
+    case NIFF_TAG_FULL_WEIGHTED_PART:
+        return e->full_weighted_part[p->index].full_weighted_st_group_index;
     case NIFF_TAG_WEIGHTED_PART: return e->weighted_part[p->index].weight_st_group_index;
     default: return e->morph_part[p->index].morph_st_group_index;
     }
@@ -354,8 +368,10 @@ static int obj_envelope(FILE *o, const char *file, const niff_file *f,
         free(st_num);
         return -1;
     }
-    if (name) fprintf(o, "o %s\n", name);
-    else fprintf(o, "o envelope_%u\n", (unsigned)env->envelope_index);
+    if (name)
+        fprintf(o, "o %s\n", name);
+    else
+        fprintf(o, "o envelope_%u\n", (unsigned)env->envelope_index);
     for (uint32_t k = 0; k < env->part_num; k++) {
         const niff_eval_part *p = &env->part[k];
         pb[k].v = base->v;
@@ -417,10 +433,14 @@ static int obj_envelope(FILE *o, const char *file, const niff_file *f,
         if (rc) break;
         fputc('f', o);
         for (int c = 0; c < 3; c++) {
-            if (all_vt && all_vn) fprintf(o, " %lu/%lu/%lu", v[c], vt[c], vn[c]);
-            else if (all_vn) fprintf(o, " %lu//%lu", v[c], vn[c]);
-            else if (all_vt) fprintf(o, " %lu/%lu", v[c], vt[c]);
-            else fprintf(o, " %lu", v[c]);
+            if (all_vt && all_vn)
+                fprintf(o, " %lu/%lu/%lu", v[c], vt[c], vn[c]);
+            else if (all_vn)
+                fprintf(o, " %lu//%lu", v[c], vn[c]);
+            else if (all_vt)
+                fprintf(o, " %lu/%lu", v[c], vt[c]);
+            else
+                fprintf(o, " %lu", v[c]);
         }
         fputc('\n', o);
     }
@@ -517,7 +537,8 @@ int cli_pose(int argc, char **argv)
             goto done;
         }
         fprintf(o, "# niff pose %s, time %.9g\n", a.file, (double)a.time);
-        for (k = 0; k < count && !bad; k++) bad = obj_envelope(o, a.file, f, env[k], out[k], &base) != 0;
+        for (k = 0; k < count && !bad; k++)
+            bad = obj_envelope(o, a.file, f, env[k], out[k], &base) != 0;
         if (ferror(o)) bad = 1;
         if (fclose(o) != 0) bad = 1;
         if (bad || rename(tmp, a.out) != 0) {
@@ -543,7 +564,8 @@ int cli_pose(int argc, char **argv)
             json_begin_object(&w, NULL);
             json_u32(&w, "index", first + k);
             json_name(&w, f, e->envelope_name_index);
-            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART, "full_weighted_parts");
+            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART,
+                       "full_weighted_parts");
             json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
             json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
             json_end_object(&w);

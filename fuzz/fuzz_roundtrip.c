@@ -22,8 +22,8 @@
 #include <string.h>
 
 #include "format/diff.h"
-#include "niff/niff.h"
 #include "format/write.h"
+#include "niff/niff.h"
 
 static const niff_read_opts fuzz_opts = {
     .max_file_size = (size_t)16 << 20,

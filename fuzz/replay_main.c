@@ -101,8 +101,9 @@ static int run_path(const char *path, unsigned long *runs)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s FILE_OR_DIR...\n"
-                        "Runs every input once through the fuzz target.\n",
+        fprintf(stderr,
+                "usage: %s FILE_OR_DIR...\n"
+                "Runs every input once through the fuzz target.\n",
                 argv[0]);
         return 2;
     }

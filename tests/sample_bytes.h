@@ -43,10 +43,10 @@ static inline void sb_ws(sb *s, int n, const uint32_t *v)
 {
     for (int i = 0; i < n; i++) sb_w(s, v[i]);
 }
-#define SB_W(s, ...)                                                          \
-    do {                                                                      \
-        const uint32_t w_[] = {__VA_ARGS__};                                  \
-        sb_ws(s, (int)(sizeof w_ / sizeof w_[0]), w_);                        \
+#define SB_W(s, ...)                                   \
+    do {                                               \
+        const uint32_t w_[] = {__VA_ARGS__};           \
+        sb_ws(s, (int)(sizeof w_ / sizeof w_[0]), w_); \
     } while (0)
 
 static inline void sb_patch(sb *s, size_t at, uint32_t v)
@@ -69,7 +69,10 @@ static inline size_t sb_hole(sb *s)
     return at;
 }
 
-static inline void sb_fill_size(sb *s, size_t hole, size_t start) { sb_patch(s, hole, (uint32_t)(s->n - start)); }
+static inline void sb_fill_size(sb *s, size_t hole, size_t start)
+{
+    sb_patch(s, hole, (uint32_t)(s->n - start));
+}
 
 /* Generic list (§2.3) with one count; the caller writes elements, the
  * sizes array is patched by sb_list_elem_done. */
@@ -93,7 +96,10 @@ static inline sb_list sb_list_begin(sb *s, uint32_t tag, uint32_t n)
     return l;
 }
 
-static inline void sb_elem_begin(sb *s, sb_list *l) { l->elem_start = s->n; }
+static inline void sb_elem_begin(sb *s, sb_list *l)
+{
+    l->elem_start = s->n;
+}
 
 static inline void sb_elem_end(sb *s, sb_list *l)
 {
@@ -101,7 +107,10 @@ static inline void sb_elem_end(sb *s, sb_list *l)
     l->i++;
 }
 
-static inline void sb_list_end(sb *s, sb_list *l) { sb_fill_size(s, l->size_hole, l->start); }
+static inline void sb_list_end(sb *s, sb_list *l)
+{
+    sb_fill_size(s, l->size_hole, l->start);
+}
 
 /* An element: tag, this index, size (patched by sb_el_end). */
 typedef struct sb_el {
@@ -118,7 +127,10 @@ static inline sb_el sb_el_begin(sb *s, uint32_t tag, uint32_t index)
     return e;
 }
 
-static inline void sb_el_end(sb *s, sb_el e) { sb_fill_size(s, e.size_hole, e.start); }
+static inline void sb_el_end(sb *s, sb_el e)
+{
+    sb_fill_size(s, e.size_hole, e.start);
+}
 
 static inline void sb_name(sb *s, uint32_t tag, uint32_t index, const char *str, uint32_t pad)
 {
@@ -159,10 +171,34 @@ static inline size_t sb_file_header(sb *s, uint32_t version, int niff2)
 
 /* Index of a list's count in the FileHeader (19 NIFF1 words, then 9 in the NEB). */
 enum {
-    H_SCENE, H_ENV, H_CAM, H_LIGHT, H_OBJ, H_SHAPE, H_VTX, H_COLOR, H_VECTOR, H_ST, H_TRI,
-    H_PART, H_MAT, H_TEX, H_TEX_IMG, H_ANIM, H_COLL, H_SWITCH, H_NAME,
-    H_CI_IMG, H_COLOR_PALETTE, H_ENVELOPE, H_CLUSTER, H_WEIGHT, H_CHAIN_ROOT, H_JOINT,
-    H_EFFECTOR, H_EXTERNAL_NAME
+    H_SCENE,
+    H_ENV,
+    H_CAM,
+    H_LIGHT,
+    H_OBJ,
+    H_SHAPE,
+    H_VTX,
+    H_COLOR,
+    H_VECTOR,
+    H_ST,
+    H_TRI,
+    H_PART,
+    H_MAT,
+    H_TEX,
+    H_TEX_IMG,
+    H_ANIM,
+    H_COLL,
+    H_SWITCH,
+    H_NAME,
+    H_CI_IMG,
+    H_COLOR_PALETTE,
+    H_ENVELOPE,
+    H_CLUSTER,
+    H_WEIGHT,
+    H_CHAIN_ROOT,
+    H_JOINT,
+    H_EFFECTOR,
+    H_EXTERNAL_NAME
 };
 
 static inline void sb_set_count(sb *s, size_t counts, int h, size_t list_start)
@@ -249,18 +285,19 @@ static inline void sb_generic_lists_niff1(sb *s, size_t counts, int niff2)
     l = sb_list_begin(s, 0x00020000, 2);
     sb_elem_begin(s, &l);
     e = sb_el_begin(s, 0x00020100, 0);
-    SB_W(s, 2, 1, 1, 0, 0, 0, 0xd00000, NONE_, NONE_, 0, /* lod */ 1, /* child */ 1, NONE_, 0,
-         0, 0, NONE_);
+    SB_W(s, 2, 1, 1, 0, 0, 0, 0xd00000, NONE_, NONE_, 0, /* lod */ 1, /* child */ 1, NONE_, 0, 0, 0,
+         NONE_);
     sb_w(s, niff2 ? 28 + 4 * 6 + 4 : 8);
     sb_w(s, 4);
     sb_w(s, 0xffffffff); /* lod dist: OBJ_LOD_DIST_MAX (a NaN as float) */
     SB_W(s, 1, 1);       /* lod link, child link */
     if (niff2) {
-        SB_W(s, 0, 0xd00000, NONE_, NONE_, /* chain root links */ 1, /* ext lod */ 1, /* ext obj */ 1);
-        sb_w(s, 0);           /* obj_chain_root_link */
-        sb_f(s, 500.f);       /* external_obj_lod_dist */
-        SB_W(s, 0, 0, 0, 0);  /* lod file/name, obj file/name (ExternalNameList 0) */
-        sb_w(s, 0x77777777);  /* other extension data */
+        SB_W(s, 0, 0xd00000, NONE_, NONE_, /* chain root links */ 1, /* ext lod */ 1,
+             /* ext obj */ 1);
+        sb_w(s, 0);          /* obj_chain_root_link */
+        sb_f(s, 500.f);      /* external_obj_lod_dist */
+        SB_W(s, 0, 0, 0, 0); /* lod file/name, obj file/name (ExternalNameList 0) */
+        sb_w(s, 0x77777777); /* other extension data */
     } else {
         SB_W(s, 0x12345678, 0x9abcdef0);
     }
@@ -351,7 +388,8 @@ static inline void sb_generic_lists_niff1(sb *s, size_t counts, int niff2)
         SB_W(s, 0, 0);
         for (int k = 0; k < 2; k++) {
             size_t st = s->n;
-            uint32_t tag = which ? (k ? 0x00060200u : 0x00060100u) : (k ? 0x00050200u : 0x00050100u);
+            uint32_t tag =
+                which ? (k ? 0x00060200u : 0x00060100u) : (k ? 0x00050200u : 0x00050100u);
             SB_W(s, tag, 0, 20);
             size_t h2 = sb_hole(s);
             sb_w(s, 2);
@@ -507,7 +545,8 @@ static inline void sb_anim_list(sb *s, size_t counts, int niff2)
             size_t ns = s->n;
             sb_w(s, use);
             for (int c = 0; c < 8; c++) sb_w(s, g ? 1 : 0);
-            for (int c = 0; c < 7; c++) SB_W(s, g && c == 4 ? 0x00020000 : NONE_, g && c == 4 ? 1 : NONE_);
+            for (int c = 0; c < 7; c++)
+                SB_W(s, g && c == 4 ? 0x00020000 : NONE_, g && c == 4 ? 1 : NONE_);
             for (int c = 0; c < 14; c++) sb_w(s, NONE_);
             if (g) {
                 static const int words[8] = {10, 4, 4, 4, 14, 8, 8, 8};
@@ -550,9 +589,22 @@ static inline void sb_tail_lists_niff1(sb *s, size_t counts)
     sb_set_count(s, counts, H_SWITCH, ls);
 
     /* NameList: the three padding variants (R19) */
-    static const char *const names[] = {"NIFF_Scene_Root", "arm", "abcd", "wxyz", "elbow",
-                                        "shape", "vtx", "tri", "part", "mat", "tex", "anim",
-                                        "weights", "morph", "full", "envelope"};
+    static const char *const names[] = {"NIFF_Scene_Root",
+                                        "arm",
+                                        "abcd",
+                                        "wxyz",
+                                        "elbow",
+                                        "shape",
+                                        "vtx",
+                                        "tri",
+                                        "part",
+                                        "mat",
+                                        "tex",
+                                        "anim",
+                                        "weights",
+                                        "morph",
+                                        "full",
+                                        "envelope"};
     ls = s->n;
     uint32_t nn = (uint32_t)(sizeof names / sizeof names[0]);
     l = sb_list_begin(s, 0x00110000, nn);
@@ -570,13 +622,13 @@ static inline void sb_tail_lists_niff1(sb *s, size_t counts)
 static inline void sb_ik_node(sb *s, uint32_t tag, uint32_t index, int kind)
 {
     sb_el e = sb_el_begin(s, tag, index);
-    if (kind == 0) SB_W(s, 1, 0, 1, 1, 0, 0);                      /* ChainRoot */
-    if (kind == 1) {                                               /* Joint */
+    if (kind == 0) SB_W(s, 1, 0, 1, 1, 0, 0); /* ChainRoot */
+    if (kind == 1) {                          /* Joint */
         SB_W(s, 1, 0x10001);
         sb_f(s, 2.5f), sb_f(s, 0), sb_f(s, 0), sb_f(s, 1);
         SB_W(s, 1, 1, NONE_, 0, 1);
     }
-    if (kind == 2) SB_W(s, 1, 1, 1, 1, 1);                         /* Effector */
+    if (kind == 2) SB_W(s, 1, 1, 1, 1, 1); /* Effector */
     SB_W(s, 0, 4, 1, 0, 0, 0x66666666);
     sb_el_end(s, e);
 }
@@ -680,8 +732,8 @@ static inline void sb_niff2_lists(sb *s, size_t counts)
     sb_list_end(s, &l);
     sb_set_count(s, counts, H_WEIGHT, ls);
 
-    static const uint32_t ik_tags[3][2] = {{0x00240000, 0x00240100}, {0x00250000, 0x00250100},
-                                           {0x00260000, 0x00260100}};
+    static const uint32_t ik_tags[3][2] = {
+        {0x00240000, 0x00240100}, {0x00250000, 0x00250100}, {0x00260000, 0x00260100}};
     static const int ik_h[3] = {H_CHAIN_ROOT, H_JOINT, H_EFFECTOR};
     for (int k = 0; k < 3; k++) {
         ls = s->n;

@@ -22,37 +22,37 @@ static const char *test_cur_name_;
         test_cur_failed_ = 1;                                               \
     } while (0)
 
-#define CHECK(cond)                                                      \
-    do {                                                                 \
-        if (!(cond)) TEST_FAIL_("check failed: %s", #cond);              \
+#define CHECK(cond)                                         \
+    do {                                                    \
+        if (!(cond)) TEST_FAIL_("check failed: %s", #cond); \
     } while (0)
 
-#define CHECK_EQ_U64(a, b)                                                     \
-    do {                                                                       \
-        unsigned long long a_ = (unsigned long long)(a), b_ = (unsigned long long)(b); \
-        if (a_ != b_) TEST_FAIL_("%s == %s: got %llu (0x%llx), want %llu (0x%llx)", \
-                                 #a, #b, a_, a_, b_, b_);                      \
+#define CHECK_EQ_U64(a, b)                                                                         \
+    do {                                                                                           \
+        unsigned long long a_ = (unsigned long long)(a), b_ = (unsigned long long)(b);             \
+        if (a_ != b_)                                                                              \
+            TEST_FAIL_("%s == %s: got %llu (0x%llx), want %llu (0x%llx)", #a, #b, a_, a_, b_, b_); \
     } while (0)
 #define CHECK_EQ_U32(a, b) CHECK_EQ_U64(a, b)
-#define CHECK_EQ_INT(a, b)                                                  \
-    do {                                                                    \
-        long long a_ = (long long)(a), b_ = (long long)(b);                 \
+#define CHECK_EQ_INT(a, b)                                                         \
+    do {                                                                           \
+        long long a_ = (long long)(a), b_ = (long long)(b);                        \
         if (a_ != b_) TEST_FAIL_("%s == %s: got %lld, want %lld", #a, #b, a_, b_); \
     } while (0)
 
-#define CHECK_NEAR(a, b, eps)                                                     \
-    do {                                                                          \
-        double a_ = (double)(a), b_ = (double)(b);                                \
-        if (!(fabs(a_ - b_) <= (eps)))                                            \
+#define CHECK_NEAR(a, b, eps)                                                                    \
+    do {                                                                                         \
+        double a_ = (double)(a), b_ = (double)(b);                                               \
+        if (!(fabs(a_ - b_) <= (eps)))                                                           \
             TEST_FAIL_("%s ~= %s: got %.9g, want %.9g (eps %g)", #a, #b, a_, b_, (double)(eps)); \
     } while (0)
 
-#define CHECK_STR(a, b)                                                         \
-    do {                                                                        \
-        const char *a_ = (a), *b_ = (b);                                        \
-        if (!a_ || !b_ || strcmp(a_, b_) != 0)                                  \
-            TEST_FAIL_("%s == %s: got \"%s\", want \"%s\"", #a, #b,             \
-                       a_ ? a_ : "(null)", b_ ? b_ : "(null)");                 \
+#define CHECK_STR(a, b)                                                                 \
+    do {                                                                                \
+        const char *a_ = (a), *b_ = (b);                                                \
+        if (!a_ || !b_ || strcmp(a_, b_) != 0)                                          \
+            TEST_FAIL_("%s == %s: got \"%s\", want \"%s\"", #a, #b, a_ ? a_ : "(null)", \
+                       b_ ? b_ : "(null)");                                             \
     } while (0)
 
 #define CHECK_MEM(a, b, n)                                                      \
@@ -60,27 +60,27 @@ static const char *test_cur_name_;
         if (memcmp((a), (b), (n)) != 0) TEST_FAIL_("%s and %s differ", #a, #b); \
     } while (0)
 
-#define RUN(fn)                                                     \
-    do {                                                            \
-        test_cur_name_ = #fn;                                       \
-        test_cur_failed_ = 0;                                       \
-        fn();                                                       \
-        if (test_cur_failed_) {                                     \
-            test_failed_++;                                         \
-            fprintf(stderr, "FAIL %s\n", #fn);                      \
-        } else {                                                    \
-            test_passed_++;                                         \
-        }                                                           \
+#define RUN(fn)                                \
+    do {                                       \
+        test_cur_name_ = #fn;                  \
+        test_cur_failed_ = 0;                  \
+        fn();                                  \
+        if (test_cur_failed_) {                \
+            test_failed_++;                    \
+            fprintf(stderr, "FAIL %s\n", #fn); \
+        } else {                               \
+            test_passed_++;                    \
+        }                                      \
     } while (0)
 
 /* A test that cannot run here (e.g. ../shared is absent) counts as skipped. */
 static int test_skipped_;
-#define SKIP(why)                                                     \
-    do {                                                              \
-        fprintf(stderr, "SKIP %s: %s\n", test_cur_name_, why);         \
-        test_skipped_++;                                              \
-        test_passed_--;                                               \
-        return;                                                       \
+#define SKIP(why)                                              \
+    do {                                                       \
+        fprintf(stderr, "SKIP %s: %s\n", test_cur_name_, why); \
+        test_skipped_++;                                       \
+        test_passed_--;                                        \
+        return;                                                \
     } while (0)
 
 static int test_summary(void)

@@ -13,12 +13,12 @@
 
 #include <stdlib.h>
 
-#include "util/arena.h"
-#include "niff/check.h"
 #include "format/schema.h"
+#include "format/write.h"
+#include "niff/check.h"
 #include "test.h"
 #include "test_util.h"
-#include "format/write.h"
+#include "util/arena.h"
 
 /* ---- fixtures ---------------------------------------------------------------- */
 
@@ -96,7 +96,8 @@ static void patch(bytes *b, uint32_t off, uint32_t was, uint32_t v)
     }
     CHECK_EQ_U32(get_word(b, off), was);
     uint8_t *p = b->data + off;
-    p[0] = (uint8_t)(v >> 24), p[1] = (uint8_t)(v >> 16), p[2] = (uint8_t)(v >> 8), p[3] = (uint8_t)v;
+    p[0] = (uint8_t)(v >> 24), p[1] = (uint8_t)(v >> 16), p[2] = (uint8_t)(v >> 8),
+    p[3] = (uint8_t)v;
 }
 
 static uint32_t f2u(float f)
@@ -133,8 +134,7 @@ static int in_baseline(const niff_check_result *base, const niff_error *d)
 /* Every wanted diagnostic is there (code, offset, path); anything else is a
  * diagnostic of the unbroken file or a warning that some group or node is
  * no longer referenced (the natural echo of re-pointing a reference). */
-static void expect(const niff_check_result *r, const niff_check_result *base, const want *w,
-                   int n)
+static void expect(const niff_check_result *r, const niff_check_result *base, const want *w, int n)
 {
     int bad = 0;
     for (int k = 0; k < n; k++) {
@@ -210,10 +210,10 @@ static void expect_model(const niff_file *f, const niff_check_result *base, cons
 #define WANT1(code, off, path) ((want[]){{NIFF_E_##code, off, path}}), 1
 
 /* Shorthands into a read-back arm. */
-#define ENV0(g) (&(g)->envelope_list.envelope[0])
-#define FWP(g, k) (&ENV0(g)->full_weighted_part[k])
-#define WP0(g) (&ENV0(g)->weighted_part[0])
-#define MP0(g) (&ENV0(g)->morph_part[0])
+#define ENV0(g)    (&(g)->envelope_list.envelope[0])
+#define FWP(g, k)  (&ENV0(g)->full_weighted_part[k])
+#define WP0(g)     (&ENV0(g)->weighted_part[0])
+#define MP0(g)     (&ENV0(g)->morph_part[0])
 #define ETRI(g, t) (&ENV0(g)->envelope_tri[t])
 
 /* Offset of field m of EnvelopeVtx j of EnvelopeTri t. */
@@ -473,24 +473,24 @@ static void test_list_order(void)
 /* ---- references ------------------------------------------------------------------- */
 
 /* Patch one u32 field of an element of the written arm and expect `code`. */
-#define ARM_PATCH(T, ST, elem_expr, m, idx, newv, CODE, path)                                  \
-    do {                                                                                   \
-        bytes b_ = fresh(arm());                                                        \
-        const ST *e_ = elem_expr(b_.g);                                                    \
-        uint32_t at_ = OFF(b_.g, T, e_, ST, m, idx);                                        \
-        patch(&b_, at_, get_word(&b_, at_), newv);                                          \
-        expect_bytes(&b_, &base_arm, WANT1(CODE, at_, path),                                \
-                     niff_code_severity(NIFF_E_##CODE) == NIFF_SEVERITY_ERROR);             \
-        bytes_free(&b_);                                                                    \
+#define ARM_PATCH(T, ST, elem_expr, m, idx, newv, CODE, path)                   \
+    do {                                                                        \
+        bytes b_ = fresh(arm());                                                \
+        const ST *e_ = elem_expr(b_.g);                                         \
+        uint32_t at_ = OFF(b_.g, T, e_, ST, m, idx);                            \
+        patch(&b_, at_, get_word(&b_, at_), newv);                              \
+        expect_bytes(&b_, &base_arm, WANT1(CODE, at_, path),                    \
+                     niff_code_severity(NIFF_E_##CODE) == NIFF_SEVERITY_ERROR); \
+        bytes_free(&b_);                                                        \
     } while (0)
 
-#define OBJ1(g) (&(g)->obj_list.obj[1])
-#define OBJ2(g) (&(g)->obj_list.obj[2])
+#define OBJ1(g)   (&(g)->obj_list.obj[1])
+#define OBJ2(g)   (&(g)->obj_list.obj[2])
 #define SHAPE0(g) (&(g)->shape_list.shape[0])
-#define PART0(g) (&(g)->part_list.part[0])
-#define FWP0(g) FWP(g, 0)
-#define FWP1(g) FWP(g, 1)
-#define ETRI0(g) ETRI(g, 0)
+#define PART0(g)  (&(g)->part_list.part[0])
+#define FWP0(g)   FWP(g, 0)
+#define FWP1(g)   FWP(g, 1)
+#define ETRI0(g)  ETRI(g, 0)
 
 static void test_ref_name(void)
 {
@@ -508,14 +508,15 @@ static void test_ref_external_name(void)
     p->external_transform_obj_name_index = 4;
     bytes b = to_bytes(f);
     const niff_full_weighted_part *q = FWP(b.g, 0);
-    want w[] = {{NIFF_E_REF_EXTERNAL_NAME,
-                 OFF(b.g, niffi_t_full_weighted_part, q, niff_full_weighted_part,
-                     external_transform_obj_file_name_index, 0),
-                 "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index"},
-                {NIFF_E_REF_EXTERNAL_NAME,
-                 OFF(b.g, niffi_t_full_weighted_part, q, niff_full_weighted_part,
-                     external_transform_obj_name_index, 0),
-                 "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_name_index"}};
+    want w[] = {
+        {NIFF_E_REF_EXTERNAL_NAME,
+         OFF(b.g, niffi_t_full_weighted_part, q, niff_full_weighted_part,
+             external_transform_obj_file_name_index, 0),
+         "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index"},
+        {NIFF_E_REF_EXTERNAL_NAME,
+         OFF(b.g, niffi_t_full_weighted_part, q, niff_full_weighted_part,
+             external_transform_obj_name_index, 0),
+         "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_name_index"}};
     expect_model(f, &base_arm, w, 2, 1);
     bytes_free(&b);
     niff_free(f);
@@ -538,7 +539,8 @@ static void test_ref_vtx_nv_group(void)
 static void test_ref_tri_nv_group(void)
 {
     ARM_PATCH(niffi_t_morph_part, niff_morph_part, MP0, morph_tri_nv_group_index, 3, 9999,
-              REF_TRI_NV_GROUP, "EnvelopeList.envelope[0].morph_part[0].morph_tri_nv_group_index[3]");
+              REF_TRI_NV_GROUP,
+              "EnvelopeList.envelope[0].morph_part[0].morph_tri_nv_group_index[3]");
 }
 
 static void test_ref_vtx_color_group(void)
@@ -548,7 +550,8 @@ static void test_ref_vtx_color_group(void)
     uint32_t at = OFF(b.g, niffi_t_tri_group, g, niff_tri_group, vtx_color, 0);
     patch(&b, at, g->vtx_color.group_index[0], 9999);
     expect_bytes(&b, &base_cube,
-                 WANT1(REF_VTX_COLOR_GROUP, at, "TriList.tri_group[0].vtx_color_group_index[0]"), 1);
+                 WANT1(REF_VTX_COLOR_GROUP, at, "TriList.tri_group[0].vtx_color_group_index[0]"),
+                 1);
     bytes_free(&b);
 }
 
@@ -583,14 +586,24 @@ static void kind_test(uint32_t kind, niff_code code)
                        transform_node_index_full, 0);
     patch(&b, kat, NIFF_TAG_OBJ_LIST, kind);
     CHECK_EQ_U32(get_word(&b, iat), 0); /* the shoulder: no ChainRoot/Joint/Effector 0 exists */
-    want w[] = {{code, iat, "EnvelopeList.envelope[0].full_weighted_part[0].transform_node_index_full"}};
+    want w[] = {
+        {code, iat, "EnvelopeList.envelope[0].full_weighted_part[0].transform_node_index_full"}};
     expect_bytes(&b, &base_arm, w, 1, 1);
     bytes_free(&b);
 }
 
-static void test_ref_chain_root(void) { kind_test(NIFF_TAG_CHAIN_ROOT_LIST, NIFF_E_REF_CHAIN_ROOT); }
-static void test_ref_joint(void) { kind_test(NIFF_TAG_JOINT_LIST, NIFF_E_REF_JOINT); }
-static void test_ref_effector(void) { kind_test(NIFF_TAG_EFFECTOR_LIST, NIFF_E_REF_EFFECTOR); }
+static void test_ref_chain_root(void)
+{
+    kind_test(NIFF_TAG_CHAIN_ROOT_LIST, NIFF_E_REF_CHAIN_ROOT);
+}
+static void test_ref_joint(void)
+{
+    kind_test(NIFF_TAG_JOINT_LIST, NIFF_E_REF_JOINT);
+}
+static void test_ref_effector(void)
+{
+    kind_test(NIFF_TAG_EFFECTOR_LIST, NIFF_E_REF_EFFECTOR);
+}
 
 /* The example line. */
 static void test_ref_weight_group(void)
@@ -644,7 +657,8 @@ static void test_ref_tex(void)
     m->tex_index[0] = 7;
     bytes b = to_bytes(f);
     expect_model(f, &base_arm,
-                 WANT1(REF_TEX, OFF(b.g, niffi_t_mat, &b.g->mat_list.mat[0], niff_mat, tex_index, 0),
+                 WANT1(REF_TEX,
+                       OFF(b.g, niffi_t_mat, &b.g->mat_list.mat[0], niff_mat, tex_index, 0),
                        "MatList.mat[0].tex_index[0]"),
                  1);
     bytes_free(&b);
@@ -682,7 +696,8 @@ static void test_ref_geometry_tri(void)
 static void test_ref_envelope_part(void)
 {
     ARM_PATCH(niffi_t_envelope_tri, niff_envelope_tri, ETRI0, envelope_part_index_for_tri, 0, 7,
-              REF_ENVELOPE_PART, "EnvelopeList.envelope[0].envelope_tri[0].envelope_part_index_for_tri");
+              REF_ENVELOPE_PART,
+              "EnvelopeList.envelope[0].envelope_tri[0].envelope_part_index_for_tri");
 }
 
 /* NIFF 1.0: every per-triangle index inside its group */
@@ -692,8 +707,8 @@ static void test_index_in_group(void)
     const niff_tri *t = &b.g->tri_list.tri_group[0].tri[3];
     uint32_t at = OFF(b.g, niffi_t_tri, t, niff_tri, vtx_index1, 0);
     patch(&b, at, t->vtx_index1, 8);
-    expect_bytes(&b, &base_cube, WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_index1"),
-                 1);
+    expect_bytes(&b, &base_cube,
+                 WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_index1"), 1);
     bytes_free(&b);
 }
 
@@ -709,10 +724,11 @@ static void test_kind_envelope_vtx(void)
     bytes b = fresh(arm());
     uint32_t at = env_vtx_off(b.g, 0, 2, offsetof(niff_envelope_vtx, kind_of_envelope_part));
     patch(&b, at, NIFF_TAG_FULL_WEIGHTED_PART, NIFF_TAG_ENVELOPE_TRI);
-    expect_bytes(&b, &base_arm,
-                 WANT1(KIND, at,
-                       "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[2].kind_of_envelope_part"),
-                 1);
+    expect_bytes(
+        &b, &base_arm,
+        WANT1(KIND, at,
+              "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[2].kind_of_envelope_part"),
+        1);
     bytes_free(&b);
 }
 
@@ -724,9 +740,10 @@ static void test_none_not_allowed(void)
 
 static void test_external(void)
 {
-    ARM_PATCH(niffi_t_full_weighted_part, niff_full_weighted_part, FWP0,
-              external_transform_obj_file_name_index, 0, 0, EXTERNAL,
-              "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index");
+    ARM_PATCH(
+        niffi_t_full_weighted_part, niff_full_weighted_part, FWP0,
+        external_transform_obj_file_name_index, 0, 0, EXTERNAL,
+        "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index");
 }
 
 /* ---- the Obj hierarchy (NIFF 1.0 links) ----------------------------------------------- */
@@ -742,8 +759,8 @@ static void test_obj_cycle(void)
     shoulder->obj_parent_link = 1;
     bytes b = to_bytes(f);
     expect_model(f, &base_arm,
-                 WANT1(OBJ_CYCLE, OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[1], niff_obj,
-                                      obj_child_link, 0),
+                 WANT1(OBJ_CYCLE,
+                       OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[1], niff_obj, obj_child_link, 0),
                        "ObjList.obj[1].obj_child_link[0]"),
                  1);
     bytes_free(&b);
@@ -771,8 +788,8 @@ static void test_obj_multi_parent(void)
     skin->obj_child_link[0] = 1; /* the elbow, the shoulder's child */
     bytes b = to_bytes(f);
     expect_model(f, &base_arm,
-                 WANT1(OBJ_MULTI_PARENT, OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[2], niff_obj,
-                                             obj_child_link, 0),
+                 WANT1(OBJ_MULTI_PARENT,
+                       OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[2], niff_obj, obj_child_link, 0),
                        "ObjList.obj[2].obj_child_link[0]"),
                  1);
     bytes_free(&b);
@@ -819,11 +836,12 @@ static void test_part_shapes(void)
     sh->shape_part_link = niffi_alloc(f, 4);
     sh->shape_part_link[0] = 0;
     bytes b = to_bytes(f);
-    expect_model(f, &base_cube,
-                 WANT1(PART_SHAPES, OFF(b.g, niffi_t_shape, &b.g->shape_list.shape[1], niff_shape,
-                                        shape_part_link, 0),
-                       "ShapeList.shape[1].shape_part_link[0]"),
-                 1);
+    expect_model(
+        f, &base_cube,
+        WANT1(PART_SHAPES,
+              OFF(b.g, niffi_t_shape, &b.g->shape_list.shape[1], niff_shape, shape_part_link, 0),
+              "ShapeList.shape[1].shape_part_link[0]"),
+        1);
     bytes_free(&b);
     niff_free(f);
 }
@@ -843,7 +861,8 @@ static void test_table_num(void)
     MP0(f)->table_num = 8;
     bytes b = to_bytes(f);
     expect_model(f, &base_arm,
-                 WANT1(TABLE_NUM, OFF(b.g, niffi_t_morph_part, MP0(b.g), niff_morph_part, table_num, 0),
+                 WANT1(TABLE_NUM,
+                       OFF(b.g, niffi_t_morph_part, MP0(b.g), niff_morph_part, table_num, 0),
                        "EnvelopeList.envelope[0].morph_part[0].table_num"),
                  1);
     bytes_free(&b);
@@ -851,15 +870,15 @@ static void test_table_num(void)
 }
 
 /* Point slot 1 of the WeightedPart at a group of another length. */
-#define WP_ALIGN(m, other, CODE)                                                               \
-    do {                                                                                   \
-        bytes b_ = fresh(arm());                                                        \
-        const niff_weighted_part *p_ = WP0(b_.g);                                          \
-        uint32_t at_ = OFF(b_.g, niffi_t_weighted_part, p_, niff_weighted_part, m, 1);     \
-        patch(&b_, at_, p_->m[1], other);                                                  \
-        expect_bytes(&b_, &base_arm,                                                       \
+#define WP_ALIGN(m, other, CODE)                                                                  \
+    do {                                                                                          \
+        bytes b_ = fresh(arm());                                                                  \
+        const niff_weighted_part *p_ = WP0(b_.g);                                                 \
+        uint32_t at_ = OFF(b_.g, niffi_t_weighted_part, p_, niff_weighted_part, m, 1);            \
+        patch(&b_, at_, p_->m[1], other);                                                         \
+        expect_bytes(&b_, &base_arm,                                                              \
                      WANT1(CODE, at_, "EnvelopeList.envelope[0].weighted_part[0]." #m "[1]"), 1); \
-        bytes_free(&b_);                                                                   \
+        bytes_free(&b_);                                                                          \
     } while (0)
 
 static void test_wp_vtx_align(void)
@@ -929,7 +948,8 @@ static void test_env_vtx_index(void)
     uint32_t at = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, st_index));
     patch(&b, at, ETRI(b.g, 0)->envelope_vtx[1].st_index, 99);
     expect_bytes(&b, &base_arm,
-                 WANT1(ENV_VTX_INDEX, at, "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].st_index"),
+                 WANT1(ENV_VTX_INDEX, at,
+                       "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].st_index"),
                  1);
     bytes_free(&b);
 }
@@ -974,9 +994,10 @@ static void test_weight_index_tri(void)
     CHECK(t->weight_index_tri != NIFF_NONE);
     uint32_t at = OFF(b.g, niffi_t_envelope_tri, t, niff_envelope_tri, weight_index_tri, 0);
     patch(&b, at, t->weight_index_tri, NIFF_NONE);
-    expect_bytes(&b, &base_arm,
-                 WANT1(WEIGHT_INDEX_TRI, at, "EnvelopeList.envelope[0].envelope_tri[16].weight_index_tri"),
-                 1);
+    expect_bytes(
+        &b, &base_arm,
+        WANT1(WEIGHT_INDEX_TRI, at, "EnvelopeList.envelope[0].envelope_tri[16].weight_index_tri"),
+        1);
     bytes_free(&b);
 }
 
@@ -1045,9 +1066,10 @@ static void test_unreferenced_node(void)
     niff_error err;
     CHECK_EQ_U32(niff_add_envelope(f, 0, &err), 1);
     const niff_full_weighted_part *p0 = FWP(f, 0);
-    niff_groups g = {p0->full_weighted_vtx_group_index,       p0->full_weighted_vtx_nv_group_index,
-                     p0->full_weighted_tri_nv_group_index,    p0->full_weighted_vtx_color_group_index,
-                     p0->full_weighted_tri_color_group_index, p0->full_weighted_st_group_index};
+    niff_groups g = {
+        p0->full_weighted_vtx_group_index,       p0->full_weighted_vtx_nv_group_index,
+        p0->full_weighted_tri_nv_group_index,    p0->full_weighted_vtx_color_group_index,
+        p0->full_weighted_tri_color_group_index, p0->full_weighted_st_group_index};
     CHECK_EQ_U32(niff_add_full_weighted_part(f, 0, 0, NIFF_TAG_OBJ_LIST, 0, &g, &err), 2);
     bytes b = to_bytes(f);
     want w[] = {{NIFF_E_UNREFERENCED_NODE, FWP(b.g, 2)->offset,
@@ -1093,8 +1115,8 @@ static void test_obj_child_num(void)
     sh->obj_child_num = 34;
     bytes b = to_bytes(f);
     expect_model(f, &base_arm,
-                 WANT1(OBJ_CHILD_NUM, OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[0], niff_obj,
-                                          obj_child_num, 0),
+                 WANT1(OBJ_CHILD_NUM,
+                       OFF(b.g, niffi_t_obj, &b.g->obj_list.obj[0], niff_obj, obj_child_num, 0),
                        "ObjList.obj[0].obj_child_num"),
                  1);
     bytes_free(&b);
@@ -1137,11 +1159,12 @@ static void test_joint_link(void)
     uint32_t j = niff_add_joint(f, 0, NIFF2_1ST_JOINT, 1.0f, NIFF_TAG_CHAIN_ROOT_LIST, root, &err);
     CHECK_EQ_U32(j, 0);
     bytes b = to_bytes(f);
-    expect_model(f, &base_arm,
-                 WANT1(JOINT_LINK, OFF(b.g, niffi_t_joint, &b.g->joint_list.joint[0], niff_joint,
-                                       joint_index, 0),
-                       "JointList.joint[0].joint_index"),
-                 1);
+    expect_model(
+        f, &base_arm,
+        WANT1(JOINT_LINK,
+              OFF(b.g, niffi_t_joint, &b.g->joint_list.joint[0], niff_joint, joint_index, 0),
+              "JointList.joint[0].joint_index"),
+        1);
     bytes_free(&b);
     niff_free(f);
 }
@@ -1151,12 +1174,13 @@ static void test_anim_constraint(void)
     bytes b = fresh(arm());
     const niff_anim_group *g = &b.g->anim_list.anim_group[0];
     uint32_t at = OFF(b.g, niffi_t_anim_group, g, niff_anim_group, use_animation_channel, 0);
-    uint32_t kat = OFF(b.g, niffi_t_anim_group, g, niff_anim_group,
-                       kind_of_orientation_constraint_node, 0);
+    uint32_t kat =
+        OFF(b.g, niffi_t_anim_group, g, niff_anim_group, kind_of_orientation_constraint_node, 0);
     patch(&b, at, 0, NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT);
-    expect_bytes(&b, &base_arm,
-                 WANT1(ANIM_CONSTRAINT, kat, "AnimList.anim_group[0].kind_of_orientation_constraint_node"),
-                 0);
+    expect_bytes(
+        &b, &base_arm,
+        WANT1(ANIM_CONSTRAINT, kat, "AnimList.anim_group[0].kind_of_orientation_constraint_node"),
+        0);
     bytes_free(&b);
 }
 

@@ -9,9 +9,9 @@
 #include "../examples/make_examples.c"
 
 #include "format/schema.h"
+#include "format/write.h"
 #include "test.h"
 #include "test_util.h"
-#include "format/write.h"
 
 /* The arm's bytes, written to tmpdir/name; *g gets the model read back for
  * offsets. */
@@ -81,8 +81,8 @@ static void test_error_line_and_json(void)
     char path[512];
     niff_file *g;
     if (write_arm("broken.niff", path, sizeof path, &g) != 0) return;
-    uint32_t at = offset_of(g, &niffi_t_obj, &g->obj_list.obj[1],
-                            offsetof(niff_obj, obj_name_index));
+    uint32_t at =
+        offset_of(g, &niffi_t_obj, &g->obj_list.obj[1], offsetof(niff_obj, obj_name_index));
     poke(path, at, 9999);
     char want[1024];
     run_result r = run_cli(ARGS("check", path));
@@ -111,8 +111,8 @@ static void test_strict(void)
     char path[512];
     niff_file *g;
     if (write_arm("warning.niff", path, sizeof path, &g) != 0) return;
-    uint32_t at = offset_of(g, &niffi_t_obj, &g->obj_list.obj[1],
-                            offsetof(niff_obj, obj_parent_link));
+    uint32_t at =
+        offset_of(g, &niffi_t_obj, &g->obj_list.obj[1], offsetof(niff_obj, obj_parent_link));
     poke(path, at, NIFF_NONE); /* R13 */
     run_result r = run_cli(ARGS("check", path));
     CHECK_EQ_INT(r.status, 0);

@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "format/write.h"
 #include "niff/check.h"
 #include "test.h"
-#include "format/write.h"
 
 static void result_invariants(const niff_check_result *r, int rc)
 {
@@ -96,8 +96,14 @@ static void sweep(const char *what, niff_file *(*make)(niff_error *), uint32_t d
     free(data);
 }
 
-static void test_every_word_arm(void) { sweep("arm", make_arm, 16); }
-static void test_every_word_cube(void) { sweep("cube_niff1", make_cube_niff1, 1); }
+static void test_every_word_arm(void)
+{
+    sweep("arm", make_arm, 16);
+}
+static void test_every_word_cube(void)
+{
+    sweep("cube_niff1", make_cube_niff1, 1);
+}
 
 /* Truncations at every word boundary: reader diagnostics, never a crash. */
 static void test_truncated(void)

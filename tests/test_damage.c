@@ -38,22 +38,22 @@
 #include <string.h>
 #include <time.h>
 
+#include "format/schema.h"
 #include "niff/check.h"
 #include "niff/niff.h"
-#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
 /* the fuzz seeds: tests/sample_bytes.h's two files and two minimal ones */
 #define MAKE_SEEDS_NO_MAIN
 #include "../fuzz/make_seeds.c"
 
-#define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
+#define REAL_FILE    NIFF_SHARED_DIR "/real/env_animal.niff"
 #define EXAMPLES_DIR NIFF_SOURCE_DIR "/examples"
-#define REGRESS_DIR NIFF_SOURCE_DIR "/tests/regress"
+#define REGRESS_DIR  NIFF_SOURCE_DIR "/tests/regress"
 
-#define SMALL_FILE 8192
-#define MEDIUM_FILE 32768
-#define LARGE_HEAD 512
+#define SMALL_FILE    8192
+#define MEDIUM_FILE   32768
+#define LARGE_HEAD    512
 #define NEAR_BOUNDARY 8
 
 static uint32_t be32(const uint8_t *p)
@@ -74,7 +74,7 @@ typedef struct subject {
     const char *name;
     const uint8_t *b;
     size_t n;
-    uint32_t header_size;   /* file_header_num_byte */
+    uint32_t header_size;              /* file_header_num_byte */
     size_t bound[NIFF_LIST_COUNT + 2]; /* end of the FileHeader, list starts, end of data */
     int bound_num;
     long reads, cuts, words, failures, failed_checks;
@@ -120,8 +120,8 @@ static niff_code damaged(subject *s, const uint8_t *d, size_t n, const char *wha
         TEST_FAIL_("%s, %s at 0x%zx: niff_check returned %d", s->name, what, at, rc);
     for (uint32_t i = 0; i < r.diag_num; i++)
         if (r.diag[i].code < NIFF_E_WRITE_REFUSED && s->failures++ < 5)
-            TEST_FAIL_("%s, %s at 0x%zx: read, but does not write and read back: %s: %s",
-                       s->name, what, at, r.diag[i].path, r.diag[i].message);
+            TEST_FAIL_("%s, %s at 0x%zx: read, but does not write and read back: %s: %s", s->name,
+                       what, at, r.diag[i].path, r.diag[i].message);
     s->failed_checks += rc == 1;
     niff_check_result_free(&r);
     niff_free(f);

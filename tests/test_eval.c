@@ -15,9 +15,9 @@
 #include "niff/niff.h"
 #include "test.h"
 
-#define PI_D 3.14159265358979323846
+#define PI_D   3.14159265358979323846
 #define RAD(d) ((float)((d) * (PI_D / 180.0)))
-#define EPS 1e-5
+#define EPS    1e-5
 
 /* ---------------------------------------------------------------- helpers */
 
@@ -47,8 +47,8 @@ static uint32_t add_obj(niff_file *f, const char *name, uint32_t parent, float t
                         float tz, double rx, double ry, double rz, float s)
 {
     niff_error err;
-    niff_transform xf = {{tx, ty, tz}, {RAD(rx), RAD(ry), RAD(rz)}, {s, s, s},
-                         NIFF_ANIM_ROT_ORDER_XYZ};
+    niff_transform xf = {
+        {tx, ty, tz}, {RAD(rx), RAD(ry), RAD(rz)}, {s, s, s}, NIFF_ANIM_ROT_ORDER_XYZ};
     return MUST(niff_add_obj(f, MUST(niff_add_name(f, name, &err)), parent, &xf, &err));
 }
 
@@ -83,17 +83,17 @@ static float *evaluate(const niff_file *f, uint32_t envelope, const niff_eval_op
     return out;
 }
 
-#define CHECK_XYZ(out, p, i, ex, ey, ez)                 \
-    do {                                                 \
-        CHECK_NEAR((out)[(p)->x + (i)], (ex), EPS);      \
-        CHECK_NEAR((out)[(p)->y + (i)], (ey), EPS);      \
-        CHECK_NEAR((out)[(p)->z + (i)], (ez), EPS);      \
+#define CHECK_XYZ(out, p, i, ex, ey, ez)            \
+    do {                                            \
+        CHECK_NEAR((out)[(p)->x + (i)], (ex), EPS); \
+        CHECK_NEAR((out)[(p)->y + (i)], (ey), EPS); \
+        CHECK_NEAR((out)[(p)->z + (i)], (ez), EPS); \
     } while (0)
-#define CHECK_NXYZ(out, p, i, ex, ey, ez)                \
-    do {                                                 \
-        CHECK_NEAR((out)[(p)->nx + (i)], (ex), EPS);     \
-        CHECK_NEAR((out)[(p)->ny + (i)], (ey), EPS);     \
-        CHECK_NEAR((out)[(p)->nz + (i)], (ez), EPS);     \
+#define CHECK_NXYZ(out, p, i, ex, ey, ez)            \
+    do {                                             \
+        CHECK_NEAR((out)[(p)->nx + (i)], (ex), EPS); \
+        CHECK_NEAR((out)[(p)->ny + (i)], (ey), EPS); \
+        CHECK_NEAR((out)[(p)->nz + (i)], (ez), EPS); \
     } while (0)
 
 /* ------------------------------------------------------ FullWeightedPart */
@@ -105,7 +105,8 @@ static void test_full_weighted_rotation_translation(void)
     niff_error err;
     niff_file *f = new_file();
     niff_transform xf = {{1, 2, 3}, {0, 0, RAD(90)}, {2, 1, 1}, NIFF_ANIM_ROT_ORDER_XYZ};
-    uint32_t obj = MUST(niff_add_obj(f, MUST(niff_add_name(f, "bone", &err)), NIFF_NONE, &xf, &err));
+    uint32_t obj =
+        MUST(niff_add_obj(f, MUST(niff_add_name(f, "bone", &err)), NIFF_NONE, &xf, &err));
     static const niff_vtx vtx[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     const float r = 0.70710678f;
     /* 4 normals for 3 vertices: normals are indexed on their own (R10) */
@@ -184,12 +185,10 @@ static niff_file *two_node_blend(uint32_t nv_num)
     niff_weighted_node node[2];
     uint32_t env = MUST(niff_add_envelope(f, 0, &err));
     for (int j = 0; j < 2; j++) {
-        niff_weighted_node n = {NIFF_TAG_OBJ_LIST,
-                                j == 0 ? a : b,
+        niff_weighted_node n = {NIFF_TAG_OBJ_LIST, j == 0 ? a : b,
                                 MUST(niff_add_weight_group(f, 0, j == 0 ? wa : wb, 3, &err)),
                                 MUST(niff_add_vtx_group(f, 0, vtx, 3, &err)),
-                                MUST(niff_add_vtx_nv_group(f, nv, nv_num, &err)),
-                                NIFF_NONE,
+                                MUST(niff_add_vtx_nv_group(f, nv, nv_num, &err)), NIFF_NONE,
                                 /* R11: only node 1 has vertex colours */
                                 MUST(niff_add_vtx_color_group(f, &red, j == 1 ? 1u : 0u, &err)),
                                 NIFF_NONE};
@@ -218,8 +217,9 @@ static void test_weighted_blends(void)
     CHECK_NXYZ(out, p, 1, 0.25 * n25, 0.75 * n25, 0);
     CHECK_NXYZ(out, p, 2, 1, 0, 0);
     /* R11: the colours come from the one non-empty per-node group */
-    CHECK_EQ_U32(niff_weighted_part_vtx_color_group(f, &f->envelope_list.envelope[0].weighted_part[0]),
-                 f->envelope_list.envelope[0].weighted_part[0].weight_vtx_color_group_index[1]);
+    CHECK_EQ_U32(
+        niff_weighted_part_vtx_color_group(f, &f->envelope_list.envelope[0].weighted_part[0]),
+        f->envelope_list.envelope[0].weighted_part[0].weight_vtx_color_group_index[1]);
     free(out);
     niff_envelope_free(ce);
     niff_pose_free(pose);
@@ -269,8 +269,8 @@ static void test_weighted_normals_not_aligned(void)
     tri.kind_of_envelope_for_tri = NIFF_TAG_WEIGHTED_PART;
     tri.tri_nv_index = tri.tri_color_index = NIFF_NONE;
     for (int c = 0; c < 3; c++) {
-        niff_envelope_vtx v = {NIFF_TAG_WEIGHTED_PART, 0, (uint32_t)c, NIFF_NONE, (uint32_t)c,
-                               NIFF_NONE, (uint32_t)c};
+        niff_envelope_vtx v = {
+            NIFF_TAG_WEIGHTED_PART, 0, (uint32_t)c, NIFF_NONE, (uint32_t)c, NIFF_NONE, (uint32_t)c};
         tri.envelope_vtx[c] = v;
     }
     tri.envelope_vtx[1].vtx_nv_index = 3;
@@ -508,7 +508,7 @@ static void test_compile_errors(void)
     CHECK_EQ_INT(err.code, NIFF_E_TABLE_NUM);
     f->envelope_list.envelope[0].morph_part[0].table_num = 9;
     f->envelope_list.envelope[0].morph_part[0].morph_vtx_group_index[3] = 0; /* 2 vtx */
-    niff_envelope_free(niff_envelope_compile(f, 0, NULL, &err)); /* same length: fine */
+    niff_envelope_free(niff_envelope_compile(f, 0, NULL, &err));             /* same length: fine */
     static const niff_vtx three[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     f->envelope_list.envelope[0].morph_part[0].morph_vtx_group_index[3] =
         MUST(niff_add_vtx_group(f, 0, three, 3, &err));
@@ -554,8 +554,8 @@ static closeness copies_closeness(const niff_file *f, const niff_pose *pose)
             uint32_t nodes = wp->affected_node_num < 32 ? wp->affected_node_num : 32;
             for (uint32_t j = 0; j < nodes; j++) {
                 const niff_vtx *v = &f->vtx_list.vtx_group[wp->weight_vtx_group_index[j]].vtx[i];
-                const niff_mat34 *m =
-                    &pose->world[niff_node_id(f, wp->kind_of_affected_node[j], wp->affected_node_index[j])];
+                const niff_mat34 *m = &pose->world[niff_node_id(f, wp->kind_of_affected_node[j],
+                                                                wp->affected_node_index[j])];
                 for (int r = 0; r < 3; r++)
                     p[j][r] = m->m[r][0] * v->x_coordinate + m->m[r][1] * v->y_coordinate +
                               m->m[r][2] * v->z_coordinate + m->m[r][3];
@@ -716,7 +716,8 @@ static void test_animal_cli_json(void)
     }
     CHECK_EQ_INT(pclose(p), 0);
     CHECK(strncmp(buf, "{\"file\":", 8) == 0);
-    CHECK(strstr(buf, "\"nodes\":[{\"kind\":\"obj\",\"index\":0,\"name\":\"NIFF_Scene_Root\"") != NULL);
+    CHECK(strstr(buf, "\"nodes\":[{\"kind\":\"obj\",\"index\":0,\"name\":\"NIFF_Scene_Root\"") !=
+          NULL);
 }
 
 int main(void)

@@ -14,7 +14,7 @@
 #include "test.h"
 #include "test_util.h"
 
-#define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
+#define REAL_FILE    NIFF_SHARED_DIR "/real/env_animal.niff"
 #define EXAMPLES_DIR NIFF_SOURCE_DIR "/examples"
 
 /* The files every test runs on: the two hand-written samples with every
@@ -136,8 +136,10 @@ static int lg_begin_struct(void *user, const char *name, uint32_t index, const c
     largest *l = user;
     (void)type, (void)offset;
     if (l->depth < 32) {
-        if (index == NIFF_NONE) snprintf(l->stack[l->depth], sizeof l->stack[0], "%s", name);
-        else snprintf(l->stack[l->depth], sizeof l->stack[0], "%s[%u]", name, index);
+        if (index == NIFF_NONE)
+            snprintf(l->stack[l->depth], sizeof l->stack[0], "%s", name);
+        else
+            snprintf(l->stack[l->depth], sizeof l->stack[0], "%s[%u]", name, index);
     }
     l->depth++;
     return 0;

@@ -2,7 +2,7 @@
 #include "eval/mat.h"
 #include "test.h"
 
-#define PI_F 3.14159265358979f
+#define PI_F   3.14159265358979f
 #define DEG(d) ((float)(d) * (PI_F / 180.0f))
 
 static void check_vec_(const char *what, int line, const float got[3], float x, float y, float z,
@@ -185,7 +185,7 @@ static void test_from_trs(void)
 
 static void test_from_trs_bad_order(void)
 {
-    static const uint32_t bad[] = {0, 0x00010201u, 0x00010103u, 0x01010203u, 0x00040102u,
+    static const uint32_t bad[] = {0,           0x00010201u, 0x00010103u, 0x01010203u, 0x00040102u,
                                    0x00000203u, 0x00010200u, 0xffffffffu, 0x10010203u};
     float t[3] = {0, 0, 0}, r[3] = {0, 0, 0}, s[3] = {1, 1, 1};
     niffi_mat34 m = mat(7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7), keep = m;
@@ -211,8 +211,8 @@ static void check_inverse_product(const niffi_mat34 *p, const niffi_mat34 *m,
         for (c = 0; c < 4; c++) {
             double want = (r == c) ? 1.0 : 0.0, eps = (c == 3) ? 2e-6 * mag : 2e-5;
             if (!(fabs(p->m[r][c] - want) <= eps))
-                TEST_FAIL_("line %d: [%d][%d] got %.9g, want %g (eps %g)", line, r, c,
-                           p->m[r][c], want, eps);
+                TEST_FAIL_("line %d: [%d][%d] got %.9g, want %g (eps %g)", line, r, c, p->m[r][c],
+                           want, eps);
         }
 }
 

@@ -19,9 +19,9 @@
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
 
-#define PI_D 3.14159265358979323846
+#define PI_D   3.14159265358979323846
 #define RAD(d) ((float)((d) * (PI_D / 180.0)))
-#define EPS 1e-5
+#define EPS    1e-5
 
 /* ---------------------------------------------------------------- helpers */
 
@@ -84,17 +84,17 @@ static void check_mat(const char *what, int line, const niff_mat34 *m, const dou
                 return;
             }
 }
-#define CHECK_MAT(m, ...)                                       \
-    do {                                                        \
-        const double e_[3][4] = __VA_ARGS__;                    \
-        check_mat(#m, __LINE__, (m), e_);                       \
+#define CHECK_MAT(m, ...)                    \
+    do {                                     \
+        const double e_[3][4] = __VA_ARGS__; \
+        check_mat(#m, __LINE__, (m), e_);    \
     } while (0)
 
-#define CHECK_T(mat, x, y, z)                      \
-    do {                                           \
-        CHECK_NEAR((mat)->m[0][3], (x), EPS);      \
-        CHECK_NEAR((mat)->m[1][3], (y), EPS);      \
-        CHECK_NEAR((mat)->m[2][3], (z), EPS);      \
+#define CHECK_T(mat, x, y, z)                 \
+    do {                                      \
+        CHECK_NEAR((mat)->m[0][3], (x), EPS); \
+        CHECK_NEAR((mat)->m[1][3], (y), EPS); \
+        CHECK_NEAR((mat)->m[2][3], (z), EPS); \
     } while (0)
 
 /* The AnimGroup of Obj `obj` (the builder gives each Obj one). */
@@ -114,9 +114,9 @@ static void test_node_ids_and_names(void)
     uint32_t cr = MUST(niff_add_chain_root(f, MUST(niff_add_name(f, "root", &err)), a, &err));
     uint32_t j0 = MUST(niff_add_joint(f, MUST(niff_add_name(f, "j0", &err)), NIFF2_1ST_JOINT, 1,
                                       NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
-    uint32_t j1 = MUST(niff_add_joint(f, MUST(niff_add_name(f, "j1", &err)),
-                                      NIFF2_2ND_JOINT | NIFF2_JOINT_DOWN, 1, NIFF_TAG_JOINT_LIST,
-                                      j0, &err));
+    uint32_t j1 =
+        MUST(niff_add_joint(f, MUST(niff_add_name(f, "j1", &err)),
+                            NIFF2_2ND_JOINT | NIFF2_JOINT_DOWN, 1, NIFF_TAG_JOINT_LIST, j0, &err));
     MUST(niff_add_effector(f, MUST(niff_add_name(f, "eff", &err)), j1, &err));
     CHECK_EQ_U32(niff_node_num(f), 6);
     CHECK_EQ_U32(niff_node_id(f, NIFF_TAG_OBJ_LIST, 1), 1);
@@ -259,9 +259,9 @@ static void test_key_interpolation(void)
     niff_file *f = new_file();
     uint32_t o = add_obj(f, "o", NIFF_NONE, 0, 0, 0, 0);
     niff_anim_group *g = group_of(f, o);
-    anims[0] = key_anim(2, 6, 1, 0, 0);   /* linear 0 -> 4 over frames 2..6 */
-    anims[1] = key_anim(6, 10, 0, 4, 0);  /* static: 4 until 10 */
-    anims[2] = key_anim(10, 14, 2, 8, 0); /* slow in 8 -> 12 */
+    anims[0] = key_anim(2, 6, 1, 0, 0);    /* linear 0 -> 4 over frames 2..6 */
+    anims[1] = key_anim(6, 10, 0, 4, 0);   /* static: 4 until 10 */
+    anims[2] = key_anim(10, 14, 2, 8, 0);  /* slow in 8 -> 12 */
     anims[3] = key_anim(14, 18, 4, 12, 0); /* slow out 12 -> 16 */
     anims[4] = key_anim(18, 22, 6, 16, 0); /* slow 16 -> 20 */
     anims[5] = key_anim(22, NIFF_NONE, 1, 20, 0);
@@ -272,9 +272,9 @@ static void test_key_interpolation(void)
     static const struct {
         float frame;
         double x;
-    } want[] = {{0, 0},     {2, 0},     {3, 1},      {5, 3},    {6, 4},     {8, 4},
-                {9.99f, 4}, {10, 8},    {11, 8.4375}, {12, 9.5}, {15, 13.1875}, {16, 14.5},
-                {19, 16.625}, {20, 18}, {21, 19.375}, {22, 20}, {100, 20}};
+    } want[] = {{0, 0},       {2, 0},   {3, 1},       {5, 3},    {6, 4},        {8, 4},
+                {9.99f, 4},   {10, 8},  {11, 8.4375}, {12, 9.5}, {15, 13.1875}, {16, 14.5},
+                {19, 16.625}, {20, 18}, {21, 19.375}, {22, 20},  {100, 20}};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         niff_pose_set_time(p, want[i].frame);
         niff_pose_update(p);
@@ -324,10 +324,10 @@ static void test_channels(void)
     niff_file *f = new_file();
     uint32_t o = add_obj(f, "o", NIFF_NONE, 0, 0, 0, 0);
     niff_anim_group *g = group_of(f, o);
-    niff_rotate_key k0 = {0, 0, RAD(10), 0};   /* CONST 0..4: 10° */
-    niff_rotate_key k1 = {2, 4, RAD(20), 0};   /* LINEAR 4..8: 20° -> 60° */
-    niff_rotate_key k2 = {3, 8, RAD(60), 0};   /* HERMITE 8..10, slopes 0: smoothstep */
-    niff_rotate_key k3 = {1, 10, RAD(80), 0};  /* FULL 10..11: linear */
+    niff_rotate_key k0 = {0, 0, RAD(10), 0};  /* CONST 0..4: 10° */
+    niff_rotate_key k1 = {2, 4, RAD(20), 0};  /* LINEAR 4..8: 20° -> 60° */
+    niff_rotate_key k2 = {3, 8, RAD(60), 0};  /* HERMITE 8..10, slopes 0: smoothstep */
+    niff_rotate_key k3 = {1, 10, RAD(80), 0}; /* FULL 10..11: linear */
     niff_rotate_key k4 = {1, 11, RAD(90), 0};
     rz[0] = k0, rz[1] = k1, rz[2] = k2, rz[3] = k3, rz[4] = k4;
     /* translation x: Hermite from 0 (slope 1/frame) to 0 (slope 1) over 0..2:
@@ -346,8 +346,8 @@ static void test_channels(void)
     static const struct {
         float frame;
         double deg, x, y;
-    } want[] = {{0, 10, 0, 0},     {3.9f, 10, 0, 5},   {4, 20, 0, 5},  {6, 40, 0, 5},
-                {9, 70, 0, 5},     {10.5f, 85, 0, 5},  {20, 90, 0, 5}, {0.5f, 10, 0.1875, 0.78125},
+    } want[] = {{0, 10, 0, 0},  {3.9f, 10, 0, 5},  {4, 20, 0, 5},  {6, 40, 0, 5},
+                {9, 70, 0, 5},  {10.5f, 85, 0, 5}, {20, 90, 0, 5}, {0.5f, 10, 0.1875, 0.78125},
                 {1, 10, 0, 2.5}};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         niff_pose_set_time(p, want[i].frame);
@@ -535,12 +535,13 @@ static void test_ik_chain(void)
     uint32_t cr = MUST(niff_add_chain_root(f, MUST(niff_add_name(f, "cr", &err)), body, &err));
     uint32_t j0 = MUST(niff_add_joint(f, MUST(niff_add_name(f, "j0", &err)), NIFF2_1ST_JOINT, 3,
                                       NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
-    uint32_t j1 = MUST(niff_add_joint(f, MUST(niff_add_name(f, "j1", &err)),
-                                      NIFF2_2ND_JOINT | NIFF2_JOINT_DOWN, 2, NIFF_TAG_JOINT_LIST,
-                                      j0, &err));
+    uint32_t j1 =
+        MUST(niff_add_joint(f, MUST(niff_add_name(f, "j1", &err)),
+                            NIFF2_2ND_JOINT | NIFF2_JOINT_DOWN, 2, NIFF_TAG_JOINT_LIST, j0, &err));
     uint32_t eff = MUST(niff_add_effector(f, MUST(niff_add_name(f, "eff", &err)), j1, &err));
     MUST(niff_add_ik_obj(f, NIFF_TAG_EFFECTOR_LIST, eff, foot, &err));
-    uint32_t nj0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j0), nj1 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j1);
+    uint32_t nj0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j0),
+             nj1 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j1);
     uint32_t ne = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, eff);
     niff_pose *p = pose_of(f, 0);
     CHECK_EQ_U32(p->warning_num, 0);
@@ -581,7 +582,8 @@ static void test_ik_unsupported_chain(void)
     niff_file *f = new_file();
     uint32_t body = add_obj(f, "body", NIFF_NONE, 0, 0, 0, 0);
     uint32_t cr = MUST(niff_add_chain_root(f, 0, body, &err));
-    uint32_t j0 = MUST(niff_add_joint(f, 0, NIFF2_1ST_JOINT, 3, NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
+    uint32_t j0 =
+        MUST(niff_add_joint(f, 0, NIFF2_1ST_JOINT, 3, NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
     MUST(niff_add_effector(f, 0, j0, &err));
     niff_pose *p = pose_of(f, 0);
     CHECK_EQ_U32(p->warning_num, 1);
@@ -615,51 +617,48 @@ static int write_arm(char *path, size_t size)
  * OBJ's vertex lines, in part order (upper_arm, forearm, elbow_blend,
  * elbow_morph), are the analytic positions of make_examples.c's arm_pose(),
  * rings 0, 1, 5, 6, 2, 4, 3. */
-static const char *const arm_v0 =
-    "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
-    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
-    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
-    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
-    "v 3.000000 0.500000 0.000000\nv 3.000000 0.000000 0.500000\n"
-    "v 3.000000 -0.500000 0.000000\nv 3.000000 0.000000 -0.500000\n"
-    "v 4.000000 0.500000 0.000000\nv 4.000000 0.000000 0.500000\n"
-    "v 4.000000 -0.500000 0.000000\nv 4.000000 0.000000 -0.500000\n"
-    "v 1.500000 0.500000 0.000000\nv 1.500000 0.000000 0.500000\n"
-    "v 1.500000 -0.500000 0.000000\nv 1.500000 0.000000 -0.500000\n"
-    "v 2.500000 0.500000 0.000000\nv 2.500000 0.000000 0.500000\n"
-    "v 2.500000 -0.500000 0.000000\nv 2.500000 0.000000 -0.500000\n"
-    "v 2.000000 0.500000 0.000000\nv 2.000000 0.000000 0.500000\n"
-    "v 2.000000 -0.500000 0.000000\nv 2.000000 0.000000 -0.500000\n";
-static const char *const arm_v90 =
-    "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
-    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
-    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
-    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
-    "v 1.500000 1.000000 0.000000\nv 2.000000 1.000000 0.500000\n"
-    "v 2.500000 1.000000 0.000000\nv 2.000000 1.000000 -0.500000\n"
-    "v 1.500000 2.000000 0.000000\nv 2.000000 2.000000 0.500000\n"
-    "v 2.500000 2.000000 0.000000\nv 2.000000 2.000000 -0.500000\n"
-    "v 1.500000 0.250000 0.000000\nv 1.625000 -0.125000 0.500000\n"
-    "v 1.750000 -0.500000 0.000000\nv 1.625000 -0.125000 -0.500000\n"
-    "v 1.750000 0.500000 0.000000\nv 2.125000 0.375000 0.500000\n"
-    "v 2.500000 0.250000 0.000000\nv 2.125000 0.375000 -0.500000\n"
-    "v 1.646447 0.353553 0.000000\nv 2.000000 0.000000 0.500000\n"
-    "v 2.353553 -0.353553 0.000000\nv 2.000000 0.000000 -0.500000\n";
-static const char *const arm_v180 =
-    "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
-    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
-    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
-    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
-    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
-    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
-    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
-    "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
-    "v 1.750000 0.250000 0.000000\nv 1.750000 0.000000 0.500000\n"
-    "v 1.750000 -0.250000 0.000000\nv 1.750000 0.000000 -0.500000\n"
-    "v 1.750000 -0.250000 0.000000\nv 1.750000 0.000000 0.500000\n"
-    "v 1.750000 0.250000 0.000000\nv 1.750000 0.000000 -0.500000\n"
-    "v 1.500000 0.000000 0.000000\nv 2.000000 0.000000 0.500000\n"
-    "v 2.500000 0.000000 0.000000\nv 2.000000 0.000000 -0.500000\n";
+static const char *const arm_v0 = "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
+                                  "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
+                                  "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
+                                  "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
+                                  "v 3.000000 0.500000 0.000000\nv 3.000000 0.000000 0.500000\n"
+                                  "v 3.000000 -0.500000 0.000000\nv 3.000000 0.000000 -0.500000\n"
+                                  "v 4.000000 0.500000 0.000000\nv 4.000000 0.000000 0.500000\n"
+                                  "v 4.000000 -0.500000 0.000000\nv 4.000000 0.000000 -0.500000\n"
+                                  "v 1.500000 0.500000 0.000000\nv 1.500000 0.000000 0.500000\n"
+                                  "v 1.500000 -0.500000 0.000000\nv 1.500000 0.000000 -0.500000\n"
+                                  "v 2.500000 0.500000 0.000000\nv 2.500000 0.000000 0.500000\n"
+                                  "v 2.500000 -0.500000 0.000000\nv 2.500000 0.000000 -0.500000\n"
+                                  "v 2.000000 0.500000 0.000000\nv 2.000000 0.000000 0.500000\n"
+                                  "v 2.000000 -0.500000 0.000000\nv 2.000000 0.000000 -0.500000\n";
+static const char *const arm_v90 = "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
+                                   "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
+                                   "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
+                                   "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
+                                   "v 1.500000 1.000000 0.000000\nv 2.000000 1.000000 0.500000\n"
+                                   "v 2.500000 1.000000 0.000000\nv 2.000000 1.000000 -0.500000\n"
+                                   "v 1.500000 2.000000 0.000000\nv 2.000000 2.000000 0.500000\n"
+                                   "v 2.500000 2.000000 0.000000\nv 2.000000 2.000000 -0.500000\n"
+                                   "v 1.500000 0.250000 0.000000\nv 1.625000 -0.125000 0.500000\n"
+                                   "v 1.750000 -0.500000 0.000000\nv 1.625000 -0.125000 -0.500000\n"
+                                   "v 1.750000 0.500000 0.000000\nv 2.125000 0.375000 0.500000\n"
+                                   "v 2.500000 0.250000 0.000000\nv 2.125000 0.375000 -0.500000\n"
+                                   "v 1.646447 0.353553 0.000000\nv 2.000000 0.000000 0.500000\n"
+                                   "v 2.353553 -0.353553 0.000000\nv 2.000000 0.000000 -0.500000\n";
+static const char *const arm_v180 = "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
+                                    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
+                                    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
+                                    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
+                                    "v 1.000000 -0.500000 0.000000\nv 1.000000 0.000000 0.500000\n"
+                                    "v 1.000000 0.500000 0.000000\nv 1.000000 0.000000 -0.500000\n"
+                                    "v 0.000000 -0.500000 0.000000\nv 0.000000 0.000000 0.500000\n"
+                                    "v 0.000000 0.500000 0.000000\nv 0.000000 0.000000 -0.500000\n"
+                                    "v 1.750000 0.250000 0.000000\nv 1.750000 0.000000 0.500000\n"
+                                    "v 1.750000 -0.250000 0.000000\nv 1.750000 0.000000 -0.500000\n"
+                                    "v 1.750000 -0.250000 0.000000\nv 1.750000 0.000000 0.500000\n"
+                                    "v 1.750000 0.250000 0.000000\nv 1.750000 0.000000 -0.500000\n"
+                                    "v 1.500000 0.000000 0.000000\nv 2.000000 0.000000 0.500000\n"
+                                    "v 2.500000 0.000000 0.000000\nv 2.000000 0.000000 -0.500000\n";
 
 /* The "v " lines of an OBJ file, concatenated. */
 static char *vertex_lines(const char *obj)

@@ -157,7 +157,8 @@ static void expect_error(sb s, const niff_read_opts *opts, niff_code code, uint3
     niff_free(f);
     free(s.b);
 }
-#define EXPECT_ERROR(s, code, offset, path) expect_error((s), NULL, (code), (offset), (path), __LINE__)
+#define EXPECT_ERROR(s, code, offset, path) \
+    expect_error((s), NULL, (code), (offset), (path), __LINE__)
 
 /* s with word `at` replaced by v. */
 static sb with_word(sb s, size_t at, uint32_t v)
@@ -229,7 +230,8 @@ static void test_list_size(void)
     EXPECT_ERROR(with_word(file_a(), 108, 236), NIFF_E_LIST_SIZE, 108, "ObjList.obj_list_size");
     /* 204: the list ends at 304, so obj[1] (220 + 88) no longer fits in it; the
      * reader cannot tell which of the two sizes is wrong and names the inner one */
-    EXPECT_ERROR(with_word(file_a(), 108, 204), NIFF_E_ELEMENT_SIZE, 228, "ObjList.obj[1].obj_size");
+    EXPECT_ERROR(with_word(file_a(), 108, 204), NIFF_E_ELEMENT_SIZE, 228,
+                 "ObjList.obj[1].obj_size");
 }
 
 static void test_size_array(void)
@@ -256,7 +258,8 @@ static void test_file_size(void)
 
 static void test_bad_tag(void)
 {
-    EXPECT_ERROR(with_word(file_a(), 220, 0x00020101), NIFF_E_BAD_TAG, 220, "ObjList.obj[1].obj_tag");
+    EXPECT_ERROR(with_word(file_a(), 220, 0x00020101), NIFF_E_BAD_TAG, 220,
+                 "ObjList.obj[1].obj_tag");
     EXPECT_ERROR(with_word(file_a(), 8, 1), NIFF_E_BAD_TAG, 8, "FileHeader.header_tag");
 }
 

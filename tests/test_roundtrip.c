@@ -7,13 +7,13 @@
 #include <string.h>
 
 #include "format/diff.h"
+#include "format/schema.h"
+#include "format/write.h"
 #include "niff/niff.h"
 #include "niff/visit.h"
 #include "sample_bytes.h"
-#include "format/schema.h"
 #include "test.h"
 #include "test_util.h"
-#include "format/write.h"
 
 #define REAL_FILE NIFF_SHARED_DIR "/real/env_animal.niff"
 
@@ -68,14 +68,16 @@ static int oc_value(void *user, const char *name, uint32_t index, niff_value_kin
         uint32_t v;
         memcpy(&v, value, 4);
         if (strstr(name, "_pad")) return 0; /* not a file word */
-        ok = offset + 4 <= c->size && ((uint32_t)at[0] << 24 | (uint32_t)at[1] << 16 | (uint32_t)at[2] << 8 | at[3]) == v;
+        ok = offset + 4 <= c->size &&
+             ((uint32_t)at[0] << 24 | (uint32_t)at[1] << 16 | (uint32_t)at[2] << 8 | at[3]) == v;
     } else if (kind == NIFF_VALUE_STRING) {
         size_t n = strlen(value);
         ok = offset + n <= c->size && memcmp(at, value, n) == 0;
     } else if (size) {
         ok = offset + size <= c->size && memcmp(at, value, size) == 0;
     }
-    if (!ok && c->bad++ < 5) fprintf(stderr, "visit: %s at 0x%x does not match the file\n", name, offset);
+    if (!ok && c->bad++ < 5)
+        fprintf(stderr, "visit: %s at 0x%x does not match the file\n", name, offset);
     return 0;
 }
 

@@ -6,7 +6,7 @@
 #include "eval/skin.h"
 #include "test.h"
 
-#define PI_F 3.14159265358979f
+#define PI_F   3.14159265358979f
 #define DEG(d) ((float)(d) * (PI_F / 180.0f))
 
 /* ------------------------------------------------------------- helpers */
@@ -102,10 +102,10 @@ static void check_untouched_(int line, const outs *o, int from, int to, uint32_t
             }
 }
 #define CHECK_UNTOUCHED(o, from, to, n) check_untouched_(__LINE__, o, from, to, n)
-#define CHECK_END_SENTINEL(o, n)                                                   \
-    do {                                                                           \
-        int k_;                                                                    \
-        for (k_ = 0; k_ < 6; k_++) CHECK(o.a[k_][n] == SENTINEL);                  \
+#define CHECK_END_SENTINEL(o, n)                                  \
+    do {                                                          \
+        int k_;                                                   \
+        for (k_ = 0; k_ < 6; k_++) CHECK(o.a[k_][n] == SENTINEL); \
     } while (0)
 
 /* --------------------------------------------------------------- rigid */
@@ -220,8 +220,8 @@ static void test_rigid_vs_ref(void)
         outs_init(&b, n);
         niffi_skin_rigid(&m, &nm, n, in[0], in[1], in[2], in[3], in[4], in[5], a.a[0], a.a[1],
                          a.a[2], a.a[3], a.a[4], a.a[5]);
-        niffi_skin_rigid_ref(&m, &nm, n, in[0], in[1], in[2], in[3], in[4], in[5], b.a[0],
-                             b.a[1], b.a[2], b.a[3], b.a[4], b.a[5]);
+        niffi_skin_rigid_ref(&m, &nm, n, in[0], in[1], in[2], in[3], in[4], in[5], b.a[0], b.a[1],
+                             b.a[2], b.a[3], b.a[4], b.a[5]);
         for (k = 0; k < 6; k++) AGREE(a.a[k], b.a[k], n + 1, 1e-5);
         for (k = 0; k < 6; k++) free(in[k]);
         outs_free(&a);
@@ -259,16 +259,15 @@ static void plain_free(plain *p)
 }
 
 /* Compile p into a fresh buffer (the caller frees *buf). */
-static int compile_at(const plain *p, int with_normals, niffi_skin_weighted_part *part,
-                      float **buf, size_t shift)
+static int compile_at(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf,
+                      size_t shift)
 {
     size_t floats;
     if (!niffi_skin_weighted_size(p->nodes, p->n, with_normals, &floats)) return 0;
     *buf = falloc(floats + shift);
-    return niffi_skin_weighted_build(part, *buf + shift, floats, p->nodes, p->n,
-                                     (const float *const *)p->pos,
-                                     with_normals ? (const float *const *)p->nrm : NULL,
-                                     (const float *const *)p->w);
+    return niffi_skin_weighted_build(
+        part, *buf + shift, floats, p->nodes, p->n, (const float *const *)p->pos,
+        with_normals ? (const float *const *)p->nrm : NULL, (const float *const *)p->w);
 }
 static int compile(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf)
 {
@@ -505,10 +504,9 @@ static void weighted_random_case(uint32_t nodes, uint32_t n, int with_normals, i
     outs_init(&a, n);
     outs_init(&b, n);
     niffi_skin_weighted(&part, m, nm, a.a[0], a.a[1], a.a[2], a.a[3], a.a[4], a.a[5]);
-    niffi_skin_weighted_ref(nodes, n, (const float *const *)p.pos,
-                            with_normals ? (const float *const *)p.nrm : NULL,
-                            (const float *const *)p.w, m, nm, b.a[0], b.a[1], b.a[2], b.a[3],
-                            b.a[4], b.a[5]);
+    niffi_skin_weighted_ref(
+        nodes, n, (const float *const *)p.pos, with_normals ? (const float *const *)p.nrm : NULL,
+        (const float *const *)p.w, m, nm, b.a[0], b.a[1], b.a[2], b.a[3], b.a[4], b.a[5]);
     for (k = 0; k < 6; k++)
         if (!AGREE(a.a[k], b.a[k], n + 1, 1e-5)) {
             fprintf(stderr, "  (nodes %u, vertices %u, normals %d, array %d)\n", (unsigned)nodes,
@@ -668,8 +666,8 @@ static void test_morph_vs_ref(void)
             outs x, y;
             outs_init(&x, n);
             outs_init(&y, n);
-            niffi_skin_morph(&m, &nm, n, &a, &b, fracs[fi], x.a[0], x.a[1], x.a[2], x.a[3],
-                             x.a[4], x.a[5]);
+            niffi_skin_morph(&m, &nm, n, &a, &b, fracs[fi], x.a[0], x.a[1], x.a[2], x.a[3], x.a[4],
+                             x.a[5]);
             niffi_skin_morph_ref(&m, &nm, n, &a, &b, fracs[fi], y.a[0], y.a[1], y.a[2], y.a[3],
                                  y.a[4], y.a[5]);
             for (k = 0; k < 6; k++) AGREE(x.a[k], y.a[k], n + 1, 1e-5);

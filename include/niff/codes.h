@@ -8,40 +8,39 @@
 #ifndef NIFF_CODES_H
 #define NIFF_CODES_H
 
-#define NIFF_CODES(X)                                                                 \
-    X(OK, 0, ERROR, "no error")                                                       \
-    /* reading: the bytes do not follow the layout */                                \
-    X(TRUNCATED, 101, ERROR, "data ends inside a structure")                          \
-    X(BAD_TAG, 102, ERROR, "tag word is not the one this structure needs")            \
-    X(UNKNOWN_LIST, 103, ERROR, "unknown list tag")                                   \
-    X(DUPLICATE_LIST, 104, ERROR, "list appears twice")                               \
-    X(ELEMENT_SIZE, 105, ERROR, "element size disagrees with its contents")           \
-    X(LIST_SIZE, 106, ERROR, "list size disagrees with its contents")                 \
+#define NIFF_CODES(X)                                                                    \
+    X(OK, 0, ERROR, "no error")                                                          \
+    /* reading: the bytes do not follow the layout */                                    \
+    X(TRUNCATED, 101, ERROR, "data ends inside a structure")                             \
+    X(BAD_TAG, 102, ERROR, "tag word is not the one this structure needs")               \
+    X(UNKNOWN_LIST, 103, ERROR, "unknown list tag")                                      \
+    X(DUPLICATE_LIST, 104, ERROR, "list appears twice")                                  \
+    X(ELEMENT_SIZE, 105, ERROR, "element size disagrees with its contents")              \
+    X(LIST_SIZE, 106, ERROR, "list size disagrees with its contents")                    \
     X(SIZE_ARRAY, 107, ERROR, "per-element size array entry disagrees with the element") \
-    X(FILE_SIZE, 108, ERROR, "file_size disagrees with the data")                     \
-    X(TRAILING_BYTES, 109, ERROR, "bytes left over after the last list")              \
-    X(VERSION, 110, ERROR, "version is neither NIFF 1.0 nor NIFF 2.0")                \
-    X(NEB_SHORT, 111, ERROR, "NintendoExtensionBlock shorter than its NIFF 2.0 fields") \
-    X(EXT_SIZE, 112, ERROR, "extension block size runs past its structure")          \
-    X(NAME_STRING, 113, ERROR, "name string is not NUL padded")                      \
-    X(ANIM_FORM, 114, ERROR, "reference area form flags FULL and KEY both set")      \
-    X(AREA_SIZE, 115, ERROR, "sub-area size disagrees with its contents")            \
-    X(NIFF2_LIST_IN_NIFF1, 116, ERROR, "NIFF 2.0 list in a NIFF 1.0 file")            \
-    /* resources and I/O */                                                          \
-    X(LIMIT_FILE_SIZE, 201, ERROR, "file larger than the max_file_size limit")        \
-    X(LIMIT_COUNT, 202, ERROR, "count larger than the max_count limit")               \
-    X(LIMIT_ALLOC, 203, ERROR, "model would allocate more than the max_alloc limit")  \
-    X(OUT_OF_MEMORY, 204, ERROR, "out of memory")                                     \
-    X(IO, 205, ERROR, "cannot read or write the file")                                \
-    X(INVALID_ARGUMENT, 206, ERROR, "invalid argument")                               \
-    X(MODEL, 207, ERROR, "model cannot be written (inconsistent counts or sizes)")   \
-    /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */     \
+    X(FILE_SIZE, 108, ERROR, "file_size disagrees with the data")                        \
+    X(TRAILING_BYTES, 109, ERROR, "bytes left over after the last list")                 \
+    X(VERSION, 110, ERROR, "version is neither NIFF 1.0 nor NIFF 2.0")                   \
+    X(NEB_SHORT, 111, ERROR, "NintendoExtensionBlock shorter than its NIFF 2.0 fields")  \
+    X(EXT_SIZE, 112, ERROR, "extension block size runs past its structure")              \
+    X(NAME_STRING, 113, ERROR, "name string is not NUL padded")                          \
+    X(ANIM_FORM, 114, ERROR, "reference area form flags FULL and KEY both set")          \
+    X(AREA_SIZE, 115, ERROR, "sub-area size disagrees with its contents")                \
+    X(NIFF2_LIST_IN_NIFF1, 116, ERROR, "NIFF 2.0 list in a NIFF 1.0 file")               \
+    /* resources and I/O */                                                              \
+    X(LIMIT_FILE_SIZE, 201, ERROR, "file larger than the max_file_size limit")           \
+    X(LIMIT_COUNT, 202, ERROR, "count larger than the max_count limit")                  \
+    X(LIMIT_ALLOC, 203, ERROR, "model would allocate more than the max_alloc limit")     \
+    X(OUT_OF_MEMORY, 204, ERROR, "out of memory")                                        \
+    X(IO, 205, ERROR, "cannot read or write the file")                                   \
+    X(INVALID_ARGUMENT, 206, ERROR, "invalid argument")                                  \
+    X(MODEL, 207, ERROR, "model cannot be written (inconsistent counts or sizes)")       \
+    /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */        \
     NIFF_CHECK_CODES(X)
 
 /* The checker's codes live in their own table so that its rules can grow
  * without touching the reader's. */
 #include "niff/check_codes.h"
-
 
 typedef enum niff_severity { NIFF_SEVERITY_ERROR, NIFF_SEVERITY_WARNING } niff_severity;
 
@@ -49,7 +48,7 @@ typedef enum niff_code {
 #define NIFF_CODE_ENUM_(name, num, sev, text) NIFF_E_##name = num,
     NIFF_CODES(NIFF_CODE_ENUM_)
 #undef NIFF_CODE_ENUM_
-    NIFF_E_END_
+        NIFF_E_END_
 } niff_code;
 
 #endif

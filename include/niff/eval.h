@@ -121,17 +121,17 @@ enum {
 typedef struct niff_pose {
     const niff_file *file;
     uint32_t node_num;
-    uint32_t flags;                /* NIFF_POSE_* from the options */
-    float time;                    /* frame last sampled */
-    niff_local_transform *local;   /* node_num */
-    uint32_t *override_mask;       /* node_num, NIFF_POSE_OVERRIDE_* */
+    uint32_t flags;              /* NIFF_POSE_* from the options */
+    float time;                  /* frame last sampled */
+    niff_local_transform *local; /* node_num */
+    uint32_t *override_mask;     /* node_num, NIFF_POSE_OVERRIDE_* */
     /* The hierarchy, from obj_child_link, obj_lod_link, obj_chain_root_link,
      * the IK links and the IK nodes' obj_index, then obj_parent_link for
      * Objs nothing else places (spec R13). NIFF_NONE for a root. */
-    uint32_t *parent;              /* node_num */
+    uint32_t *parent; /* node_num */
     /* World matrix of each node, unique scale included: the matrix the
      * envelope vertices bound to the node use. */
-    niff_mat34 *world;             /* node_num */
+    niff_mat34 *world; /* node_num */
     /* Problems met while building the hierarchy or evaluating (cycles, a
      * node with two parents, an unknown rotation order, an unsupported IK
      * chain, ...), as warnings; at most NIFF_POSE_WARNING_MAX are kept,
@@ -211,8 +211,8 @@ typedef struct niff_eval_opts {
  * starts at a multiple of 16 floats, so with a 64-byte aligned buffer every
  * array is 64-byte aligned. */
 typedef struct niff_eval_part {
-    uint32_t kind;    /* NIFF_TAG_FULL_WEIGHTED_PART, _WEIGHTED_PART or _MORPH_PART */
-    uint32_t index;   /* among the envelope's parts of that kind */
+    uint32_t kind;  /* NIFF_TAG_FULL_WEIGHTED_PART, _WEIGHTED_PART or _MORPH_PART */
+    uint32_t index; /* among the envelope's parts of that kind */
     uint32_t name_index;
     /* Positions: the part's VtxGroup (WeightedPart: the length of its
      * aligned per-node VtxGroups; MorphPart: of one table entry), in world

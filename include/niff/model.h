@@ -34,99 +34,99 @@ extern "C" {
 #define NIFF_NONE 0xffffffffu
 
 /* Version word: bits 31-24 creator, 23-16 tool, 15-0 NIFF version. */
-#define NIFF_VERSION_1_0 0x0100u
-#define NIFF_VERSION_2_0 0x0200u
+#define NIFF_VERSION_1_0     0x0100u
+#define NIFF_VERSION_2_0     0x0200u
 #define NIFF_VERSION_NIFF(v) ((uint32_t)(v)&0xffffu)
 
 /* ---- tags (spec §5) -------------------------------------------------- */
-#define NIFF_TAG_HEADER 0x00000000u
-#define NIFF_TAG_SCENE_LIST 0x00010000u
-#define NIFF_TAG_SCENE_HEADER 0x00010000u
-#define NIFF_TAG_OBJ_LIST 0x00020000u
-#define NIFF_TAG_OBJ 0x00020100u
-#define NIFF_TAG_SHAPE_LIST 0x00030000u
-#define NIFF_TAG_SHAPE 0x00030100u
-#define NIFF_TAG_VTX_LIST 0x00040000u
-#define NIFF_TAG_VTX_GROUP 0x00040100u
-#define NIFF_TAG_COLOR_LIST 0x00050000u
-#define NIFF_TAG_TRI_COLOR_GROUP 0x00050100u
-#define NIFF_TAG_VTX_COLOR_GROUP 0x00050200u
-#define NIFF_TAG_VECTOR_LIST 0x00060000u
-#define NIFF_TAG_TRI_NV_GROUP 0x00060100u
-#define NIFF_TAG_VTX_NV_GROUP 0x00060200u
-#define NIFF_TAG_ST_LIST 0x00070000u
-#define NIFF_TAG_ST_GROUP 0x00070100u
-#define NIFF_TAG_TRI_LIST 0x00080000u
-#define NIFF_TAG_TRI_GROUP 0x00080100u
-#define NIFF_TAG_TRI 0x00080101u
-#define NIFF_TAG_PART_LIST 0x00090000u
-#define NIFF_TAG_PART 0x00090100u
-#define NIFF_TAG_MAT_LIST 0x000a0000u
-#define NIFF_TAG_MAT 0x000a0100u
-#define NIFF_TAG_TEX_LIST 0x000b0000u
-#define NIFF_TAG_TEX 0x000b0100u
-#define NIFF_TAG_ANIM_LIST 0x000c0000u
-#define NIFF_TAG_ANIM_GROUP 0x000c0100u
-#define NIFF_TAG_ANIM_STATIC 0x000c0101u
-#define NIFF_TAG_ANIM_CONST 0x000c0102u
-#define NIFF_TAG_ANIM_FULL 0x000c0103u
-#define NIFF_TAG_ANIM_KEY 0x000c0104u
-#define NIFF_TAG_ANIM_BILLBOARD_OBJ 0x000c0105u
-#define NIFF_TAG_COLL_LIST 0x000d0000u
-#define NIFF_TAG_COLL_GROUP 0x000d1000u
-#define NIFF_TAG_COLL 0x000d0100u
-#define NIFF_TAG_CAM_LIST 0x000e0000u
-#define NIFF_TAG_CAM 0x000e0100u
-#define NIFF_TAG_LIGHT_LIST 0x000f0000u
-#define NIFF_TAG_LIGHT 0x000f0100u
+#define NIFF_TAG_HEADER              0x00000000u
+#define NIFF_TAG_SCENE_LIST          0x00010000u
+#define NIFF_TAG_SCENE_HEADER        0x00010000u
+#define NIFF_TAG_OBJ_LIST            0x00020000u
+#define NIFF_TAG_OBJ                 0x00020100u
+#define NIFF_TAG_SHAPE_LIST          0x00030000u
+#define NIFF_TAG_SHAPE               0x00030100u
+#define NIFF_TAG_VTX_LIST            0x00040000u
+#define NIFF_TAG_VTX_GROUP           0x00040100u
+#define NIFF_TAG_COLOR_LIST          0x00050000u
+#define NIFF_TAG_TRI_COLOR_GROUP     0x00050100u
+#define NIFF_TAG_VTX_COLOR_GROUP     0x00050200u
+#define NIFF_TAG_VECTOR_LIST         0x00060000u
+#define NIFF_TAG_TRI_NV_GROUP        0x00060100u
+#define NIFF_TAG_VTX_NV_GROUP        0x00060200u
+#define NIFF_TAG_ST_LIST             0x00070000u
+#define NIFF_TAG_ST_GROUP            0x00070100u
+#define NIFF_TAG_TRI_LIST            0x00080000u
+#define NIFF_TAG_TRI_GROUP           0x00080100u
+#define NIFF_TAG_TRI                 0x00080101u
+#define NIFF_TAG_PART_LIST           0x00090000u
+#define NIFF_TAG_PART                0x00090100u
+#define NIFF_TAG_MAT_LIST            0x000a0000u
+#define NIFF_TAG_MAT                 0x000a0100u
+#define NIFF_TAG_TEX_LIST            0x000b0000u
+#define NIFF_TAG_TEX                 0x000b0100u
+#define NIFF_TAG_ANIM_LIST           0x000c0000u
+#define NIFF_TAG_ANIM_GROUP          0x000c0100u
+#define NIFF_TAG_ANIM_STATIC         0x000c0101u
+#define NIFF_TAG_ANIM_CONST          0x000c0102u
+#define NIFF_TAG_ANIM_FULL           0x000c0103u
+#define NIFF_TAG_ANIM_KEY            0x000c0104u
+#define NIFF_TAG_ANIM_BILLBOARD_OBJ  0x000c0105u
+#define NIFF_TAG_COLL_LIST           0x000d0000u
+#define NIFF_TAG_COLL_GROUP          0x000d1000u
+#define NIFF_TAG_COLL                0x000d0100u
+#define NIFF_TAG_CAM_LIST            0x000e0000u
+#define NIFF_TAG_CAM                 0x000e0100u
+#define NIFF_TAG_LIGHT_LIST          0x000f0000u
+#define NIFF_TAG_LIGHT               0x000f0100u
 #define NIFF_TAG_DIR_LIGHT_DIRECTION 0x000f0101u
-#define NIFF_TAG_DIR_LIGHT_POSITION 0x000f0102u
-#define NIFF_TAG_ENV_LIST 0x00100000u
-#define NIFF_TAG_ENV 0x00100100u
-#define NIFF_TAG_NAME_LIST 0x00110000u
-#define NIFF_TAG_NAME 0x00110100u
-#define NIFF_TAG_TEX_IMG_LIST 0x00120000u
-#define NIFF_TAG_TEX_IMG 0x00120100u
-#define NIFF_TAG_SWITCH_LIST 0x00130000u
-#define NIFF_TAG_SWITCH 0x00130100u
-#define NIFF_TAG_CI_IMG_LIST 0x00200000u
-#define NIFF_TAG_CI_IMG 0x00200100u
-#define NIFF_TAG_COLOR_PALETTE_LIST 0x00210000u
-#define NIFF_TAG_COLOR_PALETTE 0x00210100u
-#define NIFF_TAG_ENVELOPE_LIST 0x00220000u
-#define NIFF_TAG_ENVELOPE 0x00220100u
-#define NIFF_TAG_FULL_WEIGHTED_PART 0x00220110u
-#define NIFF_TAG_WEIGHTED_PART 0x00220120u
-#define NIFF_TAG_MORPH_PART 0x00220130u
-#define NIFF_TAG_ENVELOPE_TRI 0x00220180u
-#define NIFF_TAG_WEIGHT_LIST 0x00230000u
-#define NIFF_TAG_WEIGHT_GROUP 0x00230100u
-#define NIFF_TAG_CHAIN_ROOT_LIST 0x00240000u
-#define NIFF_TAG_CHAIN_ROOT 0x00240100u
-#define NIFF_TAG_JOINT_LIST 0x00250000u
-#define NIFF_TAG_JOINT 0x00250100u
-#define NIFF_TAG_EFFECTOR_LIST 0x00260000u
-#define NIFF_TAG_EFFECTOR 0x00260100u
-#define NIFF_TAG_EXTERNAL_NAME_LIST 0x00270000u
-#define NIFF_TAG_EXTERNAL_NAME 0x00270100u
-#define NIFF_TAG_CLUSTER_LIST 0x00280000u
-#define NIFF_TAG_CLUSTER_SHAPE 0x00280100u
-#define NIFF_TAG_CLUSTER 0x00280110u
-#define NIFF_TAG_CLUSTER_TRI 0x00280180u
+#define NIFF_TAG_DIR_LIGHT_POSITION  0x000f0102u
+#define NIFF_TAG_ENV_LIST            0x00100000u
+#define NIFF_TAG_ENV                 0x00100100u
+#define NIFF_TAG_NAME_LIST           0x00110000u
+#define NIFF_TAG_NAME                0x00110100u
+#define NIFF_TAG_TEX_IMG_LIST        0x00120000u
+#define NIFF_TAG_TEX_IMG             0x00120100u
+#define NIFF_TAG_SWITCH_LIST         0x00130000u
+#define NIFF_TAG_SWITCH              0x00130100u
+#define NIFF_TAG_CI_IMG_LIST         0x00200000u
+#define NIFF_TAG_CI_IMG              0x00200100u
+#define NIFF_TAG_COLOR_PALETTE_LIST  0x00210000u
+#define NIFF_TAG_COLOR_PALETTE       0x00210100u
+#define NIFF_TAG_ENVELOPE_LIST       0x00220000u
+#define NIFF_TAG_ENVELOPE            0x00220100u
+#define NIFF_TAG_FULL_WEIGHTED_PART  0x00220110u
+#define NIFF_TAG_WEIGHTED_PART       0x00220120u
+#define NIFF_TAG_MORPH_PART          0x00220130u
+#define NIFF_TAG_ENVELOPE_TRI        0x00220180u
+#define NIFF_TAG_WEIGHT_LIST         0x00230000u
+#define NIFF_TAG_WEIGHT_GROUP        0x00230100u
+#define NIFF_TAG_CHAIN_ROOT_LIST     0x00240000u
+#define NIFF_TAG_CHAIN_ROOT          0x00240100u
+#define NIFF_TAG_JOINT_LIST          0x00250000u
+#define NIFF_TAG_JOINT               0x00250100u
+#define NIFF_TAG_EFFECTOR_LIST       0x00260000u
+#define NIFF_TAG_EFFECTOR            0x00260100u
+#define NIFF_TAG_EXTERNAL_NAME_LIST  0x00270000u
+#define NIFF_TAG_EXTERNAL_NAME       0x00270100u
+#define NIFF_TAG_CLUSTER_LIST        0x00280000u
+#define NIFF_TAG_CLUSTER_SHAPE       0x00280100u
+#define NIFF_TAG_CLUSTER             0x00280110u
+#define NIFF_TAG_CLUSTER_TRI         0x00280180u
 
 /* TriGroup tri_anim_type flags selecting FULL / KEY reference areas (§3.9). */
-#define NIFF_TRI_ANIM_VTX_FULL 0x1u
-#define NIFF_TRI_ANIM_VTX_KEY 0x2u
+#define NIFF_TRI_ANIM_VTX_FULL       0x1u
+#define NIFF_TRI_ANIM_VTX_KEY        0x2u
 #define NIFF_TRI_ANIM_TRI_COLOR_FULL 0x10u
-#define NIFF_TRI_ANIM_TRI_COLOR_KEY 0x20u
+#define NIFF_TRI_ANIM_TRI_COLOR_KEY  0x20u
 #define NIFF_TRI_ANIM_VTX_COLOR_FULL 0x100u
-#define NIFF_TRI_ANIM_VTX_COLOR_KEY 0x200u
-#define NIFF_TRI_ANIM_TRI_NV_FULL 0x1000u
-#define NIFF_TRI_ANIM_TRI_NV_KEY 0x2000u
-#define NIFF_TRI_ANIM_VTX_NV_FULL 0x10000u
-#define NIFF_TRI_ANIM_VTX_NV_KEY 0x20000u
-#define NIFF_TRI_ANIM_ST_FULL 0x100000u
-#define NIFF_TRI_ANIM_ST_KEY 0x200000u
+#define NIFF_TRI_ANIM_VTX_COLOR_KEY  0x200u
+#define NIFF_TRI_ANIM_TRI_NV_FULL    0x1000u
+#define NIFF_TRI_ANIM_TRI_NV_KEY     0x2000u
+#define NIFF_TRI_ANIM_VTX_NV_FULL    0x10000u
+#define NIFF_TRI_ANIM_VTX_NV_KEY     0x20000u
+#define NIFF_TRI_ANIM_ST_FULL        0x100000u
+#define NIFF_TRI_ANIM_ST_KEY         0x200000u
 
 /* AnimGroup anim_rot_mtx_order (§3.14). */
 #define NIFF_ANIM_ROT_ORDER_XYZ 0x00010203u
@@ -137,20 +137,20 @@ extern "C" {
 #define NIFF_ANIM_ROT_ORDER_ZYX 0x00030201u
 
 /* use_animation_channel bits (§3.14, R1). */
-#define NIFF2_ANIM_CHANNEL_ROTATE_AXIS 0x1u
-#define NIFF2_ANIM_CHANNEL_ROTATE_X 0x2u
-#define NIFF2_ANIM_CHANNEL_ROTATE_Y 0x4u
-#define NIFF2_ANIM_CHANNEL_ROTATE_Z 0x8u
-#define NIFF2_ANIM_CHANNEL_ORIENTATION_XY 0x10u
-#define NIFF2_ANIM_CHANNEL_TRANSLATION 0x20u
-#define NIFF2_ANIM_CHANNEL_UNIQUE_SCALE 0x40u
-#define NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE 0x80u
-#define NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT 0x100u
-#define NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT 0x200u
-#define NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT 0x400u
-#define NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT 0x800u
-#define NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT 0x1000u
-#define NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT 0x2000u
+#define NIFF2_ANIM_CHANNEL_ROTATE_AXIS                0x1u
+#define NIFF2_ANIM_CHANNEL_ROTATE_X                   0x2u
+#define NIFF2_ANIM_CHANNEL_ROTATE_Y                   0x4u
+#define NIFF2_ANIM_CHANNEL_ROTATE_Z                   0x8u
+#define NIFF2_ANIM_CHANNEL_ORIENTATION_XY             0x10u
+#define NIFF2_ANIM_CHANNEL_TRANSLATION                0x20u
+#define NIFF2_ANIM_CHANNEL_UNIQUE_SCALE               0x40u
+#define NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE            0x80u
+#define NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT     0x100u
+#define NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT       0x200u
+#define NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT        0x400u
+#define NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT  0x800u
+#define NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT        0x1000u
+#define NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT    0x2000u
 #define NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT 0x4000u
 
 /* ---- shared pieces --------------------------------------------------- */
@@ -264,7 +264,7 @@ typedef struct niff_dir_light {
     uint32_t dir_light_tag; /* DIRECTION (36 bytes) or POSITION (44 bytes) */
     uint32_t this_dir_light_index, dir_light_size;
     float dir_color_r, dir_color_g, dir_color_b;
-    float dir_x, dir_y, dir_z;           /* directional */
+    float dir_x, dir_y, dir_z;                 /* directional */
     float pos_x, pos_y, pos_z, dir_a1, dir_a2; /* positional */
 } niff_dir_light;
 
@@ -287,19 +287,19 @@ typedef struct niff_obj {
     uint32_t obj_lod_num, obj_child_num, obj_parent_link;
     uint32_t obj_shape_link, obj_mat_link, obj_anim_link, obj_coll_link;
     uint32_t nintendo_extension_block_size, user_extension_block_size;
-    float *obj_lod_dist;     /* obj_lod_num */
-    uint32_t *obj_lod_link;  /* obj_lod_num */
+    float *obj_lod_dist;      /* obj_lod_num */
+    uint32_t *obj_lod_link;   /* obj_lod_num */
     uint32_t *obj_child_link; /* obj_child_num */
     /* NIFF 2.0 */
     uint32_t obj_render_cycle_type_for_fog, obj_render_pri_for_fog;
     uint32_t obj_render_type0_for_fog, obj_render_type1_for_fog;
     uint32_t obj_chain_root_link_num, external_obj_lod_num, external_obj_num;
-    uint32_t *obj_chain_root_link;               /* obj_chain_root_link_num */
-    float *external_obj_lod_dist;                /* external_obj_lod_num */
-    uint32_t *external_obj_lod_file_name_index;  /* external_obj_lod_num */
-    uint32_t *external_obj_lod_name_index;       /* external_obj_lod_num */
-    uint32_t *external_obj_file_name_index;      /* external_obj_num */
-    uint32_t *external_obj_name_index;           /* external_obj_num */
+    uint32_t *obj_chain_root_link;              /* obj_chain_root_link_num */
+    float *external_obj_lod_dist;               /* external_obj_lod_num */
+    uint32_t *external_obj_lod_file_name_index; /* external_obj_lod_num */
+    uint32_t *external_obj_lod_name_index;      /* external_obj_lod_num */
+    uint32_t *external_obj_file_name_index;     /* external_obj_num */
+    uint32_t *external_obj_name_index;          /* external_obj_num */
     niff_blob nintendo_extension_block, user_extension_block;
 } niff_obj;
 
@@ -441,8 +441,8 @@ typedef struct niff_mat {
     float prim_red_for_fog, prim_green_for_fog, prim_blue_for_fog, prim_alpha_for_fog;
     uint32_t external_local_light_file_name_index, external_local_light_name_index;
     uint32_t external_tex_num, prim_color_anim_num, prim_color_anim_num_for_fog;
-    uint32_t *external_tex_file_name_index;     /* external_tex_num */
-    uint32_t *external_tex_name_index;          /* external_tex_num */
+    uint32_t *external_tex_file_name_index;        /* external_tex_num */
+    uint32_t *external_tex_name_index;             /* external_tex_num */
     niff_prim_color_anim *prim_color_anim;         /* prim_color_anim_num */
     niff_prim_color_anim *prim_color_anim_for_fog; /* prim_color_anim_num_for_fog */
     niff_blob nintendo_extension_block, user_extension_block;
@@ -457,9 +457,9 @@ typedef struct niff_mat {
 typedef struct niff_tex_data_area {
     uint32_t tex_img_width, tex_img_height;
     uint32_t tex_tile_scale_num, tex_tile_offset_num, tex_tile_img_num;
-    uint32_t *tex_tile_scale_key, *tex_tile_width, *tex_tile_height;    /* tex_tile_scale_num */
+    uint32_t *tex_tile_scale_key, *tex_tile_width, *tex_tile_height;       /* tex_tile_scale_num */
     uint32_t *tex_tile_offset_key, *tex_tile_offset_x, *tex_tile_offset_y; /* tex_tile_offset_num */
-    uint32_t *tex_tile_img_key, *tex_tile_img_index;                     /* tex_tile_img_num */
+    uint32_t *tex_tile_img_key, *tex_tile_img_index;                       /* tex_tile_img_num */
 } niff_tex_data_area;
 
 typedef struct niff_tex {
@@ -475,9 +475,10 @@ typedef struct niff_tex {
     /* present only when use_color_palette is 1, then tex_tile_img_num long
      * (docs/decisions.md) */
     uint32_t *color_palette_index, *tlut_palette_number;
-    uint32_t *external_tex_img_file_name_index, *external_tex_img_name_index; /* external_tex_img_num */
-    uint32_t *external_color_palette_file_name_index;                         /* external_tex_img_num */
-    uint32_t *external_color_palette_name_index;                              /* external_tex_img_num */
+    uint32_t *external_tex_img_file_name_index,
+        *external_tex_img_name_index;                 /* external_tex_img_num */
+    uint32_t *external_color_palette_file_name_index; /* external_tex_img_num */
+    uint32_t *external_color_palette_name_index;      /* external_tex_img_num */
     niff_blob nintendo_extension_block, user_extension_block;
 } niff_tex;
 
@@ -749,7 +750,7 @@ typedef struct niff_chain_root {
     uint32_t this_chain_root_index, chain_root_size, chain_root_name_index, chain_root_type;
     uint32_t obj_num, external_obj_num, anim_index, joint_index;
     uint32_t nintendo_extension_block_size, user_extension_block_size;
-    uint32_t *obj_index;                                             /* obj_num */
+    uint32_t *obj_index;                                              /* obj_num */
     uint32_t *external_obj_file_name_index, *external_obj_name_index; /* external_obj_num */
     niff_blob nintendo_extension_block, user_extension_block;
 } niff_chain_root;
@@ -780,21 +781,49 @@ typedef struct niff_effector {
  * header size, list size, count(s), extension block sizes, the per-element
  * size array(s) (recomputed by the writer, not kept), the elements, then the
  * list's own extension blocks. */
-#define NIFF_LIST_HEAD_(x)                                  \
-    uint32_t offset;                                        \
+#define NIFF_LIST_HEAD_(x) \
+    uint32_t offset;       \
     uint32_t x##_list_header_size, x##_list_size;
 
-#define NIFF_LIST_TAIL_                                           \
+#define NIFF_LIST_TAIL_                                                \
     uint32_t nintendo_extension_block_size, user_extension_block_size; \
     niff_blob nintendo_extension_block, user_extension_block;
 
-typedef struct niff_env_list { NIFF_LIST_HEAD_(env) uint32_t env_num; niff_env *env; NIFF_LIST_TAIL_ } niff_env_list;
-typedef struct niff_cam_list { NIFF_LIST_HEAD_(cam) uint32_t cam_num; niff_cam *cam; NIFF_LIST_TAIL_ } niff_cam_list;
-typedef struct niff_light_list { NIFF_LIST_HEAD_(light) uint32_t light_num; niff_light *light; NIFF_LIST_TAIL_ } niff_light_list;
-typedef struct niff_obj_list { NIFF_LIST_HEAD_(obj) uint32_t obj_num; niff_obj *obj; NIFF_LIST_TAIL_ } niff_obj_list;
-typedef struct niff_shape_list { NIFF_LIST_HEAD_(shape) uint32_t shape_num; niff_shape *shape; NIFF_LIST_TAIL_ } niff_shape_list;
-typedef struct niff_vtx_list { NIFF_LIST_HEAD_(vtx) uint32_t vtx_group_num; niff_vtx_group *vtx_group; NIFF_LIST_TAIL_ } niff_vtx_list;
-typedef struct niff_tri_list { NIFF_LIST_HEAD_(tri) uint32_t tri_group_num; niff_tri_group *tri_group; NIFF_LIST_TAIL_ } niff_tri_list;
+typedef struct niff_env_list {
+    NIFF_LIST_HEAD_(env) uint32_t env_num;
+    niff_env *env;
+    NIFF_LIST_TAIL_
+} niff_env_list;
+typedef struct niff_cam_list {
+    NIFF_LIST_HEAD_(cam) uint32_t cam_num;
+    niff_cam *cam;
+    NIFF_LIST_TAIL_
+} niff_cam_list;
+typedef struct niff_light_list {
+    NIFF_LIST_HEAD_(light) uint32_t light_num;
+    niff_light *light;
+    NIFF_LIST_TAIL_
+} niff_light_list;
+typedef struct niff_obj_list {
+    NIFF_LIST_HEAD_(obj) uint32_t obj_num;
+    niff_obj *obj;
+    NIFF_LIST_TAIL_
+} niff_obj_list;
+typedef struct niff_shape_list {
+    NIFF_LIST_HEAD_(shape) uint32_t shape_num;
+    niff_shape *shape;
+    NIFF_LIST_TAIL_
+} niff_shape_list;
+typedef struct niff_vtx_list {
+    NIFF_LIST_HEAD_(vtx) uint32_t vtx_group_num;
+    niff_vtx_group *vtx_group;
+    NIFF_LIST_TAIL_
+} niff_vtx_list;
+typedef struct niff_tri_list {
+    NIFF_LIST_HEAD_(tri) uint32_t tri_group_num;
+    niff_tri_group *tri_group;
+    NIFF_LIST_TAIL_
+} niff_tri_list;
 typedef struct niff_color_list {
     NIFF_LIST_HEAD_(color)
     uint32_t tri_color_group_num, vtx_color_group_num;
@@ -809,26 +838,98 @@ typedef struct niff_vector_list {
     niff_vtx_nv_group *vtx_nv_group;
     NIFF_LIST_TAIL_
 } niff_vector_list;
-typedef struct niff_st_list { NIFF_LIST_HEAD_(st) uint32_t st_group_num; niff_st_group *st_group; NIFF_LIST_TAIL_ } niff_st_list;
-typedef struct niff_part_list { NIFF_LIST_HEAD_(part) uint32_t part_num; niff_part *part; NIFF_LIST_TAIL_ } niff_part_list;
-typedef struct niff_mat_list { NIFF_LIST_HEAD_(mat) uint32_t mat_num; niff_mat *mat; NIFF_LIST_TAIL_ } niff_mat_list;
-typedef struct niff_tex_list { NIFF_LIST_HEAD_(tex) uint32_t tex_num; niff_tex *tex; NIFF_LIST_TAIL_ } niff_tex_list;
-typedef struct niff_tex_img_list { NIFF_LIST_HEAD_(tex_img) uint32_t tex_img_num; niff_tex_img *tex_img; NIFF_LIST_TAIL_ } niff_tex_img_list;
-typedef struct niff_anim_list { NIFF_LIST_HEAD_(anim) uint32_t anim_group_num; niff_anim_group *anim_group; NIFF_LIST_TAIL_ } niff_anim_list;
+typedef struct niff_st_list {
+    NIFF_LIST_HEAD_(st) uint32_t st_group_num;
+    niff_st_group *st_group;
+    NIFF_LIST_TAIL_
+} niff_st_list;
+typedef struct niff_part_list {
+    NIFF_LIST_HEAD_(part) uint32_t part_num;
+    niff_part *part;
+    NIFF_LIST_TAIL_
+} niff_part_list;
+typedef struct niff_mat_list {
+    NIFF_LIST_HEAD_(mat) uint32_t mat_num;
+    niff_mat *mat;
+    NIFF_LIST_TAIL_
+} niff_mat_list;
+typedef struct niff_tex_list {
+    NIFF_LIST_HEAD_(tex) uint32_t tex_num;
+    niff_tex *tex;
+    NIFF_LIST_TAIL_
+} niff_tex_list;
+typedef struct niff_tex_img_list {
+    NIFF_LIST_HEAD_(tex_img) uint32_t tex_img_num;
+    niff_tex_img *tex_img;
+    NIFF_LIST_TAIL_
+} niff_tex_img_list;
+typedef struct niff_anim_list {
+    NIFF_LIST_HEAD_(anim) uint32_t anim_group_num;
+    niff_anim_group *anim_group;
+    NIFF_LIST_TAIL_
+} niff_anim_list;
 /* No real file has collision data: CollGroups are kept as raw bytes, each
  * blob one whole CollGroup starting with its tag. */
-typedef struct niff_coll_list { NIFF_LIST_HEAD_(coll) uint32_t coll_group_num; niff_blob *coll_group; NIFF_LIST_TAIL_ } niff_coll_list;
-typedef struct niff_switch_list { NIFF_LIST_HEAD_(switch) uint32_t switch_num; niff_switch *switch_; NIFF_LIST_TAIL_ } niff_switch_list;
-typedef struct niff_name_list { NIFF_LIST_HEAD_(name) uint32_t name_num; niff_name *name; NIFF_LIST_TAIL_ } niff_name_list;
-typedef struct niff_ci_img_list { NIFF_LIST_HEAD_(ci_img) uint32_t ci_img_num; niff_ci_img *ci_img; NIFF_LIST_TAIL_ } niff_ci_img_list;
-typedef struct niff_color_palette_list { NIFF_LIST_HEAD_(color_palette) uint32_t color_palette_num; niff_color_palette *color_palette; NIFF_LIST_TAIL_ } niff_color_palette_list;
-typedef struct niff_envelope_list { NIFF_LIST_HEAD_(envelope) uint32_t envelope_num; niff_envelope *envelope; NIFF_LIST_TAIL_ } niff_envelope_list;
-typedef struct niff_cluster_list { NIFF_LIST_HEAD_(cluster) uint32_t cluster_shape_num; niff_cluster_shape *cluster_shape; NIFF_LIST_TAIL_ } niff_cluster_list;
-typedef struct niff_weight_list { NIFF_LIST_HEAD_(weight) uint32_t weight_group_num; niff_weight_group *weight_group; NIFF_LIST_TAIL_ } niff_weight_list;
-typedef struct niff_chain_root_list { NIFF_LIST_HEAD_(chain_root) uint32_t chain_root_num; niff_chain_root *chain_root; NIFF_LIST_TAIL_ } niff_chain_root_list;
-typedef struct niff_joint_list { NIFF_LIST_HEAD_(joint) uint32_t joint_num; niff_joint *joint; NIFF_LIST_TAIL_ } niff_joint_list;
-typedef struct niff_effector_list { NIFF_LIST_HEAD_(effector) uint32_t effector_num; niff_effector *effector; NIFF_LIST_TAIL_ } niff_effector_list;
-typedef struct niff_external_name_list { NIFF_LIST_HEAD_(external_name) uint32_t external_name_num; niff_external_name *external_name; NIFF_LIST_TAIL_ } niff_external_name_list;
+typedef struct niff_coll_list {
+    NIFF_LIST_HEAD_(coll) uint32_t coll_group_num;
+    niff_blob *coll_group;
+    NIFF_LIST_TAIL_
+} niff_coll_list;
+typedef struct niff_switch_list {
+    NIFF_LIST_HEAD_(switch) uint32_t switch_num;
+    niff_switch *switch_;
+    NIFF_LIST_TAIL_
+} niff_switch_list;
+typedef struct niff_name_list {
+    NIFF_LIST_HEAD_(name) uint32_t name_num;
+    niff_name *name;
+    NIFF_LIST_TAIL_
+} niff_name_list;
+typedef struct niff_ci_img_list {
+    NIFF_LIST_HEAD_(ci_img) uint32_t ci_img_num;
+    niff_ci_img *ci_img;
+    NIFF_LIST_TAIL_
+} niff_ci_img_list;
+typedef struct niff_color_palette_list {
+    NIFF_LIST_HEAD_(color_palette) uint32_t color_palette_num;
+    niff_color_palette *color_palette;
+    NIFF_LIST_TAIL_
+} niff_color_palette_list;
+typedef struct niff_envelope_list {
+    NIFF_LIST_HEAD_(envelope) uint32_t envelope_num;
+    niff_envelope *envelope;
+    NIFF_LIST_TAIL_
+} niff_envelope_list;
+typedef struct niff_cluster_list {
+    NIFF_LIST_HEAD_(cluster) uint32_t cluster_shape_num;
+    niff_cluster_shape *cluster_shape;
+    NIFF_LIST_TAIL_
+} niff_cluster_list;
+typedef struct niff_weight_list {
+    NIFF_LIST_HEAD_(weight) uint32_t weight_group_num;
+    niff_weight_group *weight_group;
+    NIFF_LIST_TAIL_
+} niff_weight_list;
+typedef struct niff_chain_root_list {
+    NIFF_LIST_HEAD_(chain_root) uint32_t chain_root_num;
+    niff_chain_root *chain_root;
+    NIFF_LIST_TAIL_
+} niff_chain_root_list;
+typedef struct niff_joint_list {
+    NIFF_LIST_HEAD_(joint) uint32_t joint_num;
+    niff_joint *joint;
+    NIFF_LIST_TAIL_
+} niff_joint_list;
+typedef struct niff_effector_list {
+    NIFF_LIST_HEAD_(effector) uint32_t effector_num;
+    niff_effector *effector;
+    NIFF_LIST_TAIL_
+} niff_effector_list;
+typedef struct niff_external_name_list {
+    NIFF_LIST_HEAD_(external_name) uint32_t external_name_num;
+    niff_external_name *external_name;
+    NIFF_LIST_TAIL_
+} niff_external_name_list;
 
 #undef NIFF_LIST_HEAD_
 #undef NIFF_LIST_TAIL_

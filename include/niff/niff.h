@@ -30,7 +30,7 @@ const char *niff_version_string(void);
 
 /* ---- errors ---------------------------------------------------------- */
 
-#define NIFF_PATH_MAX 256
+#define NIFF_PATH_MAX    256
 #define NIFF_MESSAGE_MAX 256
 
 /* A diagnostic: what went wrong, and where. `offset` is the byte offset in
@@ -54,8 +54,8 @@ const char *niff_code_summary(niff_code code);
 /* ---- reading --------------------------------------------------------- */
 
 #define NIFF_DEFAULT_MAX_FILE_SIZE ((size_t)256 << 20) /* 256 MiB */
-#define NIFF_DEFAULT_MAX_COUNT ((uint32_t)1 << 24)     /* elements in one array */
-#define NIFF_DEFAULT_MAX_ALLOC ((size_t)1 << 30)       /* 1 GiB for one model */
+#define NIFF_DEFAULT_MAX_COUNT     ((uint32_t)1 << 24) /* elements in one array */
+#define NIFF_DEFAULT_MAX_ALLOC     ((size_t)1 << 30)   /* 1 GiB for one model */
 
 typedef struct niff_read_opts {
     size_t max_file_size; /* 0: NIFF_DEFAULT_MAX_FILE_SIZE */

@@ -11,9 +11,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "format/schema.h"
 #include "util/arena.h"
 #include "util/error.h"
-#include "format/schema.h"
 
 /* ---- errors and argument checks ------------------------------------------- */
 

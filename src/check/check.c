@@ -47,8 +47,8 @@ static niff_error *new_diag(niffi_check *c, niff_code code)
     return e;
 }
 
-static void vadd(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
-                 const char *path, const char *fmt, va_list ap)
+static void vadd(niffi_check *c, niff_code code, int has_offset, uint32_t offset, const char *path,
+                 const char *fmt, va_list ap)
 {
     if (!niffi_check_wants(c, code)) return;
     niff_error *e = new_diag(c, code);
@@ -101,8 +101,7 @@ void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...)
     va_end(ap);
 }
 
-uint32_t niffi_check_offset(const niffi_check *c, const niffi_at *at, size_t member,
-                            uint32_t index)
+uint32_t niffi_check_offset(const niffi_check *c, const niffi_at *at, size_t member, uint32_t index)
 {
     uint32_t off = 0;
     if (!at->type) return at->base + (uint32_t)member + 4u * (index == NIFF_NONE ? 0 : index);
@@ -145,7 +144,10 @@ const char *niffi_check_value(uint32_t v, char buf[16])
 
 /* ---- result ---------------------------------------------------------------- */
 
-static uint32_t sort_key(const niff_error *e) { return e->has_offset ? e->offset : 0; }
+static uint32_t sort_key(const niff_error *e)
+{
+    return e->has_offset ? e->offset : 0;
+}
 
 /* Stable merge sort by offset, so diagnostics at one offset keep the order
  * in which the rules found them. */
@@ -159,7 +161,8 @@ static int sort_diags(niff_error *d, uint32_t n)
             uint32_t mid = lo + width < n ? lo + width : n;
             uint32_t hi = lo + 2 * width < n ? lo + 2 * width : n;
             uint32_t i = lo, j = mid, k = lo;
-            while (i < mid && j < hi) tmp[k++] = sort_key(&d[j]) < sort_key(&d[i]) ? d[j++] : d[i++];
+            while (i < mid && j < hi)
+                tmp[k++] = sort_key(&d[j]) < sort_key(&d[i]) ? d[j++] : d[i++];
             while (i < mid) tmp[k++] = d[i++];
             while (j < hi) tmp[k++] = d[j++];
         }

@@ -85,12 +85,12 @@ static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weigh
             "slot");
     len = 0, slot = NIFF_NONE;
     aligned(x, at, NIFF_E_WP_VTX_NV_ALIGN, NIFF_E_REF_VTX_NV_GROUP,
-            NIFFI_F(niff_weighted_part, weight_vtx_nv_group_index), p->weight_vtx_nv_group_index,
-            n, &len, &slot, "slot");
+            NIFFI_F(niff_weighted_part, weight_vtx_nv_group_index), p->weight_vtx_nv_group_index, n,
+            &len, &slot, "slot");
     len = 0, slot = NIFF_NONE;
     aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_NV_GROUP,
-            NIFFI_F(niff_weighted_part, weight_tri_nv_group_index), p->weight_tri_nv_group_index,
-            n, &len, &slot, "slot");
+            NIFFI_F(niff_weighted_part, weight_tri_nv_group_index), p->weight_tri_nv_group_index, n,
+            &len, &slot, "slot");
     len = 0, slot = NIFF_NONE;
     aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_COLOR_GROUP,
             NIFFI_F(niff_weighted_part, weight_tri_color_group_index),
@@ -117,12 +117,13 @@ static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weigh
         }
     }
     if (filled != NIFF_NONE && empty != NIFF_NONE)
-        niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ONE, at,
-                          NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), empty,
-                          "VtxColorGroup %u is empty while slot %u's has %u colours; the spec wants them "
-                          "aligned, some real files fill only one (R11: colours come from the "
-                          "filled group)",
-                          p->weight_vtx_color_group_index[empty], filled, filled_len);
+        niffi_check_field(
+            x->c, NIFF_E_WP_VTX_COLOR_ONE, at,
+            NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), empty,
+            "VtxColorGroup %u is empty while slot %u's has %u colours; the spec wants them "
+            "aligned, some real files fill only one (R11: colours come from the "
+            "filled group)",
+            p->weight_vtx_color_group_index[empty], filled, filled_len);
 }
 
 static void morph_part_check(env_ctx *x, const niffi_at *at, const niff_morph_part *p)
@@ -131,11 +132,11 @@ static void morph_part_check(env_ctx *x, const niffi_at *at, const niff_morph_pa
     if (t != 9 && t != 17 && t != 33 && t != 65)
         niffi_check_field(x->c, NIFF_E_TABLE_NUM, at, NIFFI_F(niff_morph_part, table_num),
                           NIFF_NONE, "%u; must be 9, 17, 33 or 65", t);
-#define ALIGN(m, code)                                                                    \
-    do {                                                                                  \
-        uint32_t len_ = 0, slot_ = NIFF_NONE;                                             \
+#define ALIGN(m, code)                                                                        \
+    do {                                                                                      \
+        uint32_t len_ = 0, slot_ = NIFF_NONE;                                                 \
         aligned(x, at, NIFF_E_MORPH_ALIGN, code, NIFFI_F(niff_morph_part, m), p->m, t, &len_, \
-                &slot_, "table entry");                                                   \
+                &slot_, "table entry");                                                       \
     } while (0)
     ALIGN(morph_vtx_group_index, NIFF_E_REF_VTX_GROUP);
     ALIGN(morph_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP);
@@ -234,8 +235,9 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
     int multi = v->kind_of_envelope_part != NIFF_TAG_FULL_WEIGHTED_PART;
     snprintf(owner, sizeof owner, "%s %u", kind_word(v->kind_of_envelope_part),
              v->envelope_part_index);
-#define IN(m, gl, use_max) \
-    niffi_check_in_group(x->c, NIFF_E_ENV_VTX_INDEX, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, use_max, owner)
+#define IN(m, gl, use_max)                                                                  \
+    niffi_check_in_group(x->c, NIFF_E_ENV_VTX_INDEX, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, \
+                         use_max, owner)
     IN(vtx_index, vtx, multi);
     IN(st_index, st, multi);
     IN(vtx_nv_index, vtx_nv, multi);
@@ -299,8 +301,7 @@ static void env_tri(env_ctx *x, uint32_t t)
     if (og && r->kind_of_envelope_for_tri == NIFF_TAG_FULL_WEIGHTED_PART) {
         if (w != NIFF_NONE)
             niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
-                              NIFF_NONE,
-                              "%s, but %s owns the triangle: must be 0xffffffff",
+                              NIFF_NONE, "%s, but %s owns the triangle: must be 0xffffffff",
                               niffi_check_value(w, b), owner);
         return;
     }
@@ -315,7 +316,8 @@ static void env_tri(env_ctx *x, uint32_t t)
         else if (last_wp->weight.state == NIFFI_GLEN_OK && w >= last_wp->weight.max &&
                  !(owner_wp && og->weight.state == NIFFI_GLEN_OK && w < og->weight.max))
             niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
-                              NIFF_NONE, "%s outside the WeightGroups of WeightedPart %u (%u weights)",
+                              NIFF_NONE,
+                              "%s outside the WeightGroups of WeightedPart %u (%u weights)",
                               niffi_check_value(w, b), p, last_wp->weight.max);
     } else if (owner_wp) {
         /* no vertex to take the index from: 0xffffffff, as real files write;

@@ -115,7 +115,8 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
     uint32_t lim = use_max ? g->max : g->min;
     if (value == NIFF_NONE) {
         niffi_check_field(c, NIFF_E_NONE_NOT_ALLOWED, at, member, name, index,
-                          "0xffffffff not allowed here: %s has a %s", owner, niffi_group_kind(g->code));
+                          "0xffffffff not allowed here: %s has a %s", owner,
+                          niffi_group_kind(g->code));
         return;
     }
     if (value < lim) return;
@@ -140,7 +141,8 @@ typedef struct area_desc {
 } area_desc;
 
 static const area_desc areas[6] = {
-    {offsetof(niff_tri_group, vtx), "vtx_group_index", NIFF_TRI_ANIM_VTX_FULL, NIFF_E_REF_VTX_GROUP},
+    {offsetof(niff_tri_group, vtx), "vtx_group_index", NIFF_TRI_ANIM_VTX_FULL,
+     NIFF_E_REF_VTX_GROUP},
     {offsetof(niff_tri_group, tri_color), "tri_color_group_index", NIFF_TRI_ANIM_TRI_COLOR_FULL,
      NIFF_E_REF_TRI_COLOR_GROUP},
     {offsetof(niff_tri_group, vtx_color), "vtx_color_group_index", NIFF_TRI_ANIM_VTX_COLOR_FULL,
@@ -188,8 +190,9 @@ static void tri_group(niffi_check *c, uint32_t gi)
         const niff_tri *r = &g->tri[t];
         niffi_at ta;
         niffi_at_set(&ta, &niffi_t_tri, r, "%s.tri[%u]", at.path, t);
-#define IN(area, m) \
-    niffi_check_in_group(c, NIFF_E_INDEX_IN_GROUP, &ta, TRI_F(m), NIFF_NONE, r->m, &gl[area], 0, owner)
+#define IN(area, m)                                                                              \
+    niffi_check_in_group(c, NIFF_E_INDEX_IN_GROUP, &ta, TRI_F(m), NIFF_NONE, r->m, &gl[area], 0, \
+                         owner)
         IN(A_TRI_NV, tri_nv_index);
         IN(A_TRI_COLOR, tri_color_index);
         IN(A_VTX, vtx_index0);
@@ -226,8 +229,9 @@ static uint32_t geometry_tris(const niffi_check *c, uint32_t kind, uint32_t link
         return link < f->tri_list.tri_group_num ? f->tri_list.tri_group[link].tri_num : NIFF_NONE;
     case NIFF_TAG_ENVELOPE:
         *what = "EnvelopeTri";
-        return link < f->envelope_list.envelope_num ? f->envelope_list.envelope[link].envelope_tri_num
-                                                    : NIFF_NONE;
+        return link < f->envelope_list.envelope_num
+                   ? f->envelope_list.envelope[link].envelope_tri_num
+                   : NIFF_NONE;
     case NIFF_TAG_CLUSTER_SHAPE:
         *what = "ClusterTri";
         return link < f->cluster_list.cluster_shape_num
@@ -239,7 +243,9 @@ static uint32_t geometry_tris(const niffi_check *c, uint32_t kind, uint32_t link
 
 static const char *geometry_name(uint32_t kind)
 {
-    return kind == NIFF_TAG_TRI_GROUP ? "TriGroup" : kind == NIFF_TAG_ENVELOPE ? "Envelope" : "ClusterShape";
+    return kind == NIFF_TAG_TRI_GROUP  ? "TriGroup"
+           : kind == NIFF_TAG_ENVELOPE ? "Envelope"
+                                       : "ClusterShape";
 }
 
 static void shapes(niffi_check *c, uint32_t *part_shape)
@@ -344,9 +350,9 @@ static void cluster(niffi_check *c, const niffi_at *at, const niff_cluster *k)
     static const uint32_t kinds[] = {NIFF_TAG_OBJ_LIST, NIFF_NONE};
     niffi_check_ref(c, at, NIFFI_F(niff_cluster, cluster_name_index), NIFF_NONE,
                     k->cluster_name_index, NIFF_E_REF_NAME, 0);
-    niffi_node n = NIFFI_NODE(niff_cluster, k, kind_of_transform_node, transform_node_index,
-                              external_transform_obj_file_name_index,
-                              external_transform_obj_name_index);
+    niffi_node n =
+        NIFFI_NODE(niff_cluster, k, kind_of_transform_node, transform_node_index,
+                   external_transform_obj_file_name_index, external_transform_obj_name_index);
     niffi_check_node(c, at, &n, kinds, 2);
 #define G(m, code) niffi_check_ref(c, at, NIFFI_F(niff_cluster, m), NIFF_NONE, k->m, code, 1)
     G(cluster_vtx_group_index, NIFF_E_REF_VTX_GROUP);
@@ -391,8 +397,9 @@ static void cluster_tri(niffi_check *c, const niffi_at *at, const niff_cluster_s
             continue;
         const cluster_glen *g = &cg[v->cluster_index];
         snprintf(owner, sizeof owner, "Cluster %u", v->cluster_index);
-#define IN(m, gl) \
-    niffi_check_in_group(c, NIFF_E_INDEX_IN_GROUP, &va, NIFFI_F(niff_cluster_vtx, m), NIFF_NONE, v->m, &g->gl, 0, owner)
+#define IN(m, gl)                                                                                \
+    niffi_check_in_group(c, NIFF_E_INDEX_IN_GROUP, &va, NIFFI_F(niff_cluster_vtx, m), NIFF_NONE, \
+                         v->m, &g->gl, 0, owner)
         IN(vtx_index, vtx);
         IN(st_index, st);
         IN(vtx_nv_index, vtx_nv);

@@ -18,7 +18,10 @@ typedef struct link {
     int lod;       /* obj_lod_link (1) or obj_child_link (0) */
 } link;
 
-static const char *link_name(const link *l) { return l->lod ? "obj_lod_link" : "obj_child_link"; }
+static const char *link_name(const link *l)
+{
+    return l->lod ? "obj_lod_link" : "obj_child_link";
+}
 
 static size_t link_member(const link *l)
 {
@@ -31,19 +34,19 @@ static void at_obj(niffi_at *at, const niff_file *f, uint32_t i)
 }
 
 /* Every edge p -> child (each counted once per link). */
-#define FOR_EACH_EDGE(f, p, child, l, BODY)                                                 \
-    for (uint32_t p = 0; p < (f)->obj_list.obj_num; p++) {                                  \
-        const niff_obj *o_ = &(f)->obj_list.obj[p];                                         \
-        for (int lod_ = 0; lod_ < 2; lod_++) {                                              \
-            uint32_t n_ = lod_ ? o_->obj_lod_num : o_->obj_child_num;                       \
-            const uint32_t *a_ = lod_ ? o_->obj_lod_link : o_->obj_child_link;              \
-            for (uint32_t k_ = 0; a_ && k_ < n_; k_++) {                                    \
-                uint32_t child = a_[k_];                                                    \
-                if (child >= (f)->obj_list.obj_num) continue;                               \
-                link l = {p, k_, lod_};                                                     \
-                BODY                                                                        \
-            }                                                                               \
-        }                                                                                   \
+#define FOR_EACH_EDGE(f, p, child, l, BODY)                                    \
+    for (uint32_t p = 0; p < (f)->obj_list.obj_num; p++) {                     \
+        const niff_obj *o_ = &(f)->obj_list.obj[p];                            \
+        for (int lod_ = 0; lod_ < 2; lod_++) {                                 \
+            uint32_t n_ = lod_ ? o_->obj_lod_num : o_->obj_child_num;          \
+            const uint32_t *a_ = lod_ ? o_->obj_lod_link : o_->obj_child_link; \
+            for (uint32_t k_ = 0; a_ && k_ < n_; k_++) {                       \
+                uint32_t child = a_[k_];                                       \
+                if (child >= (f)->obj_list.obj_num) continue;                  \
+                link l = {p, k_, lod_};                                        \
+                BODY                                                           \
+            }                                                                  \
+        }                                                                      \
     }
 
 static void parents(niffi_check *c, link *by)
@@ -84,8 +87,7 @@ static void parents(niffi_check *c, link *by)
         else
             niffi_check_field(c, NIFF_E_OBJ_PARENT, &at, NIFFI_F(niff_obj, obj_parent_link),
                               NIFF_NONE, "%s, but the Obj that links it is Obj %u (%s[%u])",
-                              niffi_check_value(parent, b), by[i].from, link_name(&by[i]),
-                              by[i].k);
+                              niffi_check_value(parent, b), by[i].from, link_name(&by[i]), by[i].k);
     }
 }
 
@@ -96,7 +98,10 @@ static void cycles(niffi_check *c, uint32_t *indeg, uint32_t *queue, link *pred,
     const niff_file *f = c->f;
     uint32_t n = f->obj_list.obj_num, head = 0, tail = 0;
     for (uint32_t i = 0; i < n; i++) indeg[i] = 0, mark[i] = 0, pred[i].from = NIFF_NONE;
-    FOR_EACH_EDGE(f, p, child, l, { (void)l; indeg[child]++; })
+    FOR_EACH_EDGE(f, p, child, l, {
+        (void)l;
+        indeg[child]++;
+    })
     for (uint32_t i = 0; i < n; i++)
         if (!indeg[i]) queue[tail++] = i;
     while (head < tail) {
@@ -136,8 +141,8 @@ static void cycles(niffi_check *c, uint32_t *indeg, uint32_t *queue, link *pred,
             const link *l = &pred[low];
             at_obj(&at, f, l->from);
             niffi_check_field(c, NIFF_E_OBJ_CYCLE, &at, link_member(l), link_name(l), l->k,
-                              "links Obj %u, which is its own ancestor (a cycle of %u Obj%s)",
-                              low, len, len == 1 ? "" : "s");
+                              "links Obj %u, which is its own ancestor (a cycle of %u Obj%s)", low,
+                              len, len == 1 ? "" : "s");
         }
     }
 }

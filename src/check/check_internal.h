@@ -12,14 +12,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "format/schema.h"
 #include "niff/check.h"
 #include "niff/niff.h"
-#include "format/schema.h"
 
 typedef struct niffi_check {
-    const niff_file *f; /* the model the rules look at (read from bytes) */
-    int niff2;          /* NIFF 2.0 fields present */
-    int serialised;     /* the bytes came from our writer (niff_check), not from a file */
+    const niff_file *f;  /* the model the rules look at (read from bytes) */
+    int niff2;           /* NIFF 2.0 fields present */
+    int serialised;      /* the bytes came from our writer (niff_check), not from a file */
     const uint8_t *data; /* the bytes f was read from */
     size_t size;
     float weight_sum_tolerance;
@@ -72,8 +72,7 @@ int niffi_check_wants(const niffi_check *c, niff_code code);
 
 /* Report a diagnostic on a field of an element. */
 void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_t member,
-                       const char *name, uint32_t index, const char *fmt, ...)
-    NIFFI_PRINTF_(7, 8);
+                       const char *name, uint32_t index, const char *fmt, ...) NIFFI_PRINTF_(7, 8);
 /* Report a diagnostic at an explicit offset and path. */
 void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
                      const char *path, const char *fmt, ...) NIFFI_PRINTF_(6, 7);
@@ -122,9 +121,14 @@ typedef struct niffi_ext {
     uint32_t name;
     uint32_t index;
 } niffi_ext;
-#define NIFFI_EXT(ST, e, fm, nm) {NIFFI_F(ST, fm), (e)->fm, NIFFI_F(ST, nm), (e)->nm, NIFF_NONE}
-#define NIFFI_EXT_AT(ST, e, fm, nm, k) \
-    {NIFFI_F(ST, fm), (e)->fm[k], NIFFI_F(ST, nm), (e)->nm[k], (k)}
+#define NIFFI_EXT(ST, e, fm, nm)                                      \
+    {                                                                 \
+        NIFFI_F(ST, fm), (e)->fm, NIFFI_F(ST, nm), (e)->nm, NIFF_NONE \
+    }
+#define NIFFI_EXT_AT(ST, e, fm, nm, k)                                \
+    {                                                                 \
+        NIFFI_F(ST, fm), (e)->fm[k], NIFFI_F(ST, nm), (e)->nm[k], (k) \
+    }
 /* state 1: must be external (both names given, in range); 0: must not be
  * (both 0xffffffff; `why` says why not); -1: both or neither. Returns 1 when
  * external with both indices in range. */
@@ -143,8 +147,10 @@ typedef struct niffi_node {
     int has_ext;
     niffi_ext ext;
 } niffi_node;
-#define NIFFI_NODE(ST, e, km, im, fm, nm) \
-    {NIFFI_F(ST, km), (e)->km, NIFFI_F(ST, im), (e)->im, 1, NIFFI_EXT(ST, e, fm, nm)}
+#define NIFFI_NODE(ST, e, km, im, fm, nm)                                               \
+    {                                                                                   \
+        NIFFI_F(ST, km), (e)->km, NIFFI_F(ST, im), (e)->im, 1, NIFFI_EXT(ST, e, fm, nm) \
+    }
 void niffi_check_node(niffi_check *c, const niffi_at *at, const niffi_node *n,
                       const uint32_t *allowed, uint32_t allowed_num);
 
@@ -156,11 +162,11 @@ void niffi_check_node(niffi_check *c, const niffi_at *at, const niffi_node *n,
  * FULL/KEY TriGroup reference area). */
 enum { NIFFI_GLEN_NONE, NIFFI_GLEN_OK, NIFFI_GLEN_BAD };
 typedef struct niffi_glen {
-    niff_code code;     /* REF_* code of the group list */
-    int state;          /* NONE: every group index 0xffffffff (no such data); BAD: one out of range */
-    uint32_t n;         /* valid groups */
-    uint32_t min, max;  /* their lengths */
-    uint32_t group;     /* the first valid group */
+    niff_code code; /* REF_* code of the group list */
+    int state;      /* NONE: every group index 0xffffffff (no such data); BAD: one out of range */
+    uint32_t n;     /* valid groups */
+    uint32_t min, max; /* their lengths */
+    uint32_t group;    /* the first valid group */
 } niffi_glen;
 void niffi_glen_init(niffi_glen *g, niff_code code);
 void niffi_glen_add(const niff_file *f, niffi_glen *g, uint32_t group_index);
@@ -178,14 +184,15 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
                           int use_max, const char *owner);
 
 /* ---- rule passes, one per file ---- */
-void niffi_check_structure(niffi_check *c);   /* check_structure.c: lists, this_*_index */
-void niffi_check_sizes(niffi_check *c);       /* check_sizes.c: canonical-rewrite diff */
-void niffi_check_refs(niffi_check *c);        /* check_links.c: links between lists */
-void niffi_check_geometry(niffi_check *c);    /* check_geometry.c: TriGroups, Shapes, Parts, Clusters */
-void niffi_check_hierarchy(niffi_check *c);   /* check_hierarchy.c: Obj parent/child graph */
-void niffi_check_envelope(niffi_check *c);    /* check_envelope.c: Envelope System rules */
-void niffi_check_weights(niffi_check *c);     /* check_weights.c: weight values and sums */
-void niffi_check_usage(niffi_check *c);       /* check_usage.c: unreferenced groups and nodes */
-void niffi_check_semantics(niffi_check *c);   /* check_semantics.c: 06xx rules */
+void niffi_check_structure(niffi_check *c); /* check_structure.c: lists, this_*_index */
+void niffi_check_sizes(niffi_check *c);     /* check_sizes.c: canonical-rewrite diff */
+void niffi_check_refs(niffi_check *c);      /* check_links.c: links between lists */
+void niffi_check_geometry(
+    niffi_check *c); /* check_geometry.c: TriGroups, Shapes, Parts, Clusters */
+void niffi_check_hierarchy(niffi_check *c); /* check_hierarchy.c: Obj parent/child graph */
+void niffi_check_envelope(niffi_check *c);  /* check_envelope.c: Envelope System rules */
+void niffi_check_weights(niffi_check *c);   /* check_weights.c: weight values and sums */
+void niffi_check_usage(niffi_check *c);     /* check_usage.c: unreferenced groups and nodes */
+void niffi_check_semantics(niffi_check *c); /* check_semantics.c: 06xx rules */
 
 #endif

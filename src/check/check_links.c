@@ -17,13 +17,13 @@
 
 #define REF(at, ST, m, v, code, none_ok) \
     niffi_check_ref(c, at, NIFFI_F(ST, m), NIFF_NONE, v, code, none_ok)
-#define REF_ARR(at, ST, e, m, num, code, none_ok)                                  \
-    for (uint32_t k_ = 0; k_ < (e)->num; k_++)                                      \
+#define REF_ARR(at, ST, e, m, num, code, none_ok) \
+    for (uint32_t k_ = 0; k_ < (e)->num; k_++)    \
     niffi_check_ref(c, at, NIFFI_F(ST, m), k_, (e)->m[k_], code, none_ok)
-#define EXT_ARR(at, ST, e, fm, nm, num)                                            \
-    for (uint32_t k_ = 0; k_ < (e)->num; k_++) {                                    \
-        niffi_ext x_ = NIFFI_EXT_AT(ST, e, fm, nm, k_);                                \
-        niffi_check_ext(c, at, &x_, 1, "listed as external");                       \
+#define EXT_ARR(at, ST, e, fm, nm, num)                       \
+    for (uint32_t k_ = 0; k_ < (e)->num; k_++) {              \
+        niffi_ext x_ = NIFFI_EXT_AT(ST, e, fm, nm, k_);       \
+        niffi_check_ext(c, at, &x_, 1, "listed as external"); \
     }
 
 /* A link that may name a Switch instead: 0x80000000 | N (spec §3.15). */
@@ -106,8 +106,8 @@ static void env_cam_light(niffi_check *c)
                                       "%s, but the Obj is external: must be 0xffffffff",
                                       niffi_check_value(o[k].obj, b));
             } else {
-                niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj,
-                                NIFF_E_REF_OBJ, 0);
+                niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj, NIFF_E_REF_OBJ,
+                                0);
             }
         }
     }
@@ -157,8 +157,8 @@ static void shapes_mats(niffi_check *c)
         REF(&at, niff_shape, shape_mat_link, s->shape_mat_link, NIFF_E_REF_MAT, 1);
         REF_ARR(&at, niff_shape, s, shape_part_link, shape_part_num, NIFF_E_REF_PART, 0);
         if (!c->niff2) continue;
-        niffi_ext x = NIFFI_EXT(niff_shape, s, external_mat_file_name_index,
-                                external_mat_name_index);
+        niffi_ext x =
+            NIFFI_EXT(niff_shape, s, external_mat_file_name_index, external_mat_name_index);
         niffi_check_ext(c, &at, &x, -1, "");
         if ((x.file != NIFF_NONE || x.name != NIFF_NONE) && s->shape_mat_link != NIFF_NONE)
             niffi_check_field(c, NIFF_E_EXTERNAL, &at, NIFFI_F(niff_shape, shape_mat_link),
@@ -190,8 +190,8 @@ static uint32_t tex_img_index_offset(const niff_tex *t, uint32_t k)
     const niff_tex_data_area *a = &t->tex_data_area;
     uint32_t area = t->offset + 52;
     if (t->tex_anim == 0) return area + 24;
-    return area + 20 + 4 * (3 * a->tex_tile_scale_num + 3 * a->tex_tile_offset_num +
-                            a->tex_tile_img_num + k);
+    return area + 20 +
+           4 * (3 * a->tex_tile_scale_num + 3 * a->tex_tile_offset_num + a->tex_tile_img_num + k);
 }
 
 static void texs(niffi_check *c)
@@ -241,11 +241,14 @@ static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim
 {
     static const uint32_t kinds[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_CHAIN_ROOT_LIST,
                                      NIFF_TAG_JOINT_LIST, NIFF_TAG_EFFECTOR_LIST, NIFF_NONE};
-#define CN(cn)                                                                                \
-    {NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node), g->kind_of_##cn##_constraint_node, \
-     NIFFI_F(niff_anim_group, cn##_constraint_node), g->cn##_constraint_node,                 \
-     NIFFI_EXT(niff_anim_group, g, external_##cn##_constraint_file_name_index,                \
-               external_##cn##_constraint_obj_name_index)}
+#define CN(cn)                                                                                 \
+    {                                                                                          \
+        NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node),                              \
+            g->kind_of_##cn##_constraint_node, NIFFI_F(niff_anim_group, cn##_constraint_node), \
+            g->cn##_constraint_node,                                                           \
+            NIFFI_EXT(niff_anim_group, g, external_##cn##_constraint_file_name_index,          \
+                      external_##cn##_constraint_obj_name_index)                               \
+    }
     struct {
         size_t km;
         const char *kn;
@@ -254,13 +257,12 @@ static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim
         const char *nn;
         uint32_t node;
         niffi_ext ext;
-    } cs[7] = {CN(orientation), CN(direction), CN(upvector), CN(preferred_axis), CN(position),
-               CN(unique_scale), CN(classical_scale)};
+    } cs[7] = {CN(orientation), CN(direction),    CN(upvector),       CN(preferred_axis),
+               CN(position),    CN(unique_scale), CN(classical_scale)};
 #undef CN
     char b[16];
     for (int k = 0; k < 7; k++) {
-        if (!niffi_check_kind(c, at, cs[k].km, cs[k].kn, NIFF_NONE, cs[k].kind, kinds, 5))
-            continue;
+        if (!niffi_check_kind(c, at, cs[k].km, cs[k].kn, NIFF_NONE, cs[k].kind, kinds, 5)) continue;
         int is_ext = cs[k].ext.file != NIFF_NONE || cs[k].ext.name != NIFF_NONE;
         if (cs[k].kind == NIFF_NONE) {
             /* no constraint node, or an external one */
@@ -349,12 +351,12 @@ static void geometry_names(niffi_check *c)
 
 /* ---- IK (§4.8) ------------------------------------------------------------------ */
 
-#define IK_COMMON(at, ST, e)                                                            \
-    do {                                                                                \
-        REF_ARR(at, ST, e, obj_index, obj_num, NIFF_E_REF_OBJ, 0);                      \
-        EXT_ARR(at, ST, e, external_obj_file_name_index, external_obj_name_index,       \
-                external_obj_num);                                                      \
-        REF(at, ST, anim_index, (e)->anim_index, NIFF_E_REF_ANIM_GROUP, 1);             \
+#define IK_COMMON(at, ST, e)                                                      \
+    do {                                                                          \
+        REF_ARR(at, ST, e, obj_index, obj_num, NIFF_E_REF_OBJ, 0);                \
+        EXT_ARR(at, ST, e, external_obj_file_name_index, external_obj_name_index, \
+                external_obj_num);                                                \
+        REF(at, ST, anim_index, (e)->anim_index, NIFF_E_REF_ANIM_GROUP, 1);       \
     } while (0)
 
 static void ik(niffi_check *c)
@@ -393,8 +395,7 @@ static const uint32_t node_kinds_morph[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_JOINT_LI
 
 #define GROUP_REF(at, ST, e, m, code) REF(at, ST, m, (e)->m, code, 1)
 
-static void full_weighted_part(niffi_check *c, const niffi_at *at,
-                               const niff_full_weighted_part *p)
+static void full_weighted_part(niffi_check *c, const niffi_at *at, const niff_full_weighted_part *p)
 {
     REF(at, niff_full_weighted_part, full_weighted_part_name_index,
         p->full_weighted_part_name_index, NIFF_E_REF_NAME, 0);
@@ -478,13 +479,13 @@ static void envelopes(niffi_check *c)
             full_weighted_part(c, &pat, &e->full_weighted_part[k]);
         }
         for (uint32_t k = 0; k < e->weighted_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_weighted_part, &e->weighted_part[k],
-                         "%s.weighted_part[%u]", at.path, k);
+            niffi_at_set(&pat, &niffi_t_weighted_part, &e->weighted_part[k], "%s.weighted_part[%u]",
+                         at.path, k);
             weighted_part(c, &pat, &e->weighted_part[k]);
         }
         for (uint32_t k = 0; k < e->morph_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_morph_part, &e->morph_part[k], "%s.morph_part[%u]",
-                         at.path, k);
+            niffi_at_set(&pat, &niffi_t_morph_part, &e->morph_part[k], "%s.morph_part[%u]", at.path,
+                         k);
             morph_part(c, &pat, &e->morph_part[k]);
         }
     }

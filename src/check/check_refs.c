@@ -9,7 +9,6 @@
 
 #include "check/check_internal.h"
 
-
 /* ---- targets ------------------------------------------------------------------ */
 
 typedef struct target {

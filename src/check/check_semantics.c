@@ -96,8 +96,11 @@ static void anim_constraints(niffi_check *c)
 {
     if (!niffi_check_wants(c, NIFF_E_ANIM_CONSTRAINT)) return;
     const niff_file *f = c->f;
-#define CB(cn, bit) \
-    {#cn, bit, NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node), offsetof(niff_anim_group, external_##cn##_constraint_file_name_index)}
+#define CB(cn, bit)                                                               \
+    {                                                                             \
+#cn, bit, NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node),       \
+            offsetof(niff_anim_group, external_##cn##_constraint_file_name_index) \
+    }
     static const struct {
         const char *name;
         uint32_t bit;

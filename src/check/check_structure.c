@@ -73,19 +73,19 @@ static void this_index(niffi_check *c, const niffi_at *at, size_t member, const 
 }
 
 /* One element array of a list: ARR elements of struct ST, schema type T. */
-#define THIS_LIST(lst, arr, num, ST, T, field, lname)                                  \
-    for (uint32_t i_ = 0; i_ < f->lst.num; i_++) {                                     \
-        niffi_at at_;                                                                  \
-        niffi_at_set(&at_, &T, &f->lst.arr[i_], lname "." #arr "[%u]", i_);             \
-        this_index(c, &at_, NIFFI_F(ST, field), f->lst.arr[i_].field, i_);             \
+#define THIS_LIST(lst, arr, num, ST, T, field, lname)                       \
+    for (uint32_t i_ = 0; i_ < f->lst.num; i_++) {                          \
+        niffi_at at_;                                                       \
+        niffi_at_set(&at_, &T, &f->lst.arr[i_], lname "." #arr "[%u]", i_); \
+        this_index(c, &at_, NIFFI_F(ST, field), f->lst.arr[i_].field, i_);  \
     }
 
 /* Sub-elements of one element (path prefix `parent`). */
-#define THIS_SUB(parent_at, e, arr, num, ST, T, field)                                 \
-    for (uint32_t j_ = 0; j_ < (e)->num; j_++) {                                       \
-        niffi_at sat_;                                                                 \
+#define THIS_SUB(parent_at, e, arr, num, ST, T, field)                                    \
+    for (uint32_t j_ = 0; j_ < (e)->num; j_++) {                                          \
+        niffi_at sat_;                                                                    \
         niffi_at_set(&sat_, &T, &(e)->arr[j_], "%s." #arr "[%u]", (parent_at)->path, j_); \
-        this_index(c, &sat_, NIFFI_F(ST, field), (e)->arr[j_].field, j_);              \
+        this_index(c, &sat_, NIFFI_F(ST, field), (e)->arr[j_].field, j_);                 \
     }
 
 static void check_this_niff1(niffi_check *c)
@@ -119,17 +119,17 @@ static void check_this_niff1(niffi_check *c)
               niffi_t_tri_color_group, this_tri_color_group_index, "ColorList");
     THIS_LIST(color_list, vtx_color_group, vtx_color_group_num, niff_vtx_color_group,
               niffi_t_vtx_color_group, this_vtx_color_group_index, "ColorList");
-    THIS_LIST(vector_list, tri_nv_group, tri_nv_group_num, niff_tri_nv_group,
-              niffi_t_tri_nv_group, this_tri_nv_group_index, "VectorList");
-    THIS_LIST(vector_list, vtx_nv_group, vtx_nv_group_num, niff_vtx_nv_group,
-              niffi_t_vtx_nv_group, this_vtx_nv_group_index, "VectorList");
-    THIS_LIST(st_list, st_group, st_group_num, niff_st_group, niffi_t_st_group,
-              this_st_group_index, "StList");
+    THIS_LIST(vector_list, tri_nv_group, tri_nv_group_num, niff_tri_nv_group, niffi_t_tri_nv_group,
+              this_tri_nv_group_index, "VectorList");
+    THIS_LIST(vector_list, vtx_nv_group, vtx_nv_group_num, niff_vtx_nv_group, niffi_t_vtx_nv_group,
+              this_vtx_nv_group_index, "VectorList");
+    THIS_LIST(st_list, st_group, st_group_num, niff_st_group, niffi_t_st_group, this_st_group_index,
+              "StList");
     THIS_LIST(part_list, part, part_num, niff_part, niffi_t_part, this_part_index, "PartList");
     THIS_LIST(mat_list, mat, mat_num, niff_mat, niffi_t_mat, this_mat_index, "MatList");
     THIS_LIST(tex_list, tex, tex_num, niff_tex, niffi_t_tex, this_tex_index, "TexList");
-    THIS_LIST(tex_img_list, tex_img, tex_img_num, niff_tex_img, niffi_t_tex_img,
-              this_tex_img_index, "TexImgList");
+    THIS_LIST(tex_img_list, tex_img, tex_img_num, niff_tex_img, niffi_t_tex_img, this_tex_img_index,
+              "TexImgList");
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
@@ -175,8 +175,8 @@ static void check_this_niff2(niffi_check *c)
         THIS_SUB(&at, s, cluster_tri, cluster_tri_num, niff_cluster_tri, niffi_t_cluster_tri,
                  this_cluster_tri_index);
     }
-    THIS_LIST(weight_list, weight_group, weight_group_num, niff_weight_group,
-              niffi_t_weight_group, this_weight_group_index, "WeightList");
+    THIS_LIST(weight_list, weight_group, weight_group_num, niff_weight_group, niffi_t_weight_group,
+              this_weight_group_index, "WeightList");
     THIS_LIST(chain_root_list, chain_root, chain_root_num, niff_chain_root, niffi_t_chain_root,
               this_chain_root_index, "ChainRootList");
     THIS_LIST(joint_list, joint, joint_num, niff_joint, niffi_t_joint, this_joint_index,

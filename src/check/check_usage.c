@@ -7,8 +7,19 @@
 
 #include "check/check_internal.h"
 
-enum { U_VTX, U_VTX_NV, U_TRI_NV, U_VTX_COLOR, U_TRI_COLOR, U_ST, U_WEIGHT, U_TRI_GROUP,
-       U_ENVELOPE, U_CLUSTER_SHAPE, U_NUM };
+enum {
+    U_VTX,
+    U_VTX_NV,
+    U_TRI_NV,
+    U_VTX_COLOR,
+    U_TRI_COLOR,
+    U_ST,
+    U_WEIGHT,
+    U_TRI_GROUP,
+    U_ENVELOPE,
+    U_CLUSTER_SHAPE,
+    U_NUM
+};
 
 typedef struct usage {
     uint8_t *used[U_NUM];
@@ -31,9 +42,9 @@ static void mark_tri_groups(const niff_file *f, usage *u)
                   {offsetof(niff_tri_group, tri_nv), U_TRI_NV},
                   {offsetof(niff_tri_group, vtx_nv), U_VTX_NV},
                   {offsetof(niff_tri_group, st), U_ST}};
-    static const uint32_t full[6] = {NIFF_TRI_ANIM_VTX_FULL,    NIFF_TRI_ANIM_TRI_COLOR_FULL,
+    static const uint32_t full[6] = {NIFF_TRI_ANIM_VTX_FULL,       NIFF_TRI_ANIM_TRI_COLOR_FULL,
                                      NIFF_TRI_ANIM_VTX_COLOR_FULL, NIFF_TRI_ANIM_TRI_NV_FULL,
-                                     NIFF_TRI_ANIM_VTX_NV_FULL, NIFF_TRI_ANIM_ST_FULL};
+                                     NIFF_TRI_ANIM_VTX_NV_FULL,    NIFF_TRI_ANIM_ST_FULL};
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
         const niff_tri_group *g = &f->tri_list.tri_group[i];
         for (int k = 0; k < 6; k++) {
@@ -41,7 +52,8 @@ static void mark_tri_groups(const niff_file *f, usage *u)
                 (const niff_tri_ref_area *)((const uint8_t *)g + areas[k].member);
             uint32_t n = (g->tri_anim_type & (full[k] << 1)) ? a->anim_key_num
                                                              : niffi_ref_area_count(g, full[k]);
-            for (uint32_t e = 0; a->group_index && e < n; e++) use(u, areas[k].kind, a->group_index[e]);
+            for (uint32_t e = 0; a->group_index && e < n; e++)
+                use(u, areas[k].kind, a->group_index[e]);
         }
     }
 }
@@ -127,20 +139,21 @@ static uint32_t elem_offset(const niff_file *f, int k, uint32_t i)
 }
 
 static const char *const elem_path[U_NUM] = {
-    "VtxList.vtx_group",     "VectorList.vtx_nv_group",   "VectorList.tri_nv_group",
+    "VtxList.vtx_group",         "VectorList.vtx_nv_group",   "VectorList.tri_nv_group",
     "ColorList.vtx_color_group", "ColorList.tri_color_group", "StList.st_group",
-    "WeightList.weight_group", "TriList.tri_group",       "EnvelopeList.envelope",
+    "WeightList.weight_group",   "TriList.tri_group",         "EnvelopeList.envelope",
     "ClusterList.cluster_shape"};
 
 void niffi_check_usage(niffi_check *c)
 {
     if (!niffi_check_wants(c, NIFF_E_UNREFERENCED_GROUP)) return;
     const niff_file *f = c->f;
-    usage u = {{0}, {f->vtx_list.vtx_group_num, f->vector_list.vtx_nv_group_num,
-                     f->vector_list.tri_nv_group_num, f->color_list.vtx_color_group_num,
-                     f->color_list.tri_color_group_num, f->st_list.st_group_num,
-                     f->weight_list.weight_group_num, f->tri_list.tri_group_num,
-                     f->envelope_list.envelope_num, f->cluster_list.cluster_shape_num}};
+    usage u = {{0},
+               {f->vtx_list.vtx_group_num, f->vector_list.vtx_nv_group_num,
+                f->vector_list.tri_nv_group_num, f->color_list.vtx_color_group_num,
+                f->color_list.tri_color_group_num, f->st_list.st_group_num,
+                f->weight_list.weight_group_num, f->tri_list.tri_group_num,
+                f->envelope_list.envelope_num, f->cluster_list.cluster_shape_num}};
     int ok = 1;
     for (int k = 0; k < U_NUM; k++)
         if (u.num[k] && !(u.used[k] = calloc(u.num[k], 1))) ok = 0;

@@ -9,7 +9,10 @@
 
 #include "check/check_internal.h"
 
-static int weight_ok(float w) { return isfinite(w) && w >= 0.0f && w <= 100.0f; }
+static int weight_ok(float w)
+{
+    return isfinite(w) && w >= 0.0f && w <= 100.0f;
+}
 
 static void ranges(niffi_check *c)
 {

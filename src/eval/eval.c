@@ -16,9 +16,9 @@
 
 #include "niff/eval.h"
 
-#include "util/arena.h"
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "util/arena.h"
 
 #define ARRAY_ALIGN 16u /* floats: 64 bytes */
 
@@ -76,8 +76,8 @@ typedef struct compile_ctx {
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((format(printf, 5, 6)))
 #endif
-static void fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path,
-                 const char *fmt, ...)
+static void
+fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path, const char *fmt, ...)
 {
     va_list ap;
     if (c->failed) return;
@@ -104,8 +104,8 @@ static const char *part_path(const compile_ctx *c, char *buf, size_t size, const
         snprintf(buf, size, "EnvelopeList.envelope[%u].%s[%u].%s", (unsigned)c->env_index, part,
                  (unsigned)p, field);
     else
-        snprintf(buf, size, "EnvelopeList.envelope[%u].%s[%u].%s[%u]", (unsigned)c->env_index,
-                 part, (unsigned)p, field, (unsigned)j);
+        snprintf(buf, size, "EnvelopeList.envelope[%u].%s[%u].%s[%u]", (unsigned)c->env_index, part,
+                 (unsigned)p, field, (unsigned)j);
     return buf;
 }
 
@@ -143,8 +143,7 @@ static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, uint32_t
     }
     for (int k = 0; k < 4; k++)
         if (kind == kinds[k]) {
-            fail(c, ref_code[k], elem_offset, path, "node index %u out of range",
-                 (unsigned)index);
+            fail(c, ref_code[k], elem_offset, path, "node index %u out of range", (unsigned)index);
             return NIFF_NONE;
         }
     fail(c, NIFF_E_KIND, elem_offset, path, "kind 0x%08x is not a node list", (unsigned)kind);
@@ -177,8 +176,14 @@ static const niff_vtx_nv_group *nv_group(compile_ctx *c, uint32_t index, uint32_
     return &c->f->vector_list.vtx_nv_group[index];
 }
 
-static uint32_t vtx_num_of(const niff_vtx_group *g) { return g ? g->vtx_num : 0; }
-static uint32_t nv_num_of(const niff_vtx_nv_group *g) { return g ? g->vtx_nv_num : 0; }
+static uint32_t vtx_num_of(const niff_vtx_group *g)
+{
+    return g ? g->vtx_num : 0;
+}
+static uint32_t nv_num_of(const niff_vtx_nv_group *g)
+{
+    return g ? g->vtx_nv_num : 0;
+}
 
 /* ----------------------------------------------------------- float buffers */
 
@@ -241,10 +246,10 @@ static void check_fw(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part 
     char path[NIFF_PATH_MAX];
     const niff_vtx_group *vg;
     const niff_vtx_nv_group *ng;
-    uint32_t node = node_ref(c, p->kind_of_transform_node_full, p->transform_node_index_full,
-                             p->offset,
-                             part_path(c, path, sizeof path, "full_weighted_part", k,
-                                       "transform_node_index_full", NIFF_NONE));
+    uint32_t node =
+        node_ref(c, p->kind_of_transform_node_full, p->transform_node_index_full, p->offset,
+                 part_path(c, path, sizeof path, "full_weighted_part", k,
+                           "transform_node_index_full", NIFF_NONE));
     vg = vtx_group(c, p->full_weighted_vtx_group_index, p->offset,
                    part_path(c, path, sizeof path, "full_weighted_part", k,
                              "full_weighted_vtx_group_index", NIFF_NONE));
@@ -274,8 +279,8 @@ static void fill_fw(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
         copy_vtx_soa(c, &c->f->vtx_list.vtx_group[p->full_weighted_vtx_group_index], d->n, &d->px,
                      &d->py, &d->pz);
     if (d->nn)
-        copy_nv_soa(c, &c->f->vector_list.vtx_nv_group[p->full_weighted_vtx_nv_group_index],
-                    d->nn, &d->nx, &d->ny, &d->nz);
+        copy_nv_soa(c, &c->f->vector_list.vtx_nv_group[p->full_weighted_vtx_nv_group_index], d->nn,
+                    &d->nx, &d->ny, &d->nz);
 }
 
 /* ------------------------------------------------------------ WeightedPart */
@@ -300,16 +305,15 @@ static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
     for (j = 0; j < p->affected_node_num; j++) {
         const niff_vtx_group *vg;
         const niff_vtx_nv_group *ng;
-        node_store[j] = node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j],
-                                 p->offset,
-                                 part_path(c, path, sizeof path, "weighted_part", k,
-                                           "affected_node_index", j));
-        vg = vtx_group(c, p->weight_vtx_group_index[j], p->offset,
-                       part_path(c, path, sizeof path, "weighted_part", k,
-                                 "weight_vtx_group_index", j));
-        ng = nv_group(c, p->weight_vtx_nv_group_index[j], p->offset,
-                      part_path(c, path, sizeof path, "weighted_part", k,
-                                "weight_vtx_nv_group_index", j));
+        node_store[j] =
+            node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j], p->offset,
+                     part_path(c, path, sizeof path, "weighted_part", k, "affected_node_index", j));
+        vg = vtx_group(
+            c, p->weight_vtx_group_index[j], p->offset,
+            part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_group_index", j));
+        ng = nv_group(
+            c, p->weight_vtx_nv_group_index[j], p->offset,
+            part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_nv_group_index", j));
         if (c->failed) return;
         if (j == 0) {
             n = vtx_num_of(vg);
@@ -322,11 +326,11 @@ static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
                  (unsigned)vtx_num_of(vg), (unsigned)n);
             return;
         } else if ((ng != NULL) != have_nv || nv_num_of(ng) != nn) {
-            fail(c, NIFF_E_WP_VTX_NV_ALIGN, p->offset,
-                 part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_nv_group_index",
-                           j),
-                 "node %u's VtxNvGroup has %u normals, node 0's %u", (unsigned)j,
-                 (unsigned)nv_num_of(ng), (unsigned)nn);
+            fail(
+                c, NIFF_E_WP_VTX_NV_ALIGN, p->offset,
+                part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_nv_group_index", j),
+                "node %u's VtxNvGroup has %u normals, node 0's %u", (unsigned)j,
+                (unsigned)nv_num_of(ng), (unsigned)nn);
             return;
         }
     }
@@ -378,8 +382,8 @@ static uint32_t normal_owner(const compile_ctx *c, uint32_t k, uint32_t nv, uint
     for (uint32_t t = 0; t < e->envelope_tri_num; t++)
         for (int v = 0; v < 3; v++) {
             const niff_envelope_vtx *x = &e->envelope_tri[t].envelope_vtx[v];
-            if (x->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART &&
-                x->envelope_part_index == k && x->vtx_nv_index == nv && x->vtx_index < n)
+            if (x->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART && x->envelope_part_index == k &&
+                x->vtx_nv_index == nv && x->vtx_index < n)
                 return x->vtx_index;
         }
     return nv < n ? nv : NIFF_NONE;
@@ -459,8 +463,7 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
         }
     }
     niffi_skin_weighted_size(nodes, n, d->kernel_normals, &need);
-    niffi_skin_weighted_build(&d->pos, take(c, need), need, nodes, n,
-                              (const float *const *)in.pos,
+    niffi_skin_weighted_build(&d->pos, take(c, need), need, nodes, n, (const float *const *)in.pos,
                               d->kernel_normals ? (const float *const *)in.nrm : NULL,
                               (const float *const *)in.weight);
     /* normals that are not aligned with the vertices: their own pass */
@@ -468,7 +471,8 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
         for (uint32_t j = 0; j < nodes; j++) {
             const niff_vtx_nv_group *ng =
                 &f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]];
-            const float *w = n ? f->weight_list.weight_group[p->weight_group_index[j]].weight : NULL;
+            const float *w =
+                n ? f->weight_list.weight_group[p->weight_group_index[j]].weight : NULL;
             for (uint32_t i = 0; i < nn; i++) {
                 uint32_t owner = normal_owner(c, k, i, n);
                 in.pos[j][3 * i] = ng->vtx_nv[i].x_vector;
@@ -487,7 +491,10 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
 
 /* --------------------------------------------------------------- MorphPart */
 
-static int valid_table_num(uint32_t t) { return t == 9 || t == 17 || t == 33 || t == 65; }
+static int valid_table_num(uint32_t t)
+{
+    return t == 9 || t == 17 || t == 33 || t == 65;
+}
 
 static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *ep,
                     uint32_t *node_store)
@@ -496,12 +503,12 @@ static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
     char path[NIFF_PATH_MAX];
     uint32_t n = 0, nn = 0;
     int have_nv = 0;
-    node_store[0] = node_ref(c, p->kind_of_node0, p->node_index0, p->offset,
-                             part_path(c, path, sizeof path, "morph_part", k, "node_index0",
-                                       NIFF_NONE));
-    node_store[1] = node_ref(c, p->kind_of_node1, p->node_index1, p->offset,
-                             part_path(c, path, sizeof path, "morph_part", k, "node_index1",
-                                       NIFF_NONE));
+    node_store[0] =
+        node_ref(c, p->kind_of_node0, p->node_index0, p->offset,
+                 part_path(c, path, sizeof path, "morph_part", k, "node_index0", NIFF_NONE));
+    node_store[1] =
+        node_ref(c, p->kind_of_node1, p->node_index1, p->offset,
+                 part_path(c, path, sizeof path, "morph_part", k, "node_index1", NIFF_NONE));
     if (c->failed) return;
     if (!valid_table_num(p->table_num)) {
         fail(c, NIFF_E_TABLE_NUM, p->offset,
@@ -513,10 +520,9 @@ static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
         const niff_vtx_group *vg =
             vtx_group(c, p->morph_vtx_group_index[t], p->offset,
                       part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_group_index", t));
-        const niff_vtx_nv_group *ng =
-            nv_group(c, p->morph_vtx_nv_group_index[t], p->offset,
-                     part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_nv_group_index",
-                               t));
+        const niff_vtx_nv_group *ng = nv_group(
+            c, p->morph_vtx_nv_group_index[t], p->offset,
+            part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_nv_group_index", t));
         if (c->failed) return;
         if (t == 0) {
             n = vtx_num_of(vg);
@@ -568,8 +574,10 @@ static void fill_m(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
         if (d->nn) {
             const niff_vtx_nv_group *g =
                 &f->vector_list.vtx_nv_group[p->morph_vtx_nv_group_index[t]];
-            if (d->nn == d->n) copy_nv_soa(c, g, d->nn, &s->nx, &s->ny, &s->nz);
-            else copy_nv_soa(c, g, d->nn, &d->nrm[t].px, &d->nrm[t].py, &d->nrm[t].pz);
+            if (d->nn == d->n)
+                copy_nv_soa(c, g, d->nn, &s->nx, &s->ny, &s->nz);
+            else
+                copy_nv_soa(c, g, d->nn, &d->nrm[t].px, &d->nrm[t].py, &d->nrm[t].pz);
         }
     }
 }
@@ -623,7 +631,8 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     env->part_num = part_num;
     {
         size_t nt = (size_t)c.env->full_weighted_part_num + 2u * (size_t)c.env->morph_part_num;
-        for (k = 0; k < c.env->weighted_part_num; k++) nt += c.env->weighted_part[k].affected_node_num;
+        for (k = 0; k < c.env->weighted_part_num; k++)
+            nt += c.env->weighted_part[k].affected_node_num;
         if (nt > UINT32_MAX || part_num < c.env->full_weighted_part_num) goto oom;
         node_total = (uint32_t)nt;
     }
@@ -664,7 +673,8 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
         a = ((uintptr_t)raw + 63u) & ~(uintptr_t)63u;
         c.buf = (float *)(void *)(raw + (a - (uintptr_t)raw));
     }
-    in->fw = niffi_arena_alloc(in->arena, ((size_t)c.env->full_weighted_part_num + 1u) * sizeof *in->fw);
+    in->fw =
+        niffi_arena_alloc(in->arena, ((size_t)c.env->full_weighted_part_num + 1u) * sizeof *in->fw);
     in->w = niffi_arena_alloc(in->arena, ((size_t)c.env->weighted_part_num + 1u) * sizeof *in->w);
     in->m = niffi_arena_alloc(in->arena, ((size_t)c.env->morph_part_num + 1u) * sizeof *in->m);
     if (!in->fw || !in->w || !in->m) goto oom;
@@ -682,8 +692,10 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
 oom:
     fail(&c, NIFF_E_OUT_OF_MEMORY, 0, "", "out of memory compiling the envelope");
 fail:
-    if (env) niff_envelope_free(env);
-    else free(in); /* it has no arena yet */
+    if (env)
+        niff_envelope_free(env);
+    else
+        free(in); /* it has no arena yet */
     return NULL;
 }
 
@@ -722,7 +734,10 @@ uint32_t niff_weighted_part_vtx_color_group(const niff_file *f, const niff_weigh
 
 /* ---------------------------------------------------------------- evaluate */
 
-static void load(niffi_mat34 *m, const niff_mat34 *w) { memcpy(m->m, w->m, sizeof m->m); }
+static void load(niffi_mat34 *m, const niff_mat34 *w)
+{
+    memcpy(m->m, w->m, sizeof m->m);
+}
 
 /* Normals that went through a kernel as positions (by a normal matrix,
  * whose translation is 0): renormalise; a zero vector stays zero. */
@@ -737,8 +752,7 @@ static void renormalise(uint32_t n, float *x, float *y, float *z)
     }
 }
 
-static void eval_fw(const fw_part *d, const niff_eval_part *ep, const niff_mat34 *world,
-                    float *out)
+static void eval_fw(const fw_part *d, const niff_eval_part *ep, const niff_mat34 *world, float *out)
 {
     niffi_mat34 m, nm;
     load(&m, &world[d->node]);
@@ -765,14 +779,14 @@ static void eval_w(const w_part *d, const niff_eval_part *ep, const niff_mat34 *
     niffi_skin_weighted(&d->pos, sm, snm, out + ep->x, out + ep->y, out + ep->z,
                         d->kernel_normals ? out + ep->nx : NULL, out + ep->ny, out + ep->nz);
     if (d->nn && !d->kernel_normals) {
-        niffi_skin_weighted(&d->nrm, snm, snm, out + ep->nx, out + ep->ny, out + ep->nz, NULL,
-                            NULL, NULL);
+        niffi_skin_weighted(&d->nrm, snm, snm, out + ep->nx, out + ep->ny, out + ep->nz, NULL, NULL,
+                            NULL);
         renormalise(d->nn, out + ep->nx, out + ep->ny, out + ep->nz);
     }
 }
 
-static void eval_m(const m_part *d, const niff_eval_part *ep, const niff_mat34 *world,
-                   int interior, int nearest, float *out)
+static void eval_m(const m_part *d, const niff_eval_part *ep, const niff_mat34 *world, int interior,
+                   int nearest, float *out)
 {
     niffi_mat34 m, nm;
     float x0[3], x1[3], theta, frac;

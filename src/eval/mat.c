@@ -30,8 +30,7 @@ void niffi_mat34_point(const niffi_mat34 *m, const float p[3], float out[3])
 {
     float x = p[0], y = p[1], z = p[2];
     int r;
-    for (r = 0; r < 3; r++)
-        out[r] = m->m[r][0] * x + m->m[r][1] * y + m->m[r][2] * z + m->m[r][3];
+    for (r = 0; r < 3; r++) out[r] = m->m[r][0] * x + m->m[r][1] * y + m->m[r][2] * z + m->m[r][3];
 }
 
 void niffi_mat34_dir(const niffi_mat34 *m, const float d[3], float out[3])
@@ -133,9 +132,18 @@ static void rot_axis(niffi_mat34 *out, int axis, float radians)
     out->m[j][j] = c;
 }
 
-void niffi_mat34_rot_x(niffi_mat34 *out, float radians) { rot_axis(out, 0, radians); }
-void niffi_mat34_rot_y(niffi_mat34 *out, float radians) { rot_axis(out, 1, radians); }
-void niffi_mat34_rot_z(niffi_mat34 *out, float radians) { rot_axis(out, 2, radians); }
+void niffi_mat34_rot_x(niffi_mat34 *out, float radians)
+{
+    rot_axis(out, 0, radians);
+}
+void niffi_mat34_rot_y(niffi_mat34 *out, float radians)
+{
+    rot_axis(out, 1, radians);
+}
+void niffi_mat34_rot_z(niffi_mat34 *out, float radians)
+{
+    rot_axis(out, 2, radians);
+}
 
 int niffi_mat34_from_trs(niffi_mat34 *out, const float t[3], const float r_radians[3],
                          const float s[3], uint32_t rot_order)

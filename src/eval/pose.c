@@ -13,24 +13,24 @@
 
 #include "niff/eval.h"
 
-#include "util/arena.h"
 #include "eval/mat.h"
+#include "util/arena.h"
 
 /* NIFF 1.0 KEY interpolation (spec §3.14). */
-#define INTERPOLATION_STATIC 0u
-#define INTERPOLATION_LINEAR 1u
-#define INTERPOLATION_SLOWIN 2u
+#define INTERPOLATION_STATIC  0u
+#define INTERPOLATION_LINEAR  1u
+#define INTERPOLATION_SLOWIN  2u
 #define INTERPOLATION_SLOWOUT 4u
-#define INTERPOLATION_SLOW 6u
+#define INTERPOLATION_SLOW    6u
 /* NIFF 2.0 channel interpolation. */
-#define NIFF2_INTERPOLATION_TYPE_CONST 0u
-#define NIFF2_INTERPOLATION_TYPE_FULL 1u
-#define NIFF2_INTERPOLATION_TYPE_LINEAR 2u
+#define NIFF2_INTERPOLATION_TYPE_CONST   0u
+#define NIFF2_INTERPOLATION_TYPE_FULL    1u
+#define NIFF2_INTERPOLATION_TYPE_LINEAR  2u
 #define NIFF2_INTERPOLATION_TYPE_HERMITE 3u
 /* AnimGroup anim_type. */
-#define ANIM_TYPE_STATIC 0u
-#define ANIM_TYPE_FULL 2u
-#define ANIM_TYPE_KEY 3u
+#define ANIM_TYPE_STATIC        0u
+#define ANIM_TYPE_FULL          2u
+#define ANIM_TYPE_KEY           3u
 #define ANIM_TYPE_BILLBOARD_OBJ 4u
 /* Joint joint_type flag (spec §4.8). */
 #define JOINT_DOWN 0x10000u
@@ -175,7 +175,8 @@ uint32_t niff_node_find(const niff_file *f, const char *spec)
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((format(printf, 4, 5)))
 #endif
-static void warn(niff_pose *p, niff_code code, const char *path, const char *fmt, ...)
+static void
+warn(niff_pose *p, niff_code code, const char *path, const char *fmt, ...)
 {
     niff_error *w;
     va_list ap;
@@ -291,9 +292,12 @@ static void break_dep(niff_pose *p, uint32_t node, int d)
                                         "position constraint"};
     warn(p, NIFF_E_OBJ_CYCLE, "", "%s \"%s\": %s closes a cycle; ignored",
          niff_node_kind_name(p->file, node), niff_node_name(p->file, node), what[d]);
-    if (d == 0) p->parent[node] = NIFF_NONE;
-    else if (d == 1) p->internal_->constraint[node].orientation = NIFF_NONE;
-    else p->internal_->constraint[node].position = NIFF_NONE;
+    if (d == 0)
+        p->parent[node] = NIFF_NONE;
+    else if (d == 1)
+        p->internal_->constraint[node].orientation = NIFF_NONE;
+    else
+        p->internal_->constraint[node].position = NIFF_NONE;
 }
 
 /* Depth-first order in which every node comes after its parent and its
@@ -303,7 +307,7 @@ static int build_order(niff_pose *p)
     struct frame {
         uint32_t node;
         int next;
-    } *stack;
+    } * stack;
     unsigned char *state; /* 0 new, 1 on the stack, 2 placed */
     uint32_t n = p->node_num, placed = 0;
     size_t bytes;
@@ -438,8 +442,10 @@ static trs sample_anims(const niff_anim_group *g, float frame)
     trs a = anim_trs(&g->anim[0]);
     if (type != ANIM_TYPE_KEY && type != ANIM_TYPE_FULL) {
         /* STATIC, CONST, or an unknown type: classify by the tags */
-        if (g->anim[0].anim_tag == NIFF_TAG_ANIM_KEY) type = ANIM_TYPE_KEY;
-        else if (g->anim[0].anim_tag == NIFF_TAG_ANIM_FULL && n > 1) type = ANIM_TYPE_FULL;
+        if (g->anim[0].anim_tag == NIFF_TAG_ANIM_KEY)
+            type = ANIM_TYPE_KEY;
+        else if (g->anim[0].anim_tag == NIFF_TAG_ANIM_FULL && n > 1)
+            type = ANIM_TYPE_FULL;
     }
     if (type == ANIM_TYPE_FULL) {
         /* one Anim per frame, frames 0 .. n-1; linear between frames */
@@ -616,11 +622,13 @@ static void orientation_matrix(const float v[6], float m[3][3])
     }
 }
 
-static void mat3_mul(float o[3][3], float a[3][3], float b[3][3]) /* no const: C11 arrays of arrays */
+static void mat3_mul(float o[3][3], float a[3][3],
+                     float b[3][3]) /* no const: C11 arrays of arrays */
 {
     float t[3][3];
     for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) t[r][c] = a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c];
+        for (int c = 0; c < 3; c++)
+            t[r][c] = a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c];
     memcpy(o, t, sizeof t);
 }
 
@@ -648,13 +656,11 @@ static void sample_group(const niff_anim_group *g, float frame, niff_local_trans
     if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_Z, g->rotate_z_num))
         sample_channel(g->rotate_z, g->rotate_z_num, get_rotate, 1, frame, &l->rotate[2]);
     if (chan_on(g, NIFF2_ANIM_CHANNEL_TRANSLATION, g->translation_num))
-        sample_channel(g->translation, g->translation_num, get_translation, 3, frame,
-                       l->translate);
+        sample_channel(g->translation, g->translation_num, get_translation, 3, frame, l->translate);
     if (chan_on(g, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, g->classical_scale_num))
         sample_channel(g->classical_scale, g->classical_scale_num, get_scale, 3, frame, l->scale);
     if (chan_on(g, NIFF2_ANIM_CHANNEL_UNIQUE_SCALE, g->unique_scale_num))
-        sample_channel(g->unique_scale, g->unique_scale_num, get_scale, 3, frame,
-                       l->unique_scale);
+        sample_channel(g->unique_scale, g->unique_scale_num, get_scale, 3, frame, l->unique_scale);
     /* rotate_matrix = R_orientation_xy · R_rotate_axis (docs/eval.md) */
     if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_AXIS, g->rotate_axis_num)) {
         float v[4], m[3][3];
@@ -672,15 +678,18 @@ static void sample_group(const niff_anim_group *g, float frame, niff_local_trans
 
 /* --------------------------------------------------------------- matrices */
 
-static void to_public(niff_mat34 *o, const niffi_mat34 *m) { memcpy(o->m, m->m, sizeof o->m); }
+static void to_public(niff_mat34 *o, const niffi_mat34 *m)
+{
+    memcpy(o->m, m->m, sizeof o->m);
+}
 
 /* local = T · rotate_matrix · R(rotate, order) · S (no unique scale). An
  * order the format does not define counts as XYZ (warned at create). */
 static void local_matrix(const niff_local_transform *l, niffi_mat34 *out)
 {
     static const float zero[3] = {0, 0, 0};
-    uint32_t order = valid_rot_order(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order
-                                                            : NIFF_ANIM_ROT_ORDER_XYZ;
+    uint32_t order =
+        valid_rot_order(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order : NIFF_ANIM_ROT_ORDER_XYZ;
     niffi_mat34 rs;
     niffi_mat34_from_trs(&rs, zero, l->rotate, l->scale, order);
     for (int r = 0; r < 3; r++) {
@@ -713,8 +722,8 @@ static void find_constraints(niff_pose *p)
         if (in->anim[id] >= f->anim_list.anim_group_num) continue;
         g = &f->anim_list.anim_group[in->anim[id]];
         if (g->use_animation_channel & NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT)
-            c->orientation =
-                niff_node_id(f, g->kind_of_orientation_constraint_node, g->orientation_constraint_node);
+            c->orientation = niff_node_id(f, g->kind_of_orientation_constraint_node,
+                                          g->orientation_constraint_node);
         if (g->use_animation_channel & NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT)
             c->position =
                 niff_node_id(f, g->kind_of_position_constraint_node, g->position_constraint_node);
@@ -742,8 +751,8 @@ static void find_chains(niff_pose *p)
         const niff_joint *j0 = &f->joint_list.joint[r->joint_index];
         if (j0->joint_index < f->joint_list.joint_num && j0->effector_index == NIFF_NONE) {
             const niff_joint *j1 = &f->joint_list.joint[j0->joint_index];
-            if (j1->effector_index < f->effector_list.effector_num && j1->joint_index == NIFF_NONE &&
-                j0->joint_index != r->joint_index) {
+            if (j1->effector_index < f->effector_list.effector_num &&
+                j1->joint_index == NIFF_NONE && j0->joint_index != r->joint_index) {
                 c->joint0 = base[KIND_JOINT] + r->joint_index;
                 c->joint1 = base[KIND_JOINT] + j0->joint_index;
                 c->effector = base[KIND_EFFECTOR] + j1->effector_index;
@@ -775,12 +784,12 @@ static void check_rot_orders(niff_pose *p)
     }
 }
 
-#define POSE_ALLOC(ptr, count)                                                                     \
-    do {                                                                                           \
-        size_t bytes_;                                                                             \
-        if (!niffi_mul_size((count) ? (count) : 1, sizeof *(ptr), &bytes_) ||                      \
-            !((ptr) = niffi_arena_alloc(in->arena, bytes_)))                                        \
-            goto oom;                                                                              \
+#define POSE_ALLOC(ptr, count)                                                \
+    do {                                                                      \
+        size_t bytes_;                                                        \
+        if (!niffi_mul_size((count) ? (count) : 1, sizeof *(ptr), &bytes_) || \
+            !((ptr) = niffi_arena_alloc(in->arena, bytes_)))                  \
+            goto oom;                                                         \
     } while (0)
 
 niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff_error *err)
@@ -863,9 +872,12 @@ void niff_pose_set_time(niff_pose *p, float frame)
     for (uint32_t id = 0; id < p->node_num; id++) {
         niff_local_transform l, *dst = &p->local[id];
         uint32_t mask = p->override_mask[id], g = p->internal_->anim[id];
-        if (g == NIFF_NONE) local_identity(&l);
-        else sample_group(&f->anim_list.anim_group[g], frame, &l);
-        if (mask & NIFF_POSE_OVERRIDE_TRANSLATE) memcpy(l.translate, dst->translate, sizeof l.translate);
+        if (g == NIFF_NONE)
+            local_identity(&l);
+        else
+            sample_group(&f->anim_list.anim_group[g], frame, &l);
+        if (mask & NIFF_POSE_OVERRIDE_TRANSLATE)
+            memcpy(l.translate, dst->translate, sizeof l.translate);
         if (mask & NIFF_POSE_OVERRIDE_ROTATE) {
             memcpy(l.rotate, dst->rotate, sizeof l.rotate);
             memcpy(l.rotate_matrix, dst->rotate_matrix, sizeof l.rotate_matrix);
@@ -1012,11 +1024,16 @@ void niff_pose_update(niff_pose *p)
         const niff_local_transform *l = &p->local[id];
         const node_constraint *cn = &in->constraint[id];
         niffi_mat34 local, *w = &in->inherit[id];
-        if (in->ik_solved[id]) local = in->ik_local[id];
-        else if (in->effector_chain[id] != NIFF_NONE) effector_local(p, id, &local);
-        else local_matrix(l, &local);
-        if (parent != NIFF_NONE) niffi_mat34_mul(w, &in->inherit[parent], &local);
-        else *w = local;
+        if (in->ik_solved[id])
+            local = in->ik_local[id];
+        else if (in->effector_chain[id] != NIFF_NONE)
+            effector_local(p, id, &local);
+        else
+            local_matrix(l, &local);
+        if (parent != NIFF_NONE)
+            niffi_mat34_mul(w, &in->inherit[parent], &local);
+        else
+            *w = local;
         if (!(p->flags & NIFF_POSE_NO_CONSTRAINTS)) {
             if (cn->orientation != NIFF_NONE) copy_orientation(w, &in->inherit[cn->orientation]);
             if (cn->position != NIFF_NONE)

@@ -40,8 +40,8 @@
 /* Row r of a 3x4 matrix p (locals p##r##0 ...) applied to (x, y, z, w), and
  * of a 3x3 matrix to (x, y, z). */
 #define ROW4(p, r, x, y, z, w) MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3 * (w))))
-#define ROW3(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, p##r##2 * (z)))
-#define ROWP(p, r, x, y, z) MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3)))
+#define ROW3(p, r, x, y, z)    MADD(p##r##0, x, MADD(p##r##1, y, p##r##2 * (z)))
+#define ROWP(p, r, x, y, z)    MADD(p##r##0, x, MADD(p##r##1, y, MADD(p##r##2, z, p##r##3)))
 
 /* 1/sqrt(s) for a normal float s (s >= FLT_MIN), else 0: a zero normal
  * stays zero, and so does one shorter than 1.1e-19 (whose s is denormal,
@@ -78,12 +78,12 @@ static void ref_normalise(float *x, float *y, float *z)
 }
 
 /* Matrix entries as locals: a00 .. a23 for m, n00 .. n22 for the 3x3 of nm. */
-#define LOAD_M(p, mat)                                                           \
+#define LOAD_M(p, mat)                                                                  \
     const float p##00 = (mat)->m[0][0], p##01 = (mat)->m[0][1], p##02 = (mat)->m[0][2], \
                 p##03 = (mat)->m[0][3], p##10 = (mat)->m[1][0], p##11 = (mat)->m[1][1], \
                 p##12 = (mat)->m[1][2], p##13 = (mat)->m[1][3], p##20 = (mat)->m[2][0], \
                 p##21 = (mat)->m[2][1], p##22 = (mat)->m[2][2], p##23 = (mat)->m[2][3]
-#define LOAD_N(p, mat)                                                           \
+#define LOAD_N(p, mat)                                                                  \
     const float p##00 = (mat)->m[0][0], p##01 = (mat)->m[0][1], p##02 = (mat)->m[0][2], \
                 p##10 = (mat)->m[1][0], p##11 = (mat)->m[1][1], p##12 = (mat)->m[1][2], \
                 p##20 = (mat)->m[2][0], p##21 = (mat)->m[2][1], p##22 = (mat)->m[2][2]
@@ -96,15 +96,14 @@ static void rigid_pos(const niffi_mat34 *m, uint32_t n, const float *restrict px
 {
     LOAD_M(a, m);
     uint32_t i, nv = n & PADMASK;
-#define BODY                                                  \
-    {                                                         \
-        float x = px[i], y = py[i], z = pz[i];                \
-        ox[i] = ROWP(a, 0, x, y, z);                          \
-        oy[i] = ROWP(a, 1, x, y, z);                          \
-        oz[i] = ROWP(a, 2, x, y, z);                          \
+#define BODY                                   \
+    {                                          \
+        float x = px[i], y = py[i], z = pz[i]; \
+        ox[i] = ROWP(a, 0, x, y, z);           \
+        oy[i] = ROWP(a, 1, x, y, z);           \
+        oz[i] = ROWP(a, 2, x, y, z);           \
     }
-    for (i = 0; i < nv; i++) BODY
-    for (; i < n; i++) BODY
+    for (i = 0; i < nv; i++) BODY for (; i < n; i++) BODY
 #undef BODY
 }
 
@@ -114,19 +113,18 @@ static void rigid_nrm(const niffi_mat34 *nm, uint32_t n, const float *restrict n
 {
     LOAD_N(b, nm);
     uint32_t i, nv = n & PADMASK;
-#define BODY                                                  \
-    {                                                         \
-        float x = nx[i], y = ny[i], z = nz[i];                \
-        float tx = ROW3(b, 0, x, y, z);                       \
-        float ty = ROW3(b, 1, x, y, z);                       \
-        float tz = ROW3(b, 2, x, y, z);                       \
+#define BODY                                                            \
+    {                                                                   \
+        float x = nx[i], y = ny[i], z = nz[i];                          \
+        float tx = ROW3(b, 0, x, y, z);                                 \
+        float ty = ROW3(b, 1, x, y, z);                                 \
+        float tz = ROW3(b, 2, x, y, z);                                 \
         float inv = rsqrt_or_zero(MADD(tx, tx, MADD(ty, ty, tz * tz))); \
-        ox[i] = tx * inv;                                     \
-        oy[i] = ty * inv;                                     \
-        oz[i] = tz * inv;                                     \
+        ox[i] = tx * inv;                                               \
+        oy[i] = ty * inv;                                               \
+        oz[i] = tz * inv;                                               \
     }
-    for (i = 0; i < nv; i++) BODY
-    for (; i < n; i++) BODY
+    for (i = 0; i < nv; i++) BODY for (; i < n; i++) BODY
 #undef BODY
 }
 
@@ -139,10 +137,10 @@ void niffi_skin_rigid(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, c
     if (nx && onx) rigid_nrm(nm, n, nx, ny, nz, onx, ony, onz);
 }
 
-void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                          const float *px, const float *py, const float *pz, const float *nx,
-                          const float *ny, const float *nz, float *ox, float *oy, float *oz,
-                          float *onx, float *ony, float *onz)
+void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *px,
+                          const float *py, const float *pz, const float *nx, const float *ny,
+                          const float *nz, float *ox, float *oy, float *oz, float *onx, float *ony,
+                          float *onz)
 {
     uint32_t i;
     for (i = 0; i < n; i++) {
@@ -164,8 +162,7 @@ void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t 
 
 /* =============================================================== weighted */
 
-int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals,
-                             size_t *floats)
+int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals, size_t *floats)
 {
     size_t pad = ((size_t)vtx_num + (NIFFI_SKIN_PAD - 1u)) & ~(size_t)(NIFFI_SKIN_PAD - 1u);
     size_t per_vtx = (size_t)(with_normals ? 7u : 4u);
@@ -291,8 +288,8 @@ static void wnode_nrm(const niffi_mat34 *nm, const float *d, uint32_t nb, uint32
  * apart), so each pass reads and writes the accumulators once for two
  * nodes. first != 0 stores instead of adding. */
 static void wpair_pos(const niffi_mat34 *m0, const niffi_mat34 *m1, const float *d0,
-                      const float *d1, uint32_t nb, uint32_t cnt, int first,
-                      float *restrict ox, float *restrict oy, float *restrict oz)
+                      const float *d1, uint32_t nb, uint32_t cnt, int first, float *restrict ox,
+                      float *restrict oy, float *restrict oz)
 {
     const float *restrict ax = d0, *restrict ay = d0 + nb, *restrict az = d0 + 2 * (size_t)nb,
                           *restrict aw = d0 + 3 * (size_t)nb;
@@ -320,8 +317,8 @@ static void wpair_pos(const niffi_mat34 *m0, const niffi_mat34 *m1, const float 
 }
 
 static void wpair_nrm(const niffi_mat34 *n0, const niffi_mat34 *n1, const float *d0,
-                      const float *d1, uint32_t nb, uint32_t cnt, int first,
-                      float *restrict ox, float *restrict oy, float *restrict oz)
+                      const float *d1, uint32_t nb, uint32_t cnt, int first, float *restrict ox,
+                      float *restrict oy, float *restrict oz)
 {
     const float *restrict ax = d0 + 4 * (size_t)nb, *restrict ay = d0 + 5 * (size_t)nb,
                           *restrict az = d0 + 6 * (size_t)nb;
@@ -351,24 +348,22 @@ static void wpair_nrm(const niffi_mat34 *n0, const niffi_mat34 *n1, const float 
 static void normalise_soa(uint32_t n, float *restrict x, float *restrict y, float *restrict z)
 {
     uint32_t i, nv = n & PADMASK;
-#define BODY                                                             \
-    {                                                                    \
+#define BODY                                                                        \
+    {                                                                               \
         float inv = rsqrt_or_zero(MADD(x[i], x[i], MADD(y[i], y[i], z[i] * z[i]))); \
-        x[i] *= inv;                                                     \
-        y[i] *= inv;                                                     \
-        z[i] *= inv;                                                     \
+        x[i] *= inv;                                                                \
+        y[i] *= inv;                                                                \
+        z[i] *= inv;                                                                \
     }
-    for (i = 0; i < nv; i++) BODY
-    for (; i < n; i++) BODY
+    for (i = 0; i < nv; i++) BODY for (; i < n; i++) BODY
 #undef BODY
 }
 
 /* cnt vertices (a multiple of NIFFI_SKIN_PAD) of one block, starting at
  * vertex off of the block. */
 static void wblock(const niffi_skin_weighted_part *p, const float *blk, uint32_t nb, uint32_t off,
-                   uint32_t cnt, const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
-                   int do_nrm, float *ox, float *oy, float *oz, float *onx, float *ony,
-                   float *onz)
+                   uint32_t cnt, const niffi_mat34 *node_m, const niffi_mat34 *node_nm, int do_nrm,
+                   float *ox, float *oy, float *oz, float *onx, float *ony, float *onz)
 {
     size_t rec = (size_t)p->stride * nb; /* floats per node record */
     uint32_t j;
@@ -387,8 +382,8 @@ static void wblock(const niffi_skin_weighted_part *p, const float *blk, uint32_t
 }
 
 void niffi_skin_weighted(const niffi_skin_weighted_part *p, const niffi_mat34 *node_m,
-                         const niffi_mat34 *node_nm, float *ox, float *oy, float *oz,
-                         float *onx, float *ony, float *onz)
+                         const niffi_mat34 *node_nm, float *ox, float *oy, float *oz, float *onx,
+                         float *ony, float *onz)
 {
     int do_nrm = onx != NULL && p->stride == 7u;
     uint32_t b0;
@@ -507,16 +502,15 @@ static void morph_pos(const niffi_mat34 *m, uint32_t n, float frac, const float 
     LOAD_M(a, m);
     const float f = frac, g = 1.0f - frac;
     uint32_t i, nv = n & PADMASK;
-#define BODY                                                                      \
-    {                                                                             \
-        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]);      \
-        float z = MADD(g, az[i], f * bz[i]);                                      \
-        ox[i] = ROWP(a, 0, x, y, z);                                              \
-        oy[i] = ROWP(a, 1, x, y, z);                                              \
-        oz[i] = ROWP(a, 2, x, y, z);                                              \
+#define BODY                                                                \
+    {                                                                       \
+        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]); \
+        float z = MADD(g, az[i], f * bz[i]);                                \
+        ox[i] = ROWP(a, 0, x, y, z);                                        \
+        oy[i] = ROWP(a, 1, x, y, z);                                        \
+        oz[i] = ROWP(a, 2, x, y, z);                                        \
     }
-    for (i = 0; i < nv; i++) BODY
-    for (; i < n; i++) BODY
+    for (i = 0; i < nv; i++) BODY for (; i < n; i++) BODY
 #undef BODY
 }
 
@@ -528,20 +522,19 @@ static void morph_nrm(const niffi_mat34 *nm, uint32_t n, float frac, const float
     LOAD_N(b, nm);
     const float f = frac, g = 1.0f - frac;
     uint32_t i, nv = n & PADMASK;
-#define BODY                                                                      \
-    {                                                                             \
-        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]);      \
-        float z = MADD(g, az[i], f * bz[i]);                                      \
-        float tx = ROW3(b, 0, x, y, z);                                           \
-        float ty = ROW3(b, 1, x, y, z);                                           \
-        float tz = ROW3(b, 2, x, y, z);                                           \
-        float inv = rsqrt_or_zero(MADD(tx, tx, MADD(ty, ty, tz * tz)));          \
-        ox[i] = tx * inv;                                                         \
-        oy[i] = ty * inv;                                                         \
-        oz[i] = tz * inv;                                                         \
+#define BODY                                                                \
+    {                                                                       \
+        float x = MADD(g, ax[i], f * bx[i]), y = MADD(g, ay[i], f * by[i]); \
+        float z = MADD(g, az[i], f * bz[i]);                                \
+        float tx = ROW3(b, 0, x, y, z);                                     \
+        float ty = ROW3(b, 1, x, y, z);                                     \
+        float tz = ROW3(b, 2, x, y, z);                                     \
+        float inv = rsqrt_or_zero(MADD(tx, tx, MADD(ty, ty, tz * tz)));     \
+        ox[i] = tx * inv;                                                   \
+        oy[i] = ty * inv;                                                   \
+        oz[i] = tz * inv;                                                   \
     }
-    for (i = 0; i < nv; i++) BODY
-    for (; i < n; i++) BODY
+    for (i = 0; i < nv; i++) BODY for (; i < n; i++) BODY
 #undef BODY
 }
 
@@ -553,8 +546,8 @@ void niffi_skin_morph(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
     if (!(frac > 0.0f) || !(frac < 1.0f) || a == b) {
         /* an exact table entry: one table, no blend (NaN frac reads a) */
         const niffi_skin_soa *t = frac >= 1.0f ? b : a;
-        niffi_skin_rigid(m, nm, n, t->px, t->py, t->pz, do_nrm ? t->nx : NULL, t->ny, t->nz, ox,
-                         oy, oz, onx, ony, onz);
+        niffi_skin_rigid(m, nm, n, t->px, t->py, t->pz, do_nrm ? t->nx : NULL, t->ny, t->nz, ox, oy,
+                         oz, onx, ony, onz);
         return;
     }
     morph_pos(m, n, frac, a->px, a->py, a->pz, b->px, b->py, b->pz, ox, oy, oz);
@@ -562,8 +555,8 @@ void niffi_skin_morph(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
 }
 
 void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                          const niffi_skin_soa *a, const niffi_skin_soa *b, float frac,
-                          float *ox, float *oy, float *oz, float *onx, float *ony, float *onz)
+                          const niffi_skin_soa *a, const niffi_skin_soa *b, float frac, float *ox,
+                          float *oy, float *oz, float *onx, float *ony, float *onz)
 {
     int do_nrm = onx != NULL && a->nx != NULL && b->nx != NULL;
     float g = 1.0f - frac;

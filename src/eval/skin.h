@@ -37,16 +37,14 @@
 
 /* FullWeightedPart (§4.2): every vertex follows one node 100 %.
  * o = m · p for the n positions; on = normalise(nm · n) for the normals. */
-void niffi_skin_rigid(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                      const float *px, const float *py, const float *pz,
-                      const float *nx, const float *ny, const float *nz,
-                      float *ox, float *oy, float *oz,
-                      float *onx, float *ony, float *onz);
-void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                          const float *px, const float *py, const float *pz,
-                          const float *nx, const float *ny, const float *nz,
-                          float *ox, float *oy, float *oz,
-                          float *onx, float *ony, float *onz);
+void niffi_skin_rigid(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *px,
+                      const float *py, const float *pz, const float *nx, const float *ny,
+                      const float *nz, float *ox, float *oy, float *oz, float *onx, float *ony,
+                      float *onz);
+void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *px,
+                          const float *py, const float *pz, const float *nx, const float *ny,
+                          const float *nz, float *ox, float *oy, float *oz, float *onx, float *ony,
+                          float *onz);
 
 /* --------------------------------------------------------------- weighted */
 
@@ -72,21 +70,20 @@ void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t 
  * (niffi_skin_weighted_size counts 15 floats of slack for that), so every
  * array is 64-byte aligned whatever the allocator returned. */
 #define NIFFI_SKIN_BLOCK 512u
-#define NIFFI_SKIN_PAD 16u
+#define NIFFI_SKIN_PAD   16u
 
 typedef struct niffi_skin_weighted_part {
-    const float *data;  /* the compiled buffer, layout above */
-    uint32_t node_num;  /* nodes (slots n + e of the WeightedPart) */
-    uint32_t vtx_num;   /* vertices, = the length of every output array */
-    uint32_t vtx_pad;   /* vtx_num rounded up to NIFFI_SKIN_PAD */
-    uint32_t stride;    /* arrays per node record: 7 with normals, 4 without */
+    const float *data; /* the compiled buffer, layout above */
+    uint32_t node_num; /* nodes (slots n + e of the WeightedPart) */
+    uint32_t vtx_num;  /* vertices, = the length of every output array */
+    uint32_t vtx_pad;  /* vtx_num rounded up to NIFFI_SKIN_PAD */
+    uint32_t stride;   /* arrays per node record: 7 with normals, 4 without */
 } niffi_skin_weighted_part;
 
 /* Floats that the compiled buffer needs (the layout above plus 15 floats of
  * alignment slack; 0 for a part with no vertices or no nodes). Returns 0
  * (and *floats = 0) when the size does not fit in size_t, else 1. */
-int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals,
-                             size_t *floats);
+int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals, size_t *floats);
 
 /* Fills buf (buf_floats floats, at least niffi_skin_weighted_size) and *part
  * from plain per-node inputs, as the file stores them:
@@ -97,27 +94,23 @@ int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_norma
  * size overflows. part->data points into buf (at its first 64-byte
  * boundary), and buf must outlive the part. buf needs no alignment. */
 int niffi_skin_weighted_build(niffi_skin_weighted_part *part, float *buf, size_t buf_floats,
-                              uint32_t node_num, uint32_t vtx_num,
-                              const float *const *pos, const float *const *nrm,
-                              const float *const *weight);
+                              uint32_t node_num, uint32_t vtx_num, const float *const *pos,
+                              const float *const *nrm, const float *const *weight);
 
 /* Evaluates a compiled part. node_m[j] / node_nm[j] are node j's matrix and
  * normal matrix (j in slot order). Writes part->vtx_num entries of every
  * output array. Normals are written only if the part has them (stride 7)
  * and onx is not NULL. A part with node_num 0 yields zeros. */
-void niffi_skin_weighted(const niffi_skin_weighted_part *part,
-                         const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
-                         float *ox, float *oy, float *oz,
-                         float *onx, float *ony, float *onz);
+void niffi_skin_weighted(const niffi_skin_weighted_part *part, const niffi_mat34 *node_m,
+                         const niffi_mat34 *node_nm, float *ox, float *oy, float *oz, float *onx,
+                         float *ony, float *onz);
 
 /* Reference: the same result straight from the plain inputs of
  * niffi_skin_weighted_build (no compile step, no blocking). */
-void niffi_skin_weighted_ref(uint32_t node_num, uint32_t vtx_num,
-                             const float *const *pos, const float *const *nrm,
-                             const float *const *weight,
-                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
-                             float *ox, float *oy, float *oz,
-                             float *onx, float *ony, float *onz);
+void niffi_skin_weighted_ref(uint32_t node_num, uint32_t vtx_num, const float *const *pos,
+                             const float *const *nrm, const float *const *weight,
+                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm, float *ox,
+                             float *oy, float *oz, float *onx, float *ony, float *onz);
 
 /* ------------------------------------------------------------------ morph */
 
@@ -132,8 +125,8 @@ void niffi_skin_weighted_ref(uint32_t node_num, uint32_t vtx_num,
  *   nearest (nearest != 0): i0 = i1 = ⌊f + 0.5⌋ (halves round up), frac = 0
  * table_num < 2 gives i0 = i1 = 0, frac = 0 (the caller validates
  * table_num; any value >= 2 works). */
-void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest,
-                        uint32_t *i0, uint32_t *i1, float *frac);
+void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest, uint32_t *i0,
+                        uint32_t *i1, float *frac);
 
 /* One table entry as SoA arrays; nx == NULL means no normals. */
 typedef struct niffi_skin_soa {
@@ -146,12 +139,10 @@ typedef struct niffi_skin_soa {
  * both a->nx and b->nx and onx are non-NULL. frac <= 0 reads only a,
  * frac >= 1 only b (then it costs the same as niffi_skin_rigid). */
 void niffi_skin_morph(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                      const niffi_skin_soa *a, const niffi_skin_soa *b, float frac,
-                      float *ox, float *oy, float *oz,
-                      float *onx, float *ony, float *onz);
+                      const niffi_skin_soa *a, const niffi_skin_soa *b, float frac, float *ox,
+                      float *oy, float *oz, float *onx, float *ony, float *onz);
 void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                          const niffi_skin_soa *a, const niffi_skin_soa *b, float frac,
-                          float *ox, float *oy, float *oz,
-                          float *onx, float *ony, float *onz);
+                          const niffi_skin_soa *a, const niffi_skin_soa *b, float frac, float *ox,
+                          float *oy, float *oz, float *onx, float *ony, float *onz);
 
 #endif

@@ -36,7 +36,8 @@ static int flat_add(void *user, const char *name, uint32_t index, niff_value_kin
         fl->cap = cap;
     }
     if (kind == NIFF_VALUE_STRING) size = (uint32_t)strlen(value);
-    fl->v[fl->n++] = (flat_value){kind, kind == NIFF_VALUE_U32 || kind == NIFF_VALUE_F32 ? 4 : size, value};
+    fl->v[fl->n++] =
+        (flat_value){kind, kind == NIFF_VALUE_U32 || kind == NIFF_VALUE_F32 ? 4 : size, value};
     return 0;
 }
 
@@ -63,8 +64,8 @@ static int w_end(void *user)
     return 0;
 }
 
-static void report(walk *w, const char *name, uint32_t index, uint32_t offset,
-                   niff_value_kind kind, const void *a, const void *b)
+static void report(walk *w, const char *name, uint32_t index, uint32_t offset, niff_value_kind kind,
+                   const void *a, const void *b)
 {
     char path[NIFF_PATH_MAX];
     niffi_path_push(&w->path, name, index);

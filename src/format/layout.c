@@ -6,7 +6,10 @@
 
 #include "format/layout.h"
 
-static const void *member(const void *elem, uint16_t off) { return (const uint8_t *)elem + off; }
+static const void *member(const void *elem, uint16_t off)
+{
+    return (const uint8_t *)elem + off;
+}
 
 /* Size of a tagged element as the file gives it (its SIZE field). */
 static uint32_t elem_bytes(const niffi_type *t, const void *e)
@@ -26,19 +29,13 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
     case NIFFI_SIZE:
     case NIFFI_HSIZE:
     case NIFFI_NEBSIZE:
-    case NIFFI_UEBSIZE:
-        return 4;
+    case NIFFI_UEBSIZE: return 4;
     case NIFFI_ARR_U32:
-    case NIFFI_ARR_F32:
-        return 4 * niffi_field_count(f, elem);
-    case NIFFI_INLINE_U32:
-        return 4 * f->arg;
-    case NIFFI_RECS:
-        return niffi_record_bytes(f->type) * niffi_field_count(f, elem);
-    case NIFFI_INLINE_RECS:
-        return niffi_record_bytes(f->type) * f->arg;
-    case NIFFI_SIZEARR:
-        return 0; /* its count is the element array's: niffi_sizearr_count */
+    case NIFFI_ARR_F32: return 4 * niffi_field_count(f, elem);
+    case NIFFI_INLINE_U32: return 4 * f->arg;
+    case NIFFI_RECS: return niffi_record_bytes(f->type) * niffi_field_count(f, elem);
+    case NIFFI_INLINE_RECS: return niffi_record_bytes(f->type) * f->arg;
+    case NIFFI_SIZEARR: return 0; /* its count is the element array's: niffi_sizearr_count */
     case NIFFI_ELEMS:
     case NIFFI_VARIANT:
     case NIFFI_RAW_ELEMS: {
@@ -58,10 +55,8 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
     }
     case NIFFI_UEB:
     case NIFFI_NEB_END:
-    case NIFFI_REST_BYTES:
-        return ((const niff_blob *)member(elem, f->member))->size;
-    case NIFFI_REST_WORDS:
-        return 4 * niffi_get_u32(elem, f->count);
+    case NIFFI_REST_BYTES: return ((const niff_blob *)member(elem, f->member))->size;
+    case NIFFI_REST_WORDS: return 4 * niffi_get_u32(elem, f->count);
     case NIFFI_NAME: {
         const char *s = *(const char *const *)member(elem, f->member);
         return (uint32_t)(s ? strlen(s) : 0) + niffi_get_u32(elem, f->count);
@@ -72,11 +67,9 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
         if (g->tri_anim_type & (f->arg << 1)) return 4 + 8 * a->anim_key_num;
         return 4 * niffi_ref_area_count(g, f->arg);
     }
-    case NIFFI_TEXAREA:
-        return ((const niff_tex *)elem)->tex_data_area_size;
+    case NIFFI_TEXAREA: return ((const niff_tex *)elem)->tex_data_area_size;
     case NIFFI_NEB:
-    case NIFFI_END:
-        return 0;
+    case NIFFI_END: return 0;
     }
     return 0;
 }
@@ -92,7 +85,8 @@ int niffi_field_offset(const niff_file *file, const niffi_type *type, const void
                        size_t member_off, uint32_t index, uint32_t *out_offset)
 {
     int niff2 = niffi_is_niff2(file);
-    uint32_t pos = type->offset_member != NIFFI_NO_MEMBER ? niffi_get_u32(elem, type->offset_member) : 0;
+    uint32_t pos =
+        type->offset_member != NIFFI_NO_MEMBER ? niffi_get_u32(elem, type->offset_member) : 0;
     int in_neb = 0;
     for (const niffi_field *f = type->fields; f->kind != NIFFI_END; f++) {
         if (f->kind == NIFFI_NEB) {
@@ -103,7 +97,8 @@ int niffi_field_offset(const niff_file *file, const niffi_type *type, const void
         if (in_neb && !niff2) continue;
         if (f->member == member_off && f->kind != NIFFI_SIZEARR && f->kind != NIFFI_NEB) {
             uint32_t step = 4;
-            if (f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS) step = niffi_record_bytes(f->type);
+            if (f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS)
+                step = niffi_record_bytes(f->type);
             *out_offset = pos + step * index;
             return 1;
         }

@@ -1,8 +1,11 @@
 /* Public names and counts of the lists. */
-#include "niff/niff.h"
 #include "format/schema.h"
+#include "niff/niff.h"
 
-const char *niff_version_string(void) { return NIFF_VERSION_STRING; }
+const char *niff_version_string(void)
+{
+    return NIFF_VERSION_STRING;
+}
 
 const char *niff_list_name(niff_list_id id)
 {
@@ -24,6 +27,7 @@ uint32_t niff_list_count(const niff_file *f, niff_list_id id)
     const void *list = (const uint8_t *)f + niffi_lists[id].model_member;
     uint32_t n = 0;
     for (const niffi_field *fl = t->fields; fl->kind != NIFFI_END; fl++)
-        if (fl->kind == NIFFI_ELEMS || fl->kind == NIFFI_RAW_ELEMS) n += niffi_field_count(fl, list);
+        if (fl->kind == NIFFI_ELEMS || fl->kind == NIFFI_RAW_ELEMS)
+            n += niffi_field_count(fl, list);
     return n;
 }

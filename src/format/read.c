@@ -11,18 +11,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "format/schema.h"
 #include "util/arena.h"
 #include "util/be.h"
 #include "util/error.h"
 #include "util/path.h"
-#include "format/schema.h"
 
 typedef struct rd {
     const uint8_t *data;
     size_t size;
     size_t pos;
-    size_t end;          /* current bound */
-    niff_code end_code;  /* what running past `end` means */
+    size_t end;         /* current bound */
+    niff_code end_code; /* what running past `end` means */
     /* The size word that set `end`, if one did: a fixed word that does not
      * fit is reported there (docs/decisions.md), with the path of the
      * structure at depth end_depth plus end_size_name. */
@@ -65,11 +65,11 @@ static int fail_at(rd *r, niff_code code, size_t offset, const char *fmt, ...)
 
 static int out_of_bytes(rd *r, size_t need)
 {
-    const char *what = r->end_code == NIFF_E_TRUNCATED ? "the data ends"
+    const char *what = r->end_code == NIFF_E_TRUNCATED   ? "the data ends"
                        : r->end_code == NIFF_E_NEB_SHORT ? "the NintendoExtensionBlock ends"
                        : r->end_code == NIFF_E_LIST_SIZE ? "the list's size ends it"
                        : r->end_code == NIFF_E_AREA_SIZE ? "the area's size ends it"
-                                                           : "the element's size ends it";
+                                                         : "the element's size ends it";
     return fail_at(r, r->end_code, r->pos, "needs %zu more bytes, but %s %zu bytes after this",
                    need, what, r->end - r->pos);
 }
@@ -81,8 +81,8 @@ static int size_too_small(rd *r, size_t n)
     r->path.depth = r->end_depth;
     niffi_path_push(&r->path, r->end_size_name, NIFFI_PATH_NO_INDEX);
     return fail_at(r, r->end_code, r->end_size_at,
-                   "too small: it ends at 0x%zx, %zu bytes into a %zu-byte field at 0x%zx",
-                   r->end, left, n, pos);
+                   "too small: it ends at 0x%zx, %zu bytes into a %zu-byte field at 0x%zx", r->end,
+                   left, n, pos);
 }
 
 static int need(rd *r, size_t n)
@@ -113,15 +113,22 @@ static void *alloc_as(rd *r, size_t n, size_t size, int zeroed)
                      : niffi_arena_alloc_uninit(r->f->arena_, bytes);
     if (!p) {
         if (niffi_arena_over_budget(r->f->arena_))
-            fail_at(r, NIFF_E_LIMIT_ALLOC, r->pos, "model would need more than the max_alloc limit");
+            fail_at(r, NIFF_E_LIMIT_ALLOC, r->pos,
+                    "model would need more than the max_alloc limit");
         else
             fail_at(r, NIFF_E_OUT_OF_MEMORY, r->pos, "out of memory");
     }
     return p;
 }
 
-static void *alloc(rd *r, size_t n, size_t size) { return alloc_as(r, n, size, 1); }
-static void *alloc_filled(rd *r, size_t n, size_t size) { return alloc_as(r, n, size, 0); }
+static void *alloc(rd *r, size_t n, size_t size)
+{
+    return alloc_as(r, n, size, 1);
+}
+static void *alloc_filled(rd *r, size_t n, size_t size)
+{
+    return alloc_as(r, n, size, 0);
+}
 
 /* A count is sane if it is within the limit and its items (at least
  * `min_item_bytes` each) fit in the bytes that remain. */
@@ -136,7 +143,10 @@ static int check_count(rd *r, uint32_t count, size_t min_item_bytes)
     return 1;
 }
 
-static void *member(void *elem, uint16_t off) { return (uint8_t *)elem + off; }
+static void *member(void *elem, uint16_t off)
+{
+    return (uint8_t *)elem + off;
+}
 
 static int read_blob(rd *r, niff_blob *b, size_t n)
 {
@@ -180,12 +190,12 @@ typedef struct sctx {
     size_t start;
     uint32_t neb, ueb;
     size_t neb_at, ueb_at; /* where the extension block size words are */
-    int bounded;          /* its size field narrowed the cursor */
+    int bounded;           /* its size field narrowed the cursor */
     uint32_t size;
-    size_t size_offset;   /* where the size field is */
+    size_t size_offset; /* where the size field is */
     const char *size_name;
     bound saved;
-    int sa_n;             /* pending list-header size arrays */
+    int sa_n; /* pending list-header size arrays */
     uint16_t sa_member[2];
     const char *sa_name[2];
     uint32_t *sa_values[2];
@@ -332,12 +342,12 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
     bound saved;
     if (declared > r->end - r->pos) {
         niffi_path_push(&r->path, "tex_data_area_size", NIFFI_PATH_NO_INDEX);
-        return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36,
-                       "%u runs past the Tex (%zu bytes left)", declared, r->end - r->pos);
+        return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36, "%u runs past the Tex (%zu bytes left)",
+                       declared, r->end - r->pos);
     }
     niffi_path_push(&r->path, f->name, NIFFI_PATH_NO_INDEX);
-    narrow(r, declared, NIFF_E_AREA_SIZE, "tex_data_area_size", t->offset + 36,
-           r->path.depth - 1, &saved);
+    narrow(r, declared, NIFF_E_AREA_SIZE, "tex_data_area_size", t->offset + 36, r->path.depth - 1,
+           &saved);
     if (!get_u32(r, &a->tex_img_width) || !get_u32(r, &a->tex_img_height)) return 0;
     if (t->tex_anim == 0) {
         a->tex_tile_scale_num = a->tex_tile_offset_num = a->tex_tile_img_num = 1;
@@ -354,8 +364,7 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
         if (!get_u32(r, &a->tex_tile_scale_num) || !get_u32(r, &a->tex_tile_offset_num) ||
             !get_u32(r, &a->tex_tile_img_num))
             return 0;
-        uint32_t ns = a->tex_tile_scale_num, no = a->tex_tile_offset_num,
-                 ni = a->tex_tile_img_num;
+        uint32_t ns = a->tex_tile_scale_num, no = a->tex_tile_offset_num, ni = a->tex_tile_img_num;
         if (!read_named_words(r, "tex_tile_scale_key", &a->tex_tile_scale_key, ns) ||
             !read_named_words(r, "tex_tile_width", &a->tex_tile_width, ns) ||
             !read_named_words(r, "tex_tile_height", &a->tex_tile_height, ns) ||
@@ -404,8 +413,8 @@ static int read_rest_words(rd *r, const niffi_field *f, void *elem, const sctx *
     size_t n = 0;
     if (!rest_before_ext(r, c, &n)) return 0;
     if (n % 4)
-        return fail_at(r, NIFF_E_ELEMENT_SIZE, r->pos, "%zu bytes left for %s, not whole words",
-                       n, f->name);
+        return fail_at(r, NIFF_E_ELEMENT_SIZE, r->pos, "%zu bytes left for %s, not whole words", n,
+                       f->name);
     *(uint32_t *)member(elem, f->count) = (uint32_t)(n / 4);
     return read_words(r, member(elem, f->member), (uint32_t)(n / 4));
 }
@@ -454,8 +463,9 @@ static int read_size_field(rd *r, const niffi_type *t, const niffi_field *f, voi
     if (!get_u32(r, &v)) return 0;
     *(uint32_t *)member(elem, f->member) = v;
     if (v < r->pos - c->start || v - (r->pos - c->start) > r->end - r->pos)
-        return fail_at(r, t->size_code, at, "%u bytes does not fit: %zu bytes from the %s's start to the end of %s",
-                       v, r->end - c->start, t->name,
+        return fail_at(r, t->size_code, at,
+                       "%u bytes does not fit: %zu bytes from the %s's start to the end of %s", v,
+                       r->end - c->start, t->name,
                        r->end_code == NIFF_E_TRUNCATED ? "the data" : "its container");
     c->bounded = 1;
     c->size = v;
@@ -489,8 +499,10 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     case NIFFI_UEBSIZE:
         if (!get_u32(r, &v)) return 0;
         *(uint32_t *)member(elem, f->member) = v;
-        if (f->kind == NIFFI_NEBSIZE) c->neb = v, c->neb_at = r->pos - 4;
-        else c->ueb = v, c->ueb_at = r->pos - 4;
+        if (f->kind == NIFFI_NEBSIZE)
+            c->neb = v, c->neb_at = r->pos - 4;
+        else
+            c->ueb = v, c->ueb_at = r->pos - 4;
         break;
     case NIFFI_SIZE:
         if (!read_size_field(r, t, f, elem, c)) return 0;
@@ -538,17 +550,12 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     }
     case NIFFI_ELEMS:
     case NIFFI_VARIANT:
-    case NIFFI_RAW_ELEMS:
-        niffi_path_pop(&r->path);
-        return read_elems(r, f, elem, c);
+    case NIFFI_RAW_ELEMS: niffi_path_pop(&r->path); return read_elems(r, f, elem, c);
     case NIFFI_SIZEARR:
         if (!read_size_array(r, t, f, elem, c)) return 0;
         break;
-    case NIFFI_NEB:
-        niffi_path_pop(&r->path);
-        return 0; /* handled by read_struct */
-    case NIFFI_NEB_END:
-        break;
+    case NIFFI_NEB: niffi_path_pop(&r->path); return 0; /* handled by read_struct */
+    case NIFFI_NEB_END: break;
     case NIFFI_UEB:
         if (c->ueb > r->end - r->pos) {
             niffi_path_pop(&r->path);
@@ -556,12 +563,8 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
         }
         if (!read_blob(r, member(elem, f->member), c->ueb)) return 0;
         break;
-    case NIFFI_REFAREA:
-        niffi_path_pop(&r->path);
-        return read_ref_area(r, f, elem);
-    case NIFFI_TEXAREA:
-        niffi_path_pop(&r->path);
-        return read_tex_area(r, f, elem);
+    case NIFFI_REFAREA: niffi_path_pop(&r->path); return read_ref_area(r, f, elem);
+    case NIFFI_TEXAREA: niffi_path_pop(&r->path); return read_tex_area(r, f, elem);
     case NIFFI_REST_BYTES: {
         size_t n = 0;
         if (!rest_before_ext(r, c, &n) || !read_blob(r, member(elem, f->member), n)) return 0;
@@ -573,8 +576,7 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     case NIFFI_NAME:
         if (!read_name(r, f, elem)) return 0;
         break;
-    case NIFFI_END:
-        break;
+    case NIFFI_END: break;
     }
     niffi_path_pop(&r->path);
     return 1;
@@ -585,7 +587,8 @@ static int read_struct(rd *r, const niffi_type *t, void *elem)
     sctx c;
     memset(&c, 0, sizeof c);
     c.start = r->pos;
-    if (t->offset_member != NIFFI_NO_MEMBER) *(uint32_t *)member(elem, t->offset_member) = (uint32_t)r->pos;
+    if (t->offset_member != NIFFI_NO_MEMBER)
+        *(uint32_t *)member(elem, t->offset_member) = (uint32_t)r->pos;
     for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) {
         if (f->kind == NIFFI_NEB) {
             if (!read_neb(r, t, &f, elem, &c)) return 0;
@@ -676,8 +679,8 @@ static int read_file_header(rd *r)
         return fail_at(r, NIFF_E_FILE_SIZE, 4, "%u, but the data is only %zu bytes", h->file_size,
                        r->size);
     if (h->file_size < r->size)
-        return fail_at(r, NIFF_E_TRAILING_BYTES, h->file_size,
-                       "%zu bytes after file_size %u", r->size - h->file_size, h->file_size);
+        return fail_at(r, NIFF_E_TRAILING_BYTES, h->file_size, "%zu bytes after file_size %u",
+                       r->size - h->file_size, h->file_size);
     return 1;
 }
 

@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+/* The tables are laid out by hand, one spec field a line. */
+/* clang-format off */
 #define NO NIFFI_NO_MEMBER
 #define M(x) ((uint16_t)offsetof(ST, x))
 
@@ -927,3 +929,4 @@ int niffi_record_is_flat(const niffi_type *t)
         if ((f->kind != NIFFI_U32 && f->kind != NIFFI_F32) || f->member != 4 * n) return 0;
     return t->struct_size == 4 * n;
 }
+/* clang-format on */

@@ -15,31 +15,33 @@
 
 typedef enum niffi_kind {
     NIFFI_END,
-    NIFFI_TAG,      /* constant tag word `arg` */
-    NIFFI_VTAG,     /* tag word stored in `member` (variant elements) */
-    NIFFI_U32,      /* stored word */
-    NIFFI_F32,      /* stored float */
-    NIFFI_SIZE,     /* size of the whole structure: checked on read, computed on write */
-    NIFFI_HSIZE,    /* *_header_size: kept; `arg` = expected value, 0 = end of the size arrays */
-    NIFFI_NEBSIZE,  /* nintendo_extension_block_size (member) */
-    NIFFI_UEBSIZE,  /* user_extension_block_size (member) */
-    NIFFI_ARR_U32,  /* uint32_t *member, count */
-    NIFFI_ARR_F32,  /* float *member, count */
-    NIFFI_RECS,     /* array of untagged records of `type`, count */
-    NIFFI_ELEMS,    /* array of tagged elements of `type` (each with a size), count */
-    NIFFI_SIZEARR,  /* list header size array of the ELEMS whose pointer is `arg` (offsetof) */
-    NIFFI_INLINE_U32, /* uint32_t member[arg] */
+    NIFFI_TAG,         /* constant tag word `arg` */
+    NIFFI_VTAG,        /* tag word stored in `member` (variant elements) */
+    NIFFI_U32,         /* stored word */
+    NIFFI_F32,         /* stored float */
+    NIFFI_SIZE,        /* size of the whole structure: checked on read, computed on write */
+    NIFFI_HSIZE,       /* *_header_size: kept; `arg` = expected value, 0 = end of the size arrays */
+    NIFFI_NEBSIZE,     /* nintendo_extension_block_size (member) */
+    NIFFI_UEBSIZE,     /* user_extension_block_size (member) */
+    NIFFI_ARR_U32,     /* uint32_t *member, count */
+    NIFFI_ARR_F32,     /* float *member, count */
+    NIFFI_RECS,        /* array of untagged records of `type`, count */
+    NIFFI_ELEMS,       /* array of tagged elements of `type` (each with a size), count */
+    NIFFI_SIZEARR,     /* list header size array of the ELEMS whose pointer is `arg` (offsetof) */
+    NIFFI_INLINE_U32,  /* uint32_t member[arg] */
     NIFFI_INLINE_RECS, /* member[arg] records of `type` */
-    NIFFI_NEB,      /* start of the NintendoExtensionBlock; NIFF 2.0 fields follow */
-    NIFFI_NEB_END,  /* rest of the NEB -> niff_blob `member` */
-    NIFFI_UEB,      /* the UserExtensionBlock -> niff_blob `member` */
-    NIFFI_REFAREA,  /* TriGroup reference area: niff_tri_ref_area `member`, FULL flag `arg`, KEY flag arg<<1 */
-    NIFFI_TEXAREA,  /* Tex TexDataArea: niff_tex_data_area `member` */
+    NIFFI_NEB,         /* start of the NintendoExtensionBlock; NIFF 2.0 fields follow */
+    NIFFI_NEB_END,     /* rest of the NEB -> niff_blob `member` */
+    NIFFI_UEB,         /* the UserExtensionBlock -> niff_blob `member` */
+    NIFFI_REFAREA, /* TriGroup reference area: niff_tri_ref_area `member`, FULL flag `arg`, KEY flag
+                      arg<<1 */
+    NIFFI_TEXAREA, /* Tex TexDataArea: niff_tex_data_area `member` */
     NIFFI_REST_BYTES, /* niff_blob `member`: the rest of the structure before its NEB and UEB */
     NIFFI_REST_WORDS, /* uint32_t *member, count member `count`: likewise, as words */
-    NIFFI_NAME,     /* char *member + uint32_t pad member `count`: rest of the structure */
-    NIFFI_VARIANT,  /* element array (like ELEMS) whose type is chosen by its tag: `variants` */
-    NIFFI_RAW_ELEMS /* niff_blob *member, count: elements kept as raw bytes (split by the size array) */
+    NIFFI_NAME,       /* char *member + uint32_t pad member `count`: rest of the structure */
+    NIFFI_VARIANT,    /* element array (like ELEMS) whose type is chosen by its tag: `variants` */
+    NIFFI_RAW_ELEMS   /* niff_blob *member, count: elements kept as raw bytes (split by the size
+                         array) */
 } niffi_kind;
 
 #define NIFFI_NO_MEMBER 0xffffu
@@ -56,10 +58,10 @@ typedef struct niffi_variant {
 
 typedef struct niffi_field {
     niffi_kind kind;
-    const char *name;   /* spec field name (for REFAREA: the area's prefix, e.g. "vtx") */
-    uint16_t member;    /* offsetof in the struct */
-    uint16_t count;     /* offsetof of the count member, or NIFFI_NO_MEMBER */
-    uint16_t count2;    /* offsetof of a second count added to the first, or NIFFI_NO_MEMBER */
+    const char *name; /* spec field name (for REFAREA: the area's prefix, e.g. "vtx") */
+    uint16_t member;  /* offsetof in the struct */
+    uint16_t count;   /* offsetof of the count member, or NIFFI_NO_MEMBER */
+    uint16_t count2;  /* offsetof of a second count added to the first, or NIFFI_NO_MEMBER */
     uint32_t arg;
     const struct niffi_type *type;
     niffi_count_fn count_fn; /* overrides count/count2 */
@@ -79,8 +81,8 @@ typedef struct niffi_list_desc {
     const char *name;          /* "EnvelopeList" */
     const char *num_byte_name; /* FileHeader field: "envelope_list_num_byte" */
     uint32_t tag;
-    size_t model_member;       /* offsetof(niff_file, envelope_list) */
-    size_t header_member;      /* offsetof(niff_file_header, envelope_list_num_byte) */
+    size_t model_member;  /* offsetof(niff_file, envelope_list) */
+    size_t header_member; /* offsetof(niff_file_header, envelope_list_num_byte) */
     const niffi_type *type;
 } niffi_list_desc;
 
@@ -89,15 +91,14 @@ extern const niffi_type niffi_t_file_header;
 
 /* Structure types, named after the model structs. */
 extern const niffi_type niffi_t_scene, niffi_t_env, niffi_t_cam, niffi_t_light, niffi_t_dir_light,
-    niffi_t_obj, niffi_t_shape, niffi_t_vtx_group, niffi_t_tri_color_group,
-    niffi_t_vtx_color_group, niffi_t_tri_nv_group, niffi_t_vtx_nv_group, niffi_t_st_group,
-    niffi_t_tri_group, niffi_t_tri, niffi_t_part, niffi_t_mat, niffi_t_tex, niffi_t_tex_img,
-    niffi_t_anim_group, niffi_t_anim_static, niffi_t_anim_key, niffi_t_anim_billboard,
-    niffi_t_switch, niffi_t_name, niffi_t_external_name, niffi_t_ci_img,
-    niffi_t_color_palette, niffi_t_envelope, niffi_t_full_weighted_part,
-    niffi_t_weighted_part, niffi_t_morph_part, niffi_t_envelope_tri, niffi_t_weight_group,
-    niffi_t_cluster_shape, niffi_t_cluster, niffi_t_cluster_tri, niffi_t_chain_root,
-    niffi_t_joint, niffi_t_effector;
+    niffi_t_obj, niffi_t_shape, niffi_t_vtx_group, niffi_t_tri_color_group, niffi_t_vtx_color_group,
+    niffi_t_tri_nv_group, niffi_t_vtx_nv_group, niffi_t_st_group, niffi_t_tri_group, niffi_t_tri,
+    niffi_t_part, niffi_t_mat, niffi_t_tex, niffi_t_tex_img, niffi_t_anim_group,
+    niffi_t_anim_static, niffi_t_anim_key, niffi_t_anim_billboard, niffi_t_switch, niffi_t_name,
+    niffi_t_external_name, niffi_t_ci_img, niffi_t_color_palette, niffi_t_envelope,
+    niffi_t_full_weighted_part, niffi_t_weighted_part, niffi_t_morph_part, niffi_t_envelope_tri,
+    niffi_t_weight_group, niffi_t_cluster_shape, niffi_t_cluster, niffi_t_cluster_tri,
+    niffi_t_chain_root, niffi_t_joint, niffi_t_effector;
 
 /* Items in an array field of `elem` (REFAREA: group_index entries). */
 uint32_t niffi_field_count(const niffi_field *f, const void *elem);

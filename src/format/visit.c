@@ -12,7 +12,10 @@ typedef struct vis {
 
 #define CALL(cb, ...) ((cb) ? (cb)(__VA_ARGS__) : 0)
 
-static const void *member(const void *elem, uint16_t off) { return (const uint8_t *)elem + off; }
+static const void *member(const void *elem, uint16_t off)
+{
+    return (const uint8_t *)elem + off;
+}
 
 static int value(vis *s, const char *name, uint32_t index, niff_value_kind kind, const void *p,
                  uint32_t size, uint32_t offset)
@@ -41,7 +44,8 @@ static int visit_tex_area(vis *s, const niffi_field *f, const void *elem, uint32
     if ((rc = CALL(s->v->begin_struct, s->v->user, f->name, NIFF_NONE, "TexDataArea", pos)))
         return rc;
     if ((rc = value(s, "tex_img_width", NIFF_NONE, NIFF_VALUE_U32, &a->tex_img_width, 4, pos)) ||
-        (rc = value(s, "tex_img_height", NIFF_NONE, NIFF_VALUE_U32, &a->tex_img_height, 4, pos + 4)))
+        (rc =
+             value(s, "tex_img_height", NIFF_NONE, NIFF_VALUE_U32, &a->tex_img_height, 4, pos + 4)))
         return rc;
     pos += 8;
     if (t->tex_anim == 0) {
@@ -54,20 +58,25 @@ static int visit_tex_area(vis *s, const niffi_field *f, const void *elem, uint32
             if (vals[i] && (rc = value(s, names[i], NIFF_NONE, NIFF_VALUE_U32, vals[i], 4, pos)))
                 return rc;
     } else {
-        const uint32_t nums[3] = {a->tex_tile_scale_num, a->tex_tile_offset_num, a->tex_tile_img_num};
+        const uint32_t nums[3] = {a->tex_tile_scale_num, a->tex_tile_offset_num,
+                                  a->tex_tile_img_num};
         static const char *const num_names[] = {"tex_tile_scale_num", "tex_tile_offset_num",
                                                 "tex_tile_img_num"};
         for (int i = 0; i < 3; i++, pos += 4)
-            if ((rc = value(s, num_names[i], NIFF_NONE, NIFF_VALUE_U32, &nums[i], 4, pos))) return rc;
-        struct { const char *name; const uint32_t *a; uint32_t n; } arr[] = {
-            {"tex_tile_scale_key", a->tex_tile_scale_key, nums[0]},
-            {"tex_tile_width", a->tex_tile_width, nums[0]},
-            {"tex_tile_height", a->tex_tile_height, nums[0]},
-            {"tex_tile_offset_key", a->tex_tile_offset_key, nums[1]},
-            {"tex_tile_offset_x", a->tex_tile_offset_x, nums[1]},
-            {"tex_tile_offset_y", a->tex_tile_offset_y, nums[1]},
-            {"tex_tile_img_key", a->tex_tile_img_key, nums[2]},
-            {"tex_tile_img_index", a->tex_tile_img_index, nums[2]}};
+            if ((rc = value(s, num_names[i], NIFF_NONE, NIFF_VALUE_U32, &nums[i], 4, pos)))
+                return rc;
+        struct {
+            const char *name;
+            const uint32_t *a;
+            uint32_t n;
+        } arr[] = {{"tex_tile_scale_key", a->tex_tile_scale_key, nums[0]},
+                   {"tex_tile_width", a->tex_tile_width, nums[0]},
+                   {"tex_tile_height", a->tex_tile_height, nums[0]},
+                   {"tex_tile_offset_key", a->tex_tile_offset_key, nums[1]},
+                   {"tex_tile_offset_x", a->tex_tile_offset_x, nums[1]},
+                   {"tex_tile_offset_y", a->tex_tile_offset_y, nums[1]},
+                   {"tex_tile_img_key", a->tex_tile_img_key, nums[2]},
+                   {"tex_tile_img_index", a->tex_tile_img_index, nums[2]}};
         for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
             if ((rc = words(s, arr[i].name, NIFF_VALUE_U32, arr[i].a, arr[i].n, pos))) return rc;
             pos += 4 * arr[i].n;
@@ -98,8 +107,9 @@ static int visit_ref_area(vis *s, const niffi_field *f, const void *elem, uint32
 static int visit_elems(vis *s, const niffi_field *f, const void *elem, uint32_t pos)
 {
     uint32_t n = f->kind == NIFFI_INLINE_RECS ? f->arg : niffi_field_count(f, elem);
-    const uint8_t *arr = f->kind == NIFFI_INLINE_RECS ? member(elem, f->member)
-                                                      : *(const void *const *)member(elem, f->member);
+    const uint8_t *arr = f->kind == NIFFI_INLINE_RECS
+                             ? member(elem, f->member)
+                             : *(const void *const *)member(elem, f->member);
     size_t item = f->kind == NIFFI_RECS || f->kind == NIFFI_INLINE_RECS ? f->type->struct_size
                                                                         : niffi_item_size(f);
     int rc;
@@ -152,8 +162,7 @@ static int visit_field(vis *s, const niffi_type *t, const niffi_field *f, const 
                        uint32_t pos)
 {
     switch (f->kind) {
-    case NIFFI_TAG:
-        return value(s, f->name, NIFF_NONE, NIFF_VALUE_U32, &f->arg, 4, pos);
+    case NIFFI_TAG: return value(s, f->name, NIFF_NONE, NIFF_VALUE_U32, &f->arg, 4, pos);
     case NIFFI_F32:
         return value(s, f->name, NIFF_NONE, NIFF_VALUE_F32, member(elem, f->member), 4, pos);
     case NIFFI_VTAG:
@@ -177,10 +186,8 @@ static int visit_field(vis *s, const niffi_type *t, const niffi_field *f, const 
     case NIFFI_INLINE_RECS:
     case NIFFI_ELEMS:
     case NIFFI_VARIANT:
-    case NIFFI_RAW_ELEMS:
-        return visit_elems(s, f, elem, pos);
-    case NIFFI_SIZEARR:
-        return visit_size_array(s, t, f, elem, pos);
+    case NIFFI_RAW_ELEMS: return visit_elems(s, f, elem, pos);
+    case NIFFI_SIZEARR: return visit_size_array(s, t, f, elem, pos);
     case NIFFI_NEB_END:
     case NIFFI_UEB:
     case NIFFI_REST_BYTES: {
@@ -196,13 +203,10 @@ static int visit_field(vis *s, const niffi_type *t, const niffi_field *f, const 
                   : value(s, pad_name, NIFF_NONE, NIFF_VALUE_U32, member(elem, f->count), 4,
                           pos + (uint32_t)(str ? strlen(str) : 0));
     }
-    case NIFFI_REFAREA:
-        return visit_ref_area(s, f, elem, pos);
-    case NIFFI_TEXAREA:
-        return visit_tex_area(s, f, elem, pos);
+    case NIFFI_REFAREA: return visit_ref_area(s, f, elem, pos);
+    case NIFFI_TEXAREA: return visit_tex_area(s, f, elem, pos);
     case NIFFI_NEB:
-    case NIFFI_END:
-        return 0;
+    case NIFFI_END: return 0;
     }
     return 0;
 }
@@ -231,7 +235,8 @@ int niff_visit(const niff_file *file, const niff_visitor *visitor)
     int rc = visit_struct(&s, &niffi_t_file_header, &file->file_header, "FileHeader", NIFF_NONE, 0);
     for (uint32_t k = 0; !rc && k < file->list_order_num; k++) {
         const niffi_list_desc *d = &niffi_lists[file->list_order[k]];
-        rc = visit_struct(&s, d->type, (const uint8_t *)file + d->model_member, d->name, NIFF_NONE, 0);
+        rc = visit_struct(&s, d->type, (const uint8_t *)file + d->model_member, d->name, NIFF_NONE,
+                          0);
     }
     return rc;
 }

@@ -7,12 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "util/be.h"
 #include "check/check_internal.h"
-#include "util/error.h"
-#include "util/path.h"
 #include "format/schema.h"
 #include "format/write.h"
+#include "util/be.h"
+#include "util/error.h"
+#include "util/path.h"
 
 typedef struct wr {
     uint8_t *buf;
@@ -79,7 +79,10 @@ static void patch(wr *w, size_t at, uint32_t v)
     if (!w->failed) niffi_put_be32(w->buf + at, v);
 }
 
-static const void *member(const void *elem, uint16_t off) { return (const uint8_t *)elem + off; }
+static const void *member(const void *elem, uint16_t off)
+{
+    return (const uint8_t *)elem + off;
+}
 
 static int put_words(wr *w, const niffi_field *f, const uint32_t *a, uint32_t n)
 {
@@ -109,8 +112,7 @@ typedef struct wctx {
 } wctx;
 
 static int write_struct(wr *w, const niffi_type *t, const void *elem, wctx *out_ctx);
-static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const void *elem,
-                       wctx *c);
+static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const void *elem, wctx *c);
 
 static int write_elems(wr *w, const niffi_field *f, const void *elem, wctx *c)
 {
@@ -215,17 +217,14 @@ static int write_name(wr *w, const niffi_field *f, const void *elem)
     return put_bytes(w, s, len) && put_bytes(w, zeros, pad);
 }
 
-static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const void *elem,
-                       wctx *c)
+static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const void *elem, wctx *c)
 {
     size_t idx = (size_t)(f - t->fields);
     if (idx < sizeof c->field_at / sizeof c->field_at[0]) c->field_at[idx] = w->size;
     niffi_path_push(&w->path, f->name, NIFFI_PATH_NO_INDEX);
     int ok = 1;
     switch (f->kind) {
-    case NIFFI_TAG:
-        ok = put_u32(w, f->arg);
-        break;
+    case NIFFI_TAG: ok = put_u32(w, f->arg); break;
     case NIFFI_VTAG:
     case NIFFI_U32:
     case NIFFI_F32: {
@@ -298,9 +297,7 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
     }
     case NIFFI_ELEMS:
     case NIFFI_VARIANT:
-    case NIFFI_RAW_ELEMS:
-        niffi_path_pop(&w->path);
-        return write_elems(w, f, elem, c);
+    case NIFFI_RAW_ELEMS: niffi_path_pop(&w->path); return write_elems(w, f, elem, c);
     case NIFFI_SIZEARR: {
         uint32_t n = niffi_field_count(niffi_sizearr_target(t, f), elem);
         if (c->sa_n < 2) {
@@ -313,29 +310,17 @@ static int write_field(wr *w, const niffi_type *t, const niffi_field *f, const v
         break;
     }
     case NIFFI_NEB:
-    case NIFFI_NEB_END:
-        break; /* handled by write_struct */
-    case NIFFI_UEB:
-        ok = put_blob(w, f, member(elem, f->member));
-        break;
-    case NIFFI_REFAREA:
-        ok = write_ref_area(w, f, elem);
-        break;
-    case NIFFI_TEXAREA:
-        ok = write_tex_area(w, f, elem, c);
-        break;
-    case NIFFI_REST_BYTES:
-        ok = put_blob(w, f, member(elem, f->member));
-        break;
+    case NIFFI_NEB_END: break; /* handled by write_struct */
+    case NIFFI_UEB: ok = put_blob(w, f, member(elem, f->member)); break;
+    case NIFFI_REFAREA: ok = write_ref_area(w, f, elem); break;
+    case NIFFI_TEXAREA: ok = write_tex_area(w, f, elem, c); break;
+    case NIFFI_REST_BYTES: ok = put_blob(w, f, member(elem, f->member)); break;
     case NIFFI_REST_WORDS:
         ok = put_words(w, f, *(const uint32_t *const *)member(elem, f->member),
                        *(const uint32_t *)member(elem, f->count));
         break;
-    case NIFFI_NAME:
-        ok = write_name(w, f, elem);
-        break;
-    case NIFFI_END:
-        break;
+    case NIFFI_NAME: ok = write_name(w, f, elem); break;
+    case NIFFI_END: break;
     }
     niffi_path_pop(&w->path);
     return ok;

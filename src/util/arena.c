@@ -6,7 +6,7 @@
 
 /* Blocks of at least 64 KiB; larger requests get a block of their own. */
 #define ARENA_BLOCK_MIN ((size_t)64 << 10)
-#define ARENA_ALIGN ((size_t)16)
+#define ARENA_ALIGN     ((size_t)16)
 
 typedef struct arena_block {
     struct arena_block *next;
@@ -44,8 +44,14 @@ void niffi_arena_free(niffi_arena *a)
     free(a);
 }
 
-int niffi_arena_over_budget(const niffi_arena *a) { return a->over_budget; }
-size_t niffi_arena_used(const niffi_arena *a) { return a->total; }
+int niffi_arena_over_budget(const niffi_arena *a)
+{
+    return a->over_budget;
+}
+size_t niffi_arena_used(const niffi_arena *a)
+{
+    return a->total;
+}
 
 static void *arena_take(niffi_arena *a, size_t size);
 
@@ -56,7 +62,10 @@ void *niffi_arena_alloc(niffi_arena *a, size_t size)
     return p;
 }
 
-void *niffi_arena_alloc_uninit(niffi_arena *a, size_t size) { return arena_take(a, size); }
+void *niffi_arena_alloc_uninit(niffi_arena *a, size_t size)
+{
+    return arena_take(a, size);
+}
 
 static void *arena_take(niffi_arena *a, size_t size)
 {

@@ -8,9 +8,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "util/error.h"
-#include "niff/niff.h"
 #include "format/write.h"
+#include "niff/niff.h"
+#include "util/error.h"
 
 niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_error *err)
 {

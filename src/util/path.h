@@ -1,6 +1,6 @@
-/* Field paths as the spec names them: "EnvelopeList.envelope[0].weighted_part[2].weight_group_index[1]".
- * Kept as a stack of (name, index) pieces while walking; formatted only when
- * a diagnostic needs it. */
+/* Field paths as the spec names them:
+ * "EnvelopeList.envelope[0].weighted_part[2].weight_group_index[1]". Kept as a stack of (name,
+ * index) pieces while walking; formatted only when a diagnostic needs it. */
 #ifndef NIFFI_PATH_H
 #define NIFFI_PATH_H
 
@@ -8,7 +8,7 @@
 #include <stdint.h>
 
 #define NIFFI_PATH_NO_INDEX 0xffffffffu
-#define NIFFI_PATH_DEPTH 16
+#define NIFFI_PATH_DEPTH    16
 
 typedef struct niffi_path {
     int depth;
@@ -16,7 +16,10 @@ typedef struct niffi_path {
     uint32_t index[NIFFI_PATH_DEPTH];
 } niffi_path;
 
-static inline void niffi_path_reset(niffi_path *p) { p->depth = 0; }
+static inline void niffi_path_reset(niffi_path *p)
+{
+    p->depth = 0;
+}
 
 static inline void niffi_path_push(niffi_path *p, const char *name, uint32_t index)
 {
