@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int test_passed_, test_failed_, test_cur_failed_;
@@ -73,7 +74,7 @@ static const char *test_cur_name_;
         }                                      \
     } while (0)
 
-/* A test that cannot run here (e.g. ../shared is absent) counts as skipped. */
+/* A test that cannot run here (e.g. the CLI is not built) counts as skipped. */
 static int test_skipped_;
 #define SKIP(why)                                              \
     do {                                                       \
@@ -81,6 +82,25 @@ static int test_skipped_;
         test_skipped_++;                                       \
         test_passed_--;                                        \
         return;                                                \
+    } while (0)
+
+/* Is this a CI run (CI set, and not "false" or "0")? CI has ../shared. */
+static inline int test_in_ci(void)
+{
+    const char *ci = getenv("CI");
+    return ci && *ci && strcmp(ci, "false") != 0 && strcmp(ci, "0") != 0;
+}
+
+/* A test whose ../shared file is absent: a user's clone may lack ../shared
+ * and skips, but CI has it, so under CI a missing file fails the test.
+ * Every test that needs a ../shared file ends this way when it is missing. */
+#define SKIP_SHARED(why)                                                      \
+    do {                                                                      \
+        if (test_in_ci()) {                                                   \
+            TEST_FAIL_("%s (a ../shared file is missing, and CI=true)", why); \
+            return;                                                           \
+        }                                                                     \
+        SKIP(why);                                                            \
     } while (0)
 
 static int test_summary(void)

@@ -165,7 +165,7 @@ static void test_env_animal(void)
 {
     NEED_CLI();
     const char *path = NIFF_SHARED_DIR "/real/env_animal.niff";
-    if (access(path, R_OK) != 0) SKIP("../shared/real/env_animal.niff is absent");
+    if (access(path, R_OK) != 0) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     run_result r = run_cli(ARGS("check", path));
     CHECK_EQ_INT(r.status, 0);
     int lines = 0;

@@ -254,7 +254,7 @@ static void test_info_real_file(void)
     char path[1024];
     NEED_CLI();
     snprintf(path, sizeof path, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
-    if (access(path, R_OK) != 0) SKIP("no ../shared/real/env_animal.niff");
+    if (access(path, R_OK) != 0) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     check_info_json(path);
 }
 
@@ -500,7 +500,10 @@ static void test_rewrite(void)
     check_rewrite(arm);
     check_rewrite(cube);
     snprintf(real, sizeof real, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
-    if (access(real, R_OK) == 0) check_rewrite(real);
+    if (access(real, R_OK) == 0)
+        check_rewrite(real);
+    else if (test_in_ci())
+        TEST_FAIL_("%s is missing (CI=true)", real);
     /* in place */
     test_buf before = slurp(cube);
     run_result r = run_cli(ARGS("rewrite", cube, cube));

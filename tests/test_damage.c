@@ -321,7 +321,7 @@ static void test_real_file(void)
 {
     size_t n;
     uint8_t *b = read_file(REAL_FILE, &n);
-    if (!b) SKIP("../shared/real/env_animal.niff is absent");
+    if (!b) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     damage_file("env_animal.niff", b, n);
     free(b);
 }

@@ -590,7 +590,7 @@ static void test_animal_weighted_copies(void)
 {
     niff_file *f = read_animal();
     niff_error err;
-    if (!f) SKIP("../shared/real/env_animal.niff absent");
+    if (!f) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     niff_pose *pose = niff_pose_create(f, NULL, &err);
     CHECK(pose != NULL);
     if (!pose) {
@@ -638,7 +638,7 @@ static void test_animal_foot_stays_level(void)
 {
     niff_file *f = read_animal();
     niff_error err;
-    if (!f) SKIP("../shared/real/env_animal.niff absent");
+    if (!f) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     niff_pose *pose = niff_pose_create(f, NULL, &err);
     uint32_t foot = niff_node_find(f, "foot_null1");
     double worst = 0;
@@ -666,7 +666,7 @@ static void test_animal_evaluate(void)
 {
     niff_file *f = read_animal();
     niff_error err;
-    if (!f) SKIP("../shared/real/env_animal.niff absent");
+    if (!f) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     niff_pose *pose = niff_pose_create(f, NULL, &err);
     niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
     CHECK(ce != NULL);
@@ -703,7 +703,7 @@ static void test_animal_cli_json(void)
     char cmd[2048], buf[256];
     FILE *probe = fopen(ANIMAL, "rb"), *p;
     size_t got;
-    if (!probe) SKIP("../shared/real/env_animal.niff absent");
+    if (!probe) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     fclose(probe);
     if (NIFF_CLI_PATH[0] == '\0') SKIP("the CLI is not built");
     snprintf(cmd, sizeof cmd, "%s \"%s\" pose \"%s\" --json", NIFF_EMULATOR, NIFF_CLI_PATH, ANIMAL);

@@ -48,6 +48,8 @@ static int load_samples(sample *s, int cap)
         snprintf(s[n].name, sizeof s[n].name, "env_animal.niff");
         snprintf(s[n].path, sizeof s[n].path, "%s", REAL_FILE);
         n++;
+    } else if (test_in_ci()) {
+        TEST_FAIL_("%s is missing (CI=true)", REAL_FILE);
     }
     return n;
 }

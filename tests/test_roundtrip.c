@@ -288,7 +288,7 @@ static void test_real_file_roundtrip(void)
 {
     size_t size;
     uint8_t *b = read_file(REAL_FILE, &size);
-    if (!b) SKIP("../shared/real/env_animal.niff is absent");
+    if (!b) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     CHECK_EQ_U64(size, 68056);
     check_roundtrip(b, size);
     check_offsets(b, size);
