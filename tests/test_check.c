@@ -263,48 +263,6 @@ static void test_example_files_clean(void)
     if (!found) SKIP("examples/*.niff not generated");
 }
 
-/* The SDK sample: no errors, and exactly these warnings (see docs/codes.md). */
-static void test_env_animal(void)
-{
-    size_t size = 0;
-    uint8_t *data = read_file(NIFF_SHARED_DIR "/real/env_animal.niff", &size);
-    if (!data) SKIP("../shared/real/env_animal.niff is absent");
-    static const want w[] = {
-        {NIFF_E_OBJ_PARENT_NONE, 0x000318, "ObjList.obj[1].obj_parent_link"},
-        {NIFF_E_OBJ_PARENT_NONE, 0x000560, "ObjList.obj[6].obj_parent_link"},
-        {NIFF_E_OBJ_PARENT_NONE, 0x0005d4, "ObjList.obj[7].obj_parent_link"},
-        {NIFF_E_OBJ_PARENT_NONE, 0x000648, "ObjList.obj[8].obj_parent_link"},
-        {NIFF_E_PART_TRI_GROUP_NONE, 0x005578, "PartList.part[0].tri_group_index"},
-        {NIFF_E_PART_TRI_GROUP_NONE, 0x0056f4, "PartList.part[1].tri_group_index"},
-        {NIFF_E_PART_TRI_GROUP_NONE, 0x005870, "PartList.part[2].tri_group_index"},
-        {NIFF_E_PART_TRI_GROUP_NONE, 0x00589c, "PartList.part[3].tri_group_index"},
-        {NIFF_E_WP_VTX_COLOR_ONE, 0x00b6c4,
-         "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_color_group_index[0]"},
-    };
-    niff_check_result r;
-    CHECK_EQ_INT(niff_check_memory(data, size, NULL, &r), 0);
-    CHECK_EQ_U32(r.error_num, 0);
-    CHECK_EQ_U32(r.warning_num, 9);
-    CHECK_EQ_U32(r.diag_num, 9);
-    for (uint32_t i = 0; i < r.diag_num && i < 9; i++) {
-        CHECK_EQ_INT(r.diag[i].code, w[i].code);
-        CHECK_EQ_U32(r.diag[i].offset, w[i].offset);
-        CHECK_STR(r.diag[i].path, w[i].path);
-    }
-    niff_check_result_free(&r);
-    /* the model as read checks the same (the writer keeps what it needs) */
-    niff_error err;
-    niff_file *f = niff_read_memory(data, size, NULL, &err);
-    CHECK(f != NULL);
-    CHECK_EQ_INT(niff_check(f, NULL, &r), 0);
-    CHECK_EQ_U32(r.warning_num, 9);
-    niff_check_result_free(&r);
-    /* and the writer accepts it: warnings do not refuse */
-    CHECK_EQ_U64(niff_write_memory(f, NULL, NULL, 0, &err), size);
-    niff_free(f);
-    free(data);
-}
-
 /* ---- structure: the reader's codes ----------------------------------------------- */
 
 static void test_tag(void)
@@ -734,8 +692,18 @@ static void test_kind_envelope_vtx(void)
 
 static void test_none_not_allowed(void)
 {
-    ARM_PATCH(niffi_t_obj, niff_obj, OBJ1, obj_name_index, 0, NIFF_NONE, NONE_NOT_ALLOWED,
-              "ObjList.obj[1].obj_name_index");
+    ARM_PATCH(niffi_t_shape, niff_shape, SHAPE0, shape_part_link, 0, NIFF_NONE, NONE_NOT_ALLOWED,
+              "ShapeList.shape[0].shape_part_link[0]");
+}
+
+/* R25: an unnamed element (name index 0xffffffff) is no finding at all. */
+static void test_unnamed_accepted(void)
+{
+    bytes b = fresh(arm());
+    uint32_t at = OFF(b.g, niffi_t_obj, OBJ1(b.g), niff_obj, obj_name_index, 0);
+    patch(&b, at, get_word(&b, at), NIFF_NONE);
+    expect_bytes(&b, &base_arm, NULL, 0, 0);
+    bytes_free(&b);
 }
 
 static void test_external(void)
@@ -1249,7 +1217,6 @@ int main(void)
 
     RUN(test_examples_clean);
     RUN(test_example_files_clean);
-    RUN(test_env_animal);
 
     RUN(test_tag);
     RUN(test_element_size);
@@ -1292,6 +1259,7 @@ int main(void)
     RUN(test_kind);
     RUN(test_kind_envelope_vtx);
     RUN(test_none_not_allowed);
+    RUN(test_unnamed_accepted);
     RUN(test_external);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);

@@ -85,7 +85,7 @@
     /* 06xx other semantics */                                                                     \
     X(NAME_CHARS, 601, WARNING, "name has characters outside 0x21-0x7e")                           \
     X(OBJ_CHILD_NUM, 602, ERROR, "obj_child_num larger than 32")                                   \
-    X(SHAPE_TYPE, 603, ERROR, "shape_type has both SHAPE_TYPE_AA and SHAPE_TYPE_RA")               \
+    X(SHAPE_TYPE, 603, WARNING, "shape_type has both SHAPE_TYPE_AA and SHAPE_TYPE_RA (R28)")       \
     X(MAT_TEX_NUM, 604, ERROR, "Mat tex_num larger than 2")                                        \
     X(JOINT_LINK, 605, ERROR, "Joint must link exactly one of the next Joint and the Effector")    \
     X(ANIM_CONSTRAINT, 606, WARNING, "constraint node set without its channel bit, or the reverse")

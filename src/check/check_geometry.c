@@ -195,18 +195,22 @@ static void tri_group(niffi_check *c, uint32_t gi)
                          owner)
         IN(A_TRI_NV, tri_nv_index);
         IN(A_TRI_COLOR, tri_color_index);
+/* an untextured corner has st_index 0xffffffff even when its TriGroup has an StGroup (R26) */
+#define IN_ST(m) \
+    if (r->m != NIFF_NONE) IN(A_ST, m)
         IN(A_VTX, vtx_index0);
-        IN(A_ST, st_index0);
+        IN_ST(st_index0);
         IN(A_VTX_NV, vtx_nv_index0);
         IN(A_VTX_COLOR, vtx_color_index0);
         IN(A_VTX, vtx_index1);
-        IN(A_ST, st_index1);
+        IN_ST(st_index1);
         IN(A_VTX_NV, vtx_nv_index1);
         IN(A_VTX_COLOR, vtx_color_index1);
         IN(A_VTX, vtx_index2);
-        IN(A_ST, st_index2);
+        IN_ST(st_index2);
         IN(A_VTX_NV, vtx_nv_index2);
         IN(A_VTX_COLOR, vtx_color_index2);
+#undef IN_ST
 #undef IN
     }
 }
@@ -349,7 +353,7 @@ static void cluster(niffi_check *c, const niffi_at *at, const niff_cluster *k)
 {
     static const uint32_t kinds[] = {NIFF_TAG_OBJ_LIST, NIFF_NONE};
     niffi_check_ref(c, at, NIFFI_F(niff_cluster, cluster_name_index), NIFF_NONE,
-                    k->cluster_name_index, NIFF_E_REF_NAME, 0);
+                    k->cluster_name_index, NIFF_E_REF_NAME, 1);
     niffi_node n =
         NIFFI_NODE(niff_cluster, k, kind_of_transform_node, transform_node_index,
                    external_transform_obj_file_name_index, external_transform_obj_name_index);
@@ -422,7 +426,7 @@ static void cluster_shapes(niffi_check *c)
         niffi_at at, ka;
         niffi_at_set(&at, &niffi_t_cluster_shape, s, "ClusterList.cluster_shape[%u]", i);
         niffi_check_ref(c, &at, NIFFI_F(niff_cluster_shape, cluster_shape_name_index), NIFF_NONE,
-                        s->cluster_shape_name_index, NIFF_E_REF_NAME, 0);
+                        s->cluster_shape_name_index, NIFF_E_REF_NAME, 1);
         cluster_glen *cg = s->cluster_num ? calloc(s->cluster_num, sizeof *cg) : NULL;
         if (s->cluster_num && !cg) {
             c->oom = 1;

@@ -15,6 +15,9 @@
 
 /* ---- helpers for the lists below -------------------------------------------- */
 
+/* Every *_name_index passes none_ok = 1: real files of creators 3 and 5 write
+ * 0xffffffff for an unnamed element (R25), and nothing downstream needs a name. */
+
 #define REF(at, ST, m, v, code, none_ok) \
     niffi_check_ref(c, at, NIFFI_F(ST, m), NIFF_NONE, v, code, none_ok)
 #define REF_ARR(at, ST, e, m, num, code, none_ok) \
@@ -48,7 +51,7 @@ static void scene(niffi_check *c)
     const niff_scene *s = &c->f->scene_list;
     niffi_at at;
     niffi_at_set(&at, &niffi_t_scene, s, "SceneList");
-    REF(&at, niff_scene, scene_name_index, s->scene_name_index, NIFF_E_REF_NAME, 0);
+    REF(&at, niff_scene, scene_name_index, s->scene_name_index, NIFF_E_REF_NAME, 1);
     for (uint32_t k = 0; k < s->scene_obj_link_num; k++)
         ref_or_switch(c, &at, NIFFI_F(niff_scene, scene_obj_link_index), k,
                       s->scene_obj_link_index[k], NIFF_E_REF_OBJ, 0);
@@ -75,13 +78,14 @@ static void env_cam_light(niffi_check *c)
     for (uint32_t i = 0; i < f->env_list.env_num; i++) {
         const niff_env *e = &f->env_list.env[i];
         niffi_at_set(&at, &niffi_t_env, e, "EnvList.env[%u]", i);
-        REF(&at, niff_env, env_name_index, e->env_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_env, env_name_index, e->env_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->cam_list.cam_num; i++) {
         const niff_cam *m = &f->cam_list.cam[i];
         niffi_at_set(&at, &niffi_t_cam, m, "CamList.cam[%u]", i);
-        REF(&at, niff_cam, cam_name_index, m->cam_name_index, NIFF_E_REF_NAME, 0);
-        /* each of the three Objs is internal or external (§3.3) */
+        REF(&at, niff_cam, cam_name_index, m->cam_name_index, NIFF_E_REF_NAME, 1);
+        /* each of the three Objs is internal, external (§3.3) or absent: files
+         * written by NIFFAPI leave all three 0xffffffff with no external name (R27) */
         struct {
             uint32_t obj;
             size_t member;
@@ -107,14 +111,14 @@ static void env_cam_light(niffi_check *c)
                                       niffi_check_value(o[k].obj, b));
             } else {
                 niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj, NIFF_E_REF_OBJ,
-                                0);
+                                1);
             }
         }
     }
     for (uint32_t i = 0; i < f->light_list.light_num; i++) {
         const niff_light *l = &f->light_list.light[i];
         niffi_at_set(&at, &niffi_t_light, l, "LightList.light[%u]", i);
-        REF(&at, niff_light, light_name_index, l->light_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_light, light_name_index, l->light_name_index, NIFF_E_REF_NAME, 1);
     }
 }
 
@@ -125,7 +129,7 @@ static void objs(niffi_check *c)
         const niff_obj *o = &f->obj_list.obj[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_obj, o, "ObjList.obj[%u]", i);
-        REF(&at, niff_obj, obj_name_index, o->obj_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_obj, obj_name_index, o->obj_name_index, NIFF_E_REF_NAME, 1);
         REF(&at, niff_obj, obj_parent_link, o->obj_parent_link, NIFF_E_REF_OBJ, 1);
         REF(&at, niff_obj, obj_shape_link, o->obj_shape_link, NIFF_E_REF_SHAPE, 1);
         REF(&at, niff_obj, obj_mat_link, o->obj_mat_link, NIFF_E_REF_MAT, 1);
@@ -153,7 +157,7 @@ static void shapes_mats(niffi_check *c)
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
         niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
-        REF(&at, niff_shape, shape_name_index, s->shape_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_shape, shape_name_index, s->shape_name_index, NIFF_E_REF_NAME, 1);
         REF(&at, niff_shape, shape_mat_link, s->shape_mat_link, NIFF_E_REF_MAT, 1);
         REF_ARR(&at, niff_shape, s, shape_part_link, shape_part_num, NIFF_E_REF_PART, 0);
         if (!c->niff2) continue;
@@ -168,7 +172,7 @@ static void shapes_mats(niffi_check *c)
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
         niffi_at_set(&at, &niffi_t_mat, m, "MatList.mat[%u]", i);
-        REF(&at, niff_mat, mat_name_index, m->mat_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_mat, mat_name_index, m->mat_name_index, NIFF_E_REF_NAME, 1);
         REF(&at, niff_mat, local_light_index, m->local_light_index, NIFF_E_REF_LIGHT, 1);
         REF_ARR(&at, niff_mat, m, tex_index, tex_num, NIFF_E_REF_TEX, 0);
         if (!c->niff2) continue;
@@ -202,7 +206,7 @@ static void texs(niffi_check *c)
         const niff_tex *t = &f->tex_list.tex[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_tex, t, "TexList.tex[%u]", i);
-        REF(&at, niff_tex, tex_name_index, t->tex_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_tex, tex_name_index, t->tex_name_index, NIFF_E_REF_NAME, 1);
         const niff_tex_data_area *a = &t->tex_data_area;
         uint32_t n = f->tex_img_list.tex_img_num;
         for (uint32_t k = 0; k < a->tex_tile_img_num && a->tex_tile_img_index; k++) {
@@ -290,7 +294,7 @@ static void anims(niffi_check *c)
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_anim_group, g, "AnimList.anim_group[%u]", i);
-        REF(&at, niff_anim_group, anim_name_index, g->anim_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_anim_group, anim_name_index, g->anim_name_index, NIFF_E_REF_NAME, 1);
         for (uint32_t k = 0; k < g->anim_num; k++) {
             const niff_anim *a = &g->anim[k];
             if (a->anim_tag != NIFF_TAG_ANIM_BILLBOARD_OBJ) continue;
@@ -310,19 +314,19 @@ static void names_of_niff2(niffi_check *c)
     for (uint32_t i = 0; i < f->ci_img_list.ci_img_num; i++) {
         const niff_ci_img *e = &f->ci_img_list.ci_img[i];
         niffi_at_set(&at, &niffi_t_ci_img, e, "CiImgList.ci_img[%u]", i);
-        REF(&at, niff_ci_img, ci_img_name_index, e->ci_img_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_ci_img, ci_img_name_index, e->ci_img_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->color_palette_list.color_palette_num; i++) {
         const niff_color_palette *e = &f->color_palette_list.color_palette[i];
         niffi_at_set(&at, &niffi_t_color_palette, e, "ColorPaletteList.color_palette[%u]", i);
         REF(&at, niff_color_palette, color_palette_name_index, e->color_palette_name_index,
-            NIFF_E_REF_NAME, 0);
+            NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->weight_list.weight_group_num; i++) {
         const niff_weight_group *e = &f->weight_list.weight_group[i];
         niffi_at_set(&at, &niffi_t_weight_group, e, "WeightList.weight_group[%u]", i);
         REF(&at, niff_weight_group, weight_group_name_index, e->weight_group_name_index,
-            NIFF_E_REF_NAME, 0);
+            NIFF_E_REF_NAME, 1);
     }
 }
 
@@ -333,17 +337,17 @@ static void geometry_names(niffi_check *c)
     for (uint32_t i = 0; i < f->vtx_list.vtx_group_num; i++) {
         const niff_vtx_group *g = &f->vtx_list.vtx_group[i];
         niffi_at_set(&at, &niffi_t_vtx_group, g, "VtxList.vtx_group[%u]", i);
-        REF(&at, niff_vtx_group, vtx_group_name_index, g->vtx_group_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_vtx_group, vtx_group_name_index, g->vtx_group_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
         const niff_tri_group *g = &f->tri_list.tri_group[i];
         niffi_at_set(&at, &niffi_t_tri_group, g, "TriList.tri_group[%u]", i);
-        REF(&at, niff_tri_group, tri_group_name_index, g->tri_group_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_tri_group, tri_group_name_index, g->tri_group_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->part_list.part_num; i++) {
         const niff_part *p = &f->part_list.part[i];
         niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", i);
-        REF(&at, niff_part, part_name_index, p->part_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_part, part_name_index, p->part_name_index, NIFF_E_REF_NAME, 1);
         if (p->mat_index != USE_SHAPE_MAT)
             REF(&at, niff_part, mat_index, p->mat_index, NIFF_E_REF_MAT, 0);
     }
@@ -367,14 +371,14 @@ static void ik(niffi_check *c)
         const niff_chain_root *r = &f->chain_root_list.chain_root[i];
         niffi_at_set(&at, &niffi_t_chain_root, r, "ChainRootList.chain_root[%u]", i);
         REF(&at, niff_chain_root, chain_root_name_index, r->chain_root_name_index, NIFF_E_REF_NAME,
-            0);
+            1);
         IK_COMMON(&at, niff_chain_root, r);
         REF(&at, niff_chain_root, joint_index, r->joint_index, NIFF_E_REF_JOINT, 1);
     }
     for (uint32_t i = 0; i < f->joint_list.joint_num; i++) {
         const niff_joint *j = &f->joint_list.joint[i];
         niffi_at_set(&at, &niffi_t_joint, j, "JointList.joint[%u]", i);
-        REF(&at, niff_joint, joint_name_index, j->joint_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_joint, joint_name_index, j->joint_name_index, NIFF_E_REF_NAME, 1);
         IK_COMMON(&at, niff_joint, j);
         REF(&at, niff_joint, joint_index, j->joint_index, NIFF_E_REF_JOINT, 1);
         REF(&at, niff_joint, effector_index, j->effector_index, NIFF_E_REF_EFFECTOR, 1);
@@ -382,7 +386,7 @@ static void ik(niffi_check *c)
     for (uint32_t i = 0; i < f->effector_list.effector_num; i++) {
         const niff_effector *e = &f->effector_list.effector[i];
         niffi_at_set(&at, &niffi_t_effector, e, "EffectorList.effector[%u]", i);
-        REF(&at, niff_effector, effector_name_index, e->effector_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_effector, effector_name_index, e->effector_name_index, NIFF_E_REF_NAME, 1);
         IK_COMMON(&at, niff_effector, e);
     }
 }
@@ -398,7 +402,7 @@ static const uint32_t node_kinds_morph[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_JOINT_LI
 static void full_weighted_part(niffi_check *c, const niffi_at *at, const niff_full_weighted_part *p)
 {
     REF(at, niff_full_weighted_part, full_weighted_part_name_index,
-        p->full_weighted_part_name_index, NIFF_E_REF_NAME, 0);
+        p->full_weighted_part_name_index, NIFF_E_REF_NAME, 1);
     niffi_node n = NIFFI_NODE(niff_full_weighted_part, p, kind_of_transform_node_full,
                               transform_node_index_full, external_transform_obj_file_name_index,
                               external_transform_obj_name_index);
@@ -418,7 +422,7 @@ static void full_weighted_part(niffi_check *c, const niffi_at *at, const niff_fu
 static void weighted_part(niffi_check *c, const niffi_at *at, const niff_weighted_part *p)
 {
     REF(at, niff_weighted_part, weighted_part_name_index, p->weighted_part_name_index,
-        NIFF_E_REF_NAME, 0);
+        NIFF_E_REF_NAME, 1);
     GROUP_REF(at, niff_weighted_part, p, weight_st_group_index, NIFF_E_REF_ST_GROUP);
     /* internal slots name a node by kind + index; external ones have none */
     for (uint32_t k = 0; k < p->affected_node_num; k++) {
@@ -446,7 +450,7 @@ static void weighted_part(niffi_check *c, const niffi_at *at, const niff_weighte
 
 static void morph_part(niffi_check *c, const niffi_at *at, const niff_morph_part *p)
 {
-    REF(at, niff_morph_part, morph_part_name_index, p->morph_part_name_index, NIFF_E_REF_NAME, 0);
+    REF(at, niff_morph_part, morph_part_name_index, p->morph_part_name_index, NIFF_E_REF_NAME, 1);
     niffi_node n0 = NIFFI_NODE(niff_morph_part, p, kind_of_node0, node_index0,
                                external_obj0_file_name_index, external_obj0_name_index);
     niffi_node n1 = NIFFI_NODE(niff_morph_part, p, kind_of_node1, node_index1,
@@ -472,7 +476,7 @@ static void envelopes(niffi_check *c)
         const niff_envelope *e = &f->envelope_list.envelope[i];
         niffi_at at, pat;
         niffi_at_set(&at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
-        REF(&at, niff_envelope, envelope_name_index, e->envelope_name_index, NIFF_E_REF_NAME, 0);
+        REF(&at, niff_envelope, envelope_name_index, e->envelope_name_index, NIFF_E_REF_NAME, 1);
         for (uint32_t k = 0; k < e->full_weighted_part_num; k++) {
             niffi_at_set(&pat, &niffi_t_full_weighted_part, &e->full_weighted_part[k],
                          "%s.full_weighted_part[%u]", at.path, k);

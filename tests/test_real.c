@@ -1,0 +1,217 @@
+/* Every real SDK file of ../shared/real (its README lists them): each one
+ * reads, checks with 0 errors and exactly its pinned warnings (offset, code,
+ * path; docs/codes.md says which file triggers which code), rewrites
+ * byte-identically through the library and through `niff rewrite`, and
+ * `niff check` exits 0 on it.
+ *
+ * A user's clone without ../shared skips; under CI (CI=true) a missing file
+ * is a failure (SKIP_SHARED). */
+#define _POSIX_C_SOURCE 200809L
+#include <stdlib.h>
+#include <string.h>
+
+#include <niff/check.h>
+#include <niff/niff.h>
+
+#include "test.h"
+#include "test_util.h"
+
+#define REAL_DIR NIFF_SHARED_DIR "/real"
+
+typedef struct pinned {
+    uint32_t offset;
+    const char *code; /* "W0446" */
+    const char *path;
+} pinned;
+
+typedef struct real_file {
+    const char *name;
+    size_t size;
+    uint32_t list_num; /* lists present (README) */
+    const pinned *warn;
+    uint32_t warn_num;
+} real_file;
+
+#define N_(a) (uint32_t)(sizeof(a) / sizeof(a)[0])
+
+static const pinned bathroom_warn[] = {
+    {0x00031c, "W0446", "ObjList.obj[1].obj_parent_link"},
+    {0x000390, "W0446", "ObjList.obj[2].obj_parent_link"},
+    {0x0005e4, "W0446", "ObjList.obj[7].obj_parent_link"},
+    {0x0008b0, "W0446", "ObjList.obj[13].obj_parent_link"},
+    {0x000b7c, "W0446", "ObjList.obj[19].obj_parent_link"},
+    {0x000ec0, "W0446", "ObjList.obj[26].obj_parent_link"},
+    {0x000f34, "W0446", "ObjList.obj[27].obj_parent_link"},
+    {0x000fa8, "W0446", "ObjList.obj[28].obj_parent_link"},
+    {0x00106c, "W0603", "ShapeList.shape[0].shape_type"},
+    {0x0013e0, "W0603", "ShapeList.shape[17].shape_type"},
+    {0x00148c, "W0603", "ShapeList.shape[20].shape_type"},
+};
+
+static const pinned env_animal_warn[] = {
+    {0x000318, "W0446", "ObjList.obj[1].obj_parent_link"},
+    {0x000560, "W0446", "ObjList.obj[6].obj_parent_link"},
+    {0x0005d4, "W0446", "ObjList.obj[7].obj_parent_link"},
+    {0x000648, "W0446", "ObjList.obj[8].obj_parent_link"},
+    {0x005578, "W0449", "PartList.part[0].tri_group_index"},
+    {0x0056f4, "W0449", "PartList.part[1].tri_group_index"},
+    {0x005870, "W0449", "PartList.part[2].tri_group_index"},
+    {0x00589c, "W0449", "PartList.part[3].tri_group_index"},
+    {0x00b6c4, "W0507",
+     "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_color_group_index[0]"},
+};
+
+static const pinned kirikobu_warn[] = {
+    {0x000338, "W0446", "ObjList.obj[1].obj_parent_link"},
+    {0x0003ac, "W0446", "ObjList.obj[2].obj_parent_link"},
+    {0x00049c, "W0446", "ObjList.obj[4].obj_parent_link"},
+    {0x000510, "W0446", "ObjList.obj[5].obj_parent_link"},
+    {0x000584, "W0446", "ObjList.obj[6].obj_parent_link"},
+    {0x004de8, "W0449", "PartList.part[0].tri_group_index"},
+    {0x00517c, "W0449", "PartList.part[1].tri_group_index"},
+    {0x0051c0, "W0449", "PartList.part[2].tri_group_index"},
+    {0x0051f4, "W0449", "PartList.part[3].tri_group_index"},
+    {0x00cda8, "W0517", "EnvelopeList.envelope[0].full_weighted_part[1]"},
+    {0x00ce98, "W0507",
+     "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_color_group_index[1]"},
+    {0x012324, "W0515", "EnvelopeList.envelope[0].envelope_tri[186].envelope_vtx[0].vtx_nv_index"},
+    {0x013a3c, "W0514", "WeightList.weight_group[0].weight[18]"},
+};
+
+static const pinned yellow_cube_warn[] = {
+    {0x000294, "W0446", "ObjList.obj[1].obj_parent_link"},
+    {0x000c04, "W0306", "ClusterList"},
+    {0x000c64, "W0306", "ExternalNameList"},
+};
+
+static const real_file real_files[] = {
+    {"env_animal.niff", 68056, 28, env_animal_warn, N_(env_animal_warn)},
+    {"kirikobu.niff", 81268, 28, kirikobu_warn, N_(kirikobu_warn)},
+    {"bathroom.niff", 179928, 28, bathroom_warn, N_(bathroom_warn)},
+    {"yellow-cube.niff", 3172, 26, yellow_cube_warn, N_(yellow_cube_warn)},
+    {"LMS-lod.niff", 18736, 19, NULL, 0},
+    {"cube.niff", 9008, 19, NULL, 0},
+    {"xy_bgm.niff", 3224, 19, NULL, 0},
+    {"pump.nif", 17296, 19, NULL, 0},
+};
+#define REAL_NUM N_(real_files)
+
+static void real_path(char *out, size_t size, const real_file *rf)
+{
+    snprintf(out, size, "%s/%s", REAL_DIR, rf->name);
+}
+
+/* The diagnostics of r are exactly the pinned warnings, in order. */
+static void expect_pinned(const char *name, const niff_check_result *r, const real_file *rf)
+{
+    CHECK_EQ_U32(r->error_num, 0);
+    CHECK_EQ_U32(r->warning_num, rf->warn_num);
+    CHECK_EQ_U32(r->diag_num, rf->warn_num);
+    int bad = r->diag_num != rf->warn_num;
+    for (uint32_t i = 0; i < r->diag_num && i < rf->warn_num; i++) {
+        char code[8];
+        const niff_error *d = &r->diag[i];
+        niff_code_name(d->code, code);
+        if (d->has_offset && d->offset == rf->warn[i].offset &&
+            strcmp(code, rf->warn[i].code) == 0 && strcmp(d->path, rf->warn[i].path) == 0)
+            continue;
+        TEST_FAIL_("%s: diagnostic %u is 0x%06x %s %s, pinned 0x%06x %s %s", name, i, d->offset,
+                   code, d->path, rf->warn[i].offset, rf->warn[i].code, rf->warn[i].path);
+        bad = 1;
+    }
+    if (!bad) return;
+    for (uint32_t i = 0; i < r->diag_num; i++) {
+        char line[700];
+        niff_check_format(&r->diag[i], line, sizeof line);
+        fprintf(stderr, "    %s\n", line);
+    }
+}
+
+/* Read, check (bytes and model), write back byte for byte. */
+static void test_library(void)
+{
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        const real_file *rf = &real_files[k];
+        char path[1024];
+        real_path(path, sizeof path, rf);
+        test_buf b = slurp(path);
+        if (!b.data) SKIP_SHARED("a file of ../shared/real is absent");
+        CHECK_EQ_U64(b.size, rf->size);
+
+        niff_error err;
+        memset(&err, 0, sizeof err);
+        niff_file *f = niff_read_memory(b.data, b.size, NULL, &err);
+        if (!f) {
+            TEST_FAIL_("%s: read fails: 0x%06x %s", rf->name, err.offset, err.message);
+            free(b.data);
+            continue;
+        }
+        CHECK_EQ_U32(f->list_order_num, rf->list_num);
+
+        niff_check_result r;
+        CHECK_EQ_INT(niff_check_memory(b.data, b.size, NULL, &r), 0);
+        expect_pinned(rf->name, &r, rf);
+        niff_check_result_free(&r);
+        /* the model as read checks the same: niff_check serialises it first */
+        CHECK_EQ_INT(niff_check(f, NULL, &r), 0);
+        expect_pinned(rf->name, &r, rf);
+        niff_check_result_free(&r);
+
+        /* default options: the read model is written back as it was */
+        size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+        CHECK_EQ_U64(n, b.size);
+        uint8_t *out = n ? malloc(n) : NULL;
+        if (out) {
+            CHECK_EQ_U64(niff_write_memory(f, NULL, out, n, &err), n);
+            if (n == b.size && memcmp(out, b.data, n) != 0)
+                TEST_FAIL_("%s: the rewrite differs from the file", rf->name);
+        }
+        free(out);
+        niff_free(f);
+        free(b.data);
+    }
+}
+
+/* `niff check` exits 0 with the pinned count; `niff rewrite` copies exactly. */
+static void test_cli(void)
+{
+    NEED_CLI();
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        const real_file *rf = &real_files[k];
+        char path[1024], out[512], summary[1200];
+        real_path(path, sizeof path, rf);
+        test_buf in = slurp(path);
+        if (!in.data) SKIP_SHARED("a file of ../shared/real is absent");
+
+        run_result r = run_cli(ARGS("check", path));
+        CHECK_EQ_INT(r.status, 0);
+        snprintf(summary, sizeof summary, "%s: 0 errors, %u warning%s", path, rf->warn_num,
+                 rf->warn_num == 1 ? "" : "s");
+        if (!r.err.data || !strstr(r.err.data, summary))
+            TEST_FAIL_("niff check %s: stderr lacks \"%s\": %s", rf->name, summary,
+                       r.err.data ? r.err.data : "(none)");
+        run_free(&r);
+
+        tmp_path(out, sizeof out, "rewritten.niff");
+        r = run_cli(ARGS("rewrite", path, out));
+        CHECK_EQ_INT(r.status, 0);
+        test_buf got = slurp(out);
+        CHECK(got.data != NULL);
+        CHECK_EQ_U64(got.size, in.size);
+        if (got.data && got.size == in.size && memcmp(got.data, in.data, in.size) != 0)
+            TEST_FAIL_("niff rewrite %s: output differs", rf->name);
+        free(got.data);
+        remove(out);
+        run_free(&r);
+        free(in.data);
+    }
+}
+
+int main(void)
+{
+    if (make_tmpdir("niff_test_real") != 0) return 1;
+    RUN(test_library);
+    RUN(test_cli);
+    remove_tmpdir();
+    return test_summary();
+}
