@@ -165,12 +165,25 @@ static void expect(const niff_check_result *r, const niff_check_result *base, co
     if (bad || getenv("NIFF_TEST_VERBOSE")) print_diags(r);
 }
 
-/* The writer refuses `f` with the first wanted error. */
+/* The writer refuses `f` with the first wanted error when asked to check
+ * (NIFF_WRITE_CHECK). With the default options it refuses a built model the
+ * same way, and writes a model read from a file as it is (decisions.md). */
 static void expect_refused(const niff_file *f, const want *w)
 {
     niff_error err;
     memset(&err, 0, sizeof err);
-    size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+    niff_write_opts check = {NIFF_WRITE_CHECK};
+    size_t n = niff_write_memory(f, &check, NULL, 0, &err);
+    CHECK_EQ_U64(n, 0);
+    CHECK_EQ_INT(err.code, w->code);
+    CHECK_EQ_U32(err.offset, w->offset);
+    CHECK_STR(err.path, w->path);
+    memset(&err, 0, sizeof err);
+    n = niff_write_memory(f, NULL, NULL, 0, &err);
+    if (f->file_header.file_size != 0) {
+        CHECK(n > 0);
+        return;
+    }
     CHECK_EQ_U64(n, 0);
     CHECK_EQ_INT(err.code, w->code);
     CHECK_EQ_U32(err.offset, w->offset);

@@ -48,8 +48,10 @@ static void check_one(const uint8_t *data, size_t size, int deep)
     if (f) {
         niff_check_result m;
         result_invariants(&m, niff_check(f, NULL, &m));
-        /* the writer refuses exactly what the checker of its own output rejects */
-        size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+        /* asked to check, the writer refuses exactly what the checker of its
+         * own output rejects; by default it writes any model read from bytes */
+        niff_write_opts check = {NIFF_WRITE_CHECK};
+        size_t n = niff_write_memory(f, &check, NULL, 0, &err);
         const niff_error *first = niff_check_first_error(&m);
         if (first) {
             CHECK_EQ_U64(n, 0);
@@ -58,6 +60,7 @@ static void check_one(const uint8_t *data, size_t size, int deep)
         } else {
             CHECK(n > 0);
         }
+        CHECK(niff_write_memory(f, NULL, NULL, 0, &err) > 0);
         niff_check_result_free(&m);
         niff_free(f);
     }

@@ -74,9 +74,19 @@ void niff_free(niff_file *file);
 
 /* ---- writing --------------------------------------------------------- */
 
+/* Whether niff_write_* run the checker first (docs/decisions.md, "When the
+ * writer refuses a model"). By default (flags 0) a model read from a file
+ * (file_header.file_size != 0) is written as it is, so every readable file
+ * rewrites byte-identically whatever the checker thinks of its contents; a
+ * model made with the builder (file_size 0) is refused when the checker
+ * finds an error, which is reported with its own code, offset and path.
+ * Warnings never refuse. */
 enum {
-    /* Write even if the checker finds errors (for producing test damage). */
-    NIFF_WRITE_NO_CHECK = 1u << 0
+    /* Never run the checker: write any model (e.g. to produce test damage). */
+    NIFF_WRITE_NO_CHECK = 1u << 0,
+    /* Always run it: refuse a model with errors even if it was read from a
+     * file (e.g. one read and then edited). Not together with NO_CHECK. */
+    NIFF_WRITE_CHECK = 1u << 1
 };
 
 typedef struct niff_write_opts {

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check/check_internal.h"
 #include "format/schema.h"
 #include "format/write.h"
 #include "util/be.h"
@@ -421,45 +420,4 @@ int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t
     *out = w.buf;
     *out_size = w.size;
     return 0;
-}
-
-int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
-                        size_t *out_size, niff_error *err)
-{
-    if (niffi_write_buffer(f, 0, out, out_size, err) != 0) return -1;
-    if (opts && (opts->flags & NIFF_WRITE_NO_CHECK)) return 0;
-    /* CHECK HOOK: refuse what the checker rejects, reporting its first error
-     * in file order (code, offset and path in the bytes just serialised) */
-    niff_check_opts co = {0, NIFF_CHECK_NO_WARNINGS};
-    niff_check_result r;
-    int rc = niffi_check_serialised(*out, *out_size, &co, &r);
-    if (rc != 0) {
-        const niff_error *e = niff_check_first_error(&r);
-        if (e && err)
-            *err = *e;
-        else
-            niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory while checking");
-        niff_check_result_free(&r);
-        free(*out);
-        *out = NULL;
-        *out_size = 0;
-        return -1;
-    }
-    niff_check_result_free(&r);
-    return 0;
-}
-
-size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, void *buffer,
-                         size_t capacity, niff_error *err)
-{
-    uint8_t *buf;
-    size_t size;
-    if (!file) {
-        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "", "file is NULL");
-        return 0;
-    }
-    if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return 0;
-    if (buffer) memcpy(buffer, buf, size < capacity ? size : capacity);
-    free(buf);
-    return size;
 }

@@ -12,13 +12,10 @@ enum {
     NIFFI_WRITE_CANONICAL_HEADER_SIZES = 1u << 0
 };
 
-/* Serialise without checking. *out is malloc'd; the caller frees it. */
+/* Serialise without checking (the writer never calls the checker; the
+ * policy of niff_write_* that may refuse a model is check/write_policy.c).
+ * *out is malloc'd; the caller frees it. */
 int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t *out_size,
                        niff_error *err);
-
-/* Serialise as niff_write_* do: refused when the checker finds errors,
- * unless opts has NIFF_WRITE_NO_CHECK. */
-int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
-                        size_t *out_size, niff_error *err);
 
 #endif

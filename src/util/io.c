@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "format/write.h"
+#include "check/write_policy.h"
 #include "niff/niff.h"
 #include "util/error.h"
 

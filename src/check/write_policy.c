@@ -1,0 +1,72 @@
+/* When the writer's output is checked first (write_policy.h). By default a
+ * model read from a file (file_header.file_size != 0, as the reader leaves
+ * it) is written as it is, whatever the checker thinks of its contents, so
+ * every readable file rewrites byte-identically; a model made with the
+ * builder (file_size 0) is refused when the checker finds an error.
+ * NIFF_WRITE_CHECK refuses any model with errors, NIFF_WRITE_NO_CHECK none. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "check/check_internal.h"
+#include "check/write_policy.h"
+#include "format/write.h"
+#include "util/error.h"
+
+/* Does this write run the checker? -1: contradictory flags. */
+static int wants_check(const niff_file *f, const niff_write_opts *opts)
+{
+    uint32_t flags = opts ? opts->flags : 0;
+    int check = (flags & NIFF_WRITE_CHECK) != 0, no_check = (flags & NIFF_WRITE_NO_CHECK) != 0;
+    if (check && no_check) return -1;
+    if (check || no_check) return check;
+    return f->file_header.file_size == 0; /* built, not read */
+}
+
+int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
+                        size_t *out_size, niff_error *err)
+{
+    *out = NULL;
+    *out_size = 0;
+    if (!f) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "", "file is NULL");
+        return -1;
+    }
+    int check = wants_check(f, opts);
+    if (check < 0) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "",
+                        "NIFF_WRITE_CHECK and NIFF_WRITE_NO_CHECK exclude each other");
+        return -1;
+    }
+    if (niffi_write_buffer(f, 0, out, out_size, err) != 0) return -1;
+    if (!check) return 0;
+    /* refuse what the checker rejects, reporting its first error in file
+     * order (code, offset and path in the bytes just serialised) */
+    niff_check_opts co = {0, NIFF_CHECK_NO_WARNINGS};
+    niff_check_result r;
+    int rc = niffi_check_serialised(*out, *out_size, &co, &r);
+    if (rc != 0) {
+        const niff_error *e = niff_check_first_error(&r);
+        if (e && err)
+            *err = *e;
+        else if (!e)
+            niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory while checking");
+        niff_check_result_free(&r);
+        free(*out);
+        *out = NULL;
+        *out_size = 0;
+        return -1;
+    }
+    niff_check_result_free(&r);
+    return 0;
+}
+
+size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, void *buffer,
+                         size_t capacity, niff_error *err)
+{
+    uint8_t *buf;
+    size_t size;
+    if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return 0;
+    if (buffer) memcpy(buffer, buf, size < capacity ? size : capacity);
+    free(buf);
+    return size;
+}
