@@ -13,9 +13,9 @@
 #include "cli.h"
 #include "json.h"
 
-#define POSE_USAGE                                                                       \
-    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n" \
-    "       [--scale NODE=sx,sy,sz] [--no-ik] [--morph-angle=axis-dot|interior]\n"       \
+#define POSE_USAGE                                                                          \
+    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n"    \
+    "       [--scale NODE=sx,sy,sz] [--no-ik] [--bind] [--morph-angle=axis-dot|interior]\n" \
     "       [--morph-interp=linear|nearest] (-o OUT.obj | --json)"
 
 static const char pose_help[] =
@@ -31,6 +31,10 @@ static const char pose_help[] =
     "                      NODE: a name from the NameList, or obj:I,\n"
     "                      chain_root:I, joint:I, effector:I (repeatable)\n"
     "  --no-ik             evaluate IK chains forward from the joints' animation\n"
+    "  --bind              use the bind pose recovered from the envelope data\n"
+    "                      (the nodes of WeightedParts; the others, and each\n"
+    "                      group's anchor, keep the pose above) and report how\n"
+    "                      far apart the WeightedPart copies stay in it\n"
     "  --morph-angle=A     MorphPart angle: axis-dot (default, as the N64\n"
     "                      runtime: acos of the two nodes' X axes, straight = 0)\n"
     "                      or interior (angle at the joint, straight = 180)\n"
@@ -47,7 +51,7 @@ typedef struct pose_override {
 
 typedef struct pose_args {
     const char *file, *out;
-    int json, no_ik, have_envelope;
+    int json, no_ik, bind, have_envelope;
     uint32_t envelope;
     float time;
     niff_eval_opts eval;
@@ -131,12 +135,15 @@ static int parse_args(int argc, char **argv, pose_args *a)
         } else {
             snprintf(name, sizeof name, "%s", arg);
         }
-        if (strcmp(name, "--json") == 0 || strcmp(name, "--no-ik") == 0) {
+        if (strcmp(name, "--json") == 0 || strcmp(name, "--no-ik") == 0 ||
+            strcmp(name, "--bind") == 0) {
             if (val) return usage("option '%s' takes no value", name);
             if (name[2] == 'j')
                 a->json = 1;
-            else
+            else if (name[2] == 'n')
                 a->no_ik = 1;
+            else
+                a->bind = 1;
             continue;
         }
         static const char *const valued[] = {
@@ -241,7 +248,8 @@ static void json_name(json_writer *w, const niff_file *f, uint32_t name_index)
         json_null(w, "name");
 }
 
-static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose)
+static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose,
+                       const niff_mat34 *world)
 {
     json_begin_array(w, "nodes");
     for (uint32_t id = 0; id < pose->node_num; id++) {
@@ -260,7 +268,7 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
         for (int r = 0; r < 4; r++) {
             json_begin_array(w, NULL);
             for (int c = 0; c < 4; c++)
-                json_f32(w, NULL, r < 3 ? pose->world[id].m[r][c] : (c == 3 ? 1.0f : 0.0f));
+                json_f32(w, NULL, r < 3 ? world[id].m[r][c] : (c == 3 ? 1.0f : 0.0f));
             json_end_array(w);
         }
         json_end_array(w);
@@ -273,13 +281,13 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
  * VtxGroup moved by node j's world matrix (M_j · v_j, unweighted). The
  * copies of one vertex coincide where the pose is the one the skin was
  * bound in, which makes this a check of the node transforms. */
-static void json_node_copies(json_writer *w, const niff_file *f, const niff_pose *pose,
+static void json_node_copies(json_writer *w, const niff_file *f, const niff_mat34 *world,
                              const niff_envelope *e, const niff_eval_part *p)
 {
     const niff_weighted_part *wp = &e->weighted_part[p->index];
     json_begin_array(w, "node_copies");
     for (uint32_t j = 0; j < p->node_num; j++) {
-        const niff_mat34 *m = &pose->world[p->node[j]];
+        const niff_mat34 *m = &world[p->node[j]];
         uint32_t g = wp->weight_vtx_group_index[j];
         json_begin_array(w, NULL);
         for (uint32_t i = 0; g < f->vtx_list.vtx_group_num && i < p->vtx_num; i++) {
@@ -296,7 +304,7 @@ static void json_node_copies(json_writer *w, const niff_file *f, const niff_pose
     json_end_array(w);
 }
 
-static void json_parts(json_writer *w, const niff_file *f, const niff_pose *pose,
+static void json_parts(json_writer *w, const niff_file *f, const niff_mat34 *world,
                        const niff_compiled_envelope *env, const float *out, uint32_t kind,
                        const char *key)
 {
@@ -314,10 +322,57 @@ static void json_parts(json_writer *w, const niff_file *f, const niff_pose *pose
         json_xyz_list(w, "positions", out, p->x, p->y, p->z, p->vtx_num);
         json_xyz_list(w, "normals", out, p->nx, p->ny, p->nz, p->nv_num);
         if (kind == NIFF_TAG_WEIGHTED_PART)
-            json_node_copies(w, f, pose, &f->envelope_list.envelope[env->envelope_index], p);
+            json_node_copies(w, f, world, &f->envelope_list.envelope[env->envelope_index], p);
         json_end_object(w);
     }
     json_end_array(w);
+}
+
+static void json_spread(json_writer *w, const char *key, const niff_copy_spread *sp)
+{
+    json_begin_object(w, key);
+    json_u64(w, "pairs", sp->pair_num);
+    json_f32(w, "max", (float)sp->max);
+    json_f32(w, "rms", (float)sp->rms);
+    json_u64(w, "weighted_pairs", sp->weighted_pair_num);
+    json_f32(w, "weighted_max", (float)sp->weighted_max);
+    json_f32(w, "weighted_rms", (float)sp->weighted_rms);
+    json_f32(w, "model_size", (float)sp->model_size);
+    json_f32(w, "max_relative", (float)sp->max_relative);
+    json_f32(w, "rms_relative", (float)sp->rms_relative);
+    json_end_object(w);
+}
+
+static const char *bind_source_word(uint32_t source)
+{
+    switch (source) {
+    case NIFF_BIND_SOURCE_ANCHOR: return "anchor";
+    case NIFF_BIND_SOURCE_AFFINE: return "affine";
+    case NIFF_BIND_SOURCE_RIGID: return "rigid";
+    default: return "pose";
+    }
+}
+
+/* "bind": how each node's matrix was found, and the spreads. */
+static void json_bind(json_writer *w, const niff_bind_pose *b)
+{
+    json_begin_object(w, "bind");
+    json_spread(w, "spread", &b->spread);
+    json_spread(w, "reference_spread", &b->reference);
+    json_begin_array(w, "nodes");
+    for (uint32_t id = 0; id < b->node_num; id++) {
+        json_begin_object(w, NULL);
+        json_u32(w, "id", id);
+        json_string(w, "source", bind_source_word(b->source[id]));
+        if (b->anchor[id] == NIFF_NONE)
+            json_null(w, "anchor");
+        else
+            json_u32(w, "anchor", b->anchor[id]);
+        json_f32(w, "rms", (float)b->node_rms[id]);
+        json_end_object(w);
+    }
+    json_end_array(w);
+    json_end_object(w);
 }
 
 /* ------------------------------------------------------------------- OBJ */
@@ -469,6 +524,9 @@ int cli_pose(int argc, char **argv)
     pose_args a;
     niff_file *f = NULL;
     niff_pose *pose = NULL;
+    niff_bind_pose *bind = NULL;
+    const niff_mat34 *world;
+    niff_copy_spread spread;
     niff_compiled_envelope **env = NULL;
     float **out = NULL;
     uint32_t first = 0, count = 0, k;
@@ -500,6 +558,27 @@ int cli_pose(int argc, char **argv)
     rc = CLI_INVALID;
     niff_pose_update(pose);
     for (k = 0; k < pose->warning_num; k++) cli_print_diagnostic(stderr, a.file, &pose->warning[k]);
+    world = pose->world;
+    if (a.bind) {
+        niff_bind_opts bo;
+        memset(&bo, 0, sizeof bo);
+        bo.reference = pose;
+        bind = niff_bind_pose_recover(f, &bo, &err);
+        if (!bind) {
+            cli_print_diagnostic(stderr, a.file, &err);
+            goto done;
+        }
+        world = bind->world;
+        fprintf(stderr,
+                "%s: bind pose: WeightedPart copies %.3g apart at most, rms %.3g (%.3g and %.3g of "
+                "the model size %.4g)\n",
+                a.file, bind->spread.max, bind->spread.rms, bind->spread.max_relative,
+                bind->spread.rms_relative, bind->spread.model_size);
+    }
+    if (niff_copy_spread_measure(f, world, &spread, &err) != 0) {
+        cli_print_diagnostic(stderr, a.file, &err);
+        goto done;
+    }
 
     count = f->envelope_list.envelope_num;
     if (a.have_envelope) {
@@ -523,7 +602,7 @@ int cli_pose(int argc, char **argv)
         }
         out[k] = malloc(niff_envelope_output_floats(env[k]) * sizeof(float) + 1);
         if (!out[k]) goto done;
-        niff_envelope_evaluate(env[k], pose->world, out[k]);
+        niff_envelope_evaluate(env[k], world, out[k]);
     }
 
     if (a.out) {
@@ -557,17 +636,19 @@ int cli_pose(int argc, char **argv)
                     a.eval.morph_angle == NIFF_MORPH_ANGLE_INTERIOR ? "interior" : "axis-dot");
         json_string(&w, "morph_interp",
                     a.eval.morph_interp == NIFF_MORPH_INTERP_NEAREST ? "nearest" : "linear");
-        json_nodes(&w, f, pose);
+        json_nodes(&w, f, pose, world);
+        json_spread(&w, "copy_spread", &spread);
+        if (bind) json_bind(&w, bind);
         json_begin_array(&w, "envelopes");
         for (k = 0; k < count; k++) {
             const niff_envelope *e = &f->envelope_list.envelope[first + k];
             json_begin_object(&w, NULL);
             json_u32(&w, "index", first + k);
             json_name(&w, f, e->envelope_name_index);
-            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART,
+            json_parts(&w, f, world, env[k], out[k], NIFF_TAG_FULL_WEIGHTED_PART,
                        "full_weighted_parts");
-            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
-            json_parts(&w, f, pose, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
+            json_parts(&w, f, world, env[k], out[k], NIFF_TAG_WEIGHTED_PART, "weighted_parts");
+            json_parts(&w, f, world, env[k], out[k], NIFF_TAG_MORPH_PART, "morph_parts");
             json_end_object(&w);
         }
         json_end_array(&w);
@@ -583,6 +664,7 @@ done:
     }
     free(env);
     free(out);
+    niff_bind_pose_free(bind);
     niff_pose_free(pose);
     niff_free(f);
     free(a.ov);

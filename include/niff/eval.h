@@ -185,6 +185,102 @@ void niff_pose_free(niff_pose *pose);
 int niff_ik_two_bone(const float target[3], const float axis[3], float l0, float l1, int bend,
                      float rot0[3][3], float *angle1);
 
+/* ---- bind pose ------------------------------------------------------------------ */
+
+/* A WeightedPart stores each vertex once per affected node, in that node's
+ * space, all taken from the one pose the skin was bound in: under the bind
+ * pose's world matrices the per-node copies of a vertex coincide. How far
+ * apart they are under some matrices measures how far those matrices are
+ * from the bind pose (docs/eval.md, "Bind pose"). */
+typedef struct niff_copy_spread {
+    /* Pairs of copies measured: for every WeightedPart vertex of every
+     * envelope, every pair of its per-node copies. 0: no WeightedPart. */
+    uint64_t pair_num;
+    double max, rms; /* distance between the two copies of a pair */
+    /* The same over the pairs whose two weights are both above 0 (the
+     * copies the blend really mixes). */
+    uint64_t weighted_pair_num;
+    double weighted_max, weighted_rms;
+    /* Diagonal of the bounding box of every envelope vertex under the same
+     * matrices (each FullWeightedPart vertex, each WeightedPart copy), and
+     * max / rms divided by it (0 when it is 0). */
+    double model_size;
+    double max_relative, rms_relative;
+} niff_copy_spread;
+
+/* The spread of the WeightedPart copies of every envelope of f under the
+ * world matrices `world` (niff_node_num(f) of them, e.g. pose->world).
+ * Returns 0, or -1 with *err set (err may be NULL): an envelope that does not
+ * compile (niff_envelope_compile's errors), out of memory. */
+int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_copy_spread *out,
+                             niff_error *err);
+
+/* Where a node's bind-pose matrix came from (niff_bind_pose.source). */
+typedef enum niff_bind_source {
+    /* In no WeightedPart: its world matrix in the reference pose (frame
+     * niff_bind_opts.frame, normally 0). */
+    NIFF_BIND_SOURCE_POSE = 0,
+    /* The anchor of its group of WeightedPart nodes (nodes linked by sharing
+     * a WeightedPart): the group's node nearest the hierarchy's root (the
+     * lowest id among equals) keeps its reference-pose matrix, which fixes
+     * the placement of the whole group. */
+    NIFF_BIND_SOURCE_ANCHOR = 1,
+    /* Fitted to the copies as an affine matrix (the default). */
+    NIFF_BIND_SOURCE_AFFINE = 2,
+    /* Fitted as a rotation and translation: NIFF_BIND_RIGID was asked for,
+     * or the group's copies do not determine an affine fit (e.g. all on one
+     * plane). */
+    NIFF_BIND_SOURCE_RIGID = 3
+} niff_bind_source;
+
+enum {
+    /* Fit rotations and translations only (no scale, no shear). */
+    NIFF_BIND_RIGID = 1u << 0
+};
+
+typedef struct niff_bind_opts {
+    uint32_t flags; /* NIFF_BIND_* */
+    /* The reference pose, for the anchors and the nodes in no WeightedPart:
+     * the world matrices of `reference` as last updated (a pose of the same
+     * file, overrides and all), or, when it is NULL, frame `frame` (0 = the
+     * file's own pose) under the pose options `pose` (zero = the defaults of
+     * niff_pose_create). */
+    const niff_pose *reference;
+    float frame;
+    niff_pose_opts pose;
+} niff_bind_opts;
+
+/* Every node's bind-pose world matrix, recovered from the envelope data: per
+ * group of nodes that share WeightedParts, the matrices minimising the sum
+ * of squared distances between the copies of every vertex (least squares
+ * over all parts of all envelopes at once, with the anchor's matrix held),
+ * and the reference pose for the rest. */
+typedef struct niff_bind_pose {
+    uint32_t node_num; /* niff_node_num() */
+    niff_mat34 *world; /* node_num: the bind-pose world matrix (geometry matrix) */
+    uint32_t *source;  /* node_num: niff_bind_source */
+    uint32_t *anchor;  /* node_num: the anchor of the node's group (itself for
+                          an anchor), NIFF_NONE for NIFF_BIND_SOURCE_POSE */
+    /* node_num: RMS distance of the node's copies from the mean of the other
+     * copies of the same vertices, at the bind pose; 0 for a node in no
+     * WeightedPart. */
+    double *node_rms;
+    niff_copy_spread spread;    /* of the copies at the bind pose */
+    niff_copy_spread reference; /* of the copies at the reference pose */
+    struct niffi_bind_pose *internal_;
+} niff_bind_pose;
+
+/* Recovers the bind pose of f (opts NULL = defaults). NULL with *err set
+ * (err may be NULL): f NULL or a reference pose of another file (E0206), an
+ * envelope that does not compile
+ * (niff_envelope_compile's errors, e.g. E0443 for an external node), out of
+ * memory. A file without WeightedParts gives the reference pose, every
+ * source NIFF_BIND_SOURCE_POSE. */
+niff_bind_pose *niff_bind_pose_recover(const niff_file *f, const niff_bind_opts *opts,
+                                       niff_error *err);
+
+void niff_bind_pose_free(niff_bind_pose *bind);
+
 /* ---- Envelope evaluation ------------------------------------------------------ */
 
 typedef enum niff_morph_angle {
