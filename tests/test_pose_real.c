@@ -8,7 +8,8 @@
  * for which the N64 runtime's rules and niff's earlier ones agree, and
  * Nintendo's own runtime was checked against these poses.
  *
- * A missing ../shared file fails under CI=true and skips elsewhere. */
+ * A missing ../shared file fails under CI=true and skips elsewhere
+ * (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,33 +34,25 @@ static int pinned_frames(float *frames)
     return n;
 }
 
-/* The file at path, or NULL: a failure under CI=true (CI has ../shared), a
- * skip elsewhere (*skip set). */
-static niff_file *read_real(const char *path, int *skip)
+/* The file at path (*missing set when it is absent). */
+static niff_file *read_real(const char *path, int *missing)
 {
     niff_error err;
     FILE *probe = fopen(path, "rb");
-    const char *ci = getenv("CI");
-    *skip = 0;
-    if (!probe) {
-        if (ci && strcmp(ci, "true") == 0)
-            TEST_FAIL_("%s is missing (CI has ../shared)", path);
-        else
-            *skip = 1;
-        return NULL;
-    }
+    *missing = probe == NULL;
+    if (!probe) return NULL;
     fclose(probe);
     niff_file *f = niff_read_file(path, NULL, &err);
     if (!f) TEST_FAIL_("reading %s: %s", path, err.message);
     return f;
 }
 
-#define READ_REAL(f, path)                                   \
-    do {                                                     \
-        int skip_;                                           \
-        (f) = read_real((path), &skip_);                     \
-        if (skip_) SKIP(path " absent (../shared missing)"); \
-        if (!(f)) return;                                    \
+#define READ_REAL(f, path)                            \
+    do {                                              \
+        int missing_;                                 \
+        (f) = read_real((path), &missing_);           \
+        if (missing_) SKIP_SHARED(path " is absent"); \
+        if (!(f)) return;                             \
     } while (0)
 
 /* Writes the golden table: "frame node m00 m01 ... m23" per line. */
