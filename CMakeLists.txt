@@ -49,26 +49,57 @@ if(NOT NIFF_SOURCES)
     message(FATAL_ERROR "src/ has no .c files: there is no library to build yet")
 endif()
 
-add_library(niff ${NIFF_SOURCES} ${NIFF_PRIVATE_HEADERS} ${NIFF_PUBLIC_HEADERS})
-add_library(niff::niff ALIAS niff)
-target_include_directories(niff
-    PUBLIC
-        "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
-        "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
+# The sources compile once, into an object library, for two archives: libniff
+# (static by default, shared with -DBUILD_SHARED_LIBS=ON), which exports only the
+# public niff_* API, and niff_internal, a static archive of the same objects for
+# the programs of this tree that call internal niffi_* functions (tests,
+# benchmarks, fuzz replay). Where libniff is static, the two are one.
+add_library(niff_objects OBJECT ${NIFF_SOURCES} ${NIFF_PRIVATE_HEADERS} ${NIFF_PUBLIC_HEADERS})
+target_include_directories(niff_objects
+    PUBLIC "${PROJECT_SOURCE_DIR}/include"
     PRIVATE "${PROJECT_SOURCE_DIR}/src")
-target_compile_definitions(niff PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
-# PUBLIC so that programs on a shared libniff (tests use fabs) get libm as well.
+target_compile_definitions(niff_objects PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+if(BUILD_SHARED_LIBS)
+    set_target_properties(niff_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+
+add_library(niff $<TARGET_OBJECTS:niff_objects>)
+add_library(niff::niff ALIAS niff)
+target_include_directories(niff PUBLIC
+    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+# PUBLIC: the library's own calls (sqrtf, acosf, ...) need libm, and a static
+# libniff passes it on to whatever links it.
 target_link_libraries(niff PUBLIC m)
 # Before 1.0 a minor release may break the ABI, so the soname carries major.minor.
 set_target_properties(niff PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+if(BUILD_SHARED_LIBS)
+    # Only niff_* leaves the shared library (cmake/niff.map); niffi_* stay inside.
+    include(CheckCSourceCompiles)
+    set(CMAKE_REQUIRED_LINK_OPTIONS "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/niff.map")
+    check_c_source_compiles("int main(void) { return 0; }" NIFF_HAVE_VERSION_SCRIPT)
+    unset(CMAKE_REQUIRED_LINK_OPTIONS)
+    if(NIFF_HAVE_VERSION_SCRIPT)
+        target_link_options(niff PRIVATE "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/niff.map")
+        set_property(TARGET niff APPEND PROPERTY LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/niff.map")
+    else()
+        message(WARNING "the linker takes no --version-script: libniff exports its internal symbols too")
+    endif()
+    add_library(niff_internal STATIC $<TARGET_OBJECTS:niff_objects>)
+    target_include_directories(niff_internal PUBLIC "${PROJECT_SOURCE_DIR}/include")
+    target_link_libraries(niff_internal PUBLIC m)
+    set(NIFF_INTERNAL_LIB niff_internal)
+else()
+    set(NIFF_INTERNAL_LIB niff)
+endif()
 
 # A program built in this tree that may reach into the library's internals
 # (tests, benchmarks, fuzz replay) and find the sample data.
 function(niff_add_internal_program name)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE niff)
+    target_link_libraries(${name} PRIVATE ${NIFF_INTERNAL_LIB})
     target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/src")
     target_compile_definitions(${name} PRIVATE
         NIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -87,6 +118,17 @@ if(NIFF_BUILD_CLI)
         # Public API only: no src/ on the include path.
         target_link_libraries(niff_cli PRIVATE niff)
         target_compile_definitions(niff_cli PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+        # The installed niff finds a shared libniff relative to itself ($ORIGIN), so
+        # an installed tree works from any prefix and after it is moved. Not where
+        # libdir is one the loader searches anyway (/usr/lib/...).
+        file(RELATIVE_PATH NIFF_BIN_TO_LIB
+            "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+        list(FIND CMAKE_C_IMPLICIT_LINK_DIRECTORIES "${CMAKE_INSTALL_FULL_LIBDIR}" NIFF_LIBDIR_IMPLICIT)
+        if(BUILD_SHARED_LIBS AND NIFF_LIBDIR_IMPLICIT EQUAL -1)
+            set_target_properties(niff_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${NIFF_BIN_TO_LIB}")
+            # RUNPATH rather than the older RPATH, so LD_LIBRARY_PATH can still override it.
+            target_link_options(niff_cli PRIVATE "LINKER:--enable-new-dtags")
+        endif()
     else()
         message(WARNING "cli/ has no .c files: the niff CLI is not built")
     endif()
@@ -211,5 +253,14 @@ foreach(dir LIBDIR INCLUDEDIR)
         set(NIFF_PC_${dir} "\${prefix}/${CMAKE_INSTALL_${dir}}")
     endif()
 endforeach()
+# A static libniff needs libm on every link line; a shared one carries its own
+# dependency on it, which only a static link (pkg-config --static) must name.
+if(BUILD_SHARED_LIBS)
+    set(NIFF_PC_LIBS "-L\${libdir} -lniff")
+    set(NIFF_PC_LIBS_PRIVATE "-lm")
+else()
+    set(NIFF_PC_LIBS "-L\${libdir} -lniff -lm")
+    set(NIFF_PC_LIBS_PRIVATE "")
+endif()
 configure_file(niff.pc.in "${PROJECT_BINARY_DIR}/niff.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/niff.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")

@@ -54,7 +54,60 @@ int cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
  * without a path "... E0101: message". */
 void cli_print_diagnostic(FILE *out, const char *file, const niff_error *err);
 
-/* Reads `path`; on failure prints the diagnostic to stderr and returns NULL. */
+/* Prints "FILE: error CODE: message" to stderr (a diagnostic without offset
+ * or path, for problems the command itself finds, e.g. out of memory). */
+void cli_report(const char *file, niff_code code, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* ---- inputs and outputs (cli/io.c) ----------------------------------------
+ * Every file operand may be "-": standard input for an input, standard output
+ * for an output. Messages name them "<stdin>" and "<stdout>". */
+
+/* Is `path` "-"? */
+int cli_is_stdio(const char *path);
+/* How messages name an input or an output operand. */
+const char *cli_input_name(const char *path);
+const char *cli_output_name(const char *path);
+
+/* All bytes of the input `path` (malloc'd; free them), *size their count.
+ * NULL with *err filled on failure: NIFF_E_IO (cannot open or read, with the
+ * system's reason), NIFF_E_LIMIT_FILE_SIZE (more than
+ * NIFF_DEFAULT_MAX_FILE_SIZE bytes) or NIFF_E_OUT_OF_MEMORY. */
+void *cli_load(const char *path, size_t *size, niff_error *err);
+
+/* Reads the NIFF file `path`; on failure prints the diagnostic to stderr and
+ * returns NULL. */
 niff_file *cli_read(const char *path);
+
+/* Writes `size` bytes to the output `path`: standard output for "-",
+ * otherwise niff_write_bytes() (atomic replacement, symlinks followed,
+ * devices written directly, mode kept). Returns CLI_OK, or CLI_INVALID after
+ * printing the diagnostic. */
+int cli_write(const char *path, const void *data, size_t size);
+
+/* An output written in one piece when it is complete, so that a command that
+ * fails half-way writes nothing, not even to standard output:
+ *
+ *   cli_output o;
+ *   FILE *fp = cli_output_open(&o, path);
+ *   if (!fp) return CLI_INVALID;
+ *   fprintf(fp, ...);
+ *   return cli_output_close(&o, ok);    (ok = 0: discard, write nothing)
+ */
+typedef struct cli_output {
+    const char *path; /* as given; "-" is standard output */
+    FILE *fp;         /* a memory stream */
+    char *data;
+    size_t size;
+} cli_output;
+
+/* Returns the stream to write to, or NULL after printing why. */
+FILE *cli_output_open(cli_output *o, const char *path);
+/* Closes the stream and, when `keep` is non-zero, writes what it holds with
+ * cli_write(). Returns CLI_OK, or CLI_INVALID (also when keep is 0). */
+int cli_output_close(cli_output *o, int keep);
 
 #endif

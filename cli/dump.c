@@ -292,6 +292,8 @@ int cli_dump(int argc, char **argv)
     if (!f) return CLI_INVALID;
     rc = json ? dump_json(f) : dump_text(f);
     niff_free(f);
-    if (rc) fprintf(stderr, "niff dump: %s: structure nests too deeply or out of memory\n", path);
+    if (rc)
+        fprintf(stderr, "niff dump: %s: structure nests too deeply or out of memory\n",
+                cli_input_name(path));
     return rc ? CLI_INVALID : CLI_OK;
 }

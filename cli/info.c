@@ -150,9 +150,9 @@ int cli_info(int argc, char **argv)
     niff_file *f = cli_read(path);
     if (!f) return CLI_INVALID;
     if (json)
-        print_json(path, f);
+        print_json(cli_input_name(path), f);
     else
-        print_text(path, f);
+        print_text(cli_input_name(path), f);
     niff_free(f);
     return CLI_OK;
 }

@@ -93,13 +93,17 @@ void cli_print_diagnostic(FILE *out, const char *file, const niff_error *err)
     fprintf(out, ": %s\n", err->message);
 }
 
-niff_file *cli_read(const char *path)
+void cli_report(const char *file, niff_code code, const char *fmt, ...)
 {
     niff_error err;
+    va_list ap;
     memset(&err, 0, sizeof err);
-    niff_file *f = niff_read_file(path, NULL, &err);
-    if (!f) cli_print_diagnostic(stderr, path, &err);
-    return f;
+    err.code = code;
+    err.severity = niff_code_severity(code);
+    va_start(ap, fmt);
+    vsnprintf(err.message, sizeof err.message, fmt, ap);
+    va_end(ap);
+    cli_print_diagnostic(stderr, file, &err);
 }
 
 static void print_help(FILE *out)

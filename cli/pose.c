@@ -40,7 +40,8 @@ static const char pose_help[] =
     "                      or interior (angle at the joint, straight = 180)\n"
     "  --morph-interp=I    linear (default) or nearest table entry\n"
     "  -o OUT.obj          write the deformed envelopes as Wavefront OBJ\n"
-    "                      (atomically: a temporary file, then a rename)\n"
+    "                      (atomically: a temporary file, then a rename;\n"
+    "                      - for standard output)\n"
     "  --json              print nodes and deformed parts as JSON\n";
 
 /* One --rotate / --translate / --scale. */
@@ -185,6 +186,8 @@ static int parse_args(int argc, char **argv, pose_args *a)
     }
     if (!a->file) return usage("missing %s", "FILE");
     if (!a->out && !a->json) return usage("%s", "give -o OUT.obj or --json");
+    if (a->out && a->json && cli_is_stdio(a->out))
+        return usage("%s", "-o - and --json would both write to standard output");
     return CLI_OK;
 }
 
@@ -504,24 +507,12 @@ static int obj_envelope(FILE *o, const char *file, const niff_file *f,
     return rc;
 }
 
-/* Opens a new temporary file beside `path` ("wx": never an existing one). */
-static FILE *open_temp(const char *path, char *tmp, size_t size)
-{
-    for (unsigned k = 0; k < 1000; k++) {
-        FILE *o;
-        snprintf(tmp, size, "%s.%u.tmp", path, k);
-        o = fopen(tmp, "wx");
-        if (o) return o;
-        if (errno != EEXIST) return NULL;
-    }
-    return NULL;
-}
-
 /* ------------------------------------------------------------------ main */
 
 int cli_pose(int argc, char **argv)
 {
     pose_args a;
+    const char *name;
     niff_file *f = NULL;
     niff_pose *pose = NULL;
     niff_bind_pose *bind = NULL;
@@ -541,6 +532,7 @@ int cli_pose(int argc, char **argv)
         free(a.ov);
         return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     }
+    name = cli_input_name(a.file);
     f = cli_read(a.file);
     if (!f) {
         free(a.ov);
@@ -550,14 +542,14 @@ int cli_pose(int argc, char **argv)
     niff_pose_opts po = {a.no_ik ? NIFF_POSE_NO_IK : 0u};
     pose = niff_pose_create(f, &po, &err);
     if (!pose) {
-        cli_print_diagnostic(stderr, a.file, &err);
+        cli_print_diagnostic(stderr, name, &err);
         goto done;
     }
     niff_pose_set_time(pose, a.time);
     if ((rc = apply_overrides(&a, f, pose)) != CLI_OK) goto done;
     rc = CLI_INVALID;
     niff_pose_update(pose);
-    for (k = 0; k < pose->warning_num; k++) cli_print_diagnostic(stderr, a.file, &pose->warning[k]);
+    for (k = 0; k < pose->warning_num; k++) cli_print_diagnostic(stderr, name, &pose->warning[k]);
     world = pose->world;
     if (a.bind) {
         niff_bind_opts bo;
@@ -565,18 +557,18 @@ int cli_pose(int argc, char **argv)
         bo.reference = pose;
         bind = niff_bind_pose_recover(f, &bo, &err);
         if (!bind) {
-            cli_print_diagnostic(stderr, a.file, &err);
+            cli_print_diagnostic(stderr, name, &err);
             goto done;
         }
         world = bind->world;
         fprintf(stderr,
                 "%s: bind pose: WeightedPart copies %.3g apart at most, rms %.3g (%.3g and %.3g of "
                 "the model size %.4g)\n",
-                a.file, bind->spread.max, bind->spread.rms, bind->spread.max_relative,
+                name, bind->spread.max, bind->spread.rms, bind->spread.max_relative,
                 bind->spread.rms_relative, bind->spread.model_size);
     }
     if (niff_copy_spread_measure(f, world, &spread, &err) != 0) {
-        cli_print_diagnostic(stderr, a.file, &err);
+        cli_print_diagnostic(stderr, name, &err);
         goto done;
     }
 
@@ -597,7 +589,7 @@ int cli_pose(int argc, char **argv)
     for (k = 0; k < count; k++) {
         env[k] = niff_envelope_compile(f, first + k, &a.eval, &err);
         if (!env[k]) {
-            cli_print_diagnostic(stderr, a.file, &err);
+            cli_print_diagnostic(stderr, name, &err);
             goto done;
         }
         out[k] = malloc(niff_envelope_output_floats(env[k]) * sizeof(float) + 1);
@@ -606,31 +598,21 @@ int cli_pose(int argc, char **argv)
     }
 
     if (a.out) {
-        char tmp[4096];
-        FILE *o = open_temp(a.out, tmp, sizeof tmp);
+        cli_output o;
+        FILE *fp = cli_output_open(&o, a.out);
         obj_bases base = {1, 1, 1};
-        int bad = 0;
-        if (!o) {
-            fprintf(stderr, "%s: error: cannot create a temporary file beside it: %s\n", a.out,
-                    strerror(errno));
-            goto done;
-        }
-        fprintf(o, "# niff pose %s, time %.9g\n", a.file, (double)a.time);
+        int bad = !fp;
+        if (fp) fprintf(fp, "# niff pose %s, time %.9g\n", name, (double)a.time);
         for (k = 0; k < count && !bad; k++)
-            bad = obj_envelope(o, a.file, f, env[k], out[k], &base) != 0;
-        if (ferror(o)) bad = 1;
-        if (fclose(o) != 0) bad = 1;
-        if (bad || rename(tmp, a.out) != 0) {
-            if (!bad) fprintf(stderr, "%s: error: cannot write: %s\n", a.out, strerror(errno));
-            remove(tmp);
-            goto done;
-        }
+            bad = obj_envelope(fp, name, f, env[k], out[k], &base) != 0;
+        if (fp && cli_output_close(&o, !bad) != CLI_OK) goto done;
+        if (bad) goto done;
     }
     if (a.json) {
         json_writer w;
         json_init(&w, stdout);
         json_begin_object(&w, NULL);
-        json_string(&w, "file", a.file);
+        json_string(&w, "file", name);
         json_f32(&w, "time", a.time);
         json_string(&w, "morph_angle",
                     a.eval.morph_angle == NIFF_MORPH_ANGLE_INTERIOR ? "interior" : "axis-dot");

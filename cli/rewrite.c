@@ -2,7 +2,9 @@
  * (docs/decisions.md, "When the writer refuses a model"): a file that reads is
  * written whatever the checker thinks of its contents; the checker's errors
  * are printed as warnings on stderr, and the exit code is 0. --strict refuses
- * a file with errors instead, --no-check skips the checker. */
+ * a file with errors instead, --no-check skips the checker. "-" is standard
+ * input (IN) or standard output (OUT). */
+#include <stdlib.h>
 #include <string.h>
 
 #include <niff/check.h>
@@ -21,6 +23,8 @@ static const cli_spec rewrite_spec = {
     "reads is written back byte for byte, whatever the checker finds in it: its\n"
     "errors are printed as warnings (at most 10, then a count; niff check IN\n"
     "lists them all) and the exit code is 0.\n\n"
+    "A symlink OUT is followed to the file it names; a device or FIFO is written\n"
+    "directly; \"-\" is standard input (IN) or standard output (OUT).\n\n"
     "  --strict    refuse a file the checker finds errors in (exit 1, OUT untouched)\n"
     "  --no-check  do not run the checker\n",
     rewrite_flags, 2};
@@ -46,6 +50,27 @@ static void warn_findings(const char *in, const niff_file *f)
     niff_check_result_free(&r);
 }
 
+/* niff_write_file, or for "-" the same bytes to standard output. 0 on success,
+ * -1 with *err filled, 1 when the failure is already reported. */
+static int write_out(const niff_file *f, const char *out, const niff_write_opts *opts,
+                     niff_error *err)
+{
+    if (!cli_is_stdio(out)) return niff_write_file(f, out, opts, err);
+    /* The size, then the bytes: a refused model is refused before anything is written. */
+    size_t size = niff_write_memory(f, opts, NULL, 0, err);
+    if (size == 0) return -1;
+    void *data = malloc(size);
+    if (!data) {
+        cli_report(cli_output_name(out), NIFF_E_OUT_OF_MEMORY, "out of memory");
+        return 1;
+    }
+    int rc = niff_write_memory(f, opts, data, size, err) != size ? -1
+             : cli_write(out, data, size) != CLI_OK              ? 1
+                                                                 : 0;
+    free(data);
+    return rc;
+}
+
 int cli_rewrite(int argc, char **argv)
 {
     int flag[2];
@@ -61,12 +86,16 @@ int cli_rewrite(int argc, char **argv)
     niff_write_opts opts = {strict ? NIFF_WRITE_CHECK : no_check ? NIFF_WRITE_NO_CHECK : 0u};
     niff_error err;
     memset(&err, 0, sizeof err);
-    rc = niff_write_file(f, path[1], &opts, &err);
-    if (rc == 0 && !strict && !no_check) warn_findings(path[0], f);
+    rc = write_out(f, path[1], &opts, &err);
+    if (rc == 0 && !strict && !no_check) warn_findings(cli_input_name(path[0]), f);
     niff_free(f);
+    if (rc > 0) return CLI_INVALID; /* reported */
     if (rc != 0) {
         /* a checker finding is in IN (the model rewrites as read); 02xx is OUT's */
-        cli_print_diagnostic(stderr, err.code >= NIFF_E_WRITE_REFUSED ? path[0] : path[1], &err);
+        cli_print_diagnostic(stderr,
+                             err.code >= NIFF_E_WRITE_REFUSED ? cli_input_name(path[0])
+                                                              : cli_output_name(path[1]),
+                             &err);
         return CLI_INVALID;
     }
     return CLI_OK;

@@ -99,10 +99,25 @@ typedef struct niff_write_opts {
 size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, void *buffer,
                          size_t capacity, niff_error *err);
 
-/* Write to `path` atomically (a temporary file beside it, then rename).
- * Returns 0 on success, -1 on error. */
+/* Write to `path` with niff_write_bytes(). Returns 0 on success, -1 on
+ * error (nothing is written when the model cannot be serialised). */
 int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
                     niff_error *err);
+
+/* Write `size` bytes to `path` the way niff_write_file() writes a model, for
+ * the other files a program on libniff writes (the niff tool's OBJ, glTF, PNG):
+ * - a regular file is replaced atomically: a temporary file beside it is
+ *   written, flushed and renamed over it, so `path` holds either its old
+ *   bytes or all the new ones, never part of them;
+ * - a symlink is followed to its final target, which is the file replaced
+ *   (the link stays; a dangling link gets its target created);
+ * - a device or FIFO (/dev/stdout, /dev/null, a named pipe) is written
+ *   directly; a directory is an error;
+ * - a new file gets mode 0666 less the umask; a replaced one keeps its mode
+ *   (and owner and group, where the process may set them).
+ * Returns 0 on success, -1 with NIFF_E_IO (message naming `path` and the
+ * system's reason) on failure. */
+int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err);
 
 /* ---- names ------------------------------------------------------------- */
 

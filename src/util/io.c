@@ -1,11 +1,28 @@
-/* Files: read whole, write atomically (temporary file beside the target,
- * then rename, so a failed write never leaves a half-written file). */
-#define _POSIX_C_SOURCE 200809L
+/* Files: read whole; write safely (niff_write_bytes, niff_write_file).
+ *
+ * Writing follows what users expect of `cp SRC PATH` or `cmd > PATH`, with
+ * the atomic replacement of a regular file added:
+ * - a symlink is followed to its final target, which is the file written
+ *   (the link stays a link; a dangling one gets its target created);
+ * - a device, FIFO or socket that exists at PATH is opened and written
+ *   directly (/dev/stdout, /dev/null, a named pipe): there is nothing to
+ *   replace, and a rename would put a regular file in its place;
+ * - a regular file (or a new one) is written to a temporary file beside the
+ *   target, flushed, then renamed over it, so the target holds either the
+ *   old bytes or all the new ones, never part of them;
+ * - a new file gets mode 0666 less the umask (the kernel applies it at
+ *   creation); a replaced file keeps its mode and, where the process may
+ *   set them, its owner and group. Hard links to a replaced file keep the
+ *   old contents, as with any rename-based writer (docs/decisions.md). */
+#define _XOPEN_SOURCE 700 /* POSIX 2008 with XSI: realpath */
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check/write_policy.h"
@@ -24,10 +41,15 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
     }
     size_t cap = 1 << 16, n = 0;
     uint8_t *buf = malloc(cap);
+    int read_errno = 0;
     for (;;) {
         if (!buf) break;
+        errno = 0;
         n += fread(buf + n, 1, cap - n, fp);
-        if (n < cap) break;
+        if (n < cap) {
+            read_errno = errno;
+            break;
+        }
         if (cap > limit) break; /* over the limit: stop reading, report below */
         uint8_t *nb = realloc(buf, cap * 2);
         if (!nb) {
@@ -46,12 +68,231 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
     }
     if (bad) {
         free(buf);
-        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s", path);
+        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s: %s", path,
+                        strerror(read_errno ? read_errno : EIO));
         return NULL;
     }
     niff_file *f = niff_read_memory(buf, n, opts, err);
     free(buf);
     return f;
+}
+
+/* ------------------------------------------------------------------ writing */
+
+/* Symlink hops followed before giving up, as the kernel's own limit (ELOOP). */
+#define LINK_HOPS_MAX 40
+
+static int io_error(niff_error *err, const char *what, const char *path, int e)
+{
+    niffi_error_set(err, NIFF_E_IO, 0, 0, "", "%s %s: %s", what, path, strerror(e));
+    return -1;
+}
+
+/* malloc'd copy of `link`'s target as a path usable from here: a relative
+ * target is relative to the directory that holds the link. NULL with errno
+ * set on failure. */
+static char *read_link(const char *link)
+{
+    size_t cap = 256;
+    for (;;) {
+        char *target = malloc(cap);
+        if (!target) return NULL;
+        ssize_t n = readlink(link, target, cap);
+        if (n < 0) {
+            free(target);
+            return NULL;
+        }
+        if ((size_t)n < cap) {
+            target[n] = '\0';
+            if (target[0] == '/') return target;
+            const char *slash = strrchr(link, '/');
+            size_t dir = slash ? (size_t)(slash - link) + 1 : 0;
+            char *joined = malloc(dir + (size_t)n + 1);
+            if (joined) {
+                memcpy(joined, link, dir);
+                memcpy(joined + dir, target, (size_t)n + 1);
+            }
+            free(target);
+            return joined;
+        }
+        free(target);
+        if (cap > (size_t)1 << 20) {
+            errno = ENAMETOOLONG;
+            return NULL;
+        }
+        cap *= 2;
+    }
+}
+
+/* Where writing `path` has to land: the final target of its symlinks
+ * (malloc'd). *exists says whether something is there, *st what. NULL (err
+ * filled) on failure. */
+static char *output_target(const char *path, struct stat *st, int *exists, niff_error *err)
+{
+    char *cur = malloc(strlen(path) + 1);
+    if (!cur) {
+        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
+        return NULL;
+    }
+    strcpy(cur, path);
+    for (int hop = 0;; hop++) {
+        if (lstat(cur, st) != 0) {
+            if (errno != ENOENT) {
+                io_error(err, "cannot write", path, errno);
+                free(cur);
+                return NULL;
+            }
+            *exists = 0; /* a new file, or the target of a dangling link */
+            return cur;
+        }
+        if (!S_ISLNK(st->st_mode)) {
+            *exists = 1;
+            return cur;
+        }
+        /* A link to something that exists: realpath resolves it the way the
+         * kernel does, which also covers /proc/self/fd/N magic links (what
+         * /dev/stdout is) when they stand for a regular file. */
+        struct stat target_st;
+        if (stat(cur, &target_st) == 0) {
+            *st = target_st;
+            *exists = 1;
+            if (!S_ISREG(target_st.st_mode)) return cur; /* a device or FIFO: opened as named */
+            char *real = realpath(cur, NULL);
+            if (!real) io_error(err, "cannot resolve", path, errno);
+            free(cur);
+            return real;
+        }
+        if (errno != ENOENT) {
+            io_error(err, "cannot write", path, errno);
+            free(cur);
+            return NULL;
+        }
+        if (hop == LINK_HOPS_MAX) {
+            io_error(err, "cannot write", path, ELOOP);
+            free(cur);
+            return NULL;
+        }
+        char *next = read_link(cur);
+        if (!next) {
+            io_error(err, "cannot write", path, errno);
+            free(cur);
+            return NULL;
+        }
+        free(cur);
+        cur = next;
+    }
+}
+
+static int write_all(int fd, const void *data, size_t size)
+{
+    const unsigned char *p = data;
+    while (size > 0) {
+        ssize_t w = write(fd, p, size);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return -1;
+        }
+        p += w;
+        size -= (size_t)w;
+    }
+    return 0;
+}
+
+/* A device or FIFO: written in place, in file order. */
+static int write_direct(const char *path, const char *shown, const void *data, size_t size,
+                        niff_error *err)
+{
+    int fd = open(path, O_WRONLY | O_NOCTTY);
+    if (fd < 0) return io_error(err, "cannot open", shown, errno);
+    int failed = write_all(fd, data, size) != 0;
+    int e = errno;
+    if (close(fd) != 0 && !failed) {
+        failed = 1;
+        e = errno;
+    }
+    return failed ? io_error(err, "cannot write", shown, e) : 0;
+}
+
+/* Creates a new file "<target>.tmpXXXXXX" (mode `mode` less the umask) and
+ * returns its descriptor, its name in *tmp (malloc'd). */
+static int create_temp(const char *target, mode_t mode, char **tmp)
+{
+    static unsigned long counter;
+    size_t len = strlen(target) + 16;
+    *tmp = malloc(len);
+    if (!*tmp) {
+        errno = ENOMEM;
+        return -1;
+    }
+    unsigned long seed = (unsigned long)getpid() * 2654435761ul ^ (unsigned long)time(NULL);
+    for (int attempt = 0; attempt < 100; attempt++) {
+        unsigned long r = (seed + ++counter * 0x9e3779b9ul) & 0xffffff;
+        snprintf(*tmp, len, "%s.tmp%06lx", target, r);
+        int fd = open(*tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOCTTY, mode);
+        if (fd >= 0 || errno != EEXIST) return fd;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
+/* A regular file or a new one: temporary file, then rename. */
+static int write_replace(const char *target, const char *shown, const struct stat *old,
+                         const void *data, size_t size, niff_error *err)
+{
+    char *tmp = NULL;
+    /* new: 0666 & ~umask from the kernel; replaced: private until it has the old mode */
+    int fd = create_temp(target, old ? 0600 : 0666, &tmp);
+    if (fd < 0) {
+        int e = errno;
+        free(tmp);
+        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot create a temporary file beside %s: %s",
+                        shown, strerror(e));
+        return -1;
+    }
+    int e = 0; /* the first failure's errno; 0 while all goes well */
+    if (old) {
+        /* Owner first: chown may clear set-ID bits that fchmod then restores. An
+         * unprivileged process cannot give a file away: it keeps the new file as its
+         * own (with the old group where it may) and, as `cp -p` does, without set-ID bits. */
+        mode_t mode = old->st_mode & 07777;
+        if (fchown(fd, old->st_uid, old->st_gid) != 0) {
+            mode &= ~(mode_t)06000;
+            if (fchown(fd, (uid_t)-1, old->st_gid) != 0) mode &= ~(mode_t)02000;
+        }
+        if (fchmod(fd, mode) != 0) e = errno;
+    }
+    if (!e && write_all(fd, data, size) != 0) e = errno;
+    if (!e && fsync(fd) != 0) e = errno;
+    if (close(fd) != 0 && !e) e = errno;
+    if (!e && rename(tmp, target) != 0) e = errno;
+    if (e) {
+        unlink(tmp);
+        io_error(err, "cannot write", shown, e);
+    }
+    free(tmp);
+    return e ? -1 : 0;
+}
+
+int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err)
+{
+    struct stat st;
+    int exists = 0, rc;
+    if (!path || !*path || (!data && size)) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "",
+                        !path || !*path ? "no output path" : "data is NULL");
+        return -1;
+    }
+    char *target = output_target(path, &st, &exists, err);
+    if (!target) return -1;
+    if (exists && S_ISDIR(st.st_mode))
+        rc = io_error(err, "cannot write", path, EISDIR);
+    else if (exists && !S_ISREG(st.st_mode))
+        rc = write_direct(target, path, data, size, err);
+    else
+        rc = write_replace(target, path, exists ? &st : NULL, data, size, err);
+    free(target);
+    if (rc == 0) niffi_error_clear(err);
+    return rc;
 }
 
 int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
@@ -60,43 +301,7 @@ int niff_write_file(const niff_file *file, const char *path, const niff_write_op
     uint8_t *buf;
     size_t size;
     if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return -1;
-    size_t plen = strlen(path);
-    char *tmp = malloc(plen + 16);
-    if (!tmp) {
-        free(buf);
-        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
-        return -1;
-    }
-    snprintf(tmp, plen + 16, "%s.tmpXXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot create a temporary file beside %s: %s",
-                        path, strerror(errno));
-        free(buf);
-        free(tmp);
-        return -1;
-    }
-    /* mkstemp creates the file 0600; a written model is an ordinary file */
-    (void)fchmod(fd, 0644);
-    size_t done = 0;
-    int ok = 1;
-    while (done < size) {
-        ssize_t w = write(fd, buf + done, size - done);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            ok = 0;
-            break;
-        }
-        done += (size_t)w;
-    }
-    if (ok && fsync(fd) != 0) ok = 0;
-    if (close(fd) != 0) ok = 0;
-    if (ok && rename(tmp, path) != 0) ok = 0;
-    if (!ok) {
-        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot write %s: %s", path, strerror(errno));
-        unlink(tmp);
-    }
+    int rc = niff_write_bytes(path, buf, size, err);
     free(buf);
-    free(tmp);
-    return ok ? 0 : -1;
+    return rc;
 }

@@ -1,0 +1,147 @@
+/* Inputs and outputs of the commands: "-" is standard input or standard
+ * output; files are read whole and written with niff_write_bytes(). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+int cli_is_stdio(const char *path)
+{
+    return strcmp(path, "-") == 0;
+}
+
+const char *cli_input_name(const char *path)
+{
+    return cli_is_stdio(path) ? "<stdin>" : path;
+}
+
+const char *cli_output_name(const char *path)
+{
+    return cli_is_stdio(path) ? "<stdout>" : path;
+}
+
+/* Fills *err as the library does for an error without offset or path. */
+static void set_error(niff_error *err, niff_code code, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void set_error(niff_error *err, niff_code code, const char *fmt, ...)
+{
+    va_list ap;
+    memset(err, 0, sizeof *err);
+    err->code = code;
+    err->severity = niff_code_severity(code);
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+}
+
+void *cli_load(const char *path, size_t *size, niff_error *err)
+{
+    const char *name = cli_input_name(path);
+    const size_t limit = NIFF_DEFAULT_MAX_FILE_SIZE;
+    FILE *fp = cli_is_stdio(path) ? stdin : fopen(path, "rb");
+    if (!fp) {
+        set_error(err, NIFF_E_IO, "cannot open %s: %s", name, strerror(errno));
+        return NULL;
+    }
+    size_t cap = (size_t)1 << 16, n = 0;
+    unsigned char *buf = malloc(cap);
+    int read_errno = 0;
+    while (buf) {
+        errno = 0;
+        n += fread(buf + n, 1, cap - n, fp);
+        if (n < cap) { /* the end of the input, or an error */
+            read_errno = errno;
+            break;
+        }
+        if (n > limit) break; /* one byte over is enough to know */
+        size_t grow = cap > limit / 2 ? limit + 1 : cap * 2;
+        unsigned char *b = realloc(buf, grow);
+        if (!b) free(buf);
+        buf = b;
+        cap = grow;
+    }
+    int bad = ferror(fp);
+    if (fp != stdin) fclose(fp);
+    if (!buf) {
+        set_error(err, NIFF_E_OUT_OF_MEMORY, "out of memory reading %s", name);
+    } else if (bad) {
+        set_error(err, NIFF_E_IO, "cannot read %s: %s", name,
+                  strerror(read_errno ? read_errno : EIO));
+    } else if (n > limit) {
+        set_error(err, NIFF_E_LIMIT_FILE_SIZE,
+                  "%s is larger than the max_file_size limit, %zu bytes", name, limit);
+    } else {
+        *size = n;
+        return buf;
+    }
+    free(buf);
+    return NULL;
+}
+
+niff_file *cli_read(const char *path)
+{
+    niff_error err;
+    size_t size = 0;
+    niff_file *f = NULL;
+    void *data = cli_load(path, &size, &err);
+    if (data) f = niff_read_memory(data, size, NULL, &err);
+    free(data);
+    if (!f) cli_print_diagnostic(stderr, cli_input_name(path), &err);
+    return f;
+}
+
+int cli_write(const char *path, const void *data, size_t size)
+{
+    niff_error err;
+    memset(&err, 0, sizeof err);
+    if (cli_is_stdio(path)) {
+        if ((size && fwrite(data, 1, size, stdout) != size) || fflush(stdout) != 0) {
+            set_error(&err, NIFF_E_IO, "cannot write %s: %s", cli_output_name(path),
+                      strerror(errno));
+            cli_print_diagnostic(stderr, cli_output_name(path), &err);
+            return CLI_INVALID;
+        }
+        return CLI_OK;
+    }
+    if (niff_write_bytes(path, data, size, &err) != 0) {
+        cli_print_diagnostic(stderr, path, &err);
+        return CLI_INVALID;
+    }
+    return CLI_OK;
+}
+
+static void out_of_memory(const char *path)
+{
+    cli_report(cli_output_name(path), NIFF_E_OUT_OF_MEMORY, "out of memory");
+}
+
+FILE *cli_output_open(cli_output *o, const char *path)
+{
+    memset(o, 0, sizeof *o);
+    o->path = path;
+    o->fp = open_memstream(&o->data, &o->size);
+    if (!o->fp) out_of_memory(path);
+    return o->fp;
+}
+
+int cli_output_close(cli_output *o, int keep)
+{
+    int rc = CLI_INVALID;
+    if (!o->fp) return rc;
+    int bad = ferror(o->fp) != 0;
+    if (fclose(o->fp) != 0) bad = 1;
+    o->fp = NULL;
+    if (bad && keep) out_of_memory(o->path);
+    if (!bad && keep) rc = cli_write(o->path, o->data, o->size);
+    free(o->data);
+    o->data = NULL;
+    o->size = 0;
+    return rc;
+}
