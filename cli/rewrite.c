@@ -64,9 +64,9 @@ static int write_out(const niff_file *f, const char *out, const niff_write_opts 
         cli_report(cli_output_name(out), NIFF_E_OUT_OF_MEMORY, "out of memory");
         return 1;
     }
-    int rc = niff_write_memory(f, opts, data, size, err) != size ? -1
-             : cli_write(out, data, size) != CLI_OK              ? 1
-                                                                 : 0;
+    int rc = -1;
+    if (niff_write_memory(f, opts, data, size, err) == size)
+        rc = cli_write(out, data, size) == CLI_OK ? 0 : 1;
     free(data);
     return rc;
 }
