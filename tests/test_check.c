@@ -410,7 +410,7 @@ static void test_list_missing(void)
     remove_list(f, NIFF_LIST_SWITCH);
     bytes b = to_bytes(f);
     /* where it belongs: in front of NameList */
-    expect_model(f, &base_arm, WANT1(LIST_MISSING, b.g->name_list.offset, "SwitchList"), 1);
+    expect_model(f, &base_arm, WANT1(LIST_MISSING, b.g->name_list.offset, "SwitchList"), 0);
     bytes_free(&b);
     niff_free(f);
 }
@@ -436,7 +436,7 @@ static void test_list_order(void)
     f->list_order[1] = NIFF_LIST_CAM;
     f->list_order[2] = NIFF_LIST_ENV;
     bytes b = to_bytes(f);
-    expect_model(f, &base_arm, WANT1(LIST_ORDER, b.g->env_list.offset, "EnvList"), 1);
+    expect_model(f, &base_arm, WANT1(LIST_ORDER, b.g->env_list.offset, "EnvList"), 0);
     bytes_free(&b);
     niff_free(f);
 }
@@ -709,6 +709,29 @@ static void test_none_not_allowed(void)
               "ShapeList.shape[0].shape_part_link[0]");
 }
 
+/* An index into data the TriGroup does not have (its group index is
+ * 0xffffffff): no reader looks there, so a warning. */
+static void test_index_no_group(void)
+{
+    niff_file *f = cube();
+    niff_tri_group *g = &f->tri_list.tri_group[0];
+    CHECK_EQ_U32(niffi_ref_area_count(g, NIFF_TRI_ANIM_VTX_COLOR_FULL), 1);
+    g->vtx_color.group_index[0] = NIFF_NONE;
+    for (uint32_t t = 0; t < g->tri_num; t++)
+        g->tri[t].vtx_color_index0 = g->tri[t].vtx_color_index1 = g->tri[t].vtx_color_index2 =
+            NIFF_NONE;
+    g->tri[0].vtx_color_index1 = 0;
+    bytes b = to_bytes(f);
+    expect_model(f, &base_cube,
+                 WANT1(INDEX_NO_GROUP,
+                       OFF(b.g, niffi_t_tri, &b.g->tri_list.tri_group[0].tri[0], niff_tri,
+                           vtx_color_index1, 0),
+                       "TriList.tri_group[0].tri[0].vtx_color_index1"),
+                 0);
+    bytes_free(&b);
+    niff_free(f);
+}
+
 /* R25: an unnamed element (name index 0xffffffff) is no finding at all. */
 static void test_unnamed_accepted(void)
 {
@@ -719,11 +742,37 @@ static void test_unnamed_accepted(void)
     bytes_free(&b);
 }
 
+/* An external node (kind and index 0xffffffff) without its two names. */
 static void test_external(void)
+{
+    bytes b = fresh(arm());
+    const niff_full_weighted_part *p = FWP0(b.g);
+    uint32_t kind = OFF(b.g, niffi_t_full_weighted_part, p, niff_full_weighted_part,
+                        kind_of_transform_node_full, 0);
+    uint32_t index = OFF(b.g, niffi_t_full_weighted_part, p, niff_full_weighted_part,
+                         transform_node_index_full, 0);
+    uint32_t file = OFF(b.g, niffi_t_full_weighted_part, p, niff_full_weighted_part,
+                        external_transform_obj_file_name_index, 0);
+    uint32_t name = OFF(b.g, niffi_t_full_weighted_part, p, niff_full_weighted_part,
+                        external_transform_obj_name_index, 0);
+    patch(&b, kind, p->kind_of_transform_node_full, NIFF_NONE);
+    patch(&b, index, p->transform_node_index_full, NIFF_NONE);
+    const want w[] = {
+        {NIFF_E_EXTERNAL, file,
+         "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index"},
+        {NIFF_E_EXTERNAL, name,
+         "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_name_index"},
+    };
+    expect_bytes(&b, &base_arm, w, 2, 1);
+    bytes_free(&b);
+}
+
+/* External indices beside an internal node: ignored, a warning. */
+static void test_external_ignored(void)
 {
     ARM_PATCH(
         niffi_t_full_weighted_part, niff_full_weighted_part, FWP0,
-        external_transform_obj_file_name_index, 0, 0, EXTERNAL,
+        external_transform_obj_file_name_index, 0, 0, EXTERNAL_IGNORED,
         "EnvelopeList.envelope[0].full_weighted_part[0].external_transform_obj_file_name_index");
 }
 
@@ -785,7 +834,7 @@ static void test_part_tri_group(void)
     const niff_part *p = &b.g->part_list.part[0];
     uint32_t at = OFF(b.g, niffi_t_part, p, niff_part, tri_group_index, 0);
     patch(&b, at, 0, 3);
-    expect_bytes(&b, &base_cube, WANT1(PART_TRI_GROUP, at, "PartList.part[0].tri_group_index"), 1);
+    expect_bytes(&b, &base_cube, WANT1(PART_TRI_GROUP, at, "PartList.part[0].tri_group_index"), 0);
     bytes_free(&b);
 }
 
@@ -810,6 +859,11 @@ static void test_part_shapes(void)
                      g0->tri_color.group_index[0], g0->st.group_index[0]};
     uint32_t name = niff_add_name(f, "second", &err);
     uint32_t tg = niff_add_tri_group(f, name, &g, &err);
+    /* the same triangles, so that the Part's tri_index holds in both */
+    for (uint32_t t = 0; t < f->tri_list.tri_group[0].tri_num; t++) {
+        niff_tri tri = f->tri_list.tri_group[0].tri[t];
+        CHECK_EQ_U32(niff_add_tri(f, tg, &tri, &err), t);
+    }
     uint32_t s = niff_add_shape(f, name, NIFF_NONE, NIFF_TAG_TRI_GROUP, tg, NIFF_NONE, &err);
     CHECK(s == 1);
     niff_shape *sh = &f->shape_list.shape[s];
@@ -822,7 +876,23 @@ static void test_part_shapes(void)
         WANT1(PART_SHAPES,
               OFF(b.g, niffi_t_shape, &b.g->shape_list.shape[1], niff_shape, shape_part_link, 0),
               "ShapeList.shape[1].shape_part_link[0]"),
-        1);
+        0);
+    /* a tri_index the second geometry lacks is out of range there */
+    f->tri_list.tri_group[1].tri_num--;
+    uint32_t last = f->part_list.part[0].part_tri_num - 1;
+    CHECK_EQ_U32(f->part_list.part[0].tri_index[last], f->tri_list.tri_group[1].tri_num);
+    bytes_free(&b);
+    b = to_bytes(f);
+    char path[64];
+    snprintf(path, sizeof path, "PartList.part[0].tri_index[%u]", last);
+    const want w[] = {
+        {NIFF_E_PART_SHAPES,
+         OFF(b.g, niffi_t_shape, &b.g->shape_list.shape[1], niff_shape, shape_part_link, 0),
+         "ShapeList.shape[1].shape_part_link[0]"},
+        {NIFF_E_REF_GEOMETRY_TRI,
+         OFF(b.g, niffi_t_part, &b.g->part_list.part[0], niff_part, tri_index, last), path},
+    };
+    expect_model(f, &base_cube, w, 2, 0);
     bytes_free(&b);
     niff_free(f);
 }
@@ -962,9 +1032,9 @@ static void test_weight_index_not_weighted(void)
     uint32_t at = env_vtx_off(b.g, 0, 0, offsetof(niff_envelope_vtx, weight_index));
     patch(&b, at, NIFF_NONE, 0);
     expect_bytes(&b, &base_arm,
-                 WANT1(WEIGHT_INDEX, at,
+                 WANT1(WEIGHT_INDEX_UNUSED, at,
                        "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[0].weight_index"),
-                 1);
+                 0);
     bytes_free(&b);
 }
 
@@ -988,7 +1058,18 @@ static void test_weight_range(void)
     const niff_weight_group *g = &b.g->weight_list.weight_group[0];
     uint32_t at = OFF(b.g, niffi_t_weight_group, g, niff_weight_group, weight, 0);
     patch(&b, at, f2u(g->weight[0]), f2u(150.0f));
-    expect_bytes(&b, &base_arm, WANT1(WEIGHT_RANGE, at, "WeightList.weight_group[0].weight[0]"), 1);
+    expect_bytes(&b, &base_arm, WANT1(WEIGHT_RANGE, at, "WeightList.weight_group[0].weight[0]"), 0);
+    bytes_free(&b);
+}
+
+static void test_weight_not_finite(void)
+{
+    bytes b = fresh(arm());
+    const niff_weight_group *g = &b.g->weight_list.weight_group[0];
+    uint32_t at = OFF(b.g, niffi_t_weight_group, g, niff_weight_group, weight, 0);
+    patch(&b, at, f2u(g->weight[0]), 0x7fc00000u);
+    expect_bytes(&b, &base_arm,
+                 WANT1(WEIGHT_NOT_FINITE, at, "WeightList.weight_group[0].weight[0]"), 1);
     bytes_free(&b);
 }
 
@@ -1172,9 +1253,10 @@ static void test_sorted_and_formatted(void)
     bytes b = fresh(arm());
     /* two errors, patched back to front */
     const niff_obj *o = &b.g->obj_list.obj[1];
-    uint32_t late = OFF(b.g, niffi_t_envelope, ENV0(b.g), niff_envelope, envelope_type, 0);
+    const niff_weight_group *g = &b.g->weight_list.weight_group[0];
+    uint32_t late = OFF(b.g, niffi_t_weight_group, g, niff_weight_group, weight, 0);
     uint32_t early = OFF(b.g, niffi_t_obj, o, niff_obj, obj_name_index, 0);
-    patch(&b, late, 0, 1);
+    patch(&b, late, f2u(g->weight[0]), 0x7fc00000u);
     patch(&b, early, o->obj_name_index, 9999);
     niff_check_result r;
     CHECK_EQ_INT(niff_check_memory(b.data, b.size, NULL, &r), 1);
@@ -1273,7 +1355,9 @@ int main(void)
     RUN(test_kind_envelope_vtx);
     RUN(test_none_not_allowed);
     RUN(test_unnamed_accepted);
+    RUN(test_index_no_group);
     RUN(test_external);
+    RUN(test_external_ignored);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);
     RUN(test_obj_parent_none);
@@ -1296,6 +1380,7 @@ int main(void)
     RUN(test_weight_index_not_weighted);
     RUN(test_weight_index_tri);
     RUN(test_weight_range);
+    RUN(test_weight_not_finite);
     RUN(test_weight_sum);
     RUN(test_vtx_nv_index);
     RUN(test_unreferenced_group);

@@ -207,11 +207,55 @@ static void test_cli(void)
     }
 }
 
+/* docs/codes.md's last column names exactly the real files whose pinned
+ * list has the code. */
+static void test_codes_md(void)
+{
+    char *text = read_file(NIFF_SOURCE_DIR "/docs/codes.md", NULL);
+    if (!text) {
+        TEST_FAIL_("docs/codes.md is missing");
+        return;
+    }
+    static const char prefix[] = "EW";
+    for (int sev = 0; sev < 2; sev++)
+        for (int num = 300; num < 700; num++) {
+            char row[16];
+            snprintf(row, sizeof row, "| %c%04d |", prefix[sev], num);
+            const char *line = strstr(text, row);
+            if (!line) continue;
+            const char *end = strchr(line, '\n');
+            size_t len = end ? (size_t)(end - line) : strlen(line);
+            char cell[512];
+            /* the last cell: between the last two '|' of the row */
+            const char *last = line + len - 1;
+            while (last > line && *last != '|') last--;
+            const char *open = last - 1;
+            while (open > line && *open != '|') open--;
+            snprintf(cell, sizeof cell, "%.*s", (int)(last - open - 1), open + 1);
+            for (uint32_t k = 0; k < REAL_NUM; k++) {
+                const real_file *rf = &real_files[k];
+                int has = 0;
+                for (uint32_t i = 0; i < rf->warn_num; i++)
+                    has |= strncmp(rf->warn[i].code, row + 2, 5) == 0;
+                /* the cell lists names separated by ", " */
+                int listed = 0;
+                size_t n = strlen(rf->name);
+                for (const char *p = cell; (p = strstr(p, rf->name)) != NULL; p += n)
+                    listed |= (p == cell || p[-1] == ' ') && (p[n] == ',' || p[n] == ' ');
+                if (has != listed)
+                    TEST_FAIL_("docs/codes.md row %.5s: %s is %s but %s", row + 2, rf->name,
+                               has ? "pinned" : "not pinned", listed ? "listed" : "not listed");
+            }
+        }
+    free(text);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_test_real") != 0) return 1;
     RUN(test_library);
     RUN(test_cli);
+    RUN(test_codes_md);
     remove_tmpdir();
     return test_summary();
 }

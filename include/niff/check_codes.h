@@ -3,9 +3,12 @@
  *
  * 03xx structure, 04xx references (0401-0431: one code per target, so the
  * number says which list the bad index points into), 05xx Envelope System
- * semantics, 06xx other semantic rules. A WARNING is either a written rule
- * that real SDK files are known to break (niff-layout.md §9/§10; the R
- * number is in the summary) or something suspicious but legal. */
+ * semantics, 06xx other semantic rules. An ERROR is a rule the spec states
+ * whose breaking leaves a file that niff2nvf and the N64 could not use (an
+ * index out of range, a cycle, misaligned groups). Everything else is a
+ * WARNING: a written rule real files break (the R number of niff-layout.md
+ * §9 is in the summary), a rule the spec only implies, one whose breaking
+ * harms no reader, or something legal but suspicious (docs/codes.md). */
 #ifndef NIFF_CHECK_CODES_H
 #define NIFF_CHECK_CODES_H
 
@@ -16,9 +19,9 @@
     X(LIST_NUM_BYTE, 302, ERROR, "FileHeader *_list_num_byte differs from the list's size")        \
     X(SIZE_FIELD, 303, ERROR, "size field differs from what the data needs")                       \
     X(THIS_INDEX, 304, ERROR, "this_*_index differs from the element's position")                  \
-    X(LIST_MISSING, 305, ERROR, "a list the file's NIFF version requires is missing")              \
+    X(LIST_MISSING, 305, WARNING, "a list the file's NIFF version has is missing")                 \
     X(LIST_ABSENT, 306, WARNING, "NIFF 2.0 file without ClusterList/ExternalNameList (R3)")        \
-    X(LIST_ORDER, 307, ERROR, "list out of the order of spec section 2.1")                         \
+    X(LIST_ORDER, 307, WARNING, "list out of the order of spec section 2.1 (R2)")                  \
     /* 04xx references: index out of range, by target */                                           \
     X(REF_NAME, 401, ERROR, "index out of range of NameList")                                      \
     X(REF_EXTERNAL_NAME, 402, ERROR, "index out of range of ExternalNameList")                     \
@@ -57,14 +60,17 @@
     X(NONE_NOT_ALLOWED, 442, ERROR, "0xffffffff where the spec allows no \"none\"")                \
     X(EXTERNAL, 443, ERROR, "external reference incomplete or inconsistent")                       \
     X(OBJ_CYCLE, 444, ERROR, "Obj hierarchy (obj_child_link, obj_lod_link) has a cycle")           \
-    X(OBJ_PARENT, 445, ERROR, "obj_parent_link disagrees with the Obj that links it")              \
+    X(OBJ_PARENT, 445, WARNING, "obj_parent_link disagrees with the Obj that links it (R13)")      \
     X(OBJ_PARENT_NONE, 446, WARNING, "obj_parent_link 0xffffffff for a linked child (R13)")        \
     X(OBJ_MULTI_PARENT, 447, ERROR, "Obj linked as a child by more than one Obj")                  \
-    X(PART_TRI_GROUP, 448, ERROR, "Part tri_group_index differs from its Shape's shape_tri_link")  \
+    X(PART_TRI_GROUP, 448, WARNING,                                                                \
+      "Part tri_group_index differs from its Shape's shape_tri_link")                              \
     X(PART_TRI_GROUP_NONE, 449, WARNING, "Part tri_group_index 0xffffffff (R12)")                  \
-    X(PART_SHAPES, 450, ERROR, "Part linked by Shapes with different geometry")                    \
+    X(PART_SHAPES, 450, WARNING, "Part linked by Shapes with different geometry")                  \
+    X(INDEX_NO_GROUP, 451, WARNING, "index given where the group index is 0xffffffff (no data)")   \
+    X(EXTERNAL_IGNORED, 452, WARNING, "external indices beside an internal reference")             \
     /* 05xx Envelope System */                                                                     \
-    X(ENVELOPE_TYPE, 501, ERROR, "envelope_type is not 0")                                         \
+    X(ENVELOPE_TYPE, 501, WARNING, "envelope_type is not 0")                                       \
     X(TABLE_NUM, 502, ERROR, "MorphPart table_num is not 9, 17, 33 or 65")                         \
     X(WP_VTX_ALIGN, 503, ERROR, "WeightedPart per-node VtxGroup/WeightGroup lengths differ")       \
     X(WP_VTX_NV_ALIGN, 504, ERROR, "WeightedPart per-node VtxNvGroup lengths differ")              \
@@ -77,11 +83,13 @@
     X(ENV_TRI_INDEX, 510, ERROR, "EnvelopeTri index outside the groups of its owner part")         \
     X(WEIGHT_INDEX, 511, ERROR, "weight_index wrong for the vertex's part")                        \
     X(WEIGHT_INDEX_TRI, 512, ERROR, "weight_index_tri wrong for the triangle's vertices")          \
-    X(WEIGHT_RANGE, 513, ERROR, "weight outside 0..100 %")                                         \
+    X(WEIGHT_RANGE, 513, WARNING, "weight outside 0..100 %")                                       \
     X(WEIGHT_SUM, 514, WARNING, "a vertex's weights do not sum to 100 % (R9)")                     \
     X(VTX_NV_INDEX, 515, WARNING, "vtx_nv_index differs from vtx_index (R10)")                     \
     X(UNREFERENCED_GROUP, 516, WARNING, "group referenced by nothing")                             \
     X(UNREFERENCED_NODE, 517, WARNING, "geometry node or envelope part referenced by nothing")     \
+    X(WEIGHT_INDEX_UNUSED, 518, WARNING, "weight_index(_tri) where no WeightedPart uses it")       \
+    X(WEIGHT_NOT_FINITE, 519, ERROR, "weight is NaN or infinite")                                  \
     /* 06xx other semantics */                                                                     \
     X(NAME_CHARS, 601, WARNING, "name has characters outside 0x21-0x7e")                           \
     X(OBJ_CHILD_NUM, 602, ERROR, "obj_child_num larger than 32")                                   \

@@ -245,8 +245,9 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
 #undef IN
     if (v->vtx_nv_index != v->vtx_index && x->r10_num++ == 0) x->r10_tri = t, x->r10_vtx = j;
     if (!wp) {
+        /* nothing reads the weight of a rigid or morph vertex: a warning */
         if (v->weight_index != NIFF_NONE)
-            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX, va, VTX_F(weight_index), NIFF_NONE,
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_UNUSED, va, VTX_F(weight_index), NIFF_NONE,
                               "%s, but the vertex is in %s, not a WeightedPart: must be "
                               "0xffffffff",
                               niffi_check_value(v->weight_index, b), owner);
@@ -295,12 +296,13 @@ static void env_tri(env_ctx *x, uint32_t t)
 
     /* weight_index_tri (§4.5, R8): that of the last WeightedPart vertex;
      * 0xffffffff in a triangle a FullWeightedPart owns (it "is not a
-     * WeightedPart", and real files always write 0xffffffff there) */
+     * WeightedPart", and real files always write 0xffffffff there). Where no
+     * WeightedPart takes it, a value is ignored by readers: a warning */
     uint32_t w = r->weight_index_tri;
     int owner_wp = og && r->kind_of_envelope_for_tri == NIFF_TAG_WEIGHTED_PART;
     if (og && r->kind_of_envelope_for_tri == NIFF_TAG_FULL_WEIGHTED_PART) {
         if (w != NIFF_NONE)
-            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri),
+            niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_UNUSED, &ta, TRI_F(weight_index_tri),
                               NIFF_NONE, "%s, but %s owns the triangle: must be 0xffffffff",
                               niffi_check_value(w, b), owner);
         return;
@@ -328,7 +330,7 @@ static void env_tri(env_ctx *x, uint32_t t)
                               NIFF_NONE, "%s outside the WeightGroups of %s (%u weights)",
                               niffi_check_value(w, b), owner, og->weight.max);
     } else if (w != NIFF_NONE) {
-        niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_TRI, &ta, TRI_F(weight_index_tri), NIFF_NONE,
+        niffi_check_field(x->c, NIFF_E_WEIGHT_INDEX_UNUSED, &ta, TRI_F(weight_index_tri), NIFF_NONE,
                           "%s, but no vertex of the triangle is in a WeightedPart: must be "
                           "0xffffffff",
                           niffi_check_value(w, b));

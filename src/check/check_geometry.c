@@ -105,8 +105,10 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
     char b[16];
     if (g->state == NIFFI_GLEN_BAD) return;
     if (g->state == NIFFI_GLEN_NONE) {
+        /* our convention, not the spec's, and no reader looks at data that
+         * is not there: a warning */
         if (value != NIFF_NONE)
-            niffi_check_field(c, code, at, member, name, index,
+            niffi_check_field(c, NIFF_E_INDEX_NO_GROUP, at, member, name, index,
                               "%s, but %s has no %s (its group index is 0xffffffff): must be "
                               "0xffffffff",
                               niffi_check_value(value, b), owner, niffi_group_kind(g->code));
@@ -252,6 +254,26 @@ static const char *geometry_name(uint32_t kind)
                                        : "ClusterShape";
 }
 
+/* Part `pi`'s tri_index inside the geometry of Shape `si`. */
+static void part_tris(niffi_check *c, uint32_t pi, uint32_t si)
+{
+    const niff_part *p = &c->f->part_list.part[pi];
+    const niff_shape *s = &c->f->shape_list.shape[si];
+    uint32_t kind = shape_kind(c, s);
+    const char *what;
+    uint32_t n = geometry_tris(c, kind, s->shape_tri_link, &what);
+    if (n == NIFF_NONE) return; /* the Shape's own error */
+    niffi_at at;
+    niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", pi);
+    char b[16];
+    for (uint32_t k = 0; k < p->part_tri_num; k++)
+        if (p->tri_index[k] >= n)
+            niffi_check_field(c, NIFF_E_REF_GEOMETRY_TRI, &at, NIFFI_F(niff_part, tri_index), k,
+                              "%s out of range (%s %u of Shape %u has %u %ss)",
+                              niffi_check_value(p->tri_index[k], b), geometry_name(kind),
+                              s->shape_tri_link, si, n, what);
+}
+
 static void shapes(niffi_check *c, uint32_t *part_shape)
 {
     static const uint32_t kinds[] = {NIFF_TAG_TRI_GROUP, NIFF_TAG_ENVELOPE, NIFF_TAG_CLUSTER_SHAPE};
@@ -277,10 +299,12 @@ static void shapes(niffi_check *c, uint32_t *part_shape)
                 continue;
             }
             const niff_shape *o = &f->shape_list.shape[part_shape[p]];
-            if (shape_kind(c, o) != kind || o->shape_tri_link != s->shape_tri_link)
-                niffi_check_field(c, NIFF_E_PART_SHAPES, &at, NIFFI_F(niff_shape, shape_part_link),
-                                  k, "Part %u is also linked by Shape %u, whose geometry differs",
-                                  p, part_shape[p]);
+            if (shape_kind(c, o) == kind && o->shape_tri_link == s->shape_tri_link) continue;
+            /* tri_index then counts in both geometries: each must hold it */
+            niffi_check_field(c, NIFF_E_PART_SHAPES, &at, NIFFI_F(niff_shape, shape_part_link), k,
+                              "Part %u is also linked by Shape %u, whose geometry differs", p,
+                              part_shape[p]);
+            part_tris(c, p, i);
         }
     }
 }
@@ -299,14 +323,8 @@ static void parts(niffi_check *c, const uint32_t *part_shape)
         const niff_shape *s = &f->shape_list.shape[part_shape[i]];
         uint32_t kind = shape_kind(c, s);
         const char *what;
-        uint32_t n = geometry_tris(c, kind, s->shape_tri_link, &what);
-        if (n == NIFF_NONE) continue; /* the Shape's own error */
-        for (uint32_t k = 0; k < p->part_tri_num; k++)
-            if (p->tri_index[k] >= n)
-                niffi_check_field(c, NIFF_E_REF_GEOMETRY_TRI, &at, NIFFI_F(niff_part, tri_index), k,
-                                  "%s out of range (%s %u of Shape %u has %u %ss)",
-                                  niffi_check_value(p->tri_index[k], b), geometry_name(kind),
-                                  s->shape_tri_link, part_shape[i], n, what);
+        if (geometry_tris(c, kind, s->shape_tri_link, &what) == NIFF_NONE) continue;
+        part_tris(c, i, part_shape[i]);
         /* §3.10: equal to the Shape's; real files write 0xffffffff (R12) */
         if (p->tri_group_index == s->shape_tri_link) continue;
         if (p->tri_group_index == NIFF_NONE)

@@ -1,10 +1,10 @@
 /* The Obj hierarchy (§3.5, R13): built from obj_child_link and obj_lod_link,
- * as real files require. Every Obj has at most one linking Obj, there is no
- * cycle, and obj_parent_link names the linking Obj. Real creator-2/3 files
- * write 0xffffffff instead for children of the root and of null objects,
- * so that is a warning; a parent link to an Obj that does not link the
- * child is an error. Objs hung under IK nodes (ChainRoot/Joint/Effector
- * obj_index) are linked by no Obj and have obj_parent_link 0xffffffff in
+ * as real files require. Every Obj has at most one linking Obj and there is
+ * no cycle (errors: either leaves an Obj without one world transform), and
+ * obj_parent_link names the linking Obj. That link decides nothing, so a
+ * mismatch is a warning, and so is 0xffffffff, which real creator-2/3 files
+ * write for children of the root and of null objects. Objs hung under IK nodes
+ * (ChainRoot/Joint/Effector obj_index) are linked by no Obj and have obj_parent_link 0xffffffff in
  * real files. Links into a Switch (0x80000000 | N) are not Obj edges. An
  * Obj listed by one parent both as child and as LOD has one parent. */
 #include <stdio.h>

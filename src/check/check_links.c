@@ -101,18 +101,10 @@ static void env_cam_light(niffi_check *c)
              NIFFI_EXT(niff_cam, m, external_up_obj_file_name_index, external_up_obj_name_index)},
         };
         for (int k = 0; k < 3; k++) {
-            int is_ext = c->niff2 && (o[k].ext.file != NIFF_NONE || o[k].ext.name != NIFF_NONE);
-            char b[16];
-            if (c->niff2) niffi_check_ext(c, &at, &o[k].ext, -1, "");
-            if (is_ext) {
-                if (o[k].obj != NIFF_NONE)
-                    niffi_check_field(c, NIFF_E_EXTERNAL, &at, o[k].member, o[k].name, NIFF_NONE,
-                                      "%s, but the Obj is external: must be 0xffffffff",
-                                      niffi_check_value(o[k].obj, b));
-            } else {
-                niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj, NIFF_E_REF_OBJ,
-                                1);
-            }
+            char why[48];
+            snprintf(why, sizeof why, "%s is given", o[k].name);
+            niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj, NIFF_E_REF_OBJ, 1);
+            if (c->niff2) niffi_check_ext(c, &at, &o[k].ext, o[k].obj != NIFF_NONE ? 0 : -1, why);
         }
     }
     for (uint32_t i = 0; i < f->light_list.light_num; i++) {
@@ -153,7 +145,6 @@ static void shapes_mats(niffi_check *c)
 {
     const niff_file *f = c->f;
     niffi_at at;
-    char b[16];
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
         niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
@@ -163,11 +154,8 @@ static void shapes_mats(niffi_check *c)
         if (!c->niff2) continue;
         niffi_ext x =
             NIFFI_EXT(niff_shape, s, external_mat_file_name_index, external_mat_name_index);
-        niffi_check_ext(c, &at, &x, -1, "");
-        if ((x.file != NIFF_NONE || x.name != NIFF_NONE) && s->shape_mat_link != NIFF_NONE)
-            niffi_check_field(c, NIFF_E_EXTERNAL, &at, NIFFI_F(niff_shape, shape_mat_link),
-                              NIFF_NONE, "%s, but the Mat is external: must be 0xffffffff",
-                              niffi_check_value(s->shape_mat_link, b));
+        niffi_check_ext(c, &at, &x, s->shape_mat_link != NIFF_NONE ? 0 : -1,
+                        "shape_mat_link is given");
     }
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
@@ -178,11 +166,8 @@ static void shapes_mats(niffi_check *c)
         if (!c->niff2) continue;
         niffi_ext x = NIFFI_EXT(niff_mat, m, external_local_light_file_name_index,
                                 external_local_light_name_index);
-        niffi_check_ext(c, &at, &x, -1, "");
-        if ((x.file != NIFF_NONE || x.name != NIFF_NONE) && m->local_light_index != NIFF_NONE)
-            niffi_check_field(c, NIFF_E_EXTERNAL, &at, NIFFI_F(niff_mat, local_light_index),
-                              NIFF_NONE, "%s, but the Light is external: must be 0xffffffff",
-                              niffi_check_value(m->local_light_index, b));
+        niffi_check_ext(c, &at, &x, m->local_light_index != NIFF_NONE ? 0 : -1,
+                        "local_light_index is given");
         EXT_ARR(&at, niff_mat, m, external_tex_file_name_index, external_tex_name_index,
                 external_tex_num);
     }

@@ -194,13 +194,15 @@ int niffi_check_ext(niffi_check *c, const niffi_at *at, const niffi_ext *e, int 
     char b[16];
     int fset = e->file != NIFF_NONE, nset = e->name != NIFF_NONE;
     if (state == 0) {
+        /* the internal link decides (niff2nvf has no external references):
+         * external indices beside it are ignored, a warning */
         if (fset)
-            niffi_check_field(c, NIFF_E_EXTERNAL, at, e->file_member, e->file_field, e->index,
-                              "%s, but the reference is not external (%s)",
+            niffi_check_field(c, NIFF_E_EXTERNAL_IGNORED, at, e->file_member, e->file_field,
+                              e->index, "%s, but the reference is not external (%s): ignored",
                               niffi_check_value(e->file, b), why);
         if (nset)
-            niffi_check_field(c, NIFF_E_EXTERNAL, at, e->name_member, e->name_field, e->index,
-                              "%s, but the reference is not external (%s)",
+            niffi_check_field(c, NIFF_E_EXTERNAL_IGNORED, at, e->name_member, e->name_field,
+                              e->index, "%s, but the reference is not external (%s): ignored",
                               niffi_check_value(e->name, b), why);
         return 0;
     }

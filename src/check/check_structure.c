@@ -1,5 +1,6 @@
-/* Structure rules: which lists are present and in what order, and
- * this_*_index = position for every element.
+/* Structure rules: which lists are present and in what order (warnings:
+ * readers find lists by tag, R2/R3), and this_*_index = position for every
+ * element (an error: Nintendo's checknb2 checks it).
  *
  * Tags, element and list sizes, size arrays, extension block sizes,
  * file_size, the version word, duplicated lists and bytes left over are

@@ -14,6 +14,10 @@ static int weight_ok(float w)
     return isfinite(w) && w >= 0.0f && w <= 100.0f;
 }
 
+/* A NaN or infinite weight poisons every blend it is in: an error. A finite
+ * one outside 0..100 (an exporter's rounding, a negative lobe) still blends:
+ * a warning. */
+
 static void ranges(niffi_check *c)
 {
     const niff_weight_list *l = &c->f->weight_list;
@@ -22,7 +26,11 @@ static void ranges(niffi_check *c)
         niffi_at at;
         niffi_at_set(&at, &niffi_t_weight_group, g, "WeightList.weight_group[%u]", i);
         for (uint32_t k = 0; k < g->weight_num; k++)
-            if (!weight_ok(g->weight[k]))
+            if (!isfinite(g->weight[k]))
+                niffi_check_field(c, NIFF_E_WEIGHT_NOT_FINITE, &at,
+                                  NIFFI_F(niff_weight_group, weight), k, "%g is not a number",
+                                  (double)g->weight[k]);
+            else if (!weight_ok(g->weight[k]))
                 niffi_check_field(c, NIFF_E_WEIGHT_RANGE, &at, NIFFI_F(niff_weight_group, weight),
                                   k, "%g is not a percent in 0..100", (double)g->weight[k]);
     }
