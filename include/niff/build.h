@@ -49,18 +49,31 @@ extern "C" {
     ((NIFF_BUILD_CREATOR << 24) | (NIFF_BUILD_TOOL << 16) | ((uint32_t)(niff_version)&0xffffu))
 
 /* Values the builder writes that the model header names only in comments. */
-#define NIFF_OBJ_STATE_ACTIVE        1u
-#define NIFF_OBJ_TYPE_NULL           0u
-#define NIFF_OBJ_TYPE_3D             1u
-#define NIFF_OBJ_RENDER_PRI_OPA_SURF 0x00d00000u
-#define NIFF_SHAPE_TYPE_ZB           0x4u
-#define NIFF_SHAPE_TYPE_CULL_BACK    0x10u
-#define NIFF_USE_SHAPE_MAT           0x80000000u
-#define NIFF_MAT_SHADE_LIGHT_GLOBAL  0x2u
-#define NIFF_MAT_SHADE_SMOOTH        0x10u
-#define NIFF2_1ST_JOINT              0x0u
-#define NIFF2_2ND_JOINT              0x1u
-#define NIFF2_JOINT_DOWN             0x10000u
+#define NIFF_OBJ_STATE_ACTIVE            1u
+#define NIFF_OBJ_TYPE_NULL               0u
+#define NIFF_OBJ_TYPE_3D                 1u
+#define NIFF_OBJ_RENDER_PRI_OPA_SURF     0x00d00000u
+#define NIFF_SHAPE_TYPE_ZB               0x4u
+#define NIFF_SHAPE_TYPE_CULL_BACK        0x10u
+#define NIFF_USE_SHAPE_MAT               0x80000000u
+#define NIFF_MAT_SHADE_LIGHT_GLOBAL      0x2u
+#define NIFF_MAT_SHADE_SMOOTH            0x10u
+#define NIFF2_1ST_JOINT                  0x0u
+#define NIFF2_2ND_JOINT                  0x1u
+#define NIFF2_JOINT_DOWN                 0x10000u
+#define NIFF2_INTERPOLATION_TYPE_CONST   0u
+#define NIFF2_INTERPOLATION_TYPE_FULL    1u
+#define NIFF2_INTERPOLATION_TYPE_LINEAR  2u
+#define NIFF2_INTERPOLATION_TYPE_HERMITE 3u
+#define NIFF_TEX_FORM_RGBA               0x5u
+#define NIFF_TEX_DEPTH_16                0x200u
+#define NIFF_TEX_DEPTH_32                0x400u
+#define NIFF_TEX_WRAP                    0x0u /* tex_wrap_s / tex_wrap_t: 0 repeats */
+#define NIFF_TEX_CLAMP_S                 0x1u
+#define NIFF_TEX_MIRROR_S                0x2u
+#define NIFF_TEX_CLAMP_T                 0x100u
+#define NIFF_TEX_MIRROR_T                0x200u
+#define NIFF2_TEX_FILTER_BILERP          0x1u
 
 /* ---- the model ----------------------------------------------------------- */
 
@@ -238,6 +251,44 @@ uint32_t niff_add_morph_part(niff_file *f, uint32_t envelope, uint32_t name_inde
  * within the envelope. */
 uint32_t niff_add_envelope_tri(niff_file *f, uint32_t envelope, const niff_envelope_tri *tri,
                                niff_error *err);
+
+/* ---- animation channels (NIFF 2.0 only, spec §3.14) ----------------------
+ * Append one key to a channel of AnimGroup `anim_group` (an Obj's is its
+ * obj_anim_link) and set the channel's bit in use_animation_channel; the
+ * group's NIFF 1.0 Anims stay as they are. `channel` names the channel by its
+ * bit: NIFF2_ANIM_CHANNEL_ROTATE_X / _Y / _Z for rotate keys, _CLASSICAL_SCALE
+ * or _UNIQUE_SCALE for scale keys. interpolation_type is a
+ * NIFF2_INTERPOLATION_TYPE_* value (it shapes the segment that starts at
+ * this key) and `key` may not be earlier than the channel's last key; two
+ * keys at one frame are allowed and make a break (the segment before ends
+ * at the first, the one after starts at the second). Returns the key's index
+ * in its channel. */
+uint32_t niff_add_rotate_key(niff_file *f, uint32_t anim_group, uint32_t channel,
+                             const niff_rotate_key *key, niff_error *err);
+uint32_t niff_add_translation_key(niff_file *f, uint32_t anim_group,
+                                  const niff_translation_key *key, niff_error *err);
+uint32_t niff_add_scale_key(niff_file *f, uint32_t anim_group, uint32_t channel,
+                            const niff_scale_key *key, niff_error *err);
+
+/* ---- textures ------------------------------------------------------------
+ * A TexImg holds width * height RGBA8888 pixels, row 0 at the bottom (spec
+ * §3.13, R17); niff_add_tex_img copies width * height * 4 bytes. */
+uint32_t niff_add_tex_img(niff_file *f, const uint8_t *rgba, uint32_t width, uint32_t height,
+                          niff_error *err);
+
+/* Append a static Tex (tex_anim 0) showing all of TexImg `tex_img`, whose
+ * size must be width * height * 4: tile = the whole image, offset 0.
+ * tex_type is a TEX_FORM_* | TEX_DEPTH_* value (the format the converter
+ * makes; the TexImg stays RGBA8888), tex_wrap_s / tex_wrap_t the wrap words
+ * (NIFF_TEX_WRAP, _CLAMP_S, _MIRROR_S, _CLAMP_T, _MIRROR_T). NIFF 2.0 fields:
+ * tex_filter BILERP, perspective correction on, no mipmaps, no palette. */
+uint32_t niff_add_tex(niff_file *f, uint32_t name_index, uint32_t tex_img, uint32_t width,
+                      uint32_t height, uint32_t tex_type, uint32_t tex_wrap_s, uint32_t tex_wrap_t,
+                      niff_error *err);
+
+/* Append Tex `tex` to Mat `mat`'s tex_index (a Mat has at most 2, spec §3.11).
+ * Returns its position there. */
+uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *err);
 
 /* ---- IK chains (NIFF 2.0 only, spec §4.8) ------------------------------- */
 

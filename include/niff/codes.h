@@ -4,7 +4,7 @@
  * E<number> (errors) or W<number> (warnings); docs/codes.md lists them all.
  * Ranges: 01xx reading / container structure, 02xx resources and I/O,
  * 03xx structure rules of the checker, 04xx references, 05xx envelope
- * semantics, 06xx other semantic rules. */
+ * semantics, 06xx other semantic rules, 07xx importing (niff/import.h). */
 #ifndef NIFF_CODES_H
 #define NIFF_CODES_H
 
@@ -35,6 +35,11 @@
     X(IO, 205, ERROR, "cannot read or write the file")                                   \
     X(INVALID_ARGUMENT, 206, ERROR, "invalid argument")                                  \
     X(MODEL, 207, ERROR, "model cannot be written (inconsistent counts or sizes)")       \
+    /* importing: the scene description or the model file */                             \
+    X(IMPORT_SOURCE, 701, ERROR, "the model file cannot be read")                        \
+    X(IMPORT_SCENE, 702, ERROR, "scene description is inconsistent")                     \
+    X(IMPORT_GEOMETRY, 703, ERROR, "mesh geometry cannot be imported")                   \
+    X(IMPORT_WEIGHTS, 704, ERROR, "a skinned vertex has no usable weight")               \
     /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */        \
     NIFF_CHECK_CODES(X)
 

@@ -1135,3 +1135,192 @@ uint32_t niff_add_ik_obj(niff_file *f, uint32_t kind, uint32_t node_index, uint3
     }
     }
 }
+
+/* ---- animation channels (NIFF 2.0) ---------------------------------------------------------- */
+
+static niff_anim_group *anim_group_at(niff_file *f, uint32_t anim_group, niff_error *err)
+{
+    if (!model_ok(f, 1, err)) return NULL;
+    if (!in_range(anim_group, f->anim_list.anim_group_num)) {
+        fail_arg(err, "no such AnimGroup", "AnimList.anim_group[%u]", anim_group);
+        return NULL;
+    }
+    return &f->anim_list.anim_group[anim_group];
+}
+
+/* The checks every channel key shares: a known interpolation type and a key
+ * no earlier than the channel's last one. */
+static int channel_key_ok(uint32_t interpolation_type, uint32_t key, uint32_t num,
+                          uint32_t last_key, uint32_t anim_group, const char *channel,
+                          niff_error *err)
+{
+    if (interpolation_type > NIFF2_INTERPOLATION_TYPE_HERMITE) {
+        fail(err, NIFF_E_INVALID_ARGUMENT, "not a NIFF2_INTERPOLATION_TYPE_* value",
+             "AnimList.anim_group[%u].%s[%u].interpolation_type", anim_group, channel, num);
+        return 0;
+    }
+    if (num > 0 && key < last_key) {
+        fail(err, NIFF_E_INVALID_ARGUMENT, "keys must not go back in time",
+             "AnimList.anim_group[%u].%s[%u].key", anim_group, channel, num);
+        return 0;
+    }
+    return 1;
+}
+
+uint32_t niff_add_rotate_key(niff_file *f, uint32_t anim_group, uint32_t channel,
+                             const niff_rotate_key *key, niff_error *err)
+{
+    niff_anim_group *g = anim_group_at(f, anim_group, err);
+    if (!g) return NIFF_NONE;
+    niff_rotate_key **keys;
+    uint32_t *num;
+    const char *name;
+    switch (channel) {
+    case NIFF2_ANIM_CHANNEL_ROTATE_X:
+        keys = &g->rotate_x, num = &g->rotate_x_num, name = "rotate_x";
+        break;
+    case NIFF2_ANIM_CHANNEL_ROTATE_Y:
+        keys = &g->rotate_y, num = &g->rotate_y_num, name = "rotate_y";
+        break;
+    case NIFF2_ANIM_CHANNEL_ROTATE_Z:
+        keys = &g->rotate_z, num = &g->rotate_z_num, name = "rotate_z";
+        break;
+    default:
+        return fail_arg(err, "not NIFF2_ANIM_CHANNEL_ROTATE_X, _Y or _Z",
+                        "AnimList.anim_group[%u].use_animation_channel", anim_group);
+    }
+    if (!key) return fail_arg(err, "no key", "AnimList.anim_group[%u]", anim_group);
+    if (!channel_key_ok(key->interpolation_type, key->key, *num, *num ? (*keys)[*num - 1].key : 0,
+                        anim_group, name, err))
+        return NIFF_NONE;
+    APPEND_(f, *keys, *num, "AnimList.anim_group.rotate", err);
+    (*keys)[*num] = *key;
+    g->use_animation_channel |= channel;
+    return (*num)++;
+}
+
+uint32_t niff_add_translation_key(niff_file *f, uint32_t anim_group,
+                                  const niff_translation_key *key, niff_error *err)
+{
+    niff_anim_group *g = anim_group_at(f, anim_group, err);
+    if (!g) return NIFF_NONE;
+    if (!key) return fail_arg(err, "no key", "AnimList.anim_group[%u]", anim_group);
+    uint32_t n = g->translation_num;
+    if (!channel_key_ok(key->interpolation_type, key->key, n, n ? g->translation[n - 1].key : 0,
+                        anim_group, "translation", err))
+        return NIFF_NONE;
+    APPEND_(f, g->translation, g->translation_num, "AnimList.anim_group.translation", err);
+    g->translation[n] = *key;
+    g->use_animation_channel |= NIFF2_ANIM_CHANNEL_TRANSLATION;
+    return g->translation_num++;
+}
+
+uint32_t niff_add_scale_key(niff_file *f, uint32_t anim_group, uint32_t channel,
+                            const niff_scale_key *key, niff_error *err)
+{
+    niff_anim_group *g = anim_group_at(f, anim_group, err);
+    if (!g) return NIFF_NONE;
+    niff_scale_key **keys;
+    uint32_t *num;
+    const char *name;
+    if (channel == NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE)
+        keys = &g->classical_scale, num = &g->classical_scale_num, name = "classical_scale";
+    else if (channel == NIFF2_ANIM_CHANNEL_UNIQUE_SCALE)
+        keys = &g->unique_scale, num = &g->unique_scale_num, name = "unique_scale";
+    else
+        return fail_arg(err, "not NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE or _UNIQUE_SCALE",
+                        "AnimList.anim_group[%u].use_animation_channel", anim_group);
+    if (!key) return fail_arg(err, "no key", "AnimList.anim_group[%u]", anim_group);
+    if (!channel_key_ok(key->interpolation_type, key->key, *num, *num ? (*keys)[*num - 1].key : 0,
+                        anim_group, name, err))
+        return NIFF_NONE;
+    APPEND_(f, *keys, *num, "AnimList.anim_group.scale", err);
+    (*keys)[*num] = *key;
+    g->use_animation_channel |= channel;
+    return (*num)++;
+}
+
+/* ---- textures ------------------------------------------------------------------------------ */
+
+uint32_t niff_add_tex_img(niff_file *f, const uint8_t *rgba, uint32_t width, uint32_t height,
+                          niff_error *err)
+{
+    if (!model_ok(f, 0, err)) return NIFF_NONE;
+    niff_tex_img_list *l = &f->tex_img_list;
+    size_t bytes;
+    if (width == 0 || height == 0 || !niffi_mul_size(width, height, &bytes) ||
+        !niffi_mul_size(bytes, 4, &bytes) || bytes > 0xffffffffu - 64)
+        return fail_arg(err, "an image needs 1 to 2^30 pixels", "TexImgList.tex_img[%u]",
+                        l->tex_img_num);
+    if (!rgba) return fail_arg(err, "no pixels", "TexImgList.tex_img[%u]", l->tex_img_num);
+    uint8_t *copy = niffi_alloc(f, bytes);
+    if (!copy) return fail_alloc(f, err, "TexImgList.tex_img.tex_img_data");
+    memcpy(copy, rgba, bytes);
+    APPEND_(f, l->tex_img, l->tex_img_num, "TexImgList.tex_img", err);
+    niff_tex_img *t = &l->tex_img[l->tex_img_num];
+    t->this_tex_img_index = l->tex_img_num;
+    t->tex_img_data.data = copy;
+    t->tex_img_data.size = (uint32_t)bytes;
+    return l->tex_img_num++;
+}
+
+/* One-element array holding `value` for the static TexDataArea. */
+static uint32_t *one_u32(niff_file *f, uint32_t value)
+{
+    uint32_t *p = niffi_alloc(f, sizeof *p);
+    if (p) *p = value;
+    return p;
+}
+
+uint32_t niff_add_tex(niff_file *f, uint32_t name_index, uint32_t tex_img, uint32_t width,
+                      uint32_t height, uint32_t tex_type, uint32_t tex_wrap_s, uint32_t tex_wrap_t,
+                      niff_error *err)
+{
+    if (!model_ok(f, 0, err)) return NIFF_NONE;
+    niff_tex_list *l = &f->tex_list;
+    uint32_t index = l->tex_num;
+    if (!name_ok(f, name_index))
+        return fail_arg(err, "no such name", "TexList.tex[%u].tex_name_index", index);
+    if (!in_range(tex_img, f->tex_img_list.tex_img_num))
+        return fail_arg(err, "no such TexImg", "TexList.tex[%u].tex_data_area.tex_img_index",
+                        index);
+    size_t bytes;
+    if (!niffi_mul_size(width, height, &bytes) || !niffi_mul_size(bytes, 4, &bytes) ||
+        bytes != f->tex_img_list.tex_img[tex_img].tex_img_data.size)
+        return fail_arg(err, "width * height * 4 is not the TexImg's size",
+                        "TexList.tex[%u].tex_data_area.tex_img_width", index);
+    niff_tex_data_area a;
+    memset(&a, 0, sizeof a);
+    a.tex_img_width = width;
+    a.tex_img_height = height;
+    a.tex_tile_scale_num = a.tex_tile_offset_num = a.tex_tile_img_num = 1;
+    if (!(a.tex_tile_scale_key = one_u32(f, 0)) || !(a.tex_tile_width = one_u32(f, width)) ||
+        !(a.tex_tile_height = one_u32(f, height)) || !(a.tex_tile_offset_key = one_u32(f, 0)) ||
+        !(a.tex_tile_offset_x = one_u32(f, 0)) || !(a.tex_tile_offset_y = one_u32(f, 0)) ||
+        !(a.tex_tile_img_key = one_u32(f, 0)) || !(a.tex_tile_img_index = one_u32(f, tex_img)))
+        return fail_alloc(f, err, "TexList.tex.tex_data_area");
+    APPEND_(f, l->tex, l->tex_num, "TexList.tex", err);
+    niff_tex *t = &l->tex[index];
+    t->this_tex_index = index;
+    t->tex_name_index = name_index;
+    t->tex_type = tex_type;
+    t->tex_wrap_s = tex_wrap_s;
+    t->tex_wrap_t = tex_wrap_t;
+    t->tex_data_area = a;
+    t->tex_filter = NIFF2_TEX_FILTER_BILERP;
+    t->use_perspective_correction = 1;
+    return l->tex_num++;
+}
+
+uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *err)
+{
+    if (!model_ok(f, 0, err)) return NIFF_NONE;
+    if (!in_range(mat, f->mat_list.mat_num))
+        return fail_arg(err, "no such Mat", "MatList.mat[%u]", mat);
+    if (!in_range(tex, f->tex_list.tex_num))
+        return fail_arg(err, "no such Tex", "MatList.mat[%u].tex_index", mat);
+    niff_mat *m = &f->mat_list.mat[mat];
+    if (m->tex_num >= 2)
+        return fail_arg(err, "a Mat has at most 2 textures", "MatList.mat[%u].tex_num", mat);
+    return push_u32(f, &m->tex_index, &m->tex_num, tex, "MatList.mat.tex_index", err);
+}

@@ -1,0 +1,504 @@
+/* Animation as NIFF 2.0 channels (docs/import.md, "Animation").
+ *
+ * Every Obj whose pose differs from its STATIC Anim (the bind pose) gets the
+ * five channels RotateX/Y/Z, Translation and ClassicalScale: the animated
+ * nodes their keys, the others one CONST key holding the rest transform
+ * (where it differs from the bind pose), so that the file evaluates to what
+ * the description does at every time.
+ *
+ * Frames: the keys are whole frames. The frame rate is the first of 30, the
+ * source's ticks per second, 60, 24, 25, 50, 120, 240 and 1000 on which every
+ * source key falls on a whole frame (docs/decisions.md, "Importing: frames");
+ * it is written as each AnimGroup's frame_rate and seconds_per_frame is its
+ * inverse.
+ *
+ * Translation and scale interpolate linearly in the description and in
+ * NIFF: LINEAR keys at the source's keys are exact. Rotation keys
+ * interpolate spherically, which Euler angles cannot follow exactly: each
+ * segment between two source keys is fitted with HERMITE keys (the slopes
+ * the source has at the segment's ends) and split at whole frames until its
+ * rotation error is below ROT_TOL. Where the slopes on the two sides of a
+ * source key differ, the key is written twice at the same frame, once with
+ * each slope (the builder's "break"). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "import/internal.h"
+
+#define FRAME_EPS 1e-4 /* a source key this close to a whole frame is on it */
+#define ROT_TOL   1e-6 /* radians: the largest rotation error a fitted segment may have */
+#define SLOPE_EPS 1e-7 /* radians per frame: slopes this close are one */
+#define WALK_STEP 0.1  /* radians: Euler angles are followed in steps this small */
+
+/* ---- the source -------------------------------------------------------------- */
+
+static const niff_import_animation *chosen(const niffi_import *im)
+{
+    const niff_import_scene *s = im->scene;
+    if ((im->opts.flags & NIFF_IMPORT_NO_ANIMATION) || s->animation_num == 0) return NULL;
+    return &s->animation[im->opts.animation];
+}
+
+static const niff_import_channel *channel_of(const niffi_import *im, uint32_t node)
+{
+    const niff_import_animation *a = chosen(im);
+    if (!a || node >= im->scene->node_num) return NULL;
+    for (uint32_t c = 0; c < a->channel_num; c++)
+        if (a->channel[c].node == node) return &a->channel[c];
+    return NULL;
+}
+
+static double ticks_per_second(const niff_import_animation *a)
+{
+    return a->ticks_per_second > 0.0 ? a->ticks_per_second : 25.0;
+}
+
+static int on_frames(const niff_import_animation *a, double frames_per_tick)
+{
+    for (uint32_t c = 0; c < a->channel_num; c++) {
+        const niff_import_channel *ch = &a->channel[c];
+        for (uint32_t k = 0; k < ch->position_num; k++) {
+            double f = ch->position[k].time * frames_per_tick;
+            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
+        }
+        for (uint32_t k = 0; k < ch->rotation_num; k++) {
+            double f = ch->rotation[k].time * frames_per_tick;
+            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
+        }
+        for (uint32_t k = 0; k < ch->scale_num; k++) {
+            double f = ch->scale[k].time * frames_per_tick;
+            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
+        }
+    }
+    return 1;
+}
+
+/* The one place that decides frames: returns the frame rate and sets
+ * *exact when every key lands on a whole frame. */
+static uint32_t choose_frame_rate(const niff_import_animation *a, int *exact)
+{
+    double tps = ticks_per_second(a);
+    double candidates[9] = {30, 0, 60, 24, 25, 50, 120, 240, 1000};
+    if (tps >= 1.0 && tps <= 1000.0 && tps == floor(tps)) candidates[1] = tps;
+    for (int i = 0; i < 9; i++) {
+        if (candidates[i] == 0) continue;
+        if (on_frames(a, candidates[i] / tps)) {
+            *exact = 1;
+            return (uint32_t)candidates[i];
+        }
+    }
+    *exact = 0;
+    return 30;
+}
+
+typedef struct node_src {
+    const niff_import_channel *ch;
+    double rest_t[3], rest_q[4], rest_s[3];
+    double frames_per_tick;
+} node_src;
+
+/* Value of a vector key list at `ticks`; side < 0 takes the first of keys
+ * at one time (the left limit), side > 0 the last. */
+static void vec_at(const niff_import_vec_key *k, uint32_t n, const double rest[3], double ticks,
+                   int side, double out[3])
+{
+    if (n == 0) {
+        memcpy(out, rest, 3 * sizeof *out);
+        return;
+    }
+    uint32_t i = 0;
+    while (i + 1 < n && (k[i + 1].time < ticks || (side > 0 && k[i + 1].time == ticks))) i++;
+    if (i + 1 >= n || ticks <= k[i].time) {
+        const niff_import_vec_key *x = ticks <= k[0].time && side < 0 ? &k[0] : &k[i];
+        for (int c = 0; c < 3; c++) out[c] = x->value[c];
+        return;
+    }
+    double u = (ticks - k[i].time) / (k[i + 1].time - k[i].time);
+    for (int c = 0; c < 3; c++)
+        out[c] = k[i].value[c] + ((double)k[i + 1].value[c] - k[i].value[c]) * u;
+}
+
+static void quat_at(const niff_import_quat_key *k, uint32_t n, const double rest[4], double ticks,
+                    int side, double out[4])
+{
+    if (n == 0) {
+        memcpy(out, rest, 4 * sizeof *out);
+        return;
+    }
+    uint32_t i = 0;
+    while (i + 1 < n && (k[i + 1].time < ticks || (side > 0 && k[i + 1].time == ticks))) i++;
+    double a[4], b[4];
+    if (i + 1 >= n || ticks <= k[i].time) {
+        const niff_import_quat_key *x = ticks <= k[0].time && side < 0 ? &k[0] : &k[i];
+        for (int c = 0; c < 4; c++) a[c] = x->value[c];
+        niffi_quat_slerp(a, a, 0.0, out);
+        return;
+    }
+    for (int c = 0; c < 4; c++) a[c] = k[i].value[c], b[c] = k[i + 1].value[c];
+    niffi_quat_slerp(a, b, (ticks - k[i].time) / (k[i + 1].time - k[i].time), out);
+}
+
+static void rot_at(const node_src *s, double frame, int side, double r[9])
+{
+    double q[4];
+    quat_at(s->ch ? s->ch->rotation : NULL, s->ch ? s->ch->rotation_num : 0, s->rest_q,
+            frame / s->frames_per_tick, side, q);
+    niffi_quat_to_rot(q, r);
+}
+
+/* ---- rotation order ----------------------------------------------------------- */
+
+static double worst_lock(const niffi_import *im, uint32_t node, uint32_t order)
+{
+    const niffi_import_node *n = &im->node[node];
+    const niff_import_channel *ch = channel_of(im, node);
+    double r[9], worst;
+    niffi_m4_rotation(n->bind_local, r);
+    worst = niffi_euler_lock(r, order);
+    niffi_m4_rotation(n->rest_local, r);
+    worst = fmax(worst, niffi_euler_lock(r, order));
+    for (uint32_t k = 0; ch && k < ch->rotation_num; k++) {
+        double q[4] = {ch->rotation[k].value[0], ch->rotation[k].value[1], ch->rotation[k].value[2],
+                       ch->rotation[k].value[3]};
+        niffi_quat_to_rot(q, r);
+        worst = fmax(worst, niffi_euler_lock(r, order));
+    }
+    return worst;
+}
+
+uint32_t niffi_import_rot_order(const niffi_import *im, uint32_t node)
+{
+    /* XYZ, the order every real file uses, unless a rotation the node takes
+     * is within about 8 degrees of its gimbal lock; then the order whose
+     * worst case is farthest from it */
+    static const uint32_t orders[6] = {NIFF_ANIM_ROT_ORDER_XYZ, NIFF_ANIM_ROT_ORDER_XZY,
+                                       NIFF_ANIM_ROT_ORDER_YXZ, NIFF_ANIM_ROT_ORDER_YZX,
+                                       NIFF_ANIM_ROT_ORDER_ZXY, NIFF_ANIM_ROT_ORDER_ZYX};
+    double best = worst_lock(im, node, orders[0]);
+    uint32_t order = orders[0];
+    if (best < 0.99) return order;
+    for (int i = 1; i < 6; i++) {
+        double w = worst_lock(im, node, orders[i]);
+        if (w < best) best = w, order = orders[i];
+    }
+    return order;
+}
+
+/* ---- keys ------------------------------------------------------------------ */
+
+typedef struct rot_key {
+    uint32_t frame;
+    double e[3], d[3];
+} rot_key;
+
+typedef struct rot_fit {
+    const node_src *src;
+    uint32_t order;
+    rot_key *key;
+    uint32_t num, cap;
+    double worst;
+    int oom;
+} rot_fit;
+
+static void push_key(rot_fit *fit, uint32_t frame, const double e[3], const double d[3])
+{
+    if (fit->num == fit->cap) {
+        uint32_t cap = fit->cap ? fit->cap * 2 : 16;
+        rot_key *k = realloc(fit->key, (size_t)cap * sizeof *k);
+        if (!k) {
+            fit->oom = 1;
+            return;
+        }
+        fit->key = k;
+        fit->cap = cap;
+    }
+    rot_key *k = &fit->key[fit->num++];
+    k->frame = frame;
+    memcpy(k->e, e, sizeof k->e);
+    memcpy(k->d, d, sizeof k->d);
+}
+
+/* Euler angles at `to`, followed from (from, e_from) in small steps so that
+ * they stay continuous; from and to lie in one source segment. */
+static void euler_walk(const rot_fit *fit, double from, const double e_from[3], double to, int side,
+                       double e[3])
+{
+    double r0[9], r1[9], near[3];
+    rot_at(fit->src, from, side, r0);
+    rot_at(fit->src, to, side, r1);
+    int steps = (int)ceil(niffi_rot_angle_between(r0, r1) / WALK_STEP);
+    if (steps < 1) steps = 1;
+    memcpy(near, e_from, sizeof near);
+    for (int i = 1; i <= steps; i++) {
+        double r[9];
+        rot_at(fit->src, from + (to - from) * i / steps, side, r);
+        niffi_euler_from_rot(r, fit->order, near, e);
+        memcpy(near, e, sizeof near);
+    }
+}
+
+/* The slope of the Euler angles at f inside [a, b]: one-sided at the ends. */
+static void slope(const rot_fit *fit, double a, double b, double f, const double e[3], double d[3])
+{
+    double h = fmin(1e-3, (b - a) / 4.0), e1[3], e2[3];
+    if (f - a < 2 * h) {
+        euler_walk(fit, f, e, f + h, 1, e1);
+        euler_walk(fit, f, e, f + 2 * h, 1, e2);
+        for (int c = 0; c < 3; c++) d[c] = (-3 * e[c] + 4 * e1[c] - e2[c]) / (2 * h);
+    } else if (b - f < 2 * h) {
+        euler_walk(fit, f, e, f - h, -1, e1);
+        euler_walk(fit, f, e, f - 2 * h, -1, e2);
+        for (int c = 0; c < 3; c++) d[c] = (3 * e[c] - 4 * e1[c] + e2[c]) / (2 * h);
+    } else {
+        euler_walk(fit, f, e, f + h, 1, e1);
+        euler_walk(fit, f, e, f - h, 1, e2);
+        for (int c = 0; c < 3; c++) d[c] = (e1[c] - e2[c]) / (2 * h);
+    }
+}
+
+/* Largest rotation error of the HERMITE segment (a, ea, da) - (b, eb, db)
+ * (the curve niff's pose evaluates) against the source. */
+static double segment_error(const rot_fit *fit, double a, const double ea[3], const double da[3],
+                            double b, const double eb[3], const double db[3])
+{
+    double worst = 0.0, span = b - a;
+    for (int k = 1; k < 8; k++) {
+        double u = k / 8.0, u2 = u * u, u3 = u2 * u, e[3], r[9], s[9];
+        double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+               h11 = u3 - u2;
+        for (int c = 0; c < 3; c++)
+            e[c] = h00 * ea[c] + h10 * span * da[c] + h01 * eb[c] + h11 * span * db[c];
+        niffi_rot_from_euler(r, e, fit->order);
+        rot_at(fit->src, a + span * u, 1, s);
+        worst = fmax(worst, niffi_rot_angle_between(r, s));
+    }
+    return worst;
+}
+
+/* Fits [a, b] (whole frames, no source key inside), appending the keys
+ * strictly inside it. */
+static void fit_segment(rot_fit *fit, uint32_t a, const double ea[3], const double da[3],
+                        uint32_t b, const double eb[3], const double db[3], int depth)
+{
+    double err = segment_error(fit, a, ea, da, b, eb, db);
+    if (err <= ROT_TOL || b - a < 2 || depth > 40) {
+        fit->worst = fmax(fit->worst, err);
+        return;
+    }
+    uint32_t m = a + (b - a) / 2;
+    double em[3], dm[3];
+    euler_walk(fit, a, ea, m, 1, em);
+    slope(fit, a, b, m, em, dm);
+    fit_segment(fit, a, ea, da, m, em, dm, depth + 1);
+    push_key(fit, m, em, dm);
+    fit_segment(fit, m, em, dm, b, eb, db, depth + 1);
+}
+
+static int same3(const double a[3], const double b[3], double eps)
+{
+    return fabs(a[0] - b[0]) <= eps && fabs(a[1] - b[1]) <= eps && fabs(a[2] - b[2]) <= eps;
+}
+
+static uint32_t key_frame(const node_src *s, double ticks)
+{
+    double f = floor(ticks * s->frames_per_tick + 0.5);
+    return f <= 0.0 ? 0u : f >= 4294967295.0 ? 0xffffffffu : (uint32_t)f;
+}
+
+/* The frames of a key list's keys, each once, ascending (n of them at most). */
+static uint32_t key_frames(const node_src *s, const double *times, size_t stride, uint32_t n,
+                           uint32_t *out)
+{
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t f = key_frame(s, *(const double *)((const char *)times + stride * i));
+        if (m == 0 || f > out[m - 1]) out[m++] = f;
+    }
+    return m;
+}
+
+/* Rotation keys for one node: the source's key frames are the breaks; each
+ * segment between them is fitted on its own. */
+static void fit_rotation(rot_fit *fit, const uint32_t *bp, uint32_t m, const double near0[3])
+{
+    const node_src *s = fit->src;
+    static const double zero[3] = {0, 0, 0};
+    double r[9], e[3], ea[3], da[3], eb[3], db[3];
+    rot_at(s, m ? bp[0] : 0.0, 1, r);
+    niffi_euler_from_rot(r, fit->order, near0, e);
+    if (m <= 1) {
+        push_key(fit, m ? bp[0] : 0, e, zero);
+        return;
+    }
+    for (uint32_t j = 0; j + 1 < m; j++) {
+        uint32_t a = bp[j], b = bp[j + 1];
+        euler_walk(fit, a, e, a, 1, ea); /* the right limit at a, continuous with e */
+        slope(fit, a, b, a, ea, da);
+        euler_walk(fit, a, ea, b, -1, eb);
+        slope(fit, a, b, b, eb, db);
+        rot_key *last = j > 0 && !fit->oom ? &fit->key[fit->num - 1] : NULL;
+        if (last && same3(last->e, ea, 1e-9) && same3(last->d, da, SLOPE_EPS)) {
+            for (int c = 0; c < 3; c++) last->d[c] = da[c] = 0.5 * (last->d[c] + da[c]);
+        } else {
+            push_key(fit, a, ea, da); /* the first key, or a break */
+        }
+        fit_segment(fit, a, ea, da, b, eb, db, 0);
+        push_key(fit, b, eb, db);
+        memcpy(e, eb, sizeof e);
+    }
+}
+
+/* ---- writing the channels ------------------------------------------------------ */
+
+static int add_rotation(niffi_import *im, uint32_t group, const rot_fit *fit)
+{
+    static const uint32_t channel[3] = {NIFF2_ANIM_CHANNEL_ROTATE_X, NIFF2_ANIM_CHANNEL_ROTATE_Y,
+                                        NIFF2_ANIM_CHANNEL_ROTATE_Z};
+    for (int c = 0; c < 3; c++) {
+        for (uint32_t i = 0; i < fit->num; i++) {
+            const rot_key *k = &fit->key[i];
+            niff_rotate_key key;
+            key.interpolation_type =
+                fit->num == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_HERMITE;
+            key.key = k->frame;
+            key.rotate_angle = (float)k->e[c];
+            key.differential_rotate_angle = (float)k->d[c];
+            if (niff_add_rotate_key(im->f, group, channel[c], &key, im->err) == NIFF_NONE) return 0;
+        }
+    }
+    im->report->anim_key_num += 3 * fit->num;
+    return 1;
+}
+
+/* Translation or ClassicalScale: LINEAR keys at the source's keys (exact
+ * when they fall on whole frames), or one CONST key when nothing moves. */
+static int add_vector(niffi_import *im, uint32_t group, const node_src *s,
+                      const niff_import_vec_key *k, uint32_t n, const double rest[3], int scale)
+{
+    uint32_t frames_cap = n ? n : 1, *f = malloc(frames_cap * sizeof *f), m;
+    if (!f) return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+    m = n ? key_frames(s, &k[0].time, sizeof *k, n, f) : 0;
+    int constant = 1;
+    for (uint32_t i = 1; i < n; i++)
+        for (int c = 0; c < 3; c++)
+            if (k[i].value[c] != k[0].value[c]) constant = 0;
+    if (m <= 1 || constant) m = 1, f[0] = n ? key_frame(s, k[0].time) : 0;
+    int ok = 1;
+    for (uint32_t i = 0; i < m && ok; i++) {
+        double v[3];
+        /* a step (two keys at one time) is two keys at one frame */
+        for (int side = -1; side <= 1 && ok; side += 2) {
+            vec_at(k, n, rest, f[i] / s->frames_per_tick, side, v);
+            if (side > 0) {
+                double l[3];
+                vec_at(k, n, rest, f[i] / s->frames_per_tick, -1, l);
+                if (same3(l, v, 0.0)) break;
+            }
+            uint32_t interp =
+                m == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_LINEAR;
+            if (scale) {
+                niff_scale_key key = {interp, f[i], (float)v[0], (float)v[1], (float)v[2], 0, 0, 0};
+                ok = niff_add_scale_key(im->f, group, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, &key,
+                                        im->err) != NIFF_NONE;
+            } else {
+                niff_translation_key key = {interp,      f[i], (float)v[0], (float)v[1],
+                                            (float)v[2], 0,    0,           0};
+                ok = niff_add_translation_key(im->f, group, &key, im->err) != NIFF_NONE;
+            }
+            im->report->anim_key_num++;
+        }
+    }
+    free(f);
+    return ok;
+}
+
+/* The rest transform as the source's T, R (quaternion), S. */
+static void rest_of(const niffi_import_node *n, node_src *s)
+{
+    niffi_trs x;
+    double r[9];
+    x.order = NIFF_ANIM_ROT_ORDER_XYZ;
+    niffi_m4_to_trs(n->rest_local, NULL, &x);
+    memcpy(s->rest_t, x.t, sizeof s->rest_t);
+    memcpy(s->rest_s, x.s, sizeof s->rest_s);
+    niffi_rot_from_euler(r, x.e, x.order);
+    niffi_rot_to_quat(r, s->rest_q);
+}
+
+static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick)
+{
+    niffi_import_node *n = &im->node[node];
+    const niff_import_channel *ch = channel_of(im, node);
+    node_src s;
+    memset(&s, 0, sizeof s);
+    s.ch = ch;
+    s.frames_per_tick = frames_per_tick;
+    rest_of(n, &s);
+    /* without animation, only a rest pose that differs from the bind pose */
+    if (!ch) {
+        double d = 0.0;
+        for (int r = 0; r < 3; r++) {
+            for (int c = 0; c < 3; c++)
+                d = fmax(d, fabs(n->rest_local[r * 4 + c] - n->bind_local[r * 4 + c]));
+            d = fmax(d, fabs(n->rest_local[r * 4 + 3] - n->bind_local[r * 4 + 3]) / im->size);
+        }
+        if (d <= 1e-6) return 1;
+        im->report->bind_channel_node_num++;
+    } else {
+        im->report->animated_node_num++;
+    }
+    uint32_t group = im->f->obj_list.obj[n->obj].obj_anim_link;
+    rot_fit fit;
+    memset(&fit, 0, sizeof fit);
+    fit.src = &s;
+    fit.order = n->bind_trs.order;
+    uint32_t rn = ch ? ch->rotation_num : 0, *bp = malloc((rn ? rn : 1) * sizeof *bp);
+    if (!bp) return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+    uint32_t m = rn ? key_frames(&s, &ch->rotation[0].time, sizeof *ch->rotation, rn, bp) : 0;
+    fit_rotation(&fit, bp, m, n->bind_trs.e);
+    free(bp);
+    int ok = !fit.oom;
+    if (!ok) niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+    if (ok) ok = add_rotation(im, group, &fit);
+    if (ok)
+        ok = add_vector(im, group, &s, ch ? ch->position : NULL, ch ? ch->position_num : 0,
+                        s.rest_t, 0);
+    if (ok)
+        ok = add_vector(im, group, &s, ch ? ch->scale : NULL, ch ? ch->scale_num : 0, s.rest_s, 1);
+    im->report->anim_fit_error = fmax(im->report->anim_fit_error, fit.worst);
+    free(fit.key);
+    return ok;
+}
+
+int niffi_import_animation(niffi_import *im)
+{
+    const niff_import_animation *a = chosen(im);
+    uint32_t frame_rate = 30;
+    double frames_per_tick = 1.0;
+    if (a) {
+        int exact;
+        frame_rate = choose_frame_rate(a, &exact);
+        frames_per_tick = frame_rate / ticks_per_second(a);
+        im->report->seconds_per_frame = 1.0 / frame_rate;
+        if (!exact)
+            niffi_import_note(im, "animation keys do not fall on whole frames at any usual rate: "
+                                  "they were moved to the nearest 1/30 s");
+        if (a->ticks_per_second <= 0.0)
+            niffi_import_note(im, "animation has no ticks per second: 25 assumed");
+        uint32_t seen = 0;
+        for (uint32_t c = 0; c < a->channel_num; c++)
+            if (channel_of(im, a->channel[c].node) != &a->channel[c]) seen++;
+        if (seen)
+            niffi_import_note(im, "%u animation channels repeat a node: the first is used", seen);
+    }
+    if (im->scene->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
+        niffi_import_note(im, "the scene has %u animations: only animation %u is imported",
+                          im->scene->animation_num, im->opts.animation);
+    im->report->frame_rate = frame_rate;
+    for (uint32_t i = 0; i < im->node_num; i++)
+        if (!node_channels(im, i, frames_per_tick)) return 0;
+    for (uint32_t g = 0; g < im->f->anim_list.anim_group_num; g++)
+        im->f->anim_list.anim_group[g].frame_rate = frame_rate;
+    return 1;
+}

@@ -1,0 +1,108 @@
+/* The importer's shared state (internal): one niffi_import lives for one
+ * niff_import call. Each file of src/import/ does one job on it:
+ * validate.c checks the description, nodes.c makes the Obj hierarchy and
+ * the bind pose, mesh.c the TriGroups, skin.c the Envelopes, morph.c the
+ * MorphParts, material.c the Mats and Texs, anim.c the channels. */
+#ifndef NIFF_IMPORT_INTERNAL_H
+#define NIFF_IMPORT_INTERNAL_H
+
+#include "niff/build.h"
+#include "niff/import.h"
+
+#include "import/xform.h"
+
+/* Per node: the description's nodes first, then the nodes the importer
+ * adds (nodes.c): one per bone that names no node, and one per node that
+ * holds both rigid and skinned meshes (the TriGroup needs a Shape of its own). */
+typedef struct niffi_import_node {
+    const char *name;
+    uint32_t parent;                                 /* node index or NIFF_NONE */
+    uint32_t obj;                                    /* its Obj */
+    uint32_t child_obj_first, child_num, child_seen; /* null Objs for > 32 children (nodes.c) */
+    uint32_t rigid_node; /* the node whose Obj gets this node's TriGroup */
+    int is_bone, animated;
+    double rest_local[16]; /* the description's transform */
+    double rest_world[16];
+    double bind_world[16]; /* from the bones' offsets where it is a bone, else parent · rest */
+    double bind_local[16]; /* parent's bind world⁻¹ · bind_world: the Obj's STATIC Anim */
+    niffi_trs bind_trs;
+} niffi_import_node;
+
+typedef struct niffi_import {
+    const niff_import_scene *scene;
+    niff_import_opts opts;      /* defaults filled in */
+    niff_import_report *report; /* never NULL (a local one when the caller gave none) */
+    niff_error *err;            /* never NULL */
+    niff_file *f;
+    niffi_import_node *node; /* node_num: the description's, then the added ones */
+    uint32_t node_num;
+    uint32_t *bone_node; /* per mesh, per bone (from bone_base): the node that moves it */
+    uint32_t *bone_base; /* mesh -> its first entry in bone_node */
+    uint32_t *mat_of;    /* material -> Mat index */
+    uint32_t *tex_of;    /* image -> TexImg index (NIFF_NONE until used) */
+    double size;         /* model size: diagonal of the bind-pose bounding box */
+} niffi_import;
+
+/* Sets *im->err (path printf-style) and returns 0. */
+int niffi_import_fail(niffi_import *im, niff_code code, const char *message, const char *path_fmt,
+                      ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* Adds a note to the report (what was changed or left out, and why). */
+void niffi_import_note(niffi_import *im, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* A NameList entry for a description name: bytes outside 0x21-0x7e become
+ * '_', an empty or NULL name becomes `fallback` followed by `index`. NIFF_NONE
+ * on failure (*im->err set). */
+uint32_t niffi_import_name(niffi_import *im, const char *name, const char *fallback,
+                           uint32_t index);
+
+/* A mesh or bone name for error paths: the name cut to 40 bytes, or "". */
+const char *niffi_import_label(const char *name, char buf[48]);
+
+/* The rotation order for node i's Obj: XYZ unless one of its rotations
+ * (bind, rest, animation keys) comes near gimbal lock there (anim.c). */
+uint32_t niffi_import_rot_order(const niffi_import *im, uint32_t node);
+
+/* mesh.c: the unit normal of triangle t; the mesh's normal of vertex v
+ * (renormalised) or, for a mesh without normals, entry v of `smooth`, which
+ * niffi_import_smooth_normals makes (area-weighted face normals; NULL when
+ * the mesh has normals or memory runs out). */
+void niffi_import_face_normal(const niff_import_mesh *m, uint32_t t, double n[3]);
+void niffi_import_vertex_normal(const niff_import_mesh *m, const double *smooth, uint32_t v,
+                                double n[3]);
+double *niffi_import_smooth_normals(const niff_import_mesh *m);
+
+/* morph.c: a WeightedPart over nodes a and b (either order) qualifies for
+ * a MorphPart when one is the other's parent and the child only turns
+ * about one axis relative to it, perpendicular to both nodes' X axes, to one
+ * side (docs/import.md, "MorphParts"). */
+typedef struct niffi_import_hinge {
+    uint32_t node0, node1; /* node0 the parent: the tables are in its space */
+    double axis[3];        /* unit hinge axis in node0's space */
+    double side;           /* +1 or -1: the signed bend from node0's X axis to node1's */
+    double psi_bind;       /* signed angle (radians) from node0's X axis to node1's at bind */
+    double rel_bind[16];   /* node1's bind-pose transform in node0's space */
+} niffi_import_hinge;
+
+/* 1 when (a, b) qualifies, with *h filled; 0 with the reason in why. */
+int niffi_import_morph_hinge(const niffi_import *im, uint32_t a, uint32_t b, niffi_import_hinge *h,
+                             char why[160]);
+/* node1's transform in node0's space when the axis-dot angle is theta. */
+void niffi_import_morph_rel(const niffi_import_hinge *h, double theta, double rel[16]);
+
+int niffi_import_validate(niffi_import *im);
+int niffi_import_nodes(niffi_import *im);
+int niffi_import_materials(niffi_import *im);
+int niffi_import_rigid_meshes(niffi_import *im);
+int niffi_import_skins(niffi_import *im);
+int niffi_import_animation(niffi_import *im);
+
+#endif

@@ -1,0 +1,448 @@
+/* The importer's library side (niff/import.h) on scene descriptions built
+ * here: exact part layout, node-space coordinates, weights in percent,
+ * EnvelopeTris as real files lay them out, null Objs for > 32 children,
+ * textures, channels, MorphParts, the pose niff evaluates against skinning
+ * computed here from the description (linear blend skinning with
+ * slerp/lerp, written independently of src/import/), every output checked
+ * with 0 errors and rewritten byte-identically, and the errors bad input
+ * gets (code and path). */
+#define _POSIX_C_SOURCE 200809L /* for test_util.h */
+#include <math.h>
+#include <stdlib.h>
+
+#include <niff/build.h>
+#include <niff/check.h>
+#include <niff/eval.h>
+#include <niff/import.h>
+#include <niff/niff.h>
+
+#include "test.h"
+#include "test_util.h"
+
+#define PI 3.14159265358979323846
+
+/* ---- a reference skin, from the description alone ----------------------------- */
+
+static void m4_identity(double m[16])
+{
+    for (int i = 0; i < 16; i++) m[i] = i % 5 == 0;
+}
+
+static void m4_mul(double o[16], const double a[16], const double b[16])
+{
+    double t[16];
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++) {
+            t[r * 4 + c] = 0;
+            for (int k = 0; k < 4; k++) t[r * 4 + c] += a[r * 4 + k] * b[k * 4 + c];
+        }
+    memcpy(o, t, sizeof t);
+}
+
+static void lerp_keys(const niff_import_vec_key *k, uint32_t n, double t, double out[3])
+{
+    if (t <= k[0].time || n == 1) {
+        for (int c = 0; c < 3; c++) out[c] = k[0].value[c];
+        return;
+    }
+    uint32_t i = 0;
+    while (i + 1 < n && k[i + 1].time <= t) i++;
+    if (i + 1 == n) {
+        for (int c = 0; c < 3; c++) out[c] = k[i].value[c];
+        return;
+    }
+    double u = (t - k[i].time) / (k[i + 1].time - k[i].time);
+    for (int c = 0; c < 3; c++) out[c] = k[i].value[c] + (k[i + 1].value[c] - k[i].value[c]) * u;
+}
+
+static void slerp_keys(const niff_import_quat_key *k, uint32_t n, double t, double q[4])
+{
+    uint32_t i = 0;
+    while (i + 1 < n && k[i + 1].time <= t) i++;
+    double a[4], b[4], u = 0, d = 0;
+    for (int c = 0; c < 4; c++) a[c] = k[i].value[c], b[c] = k[i + 1 < n ? i + 1 : i].value[c];
+    if (i + 1 < n && t > k[i].time) u = (t - k[i].time) / (k[i + 1].time - k[i].time);
+    for (int c = 0; c < 4; c++) d += a[c] * b[c];
+    if (d < 0)
+        for (int c = 0; c < 4; c++) b[c] = -b[c], d = -d;
+    double w = acos(fmin(1.0, d)), sa = 1 - u, sb = u;
+    if (w > 1e-9) sa = sin((1 - u) * w) / sin(w), sb = sin(u * w) / sin(w);
+    double l = 0;
+    for (int c = 0; c < 4; c++) q[c] = sa * a[c] + sb * b[c], l += q[c] * q[c];
+    for (int c = 0; c < 4; c++) q[c] /= sqrt(l);
+}
+
+static void trs_matrix(const double t[3], const double q[4], const double s[3], double m[16])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                   2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                   2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+    m4_identity(m);
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++) m[a * 4 + b] = r[a * 3 + b] * s[b];
+        m[a * 4 + 3] = t[a];
+    }
+}
+
+/* World matrices of the description's nodes at `ticks` (channels: T·R·S). */
+static void ref_worlds(const niff_import_scene *s, const niff_import_animation *a, double ticks,
+                       double (*world)[16])
+{
+    for (uint32_t i = 0; i < s->node_num; i++) {
+        double local[16];
+        for (int k = 0; k < 16; k++) local[k] = s->node[i].transform[k];
+        for (uint32_t c = 0; a && c < a->channel_num; c++) {
+            const niff_import_channel *ch = &a->channel[c];
+            if (ch->node != i) continue;
+            double t[3], q[4], sc[3];
+            lerp_keys(ch->position, ch->position_num, ticks, t);
+            slerp_keys(ch->rotation, ch->rotation_num, ticks, q);
+            lerp_keys(ch->scale, ch->scale_num, ticks, sc);
+            trs_matrix(t, q, sc, local);
+        }
+        if (s->node[i].parent == NIFF_NONE)
+            memcpy(world[i], local, sizeof local);
+        else
+            m4_mul(world[i], world[s->node[i].parent], local);
+    }
+}
+
+/* The documented pruning: drop weights below min (fraction), keep the
+ * max_nodes largest, renormalise. */
+static void ref_skin_vertex(const niff_import_mesh *m, uint32_t v, double (*world)[16],
+                            double min, uint32_t max_nodes, double out[3])
+{
+    double w[64], pos[64][3];
+    uint32_t n = 0;
+    for (uint32_t b = 0; b < m->bone_num; b++) {
+        for (uint32_t k = 0; k < m->bone[b].weight_num; k++) {
+            if (m->bone[b].vertex[k] != v || !(m->bone[b].weight[k] > 0)) continue;
+            double off[16], bw[16], p[3] = {m->position[v * 3], m->position[v * 3 + 1],
+                                            m->position[v * 3 + 2]};
+            for (int i = 0; i < 16; i++) off[i] = m->bone[b].offset[i];
+            m4_mul(bw, world[m->bone[b].node], off);
+            for (int r = 0; r < 3; r++)
+                pos[n][r] = bw[r * 4] * p[0] + bw[r * 4 + 1] * p[1] + bw[r * 4 + 2] * p[2] +
+                            bw[r * 4 + 3];
+            w[n++] = m->bone[b].weight[k];
+        }
+    }
+    /* sort by weight, descending (n is small) */
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t j = i + 1; j < n; j++)
+            if (w[j] > w[i]) {
+                double t = w[i], tp[3];
+                w[i] = w[j], w[j] = t;
+                memcpy(tp, pos[i], sizeof tp), memcpy(pos[i], pos[j], sizeof tp),
+                    memcpy(pos[j], tp, sizeof tp);
+            }
+    double sum = 0;
+    uint32_t keep = 0;
+    while (keep < n && keep < max_nodes && w[keep] >= min) sum += w[keep++];
+    out[0] = out[1] = out[2] = 0;
+    for (uint32_t i = 0; i < keep; i++)
+        for (int r = 0; r < 3; r++) out[r] += w[i] / sum * pos[i][r];
+}
+
+/* ---- helpers -------------------------------------------------------------------- */
+
+static void translation(float m[16], float x, float y, float z)
+{
+    for (int i = 0; i < 16; i++) m[i] = i % 5 == 0;
+    m[3] = x, m[7] = y, m[11] = z;
+}
+
+/* Every check error printed; the count returned. */
+static uint32_t check_errors(const niff_file *f)
+{
+    niff_check_result r;
+    niff_check(f, NULL, &r);
+    for (uint32_t i = 0; i < r.diag_num; i++) {
+        char line[512];
+        niff_check_format(&r.diag[i], line, sizeof line);
+        if (r.diag[i].severity == NIFF_SEVERITY_ERROR) fprintf(stderr, "  %s\n", line);
+    }
+    uint32_t n = r.error_num;
+    niff_check_result_free(&r);
+    return n;
+}
+
+/* Written, read back and written again: the same bytes. */
+static void check_rewrite(const niff_file *f)
+{
+    niff_error err;
+    size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+    CHECK(n > 0);
+    if (!n) {
+        fprintf(stderr, "  write: %s: %s\n", err.path, err.message);
+        return;
+    }
+    uint8_t *a = malloc(n), *b = malloc(n);
+    CHECK(niff_write_memory(f, NULL, a, n, &err) == n);
+    niff_file *g = niff_read_memory(a, n, NULL, &err);
+    CHECK(g != NULL);
+    if (g) {
+        CHECK(niff_write_memory(g, NULL, b, n, &err) == n);
+        CHECK_MEM(a, b, n);
+        niff_free(g);
+    }
+    free(a);
+    free(b);
+}
+
+/* Largest distance between niff's pose at `frame` and the reference skin at
+ * `ticks`, over every triangle corner of the node's skin (EnvelopeTris follow
+ * the meshes' triangles in order). */
+static double pose_error(const niff_file *f, uint32_t envelope, const niff_import_scene *s,
+                         uint32_t skin_node, const niff_import_animation *a, double ticks,
+                         float frame, double min, uint32_t max_nodes)
+{
+    niff_error err;
+    niff_pose *pose = niff_pose_create(f, NULL, &err);
+    niff_compiled_envelope *env = niff_envelope_compile(f, envelope, NULL, &err);
+    CHECK(pose && env);
+    if (!pose || !env) {
+        niff_pose_free(pose);
+        niff_envelope_free(env);
+        return 1e30;
+    }
+    niff_pose_set_time(pose, frame);
+    niff_pose_update(pose);
+    float *out = malloc(niff_envelope_output_floats(env) * sizeof *out);
+    niff_envelope_evaluate(env, pose->world, out);
+    double(*world)[16] = malloc(s->node_num * sizeof *world);
+    ref_worlds(s, a, ticks, world);
+    const niff_envelope *e = &f->envelope_list.envelope[envelope];
+    double worst = 0;
+    uint32_t t = 0;
+    for (uint32_t m = 0; m < s->mesh_num; m++) {
+        const niff_import_mesh *mesh = &s->mesh[m];
+        if (mesh->node != skin_node || !mesh->bone_num) continue;
+        for (uint32_t k = 0; k < mesh->triangle_num; k++, t++) {
+            for (int c = 0; c < 3; c++) {
+                const niff_envelope_vtx *v = &e->envelope_tri[t].envelope_vtx[c];
+                const niff_eval_part *p =
+                    niff_envelope_part(env, v->kind_of_envelope_part, v->envelope_part_index);
+                double ref[3];
+                ref_skin_vertex(mesh, mesh->triangle[k * 3 + c], world, min, max_nodes, ref);
+                double d = sqrt(pow(out[p->x + v->vtx_index] - ref[0], 2) +
+                                pow(out[p->y + v->vtx_index] - ref[1], 2) +
+                                pow(out[p->z + v->vtx_index] - ref[2], 2));
+                worst = fmax(worst, d);
+            }
+        }
+    }
+    if (getenv("NIFF_TEST_VERBOSE")) fprintf(stderr, "  pose error at %g: %.3g\n", ticks, worst);
+    free(world);
+    free(out);
+    niff_envelope_free(env);
+    niff_pose_free(pose);
+    return worst;
+}
+
+/* ---- the arm: two bones, a strip of quads along X ---------------------------------- */
+
+/* Nodes: 0 "arm" (identity), 1 "upper" (at the origin), 2 "lower" (at x = 2).
+ * Vertices i = 0..9: x = i / 2, y = ±0.5 alternating (pairs at x = 0..4).
+ * Weights: x < 2 upper 100 %, x = 2 half and half, x > 2 lower 100 %. */
+typedef struct arm {
+    niff_import_node node[3];
+    float position[30];
+    uint32_t triangle[24];
+    niff_import_bone bone[2];
+    uint32_t bv[2][10];
+    float bw[2][10];
+    niff_import_mesh mesh;
+    niff_import_scene scene;
+    niff_import_quat_key rot[3];
+    niff_import_vec_key pos[1], scl[1];
+    niff_import_channel channel;
+    niff_import_animation anim;
+} arm;
+
+static void make_arm(arm *a)
+{
+    memset(a, 0, sizeof *a);
+    a->node[0] = (niff_import_node){"arm", NIFF_NONE, {0}};
+    a->node[1] = (niff_import_node){"upper", 0, {0}};
+    a->node[2] = (niff_import_node){"lower", 1, {0}};
+    translation(a->node[0].transform, 0, 0, 0);
+    translation(a->node[1].transform, 0, 0, 0);
+    translation(a->node[2].transform, 2, 0, 0);
+    for (int i = 0; i < 10; i++) {
+        a->position[i * 3] = (float)(i / 2);
+        a->position[i * 3 + 1] = i % 2 ? 0.5f : -0.5f;
+        a->position[i * 3 + 2] = 0;
+    }
+    for (int q = 0; q < 4; q++) { /* quad q: vertices 2q, 2q+1, 2q+2, 2q+3 */
+        uint32_t *t = &a->triangle[q * 6];
+        t[0] = 2 * q, t[1] = 2 * q + 2, t[2] = 2 * q + 1;
+        t[3] = 2 * q + 1, t[4] = 2 * q + 2, t[5] = 2 * q + 3;
+    }
+    uint32_t nu = 0, nl = 0;
+    for (uint32_t v = 0; v < 10; v++) {
+        int x = (int)(v / 2);
+        if (x <= 2) a->bv[0][nu] = v, a->bw[0][nu++] = x < 2 ? 1.0f : 0.5f;
+        if (x >= 2) a->bv[1][nl] = v, a->bw[1][nl++] = x > 2 ? 1.0f : 0.5f;
+    }
+    a->bone[0] = (niff_import_bone){"upper", 1, {0}, nu, a->bv[0], a->bw[0]};
+    a->bone[1] = (niff_import_bone){"lower", 2, {0}, nl, a->bv[1], a->bw[1]};
+    translation(a->bone[0].offset, 0, 0, 0);
+    translation(a->bone[1].offset, -2, 0, 0);
+    a->mesh = (niff_import_mesh){"skin", 0, NIFF_NONE, 10, a->position, NULL, NULL, NULL,
+                                 8, a->triangle, 2, a->bone};
+    a->scene.node_num = 3;
+    a->scene.node = a->node;
+    a->scene.mesh_num = 1;
+    a->scene.mesh = &a->mesh;
+}
+
+/* lower turns about Z: 0 at tick 0, 90° at tick 10, 150° at tick 20 (30 ticks/s). */
+static void animate_arm(arm *a)
+{
+    double h[3] = {0, PI / 4, PI * 75 / 180};
+    for (int k = 0; k < 3; k++)
+        a->rot[k] = (niff_import_quat_key){10.0 * k, {(float)cos(h[k]), 0, 0, (float)sin(h[k])}};
+    a->pos[0] = (niff_import_vec_key){0, {2, 0, 0}};
+    a->scl[0] = (niff_import_vec_key){0, {1, 1, 1}};
+    a->channel = (niff_import_channel){2, 1, 3, 1, a->pos, a->rot, a->scl};
+    a->anim = (niff_import_animation){"bend", 30, 20, 1, &a->channel};
+    a->scene.animation_num = 1;
+    a->scene.animation = &a->anim;
+}
+
+#define CHECK_VTX(v, x, y, z)                     \
+    do {                                          \
+        CHECK_NEAR((v).x_coordinate, (x), 1e-6);  \
+        CHECK_NEAR((v).y_coordinate, (y), 1e-6);  \
+        CHECK_NEAR((v).z_coordinate, (z), 1e-6);  \
+    } while (0)
+
+static const char *name_of(const niff_file *f, uint32_t i)
+{
+    return i < f->name_list.name_num ? f->name_list.name[i].name : "(none)";
+}
+
+static void test_arm_layout(void)
+{
+    arm a;
+    make_arm(&a);
+    niff_import_report r;
+    niff_error err;
+    niff_file *f = niff_import(&a.scene, NULL, &r, &err);
+    CHECK(f != NULL);
+    if (!f) {
+        fprintf(stderr, "  %s: %s\n", err.path, err.message);
+        return;
+    }
+    /* Objs: NIFF_Scene_Root, arm, upper, lower */
+    CHECK_EQ_U32(f->obj_list.obj_num, 4);
+    CHECK_STR(name_of(f, f->obj_list.obj[0].obj_name_index), "NIFF_Scene_Root");
+    CHECK_STR(name_of(f, f->obj_list.obj[3].obj_name_index), "lower");
+    CHECK_EQ_U32(f->scene_list.scene_obj_link_num, 1);
+    CHECK_EQ_U32(f->obj_list.obj[3].obj_parent_link, 2);
+    CHECK_NEAR(f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link].anim[0].translate_x, 2,
+               0);
+    CHECK_EQ_U32(f->obj_list.obj[1].obj_shape_link, 0);
+    CHECK_EQ_U32(f->shape_list.shape[0].kind_of_node_for_geometry, NIFF_TAG_ENVELOPE);
+    CHECK_EQ_U32(f->envelope_list.envelope_num, 1);
+    const niff_envelope *e = &f->envelope_list.envelope[0];
+    CHECK_EQ_U32(e->full_weighted_part_num, 2);
+    CHECK_EQ_U32(e->weighted_part_num, 1);
+    CHECK_EQ_U32(e->morph_part_num, 0);
+    CHECK_EQ_U32(e->envelope_tri_num, 8);
+    /* FullWeightedPart 0: upper (Obj 2), vertices 0-3 as they are */
+    const niff_full_weighted_part *fw0 = &e->full_weighted_part[0], *fw1 = &e->full_weighted_part[1];
+    CHECK_EQ_U32(fw0->kind_of_transform_node_full, NIFF_TAG_OBJ_LIST);
+    CHECK_EQ_U32(fw0->transform_node_index_full, 2);
+    CHECK_EQ_U32(fw1->transform_node_index_full, 3);
+    const niff_vtx_group *g0 = &f->vtx_list.vtx_group[fw0->full_weighted_vtx_group_index];
+    const niff_vtx_group *g1 = &f->vtx_list.vtx_group[fw1->full_weighted_vtx_group_index];
+    CHECK_EQ_U32(g0->vtx_num, 4);
+    CHECK_EQ_U32(g1->vtx_num, 4);
+    CHECK_VTX(g0->vtx[3], 1, 0.5, 0);
+    /* lower's vertices in lower's space: x - 2 */
+    CHECK_VTX(g1->vtx[0], 1, -0.5, 0);
+    CHECK_VTX(g1->vtx[3], 2, 0.5, 0);
+    /* the WeightedPart: vertices 4, 5 (x = 2) in each node's space, 50 % each */
+    const niff_weighted_part *w = &e->weighted_part[0];
+    CHECK_EQ_U32(w->affected_node_num, 2);
+    CHECK_EQ_U32(w->affected_node_index[0], 2);
+    CHECK_EQ_U32(w->affected_node_index[1], 3);
+    CHECK_VTX(f->vtx_list.vtx_group[w->weight_vtx_group_index[0]].vtx[1], 2, 0.5, 0);
+    CHECK_VTX(f->vtx_list.vtx_group[w->weight_vtx_group_index[1]].vtx[1], 0, 0.5, 0);
+    CHECK_NEAR(f->weight_list.weight_group[w->weight_group_index[0]].weight[0], 50, 0);
+    CHECK_NEAR(f->weight_list.weight_group[w->weight_group_index[1]].weight[1], 50, 0);
+    /* triangle 2 (quad 1: vertices 2, 4, 3) spans upper and the blend: the
+     * WeightedPart owns it; weight_index_tri is the blend vertex's index */
+    const niff_envelope_tri *t2 = &e->envelope_tri[2];
+    CHECK_EQ_U32(t2->kind_of_envelope_for_tri, NIFF_TAG_WEIGHTED_PART);
+    CHECK_EQ_U32(t2->envelope_vtx[0].kind_of_envelope_part, NIFF_TAG_FULL_WEIGHTED_PART);
+    CHECK_EQ_U32(t2->envelope_vtx[0].vtx_index, 2);
+    CHECK_EQ_U32(t2->envelope_vtx[1].kind_of_envelope_part, NIFF_TAG_WEIGHTED_PART);
+    CHECK_EQ_U32(t2->envelope_vtx[1].vtx_index, 0);
+    CHECK_EQ_U32(t2->envelope_vtx[1].weight_index, 0);
+    CHECK_EQ_U32(t2->envelope_vtx[0].weight_index, NIFF_NONE);
+    CHECK_EQ_U32(t2->weight_index_tri, 0);
+    /* triangle 0 (vertices 0, 2, 1) lies in upper: its own TriNv entry 0 */
+    CHECK_EQ_U32(e->envelope_tri[0].kind_of_envelope_for_tri, NIFF_TAG_FULL_WEIGHTED_PART);
+    CHECK_EQ_U32(e->envelope_tri[0].tri_nv_index, 0);
+    CHECK_EQ_U32(e->envelope_tri[1].tri_nv_index, 1);
+    CHECK_EQ_U32(e->envelope_tri[0].weight_index_tri, NIFF_NONE);
+    /* report */
+    CHECK_EQ_U32(r.full_weighted_part_num, 2);
+    CHECK_EQ_U32(r.weighted_part_num, 1);
+    CHECK_EQ_U32(r.envelope_vtx_num, 10);
+    CHECK_EQ_U32(r.weight_num, 12);
+    CHECK_EQ_U32(r.pruned_weight_num, 0);
+    CHECK_EQ_U32(r.renormalised_vtx_num, 0);
+    CHECK_NEAR(r.model_size, sqrt(17.0), 1e-9);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, NULL, 0, 0, 0.01, 4), 0, 1e-6);
+    niff_free(f);
+}
+
+static void test_arm_animation(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    niff_import_report r;
+    niff_error err;
+    niff_file *f = niff_import(&a.scene, NULL, &r, &err);
+    CHECK(f != NULL);
+    if (!f) {
+        fprintf(stderr, "  %s: %s\n", err.path, err.message);
+        return;
+    }
+    CHECK_EQ_U32(r.frame_rate, 30);
+    CHECK_NEAR(r.seconds_per_frame, 1.0 / 30, 1e-12);
+    CHECK_EQ_U32(r.animated_node_num, 1);
+    const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
+    CHECK_EQ_U32(g->use_animation_channel, NIFF2_ANIM_CHANNEL_ROTATE_X | NIFF2_ANIM_CHANNEL_ROTATE_Y |
+                                               NIFF2_ANIM_CHANNEL_ROTATE_Z |
+                                               NIFF2_ANIM_CHANNEL_TRANSLATION |
+                                               NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE);
+    CHECK_EQ_U32(g->frame_rate, 30);
+    /* a turn about Z alone: Z follows the keys exactly, X and Y stay 0 */
+    CHECK(g->rotate_z_num >= 3);
+    CHECK_EQ_U32(g->rotate_z[0].key, 0);
+    CHECK_NEAR(g->rotate_z[g->rotate_z_num - 1].rotate_angle, PI * 150 / 180, 1e-6);
+    CHECK_EQ_U32(g->translation_num, 1);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    double times[4] = {0, 5, 10, 17.25};
+    for (int i = 0; i < 4; i++)
+        CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, times[i], (float)times[i], 0.01, 4), 0,
+                   1e-5);
+    niff_free(f);
+}
+
+int main(void)
+{
+    RUN(test_arm_layout);
+    RUN(test_arm_animation);
+    return test_summary();
+}
