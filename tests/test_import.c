@@ -110,21 +110,21 @@ static void ref_worlds(const niff_import_scene *s, const niff_import_animation *
 
 /* The documented pruning: drop weights below min (fraction), keep the
  * max_nodes largest, renormalise. */
-static void ref_skin_vertex(const niff_import_mesh *m, uint32_t v, double (*world)[16],
-                            double min, uint32_t max_nodes, double out[3])
+static void ref_skin_vertex(const niff_import_mesh *m, uint32_t v, double (*world)[16], double min,
+                            uint32_t max_nodes, double out[3])
 {
     double w[64], pos[64][3];
     uint32_t n = 0;
     for (uint32_t b = 0; b < m->bone_num; b++) {
         for (uint32_t k = 0; k < m->bone[b].weight_num; k++) {
             if (m->bone[b].vertex[k] != v || !(m->bone[b].weight[k] > 0)) continue;
-            double off[16], bw[16], p[3] = {m->position[v * 3], m->position[v * 3 + 1],
-                                            m->position[v * 3 + 2]};
+            double off[16], bw[16],
+                p[3] = {m->position[v * 3], m->position[v * 3 + 1], m->position[v * 3 + 2]};
             for (int i = 0; i < 16; i++) off[i] = m->bone[b].offset[i];
             m4_mul(bw, world[m->bone[b].node], off);
             for (int r = 0; r < 3; r++)
-                pos[n][r] = bw[r * 4] * p[0] + bw[r * 4 + 1] * p[1] + bw[r * 4 + 2] * p[2] +
-                            bw[r * 4 + 3];
+                pos[n][r] =
+                    bw[r * 4] * p[0] + bw[r * 4 + 1] * p[1] + bw[r * 4 + 2] * p[2] + bw[r * 4 + 3];
             w[n++] = m->bone[b].weight[k];
         }
     }
@@ -172,6 +172,12 @@ static uint32_t check_errors(const niff_file *f)
 static void check_rewrite(const niff_file *f)
 {
     niff_error err;
+    if (getenv("NIFF_TEST_KEEP")) {
+        static int n;
+        char path[64];
+        snprintf(path, sizeof path, "/tmp/imp/t%d.niff", n++);
+        niff_write_file(f, path, NULL, &err);
+    }
     size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
     CHECK(n > 0);
     if (!n) {
@@ -290,8 +296,8 @@ static void make_arm(arm *a)
     a->bone[1] = (niff_import_bone){"lower", 2, {0}, nl, a->bv[1], a->bw[1]};
     translation(a->bone[0].offset, 0, 0, 0);
     translation(a->bone[1].offset, -2, 0, 0);
-    a->mesh = (niff_import_mesh){"skin", 0, NIFF_NONE, 10, a->position, NULL, NULL, NULL,
-                                 8, a->triangle, 2, a->bone};
+    a->mesh = (niff_import_mesh){"skin", 0,    NIFF_NONE, 10,          a->position, NULL,
+                                 NULL,   NULL, 8,         a->triangle, 2,           a->bone};
     a->scene.node_num = 3;
     a->scene.node = a->node;
     a->scene.mesh_num = 1;
@@ -312,11 +318,11 @@ static void animate_arm(arm *a)
     a->scene.animation = &a->anim;
 }
 
-#define CHECK_VTX(v, x, y, z)                     \
-    do {                                          \
-        CHECK_NEAR((v).x_coordinate, (x), 1e-6);  \
-        CHECK_NEAR((v).y_coordinate, (y), 1e-6);  \
-        CHECK_NEAR((v).z_coordinate, (z), 1e-6);  \
+#define CHECK_VTX(v, x, y, z)                    \
+    do {                                         \
+        CHECK_NEAR((v).x_coordinate, (x), 1e-6); \
+        CHECK_NEAR((v).y_coordinate, (y), 1e-6); \
+        CHECK_NEAR((v).z_coordinate, (z), 1e-6); \
     } while (0)
 
 static const char *name_of(const niff_file *f, uint32_t i)
@@ -342,8 +348,7 @@ static void test_arm_layout(void)
     CHECK_STR(name_of(f, f->obj_list.obj[3].obj_name_index), "lower");
     CHECK_EQ_U32(f->scene_list.scene_obj_link_num, 1);
     CHECK_EQ_U32(f->obj_list.obj[3].obj_parent_link, 2);
-    CHECK_NEAR(f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link].anim[0].translate_x, 2,
-               0);
+    CHECK_NEAR(f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link].anim[0].translate_x, 2, 0);
     CHECK_EQ_U32(f->obj_list.obj[1].obj_shape_link, 0);
     CHECK_EQ_U32(f->shape_list.shape[0].kind_of_node_for_geometry, NIFF_TAG_ENVELOPE);
     CHECK_EQ_U32(f->envelope_list.envelope_num, 1);
@@ -353,7 +358,8 @@ static void test_arm_layout(void)
     CHECK_EQ_U32(e->morph_part_num, 0);
     CHECK_EQ_U32(e->envelope_tri_num, 8);
     /* FullWeightedPart 0: upper (Obj 2), vertices 0-3 as they are */
-    const niff_full_weighted_part *fw0 = &e->full_weighted_part[0], *fw1 = &e->full_weighted_part[1];
+    const niff_full_weighted_part *fw0 = &e->full_weighted_part[0],
+                                  *fw1 = &e->full_weighted_part[1];
     CHECK_EQ_U32(fw0->kind_of_transform_node_full, NIFF_TAG_OBJ_LIST);
     CHECK_EQ_U32(fw0->transform_node_index_full, 2);
     CHECK_EQ_U32(fw1->transform_node_index_full, 3);
@@ -421,10 +427,10 @@ static void test_arm_animation(void)
     CHECK_NEAR(r.seconds_per_frame, 1.0 / 30, 1e-12);
     CHECK_EQ_U32(r.animated_node_num, 1);
     const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
-    CHECK_EQ_U32(g->use_animation_channel, NIFF2_ANIM_CHANNEL_ROTATE_X | NIFF2_ANIM_CHANNEL_ROTATE_Y |
-                                               NIFF2_ANIM_CHANNEL_ROTATE_Z |
-                                               NIFF2_ANIM_CHANNEL_TRANSLATION |
-                                               NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE);
+    CHECK_EQ_U32(g->use_animation_channel,
+                 NIFF2_ANIM_CHANNEL_ROTATE_X | NIFF2_ANIM_CHANNEL_ROTATE_Y |
+                     NIFF2_ANIM_CHANNEL_ROTATE_Z | NIFF2_ANIM_CHANNEL_TRANSLATION |
+                     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE);
     CHECK_EQ_U32(g->frame_rate, 30);
     /* a turn about Z alone: Z follows the keys exactly, X and Y stay 0 */
     CHECK(g->rotate_z_num >= 3);
@@ -440,9 +446,355 @@ static void test_arm_animation(void)
     niff_free(f);
 }
 
+static niff_file *import_ok(const niff_import_scene *s, const niff_import_opts *o,
+                            niff_import_report *r)
+{
+    niff_error err;
+    niff_file *f = niff_import(s, o, r, &err);
+    if (!f) TEST_FAIL_("niff_import: %s: %s", err.path, err.message);
+    return f;
+}
+
+static void test_pruning(void)
+{
+    arm a;
+    make_arm(&a);
+    /* vertex 9 (x = 4): lower 99.5 %, upper 0.5 % */
+    a.bv[0][6] = 9, a.bw[0][6] = 0.005f, a.bone[0].weight_num = 7;
+    a.bw[1][5] = 0.995f;
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, NULL, &r);
+    if (!f) return;
+    const niff_envelope *e = &f->envelope_list.envelope[0];
+    CHECK_EQ_U32(e->weighted_part_num, 1);
+    CHECK_EQ_U32(f->vtx_list.vtx_group[e->weighted_part[0].weight_vtx_group_index[0]].vtx_num, 2);
+    CHECK_EQ_U32(r.weight_num, 13);
+    CHECK_EQ_U32(r.pruned_weight_num, 1);
+    CHECK_EQ_U32(r.renormalised_vtx_num, 1);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, NULL, 0, 0, 0.01, 4), 0, 1e-6);
+    niff_free(f);
+
+    /* --min-weight 0: the 0.5 % stays, vertex 9 joins the blend */
+    niff_import_opts o = {0};
+    o.flags = NIFF_IMPORT_KEEP_ALL_WEIGHTS;
+    f = import_ok(&a.scene, &o, &r);
+    if (!f) return;
+    e = &f->envelope_list.envelope[0];
+    const niff_weighted_part *w = &e->weighted_part[0];
+    CHECK_EQ_U32(f->vtx_list.vtx_group[w->weight_vtx_group_index[0]].vtx_num, 3);
+    CHECK_NEAR(f->weight_list.weight_group[w->weight_group_index[0]].weight[2], 0.5, 1e-5);
+    CHECK_NEAR(f->weight_list.weight_group[w->weight_group_index[1]].weight[2], 99.5, 1e-5);
+    CHECK_EQ_U32(r.pruned_weight_num, 0);
+    CHECK_EQ_U32(check_errors(f), 0);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, NULL, 0, 0, 0, 4), 0, 1e-6);
+    niff_free(f);
+
+    /* --max-nodes 1: every vertex rigid; a tie goes to the first bone */
+    o.flags = 0;
+    o.max_nodes = 1;
+    f = import_ok(&a.scene, &o, &r);
+    if (!f) return;
+    e = &f->envelope_list.envelope[0];
+    CHECK_EQ_U32(e->weighted_part_num, 0);
+    CHECK_EQ_U32(e->full_weighted_part_num, 2);
+    CHECK_EQ_U32(
+        f->vtx_list.vtx_group[e->full_weighted_part[0].full_weighted_vtx_group_index].vtx_num, 6);
+    CHECK_EQ_U32(r.pruned_weight_num, 3);
+    CHECK_EQ_U32(check_errors(f), 0);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, NULL, 0, 0, 0.01, 1), 0, 1e-6);
+    niff_free(f);
+}
+
+static void expect_error(const niff_import_scene *s, const niff_import_opts *o, niff_code code,
+                         const char *path)
+{
+    niff_error err;
+    niff_file *f = niff_import(s, o, NULL, &err);
+    CHECK(f == NULL);
+    niff_free(f);
+    CHECK_EQ_INT(err.code, code);
+    CHECK_STR(err.path, path);
+}
+
+static void test_bad_input(void)
+{
+    arm a;
+    make_arm(&a);
+    a.mesh.vertex_num = 0;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_GEOMETRY, "mesh[0](skin)");
+    make_arm(&a);
+    a.mesh.vertex_num = (1u << 24) + 1;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_GEOMETRY, "mesh[0](skin).vertex_num = 16777217");
+    make_arm(&a);
+    a.position[3 * 3 + 1] = NAN;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_GEOMETRY, "mesh[0](skin).vertex[3].position");
+    make_arm(&a);
+    a.bw[0][0] = a.bw[0][1] = 0.0f; /* vertices 0 and 1: upper only, now 0 */
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_WEIGHTS, "mesh[0](skin).vertex[0]");
+    make_arm(&a);
+    a.bw[1][2] = -0.5f;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_WEIGHTS, "mesh[0](skin).bone[1](lower).weight[2]");
+    make_arm(&a);
+    a.bone[1].node = 7;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_SCENE, "mesh[0](skin).bone[1](lower).node");
+    make_arm(&a);
+    a.triangle[5] = 10;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_GEOMETRY, "mesh[0](skin).triangle[1][2]");
+    make_arm(&a);
+    a.node[1].parent = 2;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_SCENE, "node[1](upper).parent");
+    make_arm(&a);
+    for (int i = 0; i < 16; i++) a.bone[0].offset[i] = 0;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_SCENE, "mesh[0](skin).bone[0](upper).offset");
+    make_arm(&a);
+    animate_arm(&a);
+    a.rot[2].time = 5;
+    expect_error(&a.scene, NULL, NIFF_E_IMPORT_SCENE, "animation[0].channel[0].rotation[2]");
+    make_arm(&a);
+    niff_import_opts o = {0};
+    o.max_nodes = 17;
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "opts.max_nodes");
+    o.max_nodes = 0;
+    o.morph_table_num = 10;
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "opts.morph_table_num");
+}
+
+/* 40 children: two null Objs under the hub hold 32 and 8. */
+static void test_many_children(void)
+{
+    niff_import_node node[41];
+    char names[41][8];
+    for (int i = 0; i < 41; i++) {
+        snprintf(names[i], sizeof names[i], "n%d", i);
+        node[i].name = names[i];
+        node[i].parent = i == 0 ? NIFF_NONE : 0;
+        translation(node[i].transform, (float)i, 0, 0);
+    }
+    niff_import_scene s = {0};
+    s.node_num = 41;
+    s.node = node;
+    niff_import_report r;
+    niff_file *f = import_ok(&s, NULL, &r);
+    if (!f) return;
+    /* root, n0, two null Objs, n1..n40 */
+    CHECK_EQ_U32(f->obj_list.obj_num, 44);
+    CHECK_EQ_U32(r.null_obj_num, 2);
+    const niff_obj *hub = &f->obj_list.obj[1];
+    CHECK_EQ_U32(hub->obj_child_num, 2);
+    CHECK_EQ_U32(f->obj_list.obj[hub->obj_child_link[0]].obj_child_num, 32);
+    CHECK_EQ_U32(f->obj_list.obj[hub->obj_child_link[1]].obj_child_num, 8);
+    CHECK_STR(name_of(f, f->obj_list.obj[2].obj_name_index), "null_group");
+    CHECK_STR(name_of(f, f->obj_list.obj[43].obj_name_index), "n40");
+    CHECK_EQ_U32(f->obj_list.obj[43].obj_parent_link, 3);
+    CHECK(r.note_num >= 1);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    /* the null Objs are identities: n40 sits at x = 40 */
+    niff_error err;
+    niff_pose *pose = niff_pose_create(f, NULL, &err);
+    CHECK(pose != NULL);
+    if (pose) CHECK_NEAR(pose->world[43].m[0][3], 40, 0);
+    niff_pose_free(pose);
+    niff_free(f);
+}
+
+/* A textured quad without bones: a TriGroup, a Mat with its Tex. */
+static void test_rigid_textured(void)
+{
+    niff_import_node node = {"board plane", NIFF_NONE, {0}};
+    translation(node.transform, 0, 1, 0);
+    float pos[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    float st[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+    uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
+    uint8_t rgba[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128};
+    niff_import_image img = {"checker", 2, 2, rgba};
+    niff_import_material mat = {
+        "paint", {0.5f, 0.25f, 1, 0.75f}, {0.1f, 0.1f, 0.1f, 1}, {0, 0, 0, 1}, 0, 1, 0};
+    niff_import_mesh mesh = {"", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL};
+    niff_import_scene s = {0};
+    s.node_num = 1, s.node = &node;
+    s.mesh_num = 1, s.mesh = &mesh;
+    s.material_num = 1, s.material = &mat;
+    s.image_num = 1, s.image = &img;
+    niff_import_report r;
+    niff_file *f = import_ok(&s, NULL, &r);
+    if (!f) return;
+    const niff_obj *o = &f->obj_list.obj[1];
+    CHECK_STR(name_of(f, o->obj_name_index), "board_plane");
+    CHECK_EQ_U32(o->obj_type, NIFF_OBJ_TYPE_3D);
+    const niff_shape *sh = &f->shape_list.shape[o->obj_shape_link];
+    CHECK_EQ_U32(sh->kind_of_node_for_geometry, NIFF_TAG_TRI_GROUP);
+    CHECK_EQ_U32(sh->shape_part_num, 1);
+    const niff_part *part = &f->part_list.part[sh->shape_part_link[0]];
+    CHECK_STR(name_of(f, part->part_name_index), "mesh0");
+    CHECK_EQ_U32(part->mat_index, 0);
+    CHECK_EQ_U32(part->part_tri_num, 2);
+    const niff_tri_group *tg = &f->tri_list.tri_group[0];
+    CHECK_EQ_U32(tg->tri_num, 2);
+    CHECK_EQ_U32(tg->tri[1].vtx_index2, 3);
+    CHECK_EQ_U32(tg->tri[1].st_index2, 3);
+    CHECK_EQ_U32(tg->tri[1].tri_nv_index, 1);
+    CHECK_EQ_U32(tg->tri[1].vtx_color_index0, NIFF_NONE);
+    const niff_vtx_nv_group *nv = &f->vector_list.vtx_nv_group[tg->vtx_nv.group_index[0]];
+    CHECK_NEAR(nv->vtx_nv[2].z_vector, 1, 1e-7); /* made from the faces: +Z */
+    const niff_mat *m = &f->mat_list.mat[0];
+    CHECK_NEAR(m->prim_green, 0.25, 0);
+    CHECK_NEAR(m->diffuse_alpha, 0.75, 0);
+    CHECK_NEAR(m->ambient_red, 0.1f, 0);
+    CHECK_EQ_U32(m->tex_num, 1);
+    const niff_tex *t = &f->tex_list.tex[m->tex_index[0]];
+    CHECK_STR(name_of(f, t->tex_name_index), "checker");
+    CHECK_EQ_U32(t->tex_type, NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_16);
+    CHECK_EQ_U32(t->tex_wrap_s, NIFF_TEX_CLAMP_S);
+    CHECK_EQ_U32(t->tex_wrap_t, NIFF_TEX_WRAP);
+    CHECK_EQ_U32(t->tex_data_area.tex_img_width, 2);
+    CHECK_EQ_U32(t->tex_data_area.tex_tile_img_index[0], 0);
+    CHECK_EQ_U32(f->tex_img_list.tex_img[0].tex_img_data.size, 16);
+    CHECK_MEM(f->tex_img_list.tex_img[0].tex_img_data.data, rgba, 16);
+    CHECK_EQ_U32(r.tri_num, 2);
+    CHECK_EQ_U32(r.tex_num, 1);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    niff_free(f);
+}
+
+/* The rest pose bends the elbow by 30° while the skin was bound straight:
+ * the Obj keeps the bind pose, a CONST channel the rest pose. */
+static void test_rest_differs_from_bind(void)
+{
+    arm a;
+    make_arm(&a);
+    float c = (float)cos(PI / 6), s = (float)sin(PI / 6);
+    float *m = a.node[2].transform;
+    m[0] = c, m[1] = -s, m[4] = s, m[5] = c;
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, NULL, &r);
+    if (!f) return;
+    CHECK_EQ_U32(r.bind_channel_node_num, 1);
+    const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
+    CHECK_NEAR(g->anim[0].rotate_axis_z, 0, 1e-7);
+    CHECK_EQ_U32(g->rotate_z_num, 1);
+    CHECK_EQ_U32(g->rotate_z[0].interpolation_type, NIFF2_INTERPOLATION_TYPE_CONST);
+    CHECK_NEAR(g->rotate_z[0].rotate_angle, PI / 6, 1e-6);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, NULL, 0, 0, 0.01, 4), 0, 1e-6);
+    niff_free(f);
+}
+
+static void test_morph(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    niff_import_opts o = {0};
+    o.morph_table_num = 9;
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, &o, &r);
+    if (!f) return;
+    const niff_envelope *e = &f->envelope_list.envelope[0];
+    CHECK_EQ_U32(e->weighted_part_num, 0);
+    CHECK_EQ_U32(e->morph_part_num, 1);
+    CHECK_EQ_U32(r.morph_part_num, 1);
+    const niff_morph_part *mp = &e->morph_part[0];
+    CHECK_EQ_U32(mp->node_index0, 2); /* upper */
+    CHECK_EQ_U32(mp->node_index1, 3);
+    CHECK_EQ_U32(mp->table_num, 9);
+    /* entry 4 = 90°: vertex 1 (2, 0.5) blends (2, 0.5) and (1.5, 0) */
+    const niff_vtx_group *g4 = &f->vtx_list.vtx_group[mp->morph_vtx_group_index[4]];
+    CHECK_VTX(g4->vtx[1], 1.75, 0.25, 0);
+    const niff_vtx_group *g0 = &f->vtx_list.vtx_group[mp->morph_vtx_group_index[0]];
+    CHECK_VTX(g0->vtx[1], 2, 0.5, 0);
+    CHECK_EQ_U32(e->envelope_tri[2].envelope_vtx[1].kind_of_envelope_part, NIFF_TAG_MORPH_PART);
+    CHECK_EQ_U32(e->envelope_tri[2].envelope_vtx[1].weight_index, NIFF_NONE);
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    /* at table angles (45°, 90°) niff's morph is the skin; between, close */
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, 5, 5, 0.01, 4), 0, 1e-5);
+    CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, 10, 10, 0.01, 4), 0, 1e-5);
+    double between = pose_error(f, 0, &a.scene, 0, &a.anim, 17.25, 17.25f, 0.01, 4);
+    CHECK(between > 1e-4 && between < 0.05);
+    niff_free(f);
+
+    /* without animation the joint never turns: it stays a WeightedPart */
+    make_arm(&a);
+    f = import_ok(&a.scene, &o, &r);
+    if (!f) return;
+    CHECK_EQ_U32(f->envelope_list.envelope[0].weighted_part_num, 1);
+    CHECK(r.note_num >= 1 && strstr(r.note[0], "never turns") != NULL);
+    niff_free(f);
+}
+
+/* The builder calls the importer added: channel keys, TexImg, Tex, Mat textures. */
+static void test_builder_additions(void)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    uint32_t name = niff_add_name(f, "o", &err);
+    uint32_t obj = niff_add_obj(f, name, NIFF_NONE, NULL, &err);
+    uint32_t g = f->obj_list.obj[obj].obj_anim_link;
+    niff_rotate_key r0 = {NIFF2_INTERPOLATION_TYPE_HERMITE, 4, 0.5f, 0.25f};
+    niff_rotate_key r1 = {NIFF2_INTERPOLATION_TYPE_LINEAR, 4, 1.0f, 0.0f};
+    niff_rotate_key back = {NIFF2_INTERPOLATION_TYPE_LINEAR, 3, 1.0f, 0.0f};
+    niff_rotate_key bad = {4, 9, 1.0f, 0.0f};
+    CHECK_EQ_U32(niff_add_rotate_key(f, g, NIFF2_ANIM_CHANNEL_ROTATE_Y, &r0, &err), 0);
+    CHECK_EQ_U32(niff_add_rotate_key(f, g, NIFF2_ANIM_CHANNEL_ROTATE_Y, &r1, &err),
+                 1); /* a break */
+    CHECK_EQ_U32(niff_add_rotate_key(f, g, NIFF2_ANIM_CHANNEL_ROTATE_Y, &back, &err), NIFF_NONE);
+    CHECK_STR(err.path, "AnimList.anim_group[0].rotate_y[2].key");
+    CHECK_EQ_U32(niff_add_rotate_key(f, g, NIFF2_ANIM_CHANNEL_ROTATE_Y, &bad, &err), NIFF_NONE);
+    CHECK_STR(err.path, "AnimList.anim_group[0].rotate_y[2].interpolation_type");
+    CHECK_EQ_U32(niff_add_rotate_key(f, g, NIFF2_ANIM_CHANNEL_TRANSLATION, &r0, &err), NIFF_NONE);
+    CHECK_EQ_U32(niff_add_rotate_key(f, 5, NIFF2_ANIM_CHANNEL_ROTATE_X, &r0, &err), NIFF_NONE);
+    niff_translation_key t = {NIFF2_INTERPOLATION_TYPE_LINEAR, 0, 1, 2, 3, 0, 0, 0};
+    CHECK_EQ_U32(niff_add_translation_key(f, g, &t, &err), 0);
+    niff_scale_key s = {NIFF2_INTERPOLATION_TYPE_CONST, 0, 2, 2, 2, 0, 0, 0};
+    CHECK_EQ_U32(niff_add_scale_key(f, g, NIFF2_ANIM_CHANNEL_UNIQUE_SCALE, &s, &err), 0);
+    CHECK_EQ_U32(niff_add_scale_key(f, g, NIFF2_ANIM_CHANNEL_ROTATE_Z, &s, &err), NIFF_NONE);
+    const niff_anim_group *ag = &f->anim_list.anim_group[g];
+    CHECK_EQ_U32(ag->use_animation_channel, NIFF2_ANIM_CHANNEL_ROTATE_Y |
+                                                NIFF2_ANIM_CHANNEL_TRANSLATION |
+                                                NIFF2_ANIM_CHANNEL_UNIQUE_SCALE);
+    CHECK_EQ_U32(ag->rotate_y_num, 2);
+    CHECK_NEAR(ag->rotate_y[1].rotate_angle, 1, 0);
+    /* the break: just before frame 4 the first key's value, from 4 on the second's */
+    niff_pose *pose = niff_pose_create(f, NULL, &err);
+    CHECK(pose != NULL);
+    if (pose) {
+        niff_pose_set_time(pose, 4.5f);
+        CHECK_NEAR(pose->local[obj].rotate[1], 1, 0);
+        niff_pose_set_time(pose, 3.5f);
+        CHECK_NEAR(pose->local[obj].rotate[1], 0.5, 0);
+        niff_pose_free(pose);
+    }
+    uint8_t px[24] = {0};
+    uint32_t img = niff_add_tex_img(f, px, 3, 2, &err);
+    CHECK_EQ_U32(img, 0);
+    CHECK_EQ_U32(niff_add_tex_img(f, px, 0, 2, &err), NIFF_NONE);
+    CHECK_EQ_U32(niff_add_tex(f, name, img, 2, 2, 0, 0, 0, &err), NIFF_NONE); /* 16 != 24 bytes */
+    uint32_t tex = niff_add_tex(f, name, img, 3, 2, NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_32,
+                                NIFF_TEX_MIRROR_S, NIFF_TEX_CLAMP_T, &err);
+    CHECK_EQ_U32(tex, 0);
+    uint32_t mat = niff_add_mat(f, name, NULL, &err);
+    CHECK_EQ_U32(niff_add_mat_tex(f, mat, tex, &err), 0);
+    CHECK_EQ_U32(niff_add_mat_tex(f, mat, tex, &err), 1);
+    CHECK_EQ_U32(niff_add_mat_tex(f, mat, tex, &err), NIFF_NONE);
+    CHECK_STR(err.path, "MatList.mat[0].tex_num");
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    niff_free(f);
+}
+
 int main(void)
 {
     RUN(test_arm_layout);
     RUN(test_arm_animation);
+    RUN(test_pruning);
+    RUN(test_bad_input);
+    RUN(test_many_children);
+    RUN(test_rigid_textured);
+    RUN(test_rest_differs_from_bind);
+    RUN(test_morph);
+    RUN(test_builder_additions);
     return test_summary();
 }
