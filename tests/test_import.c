@@ -153,7 +153,8 @@ static void translation(float m[16], float x, float y, float z)
     m[3] = x, m[7] = y, m[11] = z;
 }
 
-/* Every check error printed; the count returned. */
+/* Every diagnostic printed; errors and warnings counted (the importer's
+ * output has neither). */
 static uint32_t check_errors(const niff_file *f)
 {
     niff_check_result r;
@@ -161,9 +162,9 @@ static uint32_t check_errors(const niff_file *f)
     for (uint32_t i = 0; i < r.diag_num; i++) {
         char line[512];
         niff_check_format(&r.diag[i], line, sizeof line);
-        if (r.diag[i].severity == NIFF_SEVERITY_ERROR) fprintf(stderr, "  %s\n", line);
+        fprintf(stderr, "  %s\n", line);
     }
-    uint32_t n = r.error_num;
+    uint32_t n = r.error_num + r.warning_num;
     niff_check_result_free(&r);
     return n;
 }
