@@ -13,10 +13,12 @@
 #include "cli.h"
 #include "json.h"
 
-#define POSE_USAGE                                                                          \
-    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n"    \
-    "       [--scale NODE=sx,sy,sz] [--no-ik] [--bind] [--morph-angle=axis-dot|interior]\n" \
-    "       [--morph-interp=linear|nearest] (-o OUT.obj | --json)"
+#define POSE_USAGE                                                                       \
+    "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n" \
+    "       [--scale NODE=sx,sy,sz] [--ik-goal NODE=x,y,z] [--ik-up NODE=x,y,z]\n"       \
+    "       [--no-ik] [--no-constraints] [--no-billboards] [--bind]\n"                   \
+    "       [--morph-angle=axis-dot|interior] [--morph-interp=linear|nearest]\n"         \
+    "       (-o OUT.obj | --json)"
 
 static const char pose_help[] =
     "Evaluates every node's world matrix (Obj, ChainRoot, Joint, Effector) and\n"
@@ -28,9 +30,15 @@ static const char pose_help[] =
     "                      its X, Y, Z axes in its own rotation order\n"
     "  --translate NODE=x,y,z     set the node's local translation\n"
     "  --scale NODE=sx,sy,sz      set the node's local scale\n"
+    "  --ik-goal NODE=x,y,z       put the goal of NODE's IK chain at this world\n"
+    "                      point (NODE: its ChainRoot, a Joint or the Effector)\n"
+    "  --ik-up NODE=x,y,z         bend NODE's IK chain in the plane through this\n"
+    "                      world point (as an UpVector object there)\n"
     "                      NODE: a name from the NameList, or obj:I,\n"
-    "                      chain_root:I, joint:I, effector:I (repeatable)\n"
+    "                      chain_root:I, joint:I, effector:I (all repeatable)\n"
     "  --no-ik             evaluate IK chains forward from the joints' animation\n"
+    "  --no-constraints    ignore the NIFF 2.0 constraints\n"
+    "  --no-billboards     billboards keep their own rotation\n"
     "  --bind              use the bind pose recovered from the envelope data\n"
     "                      (the nodes of WeightedParts; the others, and each\n"
     "                      group's anchor, keep the pose above) and report how\n"
@@ -44,15 +52,16 @@ static const char pose_help[] =
     "                      - for standard output)\n"
     "  --json              print nodes and deformed parts as JSON\n";
 
-/* One --rotate / --translate / --scale. */
+/* One --rotate / --translate / --scale / --ik-goal / --ik-up. */
 typedef struct pose_override {
-    int what; /* 'r', 't', 's' */
+    int what; /* 'r', 't', 's', 'g' (goal), 'u' (up) */
     const char *arg;
 } pose_override;
 
 typedef struct pose_args {
     const char *file, *out;
-    int json, no_ik, bind, have_envelope;
+    int json, bind, have_envelope;
+    uint32_t pose_flags; /* NIFF_POSE_* */
     uint32_t envelope;
     float time;
     niff_eval_opts eval;
@@ -136,20 +145,30 @@ static int parse_args(int argc, char **argv, pose_args *a)
         } else {
             snprintf(name, sizeof name, "%s", arg);
         }
-        if (strcmp(name, "--json") == 0 || strcmp(name, "--no-ik") == 0 ||
-            strcmp(name, "--bind") == 0) {
+        static const struct {
+            const char *name;
+            uint32_t pose_flag;
+        } flags[] = {{"--json", 0},
+                     {"--bind", 0},
+                     {"--no-ik", NIFF_POSE_NO_IK},
+                     {"--no-constraints", NIFF_POSE_NO_CONSTRAINTS},
+                     {"--no-billboards", NIFF_POSE_NO_BILLBOARDS}};
+        int flag = -1;
+        for (int k = 0; k < (int)(sizeof flags / sizeof flags[0]); k++)
+            if (strcmp(name, flags[k].name) == 0) flag = k;
+        if (flag >= 0) {
             if (val) return usage("option '%s' takes no value", name);
-            if (name[2] == 'j')
+            if (flag == 0)
                 a->json = 1;
-            else if (name[2] == 'n')
-                a->no_ik = 1;
-            else
+            else if (flag == 1)
                 a->bind = 1;
+            else
+                a->pose_flags |= flags[flag].pose_flag;
             continue;
         }
         static const char *const valued[] = {
-            "--envelope",    "--time",         "--rotate", "--translate", "--scale",
-            "--morph-angle", "--morph-interp", "-o",       "--output",    NULL};
+            "--envelope", "--time",        "--rotate",       "--translate", "--scale",  "--ik-goal",
+            "--ik-up",    "--morph-angle", "--morph-interp", "-o",          "--output", NULL};
         int known = 0;
         for (int k = 0; valued[k]; k++) known |= strcmp(name, valued[k]) == 0;
         if (!known) return usage("unknown option '%s'", arg);
@@ -180,7 +199,9 @@ static int parse_args(int argc, char **argv, pose_args *a)
         } else if (name[1] == 'o' || strcmp(name, "--output") == 0) {
             a->out = val;
         } else {
-            a->ov[a->ov_num].what = name[2] == 'r' ? 'r' : name[2] == 't' ? 't' : 's';
+            a->ov[a->ov_num].what = strcmp(name, "--ik-goal") == 0 ? 'g'
+                                    : strcmp(name, "--ik-up") == 0 ? 'u'
+                                                                   : name[2];
             a->ov[a->ov_num++].arg = val;
         }
     }
@@ -212,8 +233,11 @@ static int apply_overrides(const pose_args *a, const niff_file *f, niff_pose *po
             niff_pose_set_rotate(pose, node, v);
         } else if (a->ov[k].what == 't') {
             niff_pose_set_translate(pose, node, v);
-        } else {
+        } else if (a->ov[k].what == 's') {
             niff_pose_set_scale(pose, node, v);
+        } else if (!(a->ov[k].what == 'g' ? niff_pose_set_ik_goal(pose, node, v)
+                                          : niff_pose_set_ik_up(pose, node, v))) {
+            return usage("'%s' is no node of a two-bone IK chain", node_name);
         }
     }
     return CLI_OK;
@@ -539,7 +563,9 @@ int cli_pose(int argc, char **argv)
         return CLI_INVALID;
     }
     rc = CLI_INVALID;
-    niff_pose_opts po = {a.no_ik ? NIFF_POSE_NO_IK : 0u};
+    niff_pose_opts po;
+    memset(&po, 0, sizeof po);
+    po.flags = a.pose_flags;
     pose = niff_pose_create(f, &po, &err);
     if (!pose) {
         cli_print_diagnostic(stderr, name, &err);

@@ -1,10 +1,11 @@
-/* Tests for src/eval/pose.c and src/eval/ik.c (include/niff/eval.h): node numbering,
- * the hierarchy (child, LOD and IK links, obj_parent_link fallback, cycles),
- * the local transform M = T·R·S with every rotation order, every key
- * interpolation (NIFF 1.0 KEY and FULL Anims, NIFF 2.0 channels), unique
- * and classical scale, constraints, overrides, 2-bone IK; and the `niff
- * pose` CLI: the arm example posed at three elbow angles gives exact OBJ
- * vertex lines, JSON shape, exit codes. */
+/* Tests for the pose (src/eval/nodes.c, hierarchy.c, anim.c, xform.c,
+ * pose.c; include/niff/eval.h): node numbering, the hierarchy (child, LOD
+ * and IK links, obj_parent_link fallback, cycles), each node's steps with
+ * every rotation order, every key interpolation (NIFF 1.0 KEY and FULL
+ * Anims, NIFF 2.0 channels), unique and classical scale, overrides; and
+ * the `niff pose` CLI: the arm example posed at three elbow angles gives
+ * exact OBJ vertex lines, JSON shape, exit codes. IK is in test_ik.c,
+ * constraints and billboards in test_constraints.c. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, system */
 #include <stdio.h>
 #include <stdlib.h>
@@ -386,8 +387,10 @@ static void test_channel_hermite_components(void)
     niff_free(f);
 }
 
-/* UniqueScale applies to the node only; ClassicalScale (and the NIFF 1.0
- * scale) is inherited. RotateAxis and OrientationXY give rotation matrices. */
+/* UniqueScale (as the NIFF 1.0 Anim scale) scales the node and is handed
+ * down per local axis, translations of children included; ClassicalScale
+ * scales the node's axes. RotateAxis and OrientationXY give rotation
+ * matrices. */
 static void test_scales_and_rotation_channels(void)
 {
     static niff_scale_key us[1], cs[1];
@@ -417,35 +420,13 @@ static void test_scales_and_rotation_channels(void)
     niff_pose *p = pose_of(f, 0);
     /* a's geometry: classical (3,1,1) times unique 2 */
     CHECK_MAT(&p->world[a], {{6, 0, 0, 0}, {0, 2, 0, 0}, {0, 0, 2, 0}});
-    /* b inherits only the classical scale: at x = 3, scaled (3,1,1) */
-    CHECK_MAT(&p->world[b], {{3, 0, 0, 3}, {0, 1, 0, 0}, {0, 0, 1, 0}});
+    /* b at a's axes · (σ ⊙ t) = diag(3,1,1)·(2,0,0) = (6,0,0), with a's axes
+     * and unique scale: diag(6,2,2) */
+    CHECK_MAT(&p->world[b], {{6, 0, 0, 6}, {0, 2, 0, 0}, {0, 0, 2, 0}});
     /* 90° about +Z (axis given unnormalised) */
     CHECK_MAT(&p->world[c], {{0, -1, 0, 0}, {1, 0, 0, 0}, {0, 0, 1, 0}});
     /* X axis (0,1,0), Y made perpendicular: (-1,0,0), Z = X × Y = (0,0,1) */
     CHECK_MAT(&p->world[d], {{0, -1, 0, 0}, {1, 0, 0, 0}, {0, 0, 1, 0}});
-    niff_pose_free(p);
-    niff_free(f);
-}
-
-/* Position and orientation constraints copy the target's world position /
- * rotation; the target is evaluated first even when it comes later. */
-static void test_constraints(void)
-{
-    niff_file *f = new_file();
-    uint32_t follower = add_obj(f, "follower", NIFF_NONE, 5, 5, 5, 0);
-    uint32_t target = add_obj(f, "target", NIFF_NONE, 1, 2, 3, 90);
-    niff_anim_group *g = group_of(f, follower);
-    g->use_animation_channel =
-        NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT | NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT;
-    g->kind_of_position_constraint_node = NIFF_TAG_OBJ_LIST;
-    g->position_constraint_node = target;
-    g->kind_of_orientation_constraint_node = NIFF_TAG_OBJ_LIST;
-    g->orientation_constraint_node = target;
-    niff_pose *p = pose_of(f, 0);
-    CHECK_MAT(&p->world[follower], {{0, -1, 0, 1}, {1, 0, 0, 2}, {0, 0, 1, 3}});
-    niff_pose_free(p);
-    p = pose_of(f, NIFF_POSE_NO_CONSTRAINTS);
-    CHECK_T(&p->world[follower], 5, 5, 5);
     niff_pose_free(p);
     niff_free(f);
 }
@@ -479,115 +460,6 @@ static void test_overrides(void)
     niff_pose_update(p);
     CHECK_MAT(&p->world[o], {{0, -1, 0, 10}, {1, 0, 0, 0}, {0, 0, 1, 0}});
     niff_pose_set_rotate(p, 99, r); /* out of range: ignored */
-    niff_pose_free(p);
-    niff_free(f);
-}
-
-/* --------------------------------------------------------------------- IK */
-
-static void test_ik_two_bone_solver(void)
-{
-    const float axis[3] = {0, 0, 1};
-    float rot[3][3], a1;
-    /* target (1, 1, 0) with bones 1 and 1: a right angle at the elbow */
-    const float t[3] = {1, 1, 0};
-    CHECK_EQ_INT(niff_ik_two_bone(t, axis, 1, 1, 1, rot, &a1), 1);
-    CHECK_NEAR(a1, PI_D / 2, EPS);
-    CHECK_NEAR(rot[0][0], 1, EPS); /* first bone along +X, elbow at (1,0,0) */
-    CHECK_NEAR(rot[1][0], 0, EPS);
-    CHECK_NEAR(rot[2][2], 1, EPS);
-    /* the other bend: first bone along +Y, elbow at (0,1,0), angle -90° */
-    CHECK_EQ_INT(niff_ik_two_bone(t, axis, 1, 1, -1, rot, &a1), 1);
-    CHECK_NEAR(a1, -PI_D / 2, EPS);
-    CHECK_NEAR(rot[0][0], 0, EPS);
-    CHECK_NEAR(rot[1][0], 1, EPS);
-    /* out of reach: straight at the target */
-    const float far[3] = {0, -5, 0};
-    CHECK_EQ_INT(niff_ik_two_bone(far, axis, 1, 1, 1, rot, &a1), 0);
-    CHECK_NEAR(a1, 0, EPS);
-    CHECK_NEAR(rot[1][0], -1, EPS);
-    /* exactly at full reach counts as reached */
-    const float full[3] = {0, 2, 0};
-    CHECK_EQ_INT(niff_ik_two_bone(full, axis, 1, 1, 1, rot, &a1), 1);
-    /* a target off the plane: the plane turns to contain it */
-    const float off[3] = {1, 0, 1};
-    CHECK_EQ_INT(niff_ik_two_bone(off, axis, 1, 1, 1, rot, &a1), 1);
-    double ex = rot[0][0] + cos(a1) * rot[0][0] + sin(a1) * rot[0][1];
-    double ez = rot[2][0] + cos(a1) * rot[2][0] + sin(a1) * rot[2][1];
-    CHECK_NEAR(ex, 1, EPS);
-    CHECK_NEAR(ez, 1, EPS);
-    /* degenerate */
-    const float zero[3] = {0, 0, 0};
-    CHECK_EQ_INT(niff_ik_two_bone(zero, axis, 1, 1, 1, rot, &a1), 0);
-    CHECK_EQ_INT(niff_ik_two_bone(t, axis, 0, 1, 1, rot, &a1), 0);
-}
-
-/* An Obj carrying ChainRoot -> Joint0 -> Joint1 -> Effector (bones of 3
- * and 2 along +X), an Obj under the Effector: the chain is solved for the
- * Effector's translation (world space), the Effector sits at the end of the
- * chain with Joint1's orientation. */
-static void test_ik_chain(void)
-{
-    niff_error err;
-    niff_file *f = new_file();
-    uint32_t body = add_obj(f, "body", NIFF_NONE, 0, 10, 0, 0);
-    uint32_t foot = add_obj(f, "foot", NIFF_NONE, 0, 0, 0, 0);
-    uint32_t cr = MUST(niff_add_chain_root(f, MUST(niff_add_name(f, "cr", &err)), body, &err));
-    uint32_t j0 = MUST(niff_add_joint(f, MUST(niff_add_name(f, "j0", &err)), NIFF2_1ST_JOINT, 3,
-                                      NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
-    uint32_t j1 =
-        MUST(niff_add_joint(f, MUST(niff_add_name(f, "j1", &err)),
-                            NIFF2_2ND_JOINT | NIFF2_JOINT_DOWN, 2, NIFF_TAG_JOINT_LIST, j0, &err));
-    uint32_t eff = MUST(niff_add_effector(f, MUST(niff_add_name(f, "eff", &err)), j1, &err));
-    MUST(niff_add_ik_obj(f, NIFF_TAG_EFFECTOR_LIST, eff, foot, &err));
-    uint32_t nj0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j0),
-             nj1 = niff_node_id(f, NIFF_TAG_JOINT_LIST, j1);
-    uint32_t ne = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, eff);
-    niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 0);
-    const float j1_at[3] = {3, 0, 0}, goal[3] = {3, 8, 0};
-    niff_pose_set_translate(p, nj1, j1_at);
-    niff_pose_set_translate(p, ne, goal);
-    niff_pose_update(p);
-    /* goal (3, -2, 0) from Joint0 at (0, 10, 0): within reach, bent */
-    CHECK_T(&p->world[ne], 3, 8, 0);
-    CHECK_T(&p->world[foot], 3, 8, 0);
-    double ex = p->world[nj1].m[0][3], ey = p->world[nj1].m[1][3];
-    CHECK_NEAR(sqrt(ex * ex + (ey - 10) * (ey - 10)), 3, EPS);
-    CHECK_NEAR(sqrt((ex - 3) * (ex - 3) + (ey - 8) * (ey - 8)), 2, EPS);
-    /* the effector has Joint1's orientation */
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) CHECK_NEAR(p->world[ne].m[r][c], p->world[nj1].m[r][c], EPS);
-    /* overriding a Joint's rotation evaluates the chain forward */
-    const float r0[3] = {0, 0, RAD(-90)};
-    niff_pose_set_rotate(p, nj0, r0);
-    niff_pose_update(p);
-    CHECK_T(&p->world[nj1], 0, 7, 0);
-    CHECK_T(&p->world[ne], 0, 5, 0);
-    niff_pose_free(p);
-    /* NO_IK: forward from the (identity) joint animation */
-    p = pose_of(f, NIFF_POSE_NO_IK);
-    niff_pose_set_translate(p, nj1, j1_at);
-    niff_pose_set_translate(p, ne, goal);
-    niff_pose_update(p);
-    CHECK_T(&p->world[ne], 5, 10, 0);
-    niff_pose_free(p);
-    niff_free(f);
-}
-
-/* A chain with one joint is not solved: warned, evaluated forward. */
-static void test_ik_unsupported_chain(void)
-{
-    niff_error err;
-    niff_file *f = new_file();
-    uint32_t body = add_obj(f, "body", NIFF_NONE, 0, 0, 0, 0);
-    uint32_t cr = MUST(niff_add_chain_root(f, 0, body, &err));
-    uint32_t j0 =
-        MUST(niff_add_joint(f, 0, NIFF2_1ST_JOINT, 3, NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
-    MUST(niff_add_effector(f, 0, j0, &err));
-    niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 1);
-    CHECK_EQ_INT(p->warning[0].code, NIFF_E_JOINT_LINK);
     niff_pose_free(p);
     niff_free(f);
 }
@@ -786,11 +658,7 @@ int main(void)
     RUN(test_channels);
     RUN(test_channel_hermite_components);
     RUN(test_scales_and_rotation_channels);
-    RUN(test_constraints);
     RUN(test_overrides);
-    RUN(test_ik_two_bone_solver);
-    RUN(test_ik_chain);
-    RUN(test_ik_unsupported_chain);
     RUN(test_cli_arm_obj);
     RUN(test_cli_arm_json);
     RUN(test_cli_exit_codes);

@@ -8,6 +8,12 @@
  * for which the N64 runtime's rules and niff's earlier ones agree, and
  * Nintendo's own runtime was checked against these poses.
  *
+ * kirikobu.niff: its chain (Joint0 with an UpVector constraint, Joint1 at
+ * 1.8 while joint_length0 says 1.908, Joint1 scaled 0.74) is set to the goal
+ * and up point its recovered bind pose puts it at, and the WeightedPart
+ * copies then coincide: to 1e-3 of the model size (they are 0.86 apart at
+ * frame 0).
+ *
  * A missing ../shared file fails under CI=true and skips elsewhere
  * (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
@@ -21,6 +27,7 @@
 #include "test_util.h"
 
 #define ANIMAL        NIFF_SHARED_DIR "/real/env_animal.niff"
+#define KIRIKOBU      NIFF_SHARED_DIR "/real/kirikobu.niff"
 #define ANIMAL_GOLDEN NIFF_SOURCE_DIR "/tests/golden/env_animal_world.txt"
 
 /* The frames pinned: every second frame, the last one and two between keys. */
@@ -85,8 +92,29 @@ static int write_golden(const char *out_path)
     return fclose(fp) == 0 ? 0 : 2;
 }
 
+/* The leg's stretch: |ChainRoot -> Effector| / (joint_length0 +
+ * joint_length1), 1 when straight. */
+static double leg_reach(const niff_file *f, const niff_pose *p)
+{
+    uint32_t root = niff_node_id(f, NIFF_TAG_CHAIN_ROOT_LIST, 0);
+    uint32_t eff = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, 0);
+    double d = 0;
+    for (int r = 0; r < 3; r++) {
+        double v = p->world[eff].m[r][3] - p->world[root].m[r][3];
+        d += v * v;
+    }
+    return sqrt(d) /
+           ((double)f->joint_list.joint[0].joint_length + f->joint_list.joint[1].joint_length);
+}
+
 /* env_animal's poses are those of the golden table, to 2e-5 (the model is
- * 20 units tall: float rounding of a different but equivalent formula). */
+ * 22 units tall: float rounding of a different but equivalent formula),
+ * except where the leg is within 1e-3 of straight (frames 8-34 of the
+ * jump). There the knee is ill-conditioned (a relative change δ of the
+ * root-goal distance moves it by about L·sqrt(2δ)), and the earlier solver,
+ * which took the goal into the ChainRoot's space through a float inverse,
+ * differs from the runtime's formula in double by up to 0.0017: the test
+ * allows 2e-3 there (1e-4 of the model size). */
 static void test_animal_poses_pinned(void)
 {
     niff_file *f;
@@ -105,11 +133,12 @@ static void test_animal_poses_pinned(void)
     CHECK_EQ_U32(p->warning_num, 0);
     float frames[40];
     int n = pinned_frames(frames), lines = 0, bad = 0;
-    double worst = 0.0;
+    double worst = 0.0, worst_straight = 0.0;
     const char *s = strchr(text, '\n');
     for (int k = 0; k < n && s; k++) {
         niff_pose_set_time(p, frames[k]);
         niff_pose_update(p);
+        double tol = leg_reach(f, p) > 1 - 1e-3 ? 2e-3 : 2e-5;
         for (uint32_t id = 0; id < p->node_num && s; id++) {
             char *end;
             double frame = strtod(s + 1, &end);
@@ -124,8 +153,9 @@ static void test_animal_poses_pinned(void)
                 for (int c = 0; c < 4; c++) {
                     double want = strtod(end, &end), got = p->world[id].m[r][c];
                     double d = fabs(got - want);
-                    if (d > worst) worst = d;
-                    if (!(d <= 2e-5) && bad++ < 10)
+                    if (d > worst && tol < 1e-4) worst = d;
+                    if (d > worst_straight && tol > 1e-4) worst_straight = d;
+                    if (!(d <= tol) && bad++ < 10)
                         TEST_FAIL_("frame %g %s \"%s\" m[%d][%d]: got %.7f, want %.7f", frames[k],
                                    niff_node_kind_name(f, id), niff_node_name(f, id), r, c, got,
                                    want);
@@ -135,8 +165,106 @@ static void test_animal_poses_pinned(void)
         }
     }
     CHECK_EQ_INT(lines, n * (int)p->node_num);
-    printf("env_animal: %d pinned world matrices, largest difference %.3g\n", lines, worst);
+    printf("env_animal: %d pinned world matrices, largest difference %.3g (leg within 1e-3 of "
+           "straight: %.3g)\n",
+           lines, worst, worst_straight);
     free(text);
+    niff_pose_free(p);
+    niff_free(f);
+}
+
+/* Column c of m as a vector, and its length. */
+static double column_of(const niff_mat34 *m, int c, double v[3])
+{
+    for (int r = 0; r < 3; r++) v[r] = m->m[r][c];
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+/* Where kirikobu's bind pose puts its chain: the goal at the end of Joint1's
+ * bone (Joint1's bind position + L1 along its bind X axis, L1 =
+ * joint_length1 · Joint1's scale), and an up point one unit from Joint0 on
+ * the side away from the knee (Joint1 is DOWN: the knee bends away from
+ * the up object). */
+static void kirikobu_bind_targets(const niff_file *f, const niff_bind_pose *b, const niff_pose *p,
+                                  float goal[3], float up[3])
+{
+    uint32_t j0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, 0),
+             j1 = niff_node_id(f, NIFF_TAG_JOINT_LIST, 1);
+    double x[3], r[3], k[3], e[3], kp[3], len = column_of(&b->world[j1], 0, x);
+    double l1 =
+        f->joint_list.joint[1].joint_length * p->local[j1].unique_scale[0] * p->local[j1].scale[0];
+    for (int i = 0; i < 3; i++) {
+        r[i] = b->world[j0].m[i][3];
+        k[i] = b->world[j1].m[i][3] - r[i];
+        e[i] = k[i] + l1 * x[i] / len;
+        goal[i] = (float)(r[i] + e[i]);
+    }
+    double el = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    double kd = (k[0] * e[0] + k[1] * e[1] + k[2] * e[2]) / el, kl = 0;
+    for (int i = 0; i < 3; i++) kp[i] = k[i] - kd * e[i] / el, kl += kp[i] * kp[i];
+    kl = sqrt(kl);
+    for (int i = 0; i < 3; i++) up[i] = (float)(r[i] - kp[i] / kl);
+}
+
+static void test_kirikobu_reaches_its_bind_pose(void)
+{
+    niff_file *f;
+    niff_error err;
+    niff_copy_spread sp;
+    READ_REAL(f, KIRIKOBU);
+    niff_pose *p = niff_pose_create(f, NULL, &err);
+    niff_bind_pose *b = niff_bind_pose_recover(f, NULL, &err);
+    CHECK(p != NULL && b != NULL);
+    if (!p || !b) {
+        niff_bind_pose_free(b);
+        niff_pose_free(p);
+        niff_free(f);
+        return;
+    }
+    CHECK_EQ_U32(p->warning_num, 0);
+    uint32_t j0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, 0),
+             eff = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, 0);
+    uint32_t root = niff_node_id(f, NIFF_TAG_CHAIN_ROOT_LIST, 0);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    printf("kirikobu frame 0: copies max %.4g rms %.4g (%.3g of the model size %.4g)\n", sp.max,
+           sp.rms, sp.max_relative, sp.model_size);
+    CHECK(sp.max > 0.5);
+    float goal[3], up[3];
+    kirikobu_bind_targets(f, b, p, goal, up);
+    CHECK_EQ_INT(niff_pose_set_ik_goal(p, eff, goal), 1);
+    CHECK_EQ_INT(niff_pose_set_ik_up(p, root, up), 1);
+    niff_pose_update(p);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    printf("kirikobu at the bind pose's goal (%.6f, %.6f, %.6f) and up point (%.6f, %.6f, %.6f): "
+           "copies max %.3g rms %.3g (%.3g / %.3g of the model size %.4g)\n",
+           goal[0], goal[1], goal[2], up[0], up[1], up[2], sp.max, sp.rms, sp.max_relative,
+           sp.rms_relative, sp.model_size);
+    CHECK_EQ_U64(sp.pair_num, 129);
+    CHECK(sp.max_relative < 1e-3);
+    /* the joint stretch: Joint0's X axis 1.908 / 1.8 = 1.06 long, as in the
+     * bind data; Joint1's 0.74 · 1.06 */
+    double v[3];
+    CHECK_NEAR(column_of(&p->world[j0], 0, v), 1.908 / 1.8, 1e-5);
+    CHECK_NEAR(column_of(&b->world[j0], 0, v), 1.908 / 1.8, 1e-4);
+    CHECK_NEAR(column_of(&p->world[j0 + 1], 0, v), 0.74 * 1.908 / 1.8, 1e-5);
+    CHECK_NEAR(column_of(&b->world[j0 + 1], 0, v), 0.74 * 1.908 / 1.8, 1e-4);
+    /* the same through the CLI's --ik-goal and --ik-up */
+    if (NIFF_CLI_PATH[0]) {
+        char g[128], u[128];
+        snprintf(g, sizeof g, "eff11=%.9g,%.9g,%.9g", goal[0], goal[1], goal[2]);
+        snprintf(u, sizeof u, "chn11=%.9g,%.9g,%.9g", up[0], up[1], up[2]);
+        run_result r = run_cli(ARGS("pose", KIRIKOBU, "--ik-goal", g, "--ik-up", u, "--json"));
+        CHECK_EQ_INT(r.status, 0);
+        const char *rel = r.out.data ? strstr(r.out.data, "\"copy_spread\":") : NULL;
+        rel = rel ? strstr(rel, "\"max_relative\":") : NULL;
+        CHECK(rel != NULL);
+        if (rel) CHECK(strtod(rel + strlen("\"max_relative\":"), NULL) < 1e-3);
+        run_free(&r);
+        r = run_cli(ARGS("pose", KIRIKOBU, "--ik-goal", "kirikabu_1=1,2,3", "--json"));
+        CHECK_EQ_INT(r.status, 2);
+        run_free(&r);
+    }
+    niff_bind_pose_free(b);
     niff_pose_free(p);
     niff_free(f);
 }
@@ -144,6 +272,9 @@ static void test_animal_poses_pinned(void)
 int main(int argc, char **argv)
 {
     if (argc == 3 && strcmp(argv[1], "--write-golden") == 0) return write_golden(argv[2]);
+    if (make_tmpdir("niff_test_pose_real") != 0) return 2;
     RUN(test_animal_poses_pinned);
+    RUN(test_kirikobu_reaches_its_bind_pose);
+    remove_tmpdir();
     return test_summary();
 }

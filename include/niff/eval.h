@@ -15,10 +15,11 @@
  *  - Matrices are 3x4, row-major, for column vectors: m[r][c], translation in
  *    column 3, implicit last row (0 0 0 1). A point maps to M·p; in A·B the
  *    matrix B applies first; world = parent · local.
- *  - A node's local transform is M = T · R · S (spec §3.14): scale first,
- *    then the rotation about the local X, Y, Z axes in the order
- *    anim_rot_mtx_order names (XYZ: X first, R = Rz·Ry·Rx), then the
- *    translation. Angles are radians, as in the file.
+ *  - Nodes are posed as Nintendo's N64 runtime posed them (docs/eval.md):
+ *    each node's Translate, then its rotations about the local X, Y, Z axes
+ *    in the order anim_rot_mtx_order names (XYZ: X first, R = Rz·Ry·Rx),
+ *    then its scale, on the state its parent hands down; then constraints,
+ *    billboards and two-bone IK. Angles are radians, as in the file.
  *  - Time is in frames, the unit of the file's keys (key, next_key); the
  *    AnimGroup's frame_rate is not applied, and times outside the keys clamp
  *    to the first / last key.
@@ -74,13 +75,15 @@ uint32_t niff_node_find(const niff_file *f, const char *spec);
 
 /* ---- pose: node transforms ------------------------------------------------- */
 
-/* A node's local transform, as sampled from its AnimGroup (docs/eval.md):
- *   local = T(translate) · rotate_matrix · R(rotate, anim_rot_mtx_order) · S(scale)
- * and the node's own geometry (envelope vertices bound to it) additionally
- * gets S(unique_scale), which children do not inherit. rotate_matrix is the
- * identity unless the NIFF 2.0 RotateAxis / OrientationXY channels are used.
- * NIFF 1.0 Anim scale and the NIFF 2.0 ClassicalScale channel go to
- * `scale`; the UniqueScale channel to `unique_scale`. */
+/* A node's own steps, as sampled from its AnimGroup (docs/eval.md, "Local
+ * transform"): translate, then rotate_matrix · R(rotate, anim_rot_mtx_order),
+ * then the two scales. `scale` is the classical scale (the ClassicalScale
+ * channel): it scales the node's axes, and a rotated child inherits it as a
+ * matrix product does (with shear). `unique_scale` (the NIFF 1.0 Anim scale
+ * and the UniqueScale channel) is the runtime's per-axis scale: it scales the
+ * node's geometry and is handed down to children per local axis, without
+ * shear. rotate_matrix is the identity unless the NIFF 2.0 RotateAxis /
+ * OrientationXY channels are used. */
 typedef struct niff_local_transform {
     float translate[3];
     float rotate[3]; /* radians about the local X, Y, Z axes */
@@ -94,8 +97,11 @@ enum {
     /* Evaluate IK chains forward from the Joints' own animation instead of
      * solving them for the Effector (docs/eval.md, "IK"). */
     NIFF_POSE_NO_IK = 1u << 0,
-    /* Ignore the NIFF 2.0 orientation and position constraints. */
-    NIFF_POSE_NO_CONSTRAINTS = 1u << 1
+    /* Ignore the NIFF 2.0 constraints (each node keeps its own channels;
+     * IK goals are the Effectors' translations, planes the ChainRoots' Z). */
+    NIFF_POSE_NO_CONSTRAINTS = 1u << 1,
+    /* Billboards keep their own rotation instead of facing their target. */
+    NIFF_POSE_NO_BILLBOARDS = 1u << 2
 };
 
 typedef struct niff_pose_opts {
@@ -129,8 +135,8 @@ typedef struct niff_pose {
      * the IK links and the IK nodes' obj_index, then obj_parent_link for
      * Objs nothing else places (spec R13). NIFF_NONE for a root. */
     uint32_t *parent; /* node_num */
-    /* World matrix of each node, unique scale included: the matrix the
-     * envelope vertices bound to the node use. */
+    /* World matrix of each node: its geometry matrix, the one the envelope
+     * vertices bound to the node use (unique and classical scale included). */
     niff_mat34 *world; /* node_num */
     /* Problems met while building the hierarchy or evaluating (cycles, a
      * node with two parents, an unknown rotation order, an unsupported IK
@@ -155,35 +161,54 @@ void niff_pose_set_time(niff_pose *pose, float frame);
  * ignored). Rotation in radians about the node's own X, Y, Z axes, applied in
  * its own anim_rot_mtx_order; it replaces the file's rotation, including
  * any RotateAxis / OrientationXY channel (rotate_matrix becomes the
- * identity). niff_pose_set_scale sets `scale` and resets unique_scale to 1. */
+ * identity). niff_pose_set_scale sets `unique_scale` (the NIFF 1.0 kind)
+ * and resets the classical `scale` to 1. An Effector's translation is its
+ * chain's goal, never an offset. */
 void niff_pose_set_translate(niff_pose *pose, uint32_t node, const float translate[3]);
 void niff_pose_set_rotate(niff_pose *pose, uint32_t node, const float radians[3]);
 void niff_pose_set_scale(niff_pose *pose, uint32_t node, const float scale[3]);
+
+/* Override a two-bone chain's goal, or the point its bend plane passes
+ * through (the UpVector rule with this point as the up object, whatever
+ * plane rule the file gives), in world space. `node` is any node of the
+ * chain: its ChainRoot, a Joint or the Effector. Returns 1, or 0 (nothing
+ * changed) when node is not part of a chain the solver handles. Kept by
+ * niff_pose_set_time like the other overrides. */
+int niff_pose_set_ik_goal(niff_pose *pose, uint32_t node, const float goal[3]);
+int niff_pose_set_ik_up(niff_pose *pose, uint32_t node, const float point[3]);
+
 /* Forget every override (the next niff_pose_set_time restores the file). */
 void niff_pose_clear_overrides(niff_pose *pose);
 
-/* Computes pose->world from pose->local: hierarchy, then the NIFF 2.0
- * orientation / position constraints, then 2-bone IK (docs/eval.md). No
- * allocation. */
+/* Computes pose->world from pose->local: every node after its parent and
+ * its targets, its own steps, then billboard, constraints and the two-bone
+ * chains (docs/eval.md). No allocation. */
 void niff_pose_update(niff_pose *pose);
 
 void niff_pose_free(niff_pose *pose);
 
 /* ---- IK ------------------------------------------------------------------------ */
 
-/* Two-bone IK in one plane (docs/eval.md, "IK"). All vectors are in the
- * space of the chain's parent (the ChainRoot): `target` is the goal
- * relative to the first joint's origin, `axis` the plane normal
- * (Joint0's resplane_axis), l0 and l1 the bone lengths (each bone runs along
- * its joint's local +X), `bend` the sign (+1 or -1) of the second joint's
- * angle about the axis. Writes joint 0's rotation (columns: its X, Y, Z
- * axes; Z is the axis made perpendicular to the target direction) and joint
- * 1's angle about its local Z in radians. A target out of reach gives the
- * straight (or fully folded) chain pointing at it. Returns 1 if the target
- * is reached, 0 if not (or if the input is degenerate: zero-length target
- * or bones; then rot0 = identity, angle1 = 0). */
-int niff_ik_two_bone(const float target[3], const float axis[3], float l0, float l1, int bend,
-                     float rot0[3][3], float *angle1);
+/* The two-bone solver of the N64 runtime (docs/eval.md, "IK"), in world
+ * space relative to Joint0's origin. */
+typedef struct niff_ik_solution {
+    float knee[3];     /* Joint1's origin */
+    float end[3];      /* the end of the second bone: where the Effector sits */
+    float axes0[3][3]; /* Joint0's unit axes as columns: X towards the knee, Y, Z */
+    float axes1[3][3]; /* Joint1's: X along the second bone, Y, the same Z */
+    int reached;       /* end == goal (to 1e-5 of the chain's length) */
+} niff_ik_solution;
+
+/* e = goal − Joint0's origin; w = the plane vector: the bend plane's normal
+ * Z is w made perpendicular to e, and the knee lies towards Y' = w × e
+ * (away from it when flip is set: Joint1 NIFF2_JOINT_DOWN). l0, l1: the bone
+ * lengths. With h² = max(0, (2(l0²+l1²) − |e|² − (l0²−l1²)²/|e|²)/4), the
+ * knee is sqrt(l0² − h²)·ê ± h·Ŷ'. A goal out of reach gives the chain
+ * straight at it, one too close the chain folded towards it. w along e is
+ * replaced by some perpendicular. Returns `reached`; 0 also when the input
+ * has no direction at all (out zeroed). */
+int niff_ik_two_bone(const float e[3], const float w[3], float l0, float l1, int flip,
+                     niff_ik_solution *out);
 
 /* ---- bind pose ------------------------------------------------------------------ */
 
