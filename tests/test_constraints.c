@@ -316,11 +316,11 @@ static void test_billboard_lookat(void)
 }
 
 /* An Obj of OBJ_TYPE_BILLBOARD faces the scene's first camera: the
- * SceneList's first camera link (camera 1 here), else CamList entry 0. Eye
- * Obj at (0, 0, −10), look-at Obj at the origin, up Obj at (0, 1, 0): Z =
- * (0, 0, −1), X = up × Z = (−1, 0, 0), Y = (0, 1, 0). Camera 0's eye at
- * (10, 0, 0) is used once the scene has no camera link. Without any
- * camera: a warning, and the Obj keeps its rotation. */
+ * SceneList's first camera link (camera 1 here), else CamList entry 0.
+ * Camera 1: eye Obj at (0, 0, −10), look-at Obj at the origin, up Obj at
+ * (0, 1, 0), an up direction as creators 2 and 3 write it: Z = (0, 0, −1),
+ * X = up × Z = (−1, 0, 0), Y = (0, 1, 0). Without any camera: a warning,
+ * and the Obj keeps its rotation. */
 static void test_billboard_camera(void)
 {
     static niff_cam cam[2];
@@ -328,21 +328,20 @@ static void test_billboard_camera(void)
     niff_file *f = new_file();
     uint32_t bb = add_obj(f, "billboard", NIFF_NONE, 0, 0, 0, 0);
     uint32_t eye0 = add_obj(f, "eye0", NIFF_NONE, 10, 0, 0, 0);
+    uint32_t up0 = add_obj(f, "up0", NIFF_NONE, 10, 0, 1, 0);
     uint32_t eye1 = add_obj(f, "eye1", NIFF_NONE, 0, 0, -10, 0);
     uint32_t at = add_obj(f, "at", NIFF_NONE, 0, 0, 0, 0);
-    uint32_t up = add_obj(f, "up", NIFF_NONE, 0, 1, 0, 0);
+    uint32_t up1 = add_obj(f, "up1", NIFF_NONE, 0, 1, 0, 0);
     f->obj_list.obj[bb].obj_type = 2; /* OBJ_TYPE_BILLBOARD */
     niff_pose *p = pose_of(f, 0);
     CHECK_EQ_U32(p->warning_num, 1);
     CHECK_EQ_INT(p->warning[0].code, NIFF_E_REF_CAM);
+    CHECK_STR(p->warning[0].path, "ObjList.obj[0]");
     CHECK_MAT(&p->world[bb], {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}});
     niff_pose_free(p);
     memset(cam, 0, sizeof cam);
-    for (int k = 0; k < 2; k++) {
-        cam[k].cam_eye_obj = k == 0 ? eye0 : eye1;
-        cam[k].cam_lookat_obj = at;
-        cam[k].cam_up_obj = up;
-    }
+    cam[0].cam_eye_obj = eye0, cam[0].cam_up_obj = up0, cam[0].cam_lookat_obj = at;
+    cam[1].cam_eye_obj = eye1, cam[1].cam_up_obj = up1, cam[1].cam_lookat_obj = at;
     f->cam_list.cam = cam;
     f->cam_list.cam_num = 2;
     f->scene_list.scene_cam_link_index = link;
@@ -351,10 +350,15 @@ static void test_billboard_camera(void)
     CHECK_EQ_U32(p->warning_num, 0);
     CHECK_MAT(&p->world[bb], {{-1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1, 0}});
     niff_pose_free(p);
-    /* camera 0: Z = (1, 0, 0), X = up × Z = (0, 0, −1), Y = (0, 1, 0) */
+    /* camera 0, with the billboard moved to (0, 5, 0): its up Obj is the eye
+     * + (0, 0, 1) (creator 5's way; (10, 0, 1) as a direction would lie
+     * along the view), so up = (0, 0, 1). Z = (10, −5, 0)/√125, X = up × Z =
+     * (1, 2, 0)/√5, Y = Z × X = (0, 0, 1). */
     f->scene_list.scene_cam_link_num = 0;
+    f->anim_list.anim_group[f->obj_list.obj[bb].obj_anim_link].anim[0].translate_y = 5;
     p = pose_of(f, 0);
-    CHECK_MAT(&p->world[bb], {{0, 0, 1, 0}, {0, 1, 0, 0}, {-1, 0, 0, 0}});
+    const double a = 1 / sqrt(5.0);
+    CHECK_MAT(&p->world[bb], {{a, 0, 2 * a, 0}, {2 * a, 0, -a, 5}, {0, 1, 0, 0}});
     niff_pose_free(p);
     f->cam_list.cam = NULL;
     f->cam_list.cam_num = 0;

@@ -46,11 +46,11 @@ void niffi_local_identity(niff_local_transform *l)
 const niff_anim *niffi_billboard_anim(const niff_anim_group *g)
 {
     if (g->anim_num == 0) return NULL;
-    if (g->anim_type == ANIM_TYPE_BILLBOARD_OBJ || g->anim[0].anim_tag == NIFF_TAG_ANIM_BILLBOARD_OBJ)
+    if (g->anim_type == ANIM_TYPE_BILLBOARD_OBJ ||
+        g->anim[0].anim_tag == NIFF_TAG_ANIM_BILLBOARD_OBJ)
         return &g->anim[0];
     return NULL;
 }
-
 
 /* The ten floats of an Anim: translate, rotate, scale. */
 typedef struct trs {

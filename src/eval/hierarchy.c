@@ -20,18 +20,19 @@ static void set_parent(niff_pose *p, uint32_t child, uint32_t parent, const char
     if (child >= p->node_num || parent >= p->node_num) return;
     if (child == parent) {
         niffi_pose_warn(p, NIFF_E_OBJ_CYCLE, "", "%s:%s links itself (%s); ignored",
-             niff_node_kind_name(p->file, child), niff_node_name(p->file, child), how);
+                        niff_node_kind_name(p->file, child), niff_node_name(p->file, child), how);
         return;
     }
     if (p->parent[child] == NIFF_NONE) {
         p->parent[child] = parent;
     } else if (p->parent[child] != parent) {
-        niffi_pose_warn(p, NIFF_E_OBJ_MULTI_PARENT, "",
-             "%s \"%s\" is linked by two nodes; keeping %s \"%s\", ignoring %s \"%s\" (%s)",
-             niff_node_kind_name(p->file, child), niff_node_name(p->file, child),
-             niff_node_kind_name(p->file, p->parent[child]),
-             niff_node_name(p->file, p->parent[child]), niff_node_kind_name(p->file, parent),
-             niff_node_name(p->file, parent), how);
+        niffi_pose_warn(
+            p, NIFF_E_OBJ_MULTI_PARENT, "",
+            "%s \"%s\" is linked by two nodes; keeping %s \"%s\", ignoring %s \"%s\" (%s)",
+            niff_node_kind_name(p->file, child), niff_node_name(p->file, child),
+            niff_node_kind_name(p->file, p->parent[child]),
+            niff_node_name(p->file, p->parent[child]), niff_node_kind_name(p->file, parent),
+            niff_node_name(p->file, parent), how);
     }
 }
 
@@ -76,7 +77,8 @@ static void build_parents(niff_pose *p)
     for (i = 0; i < f->joint_list.joint_num; i++) {
         const niff_joint *j = &f->joint_list.joint[i];
         if (j->joint_index < f->joint_list.joint_num)
-            set_parent(p, base[NIFFI_KIND_JOINT] + j->joint_index, base[NIFFI_KIND_JOINT] + i, "joint_index");
+            set_parent(p, base[NIFFI_KIND_JOINT] + j->joint_index, base[NIFFI_KIND_JOINT] + i,
+                       "joint_index");
         if (j->effector_index < f->effector_list.effector_num)
             set_parent(p, base[NIFFI_KIND_EFFECTOR] + j->effector_index, base[NIFFI_KIND_JOINT] + i,
                        "effector_index");
@@ -103,13 +105,13 @@ static void build_parents(niff_pose *p)
 /* ---------------------------------------------------------- constraints */
 
 static const uint32_t constraint_bit[NIFFI_C_NUM] = {
-    NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT,  NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT,
-    NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT,     NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT,
-    NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT,     NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT,
+    NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT,    NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT,
+    NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT,       NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT,
+    NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT,       NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT,
     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT};
 static const char *const constraint_word[NIFFI_C_NUM] = {
-    "orientation", "direction", "upvector", "preferred_axis", "position", "unique_scale",
-    "classical_scale"};
+    "orientation", "direction",    "upvector",       "preferred_axis",
+    "position",    "unique_scale", "classical_scale"};
 
 static void constraint_node(const niff_anim_group *g, int c, uint32_t *kind, uint32_t *node)
 {
@@ -191,10 +193,9 @@ static uint32_t obj_or_none(const niff_file *f, uint32_t obj)
 }
 
 /* Billboards: an Obj whose AnimGroup is a BILLBOARD_OBJ one faces its
- * lookat_obj_index Obj with its upper_obj_index Obj above it; an Obj of
- * OBJ_TYPE_BILLBOARD without such an Anim, and a billboard Anim whose Objs
- * are missing, take the scene's first camera: the eye Obj to face, up from
- * the look-at Obj to the up Obj. */
+ * lookat_obj_index Obj with up towards its upper_obj_index Obj; an Obj of
+ * OBJ_TYPE_BILLBOARD without such an Anim, and a billboard Anim without a
+ * look-at Obj, face the eye Obj of the scene's first camera. */
 static void find_billboards(niff_pose *p)
 {
     const niff_file *f = p->file;
@@ -205,38 +206,35 @@ static void find_billboards(niff_pose *p)
         eye = obj_or_none(f, c->cam_eye_obj);
         cam_up = obj_or_none(f, c->cam_up_obj);
         cam_at = obj_or_none(f, c->cam_lookat_obj);
-        if (cam_up == NIFF_NONE || cam_at == NIFF_NONE) cam_up = cam_at = NIFF_NONE;
     }
     for (uint32_t id = 0; id < p->node_num; id++) {
         const niff_anim *b = NULL;
-        for (int k = 0; k < NIFFI_LOOK_NUM; k++) in->look[id][k] = NIFF_NONE;
-        in->billboard[id] = 0;
+        uint32_t *look = in->look[id];
+        for (int k = 0; k < NIFFI_LOOK_NUM; k++) look[k] = NIFF_NONE;
+        in->billboard[id] = NIFFI_BILLBOARD_NONE;
         if (id >= f->obj_list.obj_num) continue;
         if (in->anim[id] != NIFF_NONE)
             b = niffi_billboard_anim(&f->anim_list.anim_group[in->anim[id]]);
         if (!b && f->obj_list.obj[id].obj_type != OBJ_TYPE_BILLBOARD) continue;
         uint32_t at = b ? obj_or_none(f, b->lookat_obj_index) : NIFF_NONE;
         uint32_t up = b ? obj_or_none(f, b->upper_obj_index) : NIFF_NONE;
-        if (at == id) at = NIFF_NONE;
-        if (up == id) up = NIFF_NONE;
-        in->look[id][NIFFI_LOOK_AT] = at != NIFF_NONE ? at : eye;
-        if (up != NIFF_NONE) {
-            in->look[id][NIFFI_LOOK_UP] = up; /* from the billboard itself */
-        } else if (at == NIFF_NONE) {
-            in->look[id][NIFFI_LOOK_UP] = cam_up;
-            in->look[id][NIFFI_LOOK_UP_FROM] = cam_at;
-        }
-        if (in->look[id][NIFFI_LOOK_AT] == NIFF_NONE || in->look[id][NIFFI_LOOK_AT] == id) {
+        if (at != NIFF_NONE && at != id) {
+            look[NIFFI_LOOK_AT] = at;
+            look[NIFFI_LOOK_UP] = up != id ? up : NIFF_NONE;
+            in->billboard[id] = NIFFI_BILLBOARD_OBJ;
+        } else if (eye != NIFF_NONE && eye != id) {
+            look[NIFFI_LOOK_AT] = eye;
+            look[NIFFI_LOOK_UP] = cam_up != id ? cam_up : NIFF_NONE;
+            look[NIFFI_LOOK_CAM_AT] = cam_at != id ? cam_at : NIFF_NONE;
+            in->billboard[id] = NIFFI_BILLBOARD_CAMERA;
+        } else {
             char path[64];
             snprintf(path, sizeof path, "ObjList.obj[%u]", (unsigned)id);
             niffi_pose_warn(p, NIFF_E_REF_CAM, path,
                             "billboard \"%s\" has no object to face (no look-at Obj and no "
                             "camera eye Obj); it keeps its own rotation",
                             niff_node_name(f, id));
-            for (int k = 0; k < NIFFI_LOOK_NUM; k++) in->look[id][k] = NIFF_NONE;
-            continue;
         }
-        in->billboard[id] = 1;
     }
 }
 
@@ -333,7 +331,7 @@ static void break_dep(niff_pose *p, uint32_t n, int d)
         in->target[n][d - NIFFI_DEP_TARGET] = NIFF_NONE;
     } else if (d < NIFFI_DEP_GOAL) {
         for (int k = 0; k < NIFFI_LOOK_NUM; k++) in->look[n][k] = NIFF_NONE;
-        in->billboard[n] = 0;
+        in->billboard[n] = NIFFI_BILLBOARD_NONE;
     } else {
         in->target[in->chain[in->chain_of[n]].effector][NIFFI_C_POSITION] = NIFF_NONE;
     }

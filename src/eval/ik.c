@@ -20,8 +20,7 @@ static double dot3(const double a[3], const double b[3])
 
 static void cross3(const double a[3], const double b[3], double o[3])
 {
-    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                   a[0] * b[1] - a[1] * b[0]};
+    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     memcpy(o, t, sizeof t);
 }
 
@@ -43,8 +42,8 @@ typedef struct ik_out {
  * perpendicular to e, its Y' = normalize(w × e). `dir` stands in for e's
  * direction when the goal is at the origin. Returns 0 when w × e (or w ×
  * dir) has no direction: the caller tries another w. */
-static int two_bone(const double e[3], const double w[3], const double dir[3], double l0,
-                    double l1, int flip, ik_out *o)
+static int two_bone(const double e[3], const double w[3], const double dir[3], double l0, double l1,
+                    int flip, ik_out *o)
 {
     double ee = dot3(e, e), len = sqrt(ee), u[3], wxe[3], y[3], t[3], a, h;
     if (ee > 1e-6)
@@ -140,8 +139,7 @@ double niffi_joint_stretch(const niff_pose *p, const niffi_chain *c)
 
 /* The plane vector w of the chain (docs/eval.md "IK"): C1 and C2 by the
  * rule, then w = axis.y·C1 + axis.z·(|C1|/|C2|)·C2. */
-static void plane_vector(const niff_pose *p, const niffi_chain *c, const double e[3],
-                         double w[3])
+static void plane_vector(const niff_pose *p, const niffi_chain *c, const double e[3], double w[3])
 {
     const struct niffi_pose *in = p->internal_;
     const niffi_xf *root = &in->xf[c->root];

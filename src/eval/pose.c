@@ -217,7 +217,8 @@ static int chain_is_solved(const niff_pose *p, const niffi_chain *c)
 static uint32_t effector_joint(const niff_pose *p, uint32_t n)
 {
     uint32_t i, parent = p->parent[n];
-    if (niffi_split_id(p->file, n, &i) != NIFFI_KIND_EFFECTOR || parent == NIFF_NONE) return NIFF_NONE;
+    if (niffi_split_id(p->file, n, &i) != NIFFI_KIND_EFFECTOR || parent == NIFF_NONE)
+        return NIFF_NONE;
     return niffi_split_id(p->file, parent, &i) == NIFFI_KIND_JOINT ? parent : NIFF_NONE;
 }
 

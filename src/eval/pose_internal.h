@@ -18,7 +18,13 @@
 #include "util/arena.h"
 
 /* The four node lists, in node-id order. */
-enum { NIFFI_KIND_OBJ, NIFFI_KIND_CHAIN_ROOT, NIFFI_KIND_JOINT, NIFFI_KIND_EFFECTOR, NIFFI_KIND_NUM };
+enum {
+    NIFFI_KIND_OBJ,
+    NIFFI_KIND_CHAIN_ROOT,
+    NIFFI_KIND_JOINT,
+    NIFFI_KIND_EFFECTOR,
+    NIFFI_KIND_NUM
+};
 
 /* The seven NIFF 2.0 constraints, in the AnimGroup's field order. */
 enum {
@@ -33,16 +39,19 @@ enum {
 };
 
 /* A billboard's targets (node ids, NIFF_NONE when unused): the point it
- * faces, and the two points whose difference is its up direction. */
-enum { NIFFI_LOOK_AT, NIFFI_LOOK_UP, NIFFI_LOOK_UP_FROM, NIFFI_LOOK_NUM };
+ * faces, the up object, and for a camera its look-at Obj. */
+enum { NIFFI_LOOK_AT, NIFFI_LOOK_UP, NIFFI_LOOK_CAM_AT, NIFFI_LOOK_NUM };
+/* niffi_pose.billboard: faces an Obj (up from itself to the up Obj), or a
+ * camera's eye (up by the camera's up Obj, docs/eval.md "Billboards"). */
+enum { NIFFI_BILLBOARD_NONE, NIFFI_BILLBOARD_OBJ, NIFFI_BILLBOARD_CAMERA };
 
 /* Dependencies of a node in the evaluation order: its parent, its
  * constraint targets, its billboard targets, and for a chain's Joint0 the
  * Effector's POSITION target (the IK goal). */
 enum {
     NIFFI_DEP_PARENT = 0,
-    NIFFI_DEP_TARGET = 1,                               /* + NIFFI_C_* */
-    NIFFI_DEP_LOOK = NIFFI_DEP_TARGET + NIFFI_C_NUM,    /* + NIFFI_LOOK_* */
+    NIFFI_DEP_TARGET = 1,                            /* + NIFFI_C_* */
+    NIFFI_DEP_LOOK = NIFFI_DEP_TARGET + NIFFI_C_NUM, /* + NIFFI_LOOK_* */
     NIFFI_DEP_GOAL = NIFFI_DEP_LOOK + NIFFI_LOOK_NUM,
     NIFFI_DEP_NUM
 };
@@ -79,7 +88,7 @@ struct niffi_pose {
     niffi_xf *xf;                      /* the state of each node after update */
     uint32_t (*target)[NIFFI_C_NUM];   /* constraint targets (node ids or NIFF_NONE) */
     uint32_t (*look)[NIFFI_LOOK_NUM];  /* billboard targets; look[n][AT] NIFF_NONE: none */
-    unsigned char *billboard;          /* the node is a billboard */
+    unsigned char *billboard;          /* NIFFI_BILLBOARD_* */
     niffi_chain *chain;                /* chain_root_num */
     uint32_t *chain_of;                /* per node: the chain it is Joint0/Joint1/Effector of */
 };

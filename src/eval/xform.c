@@ -24,8 +24,7 @@ static double dot3(const double a[3], const double b[3])
 
 static void cross3(const double a[3], const double b[3], double o[3])
 {
-    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                   a[0] * b[1] - a[1] * b[0]};
+    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     memcpy(o, t, sizeof t);
 }
 
@@ -54,8 +53,7 @@ static void mul33(niffi_m3 *o, const niffi_m3 *a, const niffi_m3 *b)
     niffi_m3 t;
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++)
-            t.m[r][c] =
-                a->m[r][0] * b->m[0][c] + a->m[r][1] * b->m[1][c] + a->m[r][2] * b->m[2][c];
+            t.m[r][c] = a->m[r][0] * b->m[0][c] + a->m[r][1] * b->m[1][c] + a->m[r][2] * b->m[2][c];
     *o = t;
 }
 
@@ -78,8 +76,8 @@ static void axis_rotation(int axis, double angle, niffi_m3 *m)
 
 void niffi_local_rotation(const niff_local_transform *l, niffi_m3 *out)
 {
-    uint32_t order =
-        niffi_valid_rot_order(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order : NIFF_ANIM_ROT_ORDER_XYZ;
+    uint32_t order = niffi_valid_rot_order(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order
+                                                                  : NIFF_ANIM_ROT_ORDER_XYZ;
     niffi_m3 e = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, rm;
     /* the order word gives each axis its step: X in byte 2, Y in 1, Z in 0 */
     for (uint32_t step = 1; step <= 3; step++)
@@ -100,7 +98,8 @@ void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, int with_t
     if (with_translate) {
         double t[3];
         for (int k = 0; k < 3; k++) t[k] = x->s[k] * l->translate[k];
-        for (int r = 0; r < 3; r++) x->p[r] += x->a.m[r][0] * t[0] + x->a.m[r][1] * t[1] + x->a.m[r][2] * t[2];
+        for (int r = 0; r < 3; r++)
+            x->p[r] += x->a.m[r][0] * t[0] + x->a.m[r][1] * t[1] + x->a.m[r][2] * t[2];
     }
     niffi_local_rotation(l, &rot);
     mul33(&x->r, &x->r, &rot);
@@ -207,6 +206,23 @@ void niffi_xf_constrain(const niff_pose *p, uint32_t n, niffi_xf *x, unsigned sk
     }
 }
 
+/* A camera's up direction from its up Obj. Real files write it two ways:
+ * as a direction (the up Obj at (0, 1, 0), creators 2 and 3) or as the eye
+ * plus the direction (creator 5). The reading that is nearer perpendicular
+ * to the camera's view (eye -> look-at Obj) is the one meant. */
+static void camera_up(const niffi_xf *xf, const uint32_t *look, double up[3])
+{
+    const double *eye = xf[look[NIFFI_LOOK_AT]].p, *u = xf[look[NIFFI_LOOK_UP]].p;
+    double rel[3], view[3], cu, cr;
+    for (int k = 0; k < 3; k++) rel[k] = u[k] - eye[k];
+    memcpy(up, u, 3 * sizeof *up);
+    if (look[NIFFI_LOOK_CAM_AT] == NIFF_NONE) return;
+    for (int k = 0; k < 3; k++) view[k] = xf[look[NIFFI_LOOK_CAM_AT]].p[k] - eye[k];
+    cu = fabs(dot3(u, view)) / (sqrt(dot3(u, u) * dot3(view, view)) + 1e-300);
+    cr = fabs(dot3(rel, view)) / (sqrt(dot3(rel, rel) * dot3(view, view)) + 1e-300);
+    if (cr < cu) memcpy(up, rel, sizeof rel);
+}
+
 void niffi_xf_billboard(const niff_pose *p, uint32_t n, niffi_xf *x)
 {
     const struct niffi_pose *in = p->internal_;
@@ -216,9 +232,10 @@ void niffi_xf_billboard(const niff_pose *p, uint32_t n, niffi_xf *x)
     for (int k = 0; k < 3; k++) v[k] = in->xf[look[NIFFI_LOOK_AT]].p[k] - x->p[k];
     if (!unit3(v, za)) return;
     if (look[NIFFI_LOOK_UP] != NIFF_NONE) {
-        const double *from =
-            look[NIFFI_LOOK_UP_FROM] != NIFF_NONE ? in->xf[look[NIFFI_LOOK_UP_FROM]].p : x->p;
-        for (int k = 0; k < 3; k++) up[k] = in->xf[look[NIFFI_LOOK_UP]].p[k] - from[k];
+        if (in->billboard[n] == NIFFI_BILLBOARD_CAMERA)
+            camera_up(in->xf, look, up);
+        else
+            for (int k = 0; k < 3; k++) up[k] = in->xf[look[NIFFI_LOOK_UP]].p[k] - x->p[k];
     }
     /* +Z towards the target, +Y as close to up as can be: X = up × Z */
     cross3(up, za, v);
