@@ -108,8 +108,9 @@ static int text_value(void *user, const char *name, uint32_t index, niff_value_k
     case NIFF_VALUE_F32: {
         float v;
         memcpy(&v, value, 4);
+        char buf[JSON_F32_MAX];
         if (isfinite(v))
-            printf("%.9g\n", (double)v);
+            printf("%s\n", json_format_f32(buf, v));
         else
             printf("%s (0x%08x)\n",
                    isnan(v) ? "nan"

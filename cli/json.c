@@ -3,6 +3,8 @@
 
 #include <inttypes.h>
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 void json_init(json_writer *w, FILE *out)
 {
@@ -85,6 +87,38 @@ void json_u64(json_writer *w, const char *key, uint64_t v)
     fprintf(w->out, "%" PRIu64, v);
 }
 
+const char *json_format_f32(char buf[JSON_F32_MAX], float v)
+{
+    /* the fewest significant digits that read back as the same float32
+     * (9 always do), found in exponent form */
+    int digits = 1;
+    for (; digits < 9; digits++) {
+        snprintf(buf, JSON_F32_MAX, "%.*e", digits - 1, (double)v);
+        if (strtof(buf, NULL) == v) break;
+    }
+    snprintf(buf, JSON_F32_MAX, "%.*e", digits - 1, (double)v);
+    /* as Python's repr: plain notation for exponents -4 .. 15, so 90.0, not 9e+01 */
+    const char *e = strchr(buf, 'e');
+    int exp10 = e ? atoi(e + 1) : 0;
+    if (exp10 < -4 || exp10 >= 16) return buf;
+    int decimals = digits - 1 - exp10;
+    if (decimals >= 0) {
+        snprintf(buf, JSON_F32_MAX, "%.*f", decimals, (double)v);
+    } else {
+        /* an integer with more places than digits: the digits, then zeros
+         * (33584490.0, not the exact 33584488.0) */
+        char mant[16];
+        size_t n = 0;
+        for (const char *p = buf; p < e && n < sizeof mant - 1; p++)
+            if (*p != '.') mant[n++] = *p;
+        mant[n] = '\0';
+        snprintf(buf, JSON_F32_MAX, "%s%.*s", mant, -decimals, "000000000000000");
+    }
+    /* 1 -> 1.0, -0 -> -0.0: a JSON reader must see a float, not an integer */
+    if (!strchr(buf, '.')) strcat(buf, ".0");
+    return buf;
+}
+
 int json_f32(json_writer *w, const char *key, float v)
 {
     item(w, key);
@@ -92,7 +126,8 @@ int json_f32(json_writer *w, const char *key, float v)
         fputs("null", w->out);
         return 0;
     }
-    fprintf(w->out, "%.9g", (double)v);
+    char buf[JSON_F32_MAX];
+    fputs(json_format_f32(buf, v), w->out);
     return 1;
 }
 

@@ -1,10 +1,12 @@
 /* A tiny streaming JSON writer for the CLI: compact output (no spaces or
  * newlines inside the document), commas handled by a nesting stack.
  *
- * Numbers: uint32_t and uint64_t in decimal; floats with %.9g, which is
- * enough digits for every float to read back as the same float. A float
- * that is not finite (NaN, ±inf) has no JSON number: json_f32 writes null,
- * and the caller records the raw bits elsewhere (docs/cli.md says where).
+ * Numbers: uint32_t and uint64_t in decimal; a float as the shortest text
+ * that reads back as the same float32 (0.39999998, not 0.399999976), always
+ * with a '.' or an exponent (1.0, -0.0, 1e+20), so that every JSON reader
+ * takes it for a float. A float that is not finite (NaN, ±inf) has no JSON
+ * number: json_f32 writes null, and the caller records the raw bits
+ * elsewhere (docs/cli.md says where).
  * Strings are escaped per RFC 8259; bytes 0x00-0x1f, 0x7f and 0x80-0xff are
  * written as \u00XX, i.e. the input is read as Latin-1, so any byte string
  * becomes valid UTF-8 JSON. */
@@ -35,6 +37,9 @@ void json_end_array(json_writer *w);
 
 void json_u32(json_writer *w, const char *key, uint32_t v);
 void json_u64(json_writer *w, const char *key, uint64_t v);
+/* A finite float as json_f32 writes it, into buf; returns buf. */
+#define JSON_F32_MAX 32
+const char *json_format_f32(char buf[JSON_F32_MAX], float v);
 /* Writes null for a non-finite float; returns 0 then, 1 otherwise. */
 int json_f32(json_writer *w, const char *key, float v);
 void json_null(json_writer *w, const char *key);

@@ -513,7 +513,8 @@ static void test_cli_bind(void)
     CHECK_EQ_INT(r.status, 0);
     const char *j = r.out.data ? r.out.data : "";
     CHECK(strstr(j, "{\"kind\":\"obj\",\"index\":1,\"name\":\"elbow\",\"id\":1,\"parent\":0,"
-                    "\"world\":[[1,0,0,2],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}") != NULL);
+                    "\"world\":[[1.0,0.0,0.0,2.0],[0.0,1.0,0.0,0.0],[0.0,0.0,1.0,0.0],"
+                    "[0.0,0.0,0.0,1.0]]}") != NULL);
     CHECK(strstr(j, "\"copy_spread\":{\"pairs\":8,\"max\":") != NULL);
     CHECK(json_number(j, "\"copy_spread\":", "\"max\":") < 1e-6);
     CHECK(json_number(j, "\"bind\":{\"spread\":", "\"max\":") < 1e-6);
@@ -522,10 +523,10 @@ static void test_cli_bind(void)
     CHECK_NEAR(json_number(j, "\"reference_spread\":", "\"model_size\":"), sqrt(13.5), 1e-6);
     CHECK(strstr(j, "\"nodes\":[{\"id\":0,\"source\":\"anchor\",\"anchor\":0,\"rms\":") != NULL);
     CHECK(strstr(j, "{\"id\":1,\"source\":\"affine\",\"anchor\":0,\"rms\":") != NULL);
-    CHECK(strstr(j, "{\"id\":2,\"source\":\"pose\",\"anchor\":null,\"rms\":0}]}") != NULL);
+    CHECK(strstr(j, "{\"id\":2,\"source\":\"pose\",\"anchor\":null,\"rms\":0.0}]}") != NULL);
     /* the straight arm's blended ring: x = 1.5 */
     CHECK(strstr(j, "\"weighted_parts\":[{\"index\":0,\"name\":\"elbow_blend\",\"nodes\":[0,1],"
-                    "\"positions\":[[1.5,0.5,0],") != NULL);
+                    "\"positions\":[[1.5,0.5,0.0],") != NULL);
     CHECK(r.err.data && strstr(r.err.data, ": bind pose: WeightedPart copies ") != NULL);
     CHECK(r.err.data && strstr(r.err.data, " of the model size 4.243)\n") != NULL);
     run_free(&r);

@@ -1156,7 +1156,7 @@ static void test_name_chars(void)
     uint32_t at = OFF(b.g, niffi_t_name, n, niff_name, name, 0);
     CHECK(strlen(n->name) >= 2);
     b.data[at + 1] = ' ';
-    expect_bytes(&b, &base_arm, WANT1(NAME_CHARS, at + 1, "NameList.name[1].name"), 0);
+    expect_bytes(&b, &base_arm, WANT1(NAME_CHARS, at + 1, "NameList.name[1].node_name"), 0);
     bytes_free(&b);
 }
 

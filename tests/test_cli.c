@@ -46,100 +46,6 @@ static int write_example(const char *name, niff_file *(*make)(niff_error *), cha
     return rc;
 }
 
-/* ---- a small JSON syntax checker (RFC 8259) ----------------------------------- */
-
-static const char *json_ws(const char *p)
-{
-    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
-    return p;
-}
-
-static const char *json_value(const char *p, int depth);
-
-static const char *json_string_end(const char *p)
-{
-    if (*p++ != '"') return NULL;
-    for (; *p != '"'; p++) {
-        if ((unsigned char)*p < 0x20) return NULL;
-        if (*p == '\\') {
-            p++;
-            if (*p == 'u') {
-                for (int i = 1; i <= 4; i++)
-                    if (!strchr("0123456789abcdefABCDEF", p[i]) || !p[i]) return NULL;
-                p += 4;
-            } else if (!*p || !strchr("\"\\/bfnrt", *p)) {
-                return NULL;
-            }
-        }
-    }
-    return p + 1;
-}
-
-static const char *json_number_end(const char *p)
-{
-    const char *start;
-    if (*p == '-') p++;
-    if (*p == '0')
-        p++;
-    else if (*p >= '1' && *p <= '9')
-        while (*p >= '0' && *p <= '9') p++;
-    else
-        return NULL;
-    if (*p == '.') {
-        start = ++p;
-        while (*p >= '0' && *p <= '9') p++;
-        if (p == start) return NULL;
-    }
-    if (*p == 'e' || *p == 'E') {
-        p++;
-        if (*p == '+' || *p == '-') p++;
-        start = p;
-        while (*p >= '0' && *p <= '9') p++;
-        if (p == start) return NULL;
-    }
-    return p;
-}
-
-static const char *json_container(const char *p, int depth, char close, int keyed)
-{
-    p = json_ws(p + 1);
-    if (*p == close) return p + 1;
-    for (;;) {
-        if (keyed) {
-            p = json_string_end(json_ws(p));
-            if (!p) return NULL;
-            p = json_ws(p);
-            if (*p++ != ':') return NULL;
-        }
-        p = json_value(p, depth + 1);
-        if (!p) return NULL;
-        p = json_ws(p);
-        if (*p == close) return p + 1;
-        if (*p++ != ',') return NULL;
-    }
-}
-
-static const char *json_value(const char *p, int depth)
-{
-    p = json_ws(p);
-    if (depth > 100) return NULL;
-    switch (*p) {
-    case '{': return json_container(p, depth, '}', 1);
-    case '[': return json_container(p, depth, ']', 0);
-    case '"': return json_string_end(p);
-    case 't': return strncmp(p, "true", 4) == 0 ? p + 4 : NULL;
-    case 'f': return strncmp(p, "false", 5) == 0 ? p + 5 : NULL;
-    case 'n': return strncmp(p, "null", 4) == 0 ? p + 4 : NULL;
-    default: return json_number_end(p);
-    }
-}
-
-static int json_valid(const char *s)
-{
-    const char *p = s ? json_value(s, 0) : NULL;
-    return p && *json_ws(p) == '\0';
-}
-
 static void test_json_checker(void)
 {
     CHECK(json_valid("{\"a\":[1,-2.5e+3,null,true,\"x\\u00e9\"],\"b\":{}}\n"));
@@ -295,20 +201,21 @@ static void test_dump_json(void)
                               "\"version\":2130706944,\"file_size\":16064,"));
     /* the first vertex of the first VtxGroup, 24 bytes into the group */
     snprintf(want, sizeof want,
-             "\"vtx_num\":8,\"vtx\":[{\"_type\":\"Vtx\",\"_offset\":%u,\"x_coordinate\":0,"
-             "\"y_coordinate\":0.5,\"z_coordinate\":0},",
+             "\"vtx_num\":8,\"vtx\":[{\"_type\":\"Vtx\",\"_offset\":%u,\"x_coordinate\":0.0,"
+             "\"y_coordinate\":0.5,\"z_coordinate\":0.0},",
              f->vtx_list.vtx_group[0].offset + 24);
     CHECK(contains(&r.out, want));
-    /* table 4 of the MorphPart: floats printed with %.9g */
+    /* table 4 of the MorphPart: the shortest text that reads back as the
+     * same float32 (%.9g would give 1.64644659 and 0.353553385) */
     const niff_vtx *t4 = &f->vtx_list.vtx_group[7].vtx[0];
-    snprintf(want, sizeof want, "\"x_coordinate\":%.9g,\"y_coordinate\":%.9g,\"z_coordinate\":0}",
-             (double)t4->x_coordinate, (double)t4->y_coordinate);
-    CHECK(contains(&r.out, want));
-    CHECK(contains(&r.out, "\"x_coordinate\":1.64644659,\"y_coordinate\":0.353553385,"));
+    CHECK_EQ_U32(strtof("1.6464466", NULL) == t4->x_coordinate, 1);
+    CHECK_EQ_U32(strtof("0.35355338", NULL) == t4->y_coordinate, 1);
+    CHECK(contains(&r.out, "\"x_coordinate\":1.6464466,\"y_coordinate\":0.35355338,"
+                           "\"z_coordinate\":0.0}"));
     CHECK(contains(&r.out, "\"weight_num\":8,\"nintendo_extension_block_size\":0,"
                            "\"user_extension_block_size\":0,"
-                           "\"weight\":[75,75,75,75,25,25,25,25]"));
-    CHECK(contains(&r.out, "\"name\":\"shoulder\",\"name_pad\":4}"));
+                           "\"weight\":[75.0,75.0,75.0,75.0,25.0,25.0,25.0,25.0]"));
+    CHECK(contains(&r.out, "\"node_name\":\"shoulder\",\"_name_pad\":4}"));
     CHECK(contains(&r.out, "\"envelope_tri_num\":48,"));
     CHECK(contains(&r.out, "\"table_num\":9,"));
     CHECK(contains(&r.out, "\"nintendo_extension_block\":\"\""));
@@ -333,8 +240,8 @@ static void test_dump_text(void)
              "  vtx_group[0] (VtxGroup) @0x%06x\n    vtx_group_tag = 262400 (0x00040100)\n",
              f->vtx_list.vtx_group[0].offset);
     CHECK(contains(&r.out, want));
-    CHECK(contains(&r.out, "      x_coordinate = 0\n      y_coordinate = 0.5\n"));
-    CHECK(contains(&r.out, "    name = \"elbow\"\n    name_pad = 3\n"));
+    CHECK(contains(&r.out, "      x_coordinate = 0.0\n      y_coordinate = 0.5\n"));
+    CHECK(contains(&r.out, "    node_name = \"elbow\"\n    _name_pad = 3\n"));
     CHECK(contains(&r.out, "  scene_obj_link_index[1] = 2\n  scene_env_link_index = []\n"));
     CHECK(contains(&r.out, "    obj_parent_link = 4294967295 (0xffffffff)\n"));
     run_free(&r);
@@ -362,7 +269,7 @@ static void test_dump_nonfinite(void)
     CHECK(json_valid(r.out.data));
     CHECK(contains(&r.out, "\"translate_x\":null,"));
     CHECK(contains(&r.out, "\"rotate_axis_y\":null,"));
-    CHECK(contains(&r.out, "\"scale_z\":1,\"_nonfinite\":{\"translate_x\":2143289345,"
+    CHECK(contains(&r.out, "\"scale_z\":1.0,\"_nonfinite\":{\"translate_x\":2143289345,"
                            "\"rotate_axis_y\":4286578688}}"));
     run_free(&r);
     r = run_cli(ARGS("dump", path));

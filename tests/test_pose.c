@@ -610,15 +610,15 @@ static void test_cli_arm_json(void)
     CHECK(strstr(j, "\"nodes\":[{\"kind\":\"obj\",\"index\":0,\"name\":\"shoulder\"") != NULL);
     CHECK(strstr(j, "{\"kind\":\"obj\",\"index\":1,\"name\":\"elbow\",\"id\":1,\"parent\":0,"
                     "\"world\":[[") != NULL);
-    CHECK(strstr(j, ",0,0,1]]}") != NULL);
+    CHECK(strstr(j, ",0.0,0.0,1.0]]}") != NULL);
     CHECK(strstr(j, "\"envelopes\":[{\"index\":0,\"name\":\"arm_envelope\","
                     "\"full_weighted_parts\":[{\"index\":0,\"name\":\"upper_arm\",\"nodes\":[0],"
-                    "\"positions\":[[0,0.5,0],[0,0,0.5],") != NULL);
+                    "\"positions\":[[0.0,0.5,0.0],[0.0,0.0,0.5],") != NULL);
     CHECK(strstr(j, "\"weighted_parts\":[{\"index\":0,\"name\":\"elbow_blend\",\"nodes\":[0,1],"
-                    "\"positions\":[[1.5,0.25,0],") != NULL);
-    CHECK(strstr(j, "\"node_copies\":[[[1.5,0.5,0],") != NULL); /* shoulder's copy of vertex 0 */
+                    "\"positions\":[[1.5,0.25,0.0],") != NULL);
+    CHECK(strstr(j, "\"node_copies\":[[[1.5,0.5,0.0],") != NULL); /* shoulder's copy of vertex 0 */
     CHECK(strstr(j, "\"morph_parts\":[{\"index\":0,\"name\":\"elbow_morph\",\"nodes\":[0,1],"
-                    "\"angle\":90,\"positions\":[[") != NULL);
+                    "\"angle\":90.0,\"positions\":[[") != NULL);
     CHECK(j[strlen(j) - 1] == '\n');
     run_free(&r);
 }

@@ -310,7 +310,7 @@ static void test_name_padding(void)
 {
     sb s = file_b();
     s.b[150] = 'x';
-    EXPECT_ERROR(s, NIFF_E_NAME_STRING, 150, "NameList.name[0].name");
+    EXPECT_ERROR(s, NIFF_E_NAME_STRING, 150, "NameList.name[0].node_name");
 }
 
 /* obj_num 0xffffffff: the first array it sizes is obj_num_byte (124). Over

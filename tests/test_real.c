@@ -1,14 +1,16 @@
 /* Every real SDK file of ../shared/real (its README lists them): each one
  * reads, checks with 0 errors and exactly its pinned warnings (offset, code,
  * path; docs/codes.md says which file triggers which code), rewrites
- * byte-identically through the library and through `niff rewrite`, and
- * `niff check` exits 0 on it.
+ * byte-identically through the library and through `niff rewrite`,
+ * `niff check` exits 0 on it, and `niff dump` prints it (JSON: valid, with
+ * the spec's names).
  *
  * A user's clone without ../shared skips; under CI (CI=true) a missing file
  * is a failure (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <niff/check.h>
 #include <niff/niff.h>
@@ -207,6 +209,34 @@ static void test_cli(void)
     }
 }
 
+/* `niff dump --json` gives one valid JSON document with the spec's names;
+ * `niff dump` (text) runs too. */
+static void test_dump(void)
+{
+    NEED_CLI();
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        const real_file *rf = &real_files[k];
+        char path[1024];
+        real_path(path, sizeof path, rf);
+        if (access(path, R_OK) != 0) SKIP_SHARED("a file of ../shared/real is absent");
+        run_result r = run_cli(ARGS("dump", "--json", path));
+        CHECK_EQ_INT(r.status, 0);
+        const char *j = r.out.data ? r.out.data : "";
+        if (!json_valid(j)) TEST_FAIL_("niff dump --json %s: not one JSON document", rf->name);
+        CHECK(strncmp(j, "{\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,", 48) == 0);
+        /* every real file has names */
+        CHECK(strstr(j, "\"_type\":\"Name\",") && strstr(j, "\"node_name\":\"") &&
+              strstr(j, "\"_name_pad\":"));
+        CHECK(!strstr(j, "\"name_pad\"") && !strstr(j, "\"name\":\"") && !strstr(j, "\"switch_\""));
+        CHECK_STR(r.err.data, "");
+        run_free(&r);
+        r = run_cli(ARGS("dump", path));
+        CHECK_EQ_INT(r.status, 0);
+        CHECK(r.out.size > rf->size); /* at least a line per word */
+        run_free(&r);
+    }
+}
+
 /* docs/codes.md's last column names exactly the real files whose pinned
  * list has the code. */
 static void test_codes_md(void)
@@ -255,6 +285,7 @@ int main(void)
     if (make_tmpdir("niff_test_real") != 0) return 1;
     RUN(test_library);
     RUN(test_cli);
+    RUN(test_dump);
     RUN(test_codes_md);
     remove_tmpdir();
     return test_summary();

@@ -1,5 +1,6 @@
 /* Helpers shared by the test programs: reading a whole file, the program's
- * scratch directory, and running the niff CLI with its output captured.
+ * scratch directory, running the niff CLI with its output captured, and a
+ * JSON syntax checker for what the CLI prints.
  * Header-only, every function static inline, so a program that uses only
  * some of them gets no unused-function warning.
  *
@@ -171,6 +172,103 @@ static inline void run_free(run_result *r)
     free(r->out.data);
     free(r->err.data);
     memset(r, 0, sizeof *r);
+}
+
+/* -------------------------------------------------------------------- JSON */
+
+/* A small JSON syntax checker (RFC 8259): json_valid(s) is 1 when s is one
+ * JSON value and nothing but white space after it. */
+
+static inline const char *json_ws(const char *p)
+{
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+    return p;
+}
+
+static inline const char *json_value(const char *p, int depth);
+
+static inline const char *json_string_end(const char *p)
+{
+    if (*p++ != '"') return NULL;
+    for (; *p != '"'; p++) {
+        if ((unsigned char)*p < 0x20) return NULL;
+        if (*p == '\\') {
+            p++;
+            if (*p == 'u') {
+                for (int i = 1; i <= 4; i++)
+                    if (!strchr("0123456789abcdefABCDEF", p[i]) || !p[i]) return NULL;
+                p += 4;
+            } else if (!*p || !strchr("\"\\/bfnrt", *p)) {
+                return NULL;
+            }
+        }
+    }
+    return p + 1;
+}
+
+static inline const char *json_number_end(const char *p)
+{
+    const char *start;
+    if (*p == '-') p++;
+    if (*p == '0')
+        p++;
+    else if (*p >= '1' && *p <= '9')
+        while (*p >= '0' && *p <= '9') p++;
+    else
+        return NULL;
+    if (*p == '.') {
+        start = ++p;
+        while (*p >= '0' && *p <= '9') p++;
+        if (p == start) return NULL;
+    }
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        start = p;
+        while (*p >= '0' && *p <= '9') p++;
+        if (p == start) return NULL;
+    }
+    return p;
+}
+
+static inline const char *json_container(const char *p, int depth, char close, int keyed)
+{
+    p = json_ws(p + 1);
+    if (*p == close) return p + 1;
+    for (;;) {
+        if (keyed) {
+            p = json_string_end(json_ws(p));
+            if (!p) return NULL;
+            p = json_ws(p);
+            if (*p++ != ':') return NULL;
+        }
+        p = json_value(p, depth + 1);
+        if (!p) return NULL;
+        p = json_ws(p);
+        if (*p == close) return p + 1;
+        if (*p++ != ',') return NULL;
+    }
+}
+
+static inline const char *json_value(const char *p, int depth)
+{
+    p = json_ws(p);
+    if (depth > 100) return NULL;
+    switch (*p) {
+    case '{': return json_container(p, depth, '}', 1);
+    case '[': return json_container(p, depth, ']', 0);
+    case '"': return json_string_end(p);
+    case 't': return strncmp(p, "true", 4) == 0 ? p + 4 : NULL;
+    case 'f': return strncmp(p, "false", 5) == 0 ? p + 5 : NULL;
+    case 'n': return strncmp(p, "null", 4) == 0 ? p + 4 : NULL;
+    default: return json_number_end(p);
+    }
+}
+
+static inline int json_valid(const char *s)
+{
+    const char *p = s ? json_value(s, 0) : NULL;
+    return p && *json_ws(p) == '\0';
 }
 
 #endif

@@ -29,12 +29,12 @@ static void names(niffi_check *c)
     char path[NIFF_PATH_MAX];
     for (uint32_t i = 0; i < f->name_list.name_num; i++) {
         const niff_name *n = &f->name_list.name[i];
-        snprintf(path, sizeof path, "NameList.name[%u].name", i);
+        snprintf(path, sizeof path, "NameList.name[%u].node_name", i);
         name_chars(c, &niffi_t_name, n, offsetof(niff_name, name), n->name, path);
     }
     for (uint32_t i = 0; i < f->external_name_list.external_name_num; i++) {
         const niff_external_name *n = &f->external_name_list.external_name[i];
-        snprintf(path, sizeof path, "ExternalNameList.external_name[%u].external_name", i);
+        snprintf(path, sizeof path, "ExternalNameList.external_name[%u].external_node_name", i);
         name_chars(c, &niffi_t_external_name, n, offsetof(niff_external_name, external_name),
                    n->external_name, path);
     }

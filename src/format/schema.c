@@ -29,6 +29,7 @@
 #define AF32(x, c) {.kind = NIFFI_ARR_F32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
 #define RECS(x, c, t) {.kind = NIFFI_RECS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
 #define ELEMS(x, c, t) {.kind = NIFFI_ELEMS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
+#define ELEMS_AS(n, x, c, t) {.kind = NIFFI_ELEMS, .name = n, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
 #define VARIANT(x, c, v) {.kind = NIFFI_VARIANT, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .variants = v}
 #define RAW_ELEMS(n, x, c) {.kind = NIFFI_RAW_ELEMS, .name = n, .member = M(x), .count = M(c), .count2 = NO}
 #define SIZEARR(n, x) {.kind = NIFFI_SIZEARR, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = M(x)}
@@ -45,7 +46,7 @@
 #define TEXAREA(x, sz) {.kind = NIFFI_TEXAREA, .name = #x, .member = M(x), .count = M(sz), .count2 = NO}
 #define REST_BYTES(x) {.kind = NIFFI_REST_BYTES, .name = #x, .member = M(x), .count = NO, .count2 = NO}
 #define REST_WORDS(x, c) {.kind = NIFFI_REST_WORDS, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
-#define NAME(x, pad) {.kind = NIFFI_NAME, .name = #x, .member = M(x), .count = M(pad), .count2 = NO}
+#define NAME(n, x, pad) {.kind = NIFFI_NAME, .name = n, .member = M(x), .count = M(pad), .count2 = NO}
 #define END {.kind = NIFFI_END, .name = NULL, .member = NO, .count = NO, .count2 = NO}
 
 #define ELEMENT(var, spec_name, fields_)                                         \
@@ -448,7 +449,7 @@ ELEMENT(niffi_t_switch, "Switch", switch_fields);
 #define ST niff_name
 static const niffi_field name_fields[] = {TAG("name_tag", NIFF_TAG_NAME), U32(this_name_index),
                                           HSIZE(name_header_size, 16), SIZE(name_size),
-                                          NAME(name, name_pad), END};
+                                          NAME("node_name", name, name_pad), END};
 ELEMENT(niffi_t_name, "Name", name_fields);
 #undef ST
 
@@ -456,7 +457,7 @@ ELEMENT(niffi_t_name, "Name", name_fields);
 static const niffi_field external_name_fields[] = {
     TAG("external_name_tag", NIFF_TAG_EXTERNAL_NAME), U32(this_external_name_index),
     HSIZE(external_name_header_size, 16), SIZE(external_name_size),
-    NAME(external_name, external_name_pad), END};
+    NAME("external_node_name", external_name, external_name_pad), END};
 ELEMENT(niffi_t_external_name, "ExternalName", external_name_fields);
 #undef ST
 
@@ -631,12 +632,17 @@ ELEMENT(niffi_t_effector, "Effector", effector_fields);
 #undef IK_ARRAYS
 
 /* ---- the generic lists (§2.3) ------------------------------------------- */
-#define GLIST(lname, x, num, arr, szname, elem_type)                                       \
+/* GLIST_AS: the element array's spec name differs from the model member
+ * (SwitchList's `switch`, a C keyword, is the member switch_). */
+#define GLIST_AS(lname, x, num, arr, arr_name, szname, elem_type)                          \
     static const niffi_field x##_list_fields[] = {                                         \
         TAG(#x "_list_tag", LIST_TAG), HSIZE(x##_list_header_size, 0), SIZE(x##_list_size),       \
-        U32(num), NEBSIZE, UEBSIZE, SIZEARR(szname, arr), ELEMS(arr, num, elem_type),      \
+        U32(num), NEBSIZE, UEBSIZE, SIZEARR(szname, arr),                                  \
+        ELEMS_AS(arr_name, arr, num, elem_type),                                           \
         NEB, NEB_END, UEB, END};                                                           \
     LIST(x##_list_type, lname, x##_list_fields)
+#define GLIST(lname, x, num, arr, szname, elem_type) \
+    GLIST_AS(lname, x, num, arr, #arr, szname, elem_type)
 
 #define ST niff_env_list
 #define LIST_TAG NIFF_TAG_ENV_LIST
@@ -705,7 +711,7 @@ GLIST("AnimList", anim, anim_group_num, anim_group, "anim_group_num_byte", niffi
 #undef LIST_TAG
 #define ST niff_switch_list
 #define LIST_TAG NIFF_TAG_SWITCH_LIST
-GLIST("SwitchList", switch, switch_num, switch_, "switch_num_byte", niffi_t_switch);
+GLIST_AS("SwitchList", switch, switch_num, switch_, "switch", "switch_num_byte", niffi_t_switch);
 #undef ST
 #undef LIST_TAG
 #define ST niff_name_list
@@ -763,6 +769,7 @@ GLIST("ExternalNameList", external_name, external_name_num, external_name,
       "external_name_num_byte", niffi_t_external_name);
 #undef ST
 #undef GLIST
+#undef GLIST_AS
 #undef LIST_TAG
 
 /* ColorList and VectorList: two counts, two size arrays, Tri groups first. */

@@ -195,9 +195,9 @@ static int visit_field(vis *s, const niffi_type *t, const niffi_field *f, const 
         return value(s, f->name, NIFF_NONE, NIFF_VALUE_BYTES, b->data, b->size, pos);
     }
     case NIFFI_NAME: {
+        /* the NUL fill after the string is no spec field: "_" marks its key */
         const char *str = *(const char *const *)member(elem, f->member);
-        char pad_name[48];
-        snprintf(pad_name, sizeof pad_name, "%s_pad", f->name);
+        const char *pad_name = t == &niffi_t_external_name ? "_external_name_pad" : "_name_pad";
         int rc = value(s, f->name, NIFF_NONE, NIFF_VALUE_STRING, str ? str : "", 0, pos);
         return rc ? rc
                   : value(s, pad_name, NIFF_NONE, NIFF_VALUE_U32, member(elem, f->count), 4,
