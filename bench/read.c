@@ -56,7 +56,7 @@ static uint8_t *make_file(uint32_t verts, uint32_t tris, size_t *size)
     f->vector_list.vtx_nv_group[0].vtx_nv_num = verts;
     f->tri_list.tri_group[0].tri = t;
     f->tri_list.tri_group[0].tri_num = tris;
-    niff_write_opts wo = {NIFF_WRITE_NO_CHECK};
+    niff_write_opts wo = {.flags = NIFF_WRITE_NO_CHECK};
     *size = niff_write_memory(f, &wo, NULL, 0, &err);
     uint8_t *out = malloc(*size);
     niff_write_memory(f, &wo, out, *size, &err);
@@ -75,7 +75,7 @@ int main(void)
     uint8_t *copy = malloc(size);
     double t_read[RUNS], t_write[RUNS], t_copy[RUNS], t_fresh[RUNS];
     niff_error err;
-    niff_write_opts wo = {NIFF_WRITE_NO_CHECK};
+    niff_write_opts wo = {.flags = NIFF_WRITE_NO_CHECK};
     uint8_t *out = malloc(size);
     for (int r = 0; r < RUNS; r++) {
         double t0 = now();

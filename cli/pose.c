@@ -575,7 +575,8 @@ int cli_pose(int argc, char **argv)
     if ((rc = apply_overrides(&a, f, pose)) != CLI_OK) goto done;
     rc = CLI_INVALID;
     niff_pose_update(pose);
-    for (k = 0; k < pose->warning_num; k++) cli_print_diagnostic(stderr, name, &pose->warning[k]);
+    for (k = 0; k < pose->warnings.diag_num; k++)
+        cli_print_diagnostic(stderr, name, &pose->warnings.diag[k]);
     world = pose->world;
     if (a.bind) {
         niff_bind_opts bo;

@@ -32,7 +32,7 @@ static const cli_spec rewrite_spec = {
 /* The checker's errors in the model as read, printed as warnings. */
 static void warn_findings(const char *in, const niff_file *f)
 {
-    niff_check_opts co = {0, NIFF_CHECK_NO_WARNINGS};
+    niff_check_opts co = {.flags = NIFF_CHECK_NO_WARNINGS};
     niff_check_result r;
     niff_check(f, &co, &r);
     uint32_t shown = 0;
@@ -83,7 +83,9 @@ int cli_rewrite(int argc, char **argv)
                                "--no-check and --strict exclude each other");
     niff_file *f = cli_read(path[0]);
     if (!f) return CLI_INVALID;
-    niff_write_opts opts = {strict ? NIFF_WRITE_CHECK : no_check ? NIFF_WRITE_NO_CHECK : 0u};
+    niff_write_opts opts = {.flags = strict     ? NIFF_WRITE_CHECK
+                                     : no_check ? NIFF_WRITE_NO_CHECK
+                                                : 0u};
     niff_error err;
     memset(&err, 0, sizeof err);
     rc = write_out(f, path[1], &opts, &err);

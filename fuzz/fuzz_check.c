@@ -64,7 +64,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rc = niff_check(f, NULL, &m);
     check_result(&m, rc);
     niff_check_result_free(&m);
-    niff_check_opts quiet = {0, NIFF_CHECK_NO_WARNINGS};
+    niff_check_opts quiet = {.flags = NIFF_CHECK_NO_WARNINGS};
     rc = niff_check(f, &quiet, &m);
     check_result(&m, rc);
     if (m.warning_num) abort();

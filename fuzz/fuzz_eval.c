@@ -6,7 +6,7 @@
  * envelope with options taken from the input and evaluate it with the
  * pose's world matrices. Properties (abort() when one breaks):
  *  - a pose is returned for every model (its problems are warnings), with at
- *    most NIFF_POSE_WARNING_MAX warnings kept and parents that are nodes;
+ *    most NIFF_DIAG_MAX warnings kept and parents that are nodes;
  *  - a compiled envelope describes its output buffer: output_floats as
  *    niff_envelope_output_floats says, every part's arrays inside it, its
  *    nodes below node_num, and part counts that add up;
@@ -39,7 +39,8 @@ static uint32_t tail_word(const uint8_t *data, size_t size)
 static void check_pose(const niff_pose *p, const niff_file *f)
 {
     if (p->node_num != niff_node_num(f)) abort();
-    if (p->warning_num > NIFF_POSE_WARNING_MAX || p->warning_num > p->warning_count) abort();
+    if (p->warnings.diag_num > NIFF_DIAG_MAX || p->warnings.diag_num > p->warnings.warning_num)
+        abort();
     for (uint32_t i = 0; i < p->node_num; i++) {
         if (p->parent[i] != NIFF_NONE && p->parent[i] >= p->node_num) abort();
         if (niff_node_name(f, i) == NULL || niff_node_kind_name(f, i) == NULL) abort();
@@ -70,7 +71,7 @@ static void check_envelope(const niff_compiled_envelope *e, uint32_t node_num)
 
 static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32_t bits)
 {
-    niff_eval_opts o = {bits & 1, (bits >> 1) & 1};
+    niff_eval_opts o = {.morph_angle = bits & 1, .morph_interp = (bits >> 1) & 1};
     for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
         niff_error err;
         niff_compiled_envelope *e = niff_envelope_compile(f, i, &o, &err);
@@ -100,7 +101,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const float frames[] = {0.0f, 1.0f, 7.25f, -3.0f, 1e30f, steered};
 
     for (uint32_t flags = 0; flags < 4; flags++) {
-        niff_pose_opts po = {flags};
+        niff_pose_opts po = {.flags = flags};
         niff_pose *pose = niff_pose_create(f, &po, &err);
         if (!pose) abort(); /* only out of memory, which the limits rule out */
         check_pose(pose, f);

@@ -106,7 +106,7 @@ static niff_file *reread(const uint8_t *bytes, size_t size)
 
 static void check_diff(const niff_file *m1, const niff_file *m2, rt_diff *d)
 {
-    if (niffi_diff(m1, m2, classify, d) < 0) return; /* out of memory: nothing learnt */
+    if (niffi_diff(m1, m2, NULL, classify, d) < 0) return; /* out of memory: nothing learnt */
     if (d->other) abort();
     if (d->resized && !d->pad) abort();
 }
@@ -117,7 +117,7 @@ static void check_rewrite(const niff_file *m1, const uint8_t *x, size_t size)
     uint8_t *y, *y2;
     size_t ysize, y2size;
     niff_error err;
-    if (niffi_write_buffer(m1, 0, &y, &ysize, &err) != 0) abort();
+    if (niffi_write_buffer(m1, 0, NULL, &y, &ysize, &err) != 0) abort();
     niff_file *m2 = reread(y, ysize);
 
     rt_diff d = {0};
@@ -128,7 +128,7 @@ static void check_rewrite(const niff_file *m1, const uint8_t *x, size_t size)
     if (d.z && !d.pad && (ysize != size || memcmp(d.z, y, size) != 0)) abort();
     free(d.z);
 
-    if (niffi_write_buffer(m2, 0, &y2, &y2size, &err) != 0) abort();
+    if (niffi_write_buffer(m2, 0, NULL, &y2, &y2size, &err) != 0) abort();
     if (y2size != ysize || memcmp(y2, y, ysize) != 0) abort();
     free(y2);
     niff_free(m2);
@@ -141,7 +141,8 @@ static void check_canonical(const niff_file *m1)
     uint8_t *c;
     size_t csize;
     niff_error err;
-    if (niffi_write_buffer(m1, NIFFI_WRITE_CANONICAL_HEADER_SIZES, &c, &csize, &err) != 0) abort();
+    if (niffi_write_buffer(m1, NIFFI_WRITE_CANONICAL_HEADER_SIZES, NULL, &c, &csize, &err) != 0)
+        abort();
     niff_file *m3 = reread(c, csize);
     rt_diff d = {0};
     d.any_header_size = 1;

@@ -48,7 +48,7 @@ static bytes to_bytes(const niff_file *f)
 {
     bytes b = {NULL, 0, NULL};
     niff_error err;
-    if (!f || niffi_write_buffer(f, 0, &b.data, &b.size, &err) != 0) {
+    if (!f || niffi_write_buffer(f, 0, NULL, &b.data, &b.size, &err) != 0) {
         TEST_FAIL_("niffi_write_buffer failed");
         return b;
     }
@@ -172,7 +172,7 @@ static void expect_refused(const niff_file *f, const want *w)
 {
     niff_error err;
     memset(&err, 0, sizeof err);
-    niff_write_opts check = {NIFF_WRITE_CHECK};
+    niff_write_opts check = {.flags = NIFF_WRITE_CHECK};
     size_t n = niff_write_memory(f, &check, NULL, 0, &err);
     CHECK_EQ_U64(n, 0);
     CHECK_EQ_INT(err.code, w->code);
@@ -1082,7 +1082,7 @@ static void test_weight_sum(void)
     CHECK_NEAR(g->weight[0], 75.0, 0);
     patch(&b, at, f2u(g->weight[0]), f2u(72.4f));
     expect_bytes(&b, &base_arm, WANT1(WEIGHT_SUM, at, "WeightList.weight_group[0].weight[0]"), 0);
-    niff_check_opts o = {3.0f, 0};
+    niff_check_opts o = {.weight_sum_tolerance = 3.0f};
     niff_check_result r;
     CHECK_EQ_INT(niff_check_memory(b.data, b.size, &o, &r), 0);
     for (uint32_t i = 0; i < r.diag_num; i++) CHECK(r.diag[i].code != NIFF_E_WEIGHT_SUM);
@@ -1264,7 +1264,7 @@ static void test_sorted_and_formatted(void)
     for (uint32_t i = 1; i < r.diag_num; i++) CHECK(r.diag[i - 1].offset <= r.diag[i].offset);
     const niff_error *e = niff_check_first_error(&r);
     CHECK(e && e->offset == early && e->code == NIFF_E_REF_NAME);
-    niff_check_opts quiet = {0, NIFF_CHECK_NO_WARNINGS};
+    niff_check_opts quiet = {.flags = NIFF_CHECK_NO_WARNINGS};
     niff_check_result q;
     niff_check_memory(b.data, b.size, &quiet, &q);
     CHECK_EQ_U32(q.warning_num, 0);

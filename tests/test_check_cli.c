@@ -21,7 +21,7 @@ static int write_arm(const char *name, char *path, size_t size, niff_file **g)
     niff_file *f = make_arm(&err);
     uint8_t *data = NULL;
     size_t n = 0;
-    if (!f || niffi_write_buffer(f, 0, &data, &n, &err) != 0) {
+    if (!f || niffi_write_buffer(f, 0, NULL, &data, &n, &err) != 0) {
         niff_free(f);
         TEST_FAIL_("cannot build the arm");
         return -1;

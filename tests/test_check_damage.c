@@ -50,7 +50,7 @@ static void check_one(const uint8_t *data, size_t size, int deep)
         result_invariants(&m, niff_check(f, NULL, &m));
         /* asked to check, the writer refuses exactly what the checker of its
          * own output rejects; by default it writes any model read from bytes */
-        niff_write_opts check = {NIFF_WRITE_CHECK};
+        niff_write_opts check = {.flags = NIFF_WRITE_CHECK};
         size_t n = niff_write_memory(f, &check, NULL, 0, &err);
         const niff_error *first = niff_check_first_error(&m);
         if (first) {
@@ -75,7 +75,7 @@ static void sweep(const char *what, niff_file *(*make)(niff_error *), uint32_t d
     if (!f) return;
     uint8_t *data = NULL;
     size_t size = 0;
-    CHECK_EQ_INT(niffi_write_buffer(f, 0, &data, &size, &err), 0);
+    CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, &size, &err), 0);
     niff_free(f);
     uint8_t *copy = malloc(size);
     CHECK(copy != NULL);
@@ -117,7 +117,7 @@ static void test_truncated(void)
     if (!f) return;
     uint8_t *data = NULL;
     size_t size = 0;
-    CHECK_EQ_INT(niffi_write_buffer(f, 0, &data, &size, &err), 0);
+    CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, &size, &err), 0);
     niff_free(f);
     for (size_t n = 0; n < size; n += 4) {
         niff_check_result r;

@@ -261,7 +261,7 @@ static void test_dump_nonfinite(void)
     memcpy(&a->translate_x, &nan_bits, 4);
     memcpy(&a->rotate_axis_y, &inf_bits, 4);
     tmp_path(path, sizeof path, "nonfinite.niff");
-    niff_write_opts opts = {NIFF_WRITE_NO_CHECK};
+    niff_write_opts opts = {.flags = NIFF_WRITE_NO_CHECK};
     CHECK_EQ_INT(niff_write_file(f, path, &opts, &err), 0);
     niff_free(f);
     run_result r = run_cli(ARGS("dump", "--json", path));

@@ -141,7 +141,7 @@ static void test_position_orientation(void)
     constrain(f, follower, NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT, target);
     constrain(f, follower, NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT, target);
     niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     CHECK_MAT(&p->world[follower], {{0, -3, 0, 1}, {3, 0, 0, 2}, {0, 0, 3, 3}});
     niff_pose_free(p);
     p = pose_of(f, NIFF_POSE_NO_CONSTRAINTS);
@@ -270,17 +270,17 @@ static void test_bad_constraints(void)
     constrain(f, a, NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT, a);
     constrain(f, b, NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT, 77);
     niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 2);
-    CHECK_EQ_INT(p->warning[0].code, NIFF_E_ANIM_CONSTRAINT);
-    CHECK_STR(p->warning[0].path, "AnimList.anim_group[0].position_constraint_node");
-    CHECK_STR(p->warning[1].path, "AnimList.anim_group[1].orientation_constraint_node");
+    CHECK_EQ_U32(p->warnings.diag_num, 2);
+    CHECK_EQ_INT(p->warnings.diag[0].code, NIFF_E_ANIM_CONSTRAINT);
+    CHECK_STR(p->warnings.diag[0].path, "AnimList.anim_group[0].position_constraint_node");
+    CHECK_STR(p->warnings.diag[1].path, "AnimList.anim_group[1].orientation_constraint_node");
     CHECK_MAT(&p->world[a], {{1, 0, 0, 1}, {0, 1, 0, 0}, {0, 0, 1, 0}});
     niff_pose_free(p);
     constrain(f, a, NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT, b);
     constrain(f, b, NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT, a);
     p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 1);
-    CHECK_EQ_INT(p->warning[0].code, NIFF_E_OBJ_CYCLE);
+    CHECK_EQ_U32(p->warnings.diag_num, 1);
+    CHECK_EQ_INT(p->warnings.diag[0].code, NIFF_E_OBJ_CYCLE);
     CHECK(isfinite(p->world[a].m[0][3]) && isfinite(p->world[b].m[1][3]));
     niff_pose_free(p);
     niff_free(f);
@@ -304,7 +304,7 @@ static void test_billboard_lookat(void)
     g->anim[0].lookat_obj_index = at;
     g->anim[0].upper_obj_index = up;
     niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     CHECK_MAT(&p->world[bb], {{0, 0, 1, 0}, {0, 1, 0, 0}, {-1, 0, 0, 0}});
     /* the child at the billboard's local (0, 0, 1): world (1, 0, 0) */
     CHECK_MAT(&p->world[child], {{0, 0, 1, 1}, {0, 1, 0, 0}, {-1, 0, 0, 0}});
@@ -334,9 +334,9 @@ static void test_billboard_camera(void)
     uint32_t up1 = add_obj(f, "up1", NIFF_NONE, 0, 1, 0, 0);
     f->obj_list.obj[bb].obj_type = 2; /* OBJ_TYPE_BILLBOARD */
     niff_pose *p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 1);
-    CHECK_EQ_INT(p->warning[0].code, NIFF_E_REF_CAM);
-    CHECK_STR(p->warning[0].path, "ObjList.obj[0]");
+    CHECK_EQ_U32(p->warnings.diag_num, 1);
+    CHECK_EQ_INT(p->warnings.diag[0].code, NIFF_E_REF_CAM);
+    CHECK_STR(p->warnings.diag[0].path, "ObjList.obj[0]");
     CHECK_MAT(&p->world[bb], {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}});
     niff_pose_free(p);
     memset(cam, 0, sizeof cam);
@@ -347,7 +347,7 @@ static void test_billboard_camera(void)
     f->scene_list.scene_cam_link_index = link;
     f->scene_list.scene_cam_link_num = 1;
     p = pose_of(f, 0);
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     CHECK_MAT(&p->world[bb], {{-1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1, 0}});
     niff_pose_free(p);
     /* camera 0, with the billboard moved to (0, 5, 0): its up Obj is the eye

@@ -375,8 +375,9 @@ static void morph_check(uint32_t table_num, int interior, int nearest, double ph
 {
     niff_file *f = morph_model(table_num);
     niff_error err;
-    niff_eval_opts opts = {interior ? NIFF_MORPH_ANGLE_INTERIOR : NIFF_MORPH_ANGLE_AXIS_DOT,
-                           nearest ? NIFF_MORPH_INTERP_NEAREST : NIFF_MORPH_INTERP_LINEAR};
+    niff_eval_opts opts = {
+        .morph_angle = interior ? NIFF_MORPH_ANGLE_INTERIOR : NIFF_MORPH_ANGLE_AXIS_DOT,
+        .morph_interp = nearest ? NIFF_MORPH_INTERP_NEAREST : NIFF_MORPH_INTERP_LINEAR};
     niff_pose *pose = niff_pose_create(f, NULL, &err);
     niff_compiled_envelope *ce = niff_envelope_compile(f, 0, &opts, &err);
     float *out, r[3] = {0, 0, RAD(phi)};
@@ -597,7 +598,7 @@ static void test_animal_weighted_copies(void)
         niff_free(f);
         return;
     }
-    CHECK_EQ_U32(pose->warning_num, 0);
+    CHECK_EQ_U32(pose->warnings.diag_num, 0);
     closeness c0 = copies_closeness(f, pose);
     printf("env_animal frame 0 (crouch): copies max %.6f mean %.6f; weighted pairs max %.6f mean "
            "%.6f\n",
@@ -620,7 +621,7 @@ static void test_animal_weighted_copies(void)
     CHECK(worst_all < 0.11);
     CHECK(worst_w < 0.012);
     /* without IK the chain stays in its static crouch and the copies split */
-    niff_pose_opts no_ik = {NIFF_POSE_NO_IK};
+    niff_pose_opts no_ik = {.flags = NIFF_POSE_NO_IK};
     niff_pose *fwd = niff_pose_create(f, &no_ik, &err);
     niff_pose_set_time(fwd, 19.0f);
     niff_pose_update(fwd);

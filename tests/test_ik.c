@@ -217,7 +217,7 @@ static void test_chain_plain(void)
         chain c = make_chain(down, 4, 10, 0);
         niff_pose *p = pose_of(&c, 0);
         double s = down ? -1 : 1;
-        CHECK_EQ_U32(p->warning_num, 0);
+        CHECK_EQ_U32(p->warnings.diag_num, 0);
         CHECK_T(&p->world[c.j0], 0, 10, 0);
         CHECK_T(&p->world[c.j1], A, 10 + s * H, 0);
         CHECK_T(&p->world[c.eff], 4, 10, 0);
@@ -250,7 +250,7 @@ static void test_chain_upvector_angles(void)
                 add_obj(c.f, "up", NIFF_NONE, 2, (float)(10 + 3 * cos(phi)), (float)(3 * sin(phi)));
             constrain_joint0(&c, NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT, up);
             niff_pose *p = pose_of(&c, 0);
-            CHECK_EQ_U32(p->warning_num, 0);
+            CHECK_EQ_U32(p->warnings.diag_num, 0);
             CHECK_T(&p->world[c.j1], A, 10 + s * H * cos(phi), s * H * sin(phi));
             CHECK_T(&p->world[c.eff], 4, 10, 0);
             CHECK_COL(&p->world[c.j0], 2, 0, -sin(phi), cos(phi));
@@ -307,7 +307,7 @@ static void test_chain_position_constrained_effector(void)
     g->kind_of_position_constraint_node = NIFF_TAG_OBJ_LIST;
     g->position_constraint_node = target;
     niff_pose *p = pose_of(&c, 0);
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     CHECK_T(&p->world[c.eff], 4, 10, 0);
     CHECK_T(&p->world[c.j1], A, 10 - H, 0);
     CHECK_T(&p->world[c.foot], 4, 10, 0);
@@ -417,9 +417,9 @@ static void test_chain_other_shapes(void)
         MUST(niff_add_joint(f, 0, NIFF2_1ST_JOINT, 3, NIFF_TAG_CHAIN_ROOT_LIST, cr, &err));
     uint32_t e = MUST(niff_add_effector(f, 0, j0, &err));
     niff_pose *p = niff_pose_create(f, NULL, &err);
-    CHECK_EQ_U32(p->warning_num, 1);
-    CHECK_EQ_INT(p->warning[0].code, NIFF_E_JOINT_LINK);
-    CHECK_STR(p->warning[0].path, "ChainRootList.chain_root[0]");
+    CHECK_EQ_U32(p->warnings.diag_num, 1);
+    CHECK_EQ_INT(p->warnings.diag[0].code, NIFF_E_JOINT_LINK);
+    CHECK_STR(p->warnings.diag[0].path, "ChainRootList.chain_root[0]");
     CHECK_T(&p->world[niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, e)], 3, 0, 0);
     const float goal[3] = {1, 1, 1};
     CHECK_EQ_INT(niff_pose_set_ik_goal(p, niff_node_id(f, NIFF_TAG_CHAIN_ROOT_LIST, cr), goal), 0);

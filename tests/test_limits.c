@@ -80,7 +80,7 @@ static void test_count_all_ones_allocates_nothing(void)
         niff_code code;
     } cases[] = {{0, NIFF_E_LIMIT_COUNT}, {UINT32_MAX, NIFF_E_LIST_SIZE}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        niff_read_opts o = {0, cases[i].max_count, (size_t)16 << 10};
+        niff_read_opts o = {.max_count = cases[i].max_count, .max_alloc = (size_t)16 << 10};
         niff_error err;
         niff_file *f = niff_read_memory(s.b, s.n, &o, &err);
         CHECK(f == NULL);
@@ -101,7 +101,7 @@ static void test_huge_counts_never_allocate(void)
 {
     sample s[MAX_SAMPLES];
     int n = load_samples(s, MAX_SAMPLES);
-    niff_read_opts o = {0, UINT32_MAX, (size_t)1 << 20};
+    niff_read_opts o = {.max_count = UINT32_MAX, .max_alloc = (size_t)1 << 20};
     for (int k = 0; k < n; k++) {
         if (s[k].n > 32768) continue; /* env_animal: test_damage.c covers it */
         uint8_t *b = malloc(s[k].n);
@@ -185,7 +185,7 @@ static void test_max_count(void)
         niff_free(f);
         CHECK(l.count >= 2);
 
-        niff_read_opts o = {0, l.count - 1, 0};
+        niff_read_opts o = {.max_count = l.count - 1};
         f = niff_read_memory(s[k].b, s[k].n, &o, &err);
         CHECK(f == NULL);
         niff_free(f);
@@ -210,7 +210,7 @@ static void test_max_alloc(void)
     sample s[MAX_SAMPLES];
     int n = load_samples(s, MAX_SAMPLES);
     for (int k = 0; k < n; k++) {
-        niff_read_opts o = {0, 0, 4096};
+        niff_read_opts o = {.max_alloc = 4096};
         niff_error err;
         niff_file *f = niff_read_memory(s[k].b, s[k].n, &o, &err);
         CHECK(f == NULL);
@@ -236,7 +236,7 @@ static void test_max_file_size(void)
     sample s[MAX_SAMPLES];
     int n = load_samples(s, MAX_SAMPLES);
     for (int k = 0; k < n; k++) {
-        niff_read_opts o = {s[k].n - 1, 0, 0};
+        niff_read_opts o = {.max_file_size = s[k].n - 1};
         niff_error err;
         niff_file *f = niff_read_memory(s[k].b, s[k].n, &o, &err);
         CHECK(f == NULL);
@@ -270,7 +270,7 @@ static void test_defaults(void)
     CHECK_EQ_U64(NIFF_DEFAULT_MAX_ALLOC, (size_t)1 << 30);
     size_t size;
     uint8_t *b = sample_file(1, &size);
-    niff_read_opts zero = {0, 0, 0};
+    niff_read_opts zero = {0};
     niff_error err;
     niff_file *f = niff_read_memory(b, size, &zero, &err);
     CHECK(f != NULL);

@@ -66,7 +66,7 @@ static uint32_t add_obj(niff_file *f, const char *name, uint32_t parent, float t
 static niff_pose *pose_of(const niff_file *f, uint32_t flags)
 {
     niff_error err;
-    niff_pose_opts o = {flags};
+    niff_pose_opts o = {.flags = flags};
     niff_pose *p = niff_pose_create(f, &o, &err);
     if (!p) {
         fprintf(stderr, "niff_pose_create: %s\n", err.message);
@@ -182,7 +182,7 @@ static void test_hierarchy(void)
     CHECK_EQ_U32(p->parent[loose], child);
     CHECK_EQ_U32(p->parent[crn], child);
     CHECK_EQ_U32(p->parent[hung], crn);
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     /* root: T(1,0,0)·Rz(90); child at root·(2,0,0) = (1,2,0) */
     CHECK_MAT(&p->world[root], {{0, -1, 0, 1}, {1, 0, 0, 0}, {0, 0, 1, 0}});
     CHECK_T(&p->world[child], 1, 2, 0);
@@ -203,8 +203,8 @@ static void test_hierarchy_cycle(void)
     f->obj_list.obj[b].obj_child_num = 1;
     f->obj_list.obj[b].obj_child_link = back; /* b -> a -> b */
     niff_pose *p = pose_of(f, 0);
-    CHECK(p->warning_num >= 1);
-    CHECK_EQ_INT(p->warning[0].severity, NIFF_SEVERITY_WARNING);
+    CHECK(p->warnings.diag_num >= 1);
+    CHECK_EQ_INT(p->warnings.diag[0].severity, NIFF_SEVERITY_WARNING);
     /* one of the two links is dropped; both nodes still get finite matrices */
     CHECK(p->parent[a] == NIFF_NONE || p->parent[b] == NIFF_NONE);
     CHECK(isfinite(p->world[a].m[0][3]) && isfinite(p->world[b].m[1][3]));

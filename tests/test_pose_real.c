@@ -130,7 +130,7 @@ static void test_animal_poses_pinned(void)
         niff_free(f);
         return;
     }
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     float frames[40];
     int n = pinned_frames(frames), lines = 0, bad = 0;
     double worst = 0.0, worst_straight = 0.0;
@@ -221,7 +221,7 @@ static void test_kirikobu_reaches_its_bind_pose(void)
         niff_free(f);
         return;
     }
-    CHECK_EQ_U32(p->warning_num, 0);
+    CHECK_EQ_U32(p->warnings.diag_num, 0);
     uint32_t j0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, 0),
              eff = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, 0);
     uint32_t root = niff_node_id(f, NIFF_TAG_CHAIN_ROOT_LIST, 0);

@@ -328,7 +328,7 @@ static void test_count_all_ones(void)
     sb t = {0};
     sb_bytes(&t, s.b, s.n);
     EXPECT_ERROR(s, NIFF_E_LIMIT_COUNT, 124, "ObjList.obj_num_byte");
-    niff_read_opts unlimited = {0, UINT32_MAX, (size_t)16 << 10};
+    niff_read_opts unlimited = {.max_count = UINT32_MAX, .max_alloc = (size_t)16 << 10};
     expect_error(t, &unlimited, NIFF_E_LIST_SIZE, 124, "ObjList.obj_num_byte", __LINE__);
 }
 

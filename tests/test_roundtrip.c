@@ -28,10 +28,12 @@ static void check_roundtrip(const uint8_t *bytes, size_t size)
         fprintf(stderr, "read: %s at 0x%x: %s\n", err.path, err.offset, err.message);
         return;
     }
-    size_t need = niff_write_memory(f, &(niff_write_opts){NIFF_WRITE_NO_CHECK}, NULL, 0, &err);
+    size_t need =
+        niff_write_memory(f, &(niff_write_opts){.flags = NIFF_WRITE_NO_CHECK}, NULL, 0, &err);
     CHECK_EQ_U64(need, size);
     uint8_t *out = malloc(need ? need : 1);
-    size_t got = niff_write_memory(f, &(niff_write_opts){NIFF_WRITE_NO_CHECK}, out, need, &err);
+    size_t got =
+        niff_write_memory(f, &(niff_write_opts){.flags = NIFF_WRITE_NO_CHECK}, out, need, &err);
     CHECK_EQ_U64(got, size);
     if (got == size) {
         CHECK(memcmp(out, bytes, size) == 0);
@@ -43,7 +45,7 @@ static void check_roundtrip(const uint8_t *bytes, size_t size)
     }
     niff_file *g = niff_read_memory(out, got, NULL, &err);
     CHECK(g != NULL);
-    if (g) CHECK_EQ_INT(niffi_diff(f, g, NULL, NULL), 0);
+    if (g) CHECK_EQ_INT(niffi_diff(f, g, NULL, NULL, NULL), 0);
     niff_free(g);
     niff_free(f);
     free(out);
@@ -245,7 +247,8 @@ static void test_header_size_kept(void)
         CHECK_EQ_U32(f->vtx_list.vtx_group[0].vtx_group_header_size, 28);
         uint8_t *out;
         size_t n;
-        CHECK_EQ_INT(niffi_write_buffer(f, NIFFI_WRITE_CANONICAL_HEADER_SIZES, &out, &n, &err), 0);
+        CHECK_EQ_INT(
+            niffi_write_buffer(f, NIFFI_WRITE_CANONICAL_HEADER_SIZES, NULL, &out, &n, &err), 0);
         CHECK_EQ_U32(sb_get(&(sb){out, n, n}, at), 24);
         free(out);
     }
@@ -264,10 +267,11 @@ static void test_write_recomputes_sizes(void)
     float w4[4] = {100, 50, 25, 12.5f};
     wg->weight = w4;
     wg->weight_num = 4;
-    size_t n = niff_write_memory(f, &(niff_write_opts){NIFF_WRITE_NO_CHECK}, NULL, 0, &err);
+    size_t n =
+        niff_write_memory(f, &(niff_write_opts){.flags = NIFF_WRITE_NO_CHECK}, NULL, 0, &err);
     CHECK_EQ_U64(n, size + 4);
     uint8_t *out = malloc(n);
-    niff_write_memory(f, &(niff_write_opts){NIFF_WRITE_NO_CHECK}, out, n, &err);
+    niff_write_memory(f, &(niff_write_opts){.flags = NIFF_WRITE_NO_CHECK}, out, n, &err);
     niff_file *g = niff_read_memory(out, n, NULL, &err);
     CHECK(g != NULL);
     if (g) {

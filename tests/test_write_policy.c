@@ -35,7 +35,7 @@ static test_buf unchecked_bytes(const niff_file *f)
 {
     test_buf b = {NULL, 0};
     niff_error err;
-    niff_write_opts no = {NIFF_WRITE_NO_CHECK};
+    niff_write_opts no = {.flags = NIFF_WRITE_NO_CHECK};
     size_t n = niff_write_memory(f, &no, NULL, 0, &err);
     CHECK(n > 0);
     b.data = n ? malloc(n) : NULL;
@@ -76,7 +76,7 @@ static void test_built_model(void)
     test_buf b = unchecked_bytes(f);
     uint32_t off = bad_offset(&b);
     expect_refused(f, NULL, off);
-    niff_write_opts check = {NIFF_WRITE_CHECK};
+    niff_write_opts check = {.flags = NIFF_WRITE_CHECK};
     expect_refused(f, &check, off);
     /* niff_write_file: refused, and nothing is left at the path */
     char path[512];
@@ -120,7 +120,7 @@ static void test_read_model(void)
     CHECK_EQ_U64(w.size, b.size);
     if (w.data && w.size == b.size) CHECK_MEM(w.data, b.data, b.size);
     free(w.data);
-    niff_write_opts check = {NIFF_WRITE_CHECK};
+    niff_write_opts check = {.flags = NIFF_WRITE_CHECK};
     expect_refused(g, &check, off);
     /* a read model the user marks as new (file_size 0) is checked again */
     g->file_header.file_size = 0;
@@ -132,7 +132,7 @@ static void test_read_model(void)
 static void test_bad_arguments(void)
 {
     niff_error err;
-    niff_write_opts both = {NIFF_WRITE_CHECK | NIFF_WRITE_NO_CHECK};
+    niff_write_opts both = {.flags = NIFF_WRITE_CHECK | NIFF_WRITE_NO_CHECK};
     niff_file *f = broken_arm();
     if (!f) return;
     memset(&err, 0, sizeof err);

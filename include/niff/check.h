@@ -30,7 +30,7 @@ extern "C" {
 
 /* At most this many diagnostics are stored; error_num and warning_num still
  * count every diagnostic found. */
-#define NIFF_CHECK_MAX_DIAG 4096u
+#define NIFF_CHECK_MAX_DIAG NIFF_DIAG_MAX
 
 enum {
     /* Do not report warnings (the writer's refusal check uses this). */
@@ -41,12 +41,11 @@ enum {
 typedef struct niff_check_opts {
     float weight_sum_tolerance; /* percent points; 0 -> NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE */
     uint32_t flags;             /* NIFF_CHECK_* */
+    niff_allocator allocator;   /* zero: the C library; the result keeps it */
 } niff_check_opts;
 
-typedef struct niff_check_result {
-    niff_error *diag; /* diag_num diagnostics, sorted by offset (stable) */
-    uint32_t diag_num, error_num, warning_num;
-} niff_check_result;
+/* The diagnostics, sorted by offset (stable). */
+typedef niff_diag_list niff_check_result;
 
 /* Check a model (read or built). Returns 0 when there is no error (warnings
  * allowed), 1 when there are errors, -1 when the checker itself ran out of
@@ -68,6 +67,7 @@ const niff_error *niff_check_first_error(const niff_check_result *r);
  * returns. */
 int niff_check_format(const niff_error *d, char *buf, size_t size);
 
+/* = niff_diag_list_free. */
 void niff_check_result_free(niff_check_result *r);
 
 #ifdef __cplusplus

@@ -105,7 +105,8 @@ enum {
 };
 
 typedef struct niff_pose_opts {
-    uint32_t flags; /* NIFF_POSE_* */
+    uint32_t flags;           /* NIFF_POSE_* */
+    niff_allocator allocator; /* zero: the C library; the pose keeps it */
 } niff_pose_opts;
 
 /* Override bits (niff_pose.override_mask): a channel set by the caller,
@@ -115,8 +116,6 @@ enum {
     NIFF_POSE_OVERRIDE_ROTATE = 1u << 1,
     NIFF_POSE_OVERRIDE_SCALE = 1u << 2
 };
-
-#define NIFF_POSE_WARNING_MAX 16
 
 /* Node transforms of one file. Plain data: read `world` after
  * niff_pose_update; `local` may also be changed directly before an update
@@ -138,19 +137,18 @@ typedef struct niff_pose {
     /* World matrix of each node: its geometry matrix, the one the envelope
      * vertices bound to the node use (unique and classical scale included). */
     niff_mat34 *world; /* node_num */
-    /* Problems met while building the hierarchy or evaluating (cycles, a
-     * node with two parents, an unknown rotation order, an unsupported IK
-     * chain, ...), as warnings; at most NIFF_POSE_WARNING_MAX are kept,
-     * warning_count counts them all. */
-    uint32_t warning_num, warning_count;
-    niff_error warning[NIFF_POSE_WARNING_MAX];
+    /* Problems met while building the hierarchy (cycles, a node with two
+     * parents, an unknown rotation order, an unsupported IK chain, ...), as
+     * warnings (severity NIFF_SEVERITY_WARNING, whatever their code's usual
+     * severity), in the order found; freed by niff_pose_free. */
+    niff_diag_list warnings;
     struct niffi_pose *internal_;
 } niff_pose;
 
 /* Builds the hierarchy, samples the animation at time 0 (the file's own
  * pose) and updates the world matrices. Problems in the file's links become
  * warnings in the pose, never failures; NULL with *err set only when memory
- * runs out (or f is NULL). */
+ * runs out (NIFF_E_OUT_OF_MEMORY, also for the warnings) or f is NULL. */
 niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff_error *err);
 
 /* Samples every node's AnimGroup at `frame` into pose->local, keeping the
@@ -269,7 +267,8 @@ typedef struct niff_bind_opts {
      * the world matrices of `reference` as last updated (a pose of the same
      * file, overrides and all), or, when it is NULL, frame `frame` (0 = the
      * file's own pose) under the pose options `pose` (zero = the defaults of
-     * niff_pose_create). */
+     * niff_pose_create). pose.allocator also serves the recovery and its
+     * result. */
     const niff_pose *reference;
     float frame;
     niff_pose_opts pose;
@@ -323,8 +322,9 @@ typedef enum niff_morph_interp {
 } niff_morph_interp;
 
 typedef struct niff_eval_opts {
-    uint32_t morph_angle;  /* niff_morph_angle; 0 = NIFF_MORPH_ANGLE_AXIS_DOT */
-    uint32_t morph_interp; /* niff_morph_interp; 0 = linear */
+    uint32_t morph_angle;     /* niff_morph_angle; 0 = NIFF_MORPH_ANGLE_AXIS_DOT */
+    uint32_t morph_interp;    /* niff_morph_interp; 0 = linear */
+    niff_allocator allocator; /* zero: the C library; the compiled envelope keeps it */
 } niff_eval_opts;
 
 /* One part of a compiled envelope and where evaluate writes its results.

@@ -28,6 +28,23 @@ extern "C" {
 #define NIFF_VERSION_PATCH 0
 const char *niff_version_string(void);
 
+/* ---- memory ---------------------------------------------------------- */
+
+/* Where libniff takes its memory from. Every options struct has one; all-zero
+ * means the C library (malloc, realloc, free). A custom allocator sets all
+ * three functions (if any of them is NULL, the C library is used for
+ * everything). alloc_fn and realloc_fn return NULL on failure; libniff then
+ * fails cleanly with NIFF_E_OUT_OF_MEMORY. Sizes are never 0. Memory is freed
+ * with the allocator of the options it was allocated under: a model with the
+ * niff_read_opts it was read with, a check result with its niff_check_opts,
+ * a pose or compiled envelope with its own options. */
+typedef struct niff_allocator {
+    void *(*alloc_fn)(void *user, size_t size);
+    void *(*realloc_fn)(void *user, void *ptr, size_t size);
+    void (*free_fn)(void *user, void *ptr);
+    void *user;
+} niff_allocator;
+
 /* ---- errors ---------------------------------------------------------- */
 
 #define NIFF_PATH_MAX    256
@@ -46,6 +63,23 @@ typedef struct niff_error {
     char message[NIFF_MESSAGE_MAX];
 } niff_error;
 
+/* A list of diagnostics: the checker's result, a pose's warnings. At most
+ * NIFF_DIAG_MAX are stored (in the order found, unless the producer says it
+ * sorts them); error_num and warning_num count every diagnostic found, stored
+ * or not. All-zero is an empty list; free it with niff_diag_list_free. */
+#define NIFF_DIAG_MAX 4096u
+
+typedef struct niff_diag_list {
+    niff_error *diag; /* diag_num diagnostics */
+    uint32_t diag_num;
+    uint32_t error_num, warning_num;
+    uint32_t cap_;             /* internal: diagnostics diag has room for */
+    niff_allocator allocator_; /* internal: what diag was allocated with */
+} niff_diag_list;
+
+/* Frees the stored diagnostics and zeroes the list (NULL is fine). */
+void niff_diag_list_free(niff_diag_list *list);
+
 /* Stable printable code, e.g. "E0105" or "W0503". */
 const char *niff_code_name(niff_code code, char buf[8]);
 niff_severity niff_code_severity(niff_code code);
@@ -58,9 +92,10 @@ const char *niff_code_summary(niff_code code);
 #define NIFF_DEFAULT_MAX_ALLOC     ((size_t)1 << 30)   /* 1 GiB for one model */
 
 typedef struct niff_read_opts {
-    size_t max_file_size; /* 0: NIFF_DEFAULT_MAX_FILE_SIZE */
-    uint32_t max_count;   /* 0: NIFF_DEFAULT_MAX_COUNT */
-    size_t max_alloc;     /* 0: NIFF_DEFAULT_MAX_ALLOC */
+    size_t max_file_size;     /* 0: NIFF_DEFAULT_MAX_FILE_SIZE */
+    uint32_t max_count;       /* 0: NIFF_DEFAULT_MAX_COUNT */
+    size_t max_alloc;         /* 0: NIFF_DEFAULT_MAX_ALLOC */
+    niff_allocator allocator; /* zero: the C library; the model keeps it for niff_free */
 } niff_read_opts;
 
 /* Parse a whole NIFF file. Returns NULL and fills *err (if err is not NULL)
@@ -90,7 +125,8 @@ enum {
 };
 
 typedef struct niff_write_opts {
-    uint32_t flags; /* NIFF_WRITE_* */
+    uint32_t flags;           /* NIFF_WRITE_* */
+    niff_allocator allocator; /* zero: the C library */
 } niff_write_opts;
 
 /* Serialise `file`, computing every size field. Writes at most `capacity`

@@ -206,7 +206,7 @@ niff_file *niff_new(uint32_t version, niff_error *err)
              "FileHeader.version");
         return NULL;
     }
-    niffi_arena *arena = niffi_arena_new(NIFF_DEFAULT_MAX_ALLOC);
+    niffi_arena *arena = niffi_arena_new(NIFF_DEFAULT_MAX_ALLOC, NULL);
     niff_file *f = arena ? niffi_arena_alloc(arena, sizeof *f) : NULL;
     if (!f) {
         niffi_arena_free(arena);

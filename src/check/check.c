@@ -7,11 +7,12 @@
  * with the reader's own code. The rules live in check_*.c, one job per file. */
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "check/check_internal.h"
 #include "format/write.h"
+#include "util/alloc.h"
+#include "util/diag.h"
 
 /* ---- diagnostics ---------------------------------------------------------- */
 
@@ -23,27 +24,8 @@ int niffi_check_wants(const niffi_check *c, niff_code code)
 
 static niff_error *new_diag(niffi_check *c, niff_code code)
 {
-    niff_check_result *r = c->out;
-    if (niff_code_severity(code) == NIFF_SEVERITY_WARNING)
-        r->warning_num++;
-    else
-        r->error_num++;
-    if (r->diag_num >= NIFF_CHECK_MAX_DIAG) return NULL;
-    if (r->diag_num == c->diag_cap) {
-        uint32_t cap = c->diag_cap ? c->diag_cap * 2 : 32;
-        if (cap > NIFF_CHECK_MAX_DIAG) cap = NIFF_CHECK_MAX_DIAG;
-        niff_error *d = realloc(r->diag, (size_t)cap * sizeof *d);
-        if (!d) {
-            c->oom = 1;
-            return NULL;
-        }
-        r->diag = d;
-        c->diag_cap = cap;
-    }
-    niff_error *e = &r->diag[r->diag_num++];
-    memset(e, 0, sizeof *e);
-    e->code = code;
-    e->severity = niff_code_severity(code);
+    niff_error *e;
+    if (!niffi_diag_push(c->out, code, niff_code_severity(code), &e)) c->oom = 1;
     return e;
 }
 
@@ -71,6 +53,10 @@ void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t of
 void niffi_check_add_error(niffi_check *c, const niff_error *err)
 {
     niff_code code = err->code == NIFF_E_OK ? NIFF_E_MODEL : err->code;
+    if (code == NIFF_E_OUT_OF_MEMORY) {
+        c->oom = 1; /* finish() reports it */
+        return;
+    }
     if (!niffi_check_wants(c, code)) return;
     niff_error *e = new_diag(c, code);
     if (!e) return;
@@ -144,40 +130,12 @@ const char *niffi_check_value(uint32_t v, char buf[16])
 
 /* ---- result ---------------------------------------------------------------- */
 
-static uint32_t sort_key(const niff_error *e)
-{
-    return e->has_offset ? e->offset : 0;
-}
-
-/* Stable merge sort by offset, so diagnostics at one offset keep the order
- * in which the rules found them. */
-static int sort_diags(niff_error *d, uint32_t n)
-{
-    if (n < 2) return 1;
-    niff_error *tmp = malloc((size_t)n * sizeof *tmp);
-    if (!tmp) return 0;
-    for (uint32_t width = 1; width < n; width *= 2) {
-        for (uint32_t lo = 0; lo < n; lo += 2 * width) {
-            uint32_t mid = lo + width < n ? lo + width : n;
-            uint32_t hi = lo + 2 * width < n ? lo + 2 * width : n;
-            uint32_t i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                tmp[k++] = sort_key(&d[j]) < sort_key(&d[i]) ? d[j++] : d[i++];
-            while (i < mid) tmp[k++] = d[i++];
-            while (j < hi) tmp[k++] = d[j++];
-        }
-        memcpy(d, tmp, (size_t)n * sizeof *d);
-        if (width > UINT32_MAX / 2) break;
-    }
-    free(tmp);
-    return 1;
-}
-
 static void init(niffi_check *c, const niff_check_opts *opts, niff_check_result *out)
 {
     memset(c, 0, sizeof *c);
-    memset(out, 0, sizeof *out);
+    niffi_diag_init(out, opts ? &opts->allocator : NULL);
     c->out = out;
+    c->alloc = &out->allocator_;
     c->weight_sum_tolerance = NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE;
     if (opts) {
         /* a negative or NaN tolerance makes no sense: keep the default */
@@ -189,23 +147,11 @@ static void init(niffi_check *c, const niff_check_opts *opts, niff_check_result 
 static int finish(niffi_check *c)
 {
     niff_check_result *r = c->out;
-    if (!sort_diags(r->diag, r->diag_num)) c->oom = 1;
-    if (c->oom) {
-        /* report it even if warnings are off: the result is incomplete */
-        niff_error *e = NULL;
-        if (r->diag_num < c->diag_cap)
-            e = &r->diag[r->diag_num++];
-        else if (r->diag_num > 0)
-            e = &r->diag[r->diag_num - 1];
-        r->error_num++;
-        if (e) {
-            memset(e, 0, sizeof *e);
-            e->code = NIFF_E_OUT_OF_MEMORY;
-            e->severity = NIFF_SEVERITY_ERROR;
-            snprintf(e->message, sizeof e->message, "out of memory: the check is incomplete");
-        }
-        return -1;
-    }
+    /* report it even if warnings are off: the result is incomplete (it has
+     * no offset, so it sorts first) */
+    if (c->oom) niffi_diag_out_of_memory(r, "out of memory: the check is incomplete");
+    niffi_diag_sort(r);
+    if (c->oom) return -1;
     return r->error_num ? 1 : 0;
 }
 
@@ -229,7 +175,9 @@ static void run_rules(niffi_check *c, const niff_file *f)
 static void check_bytes(niffi_check *c, const void *data, size_t size)
 {
     niff_error err;
-    niff_file *g = niff_read_memory(data, size, NULL, &err);
+    niff_read_opts ro = {0};
+    ro.allocator = *c->alloc;
+    niff_file *g = niff_read_memory(data, size, &ro, &err);
     if (!g) {
         niffi_check_add_error(c, &err);
         return;
@@ -254,11 +202,11 @@ int niff_check(const niff_file *file, const niff_check_opts *opts, niff_check_re
         niff_error err;
         memset(&err, 0, sizeof err);
         c.serialised = 1;
-        if (niffi_write_buffer(file, 0, &buf, &size, &err) != 0)
+        if (niffi_write_buffer(file, 0, c.alloc, &buf, &size, &err) != 0)
             niffi_check_add_error(&c, &err);
         else
             check_bytes(&c, buf, size);
-        free(buf);
+        niffi_free(c.alloc, buf);
     }
     int rc = finish(&c);
     if (out == &dummy) niff_check_result_free(&dummy);
@@ -307,7 +255,5 @@ int niff_check_format(const niff_error *d, char *buf, size_t size)
 
 void niff_check_result_free(niff_check_result *r)
 {
-    if (!r) return;
-    free(r->diag);
-    memset(r, 0, sizeof *r);
+    niff_diag_list_free(r);
 }

@@ -9,9 +9,9 @@
  * vertex colours then index the filled one), vtx_nv_index != vtx_index
  * (R10). */
 #include <stdio.h>
-#include <stdlib.h>
 
 #include "check/check_internal.h"
+#include "util/alloc.h"
 
 typedef struct part_groups {
     niffi_glen vtx, vtx_nv, tri_nv, vtx_color, tri_color, st, weight;
@@ -375,7 +375,7 @@ static void envelope(niffi_check *c, uint32_t i)
         niffi_check_field(c, NIFF_E_ENVELOPE_TYPE, &x.at, NIFFI_F(niff_envelope, envelope_type),
                           NIFF_NONE, "0x%x; must be 0", e->envelope_type);
     size_t n = (size_t)e->full_weighted_part_num + e->weighted_part_num + e->morph_part_num;
-    part_groups *all = n ? calloc(n, sizeof *all) : NULL;
+    part_groups *all = n ? niffi_calloc(c->alloc, n, sizeof *all) : NULL;
     if (n && !all) {
         c->oom = 1;
         return;
@@ -414,7 +414,7 @@ static void envelope(niffi_check *c, uint32_t i)
                           v->vtx_nv_index, v->vtx_index, x.r10_num);
     }
     unreferenced_parts(&x);
-    free(all);
+    niffi_free(c->alloc, all);
 }
 
 void niffi_check_envelope(niffi_check *c)

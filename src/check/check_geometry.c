@@ -8,9 +8,9 @@
  * that kind" (the builder writes it for absent normals, colours or St), and
  * then every per-vertex / per-triangle index into it must be 0xffffffff. */
 #include <stdio.h>
-#include <stdlib.h>
 
 #include "check/check_internal.h"
+#include "util/alloc.h"
 
 /* ---- group lengths -------------------------------------------------------------- */
 
@@ -445,7 +445,8 @@ static void cluster_shapes(niffi_check *c)
         niffi_at_set(&at, &niffi_t_cluster_shape, s, "ClusterList.cluster_shape[%u]", i);
         niffi_check_ref(c, &at, NIFFI_F(niff_cluster_shape, cluster_shape_name_index), NIFF_NONE,
                         s->cluster_shape_name_index, NIFF_E_REF_NAME, 1);
-        cluster_glen *cg = s->cluster_num ? calloc(s->cluster_num, sizeof *cg) : NULL;
+        cluster_glen *cg =
+            s->cluster_num ? niffi_calloc(c->alloc, s->cluster_num, sizeof *cg) : NULL;
         if (s->cluster_num && !cg) {
             c->oom = 1;
             return;
@@ -461,7 +462,7 @@ static void cluster_shapes(niffi_check *c)
                          at.path, k);
             cluster_tri(c, &ka, s, &s->cluster_tri[k], cg, &r10);
         }
-        free(cg);
+        niffi_free(c->alloc, cg);
     }
 }
 
@@ -471,7 +472,7 @@ void niffi_check_geometry(niffi_check *c)
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) tri_group(c, i);
     uint32_t *part_shape = NULL;
     if (f->part_list.part_num) {
-        part_shape = malloc((size_t)f->part_list.part_num * sizeof *part_shape);
+        part_shape = niffi_calloc(c->alloc, f->part_list.part_num, sizeof *part_shape);
         if (!part_shape) {
             c->oom = 1;
             return;
@@ -480,6 +481,6 @@ void niffi_check_geometry(niffi_check *c)
     }
     shapes(c, part_shape);
     parts(c, part_shape);
-    free(part_shape);
+    niffi_free(c->alloc, part_shape);
     if (c->niff2) cluster_shapes(c);
 }

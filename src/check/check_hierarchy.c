@@ -8,9 +8,9 @@
  * real files. Links into a Switch (0x80000000 | N) are not Obj edges. An
  * Obj listed by one parent both as child and as LOD has one parent. */
 #include <stdio.h>
-#include <stdlib.h>
 
 #include "check/check_internal.h"
+#include "util/alloc.h"
 
 typedef struct link {
     uint32_t from; /* the linking Obj, NIFF_NONE if none */
@@ -151,20 +151,20 @@ void niffi_check_hierarchy(niffi_check *c)
 {
     uint32_t n = c->f->obj_list.obj_num;
     if (!n) return;
-    link *by = malloc((size_t)n * sizeof *by);
-    link *pred = malloc((size_t)n * sizeof *pred);
-    uint32_t *indeg = malloc((size_t)n * sizeof *indeg);
-    uint32_t *queue = malloc((size_t)n * sizeof *queue);
-    uint8_t *mark = malloc(n);
+    link *by = niffi_calloc(c->alloc, n, sizeof *by);
+    link *pred = niffi_calloc(c->alloc, n, sizeof *pred);
+    uint32_t *indeg = niffi_calloc(c->alloc, n, sizeof *indeg);
+    uint32_t *queue = niffi_calloc(c->alloc, n, sizeof *queue);
+    uint8_t *mark = niffi_malloc(c->alloc, n);
     if (by && pred && indeg && queue && mark) {
         parents(c, by);
         cycles(c, indeg, queue, pred, mark);
     } else {
         c->oom = 1;
     }
-    free(by);
-    free(pred);
-    free(indeg);
-    free(queue);
-    free(mark);
+    niffi_free(c->alloc, by);
+    niffi_free(c->alloc, pred);
+    niffi_free(c->alloc, indeg);
+    niffi_free(c->alloc, queue);
+    niffi_free(c->alloc, mark);
 }

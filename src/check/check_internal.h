@@ -25,8 +25,8 @@ typedef struct niffi_check {
     float weight_sum_tolerance;
     uint32_t flags;
     niff_check_result *out;
-    uint32_t diag_cap;
-    int oom; /* a rule or the plumbing failed to allocate */
+    const niff_allocator *alloc; /* the options' allocator: every scratch array of a rule */
+    int oom;                     /* a rule or the plumbing failed to allocate */
 } niffi_check;
 
 /* niff_check_memory for bytes that niffi_write_buffer just produced (the

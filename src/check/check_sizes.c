@@ -16,6 +16,7 @@
 #include "format/diff.h"
 #include "format/layout.h"
 #include "format/write.h"
+#include "util/alloc.h"
 
 static int ends_with(const char *s, const char *tail)
 {
@@ -128,21 +129,24 @@ void niffi_check_sizes(niffi_check *c)
     uint8_t *buf = NULL;
     size_t size = 0;
     niff_error err;
-    if (niffi_write_buffer(c->f, NIFFI_WRITE_CANONICAL_HEADER_SIZES, &buf, &size, &err) != 0) {
+    if (niffi_write_buffer(c->f, NIFFI_WRITE_CANONICAL_HEADER_SIZES, c->alloc, &buf, &size, &err) !=
+        0) {
         niffi_check_add_error(c, &err);
         return;
     }
     /* the rewrite may still be byte-identical (then nothing differs) */
     if (c->data && size == c->size && memcmp(buf, c->data, size) == 0) {
-        free(buf);
+        niffi_free(c->alloc, buf);
         return;
     }
-    niff_file *canon = niff_read_memory(buf, size, NULL, &err);
-    free(buf);
+    niff_read_opts ro = {0};
+    ro.allocator = *c->alloc;
+    niff_file *canon = niff_read_memory(buf, size, &ro, &err);
+    niffi_free(c->alloc, buf);
     if (!canon) {
         niffi_check_add_error(c, &err);
         return;
     }
-    if (niffi_diff(c->f, canon, on_diff, c) < 0) c->oom = 1;
+    if (niffi_diff(c->f, canon, c->alloc, on_diff, c) < 0) c->oom = 1;
     niff_free(canon);
 }

@@ -3,9 +3,9 @@
  * and geometry nodes (TriGroups, Envelopes, ClusterShapes) that no Shape
  * names. Envelope parts that no EnvelopeTri names are in check_envelope.c. */
 #include <stdio.h>
-#include <stdlib.h>
 
 #include "check/check_internal.h"
+#include "util/alloc.h"
 
 enum {
     U_VTX,
@@ -156,7 +156,7 @@ void niffi_check_usage(niffi_check *c)
                 f->envelope_list.envelope_num, f->cluster_list.cluster_shape_num}};
     int ok = 1;
     for (int k = 0; k < U_NUM; k++)
-        if (u.num[k] && !(u.used[k] = calloc(u.num[k], 1))) ok = 0;
+        if (u.num[k] && !(u.used[k] = niffi_calloc(c->alloc, u.num[k], 1))) ok = 0;
     if (ok) {
         mark_tri_groups(f, &u);
         mark_envelopes(f, &u);
@@ -178,5 +178,5 @@ void niffi_check_usage(niffi_check *c)
     } else {
         c->oom = 1;
     }
-    for (int k = 0; k < U_NUM; k++) free(u.used[k]);
+    for (int k = 0; k < U_NUM; k++) niffi_free(c->alloc, u.used[k]);
 }

@@ -4,12 +4,12 @@
  * every readable file rewrites byte-identically; a model made with the
  * builder (file_size 0) is refused when the checker finds an error.
  * NIFF_WRITE_CHECK refuses any model with errors, NIFF_WRITE_NO_CHECK none. */
-#include <stdlib.h>
 #include <string.h>
 
 #include "check/check_internal.h"
 #include "check/write_policy.h"
 #include "format/write.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 /* Does this write run the checker? -1: contradictory flags. */
@@ -37,21 +37,24 @@ int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t
                         "NIFF_WRITE_CHECK and NIFF_WRITE_NO_CHECK exclude each other");
         return -1;
     }
-    if (niffi_write_buffer(f, 0, out, out_size, err) != 0) return -1;
+    const niff_allocator *alloc = opts ? &opts->allocator : NULL;
+    if (niffi_write_buffer(f, 0, alloc, out, out_size, err) != 0) return -1;
     if (!check) return 0;
     /* refuse what the checker rejects, reporting its first error in file
      * order (code, offset and path in the bytes just serialised) */
-    niff_check_opts co = {0, NIFF_CHECK_NO_WARNINGS};
+    niff_check_opts co = {.flags = NIFF_CHECK_NO_WARNINGS};
+    co.allocator = niffi_allocator_of(alloc);
     niff_check_result r;
     int rc = niffi_check_serialised(*out, *out_size, &co, &r);
     if (rc != 0) {
-        const niff_error *e = niff_check_first_error(&r);
+        /* the checker's own out-of-memory is not the model's error */
+        const niff_error *e = rc > 0 ? niff_check_first_error(&r) : NULL;
         if (e && err)
             *err = *e;
         else if (!e)
             niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory while checking");
         niff_check_result_free(&r);
-        free(*out);
+        niffi_free(alloc, *out);
         *out = NULL;
         *out_size = 0;
         return -1;
@@ -67,6 +70,6 @@ size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, voi
     size_t size;
     if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return 0;
     if (buffer) memcpy(buffer, buf, size < capacity ? size : capacity);
-    free(buf);
+    niffi_free(opts ? &opts->allocator : NULL, buf);
     return size;
 }

@@ -18,13 +18,14 @@
  * mean of the other copies of its vertices. */
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "niff/eval.h"
 
 #include "eval/fit.h"
+#include "util/alloc.h"
 #include "util/arena.h"
+#include "util/error.h"
 
 /* Larger groups use coordinate descent instead of the dense system (its
  * size grows with the square of this). */
@@ -45,6 +46,7 @@ typedef struct full_part {
 } full_part;
 
 typedef struct copy_set {
+    const niff_allocator *alloc; /* of the options (NULL: the C library) */
     niffi_arena *arena;
     uint32_t part_num, full_num;
     copy_part *part;
@@ -53,15 +55,12 @@ typedef struct copy_set {
 
 struct niffi_bind_pose {
     niffi_arena *arena;
+    niff_allocator allocator; /* frees the result itself */
 };
 
 static void set_error(niff_error *err, niff_code code, const char *msg)
 {
-    if (!err) return;
-    memset(err, 0, sizeof *err);
-    err->code = code;
-    err->severity = NIFF_SEVERITY_ERROR;
-    snprintf(err->message, sizeof err->message, "%s", msg);
+    niffi_error_set(err, code, 0, 0, "", "%s", msg);
 }
 
 static void *alloc_n(niffi_arena *a, size_t n, size_t size)
@@ -120,15 +119,16 @@ static int gather_envelope(copy_set *s, const niff_file *f, uint32_t e, niff_err
 
 /* The WeightedParts and FullWeightedParts of every envelope, checked by
  * niff_envelope_compile. Returns 0 or -1 (*err set). */
-static int gather(copy_set *s, const niff_file *f, niff_error *err)
+static int gather(copy_set *s, const niff_file *f, const niff_allocator *alloc, niff_error *err)
 {
     uint32_t parts = 0, fulls = 0;
     memset(s, 0, sizeof *s);
+    s->alloc = alloc;
     for (uint32_t e = 0; e < f->envelope_list.envelope_num; e++) {
         parts += f->envelope_list.envelope[e].weighted_part_num;
         fulls += f->envelope_list.envelope[e].full_weighted_part_num;
     }
-    s->arena = niffi_arena_new(SIZE_MAX);
+    s->arena = niffi_arena_new(SIZE_MAX, alloc);
     if (s->arena) {
         s->part = alloc_n(s->arena, parts, sizeof *s->part);
         s->full = alloc_n(s->arena, fulls, sizeof *s->full);
@@ -245,7 +245,7 @@ int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_c
         set_error(err, NIFF_E_INVALID_ARGUMENT, "no file, matrices or result");
         return -1;
     }
-    if (gather(&s, f, err) != 0) {
+    if (gather(&s, f, NULL, err) != 0) {
         niffi_arena_free(s.arena);
         return -1;
     }
@@ -343,11 +343,11 @@ static int solve_affine(solver *sv, uint32_t anchor, uint32_t unknowns)
     size_t dim = (size_t)unknowns * 4u, bytes;
     double *a, *rhs;
     if (!niffi_mul_size(dim * dim, sizeof *a, &bytes)) return -1;
-    a = calloc(1, bytes);
-    rhs = calloc(dim * 3u, sizeof *rhs);
+    a = niffi_calloc(s->alloc, 1, bytes);
+    rhs = niffi_calloc(s->alloc, dim * 3u, sizeof *rhs);
     if (!a || !rhs) {
-        free(a);
-        free(rhs);
+        niffi_free(s->alloc, a);
+        niffi_free(s->alloc, rhs);
         return -1;
     }
     for (uint32_t k = 0; k < s->part_num; k++) {
@@ -396,8 +396,8 @@ static int solve_affine(solver *sv, uint32_t anchor, uint32_t unknowns)
                 for (int c = 0; c < 4; c++)
                     sv->b[n].m[row][c] = rhs[(u * 4u + (uint32_t)c) * 3u + (uint32_t)row];
         }
-    free(a);
-    free(rhs);
+    niffi_free(s->alloc, a);
+    niffi_free(s->alloc, rhs);
     return ok;
 }
 
@@ -447,7 +447,7 @@ static void fit_node(solver *sv, uint32_t n, size_t m, int rigid)
  * out of memory. */
 static int solve_descent(solver *sv, uint32_t anchor, int rigid)
 {
-    unsigned char *known = calloc(sv->node_num ? sv->node_num : 1, 1);
+    unsigned char *known = niffi_calloc(sv->s->alloc, sv->node_num ? sv->node_num : 1, 1);
     if (!known) return -1;
     known[anchor] = 1;
     /* start: repeatedly place the unknown node with the most copies shared
@@ -479,16 +479,17 @@ static int solve_descent(solver *sv, uint32_t anchor, int rigid)
         }
         if (!(change > 1e-13)) break;
     }
-    free(known);
+    niffi_free(sv->s->alloc, known);
     return 0;
 }
 
 void niff_bind_pose_free(niff_bind_pose *b)
 {
     if (!b) return;
+    niff_allocator a = b->internal_ ? b->internal_->allocator : niffi_allocator_of(NULL);
     if (b->internal_) niffi_arena_free(b->internal_->arena);
-    free(b->internal_);
-    free(b);
+    niffi_free(&a, b->internal_);
+    niffi_free(&a, b);
 }
 
 /* Fills b from the pose and the copies, with working memory from arena;
@@ -561,18 +562,19 @@ niff_bind_pose *niff_bind_pose_recover(const niff_file *f, const niff_bind_opts 
     copy_set s;
     uint64_t *count = NULL;
     memset(&s, 0, sizeof s);
-    if (err) memset(err, 0, sizeof *err);
+    niffi_error_clear(err);
     if (!f) {
         set_error(err, NIFF_E_INVALID_ARGUMENT, "no file");
         return NULL;
     }
     memset(&o, 0, sizeof o);
     if (opts) o = *opts;
+    const niff_allocator *alloc = &o.pose.allocator;
     if (o.reference && (o.reference->file != f || o.reference->node_num != niff_node_num(f))) {
         set_error(err, NIFF_E_INVALID_ARGUMENT, "the reference pose is not one of this file");
         return NULL;
     }
-    if (gather(&s, f, err) != 0) goto fail;
+    if (gather(&s, f, alloc, err) != 0) goto fail;
     ref = o.reference;
     if (!ref) {
         pose = niff_pose_create(f, &o.pose, err);
@@ -581,28 +583,32 @@ niff_bind_pose *niff_bind_pose_recover(const niff_file *f, const niff_bind_opts 
         niff_pose_update(pose);
         ref = pose;
     }
-    b = calloc(1, sizeof *b);
-    if (!b || !(b->internal_ = calloc(1, sizeof *b->internal_)) ||
-        !(b->internal_->arena = niffi_arena_new(SIZE_MAX)))
+    b = niffi_calloc(alloc, 1, sizeof *b);
+    if (b && (b->internal_ = niffi_calloc(alloc, 1, sizeof *b->internal_)) != NULL)
+        b->internal_->allocator = *alloc;
+    if (!b || !b->internal_ || !(b->internal_->arena = niffi_arena_new(SIZE_MAX, alloc))) {
+        /* b without internal_ is freed with the C library: free it here */
+        if (b && !b->internal_) niffi_free(alloc, b), b = NULL;
         goto oom;
+    }
     b->node_num = ref->node_num;
     b->world = alloc_n(b->internal_->arena, b->node_num, sizeof *b->world);
     b->source = alloc_n(b->internal_->arena, b->node_num, sizeof *b->source);
     b->anchor = alloc_n(b->internal_->arena, b->node_num, sizeof *b->anchor);
     b->node_rms = alloc_n(b->internal_->arena, b->node_num, sizeof *b->node_rms);
-    count = calloc(b->node_num ? b->node_num : 1, sizeof *count);
+    count = niffi_calloc(alloc, b->node_num ? b->node_num : 1, sizeof *count);
     if (!b->world || !b->source || !b->anchor || !b->node_rms || !count) goto oom;
     if (recover(b, &s, s.arena, ref, (o.flags & NIFF_BIND_RIGID) != 0) != 0) goto oom;
     spread_of(&s, ref->world, b->node_num, &b->reference, NULL, NULL);
     spread_of(&s, b->world, b->node_num, &b->spread, b->node_rms, count);
-    free(count);
+    niffi_free(alloc, count);
     niff_pose_free(pose);
     niffi_arena_free(s.arena);
     return b;
 oom:
     set_error(err, NIFF_E_OUT_OF_MEMORY, "out of memory recovering the bind pose");
 fail:
-    free(count);
+    niffi_free(alloc, count);
     niff_bind_pose_free(b);
     niff_pose_free(pose);
     niffi_arena_free(s.arena);

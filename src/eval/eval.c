@@ -11,14 +11,15 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "niff/eval.h"
 
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "util/alloc.h"
 #include "util/arena.h"
+#include "util/error.h"
 
 #define ARRAY_ALIGN 16u /* floats: 64 bytes */
 
@@ -66,6 +67,7 @@ typedef struct compile_ctx {
     const niff_envelope *env;
     uint32_t env_index;
     struct niffi_compiled_envelope *in;
+    const niff_eval_opts *opts; /* resolved: never NULL */
     niff_error *err;
     int failed;
     float *buf;      /* compiled buffer (aligned) being filled */
@@ -73,27 +75,23 @@ typedef struct compile_ctx {
     size_t out_used; /* output layout assigned so far */
 } compile_ctx;
 
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((format(printf, 5, 6)))
-#endif
-static void
-fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path, const char *fmt, ...)
+static void fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path,
+                 const char *fmt, ...) NIFFI_PRINTF(5, 6);
+
+static void fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path,
+                 const char *fmt, ...)
 {
+    char msg[NIFF_MESSAGE_MAX];
     va_list ap;
     if (c->failed) return;
     c->failed = 1;
-    if (!c->err) return;
-    memset(c->err, 0, sizeof *c->err);
-    c->err->code = code;
-    c->err->severity = NIFF_SEVERITY_ERROR;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
     /* a read model knows where each element starts (the offset is the
      * element's first word); a built one does not */
-    c->err->has_offset = c->f && c->f->file_header.file_size != 0 && elem_offset != 0;
-    c->err->offset = elem_offset;
-    snprintf(c->err->path, sizeof c->err->path, "%s", path);
-    va_start(ap, fmt);
-    vsnprintf(c->err->message, sizeof c->err->message, fmt, ap);
-    va_end(ap);
+    niffi_error_set(c->err, code, c->f && c->f->file_header.file_size != 0 && elem_offset != 0,
+                    elem_offset, path, "%s", msg);
 }
 
 /* "EnvelopeList.envelope[E].<part>[P].<field>", with "[J]" unless J is NIFF_NONE. */
@@ -396,17 +394,18 @@ typedef struct w_inputs {
     float *block;
 } w_inputs;
 
-static int w_inputs_alloc(w_inputs *in, uint32_t node_num, uint32_t count, int with_nrm)
+static int w_inputs_alloc(w_inputs *in, const niff_allocator *a, uint32_t node_num, uint32_t count,
+                          int with_nrm)
 {
     size_t per = (size_t)count * 3u, rec = per * (with_nrm ? 2u : 1u) + count, total;
     memset(in, 0, sizeof *in);
-    in->pos = calloc(node_num ? node_num : 1, sizeof *in->pos);
-    in->nrm = calloc(node_num ? node_num : 1, sizeof *in->nrm);
-    in->weight = calloc(node_num ? node_num : 1, sizeof *in->weight);
+    in->pos = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->pos);
+    in->nrm = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->nrm);
+    in->weight = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->weight);
     if (!niffi_mul_size((size_t)node_num, rec, &total) ||
         !niffi_mul_size(total ? total : 1, sizeof(float), &total))
         return 0;
-    in->block = malloc(total);
+    in->block = niffi_malloc(a, total);
     if (!in->pos || !in->nrm || !in->weight || !in->block) return 0;
     for (uint32_t j = 0; j < node_num; j++) {
         float *b = in->block + (size_t)j * rec;
@@ -417,12 +416,12 @@ static int w_inputs_alloc(w_inputs *in, uint32_t node_num, uint32_t count, int w
     return 1;
 }
 
-static void w_inputs_free(w_inputs *in)
+static void w_inputs_free(w_inputs *in, const niff_allocator *a)
 {
-    free(in->pos);
-    free(in->nrm);
-    free(in->weight);
-    free(in->block);
+    niffi_free(a, in->pos);
+    niffi_free(a, in->nrm);
+    niffi_free(a, in->weight);
+    niffi_free(a, in->block);
 }
 
 static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
@@ -437,8 +436,8 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
     d->node_num = nodes;
     d->nn = nn;
     d->kernel_normals = nn == n && nn > 0;
-    if (!w_inputs_alloc(&in, nodes, n > nn ? n : nn, d->kernel_normals)) {
-        w_inputs_free(&in);
+    if (!w_inputs_alloc(&in, &c->opts->allocator, nodes, n > nn ? n : nn, d->kernel_normals)) {
+        w_inputs_free(&in, &c->opts->allocator);
         fail(c, NIFF_E_OUT_OF_MEMORY, 0, "", "out of memory compiling the envelope");
         return;
     }
@@ -486,7 +485,7 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
                                   (const float *const *)in.pos, NULL,
                                   (const float *const *)in.weight);
     }
-    w_inputs_free(&in);
+    w_inputs_free(&in, &c->opts->allocator);
 }
 
 /* --------------------------------------------------------------- MorphPart */
@@ -598,12 +597,13 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     c.f = f;
     c.err = err;
     c.env_index = envelope_index;
-    if (err) memset(err, 0, sizeof *err);
+    niff_eval_opts o;
+    memset(&o, 0, sizeof o);
+    if (opts) o = *opts;
+    c.opts = &o;
+    niffi_error_clear(err);
     if (!f) {
-        if (err) {
-            err->code = NIFF_E_INVALID_ARGUMENT;
-            snprintf(err->message, sizeof err->message, "no file");
-        }
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "", "no file");
         return NULL;
     }
     if (envelope_index >= f->envelope_list.envelope_num) {
@@ -612,14 +612,13 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
         return NULL;
     }
     c.env = &f->envelope_list.envelope[envelope_index];
-    env = calloc(1, sizeof *env);
-    in = calloc(1, sizeof *in);
-    if (env) env->internal_ = in;
-    if (!env || !in || !(in->arena = niffi_arena_new(SIZE_MAX))) goto oom;
+    env = niffi_calloc(&o.allocator, 1, sizeof *env);
+    in = niffi_calloc(&o.allocator, 1, sizeof *in);
+    if (env) env->opts = o, env->internal_ = in; /* opts first: the free uses its allocator */
+    if (!env || !in || !(in->arena = niffi_arena_new(SIZE_MAX, &o.allocator))) goto oom;
     c.in = in;
     env->envelope_index = envelope_index;
     env->node_num = niff_node_num(f);
-    if (opts) env->opts = *opts;
     in->morph_interior = env->opts.morph_angle == NIFF_MORPH_ANGLE_INTERIOR;
     in->morph_nearest = env->opts.morph_interp == NIFF_MORPH_INTERP_NEAREST;
     env->full_weighted_part_num = c.env->full_weighted_part_num;
@@ -695,16 +694,17 @@ fail:
     if (env)
         niff_envelope_free(env);
     else
-        free(in); /* it has no arena yet */
+        niffi_free(&o.allocator, in); /* it has no arena yet */
     return NULL;
 }
 
 void niff_envelope_free(niff_compiled_envelope *env)
 {
     if (!env) return;
+    niff_allocator a = env->opts.allocator;
     if (env->internal_) niffi_arena_free(env->internal_->arena);
-    free(env->internal_);
-    free(env);
+    niffi_free(&a, env->internal_);
+    niffi_free(&a, env);
 }
 
 size_t niff_envelope_output_floats(const niff_compiled_envelope *env)

@@ -8,28 +8,25 @@
  * so clarity wins over speed; niff_pose_update still allocates nothing. */
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "util/alloc.h"
+#include "util/diag.h"
+#include "util/error.h"
 
 /* --------------------------------------------------------------- warnings */
 
+/* A warning whatever the code's usual severity: the pose goes on without
+ * the bad link. One that cannot be stored fails niff_pose_create. */
 void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char *fmt, ...)
 {
-    niff_error *w;
     va_list ap;
-    p->warning_count++;
-    if (p->warning_num >= NIFF_POSE_WARNING_MAX) return;
-    w = &p->warning[p->warning_num++];
-    memset(w, 0, sizeof *w);
-    w->code = code;
-    w->severity = NIFF_SEVERITY_WARNING; /* the pose goes on without the bad link */
-    snprintf(w->path, sizeof w->path, "%s", path);
     va_start(ap, fmt);
-    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    if (!niffi_diag_addv(&p->warnings, code, NIFF_SEVERITY_WARNING, 0, 0, path, fmt, ap))
+        p->internal_->oom = 1;
     va_end(ap);
 }
 
@@ -48,24 +45,26 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
     niff_pose *p;
     struct niffi_pose *in;
     uint32_t n, chains;
-    if (err) memset(err, 0, sizeof *err);
+    niff_pose_opts o;
+    memset(&o, 0, sizeof o);
+    if (opts) o = *opts;
+    niffi_error_clear(err);
     if (!f) {
-        if (err) {
-            err->code = NIFF_E_INVALID_ARGUMENT;
-            snprintf(err->message, sizeof err->message, "no file");
-        }
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, "", "no file");
         return NULL;
     }
-    p = calloc(1, sizeof *p);
-    in = calloc(1, sizeof *in);
-    if (!p || !in || !(in->arena = niffi_arena_new(SIZE_MAX))) {
-        free(p);
-        free(in);
+    p = niffi_calloc(&o.allocator, 1, sizeof *p);
+    in = niffi_calloc(&o.allocator, 1, sizeof *in);
+    if (!p || !in || !(in->arena = niffi_arena_new(SIZE_MAX, &o.allocator))) {
+        niffi_free(&o.allocator, p);
+        niffi_free(&o.allocator, in);
         goto oom_early;
     }
     p->internal_ = in;
+    in->allocator = o.allocator;
+    niffi_diag_init(&p->warnings, &o.allocator);
     p->file = f;
-    p->flags = opts ? opts->flags : 0;
+    p->flags = o.flags;
     n = p->node_num = niff_node_num(f);
     for (int k = 0; k < NIFFI_KIND_NUM; k++) in->base[k + 1] = in->base[k] + niffi_list_num(f, k);
     chains = f->chain_root_list.chain_root_num;
@@ -85,27 +84,25 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
         in->anim[id] = niffi_node_anim(f, id);
         if (in->anim[id] >= f->anim_list.anim_group_num) in->anim[id] = NIFF_NONE;
     }
-    if (!niffi_pose_link(p)) goto oom;
+    if (!niffi_pose_link(p) || in->oom) goto oom;
     niff_pose_set_time(p, 0.0f);
     niff_pose_update(p);
     return p;
 oom:
     niff_pose_free(p);
 oom_early:
-    if (err) {
-        err->code = NIFF_E_OUT_OF_MEMORY;
-        err->severity = NIFF_SEVERITY_ERROR;
-        snprintf(err->message, sizeof err->message, "out of memory building the pose");
-    }
+    niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory building the pose");
     return NULL;
 }
 
 void niff_pose_free(niff_pose *p)
 {
     if (!p) return;
-    if (p->internal_) niffi_arena_free(p->internal_->arena);
-    free(p->internal_);
-    free(p);
+    niff_allocator a = p->internal_->allocator;
+    niff_diag_list_free(&p->warnings);
+    niffi_arena_free(p->internal_->arena);
+    niffi_free(&a, p->internal_);
+    niffi_free(&a, p);
 }
 
 /* ------------------------------------------------------------- sampling */

@@ -16,6 +16,7 @@
 #include "niff/eval.h"
 
 #include "util/arena.h"
+#include "util/error.h"
 
 /* The four node lists, in node-id order. */
 enum {
@@ -82,6 +83,8 @@ typedef struct niffi_chain {
 
 struct niffi_pose {
     niffi_arena *arena;
+    niff_allocator allocator;          /* of the options: frees the pose itself */
+    int oom;                           /* a warning could not be stored */
     uint32_t base[NIFFI_KIND_NUM + 1]; /* first id of each kind; [NUM] = node_num */
     uint32_t *anim;                    /* AnimGroup of each node, or NIFF_NONE */
     uint32_t *order;                   /* evaluation order: every node after its dependencies */
@@ -102,10 +105,7 @@ uint32_t niffi_node_anim(const niff_file *f, uint32_t node);
 
 /* ---- pose.c: a warning in the pose (the pose goes on without the link) */
 void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char *fmt, ...)
-#if defined(__GNUC__) || defined(__clang__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
+    NIFFI_PRINTF(4, 5);
 
 /* ---- anim.c */
 int niffi_valid_rot_order(uint32_t order);

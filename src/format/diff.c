@@ -1,10 +1,10 @@
 #include "format/diff.h"
 
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "niff/niff.h"
+#include "util/alloc.h"
 #include "util/path.h"
 
 /* b is flattened into its sequence of values, then a is walked against it. */
@@ -15,6 +15,7 @@ typedef struct flat_value {
 } flat_value;
 
 typedef struct flat {
+    const niff_allocator *alloc;
     flat_value *v;
     size_t n, cap;
     int oom;
@@ -27,7 +28,7 @@ static int flat_add(void *user, const char *name, uint32_t index, niff_value_kin
     flat *fl = user;
     if (fl->n == fl->cap) {
         size_t cap = fl->cap ? fl->cap * 2 : 1024;
-        flat_value *nv = realloc(fl->v, cap * sizeof *nv);
+        flat_value *nv = niffi_realloc(fl->alloc, fl->v, cap * sizeof *nv);
         if (!nv) {
             fl->oom = 1;
             return 1;
@@ -92,13 +93,15 @@ static int w_value(void *user, const char *name, uint32_t index, niff_value_kind
     return 0;
 }
 
-long niffi_diff(const niff_file *a, const niff_file *b, niffi_diff_fn fn, void *user)
+long niffi_diff(const niff_file *a, const niff_file *b, const niff_allocator *alloc,
+                niffi_diff_fn fn, void *user)
 {
     flat fb = {0};
+    fb.alloc = alloc;
     niff_visitor vb = {&fb, NULL, NULL, NULL, NULL, flat_add};
     niff_visit(b, &vb);
     if (fb.oom) {
-        free(fb.v);
+        niffi_free(alloc, fb.v);
         return -1;
     }
     walk w = {&fb, 0, 0, fn, user, {0}};
@@ -108,6 +111,6 @@ long niffi_diff(const niff_file *a, const niff_file *b, niffi_diff_fn fn, void *
         w.count++;
         if (fn) fn(user, "", 0, NIFF_VALUE_BYTES, NULL, NULL);
     }
-    free(fb.v);
+    niffi_free(alloc, fb.v);
     return w.count;
 }

@@ -3,6 +3,7 @@
 #ifndef NIFFI_DIFF_H
 #define NIFFI_DIFF_H
 
+#include "niff/niff.h"
 #include "niff/visit.h"
 
 /* Called for each value of `a` that differs from the value at the same
@@ -13,7 +14,9 @@
 typedef void (*niffi_diff_fn)(void *user, const char *path, uint32_t offset, niff_value_kind kind,
                               const void *a, const void *b);
 
-/* Number of differences found (0: equal, bit for bit), or -1 on out of memory. */
-long niffi_diff(const niff_file *a, const niff_file *b, niffi_diff_fn fn, void *user);
+/* Number of differences found (0: equal, bit for bit), or -1 on out of
+ * memory. Scratch memory comes from `alloc` (NULL: the C library). */
+long niffi_diff(const niff_file *a, const niff_file *b, const niff_allocator *alloc,
+                niffi_diff_fn fn, void *user);
 
 #endif

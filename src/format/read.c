@@ -699,7 +699,7 @@ niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts 
                         "%zu bytes exceeds the max_file_size limit %zu", size, o.max_file_size);
         return NULL;
     }
-    niffi_arena *arena = niffi_arena_new(o.max_alloc);
+    niffi_arena *arena = niffi_arena_new(o.max_alloc, &o.allocator);
     niff_file *f = arena ? niffi_arena_alloc(arena, sizeof *f) : NULL;
     if (!f) {
         if (arena && niffi_arena_over_budget(arena))

@@ -4,16 +4,17 @@
  * *_header_size fields keep a stored non-zero value (model.h). */
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "format/schema.h"
 #include "format/write.h"
+#include "util/alloc.h"
 #include "util/be.h"
 #include "util/error.h"
 #include "util/path.h"
 
 typedef struct wr {
+    const niff_allocator *alloc;
     uint8_t *buf;
     size_t size, cap;
     const niff_file *f;
@@ -49,7 +50,7 @@ static int reserve(wr *w, size_t n)
     if (w->cap - w->size >= n) return 1;
     size_t cap = w->cap ? w->cap : 4096;
     while (cap - w->size < n) cap *= 2;
-    uint8_t *nb = realloc(w->buf, cap);
+    uint8_t *nb = niffi_realloc(w->alloc, w->buf, cap);
     if (!nb) return fail(w, NIFF_E_OUT_OF_MEMORY, "out of memory");
     w->buf = nb;
     w->cap = cap;
@@ -361,14 +362,15 @@ static size_t header_field_index(size_t header_member)
     return i;
 }
 
-int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t *out_size,
-                       niff_error *err)
+int niffi_write_buffer(const niff_file *f, uint32_t flags, const niff_allocator *alloc,
+                       uint8_t **out, size_t *out_size, niff_error *err)
 {
     niffi_error_clear(err);
     *out = NULL;
     *out_size = 0;
     wr w;
     memset(&w, 0, sizeof w);
+    w.alloc = alloc;
     w.f = f;
     w.err = err;
     w.flags = flags;
@@ -413,7 +415,7 @@ int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t
         niffi_path_pop(&w.path);
     }
     if (w.failed) {
-        free(w.buf);
+        niffi_free(alloc, w.buf);
         return -1;
     }
     patch(&w, hc.field_at[1], (uint32_t)w.size); /* file_size */

@@ -14,8 +14,9 @@ enum {
 
 /* Serialise without checking (the writer never calls the checker; the
  * policy of niff_write_* that may refuse a model is check/write_policy.c).
- * *out is malloc'd; the caller frees it. */
-int niffi_write_buffer(const niff_file *f, uint32_t flags, uint8_t **out, size_t *out_size,
-                       niff_error *err);
+ * *out comes from `alloc` (NULL: the C library); the caller frees it with
+ * niffi_free(alloc, *out). */
+int niffi_write_buffer(const niff_file *f, uint32_t flags, const niff_allocator *alloc,
+                       uint8_t **out, size_t *out_size, niff_error *err);
 
 #endif

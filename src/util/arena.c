@@ -1,8 +1,9 @@
 #include "util/arena.h"
 
 #include <stdint.h>
-#include <stdlib.h>
 #include <string.h>
+
+#include "util/alloc.h"
 
 /* Blocks of at least 64 KiB; larger requests get a block of their own. */
 #define ARENA_BLOCK_MIN ((size_t)64 << 10)
@@ -15,6 +16,7 @@ typedef struct arena_block {
 } arena_block;
 
 struct niffi_arena {
+    niff_allocator allocator;
     arena_block *head;
     size_t budget, total;
     int over_budget;
@@ -25,10 +27,12 @@ static size_t header_size(void)
     return (sizeof(arena_block) + ARENA_ALIGN - 1) & ~(ARENA_ALIGN - 1);
 }
 
-niffi_arena *niffi_arena_new(size_t budget)
+niffi_arena *niffi_arena_new(size_t budget, const niff_allocator *allocator)
 {
-    niffi_arena *a = calloc(1, sizeof *a);
-    if (a) a->budget = budget;
+    niffi_arena *a = niffi_calloc(allocator, 1, sizeof *a);
+    if (!a) return NULL;
+    a->allocator = niffi_allocator_of(allocator);
+    a->budget = budget;
     return a;
 }
 
@@ -38,10 +42,15 @@ void niffi_arena_free(niffi_arena *a)
     arena_block *b = a->head;
     while (b) {
         arena_block *next = b->next;
-        free(b);
+        niffi_free(&a->allocator, b);
         b = next;
     }
-    free(a);
+    niffi_free(&a->allocator, a);
+}
+
+const niff_allocator *niffi_arena_allocator(const niffi_arena *a)
+{
+    return &a->allocator;
 }
 
 int niffi_arena_over_budget(const niffi_arena *a)
@@ -75,7 +84,7 @@ static void *arena_take(niffi_arena *a, size_t size)
     arena_block *b = a->head;
     if (!b || b->size - b->used < size) {
         size_t cap = size > ARENA_BLOCK_MIN ? size : ARENA_BLOCK_MIN;
-        /* The budget counts what is requested from malloc, so a refused
+        /* The budget counts what is requested from the allocator, so a refused
          * request never touches the heap. */
         if (cap > a->budget || a->total > a->budget - cap) {
             /* a small block may still fit the remaining budget exactly */
@@ -85,7 +94,7 @@ static void *arena_take(niffi_arena *a, size_t size)
                 return NULL;
             }
         }
-        b = malloc(header_size() + cap);
+        b = niffi_malloc(&a->allocator, header_size() + cap);
         if (!b) return NULL;
         b->size = cap;
         b->used = 0;

@@ -7,10 +7,15 @@
 #include <stddef.h>
 
 #include "niff/model.h"
+#include "niff/niff.h"
 
 typedef struct niffi_arena niffi_arena;
 
-niffi_arena *niffi_arena_new(size_t budget);
+/* An empty arena whose blocks come from `allocator` (NULL: the C library);
+ * it keeps a copy for niffi_arena_free. */
+niffi_arena *niffi_arena_new(size_t budget, const niff_allocator *allocator);
+/* The allocator the arena takes its blocks from. */
+const niff_allocator *niffi_arena_allocator(const niffi_arena *a);
 void niffi_arena_free(niffi_arena *a);
 /* Zeroed memory aligned for any type; NULL when the budget or malloc fails
  * (niffi_arena_over_budget tells which). */

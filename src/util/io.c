@@ -27,6 +27,7 @@
 
 #include "check/write_policy.h"
 #include "niff/niff.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_error *err)
@@ -39,8 +40,9 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot open %s: %s", path, strerror(errno));
         return NULL;
     }
+    const niff_allocator *a = &o.allocator;
     size_t cap = 1 << 16, n = 0;
-    uint8_t *buf = malloc(cap);
+    uint8_t *buf = niffi_malloc(a, cap);
     int read_errno = 0;
     for (;;) {
         if (!buf) break;
@@ -51,9 +53,9 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
             break;
         }
         if (cap > limit) break; /* over the limit: stop reading, report below */
-        uint8_t *nb = realloc(buf, cap * 2);
+        uint8_t *nb = niffi_realloc(a, buf, cap * 2);
         if (!nb) {
-            free(buf);
+            niffi_free(a, buf);
             buf = NULL;
             break;
         }
@@ -67,13 +69,13 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
         return NULL;
     }
     if (bad) {
-        free(buf);
+        niffi_free(a, buf);
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s: %s", path,
                         strerror(read_errno ? read_errno : EIO));
         return NULL;
     }
     niff_file *f = niff_read_memory(buf, n, opts, err);
-    free(buf);
+    niffi_free(a, buf);
     return f;
 }
 
@@ -88,18 +90,18 @@ static int io_error(niff_error *err, const char *what, const char *path, int e)
     return -1;
 }
 
-/* malloc'd copy of `link`'s target as a path usable from here: a relative
+/* A copy of `link`'s target (from `a`) as a path usable from here: a relative
  * target is relative to the directory that holds the link. NULL with errno
  * set on failure. */
-static char *read_link(const char *link)
+static char *read_link(const niff_allocator *a, const char *link)
 {
     size_t cap = 256;
     for (;;) {
-        char *target = malloc(cap);
+        char *target = niffi_malloc(a, cap);
         if (!target) return NULL;
         ssize_t n = readlink(link, target, cap);
         if (n < 0) {
-            free(target);
+            niffi_free(a, target);
             return NULL;
         }
         if ((size_t)n < cap) {
@@ -107,15 +109,15 @@ static char *read_link(const char *link)
             if (target[0] == '/') return target;
             const char *slash = strrchr(link, '/');
             size_t dir = slash ? (size_t)(slash - link) + 1 : 0;
-            char *joined = malloc(dir + (size_t)n + 1);
+            char *joined = niffi_malloc(a, dir + (size_t)n + 1);
             if (joined) {
                 memcpy(joined, link, dir);
                 memcpy(joined + dir, target, (size_t)n + 1);
             }
-            free(target);
+            niffi_free(a, target);
             return joined;
         }
-        free(target);
+        niffi_free(a, target);
         if (cap > (size_t)1 << 20) {
             errno = ENAMETOOLONG;
             return NULL;
@@ -125,11 +127,12 @@ static char *read_link(const char *link)
 }
 
 /* Where writing `path` has to land: the final target of its symlinks
- * (malloc'd). *exists says whether something is there, *st what. NULL (err
+ * (from `a`). *exists says whether something is there, *st what. NULL (err
  * filled) on failure. */
-static char *output_target(const char *path, struct stat *st, int *exists, niff_error *err)
+static char *output_target(const niff_allocator *a, const char *path, struct stat *st, int *exists,
+                           niff_error *err)
 {
-    char *cur = malloc(strlen(path) + 1);
+    char *cur = niffi_malloc(a, strlen(path) + 1);
     if (!cur) {
         niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
         return NULL;
@@ -139,7 +142,7 @@ static char *output_target(const char *path, struct stat *st, int *exists, niff_
         if (lstat(cur, st) != 0) {
             if (errno != ENOENT) {
                 io_error(err, "cannot write", path, errno);
-                free(cur);
+                niffi_free(a, cur);
                 return NULL;
             }
             *exists = 0; /* a new file, or the target of a dangling link */
@@ -157,28 +160,35 @@ static char *output_target(const char *path, struct stat *st, int *exists, niff_
             *st = target_st;
             *exists = 1;
             if (!S_ISREG(target_st.st_mode)) return cur; /* a device or FIFO: opened as named */
-            char *real = realpath(cur, NULL);
-            if (!real) io_error(err, "cannot resolve", path, errno);
-            free(cur);
+            /* into a buffer of our own: realpath(cur, NULL) would take the C library's */
+            char *real = niffi_malloc(a, PATH_MAX);
+            if (!real)
+                niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
+            else if (!realpath(cur, real)) {
+                io_error(err, "cannot resolve", path, errno);
+                niffi_free(a, real);
+                real = NULL;
+            }
+            niffi_free(a, cur);
             return real;
         }
         if (errno != ENOENT) {
             io_error(err, "cannot write", path, errno);
-            free(cur);
+            niffi_free(a, cur);
             return NULL;
         }
         if (hop == LINK_HOPS_MAX) {
             io_error(err, "cannot write", path, ELOOP);
-            free(cur);
+            niffi_free(a, cur);
             return NULL;
         }
-        char *next = read_link(cur);
+        char *next = read_link(a, cur);
         if (!next) {
             io_error(err, "cannot write", path, errno);
-            free(cur);
+            niffi_free(a, cur);
             return NULL;
         }
-        free(cur);
+        niffi_free(a, cur);
         cur = next;
     }
 }
@@ -214,12 +224,12 @@ static int write_direct(const char *path, const char *shown, const void *data, s
 }
 
 /* Creates a new file "<target>.tmpXXXXXX" (mode `mode` less the umask) and
- * returns its descriptor, its name in *tmp (malloc'd). */
-static int create_temp(const char *target, mode_t mode, char **tmp)
+ * returns its descriptor, its name in *tmp (from `a`). */
+static int create_temp(const niff_allocator *a, const char *target, mode_t mode, char **tmp)
 {
     static unsigned long counter;
     size_t len = strlen(target) + 16;
-    *tmp = malloc(len);
+    *tmp = niffi_malloc(a, len);
     if (!*tmp) {
         errno = ENOMEM;
         return -1;
@@ -236,15 +246,19 @@ static int create_temp(const char *target, mode_t mode, char **tmp)
 }
 
 /* A regular file or a new one: temporary file, then rename. */
-static int write_replace(const char *target, const char *shown, const struct stat *old,
-                         const void *data, size_t size, niff_error *err)
+static int write_replace(const niff_allocator *a, const char *target, const char *shown,
+                         const struct stat *old, const void *data, size_t size, niff_error *err)
 {
     char *tmp = NULL;
     /* new: 0666 & ~umask from the kernel; replaced: private until it has the old mode */
-    int fd = create_temp(target, old ? 0600 : 0666, &tmp);
+    int fd = create_temp(a, target, old ? 0600 : 0666, &tmp);
+    if (fd < 0 && !tmp) {
+        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory");
+        return -1;
+    }
     if (fd < 0) {
         int e = errno;
-        free(tmp);
+        niffi_free(a, tmp);
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot create a temporary file beside %s: %s",
                         shown, strerror(e));
         return -1;
@@ -269,11 +283,13 @@ static int write_replace(const char *target, const char *shown, const struct sta
         unlink(tmp);
         io_error(err, "cannot write", shown, e);
     }
-    free(tmp);
+    niffi_free(a, tmp);
     return e ? -1 : 0;
 }
 
-int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err)
+/* niff_write_bytes, with the memory for paths from `a`. */
+static int write_bytes(const niff_allocator *a, const char *path, const void *data, size_t size,
+                       niff_error *err)
 {
     struct stat st;
     int exists = 0, rc;
@@ -282,26 +298,32 @@ int niff_write_bytes(const char *path, const void *data, size_t size, niff_error
                         !path || !*path ? "no output path" : "data is NULL");
         return -1;
     }
-    char *target = output_target(path, &st, &exists, err);
+    char *target = output_target(a, path, &st, &exists, err);
     if (!target) return -1;
     if (exists && S_ISDIR(st.st_mode))
         rc = io_error(err, "cannot write", path, EISDIR);
     else if (exists && !S_ISREG(st.st_mode))
         rc = write_direct(target, path, data, size, err);
     else
-        rc = write_replace(target, path, exists ? &st : NULL, data, size, err);
-    free(target);
+        rc = write_replace(a, target, path, exists ? &st : NULL, data, size, err);
+    niffi_free(a, target);
     if (rc == 0) niffi_error_clear(err);
     return rc;
+}
+
+int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err)
+{
+    return write_bytes(NULL, path, data, size, err);
 }
 
 int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
                     niff_error *err)
 {
+    const niff_allocator *a = opts ? &opts->allocator : NULL;
     uint8_t *buf;
     size_t size;
     if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return -1;
-    int rc = niff_write_bytes(path, buf, size, err);
-    free(buf);
+    int rc = write_bytes(a, path, buf, size, err);
+    niffi_free(a, buf);
     return rc;
 }

@@ -1,0 +1,22 @@
+/* Every allocation of the library goes through these, with the allocator of
+ * the options the caller gave (include/niff/niff.h, niff_allocator): NULL or
+ * all-zero means the C library. Sizes of 0 ask for 1 byte, so a NULL return
+ * always means failure. */
+#ifndef NIFFI_ALLOC_H
+#define NIFFI_ALLOC_H
+
+#include <stddef.h>
+
+#include "niff/niff.h"
+
+void *niffi_malloc(const niff_allocator *a, size_t size);
+/* n * size bytes, zeroed; NULL on overflow too. */
+void *niffi_calloc(const niff_allocator *a, size_t n, size_t size);
+/* Like realloc: on failure the old block stays valid (and allocated). */
+void *niffi_realloc(const niff_allocator *a, void *ptr, size_t size);
+void niffi_free(const niff_allocator *a, void *ptr);
+
+/* The allocator to keep (a copy of *a, or all-zero for NULL). */
+niff_allocator niffi_allocator_of(const niff_allocator *a);
+
+#endif
