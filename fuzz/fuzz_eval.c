@@ -1,16 +1,21 @@
-/* Fuzz target: read + pose + compile and evaluate every envelope.
+/* Fuzz target: read + pose + compile and evaluate every envelope + recover
+ * the bind pose.
  *
  * For every input that reads: build the pose (with and without IK and
  * constraints), sample it at a few frames (one taken from the input's own
- * bits, so NaN and infinities get in), override a node, update; compile each
- * envelope with options taken from the input and evaluate it with the
- * pose's world matrices. Properties (abort() when one breaks):
+ * bits, so NaN and infinities get in), override a node and its IK chain's
+ * goal and up point, update; compile each envelope with options taken from
+ * the input and evaluate it with the pose's world matrices; recover the bind
+ * pose. Properties (abort() when one breaks):
  *  - a pose is returned for every model (its problems are warnings), with at
  *    most NIFF_DIAG_MAX warnings kept and parents that are nodes;
  *  - a compiled envelope describes its output buffer: output_floats as
  *    niff_envelope_output_floats says, every part's arrays inside it, its
  *    nodes below node_num, and part counts that add up;
- *  - a failed compile fills the error object.
+ *  - a failed compile fills the error object;
+ *  - a bind pose is returned unless an envelope does not compile (then the
+ *    error object is filled), with a source and an anchor in range for
+ *    every node.
  * UBSan makes any float-to-integer conversion of a NaN or huge value a crash,
  * so the sampling and morph code must guard them. */
 #include <stdint.h>
@@ -90,6 +95,26 @@ static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32
     }
 }
 
+static void check_bind(const niff_file *f, uint32_t bits)
+{
+    niff_error err;
+    niff_bind_opts o;
+    memset(&o, 0, sizeof o);
+    o.flags = bits & NIFF_BIND_RIGID;
+    niff_bind_pose *b = niff_bind_pose_recover(f, &o, &err);
+    if (!b) {
+        if (err.code == NIFF_E_OK || err.message[0] == 0) abort();
+        return;
+    }
+    if (b->node_num != niff_node_num(f)) abort();
+    for (uint32_t i = 0; i < b->node_num; i++) {
+        if (b->source[i] > NIFF_BIND_SOURCE_RIGID) abort();
+        if ((b->anchor[i] == NIFF_NONE) != (b->source[i] == NIFF_BIND_SOURCE_POSE)) abort();
+        if (b->anchor[i] != NIFF_NONE && b->anchor[i] >= b->node_num) abort();
+    }
+    niff_bind_pose_free(b);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     niff_error err;
@@ -116,6 +141,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             niff_pose_set_translate(pose, node, t);
             niff_pose_set_rotate(pose, node, r);
             niff_pose_set_scale(pose, node, s);
+            (void)niff_pose_set_ik_goal(pose, node, t);
+            (void)niff_pose_set_ik_up(pose, node, r);
             niff_pose_update(pose);
             niff_pose_clear_overrides(pose);
             niff_pose_set_time(pose, 2.0f);
@@ -125,6 +152,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (flags == 3) evaluate_envelopes(f, pose, bits >> 2);
         niff_pose_free(pose);
     }
+    check_bind(f, bits);
     (void)niff_node_find(f, "joint:0");
     (void)niff_node_find(f, "obj:4294967295");
     (void)niff_node_find(f, "NIFF_Scene_Root");

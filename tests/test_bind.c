@@ -443,6 +443,61 @@ static void test_bind_errors(void)
     niff_free(f);
 }
 
+/* A group of 140 nodes (more than the dense system takes: coordinate
+ * descent with affine fits). Obj i is bound at B_i = T(2i, 0, 0) ·
+ * diag(1, 1 + i/100, 1); part i joins Obj i and Obj i+1 with five points
+ * around x = 2i + 1. Every Obj's own pose is the identity at the origin, so
+ * Obj 0 (the anchor: all are roots, lowest id) keeps B_0 = I. */
+static void test_bind_long_chain(void)
+{
+    enum { N = 140 };
+    static const double off[5][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    uint32_t env = MUST(niff_add_envelope(f, 0, &err));
+    for (int i = 0; i < N; i++) add_obj(f, "o", NIFF_NONE, 0, 0, 0, 0);
+    for (uint32_t i = 0; i + 1 < N; i++) {
+        niff_weighted_node node[2];
+        for (uint32_t j = 0; j < 2; j++) {
+            niff_vtx v[5];
+            niff_vector nv[5];
+            float w[5];
+            double k = (double)(i + j);
+            for (int q = 0; q < 5; q++) {
+                double px = 2.0 * i + 1 + off[q][0], py = off[q][1] - 0.5, pz = off[q][2];
+                v[q].x_coordinate = (float)(px - 2 * k);
+                v[q].y_coordinate = (float)(py / (1 + k / 100));
+                v[q].z_coordinate = (float)pz;
+                nv[q].x_vector = 1, nv[q].y_vector = nv[q].z_vector = 0;
+                w[q] = 50;
+            }
+            niff_weighted_node nd = {NIFF_TAG_OBJ_LIST,
+                                     i + j,
+                                     MUST(niff_add_weight_group(f, 0, w, 5, &err)),
+                                     MUST(niff_add_vtx_group(f, 0, v, 5, &err)),
+                                     MUST(niff_add_vtx_nv_group(f, nv, 5, &err)),
+                                     NIFF_NONE,
+                                     NIFF_NONE,
+                                     NIFF_NONE};
+            node[j] = nd;
+        }
+        MUST(niff_add_weighted_part(f, env, 0, NIFF_NONE, node, 2, &err));
+    }
+    niff_bind_pose *b = niff_bind_pose_recover(f, NULL, &err);
+    CHECK(b != NULL);
+    if (b) {
+        CHECK_EQ_U32(b->source[0], NIFF_BIND_SOURCE_ANCHOR);
+        CHECK_EQ_U32(b->source[N - 1], NIFF_BIND_SOURCE_AFFINE);
+        CHECK_EQ_U32(b->anchor[N - 1], 0);
+        CHECK_MAT(&b->world[N - 1], 1e-4,
+                  {{1, 0, 0, 2.0 * (N - 1)}, {0, 1 + (N - 1) / 100.0, 0, 0}, {0, 0, 1, 0}});
+        CHECK_MAT(&b->world[70], 1e-4, {{1, 0, 0, 140}, {0, 1.7, 0, 0}, {0, 0, 1, 0}});
+        CHECK(b->spread.max < 1e-4);
+        niff_bind_pose_free(b);
+    }
+    niff_free(f);
+}
+
 /* -------------------------------------------------------------- real files */
 
 /* The real envelope files: their copies coincide at the recovered bind pose
@@ -552,6 +607,7 @@ int main(void)
     RUN(test_bind_scaled_chain);
     RUN(test_bind_planar_copies);
     RUN(test_bind_errors);
+    RUN(test_bind_long_chain);
     RUN(test_bind_real_files);
     RUN(test_cli_bind);
     remove_tmpdir();

@@ -29,7 +29,7 @@
 
 /* Larger groups use coordinate descent instead of the dense system (its
  * size grows with the square of this). */
-#define DIRECT_MAX_NODES 256u
+#define DIRECT_MAX_NODES 128u
 #define DESCENT_SWEEPS   200
 
 /* The per-node copies of one WeightedPart. */
