@@ -22,9 +22,10 @@ enum {
 /* Is `arg` a request for help ("--help" or "-h")? */
 int cli_is_help(const char *arg);
 
-/* The command line a command accepts: exactly `positional` operands and any
- * of `flags` (a NULL-terminated list such as {"--json", NULL}) in any order;
- * "--" makes every later argument an operand. */
+/* The command line a command accepts: exactly `positional` operands (at
+ * least that many for cli_parse_n, e.g. FILE...) and any of `flags` (a
+ * NULL-terminated list such as {"--json", NULL}) in any order; "--" makes
+ * every later argument an operand. */
 typedef struct cli_spec {
     const char *usage;        /* e.g. "FILE [--json]" */
     const char *description;  /* printed by --help after the usage line */
@@ -39,12 +40,25 @@ typedef struct cli_spec {
  * printing the problem, or CLI_HELP_SHOWN after printing the help to stdout
  * (the command then exits with CLI_OK). */
 int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand);
+/* The same for a command that takes `positional` operands or more (FILE...):
+ * operand has room for argc entries, and *operand_num gets how many there are. */
+int cli_parse_n(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand,
+                int *operand_num);
 
 /* Prints "niff CMD: <message>" and "usage: niff CMD <usage>" to stderr and
  * returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
 #if defined(__GNUC__) || defined(__clang__)
     __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* A usage error that only reading FILE can reveal (a node name, an envelope
+ * index): prints "niff CMD: FILE: <message>" and the usage line to stderr and
+ * returns CLI_USAGE. Nothing has been written then. */
+int cli_usage_error_in(const char *cmd, const char *usage, const char *file, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 4, 5)))
 #endif
     ;
 

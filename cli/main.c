@@ -9,13 +9,14 @@
 #define NIFF_VERSION_STRING "unknown"
 #endif
 
-/* X(name, one-line help): cli_<name>() in cli/<name>.c. One line per command. */
-#define CLI_COMMANDS(X)                                                          \
-    X(info, "version, lists (offset, size, count) and envelopes of a file")      \
-    X(dump, "every field of a file, as text or JSON")                            \
-    X(rewrite, "read a file and write it again (atomically)")                    \
-    X(check, "check a file against the NIFF rules (compiler-style diagnostics)") \
-    X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)")
+/* X(name, one-line help): cli_<name>() in cli/<name>.c (help: here). One line per command. */
+#define CLI_COMMANDS(X)                                                           \
+    X(info, "what files hold: counts, envelopes, textures, node tree, animation") \
+    X(dump, "every field of a file, as text or JSON")                             \
+    X(rewrite, "read a file and write it again (atomically)")                     \
+    X(check, "check a file against the NIFF rules (compiler-style diagnostics)")  \
+    X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)") \
+    X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);
 CLI_COMMANDS(CLI_DECLARE_)
@@ -40,9 +41,12 @@ int cli_is_help(const char *arg)
     return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
 }
 
-int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand)
+/* cli_parse (more = 0) and cli_parse_n (more = 1). */
+static int parse(int argc, char **argv, const cli_spec *spec, int more, int *flag_set,
+                 const char **operand, int *operand_num)
 {
     int n = 0, options_done = 0;
+    *operand_num = 0;
     for (int i = 0; spec->flags && spec->flags[i]; i++) flag_set[i] = 0;
     for (int a = 1; a < argc; a++) {
         const char *arg = argv[a];
@@ -57,7 +61,7 @@ int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const 
             if (!spec->flags || !spec->flags[i])
                 return cli_usage_error(argv[0], spec->usage, "unknown option '%s'", arg);
             flag_set[i] = 1;
-        } else if (n == spec->positional) {
+        } else if (n == spec->positional && !more) {
             return cli_usage_error(argv[0], spec->usage, "unexpected argument '%s'", arg);
         } else {
             operand[n++] = arg;
@@ -66,13 +70,37 @@ int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const 
     if (n < spec->positional)
         return cli_usage_error(argv[0], spec->usage, "missing %s",
                                n == 0 ? "arguments" : "argument");
+    *operand_num = n;
     return CLI_OK;
+}
+
+int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand)
+{
+    int n;
+    return parse(argc, argv, spec, 0, flag_set, operand, &n);
+}
+
+int cli_parse_n(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand,
+                int *operand_num)
+{
+    return parse(argc, argv, spec, 1, flag_set, operand, operand_num);
 }
 
 int cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
 {
     va_list ap;
     fprintf(stderr, "niff %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nusage: niff %s %s\n", cmd, usage);
+    return CLI_USAGE;
+}
+
+int cli_usage_error_in(const char *cmd, const char *usage, const char *file, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "niff %s: %s: ", cmd, file);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
@@ -108,12 +136,38 @@ void cli_report(const char *file, niff_code code, const char *fmt, ...)
 
 static void print_help(FILE *out)
 {
-    fprintf(out, "usage: niff COMMAND [ARGS]   (niff COMMAND --help for its arguments)\n"
-                 "       niff --help | --version\n\n"
+    fprintf(out, "usage: niff COMMAND [ARGS]   (niff help COMMAND for its arguments)\n"
+                 "       niff help | --help | --version\n\n"
                  "Read, inspect and write Nintendo 64 NIFF 1.0/2.0 files.\n\ncommands:\n");
     for (size_t i = 0; i < COMMAND_NUM; i++)
         fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].help);
-    fprintf(out, "\nexit codes: 0 ok, 1 invalid input or I/O error, 2 usage error\n");
+    fprintf(out, "\nA FILE may be - for standard input, an output - for standard output.\n"
+                 "exit codes: 0 ok, 1 invalid input or I/O error, 2 usage error\n");
+}
+
+static const cli_command *find_command(const char *name)
+{
+    for (size_t i = 0; i < COMMAND_NUM; i++)
+        if (strcmp(name, commands[i].name) == 0) return &commands[i];
+    return NULL;
+}
+
+/* niff help [COMMAND]: the overview, or what `niff COMMAND --help` prints. */
+int cli_help(int argc, char **argv)
+{
+    static const char usage[] = "[COMMAND]";
+    if (argc == 1 || (argc == 2 && cli_is_help(argv[1]))) {
+        print_help(stdout);
+        return CLI_OK;
+    }
+    if (argc > 2) return cli_usage_error("help", usage, "unexpected argument '%s'", argv[2]);
+    const cli_command *c = find_command(argv[1]);
+    if (!c)
+        return cli_usage_error("help", usage, "no command '%s' (niff help lists them)", argv[1]);
+    if (c->run == cli_help) return cli_help(1, argv);
+    char help_flag[] = "--help";
+    char *args[3] = {argv[1], help_flag, NULL};
+    return c->run(2, args);
 }
 
 int main(int argc, char **argv)
@@ -130,8 +184,8 @@ int main(int argc, char **argv)
         printf("niff %s (libniff %s)\n", NIFF_VERSION_STRING, niff_version_string());
         return CLI_OK;
     }
-    for (size_t i = 0; i < COMMAND_NUM; i++)
-        if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "niff: unknown command '%s' (niff --help lists them)\n", argv[1]);
+    const cli_command *c = find_command(argv[1]);
+    if (c) return c->run(argc - 1, argv + 1);
+    fprintf(stderr, "niff: unknown command '%s' (niff help lists them)\n", argv[1]);
     return CLI_USAGE;
 }

@@ -2,6 +2,7 @@
  * file at a time, with overrides, and print them as JSON or write the
  * deformed skin as a Wavefront OBJ. Public API only (niff/eval.h); the
  * options and outputs are described in docs/eval.md. */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -117,6 +118,18 @@ static int usage(const char *fmt, const char *arg)
     return cli_usage_error("pose", POSE_USAGE, "%s", msg);
 }
 
+/* Splits NODE=VALUES into the node's name and the three values; a usage
+ * error (before anything is read) when it is not that. */
+static int parse_override(const char *arg, char node_name[256], float v[3])
+{
+    const char *eq = strrchr(arg, '=');
+    if (!eq || eq == arg || (size_t)(eq - arg) >= 256) return usage("'%s' is not NODE=VALUES", arg);
+    memcpy(node_name, arg, (size_t)(eq - arg));
+    node_name[eq - arg] = '\0';
+    if (!parse_vec3(eq + 1, v)) return usage("'%s': expected three numbers a,b,c", arg);
+    return CLI_OK;
+}
+
 /* Options take their value as --opt=VALUE or --opt VALUE. */
 static int parse_args(int argc, char **argv, pose_args *a)
 {
@@ -199,6 +212,10 @@ static int parse_args(int argc, char **argv, pose_args *a)
         } else if (name[1] == 'o' || strcmp(name, "--output") == 0) {
             a->out = val;
         } else {
+            char node_name[256];
+            float v[3];
+            int rc = parse_override(val, node_name, v);
+            if (rc != CLI_OK) return rc;
             a->ov[a->ov_num].what = strcmp(name, "--ik-goal") == 0 ? 'g'
                                     : strcmp(name, "--ik-up") == 0 ? 'u'
                                                                    : name[2];
@@ -212,22 +229,54 @@ static int parse_args(int argc, char **argv, pose_args *a)
     return CLI_OK;
 }
 
-/* Applies the overrides; a usage error for a bad NODE=VALUES. */
-static int apply_overrides(const pose_args *a, const niff_file *f, niff_pose *pose)
+/* The nodes an override may name, for the message when one names none:
+ * each by its name, or as kind:I when it has none or an earlier node has
+ * the same (niff_node_find would find that one). malloc'd; NULL when out of
+ * memory. */
+static char *node_names(const niff_file *f)
+{
+    char *list = NULL;
+    size_t size = 0;
+    FILE *fp = open_memstream(&list, &size);
+    if (!fp) return NULL;
+    for (uint32_t id = 0; id < niff_node_num(f); id++) {
+        const char *name = niff_node_name(f, id);
+        uint32_t index;
+        fputs(id ? ", " : "", fp);
+        niff_node_kind(f, id, &index);
+        if (*name && niff_node_find(f, name) == id)
+            fputs(name, fp);
+        else
+            fprintf(fp, "%s:%u", niff_node_kind_name(f, id), (unsigned)index);
+    }
+    if (fclose(fp) != 0) {
+        free(list);
+        return NULL;
+    }
+    return list;
+}
+
+/* Applies the overrides; a usage error for a NODE the file does not have. */
+static int apply_overrides(const pose_args *a, const char *file, const niff_file *f,
+                           niff_pose *pose)
 {
     static const float deg = 3.14159265358979323846f / 180.0f;
     for (int k = 0; k < a->ov_num; k++) {
-        const char *arg = a->ov[k].arg, *eq = strrchr(arg, '=');
         char node_name[256];
         float v[3];
         uint32_t node;
-        if (!eq || eq == arg || (size_t)(eq - arg) >= sizeof node_name)
-            return usage("'%s' is not NODE=VALUES", arg);
-        memcpy(node_name, arg, (size_t)(eq - arg));
-        node_name[eq - arg] = '\0';
-        if (!parse_vec3(eq + 1, v)) return usage("'%s': expected three numbers a,b,c", arg);
+        int rc = parse_override(a->ov[k].arg, node_name, v);
+        if (rc != CLI_OK) return rc;
         node = niff_node_find(f, node_name);
-        if (node == NIFF_NONE) return usage("no node '%s' in the file", node_name);
+        if (node == NIFF_NONE) {
+            char *names = node_names(f);
+            rc = cli_usage_error_in("pose", POSE_USAGE, file,
+                                    "no node '%s'; the nodes are %s (or name one as obj:I, "
+                                    "chain_root:I, joint:I or effector:I)",
+                                    node_name, names ? names : "(out of memory)");
+            free(names);
+            return rc;
+        }
         if (a->ov[k].what == 'r') {
             for (int c = 0; c < 3; c++) v[c] *= deg;
             niff_pose_set_rotate(pose, node, v);
@@ -237,7 +286,8 @@ static int apply_overrides(const pose_args *a, const niff_file *f, niff_pose *po
             niff_pose_set_scale(pose, node, v);
         } else if (!(a->ov[k].what == 'g' ? niff_pose_set_ik_goal(pose, node, v)
                                           : niff_pose_set_ik_up(pose, node, v))) {
-            return usage("'%s' is no node of a two-bone IK chain", node_name);
+            return cli_usage_error_in("pose", POSE_USAGE, file,
+                                      "'%s' is no node of a two-bone IK chain", node_name);
         }
     }
     return CLI_OK;
@@ -562,6 +612,21 @@ int cli_pose(int argc, char **argv)
         free(a.ov);
         return CLI_INVALID;
     }
+    if (a.have_envelope && a.envelope >= f->envelope_list.envelope_num) {
+        uint32_t n = f->envelope_list.envelope_num;
+        if (n == 0)
+            rc = cli_usage_error_in("pose", POSE_USAGE, name,
+                                    "--envelope %u, but it has no envelopes", (unsigned)a.envelope);
+        else if (n == 1)
+            rc = cli_usage_error_in("pose", POSE_USAGE, name,
+                                    "--envelope %u, but it has 1 envelope (0)",
+                                    (unsigned)a.envelope);
+        else
+            rc = cli_usage_error_in("pose", POSE_USAGE, name,
+                                    "--envelope %u, but it has %u envelopes (0-%u)",
+                                    (unsigned)a.envelope, (unsigned)n, (unsigned)(n - 1));
+        goto done;
+    }
     rc = CLI_INVALID;
     niff_pose_opts po;
     memset(&po, 0, sizeof po);
@@ -572,7 +637,7 @@ int cli_pose(int argc, char **argv)
         goto done;
     }
     niff_pose_set_time(pose, a.time);
-    if ((rc = apply_overrides(&a, f, pose)) != CLI_OK) goto done;
+    if ((rc = apply_overrides(&a, name, f, pose)) != CLI_OK) goto done;
     rc = CLI_INVALID;
     niff_pose_update(pose);
     for (k = 0; k < pose->warnings.diag_num; k++)
@@ -601,12 +666,6 @@ int cli_pose(int argc, char **argv)
 
     count = f->envelope_list.envelope_num;
     if (a.have_envelope) {
-        if (a.envelope >= count) {
-            char msg[64];
-            snprintf(msg, sizeof msg, "%u", (unsigned)count);
-            rc = usage("--envelope: the file has %s envelopes", msg);
-            goto done;
-        }
         first = a.envelope;
         count = 1;
     }

@@ -71,10 +71,11 @@ static void append(char *out, size_t cap, const char *fmt, ...)
     va_end(ap);
 }
 
-/* The `info --json` text for the file at `path`, computed from its bytes
- * (list offsets, sizes and counts from each list header) with the model
- * only for list names and envelope counts. */
-static char *expected_info_json(const char *path)
+/* The "lists" member of `info --json --lists` for the file at `path`,
+ * computed from its bytes (list offsets, sizes and counts from each list
+ * header) with the model only for the list names; and in *head the members
+ * before "counts", from the FileHeader. */
+static char *expected_lists_json(const char *path, char *head, size_t head_cap)
 {
     test_buf b = slurp(path);
     niff_error err;
@@ -89,10 +90,12 @@ static char *expected_info_json(const char *path)
     }
     const uint8_t *d = (const uint8_t *)b.data;
     uint32_t v = be32(d);
-    append(out, cap,
-           "{\"file\":\"%s\",\"version\":%u,\"creator\":%u,\"tool\":%u,\"niff_version\":\"%u.%u\","
-           "\"file_size\":%u,\"lists\":[",
-           path, v, v >> 24, v >> 16 & 0xff, v >> 8 & 0xff, v & 0xff, be32(d + 4));
+    snprintf(
+        head, head_cap,
+        "{\"file\":\"%s\",\"version\":%u,\"creator\":%u,\"tool\":%u,\"niff_version\":\"%u.%u\","
+        "\"file_size\":%u,\"counts\":{",
+        path, v, v >> 24, v >> 16 & 0xff, v >> 8 & 0xff, v & 0xff, be32(d + 4));
+    append(out, cap, "\"lists\":[");
     uint32_t pos = be32(d + 12); /* file_header_num_byte */
     for (uint32_t k = 0; k < f->list_order_num && pos + 20 <= b.size; k++) {
         uint32_t tag = be32(d + pos), size = be32(d + pos + 8), count;
@@ -108,80 +111,205 @@ static char *expected_info_json(const char *path)
         pos += size;
     }
     CHECK_EQ_U64(pos, b.size);
-    append(out, cap, "],\"envelopes\":[");
-    for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
-        const niff_envelope *e = &f->envelope_list.envelope[i];
-        append(out, cap,
-               "%s{\"index\":%u,\"name\":\"%s\",\"full_weighted_part_num\":%u,"
-               "\"weighted_part_num\":%u,\"morph_part_num\":%u,\"envelope_tri_num\":%u}",
-               i ? "," : "", i, f->name_list.name[e->envelope_name_index].name,
-               e->full_weighted_part_num, e->weighted_part_num, e->morph_part_num,
-               e->envelope_tri_num);
-    }
     append(out, cap, "]}\n");
     niff_free(f);
     free(b.data);
     return out;
 }
 
-static void check_info_json(const char *path)
+/* --lists: the layout, last; without it, no layout. */
+static void check_info_lists(const char *path)
 {
-    run_result r = run_cli(ARGS("info", path, "--json"));
-    char *want = expected_info_json(path);
+    char head[1024];
+    char *want = expected_lists_json(path, head, sizeof head);
+    run_result r = run_cli(ARGS("info", path, "--json", "--lists"));
     CHECK_EQ_INT(r.status, 0);
-    CHECK_STR(r.out.data, want);
+    CHECK(starts_with(&r.out, head));
+    size_t n = strlen(want);
+    CHECK(r.out.data && r.out.size > n && r.out.data[r.out.size - n - 1] == ',' &&
+          strcmp(r.out.data + r.out.size - n, want) == 0);
     CHECK_EQ_U64(r.err.size, 0);
     CHECK(json_valid(r.out.data));
-    free(want);
     run_free(&r);
+    r = run_cli(ARGS("info", path, "--json"));
+    CHECK(starts_with(&r.out, head));
+    CHECK(!contains(&r.out, "\"lists\""));
+    run_free(&r);
+    free(want);
 }
 
+/* The content of the examples, as examples/README.md describes them. */
 static void test_info_json(void)
 {
-    char arm[512], cube[512];
+    char arm[512], cube[512], want[4096];
     NEED_CLI();
     if (write_example("arm.niff", make_arm, arm, sizeof arm) ||
         write_example("cube_niff1.niff", make_cube_niff1, cube, sizeof cube))
         return;
-    check_info_json(arm);
-    check_info_json(cube);
-    /* the exact lists of the arm, as examples/README.md lists them */
+    check_info_lists(arm);
+    check_info_lists(cube);
     run_result r = run_cli(ARGS("info", "--json", arm));
-    CHECK(r.out.data && strstr(r.out.data, "{\"name\":\"EnvelopeList\",\"tag\":2228224,"
-                                           "\"offset\":9680,\"size\":6112,\"count\":1}"));
-    CHECK(r.out.data && strstr(r.out.data, "\"envelopes\":[{\"index\":0,\"name\":\"arm_envelope\","
-                                           "\"full_weighted_part_num\":2,\"weighted_part_num\":1,"
-                                           "\"morph_part_num\":1,\"envelope_tri_num\":48}]"));
+    snprintf(
+        want, sizeof want,
+        "{\"file\":\"%s\",\"version\":2130706944,\"creator\":127,\"tool\":0,\"niff_version\":\"2."
+        "0\","
+        "\"file_size\":16064,\"counts\":{\"objs\":3,\"shapes\":1,\"shapes_on_tri_groups\":0,"
+        "\"shapes_on_envelopes\":1,\"shapes_on_cluster_shapes\":0,\"tri_groups\":0,\"envelopes\":1,"
+        "\"cluster_shapes\":0,\"vertices\":28,\"triangles\":48,\"materials\":1,\"textures\":0,"
+        "\"tex_imgs\":0,\"ci_imgs\":0,\"ik_chains\":0,\"joints\":0,\"effectors\":0,\"cameras\":0,"
+        "\"lights\":0,\"anim_groups\":3},"
+        "\"envelopes\":[{\"index\":0,\"name\":\"arm_envelope\",\"full_weighted_part_num\":2,"
+        "\"weighted_part_num\":1,\"morph_part_num\":1,\"envelope_tri_num\":48,\"vertices\":28,"
+        "\"nodes\":[0,1]}],\"textures\":[],\"ik_chains\":[],"
+        "\"nodes\":[{\"id\":0,\"kind\":\"obj\",\"index\":0,\"name\":\"shoulder\",\"parent\":null,"
+        "\"shape\":null},{\"id\":1,\"kind\":\"obj\",\"index\":1,\"name\":\"elbow\",\"parent\":0,"
+        "\"shape\":null},{\"id\":2,\"kind\":\"obj\",\"index\":2,\"name\":\"arm_skin\","
+        "\"parent\":null,\"shape\":0}],"
+        "\"anim_groups\":[{\"index\":0,\"name\":\"shoulder\",\"anim_type\":0,\"anim_num\":1,"
+        "\"use_animation_channel\":0,\"first_frame\":0,\"last_frame\":0,\"frame_rate\":30,"
+        "\"anim_loop\":0},{\"index\":1,\"name\":\"elbow\",\"anim_type\":0,\"anim_num\":1,"
+        "\"use_animation_channel\":0,\"first_frame\":0,\"last_frame\":0,\"frame_rate\":30,"
+        "\"anim_loop\":0},{\"index\":2,\"name\":\"arm_skin\",\"anim_type\":0,\"anim_num\":1,"
+        "\"use_animation_channel\":0,\"first_frame\":0,\"last_frame\":0,\"frame_rate\":30,"
+        "\"anim_loop\":0}]}\n",
+        arm);
+    CHECK_EQ_INT(r.status, 0);
+    CHECK_STR(r.out.data, want);
+    CHECK_EQ_U64(r.err.size, 0);
+    run_free(&r);
+    r = run_cli(ARGS("info", "--json", cube));
+    snprintf(want, sizeof want,
+             "\"counts\":{\"objs\":1,\"shapes\":1,\"shapes_on_tri_groups\":1,"
+             "\"shapes_on_envelopes\":0,\"shapes_on_cluster_shapes\":0,\"tri_groups\":1,"
+             "\"envelopes\":0,\"cluster_shapes\":0,\"vertices\":8,\"triangles\":12,");
+    CHECK(contains(&r.out, want));
+    CHECK(contains(&r.out, "\"envelopes\":[],\"textures\":[],\"ik_chains\":[],\"nodes\":[{\"id\":0,"
+                           "\"kind\":\"obj\",\"index\":0,\"name\":\"cube\",\"parent\":null,"
+                           "\"shape\":0}],"));
     run_free(&r);
 }
 
+/* env_animal: an envelope over Objs and IK Joints, two TriGroup ears,
+ * textures, an IK chain, KEY animation (README of ../shared/real). */
 static void test_info_real_file(void)
 {
     char path[1024];
     NEED_CLI();
     snprintf(path, sizeof path, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
     if (access(path, R_OK) != 0) SKIP_SHARED("../shared/real/env_animal.niff is absent");
-    check_info_json(path);
+    check_info_lists(path);
+    run_result r = run_cli(ARGS("info", path));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(contains(&r.out, "\n  objs            9\n"
+                           "  shapes          3 (on TriGroups 2, Envelopes 1, ClusterShapes 0)\n"
+                           "  tri groups      2\n  envelopes       1\n  cluster shapes  0\n"
+                           "  vertices        110\n  triangles       192\n  materials       8\n"
+                           "  textures        2 (images: 2 TexImg, 0 CiImg)\n"
+                           "  ik chains       1 (joints 2, effectors 1)\n"));
+    CHECK(contains(&r.out, "  envelope[0] \"body_envelope\": 4 FullWeightedPart, 1 WeightedPart, "
+                           "0 MorphPart; 90 vertices, 176 triangles; nodes obj[3] \"head_null_1\", "
+                           "joint[0] \"jnt2_1\", joint[1] \"jnt2_2\", obj[2] \"foot_null1\"\n"));
+    CHECK(contains(&r.out, "  tex[0] \"eye_red1_texture_2\": 30x30, 1 image\n"));
+    CHECK(contains(&r.out, "ik chains:\n  chain_root[0] \"chn2\", joint[0] \"jnt2_1\", joint[1] "
+                           "\"jnt2_2\", effector[0] \"eff2\"\n"));
+    CHECK(contains(&r.out, "\n    obj[1] \"body\": shape[0] \"body_AnimatedShape\" (Envelope 0)\n"
+                           "      chain_root[0] \"chn2\"\n"));
+    CHECK(contains(&r.out, "\n        obj[5] \"ear_L\": shape[2] \"ear_L_Shape\" (TriGroup 1)\n"
+                           "        joint[0] \"jnt2_1\"\n          joint[1] \"jnt2_2\"\n"
+                           "            effector[0] \"eff2\"\n"
+                           "              obj[2] \"foot_null1\"\n"));
+    CHECK(contains(&r.out, "  anim_group[0] \"body_Animation\": KEY, 52 Anims, frames 0-59, "
+                           "frame_rate 1\n"));
+    run_free(&r);
 }
 
 static void test_info_text(void)
 {
-    char arm[512];
+    char arm[512], want[4096];
     NEED_CLI();
     if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
     run_result r = run_cli(ARGS("info", arm));
-    char first[1024];
-    snprintf(first, sizeof first,
-             "%s: NIFF 2.0, version 0x7f000200 (creator 0x7f, tool 0x00), 16064 bytes\n", arm);
+    snprintf(want, sizeof want,
+             "%s: NIFF 2.0, version 0x7f000200 (creator 0x7f, tool 0x00), 16064 bytes\n"
+             "  objs            3\n"
+             "  shapes          1 (on TriGroups 0, Envelopes 1, ClusterShapes 0)\n"
+             "  tri groups      0\n"
+             "  envelopes       1\n"
+             "  cluster shapes  0\n"
+             "  vertices        28\n"
+             "  triangles       48\n"
+             "  materials       1\n"
+             "  textures        0 (images: 0 TexImg, 0 CiImg)\n"
+             "  ik chains       0 (joints 0, effectors 0)\n"
+             "  cameras         0\n"
+             "  lights          0\n"
+             "  anim groups     3\n"
+             "envelopes:\n"
+             "  envelope[0] \"arm_envelope\": 2 FullWeightedPart, 1 WeightedPart, 1 MorphPart; "
+             "28 vertices, 48 triangles; nodes obj[0] \"shoulder\", obj[1] \"elbow\"\n"
+             "nodes:\n"
+             "  obj[0] \"shoulder\"\n"
+             "    obj[1] \"elbow\"\n"
+             "  obj[2] \"arm_skin\": shape[0] \"arm_shape\" (Envelope 0)\n"
+             "anim groups:\n"
+             "  anim_group[0] \"shoulder\": STATIC, 1 Anim, frames 0-0, frame_rate 30\n"
+             "  anim_group[1] \"elbow\": STATIC, 1 Anim, frames 0-0, frame_rate 30\n"
+             "  anim_group[2] \"arm_skin\": STATIC, 1 Anim, frames 0-0, frame_rate 30\n",
+             arm);
     CHECK_EQ_INT(r.status, 0);
-    CHECK(starts_with(&r.out, first));
-    CHECK(r.out.data && strstr(r.out.data, "lists (28, in file order):\n"));
-    CHECK(r.out.data &&
-          strstr(r.out.data, "  EnvelopeList       0x00220000 0x000025d0       6112        1\n"));
-    CHECK(r.out.data && strstr(r.out.data, "  envelope[0] arm_envelope: full_weighted_part_num 2, "
-                                           "weighted_part_num 1, morph_part_num 1, "
-                                           "envelope_tri_num 48\n"));
+    CHECK_STR(r.out.data, want);
     run_free(&r);
+    /* --lists appends the layout */
+    r = run_cli(ARGS("info", "--lists", arm));
+    CHECK(starts_with(&r.out, want));
+    CHECK(contains(&r.out, "lists (28, in file order):\n"));
+    CHECK(contains(&r.out, "  EnvelopeList       0x00220000 0x000025d0       6112        1\n"));
+    run_free(&r);
+}
+
+/* Several files: each in turn (text: a blank line between; JSON: one line
+ * each, an "error" object for one that cannot be read); exit 1 if any fails. */
+static void test_info_several_files(void)
+{
+    char arm[512], cube[512], missing[512];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm) ||
+        write_example("cube_niff1.niff", make_cube_niff1, cube, sizeof cube))
+        return;
+    tmp_path(missing, sizeof missing, "missing.niff");
+    run_result a = run_cli(ARGS("info", arm)), c = run_cli(ARGS("info", cube));
+    run_result both = run_cli(ARGS("info", arm, cube));
+    CHECK_EQ_INT(both.status, 0);
+    if (a.out.data && c.out.data && both.out.data) {
+        CHECK_EQ_U64(both.out.size, a.out.size + 1 + c.out.size);
+        CHECK(strncmp(both.out.data, a.out.data, a.out.size) == 0);
+        CHECK(both.out.data[a.out.size] == '\n');
+        CHECK_STR(both.out.data + a.out.size + 1, c.out.data);
+    }
+    run_free(&a);
+    run_free(&c);
+    run_free(&both);
+
+    a = run_cli(ARGS("info", "--json", arm));
+    c = run_cli(ARGS("info", "--json", cube));
+    both = run_cli(ARGS("info", "--json", arm, missing, cube));
+    char want_err[2048];
+    snprintf(want_err, sizeof want_err,
+             "{\"file\":\"%s\",\"error\":{\"code\":\"E0205\",\"offset\":null,\"path\":\"\","
+             "\"message\":\"cannot open %s: No such file or directory\"}}\n",
+             missing, missing);
+    CHECK_EQ_INT(both.status, 1);
+    if (a.out.data && c.out.data && both.out.data) {
+        size_t n = a.out.size, m = strlen(want_err);
+        CHECK_EQ_U64(both.out.size, n + m + c.out.size);
+        CHECK(strncmp(both.out.data, a.out.data, n) == 0);
+        CHECK(strncmp(both.out.data + n, want_err, m) == 0);
+        CHECK_STR(both.out.data + n + m, c.out.data);
+    }
+    CHECK(contains(&both.err, ": error E0205: cannot open "));
+    run_free(&a);
+    run_free(&c);
+    run_free(&both);
 }
 
 /* ---- dump ------------------------------------------------------------------------ */
@@ -339,14 +467,14 @@ static void test_usage_errors(void)
     check_usage(ARGS("frobnicate"));
     check_usage(ARGS("--frobnicate"));
     check_usage(ARGS("info"));
-    check_usage(ARGS("info", arm, arm));
     check_usage(ARGS("info", "--xml", arm));
     check_usage(ARGS("dump", "--json"));
     check_usage(ARGS("rewrite", arm));
     check_usage(ARGS("rewrite", arm, "a", "b"));
     run_result r = run_cli(ARGS("info", "--bogus", arm));
-    CHECK(
-        contains(&r.err, "niff info: unknown option '--bogus'\nusage: niff info FILE [--json]\n"));
+    CHECK(contains(
+        &r.err,
+        "niff info: unknown option '--bogus'\nusage: niff info FILE... [--json] [--lists]\n"));
     run_free(&r);
 }
 
@@ -374,6 +502,86 @@ static void test_help_and_version(void)
     CHECK_EQ_INT(r.status, 0);
     CHECK(starts_with(&r.out, "niff "));
     CHECK(contains(&r.out, want));
+    run_free(&r);
+}
+
+/* niff help [COMMAND]: the overview, or the command's --help. */
+static void test_help_command(void)
+{
+    NEED_CLI();
+    run_result overview = run_cli(ARGS("--help")), r = run_cli(ARGS("help"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(overview.out.size > 200);
+    CHECK_STR(r.out.data, overview.out.data);
+    CHECK(contains(&r.out, "\n  help       "));
+    run_free(&r);
+    r = run_cli(ARGS("help", "help"));
+    CHECK_STR(r.out.data, overview.out.data);
+    run_free(&r);
+    run_free(&overview);
+    static const char *const commands[4] = {"info", "dump", "rewrite", "pose"};
+    for (int i = 0; i < 4; i++) {
+        run_result own = run_cli(ARGS(commands[i], "--help"));
+        r = run_cli(ARGS("help", commands[i]));
+        CHECK_EQ_INT(r.status, 0);
+        CHECK(own.out.size > 50);
+        CHECK_STR(r.out.data, own.out.data);
+        run_free(&r);
+        run_free(&own);
+    }
+    r = run_cli(ARGS("help", "nope"));
+    CHECK_EQ_INT(r.status, 2);
+    CHECK_STR(r.err.data, "niff help: no command 'nope' (niff help lists them)\n"
+                          "usage: niff help [COMMAND]\n");
+    CHECK_EQ_U64(r.out.size, 0);
+    run_free(&r);
+    check_usage(ARGS("help", "info", "dump"));
+    r = run_cli(ARGS("frobnicate"));
+    CHECK_STR(r.err.data, "niff: unknown command 'frobnicate' (niff help lists them)\n");
+    run_free(&r);
+}
+
+/* Usage errors that only reading the file reveals: "niff CMD: FILE: ...",
+ * the usage line, exit 2, nothing written (docs/cli.md). */
+static void test_usage_errors_after_reading(void)
+{
+    char arm[512], cube[512], obj[512], want[1024];
+    NEED_CLI();
+    if (write_example("arm.niff", make_arm, arm, sizeof arm) ||
+        write_example("cube_niff1.niff", make_cube_niff1, cube, sizeof cube))
+        return;
+    tmp_path(obj, sizeof obj, "never_written.obj");
+    remove(obj);
+    run_result r = run_cli(ARGS("pose", arm, "--rotate", "wrist=0,0,90", "-o", obj));
+    snprintf(want, sizeof want,
+             "niff pose: %s: no node 'wrist'; the nodes are shoulder, elbow, arm_skin (or name "
+             "one as obj:I, chain_root:I, joint:I or effector:I)\nusage: niff pose FILE ",
+             arm);
+    CHECK_EQ_INT(r.status, 2);
+    CHECK(starts_with(&r.err, want));
+    CHECK_EQ_U64(r.out.size, 0);
+    CHECK(access(obj, F_OK) != 0);
+    run_free(&r);
+
+    r = run_cli(ARGS("pose", arm, "--envelope", "3", "--json"));
+    snprintf(want, sizeof want,
+             "niff pose: %s: --envelope 3, but it has 1 envelope (0)\nusage: niff pose FILE ", arm);
+    CHECK_EQ_INT(r.status, 2);
+    CHECK(starts_with(&r.err, want));
+    CHECK_EQ_U64(r.out.size, 0);
+    run_free(&r);
+    r = run_cli(ARGS("pose", cube, "--envelope", "0", "-o", obj));
+    snprintf(want, sizeof want,
+             "niff pose: %s: --envelope 0, but it has no envelopes\nusage: niff pose FILE ", cube);
+    CHECK_EQ_INT(r.status, 2);
+    CHECK(starts_with(&r.err, want));
+    CHECK(access(obj, F_OK) != 0);
+    run_free(&r);
+
+    /* a malformed override is found before the file is read: no FILE in the message */
+    r = run_cli(ARGS("pose", "no_such_file.niff", "--rotate", "elbow=1,2", "--json"));
+    CHECK_EQ_INT(r.status, 2);
+    CHECK(starts_with(&r.err, "niff pose: 'elbow=1,2': expected three numbers a,b,c\n"));
     run_free(&r);
 }
 
@@ -431,6 +639,7 @@ int main(void)
     RUN(test_info_json);
     RUN(test_info_real_file);
     RUN(test_info_text);
+    RUN(test_info_several_files);
     RUN(test_dump_json);
     RUN(test_dump_text);
     RUN(test_dump_nonfinite);
@@ -438,6 +647,8 @@ int main(void)
     RUN(test_missing_file);
     RUN(test_usage_errors);
     RUN(test_help_and_version);
+    RUN(test_help_command);
+    RUN(test_usage_errors_after_reading);
     RUN(test_rewrite);
     remove_tmpdir();
     return test_summary();
