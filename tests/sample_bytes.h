@@ -1,4 +1,4 @@
-/* Hand-written NIFF files, word for word from spec/niff-layout.md, for tests
+/* Hand-written NIFF files, word for word from docs/format.md, for tests
  * that must not depend on the library's own writer. Every list and every
  * structure appears at least once, with non-empty extension blocks, both
  * DirLight kinds, every Anim kind, static and animated TexDataAreas, FULL and

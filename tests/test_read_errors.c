@@ -1,6 +1,6 @@
 /* The reader's errors on hand-made damage, with exact expectations: the code,
  * the byte offset and the field path of each one, worked out from
- * spec/niff-layout.md (the derivation is next to each file below), not taken
+ * docs/format.md (the derivation is next to each file below), not taken
  * from the reader's output. docs/decisions.md: a layout size that disagrees
  * with the contents is reported at the offset of that size word. */
 #include <stdint.h>

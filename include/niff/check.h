@@ -11,7 +11,7 @@
  * in the file the writer would produce (for niff_check_memory: in the given
  * bytes) and the field path with the spec's names. Diagnostics are errors
  * (the file breaks a rule) or warnings (a written rule that real SDK files
- * are known to break, niff-layout.md §9/§10, or something suspicious).
+ * are known to break, docs/format.md §9/§10, or something suspicious).
  * Every code is listed in docs/codes.md. */
 #ifndef NIFF_CHECK_H
 #define NIFF_CHECK_H

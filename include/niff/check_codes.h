@@ -6,7 +6,7 @@
  * semantics, 06xx other semantic rules. An ERROR is a rule the spec states
  * whose breaking leaves a file that niff2nvf and the N64 could not use (an
  * index out of range, a cycle, misaligned groups). Everything else is a
- * WARNING: a written rule real files break (the R number of niff-layout.md
+ * WARNING: a written rule real files break (the R number of docs/format.md
  * §9 is in the summary), a rule the spec only implies, one whose breaking
  * harms no reader, or something legal but suspicious (docs/codes.md). */
 #ifndef NIFF_CHECK_CODES_H

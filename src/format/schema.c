@@ -1,5 +1,5 @@
 /* Every NIFF 1.0 / 2.0 structure, field by field, in file order
- * (spec/niff-layout.md §2-§4). The tables are the single statement of the
+ * (docs/format.md §2-§4). The tables are the single statement of the
  * layout; read.c, write.c, visit.c and diff.c interpret them. */
 #include "format/schema.h"
 
