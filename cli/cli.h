@@ -93,8 +93,9 @@ const char *cli_output_name(const char *path);
 void *cli_load(const char *path, size_t *size, niff_error *err);
 
 /* Reads the NIFF file `path`; on failure prints the diagnostic to stderr and
- * returns NULL. */
+ * returns NULL. cli_read_err also gives the diagnostic in *err. */
 niff_file *cli_read(const char *path);
+niff_file *cli_read_err(const char *path, niff_error *err);
 
 /* Writes `size` bytes to the output `path`: standard output for "-",
  * otherwise niff_write_bytes() (atomic replacement, symlinks followed,

@@ -618,13 +618,8 @@ static int info_one(const char *path, int json, int lists, int first)
 {
     const char *name = cli_input_name(path);
     niff_error err;
-    size_t size = 0;
-    niff_file *f = NULL;
-    void *data = cli_load(path, &size, &err);
-    if (data) f = niff_read_memory(data, size, NULL, &err);
-    free(data);
+    niff_file *f = cli_read_err(path, &err);
     if (!f) {
-        cli_print_diagnostic(stderr, name, &err);
         if (json) print_json_error(name, &err);
         return CLI_INVALID;
     }

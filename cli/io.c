@@ -85,16 +85,21 @@ void *cli_load(const char *path, size_t *size, niff_error *err)
     return NULL;
 }
 
+niff_file *cli_read_err(const char *path, niff_error *err)
+{
+    size_t size = 0;
+    niff_file *f = NULL;
+    void *data = cli_load(path, &size, err);
+    if (data) f = niff_read_memory(data, size, NULL, err);
+    free(data);
+    if (!f) cli_print_diagnostic(stderr, cli_input_name(path), err);
+    return f;
+}
+
 niff_file *cli_read(const char *path)
 {
     niff_error err;
-    size_t size = 0;
-    niff_file *f = NULL;
-    void *data = cli_load(path, &size, &err);
-    if (data) f = niff_read_memory(data, size, NULL, &err);
-    free(data);
-    if (!f) cli_print_diagnostic(stderr, cli_input_name(path), &err);
-    return f;
+    return cli_read_err(path, &err);
 }
 
 int cli_write(const char *path, const void *data, size_t size)

@@ -330,35 +330,6 @@ static void test_write_file_through_link(void)
 
 /* ---- "-" in the CLI --------------------------------------------------------------- */
 
-/* Runs the shell command "EMULATOR 'niff' ARGS... REDIRECTIONS", stdout to
- * tmpdir/out.bin and stderr to tmpdir/err.txt unless `redirect` sends them
- * elsewhere (it is appended as it is). */
-static run_result run_niff(const char *const *args, const char *redirect)
-{
-    char cmd[8192], out[512], err[512];
-    run_result r;
-    memset(&r, 0, sizeof r);
-    tmp_path(out, sizeof out, "out.bin");
-    tmp_path(err, sizeof err, "err.txt");
-    remove(out);
-    snprintf(cmd, sizeof cmd, "%s", NIFF_EMULATOR);
-    append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
-    for (; *args; args++) append_quoted(cmd, sizeof cmd, *args);
-    strncat(cmd, " 2>", sizeof cmd - strlen(cmd) - 1);
-    append_quoted(cmd, sizeof cmd, err);
-    strncat(cmd, " ", sizeof cmd - strlen(cmd) - 1);
-    strncat(cmd, redirect, sizeof cmd - strlen(cmd) - 1);
-    if (!strstr(redirect, ">")) {
-        strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
-        append_quoted(cmd, sizeof cmd, out);
-    }
-    int rc = system(cmd);
-    r.status = rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
 /* "< 'path'" and the like. */
 static const char *redir(char *buf, size_t size, const char *op, const char *path)
 {
@@ -400,8 +371,8 @@ static char *replace_all(const char *s, const char *from, const char *to)
 static void check_stdin_same(const char *const *file_args, const char *const *stdin_args)
 {
     char in[1024];
-    run_result a = run_niff(file_args, "");
-    run_result b = run_niff(stdin_args, redir(in, sizeof in, "<", arm));
+    run_result a = run_cli_with(file_args, "");
+    run_result b = run_cli_with(stdin_args, redir(in, sizeof in, "<", arm));
     CHECK_EQ_INT(a.status, 0);
     CHECK_EQ_INT(b.status, 0);
     CHECK_EQ_U64(b.err.size, 0);
@@ -429,7 +400,7 @@ static void test_stdin(void)
     /* rewrite - OUT: byte for byte */
     char out[512];
     tmp_path(out, sizeof out, "from_stdin.niff");
-    run_result r = run_niff(ARGS("rewrite", "-", out), redir(in, sizeof in, "<", arm));
+    run_result r = run_cli_with(ARGS("rewrite", "-", out), redir(in, sizeof in, "<", arm));
     test_buf a = slurp(arm), b = slurp(out);
     CHECK_EQ_INT(r.status, 0);
     CHECK(a.size == 16064 && b.size == a.size && memcmp(a.data, b.data, a.size) == 0);
@@ -438,7 +409,7 @@ static void test_stdin(void)
     run_free(&r);
 
     /* an empty standard input is a file of 0 bytes, reported as <stdin> */
-    r = run_niff(ARGS("info", "-"), "</dev/null");
+    r = run_cli_with(ARGS("info", "-"), "</dev/null");
     CHECK_EQ_INT(r.status, 1);
     CHECK(starts(r.err.data, "<stdin>:0x000000: error E0101 FileHeader.version: "));
     CHECK_EQ_U64(r.out.size, 0);
@@ -453,25 +424,25 @@ static void test_stdout(void)
     test_buf want = slurp(arm);
 
     /* rewrite IN -: to a file, and through a pipe */
-    run_result r = run_niff(ARGS("rewrite", arm, "-"), "");
+    run_result r = run_cli_with(ARGS("rewrite", arm, "-"), "");
     CHECK_EQ_INT(r.status, 0);
     CHECK_EQ_U64(r.err.size, 0);
     CHECK(r.out.size == want.size && memcmp(r.out.data, want.data, want.size) == 0);
     run_free(&r);
     char out[512];
-    tmp_path(out, sizeof out, "out.bin");
-    r = run_niff(ARGS("rewrite", arm, "-"), redir(pipe_cmd, sizeof pipe_cmd, "| cat >", out));
+    tmp_path(out, sizeof out, "stdout.txt");
+    r = run_cli_with(ARGS("rewrite", arm, "-"), redir(pipe_cmd, sizeof pipe_cmd, "| cat >", out));
     CHECK_EQ_INT(r.status, 0);
     CHECK(r.out.size == want.size && memcmp(r.out.data, want.data, want.size) == 0);
     run_free(&r);
 
     /* pose -o -: the OBJ that -o FILE writes */
     tmp_path(obj, sizeof obj, "posed.obj");
-    r = run_niff(ARGS("pose", arm, "--rotate", "elbow=0,0,45", "-o", obj), "");
+    r = run_cli_with(ARGS("pose", arm, "--rotate", "elbow=0,0,45", "-o", obj), "");
     CHECK_EQ_INT(r.status, 0);
     run_free(&r);
     test_buf file = slurp(obj);
-    r = run_niff(ARGS("pose", arm, "--rotate", "elbow=0,0,45", "-o", "-"), "");
+    r = run_cli_with(ARGS("pose", arm, "--rotate", "elbow=0,0,45", "-o", "-"), "");
     CHECK_EQ_INT(r.status, 0);
     CHECK(file.size > 1000 && r.out.data && strcmp(r.out.data, file.data) == 0);
     CHECK(starts(r.out.data, "# niff pose "));
@@ -479,7 +450,7 @@ static void test_stdout(void)
     free(file.data);
 
     /* both on standard output: a usage error, nothing written */
-    r = run_niff(ARGS("pose", arm, "--json", "-o", "-"), "");
+    r = run_cli_with(ARGS("pose", arm, "--json", "-o", "-"), "");
     CHECK_EQ_INT(r.status, 2);
     CHECK_EQ_U64(r.out.size, 0);
     CHECK(starts(r.err.data, "niff pose: -o - and --json would both write to standard output\n"));
@@ -501,7 +472,7 @@ static void test_stdout_link(void)
     CHECK_EQ_INT(symlink("/proc/self/fd/1", link), 0);
 
     run_result r =
-        run_niff(ARGS("rewrite", arm, link), redir(redirect, sizeof redirect, "| cat >", got));
+        run_cli_with(ARGS("rewrite", arm, link), redir(redirect, sizeof redirect, "| cat >", got));
     CHECK_EQ_INT(r.status, 0);
     CHECK_EQ_U64(r.err.size, 0);
     run_free(&r);
@@ -510,7 +481,7 @@ static void test_stdout_link(void)
     free(b.data);
     check_link(link, "/proc/self/fd/1");
 
-    r = run_niff(ARGS("rewrite", arm, link), ""); /* stdout: the regular file out.bin */
+    r = run_cli_with(ARGS("rewrite", arm, link), ""); /* stdout: the regular file stdout.txt */
     CHECK_EQ_INT(r.status, 0);
     CHECK(r.out.size == want.size && memcmp(r.out.data, want.data, want.size) == 0);
     run_free(&r);
@@ -544,7 +515,7 @@ static void test_cli_output_modes(void)
     CHECK_EQ_U32(mode_of(obj), 0640);
 
     CHECK_EQ_INT(chmod(path, 0600), 0);
-    run_result r = run_niff(ARGS("rewrite", arm, path), "");
+    run_result r = run_cli_with(ARGS("rewrite", arm, path), "");
     CHECK_EQ_INT(r.status, 0);
     CHECK_EQ_U32(mode_of(path), 0600);
     run_free(&r);

@@ -146,20 +146,37 @@ typedef struct run_result {
  * test itself runs under qemu-user, but the shell that system() starts is a
  * host program, and it could not exec the target-architecture CLI on its own.
  * NIFF_EMULATOR is CMAKE_CROSSCOMPILING_EMULATOR there, and "" natively. */
+static inline run_result run_cli_with(const char *const *args, const char *redirect);
+
 static inline run_result run_cli(const char *const *args)
+{
+    return run_cli_with(args, "");
+}
+
+/* run_cli with `redirect` appended to the command as it is (shell syntax:
+ * "< 'in.niff'", "| cat > 'out.bin'"). When it holds a '>', it decides where
+ * stdout goes and tmpdir/stdout.txt is what it leaves there (it may name
+ * that file). stdout.txt is removed first, so a command that writes nothing
+ * leaves it empty or absent. */
+static inline run_result run_cli_with(const char *const *args, const char *redirect)
 {
     char cmd[8192], out[512], err[512];
     run_result r;
     memset(&r, 0, sizeof r);
     tmp_path(out, sizeof out, "stdout.txt");
     tmp_path(err, sizeof err, "stderr.txt");
+    remove(out);
     snprintf(cmd, sizeof cmd, "%s", NIFF_EMULATOR);
     append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
     for (; *args; args++) append_quoted(cmd, sizeof cmd, *args);
-    strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
-    append_quoted(cmd, sizeof cmd, out);
     strncat(cmd, " 2>", sizeof cmd - strlen(cmd) - 1);
     append_quoted(cmd, sizeof cmd, err);
+    strncat(cmd, " ", sizeof cmd - strlen(cmd) - 1);
+    strncat(cmd, redirect, sizeof cmd - strlen(cmd) - 1);
+    if (!strchr(redirect, '>')) {
+        strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
+        append_quoted(cmd, sizeof cmd, out);
+    }
     int rc = system(cmd);
     r.status = rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     r.out = slurp(out);
