@@ -14,7 +14,8 @@
  * Conventions (docs/eval.md, docs/decisions.md):
  *  - Matrices are 3x4, row-major, for column vectors: m[r][c], translation in
  *    column 3, implicit last row (0 0 0 1). A point maps to M·p; in A·B the
- *    matrix B applies first; world = parent · local.
+ *    matrix B applies first. Column c of a node's world matrix is its axis c
+ *    (scaled).
  *  - Nodes are posed as Nintendo's N64 runtime posed them (docs/eval.md):
  *    each node's Translate, then its rotations about the local X, Y, Z axes
  *    in the order anim_rot_mtx_order names (XYZ: X first, R = Rz·Ry·Rx),
