@@ -1,12 +1,19 @@
-/* niff check FILE [--json] [--strict]: validate a file (niff_check_memory).
+/* niff check FILE... [--json] [--strict] [--max-issues N]: validate files
+ * (niff_check_memory), as Khronos glTF-Validator reports glTF files.
  *
- * Text: one compiler-style line per diagnostic on stdout, sorted by offset,
+ * Text, per FILE: one compiler-style line per shown diagnostic on stdout,
+ * in file order,
  *   FILE:0x00b684: error E0412 PATH: message
- * then a count on stderr. --json: one array on stdout of
- *   {"severity","code","offset","path","message"} (offset null when unknown).
- * Exit 0 when there is no error (warnings allowed), 1 when there are errors
- * (with --strict also when there are warnings) or the file cannot be read,
- * 2 for a bad command line. A damaged file is a diagnostic, never a crash. */
+ * then "FILE: N errors, M warnings, K not shown" on stderr. --json: one
+ * object per FILE, each on its own line (JSON Lines),
+ *   {"file","errors","warnings","truncated","issues":[{"severity","code",
+ *    "offset","path","message"}]}   (offset null when unknown).
+ * A file that cannot be read is a diagnostic like any other (E0205 with the
+ * system's reason, E0201, ...), in both forms. At most --max-issues
+ * diagnostics are shown per file (default 100, 0 = all), errors before
+ * warnings. Exit 0 when no file has an error (warnings allowed), 1 when one
+ * has (with --strict: or a warning), 2 for a bad command line. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,62 +23,102 @@
 #include "cli.h"
 #include "json.h"
 
+#define CHECK_DEFAULT_MAX_ISSUES 100u
+
 static const char *const check_flags[] = {"--json", "--strict", NULL};
 
 static const cli_spec check_spec = {
-    "FILE [--json] [--strict]",
-    "Check FILE against the NIFF 1.0/2.0 rules: tags and sizes, list order, every\n"
-    "reference and index, the Envelope System rules, weights. Prints one line per\n"
-    "diagnostic (FILE:0xOFFSET: error|warning CODE PATH: message; codes in\n"
-    "docs/codes.md), or a JSON array with --json.\n\n"
-    "  --json    print [{\"severity\",\"code\",\"offset\",\"path\",\"message\"}, ...]\n"
-    "  --strict  exit 1 on warnings too\n\n"
-    "exit codes: 0 no errors, 1 errors (or warnings with --strict) or unreadable file,\n"
+    "FILE... [--json] [--strict] [--max-issues N]",
+    "Check each FILE against the NIFF 1.0/2.0 rules: tags and sizes, list order,\n"
+    "every reference and index, the Envelope System rules, weights. Prints one\n"
+    "line per diagnostic (FILE:0xOFFSET: error|warning CODE PATH: message; codes\n"
+    "in docs/codes.md), then per file \"FILE: N errors, M warnings, K not shown\"\n"
+    "on stderr. A file that cannot be read is reported the same way.\n\n"
+    "  --json          one JSON object per file and line: {\"file\",\"errors\",\n"
+    "                  \"warnings\",\"truncated\",\"issues\":[{\"severity\",\"code\",\n"
+    "                  \"offset\",\"path\",\"message\"}, ...]}\n"
+    "  --strict        exit 1 on warnings too\n"
+    "  --max-issues N  show at most N diagnostics per file, errors first\n"
+    "                  (default 100; 0 shows all)\n\n"
+    "exit codes: 0 no errors, 1 errors (or warnings with --strict) in some FILE,\n"
     "2 usage error\n",
     check_flags, 1};
 
-/* The whole file, or NULL (message printed). */
-static unsigned char *slurp(const char *path, size_t *size)
+/* What one file gave: the checker's result, or one diagnostic of its own
+ * when the file cannot be read at all. */
+typedef struct file_report {
+    niff_check_result r;
+    uint8_t *shown;     /* per stored diagnostic: is it shown */
+    uint32_t shown_num; /* how many are */
+    uint32_t not_shown; /* every counted diagnostic that is not */
+} file_report;
+
+/* Mark what --max-issues lets through: errors first, then warnings, each
+ * in file order (the result is sorted by offset). */
+static int select_shown(file_report *fr, uint32_t max)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        fprintf(stderr, "niff check: cannot open %s\n", path);
-        return NULL;
-    }
-    size_t cap = 1 << 16, n = 0;
-    unsigned char *buf = malloc(cap);
-    while (buf) {
-        if (n == cap) {
-            unsigned char *b = cap <= NIFF_DEFAULT_MAX_FILE_SIZE ? realloc(buf, cap * 2) : NULL;
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
+    const niff_check_result *r = &fr->r;
+    fr->shown = r->diag_num ? calloc(r->diag_num, 1) : NULL;
+    if (r->diag_num && !fr->shown) return -1;
+    uint32_t left = max ? max : UINT32_MAX;
+    for (int pass = 0; pass < 2; pass++)
+        for (uint32_t i = 0; i < r->diag_num && left; i++) {
+            int warning = r->diag[i].severity == NIFF_SEVERITY_WARNING;
+            if (warning != pass) continue;
+            fr->shown[i] = 1;
+            fr->shown_num++;
+            left--;
         }
-        size_t got = fread(buf + n, 1, cap - n, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (!buf || bad) {
-        fprintf(stderr, "niff check: cannot read %s%s\n", path, buf ? "" : " (too large)");
-        free(buf);
-        return NULL;
-    }
-    *size = n;
-    return buf;
+    fr->not_shown = r->error_num + r->warning_num - fr->shown_num;
+    return 0;
 }
 
-static void print_json(const niff_check_result *r)
+/* Check one file. A file that does not load becomes a result with its one
+ * diagnostic (counted as an error), so every file is reported alike. */
+static int check_one(const char *path, uint32_t max, file_report *fr)
 {
+    memset(fr, 0, sizeof *fr);
+    niff_error err;
+    size_t size = 0;
+    void *data = cli_load(path, &size, &err);
+    if (data) {
+        niff_check_memory(data, size, NULL, &fr->r);
+        free(data);
+    } else {
+        fr->r.diag = malloc(sizeof *fr->r.diag);
+        if (!fr->r.diag) return -1;
+        fr->r.diag[0] = err;
+        fr->r.diag_num = 1;
+        fr->r.error_num = 1;
+    }
+    return select_shown(fr, max);
+}
+
+static void print_text(const char *name, const file_report *fr)
+{
+    const niff_check_result *r = &fr->r;
+    for (uint32_t i = 0; i < r->diag_num; i++)
+        if (fr->shown[i]) cli_print_diagnostic(stdout, name, &r->diag[i]);
+    /* the summary after the diagnostics it sums up, even though it goes to stderr */
+    fflush(stdout);
+    fprintf(stderr, "%s: %u error%s, %u warning%s, %u not shown\n", name, r->error_num,
+            r->error_num == 1 ? "" : "s", r->warning_num, r->warning_num == 1 ? "" : "s",
+            fr->not_shown);
+}
+
+static void print_json(const char *name, const file_report *fr)
+{
+    const niff_check_result *r = &fr->r;
     json_writer w;
     json_init(&w, stdout);
-    json_begin_array(&w, NULL);
+    json_begin_object(&w, NULL);
+    json_string(&w, "file", name);
+    json_u32(&w, "errors", r->error_num);
+    json_u32(&w, "warnings", r->warning_num);
+    json_bool(&w, "truncated", fr->not_shown > 0);
+    json_begin_array(&w, "issues");
     for (uint32_t i = 0; i < r->diag_num; i++) {
+        if (!fr->shown[i]) continue;
         const niff_error *d = &r->diag[i];
         char code[8];
         json_begin_object(&w, NULL);
@@ -86,35 +133,78 @@ static void print_json(const niff_check_result *r)
         json_end_object(&w);
     }
     json_end_array(&w);
+    json_end_object(&w);
     json_finish(&w);
+}
+
+/* Takes --max-issues N (or --max-issues=N) out of argv, which cli_parse_n
+ * then reads as usual. Returns CLI_OK or CLI_USAGE (printed). */
+static int take_max_issues(int *argc, char **argv, uint32_t *max)
+{
+    int out = 1;
+    *max = CHECK_DEFAULT_MAX_ISSUES;
+    for (int a = 1; a < *argc; a++) {
+        const char *arg = argv[a], *value = NULL;
+        if (strcmp(arg, "--") == 0) {
+            while (a < *argc) argv[out++] = argv[a++];
+            break;
+        }
+        if (strcmp(arg, "--max-issues") == 0) {
+            if (a + 1 >= *argc)
+                return cli_usage_error(argv[0], check_spec.usage, "--max-issues needs a number");
+            value = argv[++a];
+        } else if (strncmp(arg, "--max-issues=", 13) == 0) {
+            value = arg + 13;
+        } else {
+            argv[out++] = argv[a];
+            continue;
+        }
+        char *end;
+        errno = 0;
+        unsigned long n = strtoul(value, &end, 10);
+        if (!*value || *end || value[0] == '-' || errno || n > UINT32_MAX)
+            return cli_usage_error(argv[0], check_spec.usage,
+                                   "--max-issues wants a count (0 = all), not '%s'", value);
+        *max = (uint32_t)n;
+    }
+    *argc = out;
+    return CLI_OK;
 }
 
 int cli_check(int argc, char **argv)
 {
-    int flag[2];
-    const char *file;
-    int rc = cli_parse(argc, argv, &check_spec, flag, &file);
-    if (rc == CLI_HELP_SHOWN) return CLI_OK;
+    uint32_t max;
+    int rc = take_max_issues(&argc, argv, &max);
     if (rc != CLI_OK) return rc;
-    int json = flag[0], strict = flag[1];
-
-    size_t size = 0;
-    unsigned char *data = slurp(file, &size);
-    if (!data) return CLI_INVALID;
-    niff_check_result r;
-    niff_check_memory(data, size, NULL, &r);
-    free(data);
-
-    if (json) {
-        print_json(&r);
-    } else {
-        for (uint32_t i = 0; i < r.diag_num; i++) cli_print_diagnostic(stdout, file, &r.diag[i]);
-        fprintf(stderr, "%s: %u error%s, %u warning%s\n", file, r.error_num,
-                r.error_num == 1 ? "" : "s", r.warning_num, r.warning_num == 1 ? "" : "s");
+    int flag[2], n;
+    const char **path = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *path);
+    if (!path) {
+        cli_report("niff check", NIFF_E_OUT_OF_MEMORY, "out of memory");
+        return CLI_INVALID;
     }
-    if (r.error_num + r.warning_num > r.diag_num)
-        fprintf(stderr, "niff check: only the first %u diagnostics are shown\n", r.diag_num);
-    int failed = r.error_num > 0 || (strict && r.warning_num > 0);
-    niff_check_result_free(&r);
+    rc = cli_parse_n(argc, argv, &check_spec, flag, path, &n);
+    if (rc != CLI_OK) {
+        free(path);
+        return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
+    }
+    int json = flag[0], strict = flag[1], failed = 0;
+    for (int i = 0; i < n; i++) {
+        const char *name = cli_input_name(path[i]);
+        file_report fr;
+        if (check_one(path[i], max, &fr) != 0) {
+            cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
+            failed = 1;
+        } else {
+            if (json)
+                print_json(name, &fr);
+            else
+                print_text(name, &fr);
+            if (fr.r.error_num > 0 || (strict && fr.r.warning_num > 0)) failed = 1;
+        }
+        free(fr.shown);
+        niff_check_result_free(&fr.r);
+    }
+    free(path);
+    if (fflush(stdout) != 0) failed = 1;
     return failed ? CLI_INVALID : CLI_OK;
 }

@@ -1,4 +1,6 @@
-/* niff dump FILE [--json]: every field, through niff_visit(). */
+/* niff dump FILE... [--json]: every field, through niff_visit(). Several
+ * files one after the other: in text each under a "==> FILE <==" line, in
+ * JSON one document per line (JSON Lines), each starting with "_file". */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,10 +12,13 @@
 
 static const char *const dump_flags[] = {"--json", NULL};
 static const cli_spec dump_spec = {
-    "FILE [--json]",
-    "Prints every field of the file in file order with the spec's field names:\n"
-    "as indented 'name = value' lines, or with --json as one JSON object that\n"
-    "mirrors the structure (docs/cli.md describes both).\n",
+    "FILE... [--json]",
+    "Prints every field of each FILE in file order with the spec's field names:\n"
+    "as indented 'name = value' lines, or with --json as one JSON object per file\n"
+    "and line that mirrors the structure (docs/cli.md describes both). Several\n"
+    "files: in text each under a '==> FILE <==' line; a file that cannot be read\n"
+    "is reported (with --json also as {\"_file\",\"_error\"}) and the others are\n"
+    "still dumped, with exit code 1.\n",
     dump_flags, 1};
 
 #define DUMP_MAX_DEPTH 32
@@ -264,7 +269,7 @@ static int json_value_cb(void *user, const char *name, uint32_t index, niff_valu
     return 0;
 }
 
-static int dump_json(const niff_file *f)
+static int dump_json(const char *name, const niff_file *f)
 {
     json_dump d;
     memset(&d, 0, sizeof d);
@@ -276,6 +281,7 @@ static int dump_json(const niff_file *f)
                       json_end_array_cb,
                       json_value_cb};
     json_begin_object(&d.w, NULL);
+    json_string(&d.w, "_file", name);
     int rc = niff_visit(f, &v);
     json_end_object(&d.w);
     json_finish(&d.w);
@@ -283,18 +289,65 @@ static int dump_json(const niff_file *f)
     return rc || d.failed;
 }
 
+/* For --json: a file that cannot be read still gets its line. */
+static void dump_json_error(const char *name, const niff_error *err)
+{
+    json_writer w;
+    char code[8];
+    json_init(&w, stdout);
+    json_begin_object(&w, NULL);
+    json_string(&w, "_file", name);
+    json_begin_object(&w, "_error");
+    json_string(&w, "code", niff_code_name(err->code, code));
+    if (err->has_offset)
+        json_u32(&w, "offset", err->offset);
+    else
+        json_null(&w, "offset");
+    json_string(&w, "path", err->path);
+    json_string(&w, "message", err->message);
+    json_end_object(&w);
+    json_end_object(&w);
+    json_finish(&w);
+}
+
+static int dump_one(const char *path, int json, int several, int first)
+{
+    const char *name = cli_input_name(path);
+    niff_error err;
+    size_t size = 0;
+    niff_file *f = NULL;
+    void *data = cli_load(path, &size, &err);
+    if (data) f = niff_read_memory(data, size, NULL, &err);
+    free(data);
+    if (!f) {
+        fflush(stdout);
+        cli_print_diagnostic(stderr, name, &err);
+        if (json) dump_json_error(name, &err);
+        return CLI_INVALID;
+    }
+    if (!json && several) printf("%s==> %s <==\n", first ? "" : "\n", name);
+    int rc = json ? dump_json(name, f) : dump_text(f);
+    niff_free(f);
+    if (rc) fprintf(stderr, "niff dump: %s: structure nests too deeply or out of memory\n", name);
+    return rc ? CLI_INVALID : CLI_OK;
+}
+
 int cli_dump(int argc, char **argv)
 {
-    int json;
-    const char *path;
-    int rc = cli_parse(argc, argv, &dump_spec, &json, &path);
-    if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
-    niff_file *f = cli_read(path);
-    if (!f) return CLI_INVALID;
-    rc = json ? dump_json(f) : dump_text(f);
-    niff_free(f);
-    if (rc)
-        fprintf(stderr, "niff dump: %s: structure nests too deeply or out of memory\n",
-                cli_input_name(path));
-    return rc ? CLI_INVALID : CLI_OK;
+    int json, n;
+    const char **path = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *path);
+    if (!path) {
+        cli_report("niff dump", NIFF_E_OUT_OF_MEMORY, "out of memory");
+        return CLI_INVALID;
+    }
+    int rc = cli_parse_n(argc, argv, &dump_spec, &json, path, &n);
+    if (rc == CLI_OK) {
+        for (int i = 0; i < n; i++)
+            if (dump_one(path[i], json, n > 1, i == 0) != CLI_OK) rc = CLI_INVALID;
+        if (fflush(stdout) != 0) rc = CLI_INVALID;
+    } else if (rc == CLI_HELP_SHOWN) {
+        rc = CLI_OK;
+    }
+    free(path);
+    return rc;
 }

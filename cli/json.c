@@ -131,6 +131,12 @@ int json_f32(json_writer *w, const char *key, float v)
     return 1;
 }
 
+void json_bool(json_writer *w, const char *key, int v)
+{
+    item(w, key);
+    fputs(v ? "true" : "false", w->out);
+}
+
 void json_null(json_writer *w, const char *key)
 {
     item(w, key);

@@ -43,6 +43,7 @@ const char *json_format_f32(char buf[JSON_F32_MAX], float v);
 /* Writes null for a non-finite float; returns 0 then, 1 otherwise. */
 int json_f32(json_writer *w, const char *key, float v);
 void json_null(json_writer *w, const char *key);
+void json_bool(json_writer *w, const char *key, int v);
 void json_string(json_writer *w, const char *key, const char *s);
 /* Bytes as a string of lowercase hex digits, two per byte. */
 void json_hex(json_writer *w, const char *key, const void *data, size_t size);

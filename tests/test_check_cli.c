@@ -1,6 +1,7 @@
 /* `niff check`, run as a program (NIFF_CLI_PATH, under NIFF_EMULATOR when
- * cross-built): the exact diagnostic line and JSON object for a broken file,
- * exit codes 0 / 1 / 2, --strict, unreadable and damaged input. */
+ * cross-built): the exact diagnostic line, summary line and JSON object for a
+ * broken file, exit codes 0 / 1 / 2, --strict, --max-issues, several files,
+ * unreadable (missing, a directory) and damaged input. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <unistd.h>
@@ -70,7 +71,11 @@ static void test_clean(void)
     run_free(&r);
     r = run_cli(ARGS("check", "--json", path));
     CHECK_EQ_INT(r.status, 0);
-    CHECK(r.out.data && r.out.data[0] == '[' && !strstr(r.out.data, "\"error\""));
+    snprintf(want, sizeof want,
+             "{\"file\":\"%s\",\"errors\":0,\"warnings\":0,\"truncated\":false,\"issues\":[]}\n",
+             path);
+    CHECK_STR(r.out.data, want);
+    CHECK_STR(r.err.data, "");
     run_free(&r);
     niff_free(g);
 }
@@ -92,14 +97,18 @@ static void test_error_line_and_json(void)
              "(NameList has %u names)\n",
              path, at, g->name_list.name_num);
     CHECK_STR(r.out.data, want);
+    snprintf(want, sizeof want, "%s: 1 error, 0 warnings, 0 not shown\n", path);
+    CHECK_STR(r.err.data, want);
     run_free(&r);
     r = run_cli(ARGS("check", path, "--json"));
     CHECK_EQ_INT(r.status, 1);
     snprintf(want, sizeof want,
-             "[{\"severity\":\"error\",\"code\":\"E0401\",\"offset\":%u,\"path\":\"ObjList.obj[1]."
-             "obj_name_index\",\"message\":\"9999 out of range (NameList has %u names)\"}]\n",
-             at, g->name_list.name_num);
+             "{\"file\":\"%s\",\"errors\":1,\"warnings\":0,\"truncated\":false,\"issues\":["
+             "{\"severity\":\"error\",\"code\":\"E0401\",\"offset\":%u,\"path\":\"ObjList.obj[1]."
+             "obj_name_index\",\"message\":\"9999 out of range (NameList has %u names)\"}]}\n",
+             path, at, g->name_list.name_num);
     CHECK_STR(r.out.data, want);
+    CHECK_STR(r.err.data, "");
     run_free(&r);
     niff_free(g);
 }
@@ -135,10 +144,157 @@ static void test_damaged_and_unreadable(void)
     CHECK_EQ_INT(r.status, 1);
     CHECK(r.out.data && strstr(r.out.data, ": error E01")); /* a reader code */
     run_free(&r);
-    char missing[600];
+    /* a file that cannot be read: a code, the system's reason, no offset */
+    char missing[600], want[1400];
     tmp_path(missing, sizeof missing, "no-such-file.niff");
     r = run_cli(ARGS("check", missing));
     CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want, "%s: error E0205: cannot open %s: No such file or directory\n",
+             missing, missing);
+    CHECK_STR(r.out.data, want);
+    snprintf(want, sizeof want, "%s: 1 error, 0 warnings, 0 not shown\n", missing);
+    CHECK_STR(r.err.data, want);
+    run_free(&r);
+    r = run_cli(ARGS("check", "--json", missing));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want,
+             "{\"file\":\"%s\",\"errors\":1,\"warnings\":0,\"truncated\":false,\"issues\":["
+             "{\"severity\":\"error\",\"code\":\"E0205\",\"offset\":null,\"path\":\"\","
+             "\"message\":\"cannot open %s: No such file or directory\"}]}\n",
+             missing, missing);
+    CHECK_STR(r.out.data, want);
+    run_free(&r);
+    /* a directory opens, but does not read */
+    r = run_cli(ARGS("check", tmpdir));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want, "%s: error E0205: cannot read %s: Is a directory\n", tmpdir,
+             tmpdir);
+    CHECK_STR(r.out.data, want);
+    run_free(&r);
+    r = run_cli(ARGS("check", "--json", tmpdir));
+    CHECK_EQ_INT(r.status, 1);
+    CHECK(json_valid(r.out.data));
+    CHECK(r.out.data && strstr(r.out.data, "\"code\":\"E0205\",\"offset\":null,"));
+    run_free(&r);
+    niff_free(g);
+}
+
+/* Several files: each its own report, exit 1 when one has an error. */
+static void test_several_files(void)
+{
+    NEED_CLI();
+    char clean[512], broken[512], missing[512], want[2048];
+    niff_file *g, *h;
+    if (write_arm("several_clean.niff", clean, sizeof clean, &g) != 0) return;
+    if (write_arm("several_broken.niff", broken, sizeof broken, &h) != 0) {
+        niff_free(g);
+        return;
+    }
+    poke(broken,
+         offset_of(h, &niffi_t_obj, &h->obj_list.obj[1], offsetof(niff_obj, obj_name_index)), 9999);
+    tmp_path(missing, sizeof missing, "several_missing.niff");
+    run_result r = run_cli(ARGS("check", clean, broken, missing));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want,
+             "%s: 0 errors, 0 warnings, 0 not shown\n%s: 1 error, 0 warnings, 0 not shown\n"
+             "%s: 1 error, 0 warnings, 0 not shown\n",
+             clean, broken, missing);
+    CHECK_STR(r.err.data, want);
+    int lines = 0;
+    for (const char *p = r.out.data; p && *p; p++) lines += *p == '\n';
+    CHECK_EQ_INT(lines, 2);
+    run_free(&r);
+    r = run_cli(ARGS("check", "--json", clean, broken, missing));
+    CHECK_EQ_INT(r.status, 1);
+    /* JSON Lines: one valid document per line, in operand order */
+    const char *p = r.out.data ? r.out.data : "";
+    const char *files[3] = {clean, broken, missing};
+    for (int k = 0; k < 3; k++) {
+        const char *nl = strchr(p, '\n');
+        CHECK(nl != NULL);
+        if (!nl) break;
+        char *line = malloc((size_t)(nl - p) + 1);
+        if (!line) break;
+        memcpy(line, p, (size_t)(nl - p));
+        line[nl - p] = '\0';
+        CHECK(json_valid(line));
+        snprintf(want, sizeof want, "{\"file\":\"%s\",\"errors\":%d,", files[k], k ? 1 : 0);
+        CHECK(strncmp(line, want, strlen(want)) == 0);
+        free(line);
+        p = nl + 1;
+    }
+    CHECK_STR(p, "");
+    run_free(&r);
+    r = run_cli(ARGS("check", clean, clean));
+    CHECK_EQ_INT(r.status, 0);
+    run_free(&r);
+    niff_free(g);
+    niff_free(h);
+}
+
+/* --max-issues: errors before warnings, the rest counted. The arm with
+ * its 13 VtxGroup names out of range (13 errors, from offset 0x33c on) and
+ * an obj_parent_link 0xffffffff (one warning, earlier in the file). */
+static void test_max_issues(void)
+{
+    NEED_CLI();
+    char path[512], want[1400];
+    niff_file *g;
+    if (write_arm("many.niff", path, sizeof path, &g) != 0) return;
+    CHECK_EQ_U32(g->vtx_list.vtx_group_num, 13);
+    uint32_t warn_at =
+        offset_of(g, &niffi_t_obj, &g->obj_list.obj[1], offsetof(niff_obj, obj_parent_link));
+    poke(path, warn_at, NIFF_NONE);
+    for (uint32_t i = 0; i < g->vtx_list.vtx_group_num; i++)
+        poke(path,
+             offset_of(g, &niffi_t_vtx_group, &g->vtx_list.vtx_group[i],
+                       offsetof(niff_vtx_group, vtx_group_name_index)),
+             9999);
+    run_result r = run_cli(ARGS("check", path));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want, "%s: 13 errors, 1 warning, 0 not shown\n", path);
+    CHECK_STR(r.err.data, want);
+    run_free(&r);
+
+    r = run_cli(ARGS("check", "--max-issues", "3", path));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want, sizeof want, "%s: 13 errors, 1 warning, 11 not shown\n", path);
+    CHECK_STR(r.err.data, want);
+    int lines = 0;
+    for (const char *p = r.out.data; p && *p; p++) lines += *p == '\n';
+    CHECK_EQ_INT(lines, 3);
+    CHECK(r.out.data && !strstr(r.out.data, " warning "));
+    snprintf(want, sizeof want,
+             "%s:0x%06x: error E0401 VtxList.vtx_group[0].vtx_group_name_index: ", path,
+             offset_of(g, &niffi_t_vtx_group, &g->vtx_list.vtx_group[0],
+                       offsetof(niff_vtx_group, vtx_group_name_index)));
+    CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
+    run_free(&r);
+
+    /* 14 fit: the warning comes first again, in file order */
+    r = run_cli(ARGS("check", "--max-issues=14", path));
+    snprintf(want, sizeof want, "%s:0x%06x: warning W0446 ObjList.obj[1].obj_parent_link: ", path,
+             warn_at);
+    CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
+    snprintf(want, sizeof want, "%s: 13 errors, 1 warning, 0 not shown\n", path);
+    CHECK_STR(r.err.data, want);
+    run_free(&r);
+
+    r = run_cli(ARGS("check", "--json", "--max-issues", "1", path));
+    CHECK_EQ_INT(r.status, 1);
+    CHECK(json_valid(r.out.data));
+    snprintf(want, sizeof want,
+             "{\"file\":\"%s\",\"errors\":13,\"warnings\":1,\"truncated\":true,\"issues\":["
+             "{\"severity\":\"error\",\"code\":\"E0401\",",
+             path);
+    CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
+    CHECK(r.out.data && !strstr(r.out.data, "},{"));
+    run_free(&r);
+
+    r = run_cli(ARGS("check", "--max-issues", "0", path));
+    lines = 0;
+    for (const char *p = r.out.data; p && *p; p++) lines += *p == '\n';
+    CHECK_EQ_INT(lines, 14);
     run_free(&r);
     niff_free(g);
 }
@@ -149,7 +305,14 @@ static void test_usage(void)
     run_result r = run_cli(ARGS("check"));
     CHECK_EQ_INT(r.status, 2);
     run_free(&r);
-    r = run_cli(ARGS("check", "a.niff", "b.niff"));
+    static const char *const bad[] = {"-1", "x", "", "3x", "99999999999"};
+    for (int k = 0; k < 5; k++) {
+        r = run_cli(ARGS("check", "--max-issues", bad[k], "a.niff"));
+        CHECK_EQ_INT(r.status, 2);
+        CHECK(r.err.data && strstr(r.err.data, "usage: niff check FILE..."));
+        run_free(&r);
+    }
+    r = run_cli(ARGS("check", "a.niff", "--max-issues"));
     CHECK_EQ_INT(r.status, 2);
     run_free(&r);
     r = run_cli(ARGS("check", "--frobnicate", "a.niff"));
@@ -157,7 +320,8 @@ static void test_usage(void)
     run_free(&r);
     r = run_cli(ARGS("check", "--help"));
     CHECK_EQ_INT(r.status, 0);
-    CHECK(r.out.data && strstr(r.out.data, "usage: niff check FILE [--json] [--strict]"));
+    CHECK(r.out.data &&
+          strstr(r.out.data, "usage: niff check FILE... [--json] [--strict] [--max-issues N]"));
     run_free(&r);
 }
 
@@ -182,6 +346,8 @@ int main(void)
     RUN(test_error_line_and_json);
     RUN(test_strict);
     RUN(test_damaged_and_unreadable);
+    RUN(test_several_files);
+    RUN(test_max_issues);
     RUN(test_usage);
     RUN(test_env_animal);
     remove_tmpdir();

@@ -316,7 +316,7 @@ static void test_info_several_files(void)
 
 static void test_dump_json(void)
 {
-    char arm[512], want[512];
+    char arm[512], want[1024];
     NEED_CLI();
     if (write_example("arm.niff", make_arm, arm, sizeof arm)) return;
     niff_error err;
@@ -325,8 +325,11 @@ static void test_dump_json(void)
     run_result r = run_cli(ARGS("dump", "--json", arm));
     CHECK_EQ_INT(r.status, 0);
     CHECK(json_valid(r.out.data));
-    CHECK(starts_with(&r.out, "{\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,"
-                              "\"version\":2130706944,\"file_size\":16064,"));
+    snprintf(want, sizeof want,
+             "{\"_file\":\"%s\",\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,"
+             "\"version\":2130706944,\"file_size\":16064,",
+             arm);
+    CHECK(starts_with(&r.out, want));
     /* the first vertex of the first VtxGroup, 24 bytes into the group */
     snprintf(want, sizeof want,
              "\"vtx_num\":8,\"vtx\":[{\"_type\":\"Vtx\",\"_offset\":%u,\"x_coordinate\":0.0,"

@@ -187,11 +187,12 @@ static void test_cli(void)
 
         run_result r = run_cli(ARGS("check", path));
         CHECK_EQ_INT(r.status, 0);
-        snprintf(summary, sizeof summary, "%s: 0 errors, %u warning%s", path, rf->warn_num,
-                 rf->warn_num == 1 ? "" : "s");
-        if (!r.err.data || !strstr(r.err.data, summary))
-            TEST_FAIL_("niff check %s: stderr lacks \"%s\": %s", rf->name, summary,
-                       r.err.data ? r.err.data : "(none)");
+        snprintf(summary, sizeof summary, "%s: 0 errors, %u warning%s, 0 not shown\n", path,
+                 rf->warn_num, rf->warn_num == 1 ? "" : "s");
+        CHECK_STR(r.err.data, summary);
+        int lines = 0;
+        for (const char *p = r.out.data; p && *p; p++) lines += *p == '\n';
+        CHECK_EQ_INT(lines, (int)rf->warn_num);
         run_free(&r);
 
         tmp_path(out, sizeof out, "rewritten.niff");
@@ -223,7 +224,10 @@ static void test_dump(void)
         CHECK_EQ_INT(r.status, 0);
         const char *j = r.out.data ? r.out.data : "";
         if (!json_valid(j)) TEST_FAIL_("niff dump --json %s: not one JSON document", rf->name);
-        CHECK(strncmp(j, "{\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,", 48) == 0);
+        char want[1200];
+        snprintf(want, sizeof want,
+                 "{\"_file\":\"%s\",\"FileHeader\":{\"_type\":\"FileHeader\",\"_offset\":0,", path);
+        CHECK(strncmp(j, want, strlen(want)) == 0);
         /* every real file has names */
         CHECK(strstr(j, "\"_type\":\"Name\",") && strstr(j, "\"node_name\":\"") &&
               strstr(j, "\"_name_pad\":"));
@@ -235,6 +239,62 @@ static void test_dump(void)
         CHECK(r.out.size > rf->size); /* at least a line per word */
         run_free(&r);
     }
+}
+
+/* All eight files on one command line: `niff check` reports each, `niff
+ * dump --json` gives one document per line. */
+static void test_all_at_once(void)
+{
+    NEED_CLI();
+    char path[REAL_NUM][1024];
+    const char *argv[REAL_NUM + 3];
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        real_path(path[k], sizeof path[k], &real_files[k]);
+        if (access(path[k], R_OK) != 0) SKIP_SHARED("a file of ../shared/real is absent");
+        argv[k + 2] = path[k];
+    }
+    argv[0] = "check";
+    argv[1] = "--json";
+    argv[REAL_NUM + 2] = NULL;
+    run_result r = run_cli(argv);
+    CHECK_EQ_INT(r.status, 0);
+    const char *p = r.out.data ? r.out.data : "";
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        char want[1200];
+        snprintf(want, sizeof want,
+                 "{\"file\":\"%s\",\"errors\":0,\"warnings\":%u,\"truncated\":false,"
+                 "\"issues\":[",
+                 path[k], real_files[k].warn_num);
+        CHECK(strncmp(p, want, strlen(want)) == 0);
+        const char *nl = strchr(p, '\n');
+        if (!nl) break;
+        p = nl + 1;
+    }
+    CHECK_STR(p, "");
+    run_free(&r);
+    argv[0] = "dump";
+    r = run_cli(argv);
+    CHECK_EQ_INT(r.status, 0);
+    p = r.out.data ? r.out.data : "";
+    for (uint32_t k = 0; k < REAL_NUM; k++) {
+        char want[1200];
+        snprintf(want, sizeof want, "{\"_file\":\"%s\",\"FileHeader\":", path[k]);
+        CHECK(strncmp(p, want, strlen(want)) == 0);
+        const char *nl = strchr(p, '\n');
+        if (!nl) break;
+        p = nl + 1;
+    }
+    CHECK_STR(p, "");
+    run_free(&r);
+    /* text: each file under its own header line */
+    r = run_cli(ARGS("dump", path[0], path[1]));
+    CHECK_EQ_INT(r.status, 0);
+    char want[2400];
+    snprintf(want, sizeof want, "==> %s <==\nFileHeader (FileHeader) @0x000000\n", path[0]);
+    CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
+    snprintf(want, sizeof want, "\n\n==> %s <==\nFileHeader (FileHeader) @0x000000\n", path[1]);
+    CHECK(r.out.data && strstr(r.out.data, want));
+    run_free(&r);
 }
 
 /* docs/codes.md's last column names exactly the real files whose pinned
@@ -286,6 +346,7 @@ int main(void)
     RUN(test_library);
     RUN(test_cli);
     RUN(test_dump);
+    RUN(test_all_at_once);
     RUN(test_codes_md);
     remove_tmpdir();
     return test_summary();
