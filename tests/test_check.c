@@ -355,7 +355,10 @@ static void test_duplicate_list(void)
     uint32_t n = b.g->switch_list.switch_list_size;
     uint8_t *d = realloc(b.data, b.size + n);
     CHECK(d != NULL);
-    if (!d) return;
+    if (!d) {
+        bytes_free(&b); /* the old block is still b.data */
+        return;
+    }
     b.data = d;
     memcpy(b.data + b.size, b.data + at, n);
     b.size += n;

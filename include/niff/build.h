@@ -215,8 +215,11 @@ typedef struct niff_weighted_node {
 } niff_weighted_node;
 
 /* Append a WeightedPart over `affected_node_num` internal nodes (no external
- * ones). The per-node groups must be index-aligned: every node's VtxGroup and
- * WeightGroup have the same length (weight_num == vtx_num). One StGroup
+ * ones). The per-node groups must be index-aligned, as the checker requires:
+ * every node's VtxGroup and WeightGroup have the same length (weight_num ==
+ * vtx_num), and so have the nodes' groups of each other kind (0xffffffff
+ * counts as length 0; an empty VtxColorGroup beside filled ones, R11, is
+ * accepted). One StGroup
  * (weight_st_group_index, or NIFF_NONE) serves the whole part. Returns the
  * part's index within the envelope. */
 uint32_t niff_add_weighted_part(niff_file *f, uint32_t envelope, uint32_t name_index,
@@ -232,7 +235,8 @@ typedef struct niff_morph_table {
 /* Append a MorphPart between node0 and node1 (kinds NIFF_TAG_OBJ_LIST or
  * NIFF_TAG_JOINT_LIST; external indices NIFF_NONE). table_num must be 9, 17,
  * 33 or 65; entry t is the shape at t·180/(table_num-1) degrees, in node0's
- * space, and every entry's VtxGroup has the same length. Returns the part's
+ * space, and the entries are index-aligned (each kind of group has one
+ * length; 0xffffffff counts as 0). Returns the part's
  * index within the envelope. */
 uint32_t niff_add_morph_part(niff_file *f, uint32_t envelope, uint32_t name_index,
                              uint32_t kind_of_node0, uint32_t node_index0, uint32_t kind_of_node1,

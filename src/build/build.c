@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "format/schema.h"
+#include "rules/rules.h"
 #include "util/arena.h"
 #include "util/error.h"
 
@@ -796,10 +797,9 @@ static niff_groups weighted_node_groups(const niff_weighted_node *n)
 }
 
 /* What is wrong with node j of a WeightedPart, or NULL; *prefix is what the
- * spec name needs in front of the returned member name. vtx_num is the
- * length every node's VtxGroup and WeightGroup must have. */
+ * spec name needs in front of the returned member name. */
 static const char *bad_weighted_node(const niff_file *f, const niff_weighted_node *n,
-                                     uint32_t vtx_num, const char **prefix)
+                                     const char **prefix)
 {
     niff_groups g = weighted_node_groups(n);
     const char *bad = bad_group(f, &g);
@@ -809,11 +809,19 @@ static const char *bad_weighted_node(const niff_file *f, const niff_weighted_nod
     if (!in_range(n->weight_group_index, f->weight_list.weight_group_num))
         return "weight_group_index";
     *prefix = "weight_";
-    if (bad) return bad;
-    if (vtx_num_of(f, n->weight_vtx_group_index) != vtx_num) return "vtx_group_index";
-    if (f->weight_list.weight_group[n->weight_group_index].weight_num != vtx_num)
-        return "group_index";
-    return NULL;
+    return bad;
+}
+
+/* The first alignment rule of rules/envelope.c with error severity (the
+ * checker's severity: warnings such as R11 do not refuse) that v breaks;
+ * 1 when none is. */
+static int aligned(const niff_file *f, const niffi_align_view *v, niffi_misalign *m)
+{
+    for (int r = 0; r < NIFFI_ALIGN_RULE_NUM; r++)
+        if (!niffi_align_check(f, v, (niffi_align_rule)r, m) &&
+            niff_code_severity(m->code) == NIFF_SEVERITY_ERROR)
+            return 0;
+    return 1;
 }
 
 /* out = member `m` of each of the n records, in a new array; on failure
@@ -859,15 +867,29 @@ uint32_t niff_add_weighted_part(niff_file *f, uint32_t envelope, uint32_t name_i
     if (affected_node_num && !node)
         return fail(err, NIFF_E_INVALID_ARGUMENT, "node array is NULL", path, envelope, index,
                     "affected_node_index");
-    uint32_t vtx_num = affected_node_num ? vtx_num_of(f, node[0].weight_vtx_group_index) : 0;
     for (uint32_t j = 0; j < affected_node_num; j++) {
-        const char *prefix, *bad = bad_weighted_node(f, &node[j], vtx_num, &prefix);
+        const char *prefix, *bad = bad_weighted_node(f, &node[j], &prefix);
         if (bad)
             return fail(err, NIFF_E_INVALID_ARGUMENT,
                         "bad affected node (groups must exist and be index-aligned)",
                         "EnvelopeList.envelope[%u].weighted_part[%u].%s%s[%u]", envelope, index,
                         prefix, bad, j);
     }
+    niffi_align_view v = {0, affected_node_num, sizeof *node, {NULL}};
+    niffi_misalign m;
+    if (affected_node_num) {
+        v.arrays[NIFFI_AG_WEIGHT] = &node[0].weight_group_index;
+        v.arrays[NIFFI_AG_VTX] = &node[0].weight_vtx_group_index;
+        v.arrays[NIFFI_AG_VTX_NV] = &node[0].weight_vtx_nv_group_index;
+        v.arrays[NIFFI_AG_TRI_NV] = &node[0].weight_tri_nv_group_index;
+        v.arrays[NIFFI_AG_VTX_COLOR] = &node[0].weight_vtx_color_group_index;
+        v.arrays[NIFFI_AG_TRI_COLOR] = &node[0].weight_tri_color_group_index;
+    }
+    if (affected_node_num && !aligned(f, &v, &m))
+        return fail(err, NIFF_E_INVALID_ARGUMENT,
+                    "bad affected node (groups must exist and be index-aligned)",
+                    "EnvelopeList.envelope[%u].weighted_part[%u].%s[%u]", envelope, index, m.name,
+                    m.slot);
     APPEND_(f, e->weighted_part, e->weighted_part_num, "EnvelopeList.envelope.weighted_part", err);
     niff_weighted_part *p = &e->weighted_part[index];
     if (fill_weighted_part(f, p, node, affected_node_num, err) == NIFF_NONE) return NIFF_NONE;
@@ -875,11 +897,6 @@ uint32_t niff_add_weighted_part(niff_file *f, uint32_t envelope, uint32_t name_i
     p->weighted_part_name_index = name_index;
     p->weight_st_group_index = weight_st_group_index;
     return e->weighted_part_num++;
-}
-
-static int table_num_ok(uint32_t n)
-{
-    return n == 9 || n == 17 || n == 33 || n == 65;
 }
 
 static int morph_node_ok(const niff_file *f, uint32_t kind, uint32_t index)
@@ -896,20 +913,27 @@ static niff_groups morph_table_groups(const niff_morph_table *t)
     return g;
 }
 
-/* What is wrong with the tables, or NULL; every entry's VtxGroup must have
- * the length of entry 0's. */
+/* What is wrong with the tables, or NULL: a group that does not exist, or
+ * entries that are not index-aligned (rules/envelope.c). */
 static const char *bad_morph_tables(const niff_file *f, const niff_morph_table *table,
                                     uint32_t table_num, uint32_t *bad_t)
 {
-    uint32_t vtx_num = vtx_num_of(f, table[0].morph_vtx_group_index);
     for (uint32_t t = 0; t < table_num; t++) {
         niff_groups g = morph_table_groups(&table[t]);
         const char *bad = bad_group(f, &g);
         *bad_t = t;
         if (bad) return bad;
-        if (vtx_num_of(f, table[t].morph_vtx_group_index) != vtx_num) return "vtx_group_index";
     }
-    return NULL;
+    niffi_align_view v = {1, table_num, sizeof *table, {NULL}};
+    niffi_misalign m;
+    v.arrays[NIFFI_AG_VTX] = &table[0].morph_vtx_group_index;
+    v.arrays[NIFFI_AG_VTX_NV] = &table[0].morph_vtx_nv_group_index;
+    v.arrays[NIFFI_AG_TRI_NV] = &table[0].morph_tri_nv_group_index;
+    v.arrays[NIFFI_AG_VTX_COLOR] = &table[0].morph_vtx_color_group_index;
+    v.arrays[NIFFI_AG_TRI_COLOR] = &table[0].morph_tri_color_group_index;
+    if (aligned(f, &v, &m)) return NULL;
+    *bad_t = m.slot;
+    return m.name + strlen("morph_"); /* the caller puts "morph_" in front */
 }
 
 /* The per-table arrays of p from table[]: 0, or NIFF_NONE when out of memory. */
@@ -944,7 +968,7 @@ uint32_t niff_add_morph_part(niff_file *f, uint32_t envelope, uint32_t name_inde
         bad = "node_index1";
     else if (!none_or_in_range(morph_st_group_index, f->st_list.st_group_num))
         bad = "morph_st_group_index";
-    else if (!table_num_ok(table_num) || !table)
+    else if (!niffi_table_num_ok(table_num) || !table)
         bad = "table_num";
     if (bad) return fail(err, NIFF_E_INVALID_ARGUMENT, "bad argument", path, envelope, index, bad);
     bad = bad_morph_tables(f, table, table_num, &bad_t);

@@ -11,6 +11,7 @@
 #include <stdio.h>
 
 #include "check/check_internal.h"
+#include "rules/rules.h"
 #include "util/alloc.h"
 
 typedef struct part_groups {
@@ -46,104 +47,65 @@ static const char *kind_word(uint32_t kind)
                                                : "MorphPart";
 }
 
-/* ---- alignment -------------------------------------------------------------------- */
+/* ---- alignment (the rules: rules/envelope.c) --------------------------------------- */
 
-/* All valid groups in idx[0..n-1] (of the list of `code`) must have the
- * length of the first valid one; report the first that differs. */
-static void aligned(env_ctx *x, const niffi_at *at, niff_code err, niff_code code, size_t member,
-                    const char *name, const uint32_t *idx, uint32_t n, uint32_t *ref_len,
-                    uint32_t *ref_slot, const char *what)
+/* "VtxGroup 3 has 8 vertices" / "0xffffffff (no VtxNvGroup)" */
+static const char *group_words(char *buf, size_t size, niff_code list, uint32_t group, uint32_t len)
 {
-    const niff_file *f = x->c->f;
-    for (uint32_t k = 0; k < n; k++) {
-        if (idx[k] >= niffi_check_target_count(f, code)) continue;
-        uint32_t len = niffi_group_len(f, code, idx[k]);
-        if (*ref_slot == NIFF_NONE) {
-            *ref_slot = k;
-            *ref_len = len;
-        } else if (len != *ref_len) {
-            niffi_check_field(x->c, err, at, member, name, k,
-                              "%s %u has %u %s, but %s %u's has %u (%s must be index-aligned)",
-                              niffi_group_kind(code), idx[k], len, niffi_group_unit(code), what,
-                              *ref_slot, *ref_len,
-                              what[0] == 't' ? "the table entries" : "per-node groups");
-            return;
-        }
+    if (group == NIFF_NONE)
+        snprintf(buf, size, "0xffffffff (no %s)", niffi_group_kind(list));
+    else
+        snprintf(buf, size, "%s %u has %u %s", niffi_group_kind(list), group, len,
+                 niffi_group_unit(list));
+    return buf;
+}
+
+static void misaligned(env_ctx *x, const niffi_at *at, const niffi_misalign *m, int morph)
+{
+    char got[96], want[96];
+    const char *what = morph ? "table entry" : "slot";
+    group_words(got, sizeof got, m->list, m->group, m->len);
+    if (m->code == NIFF_E_WP_VTX_COLOR_ONE) {
+        niffi_check_field(
+            x->c, m->code, at, m->member, m->name, m->slot,
+            "%s is empty while slot %u's has %u colours; the spec wants them aligned, some real "
+            "files fill only one (R11: colours come from the filled group)",
+            m->group == NIFF_NONE
+                ? "0xffffffff (no VtxColorGroup)"
+                : (snprintf(want, sizeof want, "VtxColorGroup %u", m->group), want),
+            m->ref_slot, m->ref_len);
+        return;
     }
+    if (m->ref_group == NIFF_NONE)
+        snprintf(want, sizeof want, "is 0xffffffff (none)");
+    else
+        snprintf(want, sizeof want, "has %u", m->ref_len);
+    niffi_check_field(x->c, m->code, at, m->member, m->name, m->slot,
+                      "%s, but %s %u's %s (%s must be index-aligned)", got, what, m->ref_slot, want,
+                      morph ? "the table entries" : "per-node groups");
+}
+
+static void part_align(env_ctx *x, const niffi_at *at, const niffi_align_view *v)
+{
+    niffi_misalign m;
+    for (int r = 0; r < NIFFI_ALIGN_RULE_NUM; r++)
+        if (!niffi_align_check(x->c->f, v, (niffi_align_rule)r, &m))
+            misaligned(x, at, &m, v->morph);
 }
 
 static void weighted_part_align(env_ctx *x, const niffi_at *at, const niff_weighted_part *p)
 {
-    uint32_t n = p->affected_node_num + p->external_affected_obj_num;
-    uint32_t len = 0, slot = NIFF_NONE;
-    /* vertex i is entry i of every VtxGroup and WeightGroup: weight_num = vtx_num */
-    aligned(x, at, NIFF_E_WP_VTX_ALIGN, NIFF_E_REF_VTX_GROUP,
-            NIFFI_F(niff_weighted_part, weight_vtx_group_index), p->weight_vtx_group_index, n, &len,
-            &slot, "slot");
-    aligned(x, at, NIFF_E_WP_VTX_ALIGN, NIFF_E_REF_WEIGHT_GROUP,
-            NIFFI_F(niff_weighted_part, weight_group_index), p->weight_group_index, n, &len, &slot,
-            "slot");
-    len = 0, slot = NIFF_NONE;
-    aligned(x, at, NIFF_E_WP_VTX_NV_ALIGN, NIFF_E_REF_VTX_NV_GROUP,
-            NIFFI_F(niff_weighted_part, weight_vtx_nv_group_index), p->weight_vtx_nv_group_index, n,
-            &len, &slot, "slot");
-    len = 0, slot = NIFF_NONE;
-    aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_NV_GROUP,
-            NIFFI_F(niff_weighted_part, weight_tri_nv_group_index), p->weight_tri_nv_group_index, n,
-            &len, &slot, "slot");
-    len = 0, slot = NIFF_NONE;
-    aligned(x, at, NIFF_E_WP_TRI_ALIGN, NIFF_E_REF_TRI_COLOR_GROUP,
-            NIFFI_F(niff_weighted_part, weight_tri_color_group_index),
-            p->weight_tri_color_group_index, n, &len, &slot, "slot");
-
-    /* vertex colours: the filled groups aligned; empty ones are R11 */
-    const niff_file *f = x->c->f;
-    uint32_t filled = NIFF_NONE, filled_len = 0, empty = NIFF_NONE;
-    for (uint32_t k = 0; k < n; k++) {
-        uint32_t g = p->weight_vtx_color_group_index[k];
-        if (g >= f->color_list.vtx_color_group_num) continue;
-        uint32_t l = niffi_group_len(f, NIFF_E_REF_VTX_COLOR_GROUP, g);
-        if (l == 0) {
-            if (empty == NIFF_NONE) empty = k;
-        } else if (filled == NIFF_NONE) {
-            filled = k, filled_len = l;
-        } else if (l != filled_len) {
-            niffi_check_field(x->c, NIFF_E_WP_VTX_COLOR_ALIGN, at,
-                              NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), k,
-                              "VtxColorGroup %u has %u colours, but slot %u's has %u (per-node "
-                              "groups must be index-aligned)",
-                              g, l, filled, filled_len);
-            return;
-        }
-    }
-    if (filled != NIFF_NONE && empty != NIFF_NONE)
-        niffi_check_field(
-            x->c, NIFF_E_WP_VTX_COLOR_ONE, at,
-            NIFFI_F(niff_weighted_part, weight_vtx_color_group_index), empty,
-            "VtxColorGroup %u is empty while slot %u's has %u colours; the spec wants them "
-            "aligned, some real files fill only one (R11: colours come from the "
-            "filled group)",
-            p->weight_vtx_color_group_index[empty], filled, filled_len);
+    niffi_align_view v = niffi_align_view_weighted(p);
+    part_align(x, at, &v);
 }
 
 static void morph_part_check(env_ctx *x, const niffi_at *at, const niff_morph_part *p)
 {
-    uint32_t t = p->table_num;
-    if (t != 9 && t != 17 && t != 33 && t != 65)
+    if (!niffi_table_num_ok(p->table_num))
         niffi_check_field(x->c, NIFF_E_TABLE_NUM, at, NIFFI_F(niff_morph_part, table_num),
-                          NIFF_NONE, "%u; must be 9, 17, 33 or 65", t);
-#define ALIGN(m, code)                                                                        \
-    do {                                                                                      \
-        uint32_t len_ = 0, slot_ = NIFF_NONE;                                                 \
-        aligned(x, at, NIFF_E_MORPH_ALIGN, code, NIFFI_F(niff_morph_part, m), p->m, t, &len_, \
-                &slot_, "table entry");                                                       \
-    } while (0)
-    ALIGN(morph_vtx_group_index, NIFF_E_REF_VTX_GROUP);
-    ALIGN(morph_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP);
-    ALIGN(morph_tri_nv_group_index, NIFF_E_REF_TRI_NV_GROUP);
-    ALIGN(morph_vtx_color_group_index, NIFF_E_REF_VTX_COLOR_GROUP);
-    ALIGN(morph_tri_color_group_index, NIFF_E_REF_TRI_COLOR_GROUP);
-#undef ALIGN
+                          NIFF_NONE, "%u; must be 9, 17, 33 or 65", p->table_num);
+    niffi_align_view v = niffi_align_view_morph(p);
+    part_align(x, at, &v);
 }
 
 /* ---- the groups of each part ---------------------------------------------------- */

@@ -1,8 +1,8 @@
 /* Geometry references: TriGroup reference areas and every per-triangle index
  * inside its group (§3.9); Shape geometry (kind_of_node_for_geometry +
  * shape_tri_link, §3.6); Part tri_index inside the Shape's geometry and
- * tri_group_index (§3.10, R12); ClusterShapes (§4.7). Also the group-length
- * helpers the envelope rules share.
+ * tri_group_index (§3.10, R12); ClusterShapes (§4.7). Group lengths come from
+ * rules/groups.c.
  *
  * Decision (docs/decisions.md): a group index 0xffffffff means "no data of
  * that kind" (the builder writes it for absent normals, colours or St), and
@@ -12,22 +12,7 @@
 #include "check/check_internal.h"
 #include "util/alloc.h"
 
-/* ---- group lengths -------------------------------------------------------------- */
-
-uint32_t niffi_group_len(const niff_file *f, niff_code code, uint32_t i)
-{
-    if (i >= niffi_check_target_count(f, code)) return 0;
-    switch (code) {
-    case NIFF_E_REF_VTX_GROUP: return f->vtx_list.vtx_group[i].vtx_num;
-    case NIFF_E_REF_VTX_NV_GROUP: return f->vector_list.vtx_nv_group[i].vtx_nv_num;
-    case NIFF_E_REF_TRI_NV_GROUP: return f->vector_list.tri_nv_group[i].tri_nv_num;
-    case NIFF_E_REF_VTX_COLOR_GROUP: return f->color_list.vtx_color_group[i].vtx_color_num;
-    case NIFF_E_REF_TRI_COLOR_GROUP: return f->color_list.tri_color_group[i].tri_color_num;
-    case NIFF_E_REF_ST_GROUP: return f->st_list.st_group[i].st_num;
-    case NIFF_E_REF_WEIGHT_GROUP: return f->weight_list.weight_group[i].weight_num;
-    default: return 0;
-    }
-}
+/* ---- groups ----------------------------------------------------------------------- */
 
 static const char *group_path(niff_code code)
 {
@@ -40,34 +25,6 @@ static const char *group_path(niff_code code)
     case NIFF_E_REF_ST_GROUP: return "StList.st_group";
     case NIFF_E_REF_WEIGHT_GROUP: return "WeightList.weight_group";
     default: return "?";
-    }
-}
-
-const char *niffi_group_kind(niff_code code)
-{
-    switch (code) {
-    case NIFF_E_REF_VTX_GROUP: return "VtxGroup";
-    case NIFF_E_REF_VTX_NV_GROUP: return "VtxNvGroup";
-    case NIFF_E_REF_TRI_NV_GROUP: return "TriNvGroup";
-    case NIFF_E_REF_VTX_COLOR_GROUP: return "VtxColorGroup";
-    case NIFF_E_REF_TRI_COLOR_GROUP: return "TriColorGroup";
-    case NIFF_E_REF_ST_GROUP: return "StGroup";
-    case NIFF_E_REF_WEIGHT_GROUP: return "WeightGroup";
-    default: return "group";
-    }
-}
-
-const char *niffi_group_unit(niff_code code)
-{
-    switch (code) {
-    case NIFF_E_REF_VTX_GROUP: return "vertices";
-    case NIFF_E_REF_VTX_NV_GROUP:
-    case NIFF_E_REF_TRI_NV_GROUP: return "normals";
-    case NIFF_E_REF_VTX_COLOR_GROUP:
-    case NIFF_E_REF_TRI_COLOR_GROUP: return "colours";
-    case NIFF_E_REF_ST_GROUP: return "St entries";
-    case NIFF_E_REF_WEIGHT_GROUP: return "weights";
-    default: return "entries";
     }
 }
 

@@ -15,6 +15,7 @@
 #include "format/schema.h"
 #include "niff/check.h"
 #include "niff/niff.h"
+#include "rules/rules.h"
 
 typedef struct niffi_check {
     const niff_file *f;  /* the model the rules look at (read from bytes) */
@@ -170,12 +171,7 @@ typedef struct niffi_glen {
 } niffi_glen;
 void niffi_glen_init(niffi_glen *g, niff_code code);
 void niffi_glen_add(const niff_file *f, niffi_glen *g, uint32_t group_index);
-/* Length of group `index` of the list of `code` (REF_VTX_GROUP ...
- * REF_WEIGHT_GROUP); 0 if out of range. */
-uint32_t niffi_group_len(const niff_file *f, niff_code code, uint32_t index);
-/* "VtxGroup", "vertices" for a REF_* group code. */
-const char *niffi_group_kind(niff_code code);
-const char *niffi_group_unit(niff_code code);
+/* Group lengths, kinds and units: niffi_group_len & co. in rules/rules.h. */
 /* `value` must index every group of *g (use_max: at least one, R11); an
  * index into "no such data" must be 0xffffffff. `owner` names what the groups
  * belong to ("TriGroup 0", "WeightedPart 1 of Envelope 0"). */

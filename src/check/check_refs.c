@@ -59,16 +59,9 @@ uint32_t niffi_check_target_count(const niff_file *f, niff_code code)
     switch (code) {
     case NIFF_E_REF_NAME: return f->name_list.name_num;
     case NIFF_E_REF_EXTERNAL_NAME: return f->external_name_list.external_name_num;
-    case NIFF_E_REF_VTX_GROUP: return f->vtx_list.vtx_group_num;
-    case NIFF_E_REF_VTX_NV_GROUP: return f->vector_list.vtx_nv_group_num;
-    case NIFF_E_REF_TRI_NV_GROUP: return f->vector_list.tri_nv_group_num;
-    case NIFF_E_REF_VTX_COLOR_GROUP: return f->color_list.vtx_color_group_num;
-    case NIFF_E_REF_TRI_COLOR_GROUP: return f->color_list.tri_color_group_num;
-    case NIFF_E_REF_ST_GROUP: return f->st_list.st_group_num;
     case NIFF_E_REF_OBJ: return f->obj_list.obj_num;
     case NIFF_E_REF_CHAIN_ROOT: return f->chain_root_list.chain_root_num;
     case NIFF_E_REF_JOINT: return f->joint_list.joint_num;
-    case NIFF_E_REF_WEIGHT_GROUP: return f->weight_list.weight_group_num;
     case NIFF_E_REF_EFFECTOR: return f->effector_list.effector_num;
     case NIFF_E_REF_SHAPE: return f->shape_list.shape_num;
     case NIFF_E_REF_PART: return f->part_list.part_num;
@@ -85,7 +78,7 @@ uint32_t niffi_check_target_count(const niff_file *f, niff_code code)
     case NIFF_E_REF_COLL_GROUP: return f->coll_list.coll_group_num;
     case NIFF_E_REF_SWITCH: return f->switch_list.switch_num;
     case NIFF_E_REF_COLOR_PALETTE: return f->color_palette_list.color_palette_num;
-    default: return 0;
+    default: return niffi_group_count(f, code); /* the group lists; 0 for others */
     }
 }
 

@@ -17,6 +17,8 @@
 
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "format/schema.h"
+#include "rules/rules.h"
 #include "util/alloc.h"
 #include "util/arena.h"
 #include "util/error.h"
@@ -73,39 +75,70 @@ typedef struct compile_ctx {
     float *buf;      /* compiled buffer (aligned) being filled */
     size_t used;     /* floats of it handed out */
     size_t out_used; /* output layout assigned so far */
+    /* the part being checked, for the paths and offsets of its errors */
+    const niffi_type *part_type;
+    const void *part;
+    const char *part_name; /* "weighted_part" */
+    uint32_t part_index;
 } compile_ctx;
 
-static void fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path,
-                 const char *fmt, ...) NIFFI_PRINTF(5, 6);
-
-static void fail(compile_ctx *c, niff_code code, uint32_t elem_offset, const char *path,
-                 const char *fmt, ...)
+static void fail(compile_ctx *c, niff_code code, int has_offset, uint32_t offset, const char *path,
+                 const char *fmt, va_list ap)
 {
     char msg[NIFF_MESSAGE_MAX];
-    va_list ap;
     if (c->failed) return;
     c->failed = 1;
-    va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    /* a read model knows where each element starts (the offset is the
-     * element's first word); a built one does not */
-    niffi_error_set(c->err, code, c->f && c->f->file_header.file_size != 0 && elem_offset != 0,
-                    elem_offset, path, "%s", msg);
+    niffi_error_set(c->err, code, has_offset, offset, path, "%s", msg);
 }
 
-/* "EnvelopeList.envelope[E].<part>[P].<field>", with "[J]" unless J is NIFF_NONE. */
-static const char *part_path(const compile_ctx *c, char *buf, size_t size, const char *part,
-                             uint32_t p, const char *field, uint32_t j)
+/* An error without a field (out of memory, no such envelope). */
+static void fail_at(compile_ctx *c, niff_code code, const char *path, const char *fmt, ...)
+    NIFFI_PRINTF(4, 5);
+static void fail_at(compile_ctx *c, niff_code code, const char *path, const char *fmt, ...)
 {
-    if (j == NIFF_NONE)
-        snprintf(buf, size, "EnvelopeList.envelope[%u].%s[%u].%s", (unsigned)c->env_index, part,
-                 (unsigned)p, field);
-    else
-        snprintf(buf, size, "EnvelopeList.envelope[%u].%s[%u].%s[%u]", (unsigned)c->env_index, part,
-                 (unsigned)p, field, (unsigned)j);
-    return buf;
+    va_list ap;
+    va_start(ap, fmt);
+    fail(c, code, 0, 0, path, fmt, ap);
+    va_end(ap);
 }
+
+static void set_part(compile_ctx *c, const niffi_type *type, const void *part, const char *name,
+                     uint32_t index)
+{
+    c->part_type = type;
+    c->part = part;
+    c->part_name = name;
+    c->part_index = index;
+}
+
+/* An error on field `field` (entry j, or NIFF_NONE for a scalar) of the part
+ * being checked: "EnvelopeList.envelope[E].<part>[P].<field>[J]", at the
+ * field's own offset in the file (the schema knows it) when the model was
+ * read from one; a built model has no offsets. */
+static void fail_field(compile_ctx *c, niff_code code, size_t member, const char *field, uint32_t j,
+                       const char *fmt, ...) NIFFI_PRINTF(6, 7);
+static void fail_field(compile_ctx *c, niff_code code, size_t member, const char *field, uint32_t j,
+                       const char *fmt, ...)
+{
+    char path[NIFF_PATH_MAX];
+    uint32_t off = 0;
+    int has = c->f->file_header.file_size != 0 &&
+              niffi_field_offset(c->f, c->part_type, c->part, member, j == NIFF_NONE ? 0 : j, &off);
+    if (j == NIFF_NONE)
+        snprintf(path, sizeof path, "EnvelopeList.envelope[%u].%s[%u].%s", (unsigned)c->env_index,
+                 c->part_name, (unsigned)c->part_index, field);
+    else
+        snprintf(path, sizeof path, "EnvelopeList.envelope[%u].%s[%u].%s[%u]",
+                 (unsigned)c->env_index, c->part_name, (unsigned)c->part_index, field, (unsigned)j);
+    va_list ap;
+    va_start(ap, fmt);
+    fail(c, code, has, off, path, fmt, ap);
+    va_end(ap);
+}
+
+/* A field of the part's struct: its offsetof and spec name. */
+#define FIELD_(st, m) offsetof(st, m), #m
 
 static size_t round_up(size_t n)
 {
@@ -123,9 +156,9 @@ static int add_size(size_t *total, size_t floats)
 
 /* ------------------------------------------------------------ group lookups */
 
-/* A node id from a kind / index pair, or fail. */
-static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, uint32_t elem_offset,
-                         const char *path)
+/* A node id from a kind / index pair, or fail (on the index field). */
+static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, size_t member,
+                         const char *field, uint32_t j)
 {
     static const niff_code ref_code[4] = {NIFF_E_REF_OBJ, NIFF_E_REF_CHAIN_ROOT, NIFF_E_REF_JOINT,
                                           NIFF_E_REF_EFFECTOR};
@@ -134,44 +167,59 @@ static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, uint32_t
     uint32_t id = niff_node_id(c->f, kind, index);
     if (id != NIFF_NONE) return id;
     if (kind == NIFF_NONE) {
-        fail(c, NIFF_E_EXTERNAL, elem_offset, path,
-             "external node (kind 0xffffffff): the evaluator does not resolve external "
-             "references");
+        fail_field(c, NIFF_E_EXTERNAL, member, field, j,
+                   "external node (kind 0xffffffff): the evaluator does not resolve external "
+                   "references");
         return NIFF_NONE;
     }
     for (int k = 0; k < 4; k++)
         if (kind == kinds[k]) {
-            fail(c, ref_code[k], elem_offset, path, "node index %u out of range", (unsigned)index);
+            fail_field(c, ref_code[k], member, field, j, "node index %u out of range",
+                       (unsigned)index);
             return NIFF_NONE;
         }
-    fail(c, NIFF_E_KIND, elem_offset, path, "kind 0x%08x is not a node list", (unsigned)kind);
+    fail_field(c, NIFF_E_KIND, member, field, j, "kind 0x%08x is not a node list", (unsigned)kind);
     return NIFF_NONE;
 }
 
 /* VtxGroup `index`; NULL for NIFF_NONE (no vertices) or on failure. */
-static const niff_vtx_group *vtx_group(compile_ctx *c, uint32_t index, uint32_t elem_offset,
-                                       const char *path)
+static const niff_vtx_group *vtx_group(compile_ctx *c, uint32_t index, size_t member,
+                                       const char *field, uint32_t j)
 {
     if (index == NIFF_NONE) return NULL;
     if (index >= c->f->vtx_list.vtx_group_num) {
-        fail(c, NIFF_E_REF_VTX_GROUP, elem_offset, path, "VtxGroup %u out of range",
-             (unsigned)index);
+        fail_field(c, NIFF_E_REF_VTX_GROUP, member, field, j, "VtxGroup %u out of range",
+                   (unsigned)index);
         return NULL;
     }
     return &c->f->vtx_list.vtx_group[index];
 }
 
 /* VtxNvGroup `index`; NULL for NIFF_NONE (no normals) or on failure. */
-static const niff_vtx_nv_group *nv_group(compile_ctx *c, uint32_t index, uint32_t elem_offset,
-                                         const char *path)
+static const niff_vtx_nv_group *nv_group(compile_ctx *c, uint32_t index, size_t member,
+                                         const char *field, uint32_t j)
 {
     if (index == NIFF_NONE) return NULL;
     if (index >= c->f->vector_list.vtx_nv_group_num) {
-        fail(c, NIFF_E_REF_VTX_NV_GROUP, elem_offset, path, "VtxNvGroup %u out of range",
-             (unsigned)index);
+        fail_field(c, NIFF_E_REF_VTX_NV_GROUP, member, field, j, "VtxNvGroup %u out of range",
+                   (unsigned)index);
         return NULL;
     }
     return &c->f->vector_list.vtx_nv_group[index];
+}
+
+/* The alignment rule of rules/envelope.c the evaluation relies on, as an
+ * error on the offending field. */
+static int aligned(compile_ctx *c, const niffi_align_view *v, niffi_align_rule rule)
+{
+    niffi_misalign m;
+    if (niffi_align_check(c->f, v, rule, &m)) return 1;
+    fail_field(c, m.code, m.member, m.name, m.slot,
+               "%s %u has %u %s, %s %u's %u (the %s must be index-aligned)",
+               niffi_group_kind(m.list), (unsigned)m.group, (unsigned)m.len,
+               niffi_group_unit(m.list), v->morph ? "table entry" : "slot", (unsigned)m.ref_slot,
+               (unsigned)m.ref_len, v->morph ? "table entries" : "per-node groups");
+    return 0;
 }
 
 static uint32_t vtx_num_of(const niff_vtx_group *g)
@@ -241,19 +289,15 @@ static void check_fw(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part 
                      uint32_t *node_store)
 {
     const niff_full_weighted_part *p = &c->env->full_weighted_part[k];
-    char path[NIFF_PATH_MAX];
     const niff_vtx_group *vg;
     const niff_vtx_nv_group *ng;
-    uint32_t node =
-        node_ref(c, p->kind_of_transform_node_full, p->transform_node_index_full, p->offset,
-                 part_path(c, path, sizeof path, "full_weighted_part", k,
-                           "transform_node_index_full", NIFF_NONE));
-    vg = vtx_group(c, p->full_weighted_vtx_group_index, p->offset,
-                   part_path(c, path, sizeof path, "full_weighted_part", k,
-                             "full_weighted_vtx_group_index", NIFF_NONE));
-    ng = nv_group(c, p->full_weighted_vtx_nv_group_index, p->offset,
-                  part_path(c, path, sizeof path, "full_weighted_part", k,
-                            "full_weighted_vtx_nv_group_index", NIFF_NONE));
+    set_part(c, &niffi_t_full_weighted_part, p, "full_weighted_part", k);
+    uint32_t node = node_ref(c, p->kind_of_transform_node_full, p->transform_node_index_full,
+                             FIELD_(niff_full_weighted_part, transform_node_index_full), NIFF_NONE);
+    vg = vtx_group(c, p->full_weighted_vtx_group_index,
+                   FIELD_(niff_full_weighted_part, full_weighted_vtx_group_index), NIFF_NONE);
+    ng = nv_group(c, p->full_weighted_vtx_nv_group_index,
+                  FIELD_(niff_full_weighted_part, full_weighted_vtx_nv_group_index), NIFF_NONE);
     if (c->failed) return;
     *node_store = node;
     ep->kind = NIFF_TAG_FULL_WEIGHTED_PART;
@@ -263,7 +307,9 @@ static void check_fw(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part 
     ep->nv_num = nv_num_of(ng);
     ep->node_num = 1;
     if (!add_xyz(floats, ep->vtx_num) || !add_xyz(floats, ep->nv_num))
-        fail(c, NIFF_E_LIMIT_ALLOC, p->offset, path, "part too large");
+        fail_field(c, NIFF_E_LIMIT_ALLOC,
+                   FIELD_(niff_full_weighted_part, full_weighted_vtx_group_index), NIFF_NONE,
+                   "part too large");
 }
 
 static void fill_fw(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
@@ -288,67 +334,40 @@ static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
 {
     const niff_weighted_part *p = &c->env->weighted_part[k];
     const niff_file *f = c->f;
-    char path[NIFF_PATH_MAX];
-    uint32_t n = 0, nn = 0, j;
-    int have_nv = 0;
+    uint32_t n, nn, j;
     size_t need;
+    set_part(c, &niffi_t_weighted_part, p, "weighted_part", k);
     if (p->external_affected_obj_num != 0) {
-        fail(c, NIFF_E_EXTERNAL, p->offset,
-             part_path(c, path, sizeof path, "weighted_part", k, "external_affected_obj_num",
-                       NIFF_NONE),
-             "%u external affected Objs: the evaluator does not resolve external references",
-             (unsigned)p->external_affected_obj_num);
+        fail_field(c, NIFF_E_EXTERNAL, FIELD_(niff_weighted_part, external_affected_obj_num),
+                   NIFF_NONE,
+                   "%u external affected Objs: the evaluator does not resolve external references",
+                   (unsigned)p->external_affected_obj_num);
         return;
     }
-    for (j = 0; j < p->affected_node_num; j++) {
-        const niff_vtx_group *vg;
-        const niff_vtx_nv_group *ng;
-        node_store[j] =
-            node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j], p->offset,
-                     part_path(c, path, sizeof path, "weighted_part", k, "affected_node_index", j));
-        vg = vtx_group(
-            c, p->weight_vtx_group_index[j], p->offset,
-            part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_group_index", j));
-        ng = nv_group(
-            c, p->weight_vtx_nv_group_index[j], p->offset,
-            part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_nv_group_index", j));
-        if (c->failed) return;
-        if (j == 0) {
-            n = vtx_num_of(vg);
-            nn = nv_num_of(ng);
-            have_nv = ng != NULL;
-        } else if (vtx_num_of(vg) != n) {
-            fail(c, NIFF_E_WP_VTX_ALIGN, p->offset,
-                 part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_group_index", j),
-                 "node %u's VtxGroup has %u vertices, node 0's %u", (unsigned)j,
-                 (unsigned)vtx_num_of(vg), (unsigned)n);
-            return;
-        } else if ((ng != NULL) != have_nv || nv_num_of(ng) != nn) {
-            fail(
-                c, NIFF_E_WP_VTX_NV_ALIGN, p->offset,
-                part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_nv_group_index", j),
-                "node %u's VtxNvGroup has %u normals, node 0's %u", (unsigned)j,
-                (unsigned)nv_num_of(ng), (unsigned)nn);
+    for (j = 0; j < p->affected_node_num && !c->failed; j++) {
+        node_store[j] = node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j],
+                                 FIELD_(niff_weighted_part, affected_node_index), j);
+        vtx_group(c, p->weight_vtx_group_index[j],
+                  FIELD_(niff_weighted_part, weight_vtx_group_index), j);
+        nv_group(c, p->weight_vtx_nv_group_index[j],
+                 FIELD_(niff_weighted_part, weight_vtx_nv_group_index), j);
+    }
+    if (c->failed) return;
+    /* vertex i is entry i of every node's VtxGroup, VtxNvGroup and WeightGroup */
+    niffi_align_view v = niffi_align_view_weighted(p);
+    if (!aligned(c, &v, NIFFI_ALIGN_VTX) || !aligned(c, &v, NIFFI_ALIGN_VTX_NV)) return;
+    n = p->affected_node_num
+            ? niffi_group_len(f, NIFF_E_REF_VTX_GROUP, p->weight_vtx_group_index[0])
+            : 0;
+    nn = p->affected_node_num
+             ? niffi_group_len(f, NIFF_E_REF_VTX_NV_GROUP, p->weight_vtx_nv_group_index[0])
+             : 0;
+    for (j = 0; j < p->affected_node_num && n > 0; j++)
+        if (p->weight_group_index[j] >= f->weight_list.weight_group_num) {
+            fail_field(c, NIFF_E_REF_WEIGHT_GROUP, FIELD_(niff_weighted_part, weight_group_index),
+                       j, "WeightGroup %u out of range", (unsigned)p->weight_group_index[j]);
             return;
         }
-    }
-    if (n > 0) {
-        for (j = 0; j < p->affected_node_num; j++) {
-            uint32_t wg = p->weight_group_index[j];
-            part_path(c, path, sizeof path, "weighted_part", k, "weight_group_index", j);
-            if (wg >= f->weight_list.weight_group_num) {
-                fail(c, NIFF_E_REF_WEIGHT_GROUP, p->offset, path, "WeightGroup %u out of range",
-                     (unsigned)wg);
-                return;
-            }
-            if (f->weight_list.weight_group[wg].weight_num < n) {
-                fail(c, NIFF_E_WP_VTX_ALIGN, p->offset, path,
-                     "WeightGroup %u has %u weights for %u vertices", (unsigned)wg,
-                     (unsigned)f->weight_list.weight_group[wg].weight_num, (unsigned)n);
-                return;
-            }
-        }
-    }
     ep->kind = NIFF_TAG_WEIGHTED_PART;
     ep->index = k;
     ep->name_index = p->weighted_part_name_index;
@@ -365,9 +384,8 @@ static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
         goto too_large;
     return;
 too_large:
-    fail(c, NIFF_E_LIMIT_ALLOC, p->offset,
-         part_path(c, path, sizeof path, "weighted_part", k, "weight_vtx_group_index", NIFF_NONE),
-         "part too large");
+    fail_field(c, NIFF_E_LIMIT_ALLOC, FIELD_(niff_weighted_part, weight_vtx_group_index), NIFF_NONE,
+               "part too large");
 }
 
 /* Which vertex's weights normal `nv` of WeightedPart k takes when the
@@ -438,7 +456,7 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
     d->kernel_normals = nn == n && nn > 0;
     if (!w_inputs_alloc(&in, &c->opts->allocator, nodes, n > nn ? n : nn, d->kernel_normals)) {
         w_inputs_free(&in, &c->opts->allocator);
-        fail(c, NIFF_E_OUT_OF_MEMORY, 0, "", "out of memory compiling the envelope");
+        fail_at(c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
         return;
     }
     /* positions (and aligned normals) */
@@ -490,51 +508,33 @@ static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
 
 /* --------------------------------------------------------------- MorphPart */
 
-static int valid_table_num(uint32_t t)
-{
-    return t == 9 || t == 17 || t == 33 || t == 65;
-}
-
 static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *ep,
                     uint32_t *node_store)
 {
     const niff_morph_part *p = &c->env->morph_part[k];
-    char path[NIFF_PATH_MAX];
-    uint32_t n = 0, nn = 0;
-    int have_nv = 0;
-    node_store[0] =
-        node_ref(c, p->kind_of_node0, p->node_index0, p->offset,
-                 part_path(c, path, sizeof path, "morph_part", k, "node_index0", NIFF_NONE));
-    node_store[1] =
-        node_ref(c, p->kind_of_node1, p->node_index1, p->offset,
-                 part_path(c, path, sizeof path, "morph_part", k, "node_index1", NIFF_NONE));
+    uint32_t n, nn;
+    set_part(c, &niffi_t_morph_part, p, "morph_part", k);
+    node_store[0] = node_ref(c, p->kind_of_node0, p->node_index0,
+                             FIELD_(niff_morph_part, node_index0), NIFF_NONE);
+    node_store[1] = node_ref(c, p->kind_of_node1, p->node_index1,
+                             FIELD_(niff_morph_part, node_index1), NIFF_NONE);
     if (c->failed) return;
-    if (!valid_table_num(p->table_num)) {
-        fail(c, NIFF_E_TABLE_NUM, p->offset,
-             part_path(c, path, sizeof path, "morph_part", k, "table_num", NIFF_NONE),
-             "table_num %u is not 9, 17, 33 or 65", (unsigned)p->table_num);
+    if (!niffi_table_num_ok(p->table_num)) {
+        fail_field(c, NIFF_E_TABLE_NUM, FIELD_(niff_morph_part, table_num), NIFF_NONE,
+                   "table_num %u is not 9, 17, 33 or 65", (unsigned)p->table_num);
         return;
     }
-    for (uint32_t t = 0; t < p->table_num; t++) {
-        const niff_vtx_group *vg =
-            vtx_group(c, p->morph_vtx_group_index[t], p->offset,
-                      part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_group_index", t));
-        const niff_vtx_nv_group *ng = nv_group(
-            c, p->morph_vtx_nv_group_index[t], p->offset,
-            part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_nv_group_index", t));
-        if (c->failed) return;
-        if (t == 0) {
-            n = vtx_num_of(vg);
-            nn = nv_num_of(ng);
-            have_nv = ng != NULL;
-        } else if (vtx_num_of(vg) != n || (ng != NULL) != have_nv || nv_num_of(ng) != nn) {
-            fail(c, NIFF_E_MORPH_ALIGN, p->offset,
-                 part_path(c, path, sizeof path, "morph_part", k, "morph_vtx_group_index", t),
-                 "table entry %u has %u vertices and %u normals, entry 0 %u and %u", (unsigned)t,
-                 (unsigned)vtx_num_of(vg), (unsigned)nv_num_of(ng), (unsigned)n, (unsigned)nn);
-            return;
-        }
+    for (uint32_t t = 0; t < p->table_num && !c->failed; t++) {
+        vtx_group(c, p->morph_vtx_group_index[t], FIELD_(niff_morph_part, morph_vtx_group_index),
+                  t);
+        nv_group(c, p->morph_vtx_nv_group_index[t],
+                 FIELD_(niff_morph_part, morph_vtx_nv_group_index), t);
     }
+    if (c->failed) return;
+    niffi_align_view v = niffi_align_view_morph(p);
+    if (!aligned(c, &v, NIFFI_ALIGN_VTX) || !aligned(c, &v, NIFFI_ALIGN_VTX_NV)) return;
+    n = niffi_group_len(c->f, NIFF_E_REF_VTX_GROUP, p->morph_vtx_group_index[0]);
+    nn = niffi_group_len(c->f, NIFF_E_REF_VTX_NV_GROUP, p->morph_vtx_nv_group_index[0]);
     ep->kind = NIFF_TAG_MORPH_PART;
     ep->index = k;
     ep->name_index = p->morph_part_name_index;
@@ -543,7 +543,8 @@ static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
     ep->node_num = 2;
     for (uint32_t t = 0; t < p->table_num; t++)
         if (!add_xyz(floats, n) || !add_xyz(floats, nn)) {
-            fail(c, NIFF_E_LIMIT_ALLOC, p->offset, path, "part too large");
+            fail_field(c, NIFF_E_LIMIT_ALLOC, FIELD_(niff_morph_part, morph_vtx_group_index),
+                       NIFF_NONE, "part too large");
             return;
         }
 }
@@ -562,7 +563,7 @@ static void fill_m(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
     d->tab = niffi_arena_alloc(c->in->arena, bytes);
     d->nrm = d->nn && d->nn != d->n ? niffi_arena_alloc(c->in->arena, bytes) : NULL;
     if (!d->tab || (d->nn && d->nn != d->n && !d->nrm)) {
-        fail(c, NIFF_E_OUT_OF_MEMORY, 0, "", "out of memory compiling the envelope");
+        fail_at(c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
         return;
     }
     for (uint32_t t = 0; t < p->table_num; t++) {
@@ -607,8 +608,8 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
         return NULL;
     }
     if (envelope_index >= f->envelope_list.envelope_num) {
-        fail(&c, NIFF_E_REF_ENVELOPE, 0, "EnvelopeList", "envelope %u out of range (%u envelopes)",
-             (unsigned)envelope_index, (unsigned)f->envelope_list.envelope_num);
+        fail_at(&c, NIFF_E_REF_ENVELOPE, "EnvelopeList", "envelope %u out of range (%u envelopes)",
+                (unsigned)envelope_index, (unsigned)f->envelope_list.envelope_num);
         return NULL;
     }
     c.env = &f->envelope_list.envelope[envelope_index];
@@ -689,7 +690,7 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     env->output_floats = c.out_used + 2u * (size_t)in->max_nodes * 12u;
     return env;
 oom:
-    fail(&c, NIFF_E_OUT_OF_MEMORY, 0, "", "out of memory compiling the envelope");
+    fail_at(&c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
 fail:
     if (env)
         niff_envelope_free(env);

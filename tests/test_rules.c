@@ -1,0 +1,266 @@
+/* One rule, one place (issue 14): the checker, the evaluator's compile step
+ * and the builder apply the same envelope rules (src/rules/), so a file that
+ * checks clean compiles, and both name the same field at the same offset.
+ * Each defect the issue lists is reproduced here first. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdlib.h>
+#include <string.h>
+
+#include "format/schema.h"
+#include "format/write.h"
+#include "niff/build.h"
+#include "niff/check.h"
+#include "niff/eval.h"
+#include "niff/niff.h"
+#include "test_util.h"
+
+#define ARM NIFF_SOURCE_DIR "/examples/arm.niff"
+
+static niff_file *read_arm(void)
+{
+    niff_error err;
+    niff_file *f = niff_read_file(ARM, NULL, &err);
+    if (!f) TEST_FAIL_("%s: %s", ARM, err.message);
+    return f;
+}
+
+/* The model as bytes and read back, so that the checker (on the bytes) and
+ * the compile step (on the model read from them) see one layout. */
+typedef struct both {
+    uint8_t *data;
+    size_t size;
+    niff_file *g;
+} both;
+
+static both reread(const niff_file *f)
+{
+    both b = {NULL, 0, NULL};
+    niff_error err;
+    if (niffi_write_buffer(f, 0, NULL, &b.data, &b.size, &err) != 0) {
+        TEST_FAIL_("write: %s", err.message);
+        return b;
+    }
+    b.g = niff_read_memory(b.data, b.size, NULL, &err);
+    if (!b.g) TEST_FAIL_("read back: %s", err.message);
+    return b;
+}
+
+static void both_free(both *b)
+{
+    free(b->data);
+    niff_free(b->g);
+}
+
+/* The checker's first error with this code, or NULL. */
+static const niff_error *find(const niff_check_result *r, niff_code code)
+{
+    for (uint32_t i = 0; i < r->diag_num; i++)
+        if (r->diag[i].code == code) return &r->diag[i];
+    return NULL;
+}
+
+static uint32_t wp_field_offset(const niff_file *g, size_t member, uint32_t j)
+{
+    uint32_t off = 0;
+    const niff_weighted_part *p = &g->envelope_list.envelope[0].weighted_part[0];
+    if (!niffi_field_offset(g, &niffi_t_weighted_part, p, member, j, &off))
+        TEST_FAIL_("no such field");
+    return off;
+}
+
+/* The checker and the compile step agree: both fail with `code` on `path`,
+ * at the field's own offset. */
+static void expect_agree(const niff_file *f, niff_code code, const char *path, size_t member,
+                         uint32_t j)
+{
+    both b = reread(f);
+    if (!b.g) {
+        both_free(&b);
+        return;
+    }
+    niff_check_result r;
+    CHECK_EQ_INT(niff_check_memory(b.data, b.size, NULL, &r), 1);
+    const niff_error *d = find(&r, code);
+    CHECK(d != NULL);
+    uint32_t want = wp_field_offset(b.g, member, j);
+    if (d) {
+        CHECK_STR(d->path, path);
+        CHECK_EQ_U32(d->offset, want);
+    }
+    niff_error err;
+    niff_compiled_envelope *env = niff_envelope_compile(b.g, 0, NULL, &err);
+    CHECK(env == NULL);
+    CHECK_EQ_INT(err.code, code);
+    CHECK_STR(err.path, path);
+    CHECK_EQ_INT(err.has_offset, 1);
+    CHECK_EQ_U32(err.offset, want);
+    niff_envelope_free(env);
+    niff_check_result_free(&r);
+    both_free(&b);
+}
+
+/* Defect 1: weight_vtx_nv_group_index[0] = 0xffffffff checked clean while
+ * compile failed (E0504): 0xffffffff is a group of length 0 for both. */
+static void test_none_vtx_nv_group(void)
+{
+    niff_file *f = read_arm();
+    if (!f) return;
+    f->envelope_list.envelope[0].weighted_part[0].weight_vtx_nv_group_index[0] = NIFF_NONE;
+    expect_agree(f, NIFF_E_WP_VTX_NV_ALIGN,
+                 "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_nv_group_index[1]",
+                 offsetof(niff_weighted_part, weight_vtx_nv_group_index), 1);
+    niff_free(f);
+}
+
+/* ... and the same with weight_vtx_group_index[0] (E0503). */
+static void test_none_vtx_group(void)
+{
+    niff_file *f = read_arm();
+    if (!f) return;
+    f->envelope_list.envelope[0].weighted_part[0].weight_vtx_group_index[0] = NIFF_NONE;
+    expect_agree(f, NIFF_E_WP_VTX_ALIGN,
+                 "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_group_index[1]",
+                 offsetof(niff_weighted_part, weight_vtx_group_index), 1);
+    niff_free(f);
+}
+
+/* All of one kind 0xffffffff is "no normals": clean for both, no normals out. */
+static void test_all_none_vtx_nv_groups(void)
+{
+    niff_file *f = read_arm();
+    if (!f) return;
+    niff_weighted_part *p = &f->envelope_list.envelope[0].weighted_part[0];
+    for (uint32_t j = 0; j < p->affected_node_num; j++) p->weight_vtx_nv_group_index[j] = NIFF_NONE;
+    /* the triangles' normal indices into the part then must be 0xffffffff too */
+    niff_envelope *e = &f->envelope_list.envelope[0];
+    for (uint32_t t = 0; t < e->envelope_tri_num; t++)
+        for (int v = 0; v < 3; v++)
+            if (e->envelope_tri[t].envelope_vtx[v].kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART)
+                e->envelope_tri[t].envelope_vtx[v].vtx_nv_index = NIFF_NONE;
+    both b = reread(f);
+    if (b.g) {
+        niff_check_result r;
+        niff_check_memory(b.data, b.size, NULL, &r);
+        CHECK_EQ_U32(r.error_num, 0);
+        niff_check_result_free(&r);
+        niff_error err;
+        niff_compiled_envelope *env = niff_envelope_compile(b.g, 0, NULL, &err);
+        CHECK(env != NULL);
+        const niff_eval_part *ep = env ? niff_envelope_part(env, NIFF_TAG_WEIGHTED_PART, 0) : NULL;
+        CHECK(ep != NULL);
+        if (ep) {
+            CHECK_EQ_U32(ep->vtx_num, 8);
+            CHECK_EQ_U32(ep->nv_num, 0);
+        }
+        niff_envelope_free(env);
+    }
+    both_free(&b);
+    niff_free(f);
+}
+
+/* Defect 2: compile accepted weight_num > vtx_num, which the checker
+ * rejects (E0503): both now report the first WeightGroup. */
+static void test_weight_num_over_vtx_num(void)
+{
+    niff_file *f = read_arm();
+    if (!f) return;
+    niff_weighted_part *p = &f->envelope_list.envelope[0].weighted_part[0];
+    /* 7 vertices in every per-node VtxGroup, still 8 weights per WeightGroup */
+    for (uint32_t j = 0; j < p->affected_node_num; j++)
+        f->vtx_list.vtx_group[p->weight_vtx_group_index[j]].vtx_num = 7;
+    expect_agree(f, NIFF_E_WP_VTX_ALIGN,
+                 "EnvelopeList.envelope[0].weighted_part[0].weight_group_index[0]",
+                 offsetof(niff_weighted_part, weight_group_index), 0);
+    niff_free(f);
+}
+
+/* Defect 3: an evaluator error named the field but gave the part's offset
+ * (0x2698 for weight_vtx_group_index[1]); now the field's, as niff check. */
+static void test_error_offset_is_the_fields(void)
+{
+    niff_file *f = read_arm();
+    if (!f) return;
+    f->envelope_list.envelope[0].weighted_part[0].weight_vtx_group_index[1] = 999;
+    expect_agree(f, NIFF_E_REF_VTX_GROUP,
+                 "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_group_index[1]",
+                 offsetof(niff_weighted_part, weight_vtx_group_index), 1);
+    /* by hand: the part starts at 0x2698; 9 fixed words, then 2 kinds, 2 node
+     * indices, 2 weight_group_index, and weight_vtx_group_index[1] is the 8th
+     * word after those: 0x2698 + 36 + 6 * 4 + 4 */
+    niff_error err;
+    niff_compiled_envelope *env = niff_envelope_compile(f, 0, NULL, &err);
+    CHECK(env == NULL);
+    CHECK_EQ_U32(f->envelope_list.envelope[0].weighted_part[0].offset, 0x2698);
+    CHECK_EQ_U32(err.offset, 0x2698 + 36 + 6 * 4 + 4);
+    niff_envelope_free(env);
+    niff_free(f);
+}
+
+/* table_num: one rule for the three. */
+static void test_table_num(void)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint32_t name = niff_add_name(f, "m", &err);
+    uint32_t o0 = niff_add_obj(f, name, NIFF_NONE, NULL, &err);
+    uint32_t o1 = niff_add_obj(f, name, o0, NULL, &err);
+    uint32_t env = niff_add_envelope(f, name, &err);
+    niff_morph_table t[10];
+    for (int i = 0; i < 10; i++) {
+        niff_morph_table e = {NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE};
+        t[i] = e;
+    }
+    /* the builder refuses 10 ... */
+    CHECK_EQ_U32(niff_add_morph_part(f, env, name, NIFF_TAG_OBJ_LIST, o0, NIFF_TAG_OBJ_LIST, o1,
+                                     NIFF_NONE, t, 10, &err),
+                 NIFF_NONE);
+    CHECK_STR(err.path, "EnvelopeList.envelope[0].morph_part[0].table_num");
+    /* ... takes 9; set to 10 afterwards, the checker and compile refuse it */
+    CHECK_EQ_U32(niff_add_morph_part(f, env, name, NIFF_TAG_OBJ_LIST, o0, NIFF_TAG_OBJ_LIST, o1,
+                                     NIFF_NONE, t, 9, &err),
+                 0);
+    f->envelope_list.envelope[0].morph_part[0].table_num = 8;
+    niff_check_result r;
+    niff_check(f, NULL, &r);
+    const niff_error *d = find(&r, NIFF_E_TABLE_NUM);
+    CHECK(d != NULL);
+    if (d) CHECK_STR(d->path, "EnvelopeList.envelope[0].morph_part[0].table_num");
+    niff_check_result_free(&r);
+    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
+    CHECK(ce == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_TABLE_NUM);
+    CHECK_STR(err.path, "EnvelopeList.envelope[0].morph_part[0].table_num");
+    niff_free(f);
+}
+
+/* Defect 4: niff_write_file(NULL, ...) crashed; now E0206 like
+ * niff_write_memory(NULL, ...). */
+static void test_write_null_file(void)
+{
+    char path[512];
+    tmp_path(path, sizeof path, "null.niff");
+    niff_error err;
+    CHECK_EQ_INT(niff_write_file(NULL, path, NULL, &err), -1);
+    CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
+    CHECK_EQ_U64(niff_write_memory(NULL, NULL, NULL, 0, &err), 0);
+    CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
+    FILE *fp = fopen(path, "rb");
+    CHECK(fp == NULL);
+    if (fp) fclose(fp);
+}
+
+int main(void)
+{
+    if (make_tmpdir("niff_rules") != 0) return 1;
+    RUN(test_none_vtx_nv_group);
+    RUN(test_none_vtx_group);
+    RUN(test_all_none_vtx_nv_groups);
+    RUN(test_weight_num_over_vtx_num);
+    RUN(test_error_offset_is_the_fields);
+    RUN(test_table_num);
+    RUN(test_write_null_file);
+    remove_tmpdir();
+    return test_summary();
+}
