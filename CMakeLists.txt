@@ -14,6 +14,9 @@ option(NIFF_BUILD_TESTS "Build the tests and register them with ctest" ON)
 option(NIFF_BUILD_BENCH "Build the benchmarks (configure with -DCMAKE_BUILD_TYPE=Release to measure)" ON)
 option(NIFF_BUILD_FUZZ "Build the fuzz targets as corpus replay programs" OFF)
 option(NIFF_LIBFUZZER "With NIFF_BUILD_FUZZ and clang, also build libFuzzer programs" ON)
+# PNG images in exported glTF / OBJ files, through libspng (Debian: libspng-dev). Without it
+# (or where it is absent, e.g. the MIPS cross build) the exporters leave textures out.
+option(NIFF_PNG "Encode exported textures as PNG with libspng when it is found" ON)
 
 include(GNUInstallDirs)
 
@@ -95,6 +98,26 @@ else()
     set(NIFF_INTERNAL_LIB niff)
 endif()
 
+# find_path / find_library honour the cross toolchain's root path, so a cross build never
+# picks up the host's library.
+set(NIFF_PC_SPNG "")
+set(NIFF_HAVE_SPNG OFF)
+if(NIFF_PNG)
+    find_path(NIFF_SPNG_INCLUDE_DIR spng.h)
+    find_library(NIFF_SPNG_LIBRARY spng)
+    if(NIFF_SPNG_INCLUDE_DIR AND NIFF_SPNG_LIBRARY)
+        set(NIFF_HAVE_SPNG ON)
+        target_compile_definitions(niff_objects PRIVATE NIFF_HAVE_SPNG=1)
+        target_include_directories(niff_objects SYSTEM PRIVATE "${NIFF_SPNG_INCLUDE_DIR}")
+        target_link_libraries(niff PRIVATE "${NIFF_SPNG_LIBRARY}")
+        if(NOT NIFF_INTERNAL_LIB STREQUAL "niff")
+            target_link_libraries(${NIFF_INTERNAL_LIB} PUBLIC "${NIFF_SPNG_LIBRARY}")
+        endif()
+        set(NIFF_PC_SPNG " -lspng")
+    endif()
+endif()
+message(STATUS "niff: PNG export (libspng): ${NIFF_HAVE_SPNG}")
+
 # A program built in this tree that may reach into the library's internals
 # (tests, benchmarks, fuzz replay) and find the sample data.
 function(niff_add_internal_program name)
@@ -157,6 +180,16 @@ if(NIFF_BUILD_TESTS)
         add_test(NAME ${name} COMMAND ${name})
         set_tests_properties(${name} PROPERTIES TIMEOUT 600)
     endforeach()
+    # The independent glTF evaluator (tests/gltf_eval.h) reads JSON with cJSON, not with
+    # niff's code; without libcjson (e.g. the MIPS cross build) its test only skips.
+    find_path(NIFF_CJSON_INCLUDE_DIR cjson/cJSON.h)
+    find_library(NIFF_CJSON_LIBRARY cjson)
+    if(TARGET test_gltf_eval AND NIFF_CJSON_INCLUDE_DIR AND NIFF_CJSON_LIBRARY)
+        target_compile_definitions(test_gltf_eval PRIVATE NIFF_HAVE_CJSON=1)
+        target_include_directories(test_gltf_eval SYSTEM PRIVATE "${NIFF_CJSON_INCLUDE_DIR}")
+        target_link_libraries(test_gltf_eval PRIVATE "${NIFF_CJSON_LIBRARY}")
+    endif()
+    message(STATUS "niff: glTF evaluator test (cJSON): ${NIFF_CJSON_LIBRARY}")
 endif()
 
 # ---------------------------------------------------------------- benchmarks
@@ -196,6 +229,11 @@ if(NIFF_BUILD_FUZZ)
         target_compile_definitions(niff_libfuzzer PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
         target_compile_options(niff_libfuzzer PRIVATE ${NIFF_FUZZER_FLAGS})
         target_link_libraries(niff_libfuzzer PUBLIC m)
+        if(NIFF_HAVE_SPNG)
+            target_compile_definitions(niff_libfuzzer PRIVATE NIFF_HAVE_SPNG=1)
+            target_include_directories(niff_libfuzzer SYSTEM PRIVATE "${NIFF_SPNG_INCLUDE_DIR}")
+            target_link_libraries(niff_libfuzzer PRIVATE "${NIFF_SPNG_LIBRARY}")
+        endif()
     endif()
 
     foreach(source IN LISTS NIFF_FUZZ_SOURCES)
@@ -255,11 +293,12 @@ foreach(dir LIBDIR INCLUDEDIR)
 endforeach()
 # A static libniff needs libm on every link line; a shared one carries its own
 # dependency on it, which only a static link (pkg-config --static) must name.
+# With PNG export a static libniff needs libspng the same way.
 if(BUILD_SHARED_LIBS)
     set(NIFF_PC_LIBS "-L\${libdir} -lniff")
-    set(NIFF_PC_LIBS_PRIVATE "-lm")
+    set(NIFF_PC_LIBS_PRIVATE "-lm${NIFF_PC_SPNG}")
 else()
-    set(NIFF_PC_LIBS "-L\${libdir} -lniff -lm")
+    set(NIFF_PC_LIBS "-L\${libdir} -lniff${NIFF_PC_SPNG} -lm")
     set(NIFF_PC_LIBS_PRIVATE "")
 endif()
 configure_file(niff.pc.in "${PROJECT_BINARY_DIR}/niff.pc" @ONLY)

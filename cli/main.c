@@ -16,6 +16,7 @@
     X(rewrite, "read a file and write it again (atomically)")                     \
     X(check, "check a file against the NIFF rules (compiler-style diagnostics)")  \
     X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)") \
+    X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")   \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

@@ -57,8 +57,11 @@ run() { # run NAME PROGRAM [ENV...]: the consumer must print "ok ..." and exit 0
 
 step "pkg-config: cc consumer.c \$(pkg-config --cflags --libs niff)"
 libs=$(echo $(pkg-config --libs niff)) # one space between words, none at the end
+# a libniff built with PNG export (libspng found) needs -lspng where it needs -lm
+png=""
+grep -q "PNG export (libspng): ON" "$work/configure.log" && png=" -lspng"
 if [[ $kind == static ]]; then
-    [[ $libs == "-L$libdir -lniff -lm" ]] || fail "pkg-config --libs: '$libs'"
+    [[ $libs == "-L$libdir -lniff$png -lm" ]] || fail "pkg-config --libs: '$libs'"
 else
     [[ $libs == "-L$libdir -lniff" ]] || fail "pkg-config --libs: '$libs'"
 fi

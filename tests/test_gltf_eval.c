@@ -1,0 +1,280 @@
+/* The exported glTF, read back by an independent evaluator (tests/gltf_eval.h,
+ * cJSON), reproduces `niff pose FILE --time T --json` at the first, middle and
+ * last frame of every real envelope file and of examples/arm.niff: every
+ * skinned vertex within the reported skin-fit residual plus 1e-5 of the model
+ * size (a WeightedPart vertex whose weights sum to S != 1 is compared with the
+ * pose position / S, as the export renormalises weights to sum 1). Rigid
+ * meshes are compared with the library's posed view. Needs cJSON (libcjson)
+ * and the CLI; without cJSON (e.g. the MIPS cross build) it is skipped. */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include <niff/gltf.h>
+#include <niff/view.h>
+
+#include "util/arena.h"
+
+#ifdef NIFF_HAVE_CJSON
+#include <cjson/cJSON.h>
+
+#include "gltf_eval.h"
+
+/* `niff pose FILE --time F --json`, parsed. */
+static cJSON *pose_json(const char *file, float frame)
+{
+    char t[32];
+    snprintf(t, sizeof t, "%.9g", (double)frame);
+    run_result r = run_cli(ARGS("pose", file, "--time", t, "--json"));
+    cJSON *j = r.status == 0 && r.out.data ? cJSON_Parse(r.out.data) : NULL;
+    if (!j) fprintf(stderr, "niff pose %s --time %s: exit %d\n%s", file, t, r.status, r.err.data);
+    run_free(&r);
+    return j;
+}
+
+/* positions[x] of part (kind, index) of envelope e in the niff pose JSON. */
+static int pose_position(const cJSON *pose, uint32_t e, uint32_t kind, uint32_t index, uint32_t x,
+                         double out[3])
+{
+    const char *key = kind == NIFF_TAG_FULL_WEIGHTED_PART ? "full_weighted_parts"
+                      : kind == NIFF_TAG_WEIGHTED_PART    ? "weighted_parts"
+                                                          : "morph_parts";
+    const cJSON *env, *part;
+    cJSON_ArrayForEach(env, gl_get(pose, "envelopes"))
+    {
+        if (gl_int(env, "index", -1) != (int)e) continue;
+        cJSON_ArrayForEach(part, gl_get(env, key))
+        {
+            if (gl_int(part, "index", -1) != (int)index) continue;
+            const cJSON *p = cJSON_GetArrayItem(gl_get(part, "positions"), (int)x);
+            if (cJSON_GetArraySize(p) != 3) return 0;
+            for (int i = 0; i < 3; i++) out[i] = cJSON_GetArrayItem(p, i)->valuedouble;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The view mesh a glTF mesh came from (its extras), or -1. */
+static int view_mesh_of(const gl_doc *d, const niff_view *v, int gl_mesh)
+{
+    const cJSON *x = gl_get(gl_at(d, "meshes", gl_mesh), "extras");
+    int obj = gl_int(x, "niff_obj", -1), shape = gl_int(x, "niff_shape", -1);
+    for (uint32_t i = 0; i < v->mesh_num; i++)
+        if ((int)v->mesh[i].obj == obj && (int)v->mesh[i].shape == shape) return (int)i;
+    return -1;
+}
+
+typedef struct residual {
+    double skinned, rigid; /* largest distance */
+    uint32_t skinned_num, rigid_num;
+} residual;
+
+/* Compares the glTF at frame `frame` with niff pose and the posed view. */
+static void compare_frame(const char *file, const niff_file *f, const gl_doc *d, niff_view *v,
+                          float frame, float spf, residual *res)
+{
+    cJSON *pose = pose_json(file, frame);
+    niff_error err;
+    niff_pose *np = niff_pose_create(f, NULL, &err);
+    gl_scene s;
+    CHECK(pose != NULL);
+    CHECK(np != NULL);
+    if (!pose || !np) {
+        cJSON_Delete(pose);
+        niff_pose_free(np);
+        return;
+    }
+    niff_pose_set_time(np, frame);
+    niff_pose_update(np);
+    niff_view_pose(v, np->world, frame);
+    CHECK_EQ_INT(gl_pose(d, (float)frame * spf, &s), 0);
+    for (int n = 0; n < s.node_num; n++) {
+        const cJSON *o = gl_at(d, "nodes", n);
+        int gm = gl_int(o, "mesh", -1), count = 0;
+        if (gm < 0) continue;
+        int vm = view_mesh_of(d, v, gm);
+        CHECK(vm >= 0);
+        if (vm < 0) continue;
+        const niff_view_mesh *m = &v->mesh[vm];
+        double *world = gl_mesh_world(d, &s, n, &count);
+        CHECK(world != NULL);
+        if (!world) continue;
+        CHECK_EQ_U32(count, m->vtx_num);
+        for (uint32_t x = 0; x < m->vtx_num && (uint32_t)count == m->vtx_num; x++) {
+            double want[3], dist = 0;
+            const niff_view_part *p = &m->part[m->vtx_part[x]];
+            int skinned = m->geometry_kind == NIFF_TAG_ENVELOPE;
+            if (skinned) {
+                if (!pose_position(pose, m->geometry_index, p->kind, p->index, m->vtx_index[x],
+                                   want)) {
+                    TEST_FAIL_("%s frame %g: vertex %u not in the niff pose JSON", file,
+                               (double)frame, (unsigned)x);
+                    break;
+                }
+                if (p->kind == NIFF_TAG_WEIGHTED_PART) {
+                    double sum = 0;
+                    for (uint32_t j = 0; j < p->node_num; j++) {
+                        float w = p->weight[(size_t)j * p->vtx_num + m->vtx_index[x]];
+                        if (w > 0) sum += w;
+                    }
+                    if (sum > 0)
+                        for (int i = 0; i < 3; i++) want[i] /= sum;
+                }
+            } else {
+                for (int i = 0; i < 3; i++) want[i] = m->posed_position[3 * (size_t)x + i];
+            }
+            for (int i = 0; i < 3; i++)
+                dist += (world[3 * x + i] - want[i]) * (world[3 * x + i] - want[i]);
+            dist = sqrt(dist);
+            if (skinned) {
+                if (dist > res->skinned) res->skinned = dist;
+                res->skinned_num++;
+            } else {
+                if (dist > res->rigid) res->rigid = dist;
+                res->rigid_num++;
+            }
+        }
+        free(world);
+    }
+    gl_scene_free(&s);
+    niff_pose_free(np);
+    cJSON_Delete(pose);
+}
+
+static void check_file(const char *path, int shared)
+{
+    size_t size;
+    niff_error err;
+    niff_file *f = niff_read_file(path, NULL, &err);
+    if (!f) {
+        if (shared) SKIP_SHARED(path);
+        TEST_FAIL_("%s: %s", path, err.message);
+        return;
+    }
+    niff_gltf *g = niff_gltf_export(f, NULL, &err);
+    CHECK(g != NULL);
+    niff_view *v = niff_view_create(f, NULL, &err);
+    CHECK(v != NULL);
+    gl_doc d;
+    if (!g || !v || gl_open(&d, g->data, g->size) != 0) {
+        TEST_FAIL_("%s: the GLB does not open", path);
+        niff_gltf_free(g);
+        niff_view_free(v);
+        niff_free(f);
+        return;
+    }
+    (void)size;
+    const niff_gltf_report *r = &g->report;
+    double tol = r->bind_max + 1e-5 * r->model_size;
+    float frames[3] = {0, (float)(r->frame_last / 2), (float)r->frame_last};
+    for (int k = 0; k < 3; k++) {
+        residual res = {0, 0, 0, 0};
+        compare_frame(path, f, &d, v, frames[k], r->seconds_per_frame, &res);
+        printf("%s frame %g: %u skinned vertices, max residual %.3g; %u rigid, max %.3g "
+               "(tolerance %.3g = fit %.3g + 1e-5 x %.4g)\n",
+               path, (double)frames[k], (unsigned)res.skinned_num, res.skinned,
+               (unsigned)res.rigid_num, res.rigid, tol, (double)r->bind_max, (double)r->model_size);
+        if (!(res.skinned <= tol) || !(res.rigid <= tol))
+            TEST_FAIL_("%s frame %g: residual %.9g / %.9g above %.9g", path, (double)frames[k],
+                       res.skinned, res.rigid, tol);
+        CHECK(res.skinned_num + res.rigid_num > 0);
+    }
+    gl_close(&d);
+    niff_gltf_free(g);
+    niff_view_free(v);
+    niff_free(f);
+}
+
+static void test_env_animal(void)
+{
+    NEED_CLI();
+    check_file(NIFF_SHARED_DIR "/real/env_animal.niff", 1);
+}
+
+static void test_kirikobu(void)
+{
+    NEED_CLI();
+    check_file(NIFF_SHARED_DIR "/real/kirikobu.niff", 1);
+}
+
+static void test_arm(void)
+{
+    NEED_CLI();
+    check_file(NIFF_SOURCE_DIR "/examples/arm.niff", 0);
+}
+
+/* The arm with its elbow bending from 0 to 150 degrees over 10 frames (KEY
+ * Anims): the MorphPart's weights move through its tables. */
+static void test_arm_bending(void)
+{
+    niff_error err;
+    char path[512];
+    NEED_CLI();
+    niff_file *f = niff_read_file(NIFF_SOURCE_DIR "/examples/arm.niff", NULL, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_anim_group *g = &f->anim_list.anim_group[1]; /* the elbow's */
+    niff_anim *a = niffi_alloc(f, 2 * sizeof *a);
+    CHECK(a != NULL);
+    if (!a) {
+        niff_free(f);
+        return;
+    }
+    for (int k = 0; k < 2; k++) {
+        a[k] = g->anim[0];
+        a[k].anim_tag = NIFF_TAG_ANIM_KEY;
+        a[k].this_anim_index = (uint32_t)k;
+        a[k].key = k ? 10u : 0u;
+        a[k].next_key = 10;
+        a[k].interpolation_type = 1; /* LINEAR */
+        a[k].rotate_axis_z = k ? 2.61799388f : 0.0f;
+    }
+    g->anim = a;
+    g->anim_num = 2;
+    g->anim_type = 3; /* KEY */
+    tmp_path(path, sizeof path, "arm_bending.niff");
+    niff_write_opts wo;
+    memset(&wo, 0, sizeof wo);
+    wo.flags = NIFF_WRITE_NO_CHECK;
+    CHECK_EQ_INT(niff_write_file(f, path, &wo, &err), 0);
+    niff_free(f);
+    check_file(path, 0);
+}
+
+static void test_rigid_files(void)
+{
+    static const char *const files[] = {"bathroom.niff", "pump.nif", "LMS-lod.niff", "cube.niff"};
+    NEED_CLI();
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/real/%s", NIFF_SHARED_DIR, files[i]);
+        check_file(path, 1);
+    }
+}
+
+int main(void)
+{
+    if (make_tmpdir("test_gltf_eval") != 0) return 1;
+    RUN(test_env_animal);
+    RUN(test_kirikobu);
+    RUN(test_arm);
+    RUN(test_arm_bending);
+    RUN(test_rigid_files);
+    remove_tmpdir();
+    return test_summary();
+}
+
+#else
+
+static void test_needs_cjson(void)
+{
+    SKIP("built without cJSON (libcjson-dev): the independent glTF evaluator is not built");
+}
+
+int main(void)
+{
+    RUN(test_needs_cjson);
+    return test_summary();
+}
+
+#endif
