@@ -314,14 +314,9 @@ static int dump_one(const char *path, int json, int several, int first)
 {
     const char *name = cli_input_name(path);
     niff_error err;
-    size_t size = 0;
-    niff_file *f = NULL;
-    void *data = cli_load(path, &size, &err);
-    if (data) f = niff_read_memory(data, size, NULL, &err);
-    free(data);
+    fflush(stdout); /* a diagnostic on stderr comes after what is already out */
+    niff_file *f = cli_read_err(path, &err);
     if (!f) {
-        fflush(stdout);
-        cli_print_diagnostic(stderr, name, &err);
         if (json) dump_json_error(name, &err);
         return CLI_INVALID;
     }

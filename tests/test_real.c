@@ -286,6 +286,20 @@ static void test_all_at_once(void)
     }
     CHECK_STR(p, "");
     run_free(&r);
+    /* a file that cannot be read gets its line too, and exit 1 */
+    char missing[512], want1[2600];
+    tmp_path(missing, sizeof missing, "missing.niff");
+    r = run_cli(ARGS("dump", "--json", missing, path[0]));
+    CHECK_EQ_INT(r.status, 1);
+    snprintf(want1, sizeof want1,
+             "{\"_file\":\"%s\",\"_error\":{\"code\":\"E0205\",\"offset\":null,\"path\":\"\","
+             "\"message\":\"cannot open %s: No such file or directory\"}}\n{\"_file\":\"%s\",",
+             missing, missing, path[0]);
+    CHECK(r.out.data && strncmp(r.out.data, want1, strlen(want1)) == 0);
+    snprintf(want1, sizeof want1, "%s: error E0205: cannot open %s: No such file or directory\n",
+             missing, missing);
+    CHECK_STR(r.err.data, want1);
+    run_free(&r);
     /* text: each file under its own header line */
     r = run_cli(ARGS("dump", path[0], path[1]));
     CHECK_EQ_INT(r.status, 0);
