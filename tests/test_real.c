@@ -246,7 +246,8 @@ static void test_dump(void)
 static void test_all_at_once(void)
 {
     NEED_CLI();
-    char path[REAL_NUM][1024];
+    /* room for any of path[k] (gcc sizes %s by the whole array) and the text */
+    char path[REAL_NUM][1024], want[REAL_NUM * 1024 + 2048];
     const char *argv[REAL_NUM + 3];
     for (uint32_t k = 0; k < REAL_NUM; k++) {
         real_path(path[k], sizeof path[k], &real_files[k]);
@@ -260,7 +261,6 @@ static void test_all_at_once(void)
     CHECK_EQ_INT(r.status, 0);
     const char *p = r.out.data ? r.out.data : "";
     for (uint32_t k = 0; k < REAL_NUM; k++) {
-        char want[1200];
         snprintf(want, sizeof want,
                  "{\"file\":\"%s\",\"errors\":0,\"warnings\":%u,\"truncated\":false,"
                  "\"issues\":[",
@@ -277,7 +277,6 @@ static void test_all_at_once(void)
     CHECK_EQ_INT(r.status, 0);
     p = r.out.data ? r.out.data : "";
     for (uint32_t k = 0; k < REAL_NUM; k++) {
-        char want[1200];
         snprintf(want, sizeof want, "{\"_file\":\"%s\",\"FileHeader\":", path[k]);
         CHECK(strncmp(p, want, strlen(want)) == 0);
         const char *nl = strchr(p, '\n');
@@ -287,23 +286,22 @@ static void test_all_at_once(void)
     CHECK_STR(p, "");
     run_free(&r);
     /* a file that cannot be read gets its line too, and exit 1 */
-    char missing[512], want1[2600];
+    char missing[512];
     tmp_path(missing, sizeof missing, "missing.niff");
     r = run_cli(ARGS("dump", "--json", missing, path[0]));
     CHECK_EQ_INT(r.status, 1);
-    snprintf(want1, sizeof want1,
+    snprintf(want, sizeof want,
              "{\"_file\":\"%s\",\"_error\":{\"code\":\"E0205\",\"offset\":null,\"path\":\"\","
              "\"message\":\"cannot open %s: No such file or directory\"}}\n{\"_file\":\"%s\",",
              missing, missing, path[0]);
-    CHECK(r.out.data && strncmp(r.out.data, want1, strlen(want1)) == 0);
-    snprintf(want1, sizeof want1, "%s: error E0205: cannot open %s: No such file or directory\n",
+    CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
+    snprintf(want, sizeof want, "%s: error E0205: cannot open %s: No such file or directory\n",
              missing, missing);
-    CHECK_STR(r.err.data, want1);
+    CHECK_STR(r.err.data, want);
     run_free(&r);
     /* text: each file under its own header line */
     r = run_cli(ARGS("dump", path[0], path[1]));
     CHECK_EQ_INT(r.status, 0);
-    char want[2400];
     snprintf(want, sizeof want, "==> %s <==\nFileHeader (FileHeader) @0x000000\n", path[0]);
     CHECK(r.out.data && strncmp(r.out.data, want, strlen(want)) == 0);
     snprintf(want, sizeof want, "\n\n==> %s <==\nFileHeader (FileHeader) @0x000000\n", path[1]);
