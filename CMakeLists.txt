@@ -301,5 +301,10 @@ else()
     set(NIFF_PC_LIBS "-L\${libdir} -lniff${NIFF_PC_SPNG} -lm")
     set(NIFF_PC_LIBS_PRIVATE "")
 endif()
-configure_file(niff.pc.in "${PROJECT_BINARY_DIR}/niff.pc" @ONLY)
+# The prefix is the one the install goes to (cmake --install --prefix P may differ from
+# CMAKE_INSTALL_PREFIX at configure time), so niff.pc is finished when it is installed.
+set(NIFF_PC_PREFIX "@NIFF_PC_PREFIX@")
+configure_file(niff.pc.in "${PROJECT_BINARY_DIR}/niff.pc.in" @ONLY)
+install(CODE "set(NIFF_PC_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+    configure_file(\"${PROJECT_BINARY_DIR}/niff.pc.in\" \"${PROJECT_BINARY_DIR}/niff.pc\" @ONLY)")
 install(FILES "${PROJECT_BINARY_DIR}/niff.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")

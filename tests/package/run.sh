@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# The installed package, tested as its users use it: builds niff with a static
-# (KIND=static, the default) or shared (KIND=shared) libniff, installs it into a
-# temporary prefix, then builds tests/package/consumer.c against the installed
-# files only, with pkg-config and with CMake's find_package(niff), and runs it.
-# Also checks what the install holds: only the public niff_* symbols exported
-# by a shared libniff, an installed `niff` that finds its library through
-# RUNPATH ($ORIGIN) even after the prefix is moved, and pkg-config flags that
-# link a static libniff without --static.
+# The installed package, tested as its users use it: installs niff with a static
+# (KIND=static) or shared (KIND=shared) libniff into a temporary prefix, then
+# builds tests/package/consumer.c against the installed files only, with
+# pkg-config and with CMake's find_package(niff), and runs it. Also checks what
+# the install holds: only the public niff_* symbols exported by a shared
+# libniff, an installed `niff` that finds its library through RUNPATH ($ORIGIN)
+# even after the prefix is moved, and pkg-config flags that link a static
+# libniff without --static.
 #
-#   bash tests/package/run.sh static|shared      (.ci/run runs both)
+#   bash tests/package/run.sh static|shared [BUILD_DIR]
+#
+# With BUILD_DIR (a configured and built tree of that kind; .ci/run passes the
+# ones of its earlier stages) that tree is installed with
+# `cmake --install BUILD_DIR --prefix TMP`; without, niff is built here first.
 set -euo pipefail
 
-kind=${1:-static}
+kind=${1:-}
+build=${2:-}
 case "$kind" in
     static) shared=OFF ;;
     shared) shared=ON ;;
-    *) echo "usage: $0 static|shared" >&2; exit 2 ;;
+    *) echo "usage: $0 static|shared [BUILD_DIR]" >&2; exit 2 ;;
 esac
 src=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d "${TMPDIR:-/tmp}/niff_package_XXXXXX")
@@ -23,13 +28,22 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "package test ($kind): $*" >&2; exit 1; }
 step() { echo "-- $kind: $*"; }
 
-step "build and install into a temporary prefix"
-cmake -S "$src" -B "$work/build" -DBUILD_SHARED_LIBS="$shared" -DCMAKE_BUILD_TYPE=Release \
-    -DNIFF_WERROR=ON -DNIFF_BUILD_TESTS=OFF -DNIFF_BUILD_BENCH=OFF \
-    -DCMAKE_INSTALL_PREFIX="$work/prefix" >"$work/configure.log" || { cat "$work/configure.log"; exit 1; }
-cmake --build "$work/build" -j2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
-cmake --install "$work/build" >"$work/install.log" || { cat "$work/install.log"; exit 1; }
-rm -rf "$work/build" # from here on, only the installed files
+if [[ -z $build ]]; then
+    step "build"
+    build=$work/build
+    cmake -S "$src" -B "$build" -DBUILD_SHARED_LIBS="$shared" -DCMAKE_BUILD_TYPE=Release \
+        -DNIFF_WERROR=ON -DNIFF_BUILD_TESTS=OFF -DNIFF_BUILD_BENCH=OFF \
+        >"$work/configure.log" || { cat "$work/configure.log"; exit 1; }
+    cmake --build "$build" -j2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
+else
+    built_shared=$(sed -n 's/^BUILD_SHARED_LIBS:[A-Z]*=//p' "$build/CMakeCache.txt")
+    [[ ${built_shared^^} == "$shared" || ( $shared == OFF && -z $built_shared ) ]] ||
+        fail "$build was configured with BUILD_SHARED_LIBS='$built_shared'"
+fi
+step "install into a temporary prefix"
+# The prefix differs from the one the tree was configured with, as with any --prefix.
+cmake --install "$build" --prefix "$work/prefix" >"$work/install.log" ||
+    { cat "$work/install.log"; exit 1; }
 
 prefix=$work/prefix
 pc=$(find "$prefix" -name niff.pc)
@@ -56,14 +70,16 @@ run() { # run NAME PROGRAM [ENV...]: the consumer must print "ok ..." and exit 0
 }
 
 step "pkg-config: cc consumer.c \$(pkg-config --cflags --libs niff)"
-libs=$(echo $(pkg-config --libs niff)) # one space between words, none at the end
-# a libniff built with PNG export (libspng found) needs -lspng where it needs -lm
-png=""
-grep -q "PNG export (libspng): ON" "$work/configure.log" && png=" -lspng"
+[[ $(pkg-config --variable=prefix niff) == "$prefix" ]] ||
+    fail "niff.pc's prefix is '$(pkg-config --variable=prefix niff)', not the install's $prefix"
+libs=" $(echo $(pkg-config --libs niff)) " # one space between words and around them
+# A static libniff's own dependencies (libm; libspng when built with PNG export) are on the
+# plain link line; a shared one records them itself.
+[[ $libs == " -L$libdir -lniff "* ]] || fail "pkg-config --libs: '$libs'"
 if [[ $kind == static ]]; then
-    [[ $libs == "-L$libdir -lniff$png -lm" ]] || fail "pkg-config --libs: '$libs'"
+    [[ $libs == *" -lm "* ]] || fail "pkg-config --libs has no -lm: '$libs'"
 else
-    [[ $libs == "-L$libdir -lniff" ]] || fail "pkg-config --libs: '$libs'"
+    [[ $libs == " -L$libdir -lniff " ]] || fail "pkg-config --libs: '$libs'"
 fi
 # shellcheck disable=SC2046 # the flags are words
 cc -std=c11 -Wall -Wextra -Wpedantic -Werror "$src/tests/package/consumer.c" \
