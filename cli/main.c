@@ -12,9 +12,9 @@
 /* X(name, one-line help): cli_<name>() in cli/<name>.c (help: here). One line per command. */
 #define CLI_COMMANDS(X)                                                           \
     X(info, "what files hold: counts, envelopes, textures, node tree, animation") \
-    X(dump, "every field of a file, as text or JSON")                             \
-    X(rewrite, "read a file and write it again (atomically)")                     \
-    X(check, "check a file against the NIFF rules (compiler-style diagnostics)")  \
+    X(dump, "every field of files, as text or JSON")                              \
+    X(rewrite, "read a file and write it again (atomically, byte for byte)")      \
+    X(check, "check files against the NIFF rules (compiler-style diagnostics)")   \
     X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)") \
     X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")   \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
