@@ -718,7 +718,7 @@ static void test_index_no_group(void)
 {
     niff_file *f = cube();
     niff_tri_group *g = &f->tri_list.tri_group[0];
-    CHECK_EQ_U32(niffi_ref_area_count(g, NIFF_TRI_ANIM_VTX_COLOR_FULL), 1);
+    CHECK_EQ_U32(niffi_ref_area_groups(g, &g->vtx_color, NIFF_TRI_ANIM_VTX_COLOR_FULL), 1);
     g->vtx_color.group_index[0] = NIFF_NONE;
     for (uint32_t t = 0; t < g->tri_num; t++)
         g->tri[t].vtx_color_index0 = g->tri[t].vtx_color_index1 = g->tri[t].vtx_color_index2 =

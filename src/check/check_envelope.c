@@ -244,14 +244,14 @@ static void env_tri(env_ctx *x, uint32_t t)
         niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_color_index), NIFF_NONE,
                              r->tri_color_index, &og->tri_color, multi, owner);
     }
-    uint32_t base = 0;
-    niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r, offsetof(niff_envelope_tri, envelope_vtx),
-                       0, &base);
     const part_groups *last_wp = NULL;
     uint32_t last_j = 0;
     for (uint32_t j = 0; j < 3; j++) {
         niffi_at va;
-        niffi_at_set_record(&va, base + 28 * j, "%s.envelope_vtx[%u]", ta.path, j);
+        uint32_t at = 0;
+        niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r,
+                           offsetof(niff_envelope_tri, envelope_vtx), j, &at);
+        niffi_at_set_record(&va, at, "%s.envelope_vtx[%u]", ta.path, j);
         const part_groups *g = env_vtx(x, &va, &r->envelope_vtx[j], t, j);
         if (g) last_wp = g, last_j = j;
     }
@@ -363,12 +363,12 @@ static void envelope(niffi_check *c, uint32_t i)
     if (x.r10_num) {
         const niff_envelope_tri *r = &e->envelope_tri[x.r10_tri];
         const niff_envelope_vtx *v = &r->envelope_vtx[x.r10_vtx];
-        uint32_t base = 0;
+        uint32_t at = 0;
         niffi_field_offset(c->f, &niffi_t_envelope_tri, r,
-                           offsetof(niff_envelope_tri, envelope_vtx), 0, &base);
+                           offsetof(niff_envelope_tri, envelope_vtx), x.r10_vtx, &at);
         niffi_at va;
-        niffi_at_set_record(&va, base + 28 * x.r10_vtx, "%s.envelope_tri[%u].envelope_vtx[%u]",
-                            x.at.path, x.r10_tri, x.r10_vtx);
+        niffi_at_set_record(&va, at, "%s.envelope_tri[%u].envelope_vtx[%u]", x.at.path, x.r10_tri,
+                            x.r10_vtx);
         niffi_check_field(c, NIFF_E_VTX_NV_INDEX, &va, VTX_F(vtx_nv_index), NIFF_NONE,
                           "%u differs from vtx_index %u (%u EnvelopeVtx of this Envelope differ); "
                           "the spec wants them equal, some real files index normals separately "

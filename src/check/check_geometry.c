@@ -118,15 +118,13 @@ static void tri_group_area(niffi_check *c, const niffi_at *at, const niff_tri_gr
                            const area_desc *d, niffi_glen *out)
 {
     const niff_tri_ref_area *a = (const niff_tri_ref_area *)((const uint8_t *)g + d->member);
-    int key = (g->tri_anim_type & (d->full_flag << 1)) != 0;
-    uint32_t n = key ? a->anim_key_num : niffi_ref_area_count(g, d->full_flag);
+    uint32_t n = niffi_ref_area_groups(g, a, d->full_flag);
     niffi_glen_init(out, d->code);
     if (!a->group_index) return;
-    /* KEY form: <k>_anim_key_num, <k>_anim_key(n), then <k>_group_index(n) */
     uint32_t base = 0;
     niffi_field_offset(c->f, &niffi_t_tri_group, g, d->member, 0, &base);
     niffi_at ra;
-    niffi_at_set_record(&ra, base + (key ? 4u + 4u * a->anim_key_num : 0u), "%s", at->path);
+    niffi_at_set_record(&ra, base + niffi_ref_area_group_at(g, a, d->full_flag), "%s", at->path);
     for (uint32_t k = 0; k < n; k++) {
         uint32_t v = a->group_index[k];
         niffi_glen_add(c->f, out, v);
@@ -361,13 +359,13 @@ static void cluster_tri(niffi_check *c, const niffi_at *at, const niff_cluster_s
                              NIFFI_F(niff_cluster_tri, tri_color_index), NIFF_NONE,
                              t->tri_color_index, &g->tri_color, 0, owner);
     }
-    uint32_t base = 0;
-    niffi_field_offset(c->f, &niffi_t_cluster_tri, t, offsetof(niff_cluster_tri, cluster_vtx), 0,
-                       &base);
     for (uint32_t j = 0; j < 3; j++) {
         const niff_cluster_vtx *v = &t->cluster_vtx[j];
         niffi_at va;
-        niffi_at_set_record(&va, base + 24 * j, "%s.cluster_vtx[%u]", at->path, j);
+        uint32_t vat = 0;
+        niffi_field_offset(c->f, &niffi_t_cluster_tri, t, offsetof(niff_cluster_tri, cluster_vtx),
+                           j, &vat);
+        niffi_at_set_record(&va, vat, "%s.cluster_vtx[%u]", at->path, j);
         if (!niffi_check_kind(c, &va, NIFFI_F(niff_cluster_vtx, kind_of_cluster), NIFF_NONE,
                               v->kind_of_cluster, kinds, 1) ||
             !niffi_check_ref_n(c, &va, NIFFI_F(niff_cluster_vtx, cluster_index), NIFF_NONE,

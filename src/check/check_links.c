@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "check/check_internal.h"
+#include "format/layout.h"
 
 #define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
 
@@ -173,14 +174,13 @@ static void shapes_mats(niffi_check *c)
     }
 }
 
-/* Offset of tex_tile_img_index[k] inside the TexDataArea (§3.12). */
-static uint32_t tex_img_index_offset(const niff_tex *t, uint32_t k)
+/* File offset of tex_tile_img_index[k] (the area's place from the schema,
+ * the place inside it from layout.c). */
+static uint32_t tex_img_index_offset(const niff_file *f, const niff_tex *t, uint32_t k)
 {
-    const niff_tex_data_area *a = &t->tex_data_area;
-    uint32_t area = t->offset + 52;
-    if (t->tex_anim == 0) return area + 24;
-    return area + 20 +
-           4 * (3 * a->tex_tile_scale_num + 3 * a->tex_tile_offset_num + a->tex_tile_img_num + k);
+    uint32_t area = 0;
+    niffi_field_offset(f, &niffi_t_tex, t, offsetof(niff_tex, tex_data_area), 0, &area);
+    return area + niffi_tex_img_index_at(t, k);
 }
 
 static void texs(niffi_check *c)
@@ -200,12 +200,12 @@ static void texs(niffi_check *c)
             char path[NIFF_PATH_MAX];
             snprintf(path, sizeof path, "%s.tex_data_area.tex_tile_img_index[%u]", at.path, k);
             if (v == NIFF_NONE)
-                niffi_check_add(c, NIFF_E_NONE_NOT_ALLOWED, 1, tex_img_index_offset(t, k), path,
+                niffi_check_add(c, NIFF_E_NONE_NOT_ALLOWED, 1, tex_img_index_offset(f, t, k), path,
                                 "0xffffffff not allowed here: needs an index into TexImgList "
                                 "(%u TexImgs)",
                                 n);
             else
-                niffi_check_add(c, NIFF_E_REF_TEX_IMG, 1, tex_img_index_offset(t, k), path,
+                niffi_check_add(c, NIFF_E_REF_TEX_IMG, 1, tex_img_index_offset(f, t, k), path,
                                 "%s out of range (TexImgList has %u TexImgs)",
                                 niffi_check_value(v, b), n);
         }

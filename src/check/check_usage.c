@@ -50,8 +50,7 @@ static void mark_tri_groups(const niff_file *f, usage *u)
         for (int k = 0; k < 6; k++) {
             const niff_tri_ref_area *a =
                 (const niff_tri_ref_area *)((const uint8_t *)g + areas[k].member);
-            uint32_t n = (g->tri_anim_type & (full[k] << 1)) ? a->anim_key_num
-                                                             : niffi_ref_area_count(g, full[k]);
+            uint32_t n = niffi_ref_area_groups(g, a, full[k]);
             for (uint32_t e = 0; a->group_index && e < n; e++)
                 use(u, areas[k].kind, a->group_index[e]);
         }

@@ -29,7 +29,7 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
     case NIFFI_SIZE:
     case NIFFI_HSIZE:
     case NIFFI_NEBSIZE:
-    case NIFFI_UEBSIZE: return 4;
+    case NIFFI_UEBSIZE: return 4; /* niffi_is_word_field */
     case NIFFI_ARR_U32:
     case NIFFI_ARR_F32: return 4 * niffi_field_count(f, elem);
     case NIFFI_INLINE_U32: return 4 * f->arg;
@@ -64,14 +64,24 @@ uint32_t niffi_field_bytes(const niffi_field *f, const void *elem)
     case NIFFI_REFAREA: {
         const niff_tri_group *g = elem;
         const niff_tri_ref_area *a = member(elem, f->member);
-        if (g->tri_anim_type & (f->arg << 1)) return 4 + 8 * a->anim_key_num;
-        return 4 * niffi_ref_area_count(g, f->arg);
+        return niffi_ref_area_group_at(g, a, f->arg) + 4 * niffi_ref_area_groups(g, a, f->arg);
     }
     case NIFFI_TEXAREA: return ((const niff_tex *)elem)->tex_data_area_size;
     case NIFFI_NEB:
     case NIFFI_END: return 0;
     }
     return 0;
+}
+
+uint32_t niffi_tex_img_index_at(const niff_tex *t, uint32_t k)
+{
+    const niff_tex_data_area *a = &t->tex_data_area;
+    /* static: width, height, tile width, tile height, offset x, offset y, img index */
+    if (t->tex_anim == 0) return 24;
+    /* animated: width, height, the three counts, then (scale key, width,
+     * height) x scale_num, (offset key, x, y) x offset_num, img key x img_num */
+    return 20 +
+           4 * (3 * a->tex_tile_scale_num + 3 * a->tex_tile_offset_num + a->tex_tile_img_num + k);
 }
 
 /* Entries in a list-header size array: the count of the elements it sizes. */

@@ -275,33 +275,46 @@ static int read_size_array(rd *r, const niffi_type *t, const niffi_field *f, voi
     return read_words(r, &c->sa_values[k], n);
 }
 
+/* File offset of a fixed field of an element being read (from the schema:
+ * its position among the element's leading words). */
+static size_t fixed_at(const niffi_type *t, const void *elem, size_t member)
+{
+    uint32_t pos = 0;
+    niffi_fixed_field_pos(t, member, &pos);
+    return (size_t)niffi_get_u32(elem, t->offset_member) + pos;
+}
+
 static int read_ref_area(rd *r, const niffi_field *f, void *elem)
 {
     const niff_tri_group *g = elem;
     niff_tri_ref_area *a = member(elem, f->member);
     uint32_t full = f->arg, key = f->arg << 1;
+    niffi_area_form form = niffi_ref_area_form(g, full);
     char name[48];
-    if ((g->tri_anim_type & full) && (g->tri_anim_type & key)) {
+    if (form == NIFFI_AREA_FULL_AND_KEY) {
         niffi_path_push(&r->path, "tri_anim_type", NIFFI_PATH_NO_INDEX);
-        return fail_at(r, NIFF_E_ANIM_FORM, g->offset + 20,
+        return fail_at(r, NIFF_E_ANIM_FORM,
+                       fixed_at(&niffi_t_tri_group, g, offsetof(niff_tri_group, tri_anim_type)),
                        "tri_anim_type 0x%x sets both FULL (0x%x) and KEY (0x%x) for %s",
                        g->tri_anim_type, full, key, f->name);
     }
     uint32_t n;
-    if (g->tri_anim_type & key) {
+    if (form == NIFFI_AREA_KEY) {
         snprintf(name, sizeof name, "%s_anim_key_num", f->name);
         niffi_path_push(&r->path, name, NIFFI_PATH_NO_INDEX);
         if (!get_u32(r, &a->anim_key_num)) return 0;
         niffi_path_pop(&r->path);
         snprintf(name, sizeof name, "%s_anim_key", f->name);
         if (!read_named_words(r, name, &a->anim_key, a->anim_key_num)) return 0;
-        n = a->anim_key_num;
+        n = niffi_ref_area_groups(g, a, full);
     } else {
-        n = niffi_ref_area_count(g, full);
+        n = niffi_ref_area_groups(g, a, full);
         if (n == 0) { /* frame_num 0xffffffff wraps to 0 entries */
             niffi_path_push(&r->path, "tri_anim_frame_num", NIFFI_PATH_NO_INDEX);
-            return fail_at(r, NIFF_E_LIMIT_COUNT, g->offset + 24,
-                           "tri_anim_frame_num 0x%x is too large", g->tri_anim_frame_num);
+            return fail_at(
+                r, NIFF_E_LIMIT_COUNT,
+                fixed_at(&niffi_t_tri_group, g, offsetof(niff_tri_group, tri_anim_frame_num)),
+                "tri_anim_frame_num 0x%x is too large", g->tri_anim_frame_num);
         }
     }
     snprintf(name, sizeof name, "%s_group_index", f->name);
@@ -342,12 +355,12 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
     bound saved;
     if (declared > r->end - r->pos) {
         niffi_path_push(&r->path, "tex_data_area_size", NIFFI_PATH_NO_INDEX);
-        return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36, "%u runs past the Tex (%zu bytes left)",
-                       declared, r->end - r->pos);
+        return fail_at(r, NIFF_E_AREA_SIZE, fixed_at(&niffi_t_tex, t, f->count),
+                       "%u runs past the Tex (%zu bytes left)", declared, r->end - r->pos);
     }
     niffi_path_push(&r->path, f->name, NIFFI_PATH_NO_INDEX);
-    narrow(r, declared, NIFF_E_AREA_SIZE, "tex_data_area_size", t->offset + 36, r->path.depth - 1,
-           &saved);
+    narrow(r, declared, NIFF_E_AREA_SIZE, "tex_data_area_size", fixed_at(&niffi_t_tex, t, f->count),
+           r->path.depth - 1, &saved);
     if (!get_u32(r, &a->tex_img_width) || !get_u32(r, &a->tex_img_height)) return 0;
     if (t->tex_anim == 0) {
         a->tex_tile_scale_num = a->tex_tile_offset_num = a->tex_tile_img_num = 1;
@@ -378,8 +391,8 @@ static int read_tex_area(rd *r, const niffi_field *f, void *elem)
     if (r->pos != r->end) {
         niffi_path_pop(&r->path);
         niffi_path_push(&r->path, "tex_data_area_size", NIFFI_PATH_NO_INDEX);
-        return fail_at(r, NIFF_E_AREA_SIZE, t->offset + 36, "says %u bytes, the area takes %zu",
-                       declared, r->pos - start);
+        return fail_at(r, NIFF_E_AREA_SIZE, fixed_at(&niffi_t_tex, t, f->count),
+                       "says %u bytes, the area takes %zu", declared, r->pos - start);
     }
     widen(r, &saved);
     niffi_path_pop(&r->path);

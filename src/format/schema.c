@@ -1,6 +1,7 @@
 /* Every NIFF 1.0 / 2.0 structure, field by field, in file order
  * (docs/format.md §2-§4). The tables are the single statement of the
- * layout; read.c, write.c, visit.c and diff.c interpret them. */
+ * layout; read.c, write.c, visit.c and diff.c interpret them, and
+ * schema_lookup.c answers questions about them. */
 #include "format/schema.h"
 
 #include <stddef.h>
@@ -8,40 +9,53 @@
 /* The tables are laid out by hand, one spec field a line. */
 /* clang-format off */
 #define NO NIFFI_NO_MEMBER
-#define M(x) ((uint16_t)offsetof(ST, x))
+/* Each table is written inside #define ST <its model struct>; the field
+ * macros name members of ST. The _IN forms take the struct as an argument,
+ * for GROUP and GLIST, which make a whole table from one line. */
+#define M_IN(st, x) ((uint16_t)offsetof(st, x))
+#define M(x) M_IN(ST, x)
 
 #define TAG(n, t) {.kind = NIFFI_TAG, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = t}
 #define VTAG(x) {.kind = NIFFI_VTAG, .name = #x, .member = M(x), .count = NO, .count2 = NO}
-#define U32(x) {.kind = NIFFI_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO}
+#define U32_IN(st, x) {.kind = NIFFI_U32, .name = #x, .member = M_IN(st, x), .count = NO, .count2 = NO}
+#define U32(x) U32_IN(ST, x)
 #define F32(x) {.kind = NIFFI_F32, .name = #x, .member = M(x), .count = NO, .count2 = NO}
-#define SIZE(x) {.kind = NIFFI_SIZE, .name = #x, .member = M(x), .count = NO, .count2 = NO}
-#define HSIZE(x, v) {.kind = NIFFI_HSIZE, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = v}
-#define NEBSIZE                                                                            \
+#define SIZE_IN(st, x) {.kind = NIFFI_SIZE, .name = #x, .member = M_IN(st, x), .count = NO, .count2 = NO}
+#define SIZE(x) SIZE_IN(ST, x)
+#define HSIZE_IN(st, x, v) {.kind = NIFFI_HSIZE, .name = #x, .member = M_IN(st, x), .count = NO, .count2 = NO, .arg = v}
+#define HSIZE(x, v) HSIZE_IN(ST, x, v)
+#define NEBSIZE_IN(st)                                                                     \
     {.kind = NIFFI_NEBSIZE, .name = "nintendo_extension_block_size",                      \
-     .member = M(nintendo_extension_block_size), .count = NO, .count2 = NO}
+     .member = M_IN(st, nintendo_extension_block_size), .count = NO, .count2 = NO}
+#define NEBSIZE NEBSIZE_IN(ST)
 /* `count` names the block itself, whose length the writer puts here */
-#define UEBSIZE                                                                            \
+#define UEBSIZE_IN(st)                                                                     \
     {.kind = NIFFI_UEBSIZE, .name = "user_extension_block_size",                          \
-     .member = M(user_extension_block_size), .count = M(user_extension_block), .count2 = NO}
+     .member = M_IN(st, user_extension_block_size), .count = M_IN(st, user_extension_block), .count2 = NO}
+#define UEBSIZE UEBSIZE_IN(ST)
 #define AU32(x, c) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
 #define AU32_2(x, c, c2) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = M(c2)}
 #define AU32_FN(x, fn) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .count_fn = fn}
 #define AF32(x, c) {.kind = NIFFI_ARR_F32, .name = #x, .member = M(x), .count = M(c), .count2 = NO}
-#define RECS(x, c, t) {.kind = NIFFI_RECS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
+#define RECS_IN(st, x, c, t) {.kind = NIFFI_RECS, .name = #x, .member = M_IN(st, x), .count = M_IN(st, c), .count2 = NO, .type = &t}
+#define RECS(x, c, t) RECS_IN(ST, x, c, t)
 #define ELEMS(x, c, t) {.kind = NIFFI_ELEMS, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
-#define ELEMS_AS(n, x, c, t) {.kind = NIFFI_ELEMS, .name = n, .member = M(x), .count = M(c), .count2 = NO, .type = &t}
+#define ELEMS_IN(st, n, x, c, t) {.kind = NIFFI_ELEMS, .name = n, .member = M_IN(st, x), .count = M_IN(st, c), .count2 = NO, .type = &t}
 #define VARIANT(x, c, v) {.kind = NIFFI_VARIANT, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .variants = v}
 #define RAW_ELEMS(n, x, c) {.kind = NIFFI_RAW_ELEMS, .name = n, .member = M(x), .count = M(c), .count2 = NO}
-#define SIZEARR(n, x) {.kind = NIFFI_SIZEARR, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = M(x)}
+#define SIZEARR_IN(st, n, x) {.kind = NIFFI_SIZEARR, .name = n, .member = NO, .count = NO, .count2 = NO, .arg = M_IN(st, x)}
+#define SIZEARR(n, x) SIZEARR_IN(ST, n, x)
 #define INLINE_U32(x, n) {.kind = NIFFI_INLINE_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = n}
 #define INLINE_RECS(x, n, t) {.kind = NIFFI_INLINE_RECS, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = n, .type = &t}
 #define NEB {.kind = NIFFI_NEB, .name = "NintendoExtensionBlock", .member = NO, .count = NO, .count2 = NO}
-#define NEB_END                                                                            \
-    {.kind = NIFFI_NEB_END, .name = "nintendo_extension_block", .member = M(nintendo_extension_block), \
+#define NEB_END_IN(st)                                                                     \
+    {.kind = NIFFI_NEB_END, .name = "nintendo_extension_block", .member = M_IN(st, nintendo_extension_block), \
      .count = NO, .count2 = NO}
-#define UEB                                                                                \
-    {.kind = NIFFI_UEB, .name = "user_extension_block", .member = M(user_extension_block), \
+#define NEB_END NEB_END_IN(ST)
+#define UEB_IN(st)                                                                         \
+    {.kind = NIFFI_UEB, .name = "user_extension_block", .member = M_IN(st, user_extension_block), \
      .count = NO, .count2 = NO}
+#define UEB UEB_IN(ST)
 #define REFAREA(x, flag) {.kind = NIFFI_REFAREA, .name = #x, .member = M(x), .count = NO, .count2 = NO, .arg = flag}
 #define TEXAREA(x, sz) {.kind = NIFFI_TEXAREA, .name = #x, .member = M(x), .count = M(sz), .count2 = NO}
 #define REST_BYTES(x) {.kind = NIFFI_REST_BYTES, .name = #x, .member = M(x), .count = NO, .count2 = NO}
@@ -49,12 +63,14 @@
 #define NAME(n, x, pad) {.kind = NIFFI_NAME, .name = n, .member = M(x), .count = M(pad), .count2 = NO}
 #define END {.kind = NIFFI_END, .name = NULL, .member = NO, .count = NO, .count2 = NO}
 
-#define ELEMENT(var, spec_name, fields_)                                         \
-    const niffi_type var = {spec_name, sizeof(ST), M(offset), NIFF_E_ELEMENT_SIZE, fields_}
+#define ELEMENT_IN(st, var, spec_name, fields_)                                      \
+    const niffi_type var = {spec_name, sizeof(st), M_IN(st, offset), NIFF_E_ELEMENT_SIZE, fields_}
+#define ELEMENT(var, spec_name, fields_) ELEMENT_IN(ST, var, spec_name, fields_)
 #define RECORD(var, spec_name, fields_) \
     const niffi_type var = {spec_name, sizeof(ST), NO, NIFF_E_ELEMENT_SIZE, fields_}
-#define LIST(var, spec_name, fields_) \
-    static const niffi_type var = {spec_name, sizeof(ST), M(offset), NIFF_E_LIST_SIZE, fields_}
+#define LIST_IN(st, var, spec_name, fields_) \
+    static const niffi_type var = {spec_name, sizeof(st), M_IN(st, offset), NIFF_E_LIST_SIZE, fields_}
+#define LIST(var, spec_name, fields_) LIST_IN(ST, var, spec_name, fields_)
 
 /* ---- FileHeader ---------------------------------------------------------- */
 #define ST niff_file_header
@@ -179,18 +195,15 @@ ELEMENT(niffi_t_shape, "Shape", shape_fields);
 static const niffi_field vtx_fields[] = {F32(x_coordinate), F32(y_coordinate), F32(z_coordinate), END};
 static RECORD(vtx_rec, "Vtx", vtx_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_color
 static const niffi_field color_fields[] = {F32(red_component), F32(green_component),
                                            F32(blue_component), F32(alpha_component), END};
 static RECORD(color_rec, "Color", color_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_vector
 static const niffi_field vector_fields[] = {F32(x_vector), F32(y_vector), F32(z_vector), END};
 static RECORD(vector_rec, "Vector", vector_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_st
 static const niffi_field st_fields[] = {F32(s_texture_coordinate), F32(t_texture_coordinate), END};
 static RECORD(st_rec, "St", st_fields);
@@ -204,41 +217,28 @@ static const niffi_field vtx_group_fields[] = {
 ELEMENT(niffi_t_vtx_group, "VtxGroup", vtx_group_fields);
 #undef ST
 
-/* The four colour / normal groups share one shape: tag, index, header size
- * (20), size, count, items; no name, no extension blocks. */
-#define GROUP(var, spec, ST_, tagname, tag, idx, hsz, sz, num, items, rec)           \
-    static const niffi_field var##_fields[] = {TAG(tagname, tag), U32(idx), HSIZE(hsz, 20), \
-                                               SIZE(sz), U32(num), RECS(items, num, rec), END}; \
-    ELEMENT(niffi_t_##var, spec, var##_fields)
+/* The five colour, normal and St groups share one shape: tag, index, header
+ * size (20), size, count, items; no name, no extension blocks. */
+#define GROUP(var, spec, st, tagname, tag, idx, hsz, sz, num, items, rec)                        \
+    static const niffi_field var##_fields[] = {TAG(tagname, tag), U32_IN(st, idx), HSIZE_IN(st, hsz, 20), \
+                                               SIZE_IN(st, sz), U32_IN(st, num),                  \
+                                               RECS_IN(st, items, num, rec), END};                \
+    ELEMENT_IN(st, niffi_t_##var, spec, var##_fields)
 
-#define ST niff_tri_color_group
-GROUP(tri_color_group, "TriColorGroup", ST, "tri_color_group_tag", NIFF_TAG_TRI_COLOR_GROUP,
-      this_tri_color_group_index, tri_color_group_header_size, tri_color_group_size,
-      tri_color_num, tri_color, color_rec);
-#undef ST
-#undef LIST_TAG
-#define ST niff_vtx_color_group
-GROUP(vtx_color_group, "VtxColorGroup", ST, "vtx_color_group_tag", NIFF_TAG_VTX_COLOR_GROUP,
-      this_vtx_color_group_index, vtx_color_group_header_size, vtx_color_group_size,
-      vtx_color_num, vtx_color, color_rec);
-#undef ST
-#undef LIST_TAG
-#define ST niff_tri_nv_group
-GROUP(tri_nv_group, "TriNvGroup", ST, "tri_nv_group_tag", NIFF_TAG_TRI_NV_GROUP,
+GROUP(tri_color_group, "TriColorGroup", niff_tri_color_group, "tri_color_group_tag",
+      NIFF_TAG_TRI_COLOR_GROUP, this_tri_color_group_index, tri_color_group_header_size,
+      tri_color_group_size, tri_color_num, tri_color, color_rec);
+GROUP(vtx_color_group, "VtxColorGroup", niff_vtx_color_group, "vtx_color_group_tag",
+      NIFF_TAG_VTX_COLOR_GROUP, this_vtx_color_group_index, vtx_color_group_header_size,
+      vtx_color_group_size, vtx_color_num, vtx_color, color_rec);
+GROUP(tri_nv_group, "TriNvGroup", niff_tri_nv_group, "tri_nv_group_tag", NIFF_TAG_TRI_NV_GROUP,
       this_tri_nv_group_index, tri_nv_group_header_size, tri_nv_group_size, tri_nv_num,
       tri_nv, vector_rec);
-#undef ST
-#undef LIST_TAG
-#define ST niff_vtx_nv_group
-GROUP(vtx_nv_group, "VtxNvGroup", ST, "vtx_nv_group_tag", NIFF_TAG_VTX_NV_GROUP,
+GROUP(vtx_nv_group, "VtxNvGroup", niff_vtx_nv_group, "vtx_nv_group_tag", NIFF_TAG_VTX_NV_GROUP,
       this_vtx_nv_group_index, vtx_nv_group_header_size, vtx_nv_group_size, vtx_nv_num,
       vtx_nv, vector_rec);
-#undef ST
-#undef LIST_TAG
-#define ST niff_st_group
-GROUP(st_group, "StGroup", ST, "st_group_tag", NIFF_TAG_ST_GROUP, this_st_group_index,
+GROUP(st_group, "StGroup", niff_st_group, "st_group_tag", NIFF_TAG_ST_GROUP, this_st_group_index,
       st_group_header_size, st_group_size, st_num, st, st_rec);
-#undef ST
 #undef GROUP
 
 /* ---- TriList (§3.9) ------------------------------------------------------ */
@@ -365,13 +365,11 @@ static const niffi_field rotate_axis_key_fields[] = {
     F32(differential_axis_z), F32(differential_rotation_angle), END};
 static RECORD(rotate_axis_key_rec, "RotateAxis", rotate_axis_key_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_rotate_key
 static const niffi_field rotate_key_fields[] = {U32(interpolation_type), U32(key), F32(rotate_angle),
                                                 F32(differential_rotate_angle), END};
 static RECORD(rotate_key_rec, "Rotate", rotate_key_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_orientation_xy_key
 static const niffi_field orientation_xy_key_fields[] = {
     U32(interpolation_type), U32(key), F32(x_axis_x), F32(x_axis_y), F32(x_axis_z),
@@ -380,7 +378,6 @@ static const niffi_field orientation_xy_key_fields[] = {
     F32(differential_y_axis_y), F32(differential_y_axis_z), END};
 static RECORD(orientation_xy_key_rec, "OrientationXY", orientation_xy_key_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_translation_key
 static const niffi_field translation_key_fields[] = {
     U32(interpolation_type), U32(key), F32(translate_x), F32(translate_y), F32(translate_z),
@@ -388,7 +385,6 @@ static const niffi_field translation_key_fields[] = {
     END};
 static RECORD(translation_key_rec, "Translation", translation_key_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_scale_key
 static const niffi_field scale_key_fields[] = {
     U32(interpolation_type), U32(key), F32(scale_x), F32(scale_y), F32(scale_z),
@@ -632,145 +628,60 @@ ELEMENT(niffi_t_effector, "Effector", effector_fields);
 #undef IK_ARRAYS
 
 /* ---- the generic lists (§2.3) ------------------------------------------- */
-/* GLIST_AS: the element array's spec name differs from the model member
+/* One line per list: its spec name and tag, its prefix x (model struct
+ * niff_<x>_list), the element count and array, the size array's spec name,
+ * the element type. GLIST_AS when the array's spec name is not the member's
  * (SwitchList's `switch`, a C keyword, is the member switch_). */
-#define GLIST_AS(lname, x, num, arr, arr_name, szname, elem_type)                          \
-    static const niffi_field x##_list_fields[] = {                                         \
-        TAG(#x "_list_tag", LIST_TAG), HSIZE(x##_list_header_size, 0), SIZE(x##_list_size),       \
-        U32(num), NEBSIZE, UEBSIZE, SIZEARR(szname, arr),                                  \
-        ELEMS_AS(arr_name, arr, num, elem_type),                                           \
-        NEB, NEB_END, UEB, END};                                                           \
-    LIST(x##_list_type, lname, x##_list_fields)
-#define GLIST(lname, x, num, arr, szname, elem_type) \
-    GLIST_AS(lname, x, num, arr, #arr, szname, elem_type)
+#define GLIST_AS(lname, tag, x, num, arr, arr_name, szname, elem_type)                           \
+    static const niffi_field x##_list_fields[] = {                                               \
+        TAG(#x "_list_tag", tag), HSIZE_IN(niff_##x##_list, x##_list_header_size, 0),             \
+        SIZE_IN(niff_##x##_list, x##_list_size), U32_IN(niff_##x##_list, num),                   \
+        NEBSIZE_IN(niff_##x##_list), UEBSIZE_IN(niff_##x##_list),                                \
+        SIZEARR_IN(niff_##x##_list, szname, arr), ELEMS_IN(niff_##x##_list, arr_name, arr, num, elem_type), \
+        NEB, NEB_END_IN(niff_##x##_list), UEB_IN(niff_##x##_list), END};                         \
+    LIST_IN(niff_##x##_list, x##_list_type, lname, x##_list_fields)
+#define GLIST(lname, tag, x, num, arr, szname, elem_type) \
+    GLIST_AS(lname, tag, x, num, arr, #arr, szname, elem_type)
 
-#define ST niff_env_list
-#define LIST_TAG NIFF_TAG_ENV_LIST
-GLIST("EnvList", env, env_num, env, "env_num_byte", niffi_t_env);
-#undef ST
-#undef LIST_TAG
-#define ST niff_cam_list
-#define LIST_TAG NIFF_TAG_CAM_LIST
-GLIST("CamList", cam, cam_num, cam, "cam_num_byte", niffi_t_cam);
-#undef ST
-#undef LIST_TAG
-#define ST niff_light_list
-#define LIST_TAG NIFF_TAG_LIGHT_LIST
-GLIST("LightList", light, light_num, light, "light_num_byte", niffi_t_light);
-#undef ST
-#undef LIST_TAG
-#define ST niff_obj_list
-#define LIST_TAG NIFF_TAG_OBJ_LIST
-GLIST("ObjList", obj, obj_num, obj, "obj_num_byte", niffi_t_obj);
-#undef ST
-#undef LIST_TAG
-#define ST niff_shape_list
-#define LIST_TAG NIFF_TAG_SHAPE_LIST
-GLIST("ShapeList", shape, shape_num, shape, "shape_num_byte", niffi_t_shape);
-#undef ST
-#undef LIST_TAG
-#define ST niff_vtx_list
-#define LIST_TAG NIFF_TAG_VTX_LIST
-GLIST("VtxList", vtx, vtx_group_num, vtx_group, "vtx_group_num_byte", niffi_t_vtx_group);
-#undef ST
-#undef LIST_TAG
-#define ST niff_tri_list
-#define LIST_TAG NIFF_TAG_TRI_LIST
-GLIST("TriList", tri, tri_group_num, tri_group, "tri_group_num_byte", niffi_t_tri_group);
-#undef ST
-#undef LIST_TAG
-#define ST niff_st_list
-#define LIST_TAG NIFF_TAG_ST_LIST
-GLIST("StList", st, st_group_num, st_group, "st_group_size", niffi_t_st_group);
-#undef ST
-#undef LIST_TAG
-#define ST niff_part_list
-#define LIST_TAG NIFF_TAG_PART_LIST
-GLIST("PartList", part, part_num, part, "part_num_byte", niffi_t_part);
-#undef ST
-#undef LIST_TAG
-#define ST niff_mat_list
-#define LIST_TAG NIFF_TAG_MAT_LIST
-GLIST("MatList", mat, mat_num, mat, "mat_num_byte", niffi_t_mat);
-#undef ST
-#undef LIST_TAG
-#define ST niff_tex_list
-#define LIST_TAG NIFF_TAG_TEX_LIST
-GLIST("TexList", tex, tex_num, tex, "tex_num_byte", niffi_t_tex);
-#undef ST
-#undef LIST_TAG
-#define ST niff_tex_img_list
-#define LIST_TAG NIFF_TAG_TEX_IMG_LIST
-GLIST("TexImgList", tex_img, tex_img_num, tex_img, "tex_img_num_byte", niffi_t_tex_img);
-#undef ST
-#undef LIST_TAG
-#define ST niff_anim_list
-#define LIST_TAG NIFF_TAG_ANIM_LIST
-GLIST("AnimList", anim, anim_group_num, anim_group, "anim_group_num_byte", niffi_t_anim_group);
-#undef ST
-#undef LIST_TAG
-#define ST niff_switch_list
-#define LIST_TAG NIFF_TAG_SWITCH_LIST
-GLIST_AS("SwitchList", switch, switch_num, switch_, "switch", "switch_num_byte", niffi_t_switch);
-#undef ST
-#undef LIST_TAG
-#define ST niff_name_list
-#define LIST_TAG NIFF_TAG_NAME_LIST
-GLIST("NameList", name, name_num, name, "name_num_byte", niffi_t_name);
-#undef ST
-#undef LIST_TAG
-#define ST niff_ci_img_list
-#define LIST_TAG NIFF_TAG_CI_IMG_LIST
-GLIST("CiImgList", ci_img, ci_img_num, ci_img, "ci_img_num_byte", niffi_t_ci_img);
-#undef ST
-#undef LIST_TAG
-#define ST niff_color_palette_list
-#define LIST_TAG NIFF_TAG_COLOR_PALETTE_LIST
-GLIST("ColorPaletteList", color_palette, color_palette_num, color_palette,
+GLIST("EnvList", NIFF_TAG_ENV_LIST, env, env_num, env, "env_num_byte", niffi_t_env);
+GLIST("CamList", NIFF_TAG_CAM_LIST, cam, cam_num, cam, "cam_num_byte", niffi_t_cam);
+GLIST("LightList", NIFF_TAG_LIGHT_LIST, light, light_num, light, "light_num_byte", niffi_t_light);
+GLIST("ObjList", NIFF_TAG_OBJ_LIST, obj, obj_num, obj, "obj_num_byte", niffi_t_obj);
+GLIST("ShapeList", NIFF_TAG_SHAPE_LIST, shape, shape_num, shape, "shape_num_byte", niffi_t_shape);
+GLIST("VtxList", NIFF_TAG_VTX_LIST, vtx, vtx_group_num, vtx_group,
+      "vtx_group_num_byte", niffi_t_vtx_group);
+GLIST("TriList", NIFF_TAG_TRI_LIST, tri, tri_group_num, tri_group,
+      "tri_group_num_byte", niffi_t_tri_group);
+GLIST("StList", NIFF_TAG_ST_LIST, st, st_group_num, st_group, "st_group_size", niffi_t_st_group);
+GLIST("PartList", NIFF_TAG_PART_LIST, part, part_num, part, "part_num_byte", niffi_t_part);
+GLIST("MatList", NIFF_TAG_MAT_LIST, mat, mat_num, mat, "mat_num_byte", niffi_t_mat);
+GLIST("TexList", NIFF_TAG_TEX_LIST, tex, tex_num, tex, "tex_num_byte", niffi_t_tex);
+GLIST("TexImgList", NIFF_TAG_TEX_IMG_LIST, tex_img, tex_img_num, tex_img,
+      "tex_img_num_byte", niffi_t_tex_img);
+GLIST("AnimList", NIFF_TAG_ANIM_LIST, anim, anim_group_num, anim_group,
+      "anim_group_num_byte", niffi_t_anim_group);
+GLIST_AS("SwitchList", NIFF_TAG_SWITCH_LIST, switch, switch_num, switch_, "switch",
+         "switch_num_byte", niffi_t_switch);
+GLIST("NameList", NIFF_TAG_NAME_LIST, name, name_num, name, "name_num_byte", niffi_t_name);
+GLIST("CiImgList", NIFF_TAG_CI_IMG_LIST, ci_img, ci_img_num, ci_img,
+      "ci_img_num_byte", niffi_t_ci_img);
+GLIST("ColorPaletteList", NIFF_TAG_COLOR_PALETTE_LIST, color_palette, color_palette_num, color_palette,
       "color_palette_num_byte", niffi_t_color_palette);
-#undef ST
-#undef LIST_TAG
-#define ST niff_envelope_list
-#define LIST_TAG NIFF_TAG_ENVELOPE_LIST
-GLIST("EnvelopeList", envelope, envelope_num, envelope, "envelope_size", niffi_t_envelope);
-#undef ST
-#undef LIST_TAG
-#define ST niff_cluster_list
-#define LIST_TAG NIFF_TAG_CLUSTER_LIST
-GLIST("ClusterList", cluster, cluster_shape_num, cluster_shape, "cluster_shape_size",
-      niffi_t_cluster_shape);
-#undef ST
-#undef LIST_TAG
-#define ST niff_weight_list
-#define LIST_TAG NIFF_TAG_WEIGHT_LIST
-GLIST("WeightList", weight, weight_group_num, weight_group, "weight_group_num_byte",
-      niffi_t_weight_group);
-#undef ST
-#undef LIST_TAG
-#define ST niff_chain_root_list
-#define LIST_TAG NIFF_TAG_CHAIN_ROOT_LIST
-GLIST("ChainRootList", chain_root, chain_root_num, chain_root, "chain_root_num_byte",
-      niffi_t_chain_root);
-#undef ST
-#undef LIST_TAG
-#define ST niff_joint_list
-#define LIST_TAG NIFF_TAG_JOINT_LIST
-GLIST("JointList", joint, joint_num, joint, "joint_num_byte", niffi_t_joint);
-#undef ST
-#undef LIST_TAG
-#define ST niff_effector_list
-#define LIST_TAG NIFF_TAG_EFFECTOR_LIST
-GLIST("EffectorList", effector, effector_num, effector, "effector_num_byte", niffi_t_effector);
-#undef ST
-#undef LIST_TAG
-#define ST niff_external_name_list
-#define LIST_TAG NIFF_TAG_EXTERNAL_NAME_LIST
-GLIST("ExternalNameList", external_name, external_name_num, external_name,
+GLIST("EnvelopeList", NIFF_TAG_ENVELOPE_LIST, envelope, envelope_num, envelope,
+      "envelope_size", niffi_t_envelope);
+GLIST("ClusterList", NIFF_TAG_CLUSTER_LIST, cluster, cluster_shape_num, cluster_shape,
+      "cluster_shape_size", niffi_t_cluster_shape);
+GLIST("WeightList", NIFF_TAG_WEIGHT_LIST, weight, weight_group_num, weight_group,
+      "weight_group_num_byte", niffi_t_weight_group);
+GLIST("ChainRootList", NIFF_TAG_CHAIN_ROOT_LIST, chain_root, chain_root_num, chain_root,
+      "chain_root_num_byte", niffi_t_chain_root);
+GLIST("JointList", NIFF_TAG_JOINT_LIST, joint, joint_num, joint, "joint_num_byte", niffi_t_joint);
+GLIST("EffectorList", NIFF_TAG_EFFECTOR_LIST, effector, effector_num, effector,
+      "effector_num_byte", niffi_t_effector);
+GLIST("ExternalNameList", NIFF_TAG_EXTERNAL_NAME_LIST, external_name, external_name_num, external_name,
       "external_name_num_byte", niffi_t_external_name);
-#undef ST
 #undef GLIST
 #undef GLIST_AS
-#undef LIST_TAG
 
 /* ColorList and VectorList: two counts, two size arrays, Tri groups first. */
 #define ST niff_color_list
@@ -782,7 +693,6 @@ static const niffi_field color_list_fields[] = {
     ELEMS(vtx_color_group, vtx_color_group_num, niffi_t_vtx_color_group), NEB, NEB_END, UEB, END};
 LIST(color_list_type, "ColorList", color_list_fields);
 #undef ST
-#undef LIST_TAG
 #define ST niff_vector_list
 static const niffi_field vector_list_fields[] = {
     TAG("vector_list_tag", NIFF_TAG_VECTOR_LIST), HSIZE(vector_list_header_size, 0), SIZE(vector_list_size),
@@ -802,138 +712,41 @@ LIST(coll_list_type, "CollList", coll_list_fields);
 #undef ST
 
 /* ---- list table ----------------------------------------------------------- */
-#define L(id, lname, x, type_)                                                       \
-    [id] = {lname, #x "_list_num_byte", NIFF_TAG_##id##_LIST_TAG_, offsetof(niff_file, x##_list), \
-            offsetof(niff_file_header, x##_list_num_byte), &type_}
-
-#define NIFF_TAG_NIFF_LIST_SCENE_LIST_TAG_ NIFF_TAG_SCENE_LIST
-#define NIFF_TAG_NIFF_LIST_ENV_LIST_TAG_ NIFF_TAG_ENV_LIST
-#define NIFF_TAG_NIFF_LIST_CAM_LIST_TAG_ NIFF_TAG_CAM_LIST
-#define NIFF_TAG_NIFF_LIST_LIGHT_LIST_TAG_ NIFF_TAG_LIGHT_LIST
-#define NIFF_TAG_NIFF_LIST_OBJ_LIST_TAG_ NIFF_TAG_OBJ_LIST
-#define NIFF_TAG_NIFF_LIST_SHAPE_LIST_TAG_ NIFF_TAG_SHAPE_LIST
-#define NIFF_TAG_NIFF_LIST_VTX_LIST_TAG_ NIFF_TAG_VTX_LIST
-#define NIFF_TAG_NIFF_LIST_TRI_LIST_TAG_ NIFF_TAG_TRI_LIST
-#define NIFF_TAG_NIFF_LIST_COLOR_LIST_TAG_ NIFF_TAG_COLOR_LIST
-#define NIFF_TAG_NIFF_LIST_VECTOR_LIST_TAG_ NIFF_TAG_VECTOR_LIST
-#define NIFF_TAG_NIFF_LIST_ST_LIST_TAG_ NIFF_TAG_ST_LIST
-#define NIFF_TAG_NIFF_LIST_PART_LIST_TAG_ NIFF_TAG_PART_LIST
-#define NIFF_TAG_NIFF_LIST_MAT_LIST_TAG_ NIFF_TAG_MAT_LIST
-#define NIFF_TAG_NIFF_LIST_TEX_LIST_TAG_ NIFF_TAG_TEX_LIST
-#define NIFF_TAG_NIFF_LIST_TEX_IMG_LIST_TAG_ NIFF_TAG_TEX_IMG_LIST
-#define NIFF_TAG_NIFF_LIST_ANIM_LIST_TAG_ NIFF_TAG_ANIM_LIST
-#define NIFF_TAG_NIFF_LIST_COLL_LIST_TAG_ NIFF_TAG_COLL_LIST
-#define NIFF_TAG_NIFF_LIST_SWITCH_LIST_TAG_ NIFF_TAG_SWITCH_LIST
-#define NIFF_TAG_NIFF_LIST_NAME_LIST_TAG_ NIFF_TAG_NAME_LIST
-#define NIFF_TAG_NIFF_LIST_CI_IMG_LIST_TAG_ NIFF_TAG_CI_IMG_LIST
-#define NIFF_TAG_NIFF_LIST_COLOR_PALETTE_LIST_TAG_ NIFF_TAG_COLOR_PALETTE_LIST
-#define NIFF_TAG_NIFF_LIST_ENVELOPE_LIST_TAG_ NIFF_TAG_ENVELOPE_LIST
-#define NIFF_TAG_NIFF_LIST_CLUSTER_LIST_TAG_ NIFF_TAG_CLUSTER_LIST
-#define NIFF_TAG_NIFF_LIST_WEIGHT_LIST_TAG_ NIFF_TAG_WEIGHT_LIST
-#define NIFF_TAG_NIFF_LIST_CHAIN_ROOT_LIST_TAG_ NIFF_TAG_CHAIN_ROOT_LIST
-#define NIFF_TAG_NIFF_LIST_JOINT_LIST_TAG_ NIFF_TAG_JOINT_LIST
-#define NIFF_TAG_NIFF_LIST_EFFECTOR_LIST_TAG_ NIFF_TAG_EFFECTOR_LIST
-#define NIFF_TAG_NIFF_LIST_EXTERNAL_NAME_LIST_TAG_ NIFF_TAG_EXTERNAL_NAME_LIST
+/* [NIFF_LIST_<ID>]: spec name, FileHeader byte count, tag NIFF_TAG_<ID>_LIST. */
+#define L(id, lname, x, type_)                                                                  \
+    [NIFF_LIST_##id] = {lname, #x "_list_num_byte", NIFF_TAG_##id##_LIST, offsetof(niff_file, x##_list), \
+                        offsetof(niff_file_header, x##_list_num_byte), &type_}
 
 const niffi_list_desc niffi_lists[NIFF_LIST_COUNT] = {
-    L(NIFF_LIST_SCENE, "SceneList", scene, niffi_t_scene),
-    L(NIFF_LIST_ENV, "EnvList", env, env_list_type),
-    L(NIFF_LIST_CAM, "CamList", cam, cam_list_type),
-    L(NIFF_LIST_LIGHT, "LightList", light, light_list_type),
-    L(NIFF_LIST_OBJ, "ObjList", obj, obj_list_type),
-    L(NIFF_LIST_SHAPE, "ShapeList", shape, shape_list_type),
-    L(NIFF_LIST_VTX, "VtxList", vtx, vtx_list_type),
-    L(NIFF_LIST_TRI, "TriList", tri, tri_list_type),
-    L(NIFF_LIST_COLOR, "ColorList", color, color_list_type),
-    L(NIFF_LIST_VECTOR, "VectorList", vector, vector_list_type),
-    L(NIFF_LIST_ST, "StList", st, st_list_type),
-    L(NIFF_LIST_PART, "PartList", part, part_list_type),
-    L(NIFF_LIST_MAT, "MatList", mat, mat_list_type),
-    L(NIFF_LIST_TEX, "TexList", tex, tex_list_type),
-    L(NIFF_LIST_TEX_IMG, "TexImgList", tex_img, tex_img_list_type),
-    L(NIFF_LIST_ANIM, "AnimList", anim, anim_list_type),
-    L(NIFF_LIST_COLL, "CollList", coll, coll_list_type),
-    L(NIFF_LIST_SWITCH, "SwitchList", switch, switch_list_type),
-    L(NIFF_LIST_NAME, "NameList", name, name_list_type),
-    L(NIFF_LIST_CI_IMG, "CiImgList", ci_img, ci_img_list_type),
-    L(NIFF_LIST_COLOR_PALETTE, "ColorPaletteList", color_palette, color_palette_list_type),
-    L(NIFF_LIST_ENVELOPE, "EnvelopeList", envelope, envelope_list_type),
-    L(NIFF_LIST_CLUSTER, "ClusterList", cluster, cluster_list_type),
-    L(NIFF_LIST_WEIGHT, "WeightList", weight, weight_list_type),
-    L(NIFF_LIST_CHAIN_ROOT, "ChainRootList", chain_root, chain_root_list_type),
-    L(NIFF_LIST_JOINT, "JointList", joint, joint_list_type),
-    L(NIFF_LIST_EFFECTOR, "EffectorList", effector, effector_list_type),
-    L(NIFF_LIST_EXTERNAL_NAME, "ExternalNameList", external_name, external_name_list_type),
+    L(SCENE, "SceneList", scene, niffi_t_scene),
+    L(ENV, "EnvList", env, env_list_type),
+    L(CAM, "CamList", cam, cam_list_type),
+    L(LIGHT, "LightList", light, light_list_type),
+    L(OBJ, "ObjList", obj, obj_list_type),
+    L(SHAPE, "ShapeList", shape, shape_list_type),
+    L(VTX, "VtxList", vtx, vtx_list_type),
+    L(TRI, "TriList", tri, tri_list_type),
+    L(COLOR, "ColorList", color, color_list_type),
+    L(VECTOR, "VectorList", vector, vector_list_type),
+    L(ST, "StList", st, st_list_type),
+    L(PART, "PartList", part, part_list_type),
+    L(MAT, "MatList", mat, mat_list_type),
+    L(TEX, "TexList", tex, tex_list_type),
+    L(TEX_IMG, "TexImgList", tex_img, tex_img_list_type),
+    L(ANIM, "AnimList", anim, anim_list_type),
+    L(COLL, "CollList", coll, coll_list_type),
+    L(SWITCH, "SwitchList", switch, switch_list_type),
+    L(NAME, "NameList", name, name_list_type),
+    L(CI_IMG, "CiImgList", ci_img, ci_img_list_type),
+    L(COLOR_PALETTE, "ColorPaletteList", color_palette, color_palette_list_type),
+    L(ENVELOPE, "EnvelopeList", envelope, envelope_list_type),
+    L(CLUSTER, "ClusterList", cluster, cluster_list_type),
+    L(WEIGHT, "WeightList", weight, weight_list_type),
+    L(CHAIN_ROOT, "ChainRootList", chain_root, chain_root_list_type),
+    L(JOINT, "JointList", joint, joint_list_type),
+    L(EFFECTOR, "EffectorList", effector, effector_list_type),
+    L(EXTERNAL_NAME, "ExternalNameList", external_name, external_name_list_type),
 };
 #undef L
 
-/* ---- counts ------------------------------------------------------------------ */
-
-uint32_t niffi_ref_area_count(const niff_tri_group *g, uint32_t full_flag)
-{
-    if (g->tri_anim_type & full_flag) return g->tri_anim_frame_num + 1u; /* R7 */
-    return 1;
-}
-
-uint32_t niffi_tex_palette_count(const niff_tex *t)
-{
-    /* Present only with palettes; one entry per tile image (R16). */
-    return t->use_color_palette ? t->tex_data_area.tex_tile_img_num : 0;
-}
-
-uint32_t niffi_field_count(const niffi_field *f, const void *elem)
-{
-    if (f->count_fn) return f->count_fn(elem);
-    if (f->count == NIFFI_NO_MEMBER) return 0;
-    uint32_t n = niffi_get_u32(elem, f->count);
-    if (f->count2 != NIFFI_NO_MEMBER) {
-        uint32_t n2 = niffi_get_u32(elem, f->count2);
-        /* n + e saturates: the reader rejects it as over any limit */
-        n = n > UINT32_MAX - n2 ? UINT32_MAX : n + n2;
-    }
-    return n;
-}
-
-uint32_t niffi_record_bytes(const niffi_type *t)
-{
-    uint32_t n = 0;
-    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) n += 4;
-    return n;
-}
-
-const niffi_type *niffi_variant_type(const niffi_variant *v, uint32_t tag)
-{
-    for (; v->type; v++)
-        if (v->tag == tag) return v->type;
-    return NULL;
-}
-
-const niffi_type *niffi_elem_type(const niffi_field *f, const void *item)
-{
-    if (f->kind != NIFFI_VARIANT) return f->type;
-    /* a variant's first field is its stored tag */
-    return niffi_variant_type(f->variants, niffi_get_u32(item, f->variants[0].type->fields[0].member));
-}
-
-const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr)
-{
-    const niffi_field *f = t->fields;
-    while (f->kind != NIFFI_END && !(f->member == sizearr->arg && f->kind != NIFFI_SIZEARR)) f++;
-    return f;
-}
-
-size_t niffi_item_size(const niffi_field *f)
-{
-    if (f->kind == NIFFI_RAW_ELEMS) return sizeof(niff_blob);
-    if (f->kind == NIFFI_VARIANT) return f->variants[0].type->struct_size;
-    return f->type->struct_size;
-}
-
-int niffi_record_is_flat(const niffi_type *t)
-{
-    size_t n = 0;
-    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++, n++)
-        if ((f->kind != NIFFI_U32 && f->kind != NIFFI_F32) || f->member != 4 * n) return 0;
-    return t->struct_size == 4 * n;
-}
 /* clang-format on */

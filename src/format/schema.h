@@ -102,8 +102,25 @@ extern const niffi_type niffi_t_scene, niffi_t_env, niffi_t_cam, niffi_t_light, 
 
 /* Items in an array field of `elem` (REFAREA: group_index entries). */
 uint32_t niffi_field_count(const niffi_field *f, const void *elem);
-/* Entries of one reference area of a TriGroup. */
-uint32_t niffi_ref_area_count(const niff_tri_group *g, uint32_t full_flag);
+/* A TriGroup reference area (§3.9), named by its FULL flag (the REFAREA
+ * field's arg; its KEY flag is the next bit up): one group index; FULL:
+ * tri_anim_frame_num + 1 of them (R7); KEY: anim_key_num (key, group) pairs,
+ * stored as the count, the keys, then the group indices. Written once here
+ * for the reader, writer, visitor, layout and checker. */
+typedef enum niffi_area_form {
+    NIFFI_AREA_ONE,
+    NIFFI_AREA_FULL,
+    NIFFI_AREA_KEY,
+    NIFFI_AREA_FULL_AND_KEY /* both flags: an error (NIFF_E_ANIM_FORM) */
+} niffi_area_form;
+niffi_area_form niffi_ref_area_form(const niff_tri_group *g, uint32_t full_flag);
+/* Group indices the area holds (KEY, also with FULL: anim_key_num; FULL: frame_num + 1, which
+ * wraps to 0 for 0xffffffff; else 1). */
+uint32_t niffi_ref_area_groups(const niff_tri_group *g, const niff_tri_ref_area *a,
+                               uint32_t full_flag);
+/* Bytes from the area's start to its first group index (KEY: 4 + 4 * anim_key_num). */
+uint32_t niffi_ref_area_group_at(const niff_tri_group *g, const niff_tri_ref_area *a,
+                                 uint32_t full_flag);
 /* Number of palette entries in the Tex NEB (docs/decisions.md). */
 uint32_t niffi_tex_palette_count(const niff_tex *t);
 
@@ -127,6 +144,13 @@ const niffi_type *niffi_elem_type(const niffi_field *f, const void *item);
 const niffi_field *niffi_sizearr_target(const niffi_type *t, const niffi_field *sizearr);
 /* Bytes of one item of an ELEMS / VARIANT / RAW_ELEMS array in memory. */
 size_t niffi_item_size(const niffi_field *f);
+
+/* A field of one word (tag, value, size): the fixed start of an element. */
+int niffi_is_word_field(niffi_kind kind);
+/* Byte position of field `member` in every element of `t`, when only
+ * one-word fields come before it (the fixed words every element starts
+ * with): 1 and *pos; 0 for a field after a variable-size one. */
+int niffi_fixed_field_pos(const niffi_type *t, size_t member, uint32_t *pos);
 
 /* A record whose struct is exactly its words in file order (every record
  * type is; the check guards the fast paths of reader and writer). */

@@ -91,15 +91,14 @@ static int visit_ref_area(vis *s, const niffi_field *f, const void *elem, uint32
     const niff_tri_ref_area *a = member(elem, f->member);
     char name[48];
     int rc;
-    uint32_t n = niffi_ref_area_count(g, f->arg);
-    if (g->tri_anim_type & (f->arg << 1)) {
+    uint32_t n = niffi_ref_area_groups(g, a, f->arg);
+    if (niffi_ref_area_group_at(g, a, f->arg) != 0) { /* the KEY form: count and keys first */
         snprintf(name, sizeof name, "%s_anim_key_num", f->name);
         if ((rc = value(s, name, NIFF_NONE, NIFF_VALUE_U32, &a->anim_key_num, 4, pos))) return rc;
         snprintf(name, sizeof name, "%s_anim_key", f->name);
         if ((rc = words(s, name, NIFF_VALUE_U32, a->anim_key, a->anim_key_num, pos + 4))) return rc;
-        pos += 4 + 4 * a->anim_key_num;
-        n = a->anim_key_num;
     }
+    pos += niffi_ref_area_group_at(g, a, f->arg);
     snprintf(name, sizeof name, "%s_group_index", f->name);
     return words(s, name, NIFF_VALUE_U32, a->group_index, n, pos);
 }

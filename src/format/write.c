@@ -153,19 +153,14 @@ static int write_ref_area(wr *w, const niffi_field *f, const void *elem)
 {
     const niff_tri_group *g = elem;
     const niff_tri_ref_area *a = member(elem, f->member);
-    uint32_t full = f->arg, key = f->arg << 1;
-    if ((g->tri_anim_type & full) && (g->tri_anim_type & key))
+    niffi_area_form form = niffi_ref_area_form(g, f->arg);
+    if (form == NIFFI_AREA_FULL_AND_KEY)
         return fail(w, NIFF_E_ANIM_FORM, "tri_anim_type 0x%x sets both FULL and KEY for %s",
                     g->tri_anim_type, f->name);
-    uint32_t n;
-    if (g->tri_anim_type & key) {
-        if (!put_u32(w, a->anim_key_num) || !put_words(w, f, a->anim_key, a->anim_key_num))
-            return 0;
-        n = a->anim_key_num;
-    } else {
-        n = niffi_ref_area_count(g, full);
-    }
-    return put_words(w, f, a->group_index, n);
+    if (form == NIFFI_AREA_KEY &&
+        (!put_u32(w, a->anim_key_num) || !put_words(w, f, a->anim_key, a->anim_key_num)))
+        return 0;
+    return put_words(w, f, a->group_index, niffi_ref_area_groups(g, a, f->arg));
 }
 
 static int write_tex_area(wr *w, const niffi_field *f, const void *elem, const wctx *c)
