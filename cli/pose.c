@@ -1,7 +1,8 @@
 /* niff pose FILE ...: evaluate the node transforms and the envelopes of a
  * file at a time, with overrides, and print them as JSON or write the
- * deformed skin as a Wavefront OBJ. Public API only (niff/eval.h); the
- * options and outputs are described in docs/eval.md. */
+ * whole posed scene as a Wavefront OBJ (cli/pose_obj.c). Public API only
+ * (niff/eval.h, niff/view.h, niff/obj.h); the options and outputs are
+ * described in docs/eval.md and docs/export.md. */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <errno.h>
 #include <math.h>
@@ -13,6 +14,7 @@
 
 #include "cli.h"
 #include "json.h"
+#include "pose_obj.h"
 
 #define POSE_USAGE                                                                       \
     "FILE [--envelope N] [--time T] [--rotate NODE=rx,ry,rz] [--translate NODE=x,y,z]\n" \
@@ -48,9 +50,11 @@ static const char pose_help[] =
     "                      runtime: acos of the two nodes' X axes, straight = 0)\n"
     "                      or interior (angle at the joint, straight = 180)\n"
     "  --morph-interp=I    linear (default) or nearest table entry\n"
-    "  -o OUT.obj          write the deformed envelopes as Wavefront OBJ\n"
-    "                      (atomically: a temporary file, then a rename;\n"
-    "                      - for standard output)\n"
+    "  -o OUT.obj          write the posed scene (every Shape: TriGroups,\n"
+    "                      ClusterShapes, Envelopes; with --envelope N only\n"
+    "                      that one) as Wavefront OBJ, with OUT.mtl and the\n"
+    "                      textures as OUT_N.png beside it (atomically; - for\n"
+    "                      standard output, without materials)\n"
     "  --json              print nodes and deformed parts as JSON\n";
 
 /* One --rotate / --translate / --scale / --ik-goal / --ik-up. */
@@ -452,135 +456,6 @@ static void json_bind(json_writer *w, const niff_bind_pose *b)
     json_end_object(w);
 }
 
-/* ------------------------------------------------------------------- OBJ */
-
-/* %.6f without "-0.000000". */
-static void obj_num(FILE *o, float v)
-{
-    char buf[64];
-    snprintf(buf, sizeof buf, "%.6f", (double)v);
-    if (strcmp(buf, "-0.000000") == 0) snprintf(buf, sizeof buf, "0.000000");
-    fprintf(o, " %s", buf);
-}
-
-static uint32_t part_st_group(const niff_envelope *e, const niff_eval_part *p)
-{
-    switch (p->kind) {
-    case NIFF_TAG_FULL_WEIGHTED_PART:
-        return e->full_weighted_part[p->index].full_weighted_st_group_index;
-    case NIFF_TAG_WEIGHTED_PART: return e->weighted_part[p->index].weight_st_group_index;
-    default: return e->morph_part[p->index].morph_st_group_index;
-    }
-}
-
-/* Index of part (kind, index) in env->part, or -1. */
-static long part_slot(const niff_compiled_envelope *env, uint32_t kind, uint32_t index)
-{
-    const niff_eval_part *p = niff_envelope_part(env, kind, index);
-    return p ? (long)(p - env->part) : -1;
-}
-
-/* Running 1-based OBJ indices of the part arrays. */
-typedef struct obj_bases {
-    unsigned long v, vt, vn;
-} obj_bases;
-
-/* Writes one envelope; returns 0, or -1 after printing why (bad EnvelopeTri). */
-static int obj_envelope(FILE *o, const char *file, const niff_file *f,
-                        const niff_compiled_envelope *env, const float *out, obj_bases *base)
-{
-    const niff_envelope *e = &f->envelope_list.envelope[env->envelope_index];
-    obj_bases *pb = calloc(env->part_num ? env->part_num : 1, sizeof *pb);
-    uint32_t *st_num = calloc(env->part_num ? env->part_num : 1, sizeof *st_num);
-    const char *name = name_of(f, e->envelope_name_index);
-    int rc = 0;
-    if (!pb || !st_num) {
-        fprintf(stderr, "niff pose: out of memory\n");
-        free(pb);
-        free(st_num);
-        return -1;
-    }
-    if (name)
-        fprintf(o, "o %s\n", name);
-    else
-        fprintf(o, "o envelope_%u\n", (unsigned)env->envelope_index);
-    for (uint32_t k = 0; k < env->part_num; k++) {
-        const niff_eval_part *p = &env->part[k];
-        pb[k].v = base->v;
-        base->v += p->vtx_num;
-        for (uint32_t i = 0; i < p->vtx_num; i++) {
-            fputc('v', o);
-            obj_num(o, out[p->x + i]);
-            obj_num(o, out[p->y + i]);
-            obj_num(o, out[p->z + i]);
-            fputc('\n', o);
-        }
-    }
-    for (uint32_t k = 0; k < env->part_num; k++) {
-        uint32_t g = part_st_group(e, &env->part[k]);
-        pb[k].vt = base->vt;
-        if (g >= f->st_list.st_group_num) continue;
-        const niff_st_group *sg = &f->st_list.st_group[g];
-        st_num[k] = sg->st_num;
-        base->vt += sg->st_num;
-        for (uint32_t i = 0; i < sg->st_num; i++) {
-            fputs("vt", o);
-            obj_num(o, sg->st[i].s_texture_coordinate);
-            obj_num(o, sg->st[i].t_texture_coordinate);
-            fputc('\n', o);
-        }
-    }
-    for (uint32_t k = 0; k < env->part_num; k++) {
-        const niff_eval_part *p = &env->part[k];
-        pb[k].vn = base->vn;
-        base->vn += p->nv_num;
-        for (uint32_t i = 0; i < p->nv_num; i++) {
-            fputs("vn", o);
-            obj_num(o, out[p->nx + i]);
-            obj_num(o, out[p->ny + i]);
-            obj_num(o, out[p->nz + i]);
-            fputc('\n', o);
-        }
-    }
-    for (uint32_t t = 0; t < e->envelope_tri_num && rc == 0; t++) {
-        unsigned long v[3], vt[3], vn[3];
-        int all_vt = 1, all_vn = 1;
-        for (int c = 0; c < 3; c++) {
-            const niff_envelope_vtx *x = &e->envelope_tri[t].envelope_vtx[c];
-            long s = part_slot(env, x->kind_of_envelope_part, x->envelope_part_index);
-            if (s < 0 || x->vtx_index >= env->part[s].vtx_num) {
-                fprintf(stderr,
-                        "%s: error: EnvelopeList.envelope[%u].envelope_tri[%u].envelope_vtx[%d]: "
-                        "no such part or vertex\n",
-                        file, (unsigned)env->envelope_index, (unsigned)t, c);
-                rc = -1;
-                break;
-            }
-            v[c] = pb[s].v + x->vtx_index;
-            all_vt &= x->st_index < st_num[s];
-            vt[c] = pb[s].vt + x->st_index;
-            all_vn &= x->vtx_nv_index < env->part[s].nv_num;
-            vn[c] = pb[s].vn + x->vtx_nv_index;
-        }
-        if (rc) break;
-        fputc('f', o);
-        for (int c = 0; c < 3; c++) {
-            if (all_vt && all_vn)
-                fprintf(o, " %lu/%lu/%lu", v[c], vt[c], vn[c]);
-            else if (all_vn)
-                fprintf(o, " %lu//%lu", v[c], vn[c]);
-            else if (all_vt)
-                fprintf(o, " %lu/%lu", v[c], vt[c]);
-            else
-                fprintf(o, " %lu", v[c]);
-        }
-        fputc('\n', o);
-    }
-    free(pb);
-    free(st_num);
-    return rc;
-}
-
 /* ------------------------------------------------------------------ main */
 
 int cli_pose(int argc, char **argv)
@@ -683,17 +558,9 @@ int cli_pose(int argc, char **argv)
         niff_envelope_evaluate(env[k], world, out[k]);
     }
 
-    if (a.out) {
-        cli_output o;
-        FILE *fp = cli_output_open(&o, a.out);
-        obj_bases base = {1, 1, 1};
-        int bad = !fp;
-        if (fp) fprintf(fp, "# niff pose %s, time %.9g\n", name, (double)a.time);
-        for (k = 0; k < count && !bad; k++)
-            bad = obj_envelope(fp, name, f, env[k], out[k], &base) != 0;
-        if (fp && cli_output_close(&o, !bad) != CLI_OK) goto done;
-        if (bad) goto done;
-    }
+    if (a.out && cli_pose_obj(a.out, name, f, world, a.time, &a.eval,
+                              a.have_envelope ? a.envelope : NIFF_NONE, argc, argv) != CLI_OK)
+        goto done;
     if (a.json) {
         json_writer w;
         json_init(&w, stdout);

@@ -264,7 +264,7 @@ static void test_same_bytes_everywhere(void)
     } files[] = {
         {NIFF_SOURCE_DIR "/examples/cube_niff1.niff", 0, 0x9cdf0ecccaeb1ab8ull,
          0xc4fa4f85a1cd1ea6ull},
-        {NIFF_SOURCE_DIR "/examples/arm.niff", 0, 0x37e1179e01e4ba6eull, 0x03d18a4a86c5d44bull},
+        {NIFF_SOURCE_DIR "/examples/arm.niff", 0, 0x76b2ed787c82f6edull, 0x8821fdd4cc618d73ull},
     };
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         niff_error err;

@@ -416,6 +416,21 @@ static void test_stdin(void)
     run_free(&r);
 }
 
+/* The v, vt, vn and f lines of an OBJ text (malloc'd). */
+static char *obj_geometry(const char *text)
+{
+    char *out = calloc(strlen(text) + 1, 1);
+    for (const char *p = text; out && *p;) {
+        const char *end = strchr(p, '\n');
+        size_t n = end ? (size_t)(end - p) + 1 : strlen(p);
+        if (strncmp(p, "v ", 2) == 0 || strncmp(p, "vt ", 3) == 0 || strncmp(p, "vn ", 3) == 0 ||
+            strncmp(p, "f ", 2) == 0)
+            strncat(out, p, n);
+        p += n;
+    }
+    return out;
+}
+
 static void test_stdout(void)
 {
     char pipe_cmd[1024], obj[512];
@@ -444,7 +459,15 @@ static void test_stdout(void)
     test_buf file = slurp(obj);
     r = run_cli_with(ARGS("pose", arm, "--rotate", "elbow=0,0,45", "-o", "-"), "");
     CHECK_EQ_INT(r.status, 0);
-    CHECK(file.size > 1000 && r.out.data && strcmp(r.out.data, file.data) == 0);
+    /* the same geometry; on standard output there is no material library */
+    char *g1 = file.data ? obj_geometry(file.data) : NULL;
+    char *g2 = r.out.data ? obj_geometry(r.out.data) : NULL;
+    CHECK(file.size > 1000 && g1 && g2 && strlen(g1) > 1000 && strcmp(g1, g2) == 0);
+    free(g1);
+    free(g2);
+    CHECK(r.out.data && strstr(r.out.data, "\nmtllib ") == NULL &&
+          strstr(r.out.data, "usemtl") == NULL);
+    CHECK(file.data && strstr(file.data, "\nmtllib posed.mtl\n") != NULL);
     CHECK(starts(r.out.data, "# niff pose "));
     run_free(&r);
     free(file.data);
@@ -519,7 +542,10 @@ static void test_cli_output_modes(void)
     CHECK_EQ_INT(r.status, 0);
     CHECK_EQ_U32(mode_of(path), 0600);
     run_free(&r);
-    CHECK_EQ_INT(entries_in(dir), 2);
+    char mtl[600];
+    snprintf(mtl, sizeof mtl, "%s/new.mtl", dir); /* the OBJ's material library, beside it */
+    CHECK_EQ_U32(mode_of(mtl), 0640);
+    CHECK_EQ_INT(entries_in(dir), 3); /* no temporary file left */
 }
 
 int main(void)

@@ -142,7 +142,7 @@ static void test_arm(void)
     CHECK_VEC3(&mp->table_position[8][0], 1.5, 0, 0); /* 180 degrees */
     CHECK_VEC3(&mp->table_normal[8][0], -1, 0, 0);
     CHECK_NEAR(mp->angle, 0, 1e-6);
-    CHECK_EQ_U32(m->vtx_num, 40);
+    CHECK_EQ_U32(m->vtx_num, 35);
     CHECK_EQ_U32(m->prim_num, 1);
     CHECK_EQ_U32(m->prim[0].tri_num, 48);
     /* every vertex posed at rest is where the README's rings put it */

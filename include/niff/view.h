@@ -101,6 +101,8 @@ typedef struct niff_view_mesh {
     uint32_t *vtx_index; /* per vertex: vertex within its part */
     uint32_t *vtx_nv;    /* per vertex: vertex normal within its part, NIFF_NONE for a
                             triangle normal or none */
+    uint32_t *vtx_st;    /* per vertex: entry of its part's StGroup, NIFF_NONE for none
+                            (corners with equal S/T share a vertex: one of their entries) */
     uint32_t part_num;
     niff_view_part *part;
     uint32_t prim_num;

@@ -159,14 +159,15 @@ static int mesh_finish(niffi_mesh_build *b)
     m->vtx_part = niffi_view_alloc(s, vtx_num, sizeof(uint32_t));
     m->vtx_index = niffi_view_alloc(s, vtx_num, sizeof(uint32_t));
     m->vtx_nv = niffi_view_alloc(s, vtx_num, sizeof(uint32_t));
+    m->vtx_st = niffi_view_alloc(s, vtx_num, sizeof(uint32_t));
     m->posed_position = niffi_view_alloc(s, vtx_num, 3 * sizeof(float));
     if (any_normal) m->normal = niffi_view_alloc(s, vtx_num, 3 * sizeof(float));
     if (any_normal) m->posed_normal = niffi_view_alloc(s, vtx_num, 3 * sizeof(float));
     if (any_color) m->color = niffi_view_alloc(s, vtx_num, 4 * sizeof(float));
     if (any_st) m->st = niffi_view_alloc(s, vtx_num, 2 * sizeof(float));
-    if (!m->position || !m->vtx_part || !m->vtx_index || !m->vtx_nv || !m->posed_position ||
-        (any_normal && (!m->normal || !m->posed_normal)) || (any_color && !m->color) ||
-        (any_st && !m->st))
+    if (!m->position || !m->vtx_part || !m->vtx_index || !m->vtx_nv || !m->vtx_st ||
+        !m->posed_position || (any_normal && (!m->normal || !m->posed_normal)) ||
+        (any_color && !m->color) || (any_st && !m->st))
         goto done;
     for (size_t i = 0; i < corners; i++) {
         const niffi_corner *c = &b->corner[i];
@@ -177,6 +178,7 @@ static int mesh_finish(niffi_mesh_build *b)
         m->vtx_part[v] = c->part;
         m->vtx_index[v] = c->vtx;
         m->vtx_nv[v] = c->nv;
+        m->vtx_st[v] = c->st_index;
         if (m->normal) memcpy(&m->normal[3 * (size_t)v], c->normal, 3 * sizeof(float));
         if (m->color) {
             static const float white[4] = {1, 1, 1, 1};

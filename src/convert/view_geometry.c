@@ -153,6 +153,7 @@ static void corner_fill(const niff_file *f, const niffi_corner_needs *needs, con
     if (c->has_color && !needs->color_rgb) c->color[0] = c->color[1] = c->color[2] = 1.0f;
     if (c->has_color && !needs->color_alpha) c->color[3] = 1.0f;
     c->has_st = st_at(f, src->st_group, src->st_index, c->st);
+    c->st_index = c->has_st ? src->st_index : NIFF_NONE;
 }
 
 /* ------------------------------------------------------------ TriGroup */
@@ -392,6 +393,7 @@ static env_groups part_groups(const niff_file *f, const niff_envelope *e, uint32
     } else if (kind == NIFF_TAG_MORPH_PART && index < e->morph_part_num) {
         const niff_morph_part *p = &e->morph_part[index];
         if (p->table_num && p->morph_vtx_color_group_index) {
+            g.vtx_nv = p->morph_vtx_nv_group_index[0]; /* table 0, as the positions */
             g.vtx_color = p->morph_vtx_color_group_index[0];
             g.tri_color = p->morph_tri_color_group_index[0];
         }

@@ -31,9 +31,10 @@
 
 /* One triangle corner, resolved to values. */
 typedef struct niffi_corner {
-    uint32_t part; /* mesh part slot */
-    uint32_t vtx;  /* vertex within the part */
-    uint32_t nv;   /* vertex normal within the part, NIFF_NONE: none / triangle normal */
+    uint32_t part;     /* mesh part slot */
+    uint32_t vtx;      /* vertex within the part */
+    uint32_t nv;       /* vertex normal within the part, NIFF_NONE: none / triangle normal */
+    uint32_t st_index; /* entry of the part's StGroup, NIFF_NONE: none */
     int has_normal, has_color, has_st;
     float normal[3], color[4], st[2];
 } niffi_corner;
