@@ -195,13 +195,16 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 # -O3 applies to the benchmark's own file; the library follows CMAKE_BUILD_TYPE,
 # so build with -DCMAKE_BUILD_TYPE=Release before reading any numbers.
+# bench_skin also measures threads (a small pthreads pool): the library itself needs none.
 if(NIFF_BUILD_BENCH)
+    find_package(Threads REQUIRED)
     file(GLOB NIFF_BENCH_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/bench/*.c")
     foreach(source IN LISTS NIFF_BENCH_SOURCES)
         get_filename_component(name "${source}" NAME_WE)
         string(REGEX REPLACE "^bench_" "" name "${name}")
         niff_add_internal_program(bench_${name} "${source}")
         target_compile_options(bench_${name} PRIVATE -O3)
+        target_link_libraries(bench_${name} PRIVATE Threads::Threads)
     endforeach()
 endif()
 

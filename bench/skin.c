@@ -1,45 +1,53 @@
-/* bench_skin: vertices per second of the skinning kernels (src/eval/skin.c).
- *
- * For each case (rigid, 2-node and 4-node weighted, morph; positions and
- * normals) and size (10k, 100k, 1M vertices) it prints, single-threaded:
- *   opt   the optimised kernel (median; "opt best" = its fastest call, which
- *         shows how much a busy machine slowed the median down)
- *   ref   the plain per-vertex reference kernel (baseline a)
- *   mem   memcpy moving the same traffic as the kernel (baseline b): the
- *         kernel reads R and writes W bytes, so memcpy copies (R + W) / 2
- *         bytes (reading and writing R + W in all); reported as the Mvert/s
- *         the kernel would reach if it ran at memcpy speed
- * and the ratios opt/ref and opt/mem (of medians), and the bytes per second
- * the kernel moves (B/v = bytes read + written per vertex). Every figure is
- * the median of at least 51 timed calls and of enough calls to fill 0.2 s
- * (CLOCK_MONOTONIC). All arrays are 64-byte aligned, as skin.h recommends
- * (malloc's 16-byte alignment costs AVX2 / AVX-512 builds a cache-line split
- * on every other or every vector load).
+/* bench_skin: envelope evaluation through the public API
+ * (niff_envelope_compile once, niff_envelope_evaluate per frame), on the
+ * mesh of the ozz-animation race (../shared/bench/race.sh): n vertices cut
+ * into parts of P (256, and one part of n), 64 nodes, k nodes per vertex,
+ * positions + normals, single-threaded. Cases:
+ *   rigid          FullWeightedParts (k = 1)
+ *   weighted K     WeightedParts over K nodes whose per-node copies are one
+ *                  copy (as from one bind pose): evaluated from that copy
+ *   weighted K pn  the same parts with NIFF_EVAL_PER_NODE_COPIES: from the
+ *                  per-node copies as the file stores them
+ *   morph          MorphParts of 9 tables, at an angle between two tables
+ * Columns, each the median of at least 51 calls and of enough calls to fill
+ * min_seconds (CLOCK_MONOTONIC):
+ *   B/v   bytes the kernels read and write per vertex (compiled layout)
+ *   niff  Mvert/s of niff_envelope_evaluate; best = its fastest call
+ *   ref   the plain per-vertex reference kernels (niffi_skin_*_ref) over
+ *         the file's layout, part by part (normal matrices made beforehand)
+ *   mem   memcpy moving the same bytes (reads + writes = B/v per vertex),
+ *         as the Mvert/s evaluate would reach at memcpy speed
+ * then niff/ref and niff/mem, and per case the kernels of every level this
+ * CPU runs (opts.simd), and 2 threads through niff_envelope_evaluate_parallel
+ * against 1.
  *
  * Usage: bench_skin [min_seconds [case [vertices]]]
  *   min_seconds  time per measurement, default 0.2
- *   case         run only the cases whose name contains this (rigid,
- *                weighted, "weighted 4", morph); "all" or absent: every case
- *   vertices     one size instead of 10k, 100k and 1M */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
+ *   case         only the cases whose name contains this; "all": every case
+ *   vertices     default 100000 */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime, pthreads */
+#include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "niff/build.h"
+#include "niff/eval.h"
+#include "niff/niff.h"
+
 #include "eval/mat.h"
 #include "eval/skin.h"
 
-#define MIN_RUNS 51
-#define MAX_RUNS 20001
+#define MIN_RUNS  51
+#define MAX_RUNS  20001
+#define NODES     64
+#define MAX_K     4
+#define MORPH_TAB 9
 
 static double min_seconds = 0.2;
 static const char *only; /* case filter, NULL = all */
-
-static int wanted(const char *name)
-{
-    return !only || strcmp(only, "all") == 0 || strstr(name, only) != NULL;
-}
 
 static double now(void)
 {
@@ -55,8 +63,6 @@ static float rnd(float lo, float hi)
     return lo + (hi - lo) * (float)(lcg >> 8) * (1.0f / 16777216.0f);
 }
 
-/* Every array 64-byte aligned, as skin.h recommends for the SoA inputs and
- * the outputs (the compiled weighted data aligns itself). */
 static void *xmalloc(size_t bytes)
 {
     void *p = aligned_alloc(64, (bytes + 63) & ~(size_t)63);
@@ -67,27 +73,18 @@ static void *xmalloc(size_t bytes)
     return p;
 }
 
-static float *rnd_array(size_t n, float lo, float hi)
-{
-    float *p = (float *)xmalloc(n * sizeof(float));
-    size_t i;
-    for (i = 0; i < n; i++) p[i] = rnd(lo, hi);
-    return p;
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
 
-/* One benchmark subject: run() does one full call over the data. */
 typedef struct subject {
     void (*run)(void *ctx);
     void *ctx;
 } subject;
 
-/* Median time of one call; *best (if not NULL) gets the fastest. */
+/* Median seconds of one call; *best (if not NULL) gets the fastest. */
 static double median_seconds(subject s, double *best)
 {
     static double t[MAX_RUNS];
@@ -107,89 +104,259 @@ static double median_seconds(subject s, double *best)
     return t[runs / 2];
 }
 
-/* ------------------------------------------------------------- contexts */
+#define MUST(x)                                                              \
+    do {                                                                     \
+        if ((x) == NIFF_NONE) {                                              \
+            fprintf(stderr, "bench_skin: %s failed: %s\n", #x, err.message); \
+            exit(1);                                                         \
+        }                                                                    \
+    } while (0)
 
-typedef struct outputs {
-    float *o[6];
-} outputs;
+/* ---------------------------------------------------------------- cases */
 
-static void outputs_alloc(outputs *o, uint32_t n)
-{
-    int k;
-    for (k = 0; k < 6; k++) o->o[k] = rnd_array(n, 0, 1);
-}
-static void outputs_free(outputs *o)
-{
-    int k;
-    for (k = 0; k < 6; k++) free(o->o[k]);
-}
+typedef struct bench_case {
+    const char *name;
+    uint32_t k;   /* nodes per vertex (rigid 1; morph: the part's two nodes, one matrix) */
+    int per_node; /* NIFF_EVAL_PER_NODE_COPIES */
+    int morph;
+} bench_case;
 
-typedef struct rigid_ctx {
-    uint32_t n;
-    niffi_mat34 m, nm;
-    float *in[6];
-    outputs out;
-} rigid_ctx;
+static const bench_case cases[] = {
+    {"rigid", 1, 0, 0},      {"weighted 2", 2, 0, 0},    {"weighted 2 pn", 2, 1, 0},
+    {"weighted 4", 4, 0, 0}, {"weighted 4 pn", 4, 1, 0}, {"morph", 2, 0, 1},
+};
 
-static void run_rigid(void *p)
-{
-    rigid_ctx *c = (rigid_ctx *)p;
-    niffi_skin_rigid(&c->m, &c->nm, c->n, c->in[0], c->in[1], c->in[2], c->in[3], c->in[4],
-                     c->in[5], c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3], c->out.o[4],
-                     c->out.o[5]);
-}
-static void run_rigid_ref(void *p)
-{
-    rigid_ctx *c = (rigid_ctx *)p;
-    niffi_skin_rigid_ref(&c->m, &c->nm, c->n, c->in[0], c->in[1], c->in[2], c->in[3], c->in[4],
-                         c->in[5], c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3], c->out.o[4],
-                         c->out.o[5]);
-}
+/* One envelope and everything the benchmark does with it. */
+typedef struct scene {
+    uint32_t n, P, parts, k;
+    const bench_case *bc;
+    float *pos, *nrm;         /* n xyz triples: the bind-space mesh */
+    float *w;                 /* n · k percents */
+    float *wn[MAX_K];         /* the same per node, as the file's WeightGroups */
+    uint32_t *node;           /* parts · k node ids */
+    float *tab_pos, *tab_nrm; /* morph: MORPH_TAB · n triples */
+    niff_mat34 world[NODES];
+    niffi_mat34 m[NODES], nm[NODES];
+    niff_file *f;
+    niff_compiled_envelope *env;
+    float *out, *ref_out[6];
+    float frac; /* morph: the blend between the two tables it lands on */
+    uint32_t i0, i1;
+} scene;
 
-typedef struct weighted_ctx {
-    uint32_t n, nodes;
-    niffi_mat34 m[8], nm[8];
-    float *pos[8], *nrm[8], *w[8]; /* plain inputs, for the reference */
-    float *buf;
-    niffi_skin_weighted_part part;
-    outputs out;
-} weighted_ctx;
-
-static void run_weighted(void *p)
+static void random_world(niff_mat34 *w)
 {
-    weighted_ctx *c = (weighted_ctx *)p;
-    niffi_skin_weighted(&c->part, c->m, c->nm, c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3],
-                        c->out.o[4], c->out.o[5]);
-}
-static void run_weighted_ref(void *p)
-{
-    weighted_ctx *c = (weighted_ctx *)p;
-    niffi_skin_weighted_ref(c->nodes, c->n, (const float *const *)c->pos,
-                            (const float *const *)c->nrm, (const float *const *)c->w, c->m, c->nm,
-                            c->out.o[0], c->out.o[1], c->out.o[2], c->out.o[3], c->out.o[4],
-                            c->out.o[5]);
+    float q[4], l = 0, x, y, z, s, t[3];
+    for (int c = 0; c < 4; c++) {
+        q[c] = rnd(-1, 1);
+        l += q[c] * q[c];
+    }
+    l = sqrtf(l);
+    for (int c = 0; c < 4; c++) q[c] /= l;
+    x = q[0], y = q[1], z = q[2], s = rnd(0.5f, 1.5f);
+    for (int c = 0; c < 3; c++) t[c] = rnd(-5, 5);
+    float r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * q[3]), 2 * (x * z + y * q[3])},
+                     {2 * (x * y + z * q[3]), 1 - 2 * (x * x + z * z), 2 * (y * z - x * q[3])},
+                     {2 * (x * z - y * q[3]), 2 * (y * z + x * q[3]), 1 - 2 * (x * x + y * y)}};
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++) w->m[a][b] = r[a][b] * s;
+        w->m[a][3] = t[a];
+    }
 }
 
-typedef struct morph_ctx {
-    uint32_t n;
-    float frac;
-    niffi_mat34 m, nm;
-    float *in[12];
-    niffi_skin_soa a, b;
-    outputs out;
-} morph_ctx;
+static void scene_build(scene *s, const bench_case *bc, uint32_t n, uint32_t P)
+{
+    niff_error err;
+    uint32_t name, obj[NODES], env, k = bc->k;
+    niff_vtx *vv = malloc(sizeof *vv * P);
+    niff_vector *vn = malloc(sizeof *vn * P);
+    float *vw = malloc(sizeof *vw * P);
+    memset(s, 0, sizeof *s);
+    memset(&err, 0, sizeof err);
+    s->bc = bc;
+    s->n = n, s->P = P, s->k = k, s->parts = (n + P - 1) / P;
+    s->pos = malloc(sizeof(float) * 3 * n);
+    s->nrm = malloc(sizeof(float) * 3 * n);
+    s->w = malloc(sizeof(float) * k * n);
+    s->node = malloc(sizeof(uint32_t) * k * s->parts);
+    if (!vv || !vn || !vw || !s->pos || !s->nrm || !s->w || !s->node) exit(1);
+    lcg = 12345u;
+    for (uint32_t j = 0; j < NODES; j++) {
+        random_world(&s->world[j]);
+        memcpy(s->m[j].m, s->world[j].m, sizeof s->m[j].m);
+        niffi_mat34_normal(&s->nm[j], &s->m[j]);
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        float l = 0;
+        for (int c = 0; c < 3; c++) s->pos[3 * i + c] = rnd(-10, 10);
+        for (int c = 0; c < 3; c++) {
+            s->nrm[3 * i + c] = rnd(-1, 1);
+            l += s->nrm[3 * i + c] * s->nrm[3 * i + c];
+        }
+        l = sqrtf(l) + 1e-6f;
+        for (int c = 0; c < 3; c++) s->nrm[3 * i + c] /= l;
+        float sum = 0;
+        for (uint32_t a = 0; a < k; a++) sum += (s->w[k * i + a] = rnd(0.05f, 1));
+        for (uint32_t a = 0; a < k; a++) s->w[k * i + a] *= 100.0f / sum;
+    }
+    for (uint32_t a = 0; a < k; a++) {
+        if (!(s->wn[a] = malloc(sizeof(float) * n))) exit(1);
+        for (uint32_t i = 0; i < n; i++) s->wn[a][i] = s->w[k * i + a];
+    }
+    for (uint32_t p = 0; p < s->parts; p++)
+        for (uint32_t a = 0; a < k; a++) {
+            uint32_t j;
+            int dup;
+            do {
+                j = (uint32_t)(rnd(0, 1) * NODES) % NODES;
+                dup = 0;
+                for (uint32_t b = 0; b < a; b++) dup |= s->node[p * k + b] == j;
+            } while (dup);
+            s->node[p * k + a] = j;
+        }
+    if (bc->morph) { /* table t = the mesh shifted by t/8 along x, normals tilted */
+        s->tab_pos = malloc(sizeof(float) * 3 * n * MORPH_TAB);
+        s->tab_nrm = malloc(sizeof(float) * 3 * n * MORPH_TAB);
+        if (!s->tab_pos || !s->tab_nrm) exit(1);
+        for (uint32_t t = 0; t < MORPH_TAB; t++)
+            for (uint32_t i = 0; i < 3 * n; i++) {
+                s->tab_pos[t * 3 * n + i] = s->pos[i] + (i % 3 == 0 ? (float)t / 8.0f : 0.0f);
+                s->tab_nrm[t * 3 * n + i] = s->nrm[i] + (i % 3 == 1 ? (float)t / 16.0f : 0.0f);
+            }
+    }
 
-static void run_morph(void *p)
-{
-    morph_ctx *c = (morph_ctx *)p;
-    niffi_skin_morph(&c->m, &c->nm, c->n, &c->a, &c->b, c->frac, c->out.o[0], c->out.o[1],
-                     c->out.o[2], c->out.o[3], c->out.o[4], c->out.o[5]);
+    s->f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    if (!s->f) exit(1);
+    MUST(name = niff_add_name(s->f, "n", &err));
+    for (uint32_t j = 0; j < NODES; j++)
+        MUST(obj[j] = niff_add_obj(s->f, name, NIFF_NONE, NULL, &err));
+    MUST(env = niff_add_envelope(s->f, name, &err));
+    for (uint32_t p = 0; p < s->parts; p++) {
+        uint32_t b = p * P, c = n - b < P ? n - b : P;
+        niff_weighted_node wn[MAX_K];
+        niff_morph_table tab[MORPH_TAB];
+        for (uint32_t a = 0; a < (bc->morph ? MORPH_TAB : k); a++) {
+            const float *sp = bc->morph ? s->tab_pos + (size_t)a * 3 * n : s->pos;
+            const float *sn = bc->morph ? s->tab_nrm + (size_t)a * 3 * n : s->nrm;
+            uint32_t g, gn, gw = NIFF_NONE;
+            for (uint32_t v = 0; v < c; v++) {
+                vv[v].x_coordinate = sp[3 * (b + v)];
+                vv[v].y_coordinate = sp[3 * (b + v) + 1];
+                vv[v].z_coordinate = sp[3 * (b + v) + 2];
+                vn[v].x_vector = sn[3 * (b + v)];
+                vn[v].y_vector = sn[3 * (b + v) + 1];
+                vn[v].z_vector = sn[3 * (b + v) + 2];
+                if (!bc->morph) vw[v] = s->w[(b + v) * k + a];
+            }
+            MUST(g = niff_add_vtx_group(s->f, name, vv, c, &err));
+            MUST(gn = niff_add_vtx_nv_group(s->f, vn, c, &err));
+            if (!bc->morph && k > 1) MUST(gw = niff_add_weight_group(s->f, name, vw, c, &err));
+            if (bc->morph) {
+                niff_morph_table t = {g, gn, NIFF_NONE, NIFF_NONE, NIFF_NONE};
+                tab[a] = t;
+            } else if (k == 1) {
+                niff_groups gr = {g, gn, NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE};
+                MUST(niff_add_full_weighted_part(s->f, env, name, NIFF_TAG_OBJ_LIST,
+                                                 obj[s->node[p]], &gr, &err));
+            } else {
+                niff_weighted_node x = {
+                    NIFF_TAG_OBJ_LIST, obj[s->node[p * k + a]], gw, g, gn, NIFF_NONE, NIFF_NONE,
+                    NIFF_NONE};
+                wn[a] = x;
+            }
+        }
+        if (bc->morph)
+            MUST(niff_add_morph_part(s->f, env, name, NIFF_TAG_OBJ_LIST, obj[s->node[p * k]],
+                                     NIFF_TAG_OBJ_LIST, obj[s->node[p * k + 1]], NIFF_NONE, tab,
+                                     MORPH_TAB, &err));
+        else if (k > 1)
+            MUST(niff_add_weighted_part(s->f, env, name, NIFF_NONE, wn, k, &err));
+    }
+    free(vv);
+    free(vn);
+    free(vw);
 }
-static void run_morph_ref(void *p)
+
+static void scene_compile(scene *s, uint32_t simd)
 {
-    morph_ctx *c = (morph_ctx *)p;
-    niffi_skin_morph_ref(&c->m, &c->nm, c->n, &c->a, &c->b, c->frac, c->out.o[0], c->out.o[1],
-                         c->out.o[2], c->out.o[3], c->out.o[4], c->out.o[5]);
+    niff_error err;
+    niff_eval_opts o;
+    memset(&o, 0, sizeof o);
+    o.simd = simd;
+    o.flags = s->bc->per_node ? NIFF_EVAL_PER_NODE_COPIES : 0;
+    niff_envelope_free(s->env);
+    s->env = niff_envelope_compile(s->f, 0, &o, &err);
+    if (!s->env) {
+        fprintf(stderr, "bench_skin: compile: %s\n", err.message);
+        exit(1);
+    }
+    free(s->out);
+    s->out = xmalloc(niff_envelope_output_floats(s->env) * sizeof(float));
+    memset(s->out, 0, niff_envelope_output_floats(s->env) * sizeof(float));
+}
+
+static void scene_free(scene *s)
+{
+    niff_envelope_free(s->env);
+    niff_free(s->f);
+    free(s->out);
+    free(s->pos);
+    free(s->nrm);
+    free(s->w);
+    free(s->node);
+    free(s->tab_pos);
+    free(s->tab_nrm);
+    for (uint32_t a = 0; a < s->k; a++) free(s->wn[a]);
+    for (int a = 0; a < 6; a++) free(s->ref_out[a]);
+}
+
+/* Bytes the kernels move per vertex in the compiled layout. */
+static double bytes_per_vtx(const bench_case *bc)
+{
+    if (bc->morph) return 4.0 * (6 + 6 + 6);
+    if (bc->k == 1) return 4.0 * (6 + 6);
+    if (bc->per_node) return 4.0 * (7.0 * bc->k + 6);
+    return 4.0 * (6 + bc->k + 6);
+}
+
+/* ------------------------------------------------------------- subjects */
+
+static void run_eval(void *p)
+{
+    scene *s = p;
+    niff_envelope_evaluate(s->env, s->world, s->out);
+}
+
+/* The reference kernels, part by part, over the file's layout. */
+static void run_ref(void *p)
+{
+    scene *s = p;
+    const uint32_t k = s->k;
+    for (uint32_t q = 0; q < s->parts; q++) {
+        uint32_t b = q * s->P, c = s->n - b < s->P ? s->n - b : s->P;
+        float *o[6];
+        for (int a = 0; a < 6; a++) o[a] = s->ref_out[a] + b;
+        if (s->bc->morph) {
+            uint32_t j = s->node[q * k];
+            niffi_skin_morph_ref(&s->m[j], &s->nm[j], c, s->frac,
+                                 s->tab_pos + (size_t)s->i0 * 3 * s->n + 3 * b,
+                                 s->tab_nrm + (size_t)s->i0 * 3 * s->n + 3 * b,
+                                 s->tab_pos + (size_t)s->i1 * 3 * s->n + 3 * b,
+                                 s->tab_nrm + (size_t)s->i1 * 3 * s->n + 3 * b, o);
+        } else if (k == 1) {
+            uint32_t j = s->node[q];
+            niffi_skin_rigid_ref(&s->m[j], &s->nm[j], c, s->pos + 3 * b, s->nrm + 3 * b, o);
+        } else {
+            const float *pos[MAX_K], *nrm[MAX_K], *w[MAX_K];
+            niffi_mat34 m[MAX_K], nm[MAX_K];
+            for (uint32_t a = 0; a < k; a++) {
+                uint32_t j = s->node[q * k + a];
+                pos[a] = s->pos + 3 * b, nrm[a] = s->nrm + 3 * b, w[a] = s->wn[a] + b;
+                m[a] = s->m[j], nm[a] = s->nm[j];
+            }
+            niffi_skin_weighted_ref(k, c, pos, nrm, w, m, nm, o);
+        }
+    }
 }
 
 typedef struct copy_ctx {
@@ -199,138 +366,174 @@ typedef struct copy_ctx {
 
 static void run_copy(void *p)
 {
-    copy_ctx *c = (copy_ctx *)p;
+    copy_ctx *c = p;
     memcpy(c->dst, c->src, c->bytes);
-    /* keep the copy observable */
-    c->src[c->bytes / 2] ^= c->dst[c->bytes / 3];
+    c->src[c->bytes / 2] ^= c->dst[c->bytes / 3]; /* keep the copy observable */
 }
 
-static void rnd_matrix(niffi_mat34 *m, niffi_mat34 *nm)
+/* ------------------------------------------------------------- threads */
+
+/* A minimal pool for niff_eval_parallel.parallel_for: `workers` threads
+ * that sleep on a condition variable; the calling thread runs tasks too. */
+typedef struct pool {
+    pthread_mutex_t mu;
+    pthread_cond_t go, done;
+    pthread_t th[8];
+    uint32_t workers, generation, next, task_num, finished;
+    niff_task_fn task;
+    void *task_ctx;
+    int quit;
+} pool;
+
+/* Takes and runs tasks until none is left (mu held on entry and exit). */
+static void pool_drain(pool *pl)
 {
-    float t[3], r[3], s[3];
-    int k;
-    for (k = 0; k < 3; k++) {
-        t[k] = rnd(-2, 2);
-        r[k] = rnd(-3, 3);
-        s[k] = rnd(0.5f, 1.5f);
+    while (pl->next < pl->task_num) {
+        uint32_t i = pl->next++;
+        pthread_mutex_unlock(&pl->mu);
+        pl->task(pl->task_ctx, i);
+        pthread_mutex_lock(&pl->mu);
+        if (++pl->finished == pl->task_num) pthread_cond_broadcast(&pl->done);
     }
-    niffi_mat34_from_trs(m, t, r, s, NIFFI_ROT_ORDER_XYZ);
-    niffi_mat34_normal(nm, m);
 }
 
-/* ---------------------------------------------------------------- report */
-
-static void report(const char *name, uint32_t n, double bytes_per_vtx, subject opt, subject ref)
+static void *pool_main(void *arg)
 {
+    pool *pl = arg;
+    uint32_t seen = 0;
+    pthread_mutex_lock(&pl->mu);
+    for (;;) {
+        while (!pl->quit && pl->generation == seen) pthread_cond_wait(&pl->go, &pl->mu);
+        if (pl->quit) break;
+        seen = pl->generation;
+        pool_drain(pl);
+    }
+    pthread_mutex_unlock(&pl->mu);
+    return NULL;
+}
+
+static void pool_for(void *user, uint32_t task_num, niff_task_fn task, void *task_ctx)
+{
+    pool *pl = user;
+    pthread_mutex_lock(&pl->mu);
+    pl->task = task, pl->task_ctx = task_ctx, pl->task_num = task_num;
+    pl->next = pl->finished = 0;
+    pl->generation++;
+    pthread_cond_broadcast(&pl->go);
+    pool_drain(pl);
+    while (pl->finished < pl->task_num) pthread_cond_wait(&pl->done, &pl->mu);
+    pthread_mutex_unlock(&pl->mu);
+}
+
+static void pool_start(pool *pl, uint32_t workers)
+{
+    memset(pl, 0, sizeof *pl);
+    pthread_mutex_init(&pl->mu, NULL);
+    pthread_cond_init(&pl->go, NULL);
+    pthread_cond_init(&pl->done, NULL);
+    pl->workers = workers;
+    for (uint32_t i = 0; i < workers; i++) pthread_create(&pl->th[i], NULL, pool_main, pl);
+}
+
+static void pool_stop(pool *pl)
+{
+    pthread_mutex_lock(&pl->mu);
+    pl->quit = 1;
+    pthread_cond_broadcast(&pl->go);
+    pthread_mutex_unlock(&pl->mu);
+    for (uint32_t i = 0; i < pl->workers; i++) pthread_join(pl->th[i], NULL);
+    pthread_cond_destroy(&pl->go);
+    pthread_cond_destroy(&pl->done);
+    pthread_mutex_destroy(&pl->mu);
+}
+
+typedef struct par_ctx {
+    scene *s;
+    niff_eval_parallel par;
+} par_ctx;
+
+static void run_par(void *p)
+{
+    par_ctx *c = p;
+    niff_envelope_evaluate_parallel(c->s->env, c->s->world, c->s->out, &c->par);
+}
+
+/* --------------------------------------------------------------- report */
+
+static double mvs(uint32_t n, double seconds)
+{
+    return (double)n / seconds * 1e-6;
+}
+
+static void bench(const bench_case *bc, uint32_t n, uint32_t P, pool *pl)
+{
+    scene s;
+    double t_opt, t_best, t_ref, t_mem, bpv = bytes_per_vtx(bc);
     copy_ctx cc;
-    subject copy = {run_copy, &cc};
-    double t_opt, t_best, t_ref, t_mem, v_opt, v_ref, v_mem;
-    cc.bytes = (size_t)(bytes_per_vtx * (double)n / 2.0);
-    cc.src = (unsigned char *)xmalloc(cc.bytes);
-    cc.dst = (unsigned char *)xmalloc(cc.bytes);
+    subject opt = {run_eval, &s}, ref = {run_ref, &s}, copy = {run_copy, &cc};
+    char lv[128] = "";
+    scene_build(&s, bc, n, P);
+    scene_compile(&s, 0);
+    for (int a = 0; a < 6; a++) s.ref_out[a] = xmalloc(sizeof(float) * n);
+    if (bc->morph) { /* the angle of part 0 (every part's differs; the ref uses this one) */
+        const niff_eval_part *p0 = &s.env->part[0];
+        run_eval(&s);
+        niffi_morph_select(MORPH_TAB, s.out[p0->angle], 0, &s.i0, &s.i1, &s.frac);
+    }
+    cc.bytes = (size_t)(bpv * n / 2.0);
+    cc.src = xmalloc(cc.bytes);
+    cc.dst = xmalloc(cc.bytes);
     memset(cc.src, 1, cc.bytes);
     memset(cc.dst, 2, cc.bytes);
     t_opt = median_seconds(opt, &t_best);
     t_ref = median_seconds(ref, NULL);
     t_mem = median_seconds(copy, NULL);
+    printf("| %-13s | %6u | %3.0f | %6s | %6.0f | %6.0f | %5.0f | %6.0f | %6.2f | %5.2f |",
+           bc->name, (unsigned)s.parts, bpv,
+           s.env->simd == NIFF_SIMD_AVX512 ? "avx512"
+           : s.env->simd == NIFF_SIMD_AVX2 ? "avx2"
+           : s.env->simd == NIFF_SIMD_SSE2 ? "sse2"
+                                           : "port",
+           mvs(n, t_opt), mvs(n, t_best), mvs(n, t_ref), mvs(n, t_mem), t_ref / t_opt,
+           t_mem / t_opt);
+    /* every level, as a ratio to memcpy */
+    for (uint32_t l = NIFF_SIMD_PORTABLE; l <= NIFF_SIMD_AVX512; l++) {
+        char one[24];
+        if (!niffi_skin_level_available(l)) {
+            snprintf(one, sizeof one, "    - |");
+        } else {
+            scene_compile(&s, l);
+            snprintf(one, sizeof one, " %4.0f |", mvs(n, median_seconds(opt, NULL)));
+        }
+        strncat(lv, one, sizeof lv - strlen(lv) - 1);
+    }
+    scene_compile(&s, 0);
+    /* threads: 2 tasks on 1 worker + the caller, against 1 task */
+    {
+        par_ctx pc = {&s, {2, pool_for, pl}};
+        subject par = {run_par, &pc};
+        double t2 = median_seconds(par, NULL);
+        printf("%s %5.0f | %4.2f |\n", lv, mvs(n, t2), t_opt / t2);
+    }
+    fflush(stdout);
     free(cc.src);
     free(cc.dst);
-    v_opt = (double)n / t_opt * 1e-6;
-    v_ref = (double)n / t_ref * 1e-6;
-    v_mem = (double)n / t_mem * 1e-6;
-    printf("| %-11s | %9lu | %4.0f | %8.0f | %8.0f | %8.0f | %8.0f | %6.2f | %6.2f | %8.1f |\n",
-           name, (unsigned long)n, bytes_per_vtx, v_opt, (double)n / t_best * 1e-6, v_ref, v_mem,
-           v_opt / v_ref, v_opt / v_mem, v_opt * bytes_per_vtx * 1e-3);
-    fflush(stdout);
-}
-
-static void bench_rigid(uint32_t n)
-{
-    rigid_ctx c;
-    subject opt = {run_rigid, &c}, ref = {run_rigid_ref, &c};
-    int k;
-    if (!wanted("rigid")) return;
-    c.n = n;
-    rnd_matrix(&c.m, &c.nm);
-    for (k = 0; k < 6; k++) c.in[k] = rnd_array(n, -1, 1);
-    outputs_alloc(&c.out, n);
-    report("rigid", n, 4.0 * (6 + 6), opt, ref);
-    for (k = 0; k < 6; k++) free(c.in[k]);
-    outputs_free(&c.out);
-}
-
-static void bench_weighted(uint32_t n, uint32_t nodes)
-{
-    weighted_ctx c;
-    subject opt = {run_weighted, &c}, ref = {run_weighted_ref, &c};
-    size_t floats;
-    uint32_t i, j;
-    char name[32];
-    snprintf(name, sizeof name, "weighted %u", (unsigned)nodes);
-    if (!wanted(name)) return;
-    c.n = n;
-    c.nodes = nodes;
-    for (j = 0; j < nodes; j++) {
-        rnd_matrix(&c.m[j], &c.nm[j]);
-        c.pos[j] = rnd_array((size_t)n * 3, -1, 1);
-        c.nrm[j] = rnd_array((size_t)n * 3, -1, 1);
-        c.w[j] = rnd_array(n, 0, 100);
-    }
-    for (i = 0; i < n; i++) {
-        float sum = 0.0f;
-        for (j = 0; j < nodes; j++) sum += c.w[j][i];
-        for (j = 0; j < nodes; j++) c.w[j][i] *= 100.0f / sum;
-    }
-    if (!niffi_skin_weighted_size(nodes, n, 1, &floats)) exit(1);
-    c.buf = (float *)xmalloc(floats * sizeof(float));
-    if (!niffi_skin_weighted_build(&c.part, c.buf, floats, nodes, n, (const float *const *)c.pos,
-                                   (const float *const *)c.nrm, (const float *const *)c.w))
-        exit(1);
-    outputs_alloc(&c.out, n);
-    report(name, n, 4.0 * (7 * nodes + 6), opt, ref);
-    for (j = 0; j < nodes; j++) {
-        free(c.pos[j]);
-        free(c.nrm[j]);
-        free(c.w[j]);
-    }
-    free(c.buf);
-    outputs_free(&c.out);
-}
-
-static void bench_morph(uint32_t n)
-{
-    morph_ctx c;
-    subject opt = {run_morph, &c}, ref = {run_morph_ref, &c};
-    int k;
-    if (!wanted("morph")) return;
-    c.n = n;
-    c.frac = 0.375f;
-    rnd_matrix(&c.m, &c.nm);
-    for (k = 0; k < 12; k++) c.in[k] = rnd_array(n, -1, 1);
-    c.a.px = c.in[0], c.a.py = c.in[1], c.a.pz = c.in[2];
-    c.a.nx = c.in[3], c.a.ny = c.in[4], c.a.nz = c.in[5];
-    c.b.px = c.in[6], c.b.py = c.in[7], c.b.pz = c.in[8];
-    c.b.nx = c.in[9], c.b.ny = c.in[10], c.b.nz = c.in[11];
-    outputs_alloc(&c.out, n);
-    report("morph", n, 4.0 * (12 + 6), opt, ref);
-    for (k = 0; k < 12; k++) free(c.in[k]);
-    outputs_free(&c.out);
+    scene_free(&s);
 }
 
 int main(int argc, char **argv)
 {
-    static uint32_t sizes[] = {10000, 100000, 1000000};
-    size_t s, nsizes = sizeof sizes / sizeof sizes[0];
+    uint32_t n = 100000, sizes[2] = {256, 0};
+    pool pl;
     if (argc > 1) min_seconds = atof(argv[1]);
-    if (argc > 2) only = argv[2];
-    if (argc > 3) {
-        sizes[0] = (uint32_t)strtoul(argv[3], NULL, 10);
-        nsizes = 1;
-    }
-    printf("bench_skin: Mvert/s, single thread, positions + normals; median of >= %d calls"
-           " and >= %.2f s each\n",
-           MIN_RUNS, min_seconds);
-    printf("compiler: %s; vector ISA:%s%s%s%s; block %u vertices\n\n",
+    if (argc > 2 && strcmp(argv[2], "all") != 0) only = argv[2];
+    if (argc > 3) n = (uint32_t)strtoul(argv[3], NULL, 10);
+    sizes[1] = n;
+    pool_start(&pl, 1);
+    printf("bench_skin: %u vertices, %u nodes, positions + normals; Mvert/s, medians of >= %d "
+           "calls and >= %.2f s\n",
+           (unsigned)n, NODES, MIN_RUNS, min_seconds);
+    printf("compiler: %s; build ISA:%s%s%s; kernels picked at run time: %s\n\n",
 #if defined(__clang__)
            "clang " __clang_version__,
 #elif defined(__GNUC__)
@@ -353,21 +556,14 @@ int main(int argc, char **argv)
 #else
            "",
 #endif
-#if defined(__SSE2__)
-           " sse2",
-#else
-           "",
-#endif
-           (unsigned)NIFFI_SKIN_BLOCK);
-    printf("| case        |  vertices | B/v  |      opt | opt best |  ref (a) |  mem (b) |  opt/a "
-           "|  opt/b | opt GB/s |\n");
-    printf("|-------------|-----------|------|----------|----------|----------|----------|--------|"
-           "--------|----------|\n");
-    for (s = 0; s < nsizes; s++) {
-        bench_rigid(sizes[s]);
-        bench_weighted(sizes[s], 2);
-        bench_weighted(sizes[s], 4);
-        bench_morph(sizes[s]);
-    }
+           niffi_skin_kernels_get(0)->name);
+    printf("| case          |  parts | B/v |  level |   niff |   best |   ref |    mem | niff/ref "
+           "| niff/mem | port | sse2 | avx2 | avx512 | 2 thr | 2/1 |\n");
+    printf("|---------------|--------|-----|--------|--------|--------|-------|--------|--------|"
+           "-------|------|------|------|--------|-------|-----|\n");
+    for (int sz = 0; sz < 2; sz++)
+        for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+            if (!only || strstr(cases[c].name, only)) bench(&cases[c], n, sizes[sz], &pl);
+    pool_stop(&pl);
     return 0;
 }

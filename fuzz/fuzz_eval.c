@@ -76,7 +76,12 @@ static void check_envelope(const niff_compiled_envelope *e, uint32_t node_num)
 
 static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32_t bits)
 {
-    niff_eval_opts o = {.morph_angle = bits & 1, .morph_interp = (bits >> 1) & 1};
+    /* the angle convention, the interpolation, the kernels' level and the
+     * copies' path, all from the input */
+    niff_eval_opts o = {.morph_angle = bits & 1,
+                        .morph_interp = (bits >> 1) & 1,
+                        .simd = (bits >> 2) & 7,
+                        .flags = (bits >> 5) & NIFF_EVAL_PER_NODE_COPIES};
     for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
         niff_error err;
         niff_compiled_envelope *e = niff_envelope_compile(f, i, &o, &err);

@@ -1,10 +1,16 @@
-/* Tests for src/eval/eval.c (niff_envelope_compile / _evaluate): exact results for
- * models built in memory with the builder (FullWeighted under a known
- * transform, Weighted blends, MorphParts whose tables encode a known
- * function of the angle, for every table_num and both angle conventions),
+/* Tests for src/eval/eval.c and sweep.c (niff_envelope_compile / _evaluate):
+ * exact results for models built in memory with the builder (FullWeighted
+ * under a known transform, Weighted blends, MorphParts whose tables encode a
+ * known function of the angle, for every table_num and both angle
+ * conventions), WeightedParts whose per-node copies are one copy moved per
+ * node (or not) against a double-precision reference, the parallel entry,
  * compile errors, and the real SDK file (skipped when ../shared is absent):
  * the CLI runs, and the per-node copies of each WeightedPart vertex agree in
- * world space wherever the animation is in the bind pose. */
+ * world space wherever the animation is in the bind pose.
+ *
+ * main() runs every test once per kernel level this CPU runs, each with the
+ * default options and with NIFF_EVAL_PER_NODE_COPIES: compile() below adds
+ * the level and the flag to every compile. */
 #define _POSIX_C_SOURCE 200809L /* popen */
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,6 +48,25 @@ static uint32_t must(uint32_t v, const niff_error *err, int line)
 }
 #define MUST(call) must((call), &err, __LINE__)
 
+static uint32_t cfg_simd;  /* the level under test */
+static uint32_t cfg_flags; /* NIFF_EVAL_* added to every compile */
+
+static niff_compiled_envelope *compile(const niff_file *f, uint32_t envelope,
+                                       const niff_eval_opts *opts, niff_error *err)
+{
+    niff_eval_opts o;
+    niff_compiled_envelope *env;
+    if (opts)
+        o = *opts;
+    else
+        memset(&o, 0, sizeof o);
+    o.simd = cfg_simd;
+    o.flags |= cfg_flags;
+    env = niff_envelope_compile(f, envelope, &o, err);
+    if (env) CHECK_EQ_U32(env->simd, cfg_simd);
+    return env;
+}
+
 /* An Obj with T, R (degrees, XYZ order) and S. */
 static uint32_t add_obj(niff_file *f, const char *name, uint32_t parent, float tx, float ty,
                         float tz, double rx, double ry, double rz, float s)
@@ -70,7 +95,7 @@ static float *evaluate(const niff_file *f, uint32_t envelope, const niff_eval_op
         fprintf(stderr, "niff_pose_create: %s\n", err.message);
         exit(2);
     }
-    env = niff_envelope_compile(f, envelope, opts, &err);
+    env = compile(f, envelope, opts, &err);
     if (!env) {
         fprintf(stderr, "niff_envelope_compile: %s: %s\n", err.path, err.message);
         exit(2);
@@ -233,7 +258,7 @@ static void test_weighted_override_and_matrices(void)
     niff_file *f = two_node_blend(3);
     niff_error err;
     niff_pose *pose = niff_pose_create(f, NULL, &err);
-    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
     float *out = malloc(niff_envelope_output_floats(ce) * sizeof(float));
     const float r180[3] = {0, 0, RAD(180)};
     const niff_eval_part *p = &ce->part[0];
@@ -379,7 +404,7 @@ static void morph_check(uint32_t table_num, int interior, int nearest, double ph
         .morph_angle = interior ? NIFF_MORPH_ANGLE_INTERIOR : NIFF_MORPH_ANGLE_AXIS_DOT,
         .morph_interp = nearest ? NIFF_MORPH_INTERP_NEAREST : NIFF_MORPH_INTERP_LINEAR};
     niff_pose *pose = niff_pose_create(f, NULL, &err);
-    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, &opts, &err);
+    niff_compiled_envelope *ce = compile(f, 0, &opts, &err);
     float *out, r[3] = {0, 0, RAD(phi)};
     double theta = interior ? 180.0 - phi : phi, e[3];
     CHECK(pose != NULL && ce != NULL);
@@ -442,7 +467,7 @@ static void test_morph_spot_values(void)
     niff_file *f = morph_model(9);
     niff_error err;
     niff_pose *pose = niff_pose_create(f, NULL, &err);
-    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
     float *out = malloc(niff_envelope_output_floats(ce) * sizeof(float));
     float r[3] = {0, 0, RAD(11.25)}; /* half-way between entries 0 and 1 */
     const niff_eval_part *p = &ce->part[0];
@@ -468,23 +493,23 @@ static void test_compile_errors(void)
     niff_error err;
     niff_file *f = two_node_blend(3);
     niff_weighted_part *wp = &f->envelope_list.envelope[0].weighted_part[0];
-    CHECK(niff_envelope_compile(f, 1, NULL, &err) == NULL);
+    CHECK(compile(f, 1, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_REF_ENVELOPE);
 
     wp->affected_node_index[1] = 99;
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_REF_OBJ);
     CHECK_STR(err.path, "EnvelopeList.envelope[0].weighted_part[0].affected_node_index[1]");
     wp->affected_node_index[1] = 1;
 
     wp->kind_of_affected_node[1] = NIFF_TAG_VTX_LIST;
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_KIND);
     wp->kind_of_affected_node[1] = NIFF_TAG_OBJ_LIST;
 
     uint32_t saved = wp->weight_vtx_group_index[1];
     wp->weight_vtx_group_index[1] = 12345;
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_REF_VTX_GROUP);
     CHECK_STR(err.path, "EnvelopeList.envelope[0].weighted_part[0].weight_vtx_group_index[1]");
     wp->weight_vtx_group_index[1] = saved;
@@ -493,27 +518,27 @@ static void test_compile_errors(void)
     static const niff_vector one[1] = {{0, 0, 1}};
     saved = wp->weight_vtx_nv_group_index[1];
     wp->weight_vtx_nv_group_index[1] = MUST(niff_add_vtx_nv_group(f, one, 1, &err));
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_WP_VTX_NV_ALIGN);
     wp->weight_vtx_nv_group_index[1] = saved;
 
     wp->kind_of_affected_node[0] = NIFF_NONE;
     wp->affected_node_index[0] = NIFF_NONE;
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_EXTERNAL);
     niff_free(f);
 
     f = morph_model(9);
     f->envelope_list.envelope[0].morph_part[0].table_num = 8;
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_TABLE_NUM);
     f->envelope_list.envelope[0].morph_part[0].table_num = 9;
     f->envelope_list.envelope[0].morph_part[0].morph_vtx_group_index[3] = 0; /* 2 vtx */
-    niff_envelope_free(niff_envelope_compile(f, 0, NULL, &err));             /* same length: fine */
+    niff_envelope_free(compile(f, 0, NULL, &err));                           /* same length: fine */
     static const niff_vtx three[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     f->envelope_list.envelope[0].morph_part[0].morph_vtx_group_index[3] =
         MUST(niff_add_vtx_group(f, 0, three, 3, &err));
-    CHECK(niff_envelope_compile(f, 0, NULL, &err) == NULL);
+    CHECK(compile(f, 0, NULL, &err) == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_MORPH_ALIGN);
     CHECK_STR(err.path, "EnvelopeList.envelope[0].morph_part[0].morph_vtx_group_index[3]");
     niff_free(f);
@@ -669,7 +694,7 @@ static void test_animal_evaluate(void)
     niff_error err;
     if (!f) SKIP_SHARED("../shared/real/env_animal.niff is absent");
     niff_pose *pose = niff_pose_create(f, NULL, &err);
-    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
     CHECK(ce != NULL);
     if (!ce) {
         niff_pose_free(pose);
@@ -721,19 +746,421 @@ static void test_animal_cli_json(void)
           NULL);
 }
 
+/* ------------------------------------------------- one copy or per node */
+
+static uint32_t lcg_state = 7u;
+static double rnd(double lo, double hi) /* fixed-seed LCG, uniform in [lo, hi) */
+{
+    lcg_state = lcg_state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (double)(lcg_state >> 8) * (1.0 / 16777216.0);
+}
+
+/* m = Rz(c)·Ry(b)·Rx(a)·diag(s) + t, in double; uniform: one scale, 2: no
+ * scale (a rigid motion) */
+static void rnd_affine(double m[3][4], int uniform)
+{
+    double a = rnd(-3, 3), b = rnd(-3, 3), c = rnd(-3, 3), s[3], r[3][3];
+    double ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+    s[0] = uniform == 2 ? 1.0 : rnd(0.5, 2);
+    s[1] = uniform ? s[0] : rnd(0.5, 2);
+    s[2] = uniform ? s[0] : rnd(0.5, 2);
+    r[0][0] = cc * cb, r[0][1] = cc * sb * sa - sc * ca, r[0][2] = cc * sb * ca + sc * sa;
+    r[1][0] = sc * cb, r[1][1] = sc * sb * sa + cc * ca, r[1][2] = sc * sb * ca - cc * sa;
+    r[2][0] = -sb, r[2][1] = cb * sa, r[2][2] = cb * ca;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) m[i][j] = r[i][j] * s[j];
+        m[i][3] = rnd(-3, 3);
+    }
+}
+
+/* The inverse-transpose of m's 3x3, in double. */
+static void normal_matrix(double m[3][4], double n[3][3])
+{
+    double det;
+    n[0][0] = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+    n[0][1] = m[1][2] * m[2][0] - m[1][0] * m[2][2];
+    n[0][2] = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    n[1][0] = m[0][2] * m[2][1] - m[0][1] * m[2][2];
+    n[1][1] = m[0][0] * m[2][2] - m[0][2] * m[2][0];
+    n[1][2] = m[0][1] * m[2][0] - m[0][0] * m[2][1];
+    n[2][0] = m[0][1] * m[1][2] - m[0][2] * m[1][1];
+    n[2][1] = m[0][2] * m[1][0] - m[0][0] * m[1][2];
+    n[2][2] = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    det = m[0][0] * n[0][0] + m[0][1] * n[0][1] + m[0][2] * n[0][2];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) n[i][j] /= det;
+}
+
+/* A WeightedPart whose node j copy is T_j applied to one base copy (T_0 =
+ * identity): transform 0 = every T_j the identity, 1 = similarities, 2 =
+ * non-uniform scales (normals then are not a linear map of node 0's), 3 =
+ * rigid motions;
+ * noise is added to the copies of nodes 1.. With zero_weights node j >= 1
+ * has weight 0 at the vertices i % (nodes + 1) == j, where its copy is
+ * garbage. Normals index-aligned when `normals`. */
+typedef struct copies_spec {
+    uint32_t nodes, n;
+    int normals, transform, zero_weights;
+    double noise;
+    int flat; /* every base vertex on the plane z = 1 (an affine map is then undetermined) */
+} copies_spec;
+
+#define MAX_NODES 12
+
+static double copy_t[MAX_NODES][3][4]; /* the last copies_model's T_j */
+
+static niff_file *copies_model(const copies_spec *cs)
+{
+    niff_error err;
+    niff_file *f = new_file();
+    uint32_t n = cs->n, env;
+    niff_vtx *base = malloc(sizeof *base * n), *v = malloc(sizeof *v * n);
+    niff_vector *nbase = malloc(sizeof *nbase * n), *nv = malloc(sizeof *nv * n);
+    float *w = malloc(sizeof *w * n * MAX_NODES);
+    niff_weighted_node node[MAX_NODES];
+    if (!base || !v || !nbase || !nv || !w) exit(2);
+    env = MUST(niff_add_envelope(f, 0, &err));
+    for (uint32_t i = 0; i < n; i++) {
+        double l, q[3];
+        base[i].x_coordinate = (float)rnd(-3, 3);
+        base[i].y_coordinate = (float)rnd(-3, 3);
+        base[i].z_coordinate = cs->flat ? 1.0f : (float)rnd(-3, 3);
+        do {
+            for (int c = 0; c < 3; c++) q[c] = rnd(-1, 1);
+            l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        } while (l < 0.1);
+        nbase[i].x_vector = (float)(q[0] / l);
+        nbase[i].y_vector = (float)(q[1] / l);
+        nbase[i].z_vector = (float)(q[2] / l);
+        double sum = 0;
+        for (uint32_t j = 0; j < cs->nodes; j++) {
+            int zero = cs->zero_weights && j > 0 && i % (cs->nodes + 1) == j;
+            sum += w[j * n + i] = zero ? 0.0f : (float)rnd(0.05, 1);
+        }
+        for (uint32_t j = 0; j < cs->nodes; j++) w[j * n + i] = (float)(w[j * n + i] * 100.0 / sum);
+    }
+    for (uint32_t j = 0; j < cs->nodes; j++) {
+        double t[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}, tn[3][3];
+        char name[16];
+        snprintf(name, sizeof name, "n%u", (unsigned)j);
+        uint32_t obj = add_obj(f, name, NIFF_NONE, 0, 0, 0, 0, 0, 0, 1);
+        if (j > 0 && cs->transform)
+            rnd_affine(t, cs->transform == 1 ? 1 : cs->transform == 3 ? 2 : 0);
+        memcpy(copy_t[j], t, sizeof t);
+        normal_matrix(t, tn);
+        for (uint32_t i = 0; i < n; i++) {
+            const double b[3] = {base[i].x_coordinate, base[i].y_coordinate, base[i].z_coordinate};
+            const double nb[3] = {nbase[i].x_vector, nbase[i].y_vector, nbase[i].z_vector};
+            double o[3], on[3], l;
+            for (int r = 0; r < 3; r++) {
+                o[r] = t[r][0] * b[0] + t[r][1] * b[1] + t[r][2] * b[2] + t[r][3];
+                on[r] = tn[r][0] * nb[0] + tn[r][1] * nb[1] + tn[r][2] * nb[2];
+                if (j > 0) o[r] += rnd(-cs->noise, cs->noise);
+            }
+            l = sqrt(on[0] * on[0] + on[1] * on[1] + on[2] * on[2]);
+            for (int r = 0; r < 3; r++)
+                on[r] = on[r] / l + (j > 0 ? rnd(-cs->noise, cs->noise) : 0);
+            if (w[j * n + i] == 0.0f) o[0] = 1000, o[1] = -1000, o[2] = 7, on[0] = on[1] = 0;
+            v[i].x_coordinate = (float)o[0], v[i].y_coordinate = (float)o[1];
+            v[i].z_coordinate = (float)o[2];
+            nv[i].x_vector = (float)on[0], nv[i].y_vector = (float)on[1];
+            nv[i].z_vector = (float)on[2];
+        }
+        niff_weighted_node x = {NIFF_TAG_OBJ_LIST,
+                                obj,
+                                MUST(niff_add_weight_group(f, 0, w + j * n, n, &err)),
+                                MUST(niff_add_vtx_group(f, 0, v, n, &err)),
+                                cs->normals ? MUST(niff_add_vtx_nv_group(f, nv, n, &err))
+                                            : NIFF_NONE,
+                                NIFF_NONE,
+                                NIFF_NONE,
+                                NIFF_NONE};
+        node[j] = x;
+    }
+    MUST(niff_add_weighted_part(f, env, 0, NIFF_NONE, node, cs->nodes, &err));
+    free(base);
+    free(v);
+    free(nbase);
+    free(nv);
+    free(w);
+    return f;
+}
+
+/* The node matrices of a pose of the last copies_model: node j gets
+ * W·D_j·T_j⁻¹ for one random W (rotation, non-uniform scale, shift) and a
+ * small D_j per node, so that every node takes its copy near one world
+ * point, as in a skinned pose (copies far apart in world space make the
+ * normals cancel, where float rounding in any evaluation grows). */
+static niff_mat34 *pose_world(const niff_file *f, uint32_t copies)
+{
+    uint32_t nodes = niff_node_num(f);
+    niff_mat34 *m = malloc(sizeof *m * (nodes ? nodes : 1));
+    double w[3][4];
+    if (!m) exit(2);
+    rnd_affine(w, 0);
+    for (uint32_t j = 0; j < nodes; j++) {
+        double d[3][4], inv[3][4], n[3][3], wd[3][4];
+        int jj = j < copies ? (int)j : 0;
+        for (int r = 0; r < 3; r++) /* D_j: identity + 0.1 */
+            for (int c = 0; c < 4; c++) d[r][c] = (r == c) + rnd(-0.1, 0.1);
+        normal_matrix(copy_t[jj], n); /* T⁻¹ = [nᵀ | −nᵀ·t] */
+        for (int r = 0; r < 3; r++) {
+            for (int c = 0; c < 3; c++) inv[r][c] = n[c][r];
+            inv[r][3] = -(n[0][r] * copy_t[jj][0][3] + n[1][r] * copy_t[jj][1][3] +
+                          n[2][r] * copy_t[jj][2][3]);
+        }
+        for (int r = 0; r < 3; r++) /* W·D */
+            for (int c = 0; c < 4; c++)
+                wd[r][c] = w[r][0] * d[0][c] + w[r][1] * d[1][c] + w[r][2] * d[2][c] +
+                           (c == 3 ? w[r][3] : 0.0);
+        for (int r = 0; r < 3; r++) /* (W·D)·T⁻¹ */
+            for (int c = 0; c < 4; c++)
+                m[j].m[r][c] = (float)(wd[r][0] * inv[0][c] + wd[r][1] * inv[1][c] +
+                                       wd[r][2] * inv[2][c] + (c == 3 ? wd[r][3] : 0.0));
+    }
+    return m;
+}
+
+/* The largest difference between evaluate's WeightedPart results and the
+ * file's per-node copies evaluated in double: positions relative to the
+ * part's largest coordinate, normals absolute. */
+static void weighted_error(const niff_file *f, const niff_compiled_envelope *ce,
+                           const niff_mat34 *world, const float *out, double *pos_err,
+                           double *nrm_err)
+{
+    const niff_envelope *e = &f->envelope_list.envelope[ce->envelope_index];
+    *pos_err = *nrm_err = 0;
+    for (uint32_t k = 0; k < e->weighted_part_num; k++) {
+        const niff_weighted_part *wp = &e->weighted_part[k];
+        const niff_eval_part *p = niff_envelope_part(ce, NIFF_TAG_WEIGHTED_PART, k);
+        double scale = 1, worst = 0;
+        for (uint32_t i = 0; i < p->vtx_num; i++) {
+            double q[3] = {0, 0, 0}, qn[3] = {0, 0, 0}, l;
+            for (uint32_t j = 0; j < wp->affected_node_num; j++) {
+                const niff_vtx *v = &f->vtx_list.vtx_group[wp->weight_vtx_group_index[j]].vtx[i];
+                const niff_mat34 *m = &world[p->node[j]];
+                double md[3][4], nm[3][3];
+                double wt =
+                    f->weight_list.weight_group[wp->weight_group_index[j]].weight[i] / 100.0;
+                for (int r = 0; r < 3; r++)
+                    for (int c = 0; c < 4; c++) md[r][c] = m->m[r][c];
+                normal_matrix(md, nm);
+                for (int r = 0; r < 3; r++)
+                    q[r] += wt * (md[r][0] * v->x_coordinate + md[r][1] * v->y_coordinate +
+                                  md[r][2] * v->z_coordinate + md[r][3]);
+                if (p->nv_num) {
+                    const niff_vector *n =
+                        &f->vector_list.vtx_nv_group[wp->weight_vtx_nv_group_index[j]].vtx_nv[i];
+                    for (int r = 0; r < 3; r++)
+                        qn[r] += wt * (nm[r][0] * n->x_vector + nm[r][1] * n->y_vector +
+                                       nm[r][2] * n->z_vector);
+                }
+            }
+            for (int r = 0; r < 3; r++)
+                if (fabs(q[r]) > scale) scale = fabs(q[r]);
+            worst = fmax(worst, fabs(out[p->x + i] - q[0]));
+            worst = fmax(worst, fabs(out[p->y + i] - q[1]));
+            worst = fmax(worst, fabs(out[p->z + i] - q[2]));
+            if (p->nv_num) {
+                l = sqrt(qn[0] * qn[0] + qn[1] * qn[1] + qn[2] * qn[2]);
+                *nrm_err = fmax(*nrm_err, fabs(out[p->nx + i] - qn[0] / l));
+                *nrm_err = fmax(*nrm_err, fabs(out[p->ny + i] - qn[1] / l));
+                *nrm_err = fmax(*nrm_err, fabs(out[p->nz + i] - qn[2] / l));
+            }
+        }
+        *pos_err = fmax(*pos_err, worst / scale);
+    }
+}
+
+/* Compiles and evaluates a copies_model with random matrices; checks the
+ * path taken (one copy or not) and the results to 1e-6. */
+static void copies_case(const copies_spec *cs, int want_one_copy, const char *what)
+{
+    niff_error err;
+    niff_file *f = copies_model(cs);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
+    niff_mat34 *world = pose_world(f, cs->nodes);
+    double pe, ne;
+    CHECK(ce != NULL);
+    if (!ce) {
+        niff_free(f);
+        free(world);
+        return;
+    }
+    float *out = malloc(niff_envelope_output_floats(ce) * sizeof(float));
+    if (cfg_flags & NIFF_EVAL_PER_NODE_COPIES) want_one_copy = 0;
+    if (((ce->part[0].flags & NIFF_EVAL_PART_ONE_COPY) != 0) != want_one_copy)
+        TEST_FAIL_("%s: one copy %d, want %d", what, (int)(ce->part[0].flags & 1), want_one_copy);
+    niff_envelope_evaluate(ce, world, out);
+    weighted_error(f, ce, world, out, &pe, &ne);
+    if (!(pe <= 1e-6 && ne <= 1e-6))
+        TEST_FAIL_("%s: position error %.3g (relative), normal error %.3g", what, pe, ne);
+    free(out);
+    free(world);
+    niff_envelope_free(ce);
+    niff_free(f);
+}
+
+static void test_one_copy(void)
+{
+    lcg_state = 11;
+    for (uint32_t nodes = 1; nodes <= 4; nodes++)
+        for (int normals = 0; normals < 2; normals++) {
+            copies_spec cs = {nodes, 2500, normals, 0, 0, 0.0, 0}; /* three units */
+            copies_case(&cs, 1, "identical copies");
+            cs.transform = 1;
+            copies_case(&cs, 1, "similar copies");
+            cs.zero_weights = 1;
+            copies_case(&cs, 1, "similar copies, garbage where the weight is 0");
+            cs.transform = 2, cs.zero_weights = 0;
+            /* positions map affinely; normals do not map linearly */
+            copies_case(&cs, nodes == 1 || !normals, "non-uniformly scaled copies");
+            cs.transform = 1;
+            cs.noise = 1e-3;
+            copies_case(&cs, nodes == 1, "copies 1e-3 apart");
+            cs.noise = 1e-7; /* below the tolerance (2^-22 of the size, 7e-7 here) */
+            copies_case(&cs, 1, "copies 1e-7 apart");
+            cs.noise = 0, cs.flat = 1; /* the rigid fit takes over */
+            copies_case(&cs, nodes == 1, "similar copies of a flat part");
+            cs.transform = 3;
+            copies_case(&cs, 1, "rigidly moved copies of a flat part");
+        }
+    /* more than NIFFI_BLEND_COPY_MAX (8) nodes: one copy only if no
+     * transform is needed */
+    copies_spec big = {MAX_NODES, 300, 1, 1, 0, 0.0, 0};
+    copies_case(&big, 0, "12 similar copies");
+    big.transform = 0;
+    copies_case(&big, 1, "12 identical copies");
+}
+
+/* The real files' WeightedParts are evaluated per node: env_animal's
+ * position copies agree with an affine map to 1 ulp but its normals only to
+ * 1.1e-6 (docs/decisions.md, "Consistent copies"). */
+static void test_animal_copies_per_node(void)
+{
+    niff_file *f = read_animal();
+    niff_error err;
+    if (!f) SKIP("../shared/real/env_animal.niff absent");
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
+    CHECK(ce != NULL);
+    if (ce) CHECK_EQ_U32(ce->part[4].flags, 0);
+    niff_envelope_free(ce);
+    niff_free(f);
+}
+
+/* ---------------------------------------------------------------- tasks */
+
+/* A parallel_for that runs the tasks last to first, counting calls. */
+static uint32_t ran;
+static void backwards(void *user, uint32_t task_num, niff_task_fn task, void *task_ctx)
+{
+    CHECK(user == &ran);
+    for (uint32_t i = task_num; i-- > 0;) task(task_ctx, i), ran++;
+}
+
+static void test_parallel(void)
+{
+    static const uint32_t tasks[] = {0, 1, 2, 3, 5, 64, 1000};
+    niff_error err;
+    copies_spec cs = {3, 5000, 1, 1, 0, 0.0, 0};
+    niff_file *f = copies_model(&cs);
+    niff_mat34 *world;
+    /* more parts: a FullWeightedPart and a second envelope's worth */
+    static const niff_vtx vtx[40] = {{1, 2, 3}, {4, 5, 6}};
+    niff_groups g = no_groups();
+    g.vtx_group_index = MUST(niff_add_vtx_group(f, 0, vtx, 40, &err));
+    MUST(niff_add_full_weighted_part(f, 0, 0, NIFF_TAG_OBJ_LIST, 1, &g, &err));
+    world = pose_world(f, cs.nodes);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err);
+    CHECK(ce != NULL);
+    if (!ce) return;
+    size_t floats = niff_envelope_output_floats(ce);
+    float *a = malloc(floats * sizeof(float)), *b = malloc(floats * sizeof(float));
+    niff_envelope_evaluate(ce, world, a);
+    for (size_t t = 0; t < sizeof tasks / sizeof tasks[0]; t++) {
+        niff_eval_parallel par = {tasks[t], backwards, &ran};
+        for (size_t i = 0; i < floats; i++) b[i] = -1.0f;
+        ran = 0;
+        niff_envelope_evaluate_parallel(ce, world, b, &par);
+        CHECK_EQ_U32(ran, tasks[t] ? tasks[t] : 1);
+        for (uint32_t k = 0; k < ce->part_num; k++) {
+            const niff_eval_part *p = &ce->part[k];
+            CHECK_MEM(a + p->x, b + p->x, p->vtx_num * sizeof(float));
+            CHECK_MEM(a + p->z, b + p->z, p->vtx_num * sizeof(float));
+            CHECK_MEM(a + p->ny, b + p->ny, p->nv_num * sizeof(float));
+        }
+    }
+    /* no job system: the tasks run in the calling thread; no options at all */
+    niff_eval_parallel serial = {4, NULL, NULL};
+    memset(b, 0, floats * sizeof(float));
+    niff_envelope_evaluate_parallel(ce, world, b, &serial);
+    CHECK_MEM(a + ce->part[0].x, b + ce->part[0].x, ce->part[0].vtx_num * sizeof(float));
+    memset(b, 0, floats * sizeof(float));
+    niff_envelope_evaluate_parallel(ce, world, b, NULL);
+    CHECK_MEM(a + ce->part[1].y, b + ce->part[1].y, ce->part[1].vtx_num * sizeof(float));
+    free(a);
+    free(b);
+    free(world);
+    niff_envelope_free(ce);
+    niff_free(f);
+}
+
+/* opts.simd picks the level; an unknown one the best there is. */
+static void test_simd_choice(void)
+{
+    niff_error err;
+    niff_file *f = two_node_blend(3);
+    niff_eval_opts o;
+    memset(&o, 0, sizeof o);
+    o.simd = NIFF_SIMD_PORTABLE;
+    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, &o, &err);
+    CHECK(ce && ce->simd == NIFF_SIMD_PORTABLE);
+    niff_envelope_free(ce);
+    o.simd = 77;
+    ce = niff_envelope_compile(f, 0, &o, &err);
+    CHECK(ce && ce->simd >= NIFF_SIMD_PORTABLE && ce->simd <= NIFF_SIMD_AVX512);
+    niff_envelope_free(ce);
+    niff_free(f);
+}
+
 int main(void)
 {
-    RUN(test_full_weighted_rotation_translation);
-    RUN(test_full_weighted_empty);
-    RUN(test_weighted_blends);
-    RUN(test_weighted_override_and_matrices);
-    RUN(test_weighted_normals_not_aligned);
-    RUN(test_morph_tables);
-    RUN(test_morph_spot_values);
-    RUN(test_compile_errors);
+    /* every level this CPU runs, each with and without per-node copies */
+    for (uint32_t level = NIFF_SIMD_PORTABLE; level <= NIFF_SIMD_AVX512; level++)
+        for (int per_node = 0; per_node < 2; per_node++) {
+            niff_eval_opts probe;
+            niff_error err;
+            niff_file *f = two_node_blend(3);
+            memset(&probe, 0, sizeof probe);
+            probe.simd = level;
+            niff_compiled_envelope *ce = niff_envelope_compile(f, 0, &probe, &err);
+            int have = ce && ce->simd == level;
+            niff_envelope_free(ce);
+            niff_free(f);
+            if (!have) {
+                printf("level %u: not in this build or not run by this CPU: skipped\n",
+                       (unsigned)level);
+                break;
+            }
+            cfg_simd = level;
+            cfg_flags = per_node ? NIFF_EVAL_PER_NODE_COPIES : 0;
+            printf("level %u%s\n", (unsigned)level, per_node ? ", per-node copies" : "");
+            RUN(test_full_weighted_rotation_translation);
+            RUN(test_full_weighted_empty);
+            RUN(test_weighted_blends);
+            RUN(test_weighted_override_and_matrices);
+            RUN(test_weighted_normals_not_aligned);
+            RUN(test_morph_tables);
+            RUN(test_morph_spot_values);
+            RUN(test_compile_errors);
+            RUN(test_one_copy);
+            RUN(test_parallel);
+            RUN(test_animal_evaluate);
+            RUN(test_animal_copies_per_node);
+        }
+    RUN(test_simd_choice);
     RUN(test_animal_weighted_copies);
     RUN(test_animal_foot_stays_level);
-    RUN(test_animal_evaluate);
     RUN(test_animal_cli_json);
     return test_summary();
 }

@@ -1,5 +1,9 @@
-/* Tests for src/eval/skin.c: analytic cases with exact expected coordinates, and
- * the optimised kernels against the plain reference kernels on random data. */
+/* Tests for the kernels of src/eval/skin.h: analytic cases with exact
+ * expected coordinates, and the optimised kernels against the plain
+ * reference kernels on random data, to 1e-6 relative. Every case runs on
+ * every instruction-set level this build has and this CPU runs (the first
+ * line of output lists them); a level the CPU lacks is not tested here. */
+#define _POSIX_C_SOURCE 200112L /* setenv */
 #include <stdlib.h>
 
 #include "eval/mat.h"
@@ -8,6 +12,7 @@
 
 #define PI_F   3.14159265358979f
 #define DEG(d) ((float)(d) * (PI_F / 180.0f))
+#define C      NIFFI_SKIN_CHUNK
 
 /* ------------------------------------------------------------- helpers */
 
@@ -18,22 +23,21 @@ static float rnd(float lo, float hi) /* fixed-seed LCG, uniform in [lo, hi) */
     return lo + (hi - lo) * (float)(lcg_state >> 8) * (1.0f / 16777216.0f);
 }
 
-static void rnd_matrix(niffi_mat34 *m, niffi_mat34 *nm)
+static void rnd_mat(niffi_skin_mat *m)
 {
     float t[3], r[3], s[3];
-    int k;
-    for (k = 0; k < 3; k++) {
+    for (int k = 0; k < 3; k++) {
         t[k] = rnd(-2, 2);
         r[k] = rnd(-PI_F, PI_F);
         s[k] = rnd(0.5f, 1.5f) * (rnd(0, 1) < 0.2f ? -1.0f : 1.0f);
     }
-    niffi_mat34_from_trs(m, t, r, s, NIFFI_ROT_ORDER_XYZ);
-    niffi_mat34_normal(nm, m);
+    niffi_mat34_from_trs(&m->m, t, r, s, NIFFI_ROT_ORDER_XYZ);
+    niffi_mat34_normal(&m->n, &m->m);
 }
 
 static float *falloc(size_t n)
 {
-    float *p = (float *)malloc((n ? n : 1) * sizeof(float));
+    float *p = (float *)calloc(n ? n : 1, sizeof(float));
     if (!p) {
         fprintf(stderr, "out of memory\n");
         exit(2);
@@ -41,197 +45,98 @@ static float *falloc(size_t n)
     return p;
 }
 
-/* 6 output arrays of n floats, prefilled with a sentinel so writes past the
- * contract (or missing writes) show up. */
+/* The levels under test: every one this build has and this CPU runs. */
+static const niffi_skin_kernels *levels[NIFFI_SIMD_LEVELS];
+static int level_num;
+
+#define FOR_LEVELS(k)                         \
+    for (int li_ = 0; li_ < level_num; li_++) \
+        for (const niffi_skin_kernels *k = levels[li_]; k; k = NULL)
+
+/* 6 output arrays of chunks · 16 floats plus one, prefilled with a
+ * sentinel, so that missing writes and writes past the padding show. */
 typedef struct outs {
     float *a[6];
+    uint32_t len; /* chunks · 16 */
 } outs;
 #define SENTINEL 12345.0f
 static void outs_init(outs *o, uint32_t n)
 {
-    int k;
-    uint32_t i;
-    for (k = 0; k < 6; k++) {
-        o->a[k] = falloc((size_t)n + 1);
-        for (i = 0; i <= n; i++) o->a[k][i] = SENTINEL;
+    o->len = niffi_skin_chunks(n) * C;
+    for (int k = 0; k < 6; k++) {
+        o->a[k] = falloc((size_t)o->len + 1);
+        for (uint32_t i = 0; i <= o->len; i++) o->a[k][i] = SENTINEL;
     }
 }
 static void outs_free(outs *o)
 {
-    int k;
-    for (k = 0; k < 6; k++) free(o->a[k]);
+    for (int k = 0; k < 6; k++) free(o->a[k]);
 }
 
-/* |got - want| <= eps · max(1, |want|) for every entry; reports the first miss. */
-static int agree_(const char *what, int line, const float *got, const float *want, uint32_t n,
-                  double eps)
+/* A job over chunked input `in` writing the outputs of attrs into o. */
+static niffi_skin_job job(const float *in, uint32_t n, uint32_t attrs, const niffi_skin_mat *mat,
+                          outs *o)
 {
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        double w = want[i], tol = eps * (fabs(w) > 1.0 ? fabs(w) : 1.0);
-        if (!(fabs((double)got[i] - w) <= tol)) {
-            TEST_FAIL_("line %d: %s[%lu]: got %.9g, want %.9g", line, what, (unsigned long)i,
-                       got[i], want[i]);
+    niffi_skin_job jb;
+    memset(&jb, 0, sizeof jb);
+    jb.in = in;
+    jb.chunks = niffi_skin_chunks(n);
+    jb.attrs = attrs;
+    jb.mat = mat;
+    for (int k = 0; k < 6; k++)
+        if (attrs & (k < 3 ? NIFFI_SKIN_POS : NIFFI_SKIN_NRM)) jb.out[k] = o->a[k];
+    return jb;
+}
+
+/* |got - want| <= 1e-6 · max(1, largest |want|) for the n entries: 1e-6
+ * relative to the size of the result. */
+static int agree_(const char *what, int line, const char *level, const float *got,
+                  const float *want, uint32_t n, double eps)
+{
+    double scale = 1.0;
+    for (uint32_t i = 0; i < n; i++)
+        if (fabs(want[i]) > scale) scale = fabs(want[i]);
+    for (uint32_t i = 0; i < n; i++) {
+        if (!(fabs((double)got[i] - want[i]) <= eps * scale)) {
+            TEST_FAIL_("line %d, %s: %s[%lu]: got %.9g, want %.9g (scale %g)", line, level, what,
+                       (unsigned long)i, got[i], want[i], scale);
             return 0;
         }
     }
     return 1;
 }
-#define AGREE(got, want, n, eps) agree_(#got, __LINE__, got, want, n, eps)
+#define AGREE(k, got, want, n)          agree_(#got, __LINE__, (k)->name, got, want, n, 1e-6)
+#define AGREE_EPS(k, got, want, n, eps) agree_(#got, __LINE__, (k)->name, got, want, n, eps)
 
-static void check_xyz_(int line, const outs *o, int base, uint32_t i, float x, float y, float z,
-                       double eps)
+static void check_xyz_(int line, const char *level, const outs *o, int base, uint32_t i, float x,
+                       float y, float z, double eps)
 {
     float gx = o->a[base][i], gy = o->a[base + 1][i], gz = o->a[base + 2][i];
+    double scale = fmax(1.0, fmax(fabs(x), fmax(fabs(y), fabs(z))));
+    eps *= scale; /* relative to the size of the vertex */
     if (!(fabs(gx - x) <= eps && fabs(gy - y) <= eps && fabs(gz - z) <= eps))
-        TEST_FAIL_("line %d: %s %lu: got (%.9g, %.9g, %.9g), want (%.9g, %.9g, %.9g)", line,
-                   base ? "normal" : "position", (unsigned long)i, gx, gy, gz, x, y, z);
+        TEST_FAIL_("line %d, %s: %s %lu: got (%.9g, %.9g, %.9g), want (%.9g, %.9g, %.9g)", line,
+                   level, base ? "normal" : "position", (unsigned long)i, gx, gy, gz, x, y, z);
 }
-#define CHECK_POS(o, i, x, y, z) check_xyz_(__LINE__, o, 0, i, x, y, z, 1e-5)
-#define CHECK_NRM(o, i, x, y, z) check_xyz_(__LINE__, o, 3, i, x, y, z, 1e-6)
+#define CHECK_POS(k, o, i, x, y, z) check_xyz_(__LINE__, (k)->name, o, 0, i, x, y, z, 1e-6)
+#define CHECK_NRM(k, o, i, x, y, z) check_xyz_(__LINE__, (k)->name, o, 3, i, x, y, z, 1e-6)
 
-static void check_untouched_(int line, const outs *o, int from, int to, uint32_t n)
+/* Arrays from..to−1 hold only the sentinel; every array's entry past the
+ * padding too. */
+static void check_untouched_(int line, const outs *o, int from, int to)
 {
-    int k;
-    uint32_t i;
-    for (k = from; k < to; k++)
-        for (i = 0; i <= n; i++)
+    for (int k = 0; k < 6; k++)
+        for (uint32_t i = k >= from && k < to ? 0 : o->len; i <= o->len; i++)
             if (o->a[k][i] != SENTINEL) {
                 TEST_FAIL_("line %d: output %d[%lu] was written", line, k, (unsigned long)i);
                 return;
             }
 }
-#define CHECK_UNTOUCHED(o, from, to, n) check_untouched_(__LINE__, o, from, to, n)
-#define CHECK_END_SENTINEL(o, n)                                  \
-    do {                                                          \
-        int k_;                                                   \
-        for (k_ = 0; k_ < 6; k_++) CHECK(o.a[k_][n] == SENTINEL); \
-    } while (0)
+#define CHECK_UNTOUCHED(o, from, to) check_untouched_(__LINE__, o, from, to)
 
-/* --------------------------------------------------------------- rigid */
+/* ------------------------------------------------------------- packing */
 
-static void test_rigid_known(void)
-{
-    enum { N = 37 }; /* a vector-wide main part and a tail */
-    float t[3] = {1, 2, 3}, r[3] = {0, 0, DEG(90)}, s[3] = {1, 1, 1};
-    float px[N], py[N], pz[N], nx[N], ny[N], nz[N];
-    niffi_mat34 m, nm;
-    outs o;
-    uint32_t i;
-    CHECK(niffi_mat34_from_trs(&m, t, r, s, NIFFI_ROT_ORDER_XYZ));
-    niffi_mat34_normal(&nm, &m);
-    for (i = 0; i < N; i++) {
-        px[i] = (float)i;
-        py[i] = 2.0f * (float)i;
-        pz[i] = -(float)i;
-        nx[i] = (float)(i % 3 == 0);
-        ny[i] = (float)(i % 3 == 1) * 5.0f; /* not unit: renormalised */
-        nz[i] = 0.0f;
-    }
-    nx[N - 1] = ny[N - 1] = nz[N - 1] = 0.0f; /* a zero normal stays zero */
-    outs_init(&o, N);
-    niffi_skin_rigid(&m, &nm, N, px, py, pz, nx, ny, nz, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4],
-                     o.a[5]);
-    for (i = 0; i < N; i++) {
-        float fi = (float)i; /* Rz 90: (x, y, z) -> (-y, x, z), then + (1, 2, 3) */
-        CHECK_POS(&o, i, 1.0f - 2.0f * fi, 2.0f + fi, 3.0f - fi);
-        if (i == N - 1)
-            CHECK_NRM(&o, i, 0, 0, 0);
-        else if (i % 3 == 0)
-            CHECK_NRM(&o, i, 0, 1, 0);
-        else if (i % 3 == 1)
-            CHECK_NRM(&o, i, -1, 0, 0);
-        else
-            CHECK_NRM(&o, i, 0, 0, 0);
-    }
-    CHECK_END_SENTINEL(o, N);
-    outs_free(&o);
-}
-
-static void test_rigid_scaled_normal(void)
-{
-    /* non-uniform scale: the normal of the plane x + y = 0 under diag(2, 1, 1)
-     * is (1/2, 1, 0) normalised */
-    niffi_mat34 m = {{{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}}, nm;
-    float p[1] = {1}, q[1] = {-1}, z[1] = {0}, n1[1] = {1}, n2[1] = {1};
-    outs o;
-    niffi_mat34_normal(&nm, &m);
-    outs_init(&o, 1);
-    niffi_skin_rigid(&m, &nm, 1, p, q, z, n1, n2, z, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4],
-                     o.a[5]);
-    CHECK_POS(&o, 0, 2, -1, 0);
-    CHECK_NRM(&o, 0, 0.447213595f, 0.894427191f, 0);
-    outs_free(&o);
-}
-
-/* Below |n| = 1.1e-19 (|n|^2 denormal) the optimised kernels give (0, 0, 0),
- * as skin.h documents; just above it they still normalise. */
-static void test_rigid_tiny_normal(void)
-{
-    niffi_mat34 m;
-    float z[2] = {0, 0}, n[2] = {1e-20f, 1e-18f};
-    outs o;
-    niffi_mat34_identity(&m);
-    outs_init(&o, 2);
-    niffi_skin_rigid(&m, &m, 2, z, z, z, n, z, z, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_NRM(&o, 0, 0, 0, 0);
-    CHECK_NRM(&o, 1, 1, 0, 0);
-    outs_free(&o);
-}
-
-static void test_rigid_no_normals(void)
-{
-    enum { N = 20 };
-    float px[N], py[N], pz[N];
-    niffi_mat34 m;
-    outs o;
-    uint32_t i;
-    niffi_mat34_rot_x(&m, DEG(90));
-    for (i = 0; i < N; i++) px[i] = py[i] = pz[i] = (float)i;
-    outs_init(&o, N);
-    niffi_skin_rigid(&m, NULL, N, px, py, pz, NULL, NULL, NULL, o.a[0], o.a[1], o.a[2], o.a[3],
-                     o.a[4], o.a[5]);
-    for (i = 0; i < N; i++) CHECK_POS(&o, i, (float)i, -(float)i, (float)i);
-    CHECK_UNTOUCHED(&o, 3, 6, N);
-    /* normals given but no normal outputs: same */
-    niffi_skin_rigid(&m, &m, N, px, py, pz, px, py, pz, o.a[0], o.a[1], o.a[2], NULL, NULL, NULL);
-    CHECK_UNTOUCHED(&o, 3, 6, N);
-    outs_free(&o);
-}
-
-static void test_rigid_vs_ref(void)
-{
-    static const uint32_t sizes[] = {0, 1, 3, 15, 16, 17, 100, 1027};
-    size_t si;
-    lcg_state = 1;
-    for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        uint32_t n = sizes[si], i;
-        float *in[6];
-        niffi_mat34 m, nm;
-        outs a, b;
-        int k;
-        for (k = 0; k < 6; k++) {
-            in[k] = falloc(n);
-            for (i = 0; i < n; i++) in[k][i] = rnd(-2, 2);
-        }
-        if (n > 2) in[3][2] = in[4][2] = in[5][2] = 0.0f;
-        rnd_matrix(&m, &nm);
-        outs_init(&a, n);
-        outs_init(&b, n);
-        niffi_skin_rigid(&m, &nm, n, in[0], in[1], in[2], in[3], in[4], in[5], a.a[0], a.a[1],
-                         a.a[2], a.a[3], a.a[4], a.a[5]);
-        niffi_skin_rigid_ref(&m, &nm, n, in[0], in[1], in[2], in[3], in[4], in[5], b.a[0], b.a[1],
-                             b.a[2], b.a[3], b.a[4], b.a[5]);
-        for (k = 0; k < 6; k++) AGREE(a.a[k], b.a[k], n + 1, 1e-5);
-        for (k = 0; k < 6; k++) free(in[k]);
-        outs_free(&a);
-        outs_free(&b);
-    }
-}
-
-/* ------------------------------------------------------------ weighted */
-
-/* Plain per-node inputs as the file stores them: xyz triples and percents. */
+/* Plain inputs as the file stores them: per node xyz triples and percents. */
 typedef struct plain {
     uint32_t nodes, n;
     float *pos[16], *nrm[16], *w[16];
@@ -239,10 +144,9 @@ typedef struct plain {
 
 static void plain_alloc(plain *p, uint32_t nodes, uint32_t n)
 {
-    uint32_t j;
     p->nodes = nodes;
     p->n = n;
-    for (j = 0; j < nodes; j++) {
+    for (uint32_t j = 0; j < nodes; j++) {
         p->pos[j] = falloc((size_t)n * 3);
         p->nrm[j] = falloc((size_t)n * 3);
         p->w[j] = falloc(n);
@@ -250,287 +154,552 @@ static void plain_alloc(plain *p, uint32_t nodes, uint32_t n)
 }
 static void plain_free(plain *p)
 {
-    uint32_t j;
-    for (j = 0; j < p->nodes; j++) {
+    for (uint32_t j = 0; j < p->nodes; j++) {
         free(p->pos[j]);
         free(p->nrm[j]);
         free(p->w[j]);
     }
 }
 
-/* Compile p into a fresh buffer (the caller frees *buf). */
-static int compile_at(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf,
-                      size_t shift)
+/* Arrays a .. a+2 of a chunked buffer from xyz triples, times s[i] / 100
+ * when s is not NULL. */
+static void put3(float *d, uint32_t arrays, uint32_t a, const float *xyz, uint32_t n,
+                 const float *s)
 {
-    size_t floats;
-    if (!niffi_skin_weighted_size(p->nodes, p->n, with_normals, &floats)) return 0;
-    *buf = falloc(floats + shift);
-    return niffi_skin_weighted_build(
-        part, *buf + shift, floats, p->nodes, p->n, (const float *const *)p->pos,
-        with_normals ? (const float *const *)p->nrm : NULL, (const float *const *)p->w);
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t r = 0; r < 3; r++)
+            d[niffi_skin_at(arrays, a + r, i)] = xyz[3 * i + r] * (s ? s[i] / 100.0f : 1.0f);
 }
-static int compile(const plain *p, int with_normals, niffi_skin_weighted_part *part, float **buf)
+
+static float *pack_geom(const float *pos, const float *nrm, uint32_t n, uint32_t attrs)
 {
-    return compile_at(p, with_normals, part, buf, 0);
+    uint32_t arrays = niffi_skin_geom_arrays(attrs);
+    float *d = falloc((size_t)niffi_skin_chunks(n) * arrays * C);
+    if (attrs & NIFFI_SKIN_POS) put3(d, arrays, 0, pos, n, NULL);
+    if (attrs & NIFFI_SKIN_NRM) put3(d, arrays, attrs & NIFFI_SKIN_POS ? 3 : 0, nrm, n, NULL);
+    return d;
+}
+
+/* blend: node 0's copy, then the weights / 100 */
+static float *pack_blend(const plain *p, uint32_t attrs)
+{
+    uint32_t g = niffi_skin_geom_arrays(attrs), arrays = g + p->nodes;
+    float *d = falloc((size_t)niffi_skin_chunks(p->n) * arrays * C);
+    if (p->nodes && (attrs & NIFFI_SKIN_POS)) put3(d, arrays, 0, p->pos[0], p->n, NULL);
+    if (p->nodes && (attrs & NIFFI_SKIN_NRM))
+        put3(d, arrays, attrs & NIFFI_SKIN_POS ? 3 : 0, p->nrm[0], p->n, NULL);
+    for (uint32_t j = 0; j < p->nodes; j++)
+        for (uint32_t i = 0; i < p->n; i++)
+            d[niffi_skin_at(arrays, g + j, i)] = p->w[j][i] / 100.0f;
+    return d;
+}
+
+/* pernode: per node w·x w·y w·z w, w·nx w·ny w·nz */
+static float *pack_pernode(const plain *p, uint32_t attrs)
+{
+    int pos = (attrs & NIFFI_SKIN_POS) != 0, nrm = (attrs & NIFFI_SKIN_NRM) != 0;
+    uint32_t rec = (pos ? 4u : 0u) + (nrm ? 3u : 0u), arrays = rec * p->nodes;
+    float *d = falloc((size_t)niffi_skin_chunks(p->n) * (arrays ? arrays : 1) * C);
+    for (uint32_t j = 0; j < p->nodes; j++) {
+        if (pos) {
+            put3(d, arrays, rec * j, p->pos[j], p->n, p->w[j]);
+            for (uint32_t i = 0; i < p->n; i++)
+                d[niffi_skin_at(arrays, rec * j + 3, i)] = p->w[j][i] / 100.0f;
+        }
+        if (nrm) put3(d, arrays, rec * j + (pos ? 4 : 0), p->nrm[j], p->n, p->w[j]);
+    }
+    return d;
+}
+
+/* ------------------------------------------------------------- levels */
+
+static void test_levels(void)
+{
+    const niffi_skin_kernels *k;
+    CHECK(niffi_skin_level_available(NIFFI_SIMD_PORTABLE));
+    CHECK(!niffi_skin_level_available(0));
+    CHECK(!niffi_skin_level_available(NIFFI_SIMD_LEVELS));
+    k = niffi_skin_kernels_get(NIFFI_SIMD_PORTABLE);
+    CHECK_EQ_U32(k->level, NIFFI_SIMD_PORTABLE);
+    CHECK_STR(k->name, "portable");
+    for (uint32_t l = NIFFI_SIMD_PORTABLE; l < NIFFI_SIMD_LEVELS; l++) {
+        k = niffi_skin_kernels_get(l);
+        CHECK(k->level <= l && niffi_skin_level_available(k->level));
+        if (niffi_skin_level_available(l)) CHECK_EQ_U32(k->level, l);
+        CHECK(k->rigid && k->morph && k->blend && k->pernode);
+    }
+    /* out of range: the best there is; 0: the environment's choice */
+    CHECK_EQ_U32(niffi_skin_kernels_get(99)->level, levels[level_num - 1]->level);
+    setenv("NIFF_SIMD", "portable", 1);
+    CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, NIFFI_SIMD_PORTABLE);
+    setenv("NIFF_SIMD", "no such level", 1);
+    CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, levels[level_num - 1]->level);
+    unsetenv("NIFF_SIMD");
+    CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, levels[level_num - 1]->level);
+#if defined(NIFFI_SKIN_X86) && defined(__x86_64__)
+    CHECK(niffi_skin_level_available(NIFFI_SIMD_SSE2)); /* the x86-64 baseline */
+#endif
+#if !defined(NIFFI_SKIN_X86)
+    CHECK_EQ_U32(niffi_skin_kernels_get(NIFFI_SIMD_AVX512)->level, NIFFI_SIMD_PORTABLE);
+#endif
+}
+
+static void test_layout(void)
+{
+    CHECK_EQ_U32(niffi_skin_chunks(0), 0);
+    CHECK_EQ_U32(niffi_skin_chunks(1), 1);
+    CHECK_EQ_U32(niffi_skin_chunks(16), 1);
+    CHECK_EQ_U32(niffi_skin_chunks(17), 2);
+    CHECK_EQ_U32(niffi_skin_geom_arrays(NIFFI_SKIN_POS), 3);
+    CHECK_EQ_U32(niffi_skin_geom_arrays(NIFFI_SKIN_NRM), 3);
+    CHECK_EQ_U32(niffi_skin_geom_arrays(NIFFI_SKIN_POS | NIFFI_SKIN_NRM), 6);
+    /* vertex 37 = chunk 2, lane 5; array 4 of 10 */
+    CHECK_EQ_U64(niffi_skin_at(10, 4, 37), (2 * 10 + 4) * 16 + 5);
+    CHECK_EQ_U64(niffi_skin_at(1, 0, 15), 15);
+    CHECK_EQ_U64(sizeof(niffi_skin_mat), 24 * sizeof(float));
+}
+
+/* --------------------------------------------------------------- rigid */
+
+static void test_rigid_known(void)
+{
+    enum { N = 37 }; /* two full chunks and a part one */
+    float t[3] = {1, 2, 3}, r[3] = {0, 0, DEG(90)}, s[3] = {1, 1, 1}, pos[3 * N], nrm[3 * N];
+    niffi_skin_mat m;
+    uint32_t i;
+    CHECK(niffi_mat34_from_trs(&m.m, t, r, s, NIFFI_ROT_ORDER_XYZ));
+    niffi_mat34_normal(&m.n, &m.m);
+    for (i = 0; i < N; i++) {
+        pos[3 * i] = (float)i, pos[3 * i + 1] = 2.0f * (float)i, pos[3 * i + 2] = -(float)i;
+        nrm[3 * i] = (float)(i % 3 == 0);
+        nrm[3 * i + 1] = (float)(i % 3 == 1) * 5.0f; /* not unit: renormalised */
+        nrm[3 * i + 2] = 0.0f;
+    }
+    float *d = pack_geom(pos, nrm, N, NIFFI_SKIN_POS | NIFFI_SKIN_NRM);
+    FOR_LEVELS(k)
+    {
+        outs o;
+        outs_init(&o, N);
+        niffi_skin_job jb = job(d, N, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, &m, &o);
+        k->rigid(&jb);
+        for (i = 0; i < N; i++) {
+            float fi = (float)i; /* Rz 90: (x, y, z) -> (-y, x, z), then + (1, 2, 3) */
+            CHECK_POS(k, &o, i, 1.0f - 2.0f * fi, 2.0f + fi, 3.0f - fi);
+            if (i % 3 == 0)
+                CHECK_NRM(k, &o, i, 0, 1, 0);
+            else if (i % 3 == 1)
+                CHECK_NRM(k, &o, i, -1, 0, 0);
+            else
+                CHECK_NRM(k, &o, i, 0, 0, 0); /* a zero normal stays zero */
+        }
+        /* the padding (vertices 37..47) comes out as the origin mapped */
+        CHECK_POS(k, &o, 40, 1, 2, 3);
+        CHECK_UNTOUCHED(&o, 0, 0);
+        outs_free(&o);
+    }
+    free(d);
+}
+
+static void test_rigid_scaled_normal(void)
+{
+    /* non-uniform scale: the normal of the plane x + y = 0 under diag(2, 1, 1)
+     * is (1/2, 1, 0) normalised */
+    niffi_skin_mat m = {{{{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}}, {{{0}}}};
+    float pos[3] = {1, -1, 0}, nrm[3] = {1, 1, 0};
+    niffi_mat34_normal(&m.n, &m.m);
+    float *d = pack_geom(pos, nrm, 1, NIFFI_SKIN_POS | NIFFI_SKIN_NRM);
+    FOR_LEVELS(k)
+    {
+        outs o;
+        outs_init(&o, 1);
+        niffi_skin_job jb = job(d, 1, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, &m, &o);
+        k->rigid(&jb);
+        CHECK_POS(k, &o, 0, 2, -1, 0);
+        CHECK_NRM(k, &o, 0, 0.447213595f, 0.894427191f, 0);
+        outs_free(&o);
+    }
+    free(d);
+}
+
+/* Below |n| = 1.1e-19 (|n|^2 denormal) the optimised kernels give (0, 0, 0),
+ * as skin.h documents; just above it they still normalise. */
+static void test_rigid_tiny_normal(void)
+{
+    niffi_skin_mat m;
+    float nrm[6] = {1e-20f, 0, 0, 1e-18f, 0, 0};
+    niffi_mat34_identity(&m.m);
+    niffi_mat34_identity(&m.n);
+    float *d = pack_geom(NULL, nrm, 2, NIFFI_SKIN_NRM);
+    FOR_LEVELS(k)
+    {
+        outs o;
+        outs_init(&o, 2);
+        niffi_skin_job jb = job(d, 2, NIFFI_SKIN_NRM, &m, &o);
+        k->rigid(&jb);
+        CHECK_NRM(k, &o, 0, 0, 0, 0);
+        CHECK_NRM(k, &o, 1, 1, 0, 0);
+        CHECK_UNTOUCHED(&o, 0, 3); /* normals only: no positions */
+        outs_free(&o);
+    }
+    free(d);
+}
+
+static void test_rigid_positions_only(void)
+{
+    enum { N = 20 };
+    float pos[3 * N];
+    niffi_skin_mat m;
+    niffi_mat34_rot_x(&m.m, DEG(90));
+    niffi_mat34_normal(&m.n, &m.m);
+    for (uint32_t i = 0; i < 3 * N; i++) pos[i] = (float)(i / 3);
+    float *d = pack_geom(pos, NULL, N, NIFFI_SKIN_POS);
+    FOR_LEVELS(k)
+    {
+        outs o;
+        outs_init(&o, N);
+        niffi_skin_job jb = job(d, N, NIFFI_SKIN_POS, &m, &o);
+        k->rigid(&jb);
+        for (uint32_t i = 0; i < N; i++) CHECK_POS(k, &o, i, (float)i, -(float)i, (float)i);
+        CHECK_UNTOUCHED(&o, 3, 6);
+        outs_free(&o);
+    }
+    free(d);
+}
+
+static void test_rigid_vs_ref(void)
+{
+    static const uint32_t sizes[] = {0, 1, 3, 15, 16, 17, 100, 1027};
+    static const uint32_t attrs[] = {NIFFI_SKIN_POS | NIFFI_SKIN_NRM, NIFFI_SKIN_POS,
+                                     NIFFI_SKIN_NRM};
+    lcg_state = 1;
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (size_t ai = 0; ai < 3; ai++) {
+            uint32_t n = sizes[si], at = attrs[ai];
+            float *pos = falloc(3 * (size_t)n), *nrm = falloc(3 * (size_t)n);
+            niffi_skin_mat m;
+            outs want;
+            for (uint32_t i = 0; i < 3 * n; i++) pos[i] = rnd(-2, 2), nrm[i] = rnd(-2, 2);
+            if (n > 2) nrm[6] = nrm[7] = nrm[8] = 0.0f;
+            rnd_mat(&m);
+            float *d = pack_geom(pos, nrm, n, at);
+            outs_init(&want, n);
+            niffi_skin_rigid_ref(&m.m, &m.n, n, at & NIFFI_SKIN_POS ? pos : NULL,
+                                 at & NIFFI_SKIN_NRM ? nrm : NULL, want.a);
+            FOR_LEVELS(k)
+            {
+                outs o;
+                outs_init(&o, n);
+                niffi_skin_job jb = job(d, n, at, &m, &o);
+                k->rigid(&jb);
+                for (int a = 0; a < 6; a++)
+                    if (at & (a < 3 ? NIFFI_SKIN_POS : NIFFI_SKIN_NRM))
+                        AGREE(k, o.a[a], want.a[a], n);
+                CHECK_UNTOUCHED(&o, at & NIFFI_SKIN_POS ? 3 : 0,
+                                at == (NIFFI_SKIN_POS | NIFFI_SKIN_NRM) ? 0
+                                : at & NIFFI_SKIN_POS                   ? 6
+                                                                        : 3);
+                outs_free(&o);
+            }
+            outs_free(&want);
+            free(d);
+            free(pos);
+            free(nrm);
+        }
+}
+
+/* ------------------------------------------------------------ weighted */
+
+/* Runs a weighted job (blend or pernode) of p on every level and compares
+ * with the reference. */
+static void weighted_vs_ref(const plain *p, const niffi_skin_mat *mat, uint32_t attrs, int blend,
+                            double nrm_eps)
+{
+    niffi_mat34 m[16], nm[16];
+    uint32_t slot[16];
+    outs want;
+    float *d = blend ? pack_blend(p, attrs) : pack_pernode(p, attrs);
+    for (uint32_t j = 0; j < p->nodes; j++) {
+        slot[j] = p->nodes - 1 - j; /* the slots pick the matrices */
+        m[j] = mat[slot[j]].m;
+        nm[j] = mat[slot[j]].n;
+    }
+    outs_init(&want, p->n);
+    niffi_skin_weighted_ref(p->nodes, p->n,
+                            attrs & NIFFI_SKIN_POS ? (const float *const *)p->pos : NULL,
+                            attrs & NIFFI_SKIN_NRM ? (const float *const *)p->nrm : NULL,
+                            (const float *const *)p->w, m, nm, want.a);
+    FOR_LEVELS(k)
+    {
+        outs o;
+        outs_init(&o, p->n);
+        niffi_skin_job jb = job(d, p->n, attrs, mat, &o);
+        jb.node_num = p->nodes;
+        jb.slot = slot;
+        (blend ? k->blend : k->pernode)(&jb);
+        for (int a = 0; a < 6; a++)
+            if ((attrs & (a < 3 ? NIFFI_SKIN_POS : NIFFI_SKIN_NRM)) &&
+                !AGREE_EPS(k, o.a[a], want.a[a], p->n, a < 3 ? 1e-6 : nrm_eps)) {
+                fprintf(stderr, "  (%s, %u nodes, %u vertices, attrs %u, array %d)\n",
+                        blend ? "blend" : "pernode", (unsigned)p->nodes, (unsigned)p->n,
+                        (unsigned)attrs, a);
+                break;
+            }
+        if (attrs != (NIFFI_SKIN_POS | NIFFI_SKIN_NRM))
+            CHECK_UNTOUCHED(&o, attrs & NIFFI_SKIN_POS ? 3 : 0, attrs & NIFFI_SKIN_POS ? 6 : 3);
+        else
+            CHECK_UNTOUCHED(&o, 0, 0);
+        outs_free(&o);
+    }
+    outs_free(&want);
+    free(d);
 }
 
 /* Two nodes: node0 = identity, node1 = 90° about Z then + (0, 0, 4). Every
  * vertex is (1, 0, 0) with normal (0, 1, 0) in both local spaces, so node0
- * puts it at (1, 0, 0) / (0, 1, 0) and node1 at (0, 1, 4) / (-1, 0, 0). */
+ * puts it at (1, 0, 0) / (0, 1, 0) and node1 at (0, 1, 4) / (-1, 0, 0). The
+ * copies are the same, so blend and pernode must agree. */
 static void test_weighted_known(void)
 {
     enum { N = 21 };
     float t0[3] = {0, 0, 0}, t1[3] = {0, 0, 4}, r0[3] = {0, 0, 0}, r1[3] = {0, 0, DEG(90)};
     float s[3] = {1, 1, 1};
-    niffi_mat34 m[2], nm[2];
-    niffi_skin_weighted_part part;
+    niffi_skin_mat m[2];
+    const uint32_t slot[2] = {0, 1};
     plain p;
-    outs o;
-    float *buf;
     uint32_t i, j;
-    CHECK(niffi_mat34_from_trs(&m[0], t0, r0, s, NIFFI_ROT_ORDER_XYZ));
-    CHECK(niffi_mat34_from_trs(&m[1], t1, r1, s, NIFFI_ROT_ORDER_XYZ));
-    niffi_mat34_normal(&nm[0], &m[0]);
-    niffi_mat34_normal(&nm[1], &m[1]);
+    CHECK(niffi_mat34_from_trs(&m[0].m, t0, r0, s, NIFFI_ROT_ORDER_XYZ));
+    CHECK(niffi_mat34_from_trs(&m[1].m, t1, r1, s, NIFFI_ROT_ORDER_XYZ));
+    niffi_mat34_normal(&m[0].n, &m[0].m);
+    niffi_mat34_normal(&m[1].n, &m[1].m);
     plain_alloc(&p, 2, N);
     for (i = 0; i < N; i++) {
         for (j = 0; j < 2; j++) {
             p.pos[j][i * 3] = 1;
-            p.pos[j][i * 3 + 1] = 0;
-            p.pos[j][i * 3 + 2] = 0;
-            p.nrm[j][i * 3] = 0;
             p.nrm[j][i * 3 + 1] = 1;
-            p.nrm[j][i * 3 + 2] = 0;
         }
         /* alternate 50/50, 25/75, 100/0, 0/100 */
         p.w[0][i] = (i % 4 == 0) ? 50.0f : (i % 4 == 1) ? 25.0f : (i % 4 == 2) ? 100.0f : 0.0f;
         p.w[1][i] = 100.0f - p.w[0][i];
     }
-    CHECK(compile(&p, 1, &part, &buf));
-    CHECK_EQ_U32(part.node_num, 2);
-    CHECK_EQ_U32(part.vtx_num, N);
-    CHECK_EQ_U32(part.vtx_pad, 32);
-    CHECK_EQ_U32(part.stride, 7);
-    outs_init(&o, N);
-    niffi_skin_weighted(&part, m, nm, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    for (i = 0; i < N; i++) {
-        switch (i % 4) {
-        case 0:
-            CHECK_POS(&o, i, 0.5f, 0.5f, 2.0f);
-            CHECK_NRM(&o, i, -0.707106781f, 0.707106781f, 0);
-            break;
-        case 1:
-            CHECK_POS(&o, i, 0.25f, 0.75f, 3.0f);
-            CHECK_NRM(&o, i, -0.948683298f, 0.316227766f, 0);
-            break;
-        case 2:
-            CHECK_POS(&o, i, 1, 0, 0);
-            CHECK_NRM(&o, i, 0, 1, 0);
-            break;
-        default:
-            CHECK_POS(&o, i, 0, 1, 4);
-            CHECK_NRM(&o, i, -1, 0, 0);
-            break;
+    for (int blend = 0; blend < 2; blend++) {
+        float *d = blend ? pack_blend(&p, 3) : pack_pernode(&p, 3);
+        FOR_LEVELS(k)
+        {
+            outs o;
+            outs_init(&o, N);
+            niffi_skin_job jb = job(d, N, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, m, &o);
+            jb.node_num = 2;
+            jb.slot = slot;
+            (blend ? k->blend : k->pernode)(&jb);
+            for (i = 0; i < N; i++) {
+                switch (i % 4) {
+                case 0:
+                    CHECK_POS(k, &o, i, 0.5f, 0.5f, 2.0f);
+                    CHECK_NRM(k, &o, i, -0.707106781f, 0.707106781f, 0);
+                    break;
+                case 1:
+                    CHECK_POS(k, &o, i, 0.25f, 0.75f, 3.0f);
+                    CHECK_NRM(k, &o, i, -0.948683298f, 0.316227766f, 0);
+                    break;
+                case 2:
+                    CHECK_POS(k, &o, i, 1, 0, 0);
+                    CHECK_NRM(k, &o, i, 0, 1, 0);
+                    break;
+                default:
+                    CHECK_POS(k, &o, i, 0, 1, 4);
+                    CHECK_NRM(k, &o, i, -1, 0, 0);
+                    break;
+                }
+            }
+            /* padding vertices have weight 0: zeros */
+            CHECK_POS(k, &o, 25, 0, 0, 0);
+            CHECK_NRM(k, &o, 25, 0, 0, 0);
+            CHECK_UNTOUCHED(&o, 0, 0);
+            outs_free(&o);
         }
+        free(d);
     }
-    CHECK_END_SENTINEL(o, N);
     /* and the reference agrees on the same analytic case */
-    outs_free(&o);
-    outs_init(&o, N);
-    niffi_skin_weighted_ref(2, N, (const float *const *)p.pos, (const float *const *)p.nrm,
-                            (const float *const *)p.w, m, nm, o.a[0], o.a[1], o.a[2], o.a[3],
-                            o.a[4], o.a[5]);
-    CHECK_POS(&o, 0, 0.5f, 0.5f, 2.0f);
-    CHECK_POS(&o, 1, 0.25f, 0.75f, 3.0f);
-    CHECK_NRM(&o, 1, -0.948683298f, 0.316227766f, 0);
-    outs_free(&o);
-    free(buf);
+    {
+        niffi_mat34 mm[2] = {m[0].m, m[1].m}, nn[2] = {m[0].n, m[1].n};
+        outs o;
+        outs_init(&o, N);
+        niffi_skin_weighted_ref(2, N, (const float *const *)p.pos, (const float *const *)p.nrm,
+                                (const float *const *)p.w, mm, nn, o.a);
+        CHECK_POS(levels[0], &o, 0, 0.5f, 0.5f, 2.0f);
+        CHECK_POS(levels[0], &o, 1, 0.25f, 0.75f, 3.0f);
+        CHECK_NRM(levels[0], &o, 1, -0.948683298f, 0.316227766f, 0);
+        outs_free(&o);
+    }
     plain_free(&p);
 }
 
-/* Opposite normals blended 50/50 cancel: the result is (0, 0, 0), not NaN. */
+/* Opposite normals blended 50/50 cancel: the result is (0, 0, 0), not NaN.
+ * Node 1 turns by 180° about Z exactly (diag(-1, -1, 1)). */
 static void test_weighted_zero_normal(void)
 {
-    niffi_mat34 m[2];
-    niffi_skin_weighted_part part;
+    niffi_skin_mat m[2] = {{{{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}}, {{{0}}}},
+                           {{{{-1, 0, 0, 0}, {0, -1, 0, 0}, {0, 0, 1, 0}}}, {{{0}}}}};
+    const uint32_t slot[2] = {0, 1};
     plain p;
-    outs o;
-    float *buf;
-    uint32_t j, k;
-    niffi_mat34_identity(&m[0]);
-    niffi_mat34_identity(&m[1]);
+    niffi_mat34_normal(&m[0].n, &m[0].m);
+    niffi_mat34_normal(&m[1].n, &m[1].m);
     plain_alloc(&p, 2, 1);
-    for (j = 0; j < 2; j++) {
-        for (k = 0; k < 3; k++) p.pos[j][k] = (float)k;
-        p.nrm[j][0] = j ? -1.0f : 1.0f;
-        p.nrm[j][1] = p.nrm[j][2] = 0.0f;
+    for (uint32_t j = 0; j < 2; j++) {
+        for (int k = 0; k < 3; k++) p.pos[j][k] = (float)k;
+        p.nrm[j][0] = 1.0f; /* node 1 turns it to (-1, 0, 0) */
         p.w[j][0] = 50.0f;
     }
-    CHECK(compile(&p, 1, &part, &buf));
-    outs_init(&o, 1);
-    niffi_skin_weighted(&part, m, m, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_POS(&o, 0, 0, 1, 2);
-    CHECK_NRM(&o, 0, 0, 0, 0);
-    outs_free(&o);
-    free(buf);
-    plain_free(&p);
-}
-
-/* The documented layout, checked float by float. */
-static void test_weighted_layout(void)
-{
-    enum { N = 20 };
-    plain p;
-    niffi_skin_weighted_part part;
-    float *buf, *raw;
-    size_t floats;
-    uint32_t i, j;
-    plain_alloc(&p, 2, N);
-    for (j = 0; j < 2; j++)
-        for (i = 0; i < N; i++) {
-            p.pos[j][i * 3] = (float)(i + 1);
-            p.pos[j][i * 3 + 1] = (float)(j + 1);
-            p.pos[j][i * 3 + 2] = -4.0f;
-            p.nrm[j][i * 3] = 8.0f;
-            p.nrm[j][i * 3 + 1] = 16.0f;
-            p.nrm[j][i * 3 + 2] = (float)i;
-            p.w[j][i] = j ? 25.0f : 75.0f;
+    for (int blend = 0; blend < 2; blend++) {
+        float *d = blend ? pack_blend(&p, 3) : pack_pernode(&p, 3);
+        FOR_LEVELS(k)
+        {
+            outs o;
+            outs_init(&o, 1);
+            niffi_skin_job jb = job(d, 1, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, m, &o);
+            jb.node_num = 2;
+            jb.slot = slot;
+            (blend ? k->blend : k->pernode)(&jb);
+            CHECK_POS(k, &o, 0, 0, 0, 2); /* (0, 1, 2) and (0, -1, 2) */
+            CHECK(o.a[3][0] == 0.0f && o.a[4][0] == 0.0f && o.a[5][0] == 0.0f);
+            outs_free(&o);
         }
-    CHECK(niffi_skin_weighted_size(2, N, 1, &floats));
-    CHECK_EQ_U64(floats, 2 * 7 * 32 + 15); /* + alignment slack */
-    CHECK(niffi_skin_weighted_size(2, N, 0, &floats));
-    CHECK_EQ_U64(floats, 2 * 4 * 32 + 15);
-    CHECK(compile(&p, 1, &part, &raw));
-    buf = (float *)part.data;
-    CHECK((uintptr_t)buf % 64 == 0);
-    CHECK(buf >= raw && buf < raw + 16);
-    /* node 1 (w = 0.25), vertex 3, in a 32-vertex block */
-    CHECK_EQ_INT(buf[7 * 32 + 0 * 32 + 3], 1); /* 0.25 · 4 */
-    CHECK(buf[7 * 32 + 1 * 32 + 3] == 0.5f);   /* 0.25 · 2 */
-    CHECK_EQ_INT(buf[7 * 32 + 2 * 32 + 3], -1);
-    CHECK(buf[7 * 32 + 3 * 32 + 3] == 0.25f);
-    CHECK_EQ_INT(buf[7 * 32 + 4 * 32 + 3], 2);
-    CHECK_EQ_INT(buf[7 * 32 + 5 * 32 + 3], 4);
-    CHECK(buf[7 * 32 + 6 * 32 + 3] == 0.75f);
-    /* node 0 (w = 0.75), vertex 0 */
-    CHECK(buf[0] == 0.75f && buf[3 * 32] == 0.75f);
-    /* padding vertices 20..31 are all zero */
-    for (j = 0; j < 2 * 7; j++)
-        for (i = N; i < 32; i++) CHECK(buf[j * 32 + i] == 0.0f);
-    free(raw);
-    /* without normals: stride 4, node 1 starts at 4 · 32 */
-    CHECK(compile(&p, 0, &part, &raw));
-    buf = (float *)part.data;
-    CHECK_EQ_U32(part.stride, 4);
-    CHECK(buf[4 * 32 + 3 * 32 + 3] == 0.25f);
-    free(raw);
-    plain_free(&p);
-}
-
-static void test_weighted_build_limits(void)
-{
-    size_t floats = 7;
-    niffi_skin_weighted_part part;
-    plain p;
-    float buf[4 * 16 + 15 - 1];
-    const float *none[1] = {NULL};
-    /* overflow */
-    CHECK_EQ_INT(niffi_skin_weighted_size(1000, 1000000, 1, &floats), /* 7e9 floats */
-                 sizeof(size_t) >= 8 ? 1 : 0);
-    CHECK_EQ_INT(niffi_skin_weighted_size(0xffffffffu, 0xfffffff0u, 1, &floats), 0);
-    CHECK_EQ_INT(niffi_skin_weighted_size(1, 0xfffffff9u, 1, &floats), 0); /* pad > 2^32 - 1 */
-    CHECK_EQ_U64(floats, 0);
-    /* empty part: no floats, builds, evaluates to nothing */
-    CHECK(niffi_skin_weighted_size(3, 0, 1, &floats));
-    CHECK_EQ_U64(floats, 0);
-    CHECK(niffi_skin_weighted_build(&part, NULL, 0, 3, 0, none, NULL, none));
-    CHECK_EQ_U32(part.vtx_num, 0);
-    niffi_skin_weighted(&part, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL);
-    /* buffer one float short */
-    plain_alloc(&p, 1, 5);
-    memset(p.pos[0], 0, 15 * sizeof(float));
-    memset(p.w[0], 0, 5 * sizeof(float));
-    CHECK_EQ_INT(niffi_skin_weighted_build(&part, buf, sizeof buf / sizeof buf[0], 1, 5,
-                                           (const float *const *)p.pos, NULL,
-                                           (const float *const *)p.w),
-                 0);
-    CHECK(part.data == NULL && part.vtx_num == 0);
+        free(d);
+    }
     plain_free(&p);
 }
 
 /* No nodes but vertices: zeros. */
 static void test_weighted_no_nodes(void)
 {
-    niffi_skin_weighted_part part;
-    outs o;
-    const float *none[1] = {NULL};
-    CHECK(niffi_skin_weighted_build(&part, NULL, 0, 0, 5, none, none, none));
-    outs_init(&o, 5);
-    niffi_skin_weighted(&part, NULL, NULL, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK(o.a[0][4] == 0.0f && o.a[5][0] == 0.0f);
-    CHECK_END_SENTINEL(o, 5);
-    outs_free(&o);
+    plain p;
+    plain_alloc(&p, 0, 5);
+    for (int blend = 0; blend < 2; blend++) {
+        float *d = blend ? pack_blend(&p, 3) : pack_pernode(&p, 3);
+        FOR_LEVELS(k)
+        {
+            outs o;
+            outs_init(&o, 5);
+            niffi_skin_job jb = job(d, 5, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, NULL, &o);
+            (blend ? k->blend : k->pernode)(&jb);
+            for (int a = 0; a < 6; a++)
+                for (uint32_t i = 0; i < 16; i++) CHECK(o.a[a][i] == 0.0f);
+            CHECK_UNTOUCHED(&o, 0, 0);
+            outs_free(&o);
+        }
+        free(d);
+    }
 }
 
-static void weighted_random_case(uint32_t nodes, uint32_t n, int with_normals, int unit_sum)
+/* A unit vector with random direction. */
+static void rnd_unit(float *v)
+{
+    float l;
+    do {
+        for (int r = 0; r < 3; r++) v[r] = rnd(-1, 1);
+        l = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    } while (l < 0.1f);
+    for (int r = 0; r < 3; r++) v[r] /= l;
+}
+
+/* node matrices of one skinned pose: a common transform times a small
+ * rotation, scale and shift per node */
+static void pose_mats(niffi_skin_mat *mat, uint32_t nodes)
+{
+    niffi_skin_mat base;
+    rnd_mat(&base);
+    for (uint32_t j = 0; j < nodes; j++) {
+        float t[3], r[3], s[3];
+        niffi_mat34 d;
+        for (int k = 0; k < 3; k++) {
+            t[k] = rnd(-0.5f, 0.5f);
+            r[k] = rnd(-0.5f, 0.5f);
+            s[k] = rnd(0.8f, 1.2f);
+        }
+        niffi_mat34_from_trs(&d, t, r, s, NIFFI_ROT_ORDER_XYZ);
+        niffi_mat34_mul(&mat[j].m, &base.m, &d);
+        niffi_mat34_normal(&mat[j].n, &mat[j].m);
+    }
+}
+
+static void random_weights(plain *p, int unit_sum)
+{
+    for (uint32_t i = 0; i < p->n; i++) {
+        float sum = 0.0f;
+        for (uint32_t j = 0; j < p->nodes; j++) sum += p->w[j][i] = rnd(0, 100);
+        if (unit_sum)
+            for (uint32_t j = 0; j < p->nodes; j++) p->w[j][i] *= 100.0f / sum;
+    }
+}
+
+/* Weighted parts of three kinds against the reference:
+ * - skinned: each node's copy is one world-space vertex and normal taken
+ *   into the node's space, with noise (the file's copies, as a tool writes
+ *   them): pernode, to 1e-6;
+ * - one copy for every node and matrices of one pose: blend, to 1e-6;
+ * - copies and matrices at random (normals of opposite directions cancel,
+ *   which amplifies rounding in both kernels alike): pernode and blend, to
+ *   1e-6 for positions, 1e-4 for normals. */
+static void weighted_random_case(uint32_t nodes, uint32_t n, uint32_t attrs, int unit_sum)
 {
     plain p;
-    niffi_skin_weighted_part part;
-    niffi_mat34 m[16], nm[16];
-    outs a, b;
-    float *buf;
-    uint32_t i, j;
-    int k;
+    niffi_skin_mat mat[16];
+    memset(mat, 0, sizeof mat);
     plain_alloc(&p, nodes, n);
-    for (j = 0; j < nodes; j++) {
-        rnd_matrix(&m[j], &nm[j]);
-        for (i = 0; i < n * 3; i++) {
+    random_weights(&p, unit_sum);
+    pose_mats(mat, nodes);
+    for (uint32_t i = 0; i < n; i++) {
+        float wp[3], wn[3];
+        for (int r = 0; r < 3; r++) wp[r] = rnd(-2, 2);
+        rnd_unit(wn);
+        for (uint32_t j = 0; j < nodes; j++) {
+            niffi_mat34 inv;
+            float *v = p.pos[j] + 3 * i, *q = p.nrm[j] + 3 * i, l;
+            CHECK(niffi_mat34_inverse(&inv, &mat[j].m));
+            niffi_mat34_point(&inv, wp, v);
+            for (int r = 0; r < 3; r++) /* Mᵀ·n: the normal in the node's space */
+                q[r] =
+                    mat[j].m.m[0][r] * wn[0] + mat[j].m.m[1][r] * wn[1] + mat[j].m.m[2][r] * wn[2];
+            l = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+            for (int r = 0; r < 3; r++) {
+                q[r] = q[r] / l + rnd(-1e-3f, 1e-3f);
+                v[r] += rnd(-1e-3f, 1e-3f);
+            }
+        }
+    }
+    weighted_vs_ref(&p, mat, attrs, 0, 1e-6);
+    for (uint32_t j = 1; j < nodes; j++) { /* every node's copy is node 0's */
+        memcpy(p.pos[j], p.pos[0], (size_t)n * 3 * sizeof(float));
+        memcpy(p.nrm[j], p.nrm[0], (size_t)n * 3 * sizeof(float));
+    }
+    weighted_vs_ref(&p, mat, attrs, 1, 1e-6);
+    for (uint32_t j = 0; j < nodes; j++) {
+        rnd_mat(&mat[j]);
+        for (uint32_t i = 0; i < n * 3; i++) {
             p.pos[j][i] = rnd(-2, 2);
             p.nrm[j][i] = rnd(-1, 1);
         }
     }
-    for (i = 0; i < n; i++) {
-        float sum = 0.0f;
-        for (j = 0; j < nodes; j++) sum += p.w[j][i] = rnd(0, 100);
-        if (unit_sum)
-            for (j = 0; j < nodes; j++) p.w[j][i] *= 100.0f / sum;
+    weighted_vs_ref(&p, mat, attrs, 0, 1e-4);
+    for (uint32_t j = 1; j < nodes; j++) {
+        memcpy(p.pos[j], p.pos[0], (size_t)n * 3 * sizeof(float));
+        memcpy(p.nrm[j], p.nrm[0], (size_t)n * 3 * sizeof(float));
     }
-    /* any start address works: shift the caller's buffer by 0..15 floats */
-    if (!compile_at(&p, with_normals, &part, &buf, (size_t)(n % 16))) {
-        TEST_FAIL_("compile failed for %u nodes, %u vertices", (unsigned)nodes, (unsigned)n);
-        plain_free(&p);
-        return;
-    }
-    outs_init(&a, n);
-    outs_init(&b, n);
-    niffi_skin_weighted(&part, m, nm, a.a[0], a.a[1], a.a[2], a.a[3], a.a[4], a.a[5]);
-    niffi_skin_weighted_ref(
-        nodes, n, (const float *const *)p.pos, with_normals ? (const float *const *)p.nrm : NULL,
-        (const float *const *)p.w, m, nm, b.a[0], b.a[1], b.a[2], b.a[3], b.a[4], b.a[5]);
-    for (k = 0; k < 6; k++)
-        if (!AGREE(a.a[k], b.a[k], n + 1, 1e-5)) {
-            fprintf(stderr, "  (nodes %u, vertices %u, normals %d, array %d)\n", (unsigned)nodes,
-                    (unsigned)n, with_normals, k);
-            break;
-        }
-    if (!with_normals) CHECK_UNTOUCHED(&a, 3, 6, n);
-    outs_free(&a);
-    outs_free(&b);
-    free(buf);
+    weighted_vs_ref(&p, mat, attrs, 1, 1e-4);
     plain_free(&p);
 }
 
 static void test_weighted_vs_ref(void)
 {
     static const uint32_t nodes[] = {1, 2, 3, 4, 5, 8, 13};
-    static const uint32_t sizes[] = {1, 7, 16, 17, 511, 512, 513, 1000, 1553};
-    size_t a, b;
+    static const uint32_t sizes[] = {1, 7, 16, 17, 256, 1000};
+    static const uint32_t attrs[] = {NIFFI_SKIN_POS | NIFFI_SKIN_NRM, NIFFI_SKIN_POS,
+                                     NIFFI_SKIN_NRM};
     lcg_state = 2;
-    for (a = 0; a < sizeof nodes / sizeof nodes[0]; a++)
-        for (b = 0; b < sizeof sizes / sizeof sizes[0]; b++) {
-            weighted_random_case(nodes[a], sizes[b], 1, 1);
-            weighted_random_case(nodes[a], sizes[b], 0, (int)(b & 1));
-        }
+    for (size_t a = 0; a < sizeof nodes / sizeof nodes[0]; a++)
+        for (size_t b = 0; b < sizeof sizes / sizeof sizes[0]; b++)
+            for (size_t c = 0; c < 3; c++)
+                weighted_random_case(nodes[a], sizes[b], attrs[c], (int)((a + b) & 1));
 }
 
 /* --------------------------------------------------------------- morph */
@@ -603,92 +772,118 @@ static void test_morph_select(void)
 static void test_morph_known(void)
 {
     enum { N = 19 };
-    float ax[N], ay[N], az[N], bx[N], by[N], bz[N], an[N], bn[N], zero[N];
-    niffi_mat34 m = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 1}}}, nm;
-    niffi_skin_soa a = {ax, ay, az, an, zero, zero}, b = {bx, by, bz, zero, bn, zero};
-    outs o;
-    uint32_t i;
-    niffi_mat34_normal(&nm, &m);
-    for (i = 0; i < N; i++) {
-        ax[i] = 1, ay[i] = 0, az[i] = (float)i;
-        bx[i] = 0, by[i] = 1, bz[i] = (float)i;
-        an[i] = 1, bn[i] = 1, zero[i] = 0;
+    float pa[3 * N], pb[3 * N], na[3 * N], nb[3 * N];
+    niffi_skin_mat m = {{{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 1}}}, {{{0}}}};
+    static const float fracs[] = {0.25f, 0.5f};
+    niffi_mat34_normal(&m.n, &m.m);
+    for (uint32_t i = 0; i < N; i++) {
+        pa[3 * i] = 1, pa[3 * i + 1] = 0, pa[3 * i + 2] = (float)i;
+        pb[3 * i] = 0, pb[3 * i + 1] = 1, pb[3 * i + 2] = (float)i;
+        na[3 * i] = 1, na[3 * i + 1] = 0, na[3 * i + 2] = 0;
+        nb[3 * i] = 0, nb[3 * i + 1] = 1, nb[3 * i + 2] = 0;
     }
-    outs_init(&o, N);
-    niffi_skin_morph(&m, &nm, N, &a, &b, 0.25f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    for (i = 0; i < N; i++) {
-        CHECK_POS(&o, i, 0.75f, 0.25f, (float)i + 1.0f);
-        CHECK_NRM(&o, i, 0.948683298f, 0.316227766f, 0);
+    float *a = pack_geom(pa, na, N, 3), *b = pack_geom(pb, nb, N, 3);
+    float *ap = pack_geom(pa, na, N, NIFFI_SKIN_POS), *bp = pack_geom(pb, nb, N, NIFFI_SKIN_POS);
+    FOR_LEVELS(k)
+    {
+        for (int f = 0; f < 2; f++) {
+            outs o;
+            outs_init(&o, N);
+            niffi_skin_job jb = job(a, N, 3, &m, &o);
+            jb.in_b = b;
+            jb.frac = fracs[f];
+            k->morph(&jb);
+            for (uint32_t i = 0; i < N; i++) {
+                if (f == 0) {
+                    CHECK_POS(k, &o, i, 0.75f, 0.25f, (float)i + 1.0f);
+                    CHECK_NRM(k, &o, i, 0.948683298f, 0.316227766f, 0);
+                } else {
+                    CHECK_POS(k, &o, i, 0.5f, 0.5f, (float)i + 1.0f);
+                    CHECK_NRM(k, &o, i, 0.707106781f, 0.707106781f, 0);
+                }
+            }
+            CHECK_UNTOUCHED(&o, 0, 0);
+            outs_free(&o);
+        }
+        /* positions only: normal outputs untouched */
+        outs o;
+        outs_init(&o, N);
+        niffi_skin_job jb = job(ap, N, NIFFI_SKIN_POS, &m, &o);
+        jb.in_b = bp;
+        jb.frac = 0.5f;
+        k->morph(&jb);
+        CHECK_POS(k, &o, 0, 0.5f, 0.5f, 1.0f);
+        CHECK_UNTOUCHED(&o, 3, 6);
+        outs_free(&o);
     }
-    niffi_skin_morph(&m, &nm, N, &a, &b, 0.5f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_POS(&o, 18, 0.5f, 0.5f, 19.0f);
-    CHECK_NRM(&o, 18, 0.707106781f, 0.707106781f, 0);
-    /* exact entries read one table */
-    niffi_skin_morph(&m, &nm, N, &a, &b, 0.0f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_POS(&o, 3, 1, 0, 4);
-    CHECK_NRM(&o, 3, 1, 0, 0);
-    niffi_skin_morph(&m, &nm, N, &a, &b, 1.0f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_POS(&o, 3, 0, 1, 4);
-    CHECK_NRM(&o, 3, 0, 1, 0);
-    CHECK_END_SENTINEL(o, N);
-    outs_free(&o);
-    /* no normals in a table: normal outputs untouched */
-    outs_init(&o, N);
-    a.nx = NULL;
-    niffi_skin_morph(&m, &nm, N, &a, &b, 0.5f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_POS(&o, 0, 0.5f, 0.5f, 1.0f);
-    CHECK_UNTOUCHED(&o, 3, 6, N);
-    niffi_skin_morph(&m, &nm, N, &a, &b, 0.0f, o.a[0], o.a[1], o.a[2], o.a[3], o.a[4], o.a[5]);
-    CHECK_UNTOUCHED(&o, 3, 6, N);
-    outs_free(&o);
+    free(a);
+    free(b);
+    free(ap);
+    free(bp);
 }
 
 static void test_morph_vs_ref(void)
 {
-    static const uint32_t sizes[] = {0, 1, 5, 16, 33, 700};
-    static const float fracs[] = {0.0f, 0.3f, 0.5f, 0.999f, 1.0f};
-    size_t si, fi;
+    static const uint32_t sizes[] = {1, 5, 16, 33, 700};
+    static const float fracs[] = {0.001f, 0.3f, 0.5f, 0.999f};
+    static const uint32_t attrs[] = {NIFFI_SKIN_POS | NIFFI_SKIN_NRM, NIFFI_SKIN_POS,
+                                     NIFFI_SKIN_NRM};
     lcg_state = 3;
-    for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        uint32_t n = sizes[si], i;
-        float *in[12];
-        niffi_mat34 m, nm;
-        niffi_skin_soa a, b;
-        int k;
-        for (k = 0; k < 12; k++) {
-            in[k] = falloc(n);
-            for (i = 0; i < n; i++) in[k][i] = rnd(-2, 2);
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (size_t ai = 0; ai < 3; ai++) {
+            uint32_t n = sizes[si], at = attrs[ai];
+            float *in[4];
+            niffi_skin_mat m;
+            for (int k = 0; k < 4; k++) {
+                in[k] = falloc(3 * (size_t)n);
+                for (uint32_t i = 0; i < 3 * n; i++) in[k][i] = rnd(-2, 2);
+            }
+            rnd_mat(&m);
+            float *a = pack_geom(in[0], in[1], n, at), *b = pack_geom(in[2], in[3], n, at);
+            for (size_t fi = 0; fi < sizeof fracs / sizeof fracs[0]; fi++) {
+                outs want;
+                outs_init(&want, n);
+                niffi_skin_morph_ref(&m.m, &m.n, n, fracs[fi], at & 1 ? in[0] : NULL,
+                                     at & 2 ? in[1] : NULL, in[2], in[3], want.a);
+                FOR_LEVELS(k)
+                {
+                    outs o;
+                    outs_init(&o, n);
+                    niffi_skin_job jb = job(a, n, at, &m, &o);
+                    jb.in_b = b;
+                    jb.frac = fracs[fi];
+                    k->morph(&jb);
+                    for (int c = 0; c < 6; c++)
+                        if (at & (c < 3 ? NIFFI_SKIN_POS : NIFFI_SKIN_NRM))
+                            AGREE(k, o.a[c], want.a[c], n);
+                    outs_free(&o);
+                }
+                outs_free(&want);
+            }
+            free(a);
+            free(b);
+            for (int k = 0; k < 4; k++) free(in[k]);
         }
-        a.px = in[0], a.py = in[1], a.pz = in[2], a.nx = in[3], a.ny = in[4], a.nz = in[5];
-        b.px = in[6], b.py = in[7], b.pz = in[8], b.nx = in[9], b.ny = in[10], b.nz = in[11];
-        rnd_matrix(&m, &nm);
-        for (fi = 0; fi < sizeof fracs / sizeof fracs[0]; fi++) {
-            outs x, y;
-            outs_init(&x, n);
-            outs_init(&y, n);
-            niffi_skin_morph(&m, &nm, n, &a, &b, fracs[fi], x.a[0], x.a[1], x.a[2], x.a[3], x.a[4],
-                             x.a[5]);
-            niffi_skin_morph_ref(&m, &nm, n, &a, &b, fracs[fi], y.a[0], y.a[1], y.a[2], y.a[3],
-                                 y.a[4], y.a[5]);
-            for (k = 0; k < 6; k++) AGREE(x.a[k], y.a[k], n + 1, 1e-5);
-            outs_free(&x);
-            outs_free(&y);
-        }
-        for (k = 0; k < 12; k++) free(in[k]);
-    }
 }
 
 int main(void)
 {
+    printf("kernel levels tested:");
+    for (uint32_t l = NIFFI_SIMD_PORTABLE; l < NIFFI_SIMD_LEVELS; l++)
+        if (niffi_skin_level_available(l)) {
+            levels[level_num++] = niffi_skin_kernels_get(l);
+            printf(" %s", levels[level_num - 1]->name);
+        }
+    printf("\n");
+    RUN(test_levels);
+    RUN(test_layout);
     RUN(test_rigid_known);
     RUN(test_rigid_scaled_normal);
     RUN(test_rigid_tiny_normal);
-    RUN(test_rigid_no_normals);
+    RUN(test_rigid_positions_only);
     RUN(test_rigid_vs_ref);
     RUN(test_weighted_known);
     RUN(test_weighted_zero_normal);
-    RUN(test_weighted_layout);
-    RUN(test_weighted_build_limits);
     RUN(test_weighted_no_nodes);
     RUN(test_weighted_vs_ref);
     RUN(test_morph_select);

@@ -322,16 +322,51 @@ typedef enum niff_morph_interp {
     NIFF_MORPH_INTERP_NEAREST = 1 /* the nearest entry (halves round up) */
 } niff_morph_interp;
 
+/* Instruction-set level of the evaluation kernels. One build carries every
+ * level its compiler and CPU family allow (x86: SSE2, AVX2 + FMA,
+ * AVX-512F, picked by cpuid when the envelope is compiled); other CPUs run
+ * the portable C kernels. All levels agree to 1e-6 relative. */
+typedef enum niff_simd {
+    /* The NIFF_SIMD environment variable's level ("portable", "sse2",
+     * "avx2", "avx512") if it names one, else the best this CPU runs. */
+    NIFF_SIMD_AUTO = 0,
+    NIFF_SIMD_PORTABLE = 1, /* plain C, as the compiler vectorises it */
+    NIFF_SIMD_SSE2 = 2,
+    NIFF_SIMD_AVX2 = 3, /* AVX2 and FMA */
+    NIFF_SIMD_AVX512 = 4
+} niff_simd;
+
+enum {
+    /* Evaluate every WeightedPart from its per-node copies as stored, also
+     * where one copy and a fixed transform per node reproduce them (which
+     * halves the bytes read at 4 nodes; docs/decisions.md, "Consistent
+     * copies"). */
+    NIFF_EVAL_PER_NODE_COPIES = 1u << 0
+};
+
 typedef struct niff_eval_opts {
     uint32_t morph_angle;     /* niff_morph_angle; 0 = NIFF_MORPH_ANGLE_AXIS_DOT */
     uint32_t morph_interp;    /* niff_morph_interp; 0 = linear */
     niff_allocator allocator; /* zero: the C library; the compiled envelope keeps it */
+    /* niff_simd; 0 = auto. A level this build or CPU lacks gives the best
+     * one below it: niff_compiled_envelope.simd says which runs. */
+    uint32_t simd;
+    uint32_t flags; /* NIFF_EVAL_* */
 } niff_eval_opts;
+
+/* niff_eval_part.flags */
+enum {
+    /* A WeightedPart whose per-node copies are one copy moved by a fixed
+     * transform per node: evaluated from that one copy, with each node's
+     * matrix times its copy transform. */
+    NIFF_EVAL_PART_ONE_COPY = 1u << 0
+};
 
 /* One part of a compiled envelope and where evaluate writes its results.
  * Offsets count floats from the start of the output buffer; every array
  * starts at a multiple of 16 floats, so with a 64-byte aligned buffer every
- * array is 64-byte aligned. */
+ * array is 64-byte aligned. The floats between the end of one array and
+ * the start of the next are working space: evaluate overwrites them. */
 typedef struct niff_eval_part {
     uint32_t kind;  /* NIFF_TAG_FULL_WEIGHTED_PART, _WEIGHTED_PART or _MORPH_PART */
     uint32_t index; /* among the envelope's parts of that kind */
@@ -351,6 +386,7 @@ typedef struct niff_eval_part {
     size_t x, y, z;    /* vtx_num floats each */
     size_t nx, ny, nz; /* nv_num floats each */
     size_t angle;      /* MorphPart: the angle used, degrees (after the convention); else 0 */
+    uint32_t flags;    /* NIFF_EVAL_PART_* */
 } niff_eval_part;
 
 /* An envelope compiled into flat structure-of-arrays buffers; independent
@@ -362,6 +398,7 @@ typedef struct niff_compiled_envelope {
     /* Matrices evaluate reads: niff_node_num() of the file, indexed by node id. */
     uint32_t node_num;
     niff_eval_opts opts;
+    uint32_t simd; /* the kernels' level (niff_simd, never NIFF_SIMD_AUTO) */
     uint32_t full_weighted_part_num, weighted_part_num, morph_part_num;
     /* Every part: the FullWeightedParts, then the WeightedParts, then the
      * MorphParts, each in file order. */
@@ -373,11 +410,10 @@ typedef struct niff_compiled_envelope {
 } niff_compiled_envelope;
 
 /* Checks envelope `envelope_index` and copies what evaluation needs into
- * flat buffers. Errors (NULL, *err set, err may be NULL): an index out of
- * range (E04xx with the field path), per-node or per-table groups that are
- * not aligned (E0503, E0504, E0508), table_num not 9/17/33/65 (E0502), a
- * kind_of_* that is not a node list (E0441), an external node (E0443: not
- * supported), out of memory. */
+ * flat buffers, and picks the kernels (opts->simd). Errors (NULL, *err set, err may be NULL): an
+ * index out of range (E04xx with the field path), per-node or per-table groups that are not aligned
+ * (E0503, E0504, E0508), table_num not 9/17/33/65 (E0502), a kind_of_* that is not a node list
+ * (E0441), an external node (E0443: not supported), out of memory. */
 niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envelope_index,
                                               const niff_eval_opts *opts, niff_error *err);
 
@@ -394,6 +430,29 @@ const niff_eval_part *niff_envelope_part(const niff_compiled_envelope *env, uint
  * morph angles at the offsets of env->part[]. No allocation, no checks. */
 void niff_envelope_evaluate(const niff_compiled_envelope *env, const niff_mat34 *node_world,
                             float *out);
+
+/* A caller's job system: runs task(task_ctx, i) once for every i in
+ * [0, task_num), in any order and on any threads, and returns when all
+ * have finished (after them in the memory order too, as a join does). */
+typedef void (*niff_task_fn)(void *task_ctx, uint32_t index);
+typedef void (*niff_parallel_for_fn)(void *user, uint32_t task_num, niff_task_fn task,
+                                     void *task_ctx);
+
+typedef struct niff_eval_parallel {
+    uint32_t task_num; /* pieces to cut the work into, of about equal cost; 0 = 1 */
+    /* NULL: the tasks run one after another in the calling thread */
+    niff_parallel_for_fn parallel_for;
+    void *user; /* passed to parallel_for */
+} niff_eval_parallel;
+
+/* niff_envelope_evaluate with the parts (and the vertices of large parts)
+ * split into par->task_num tasks that par->parallel_for runs: first the
+ * calling thread prepares the node matrices (in out's working space), then
+ * the tasks deform disjoint pieces. Same results as niff_envelope_evaluate;
+ * par may be NULL (one task). No allocation. */
+void niff_envelope_evaluate_parallel(const niff_compiled_envelope *env,
+                                     const niff_mat34 *node_world, float *out,
+                                     const niff_eval_parallel *par);
 
 void niff_envelope_free(niff_compiled_envelope *env);
 

@@ -1,13 +1,15 @@
-/* Envelope evaluation (include/niff/eval.h, docs/eval.md): compile one
- * Envelope into flat structure-of-arrays buffers once, then deform it per
- * call with the kernels of skin.h.
+/* Envelope compile (include/niff/eval.h, docs/eval.md): check one Envelope
+ * and copy it into the chunked streams of envelope.h, once; evaluation
+ * (sweep.c) then deforms it per call with the kernels of skin.h.
  *
  * Compile checks every index and alignment rule the evaluation relies on
- * and copies the data, so the per-call path (niff_envelope_evaluate) reads
- * only its own buffers and the caller's matrices: no checks, no allocation.
- * Every float array (compiled and output) starts at a multiple of
- * ARRAY_ALIGN floats, so with a 64-byte aligned buffer the kernels see
- * 64-byte aligned arrays. */
+ * and copies the data, so the per-call path reads only its own buffers and
+ * the caller's matrices: no checks, no allocation. It also decides, per
+ * WeightedPart, whether the per-node copies are one copy moved by a fixed
+ * transform per node (then the stream holds that one copy and the
+ * weights), and picks the kernels' instruction-set level. Every float
+ * array (compiled and output) starts at a multiple of ARRAY_ALIGN floats,
+ * so with a 64-byte aligned buffer the kernels see 64-byte aligned arrays. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -15,6 +17,8 @@
 
 #include "niff/eval.h"
 
+#include "eval/envelope.h"
+#include "eval/fit.h"
 #include "eval/mat.h"
 #include "eval/skin.h"
 #include "format/schema.h"
@@ -25,42 +29,11 @@
 
 #define ARRAY_ALIGN 16u /* floats: 64 bytes */
 
-/* A FullWeightedPart: n positions and nn normals, in the node's space. */
-typedef struct fw_part {
-    uint32_t node, n, nn;
-    const float *px, *py, *pz, *nx, *ny, *nz;
-} fw_part;
-
-/* A WeightedPart: one kernel part for positions (with normals when the
- * per-node VtxNvGroups are as long as the VtxGroups), or, when they are
- * not, a second kernel part over the normals alone (positions = normals,
- * evaluated with the normal matrices, renormalised afterwards). */
-typedef struct w_part {
-    const uint32_t *node;
-    uint32_t node_num, nn;
-    niffi_skin_weighted_part pos;
-    niffi_skin_weighted_part nrm; /* unused unless the normals need their own pass */
-    int kernel_normals;           /* pos carries the normals */
-} w_part;
-
-/* A MorphPart: per table entry the positions (and normals when nn == n) as
- * SoA; nrm[] holds the normals as positions when nn != n. */
-typedef struct m_part {
-    uint32_t node0, node1, n, nn, table_num;
-    niffi_skin_soa *tab;
-    niffi_skin_soa *nrm; /* NULL unless nn != n */
-} m_part;
-
-struct niffi_compiled_envelope {
-    niffi_arena *arena;
-    fw_part *fw;
-    w_part *w;
-    m_part *m;
-    niff_eval_part *part;
-    uint32_t max_nodes; /* the largest WeightedPart: matrices of working space */
-    size_t scratch;     /* output offset of the working space */
-    int morph_interior, morph_nearest;
-};
+/* How a WeightedPart is evaluated, decided before the buffer is sized. */
+typedef struct w_plan {
+    int one_copy;         /* blend streams from node 0's copy (else per node) */
+    niffi_skin_mat *copy; /* one_copy: per node its copy transform; NULL: all the same */
+} w_plan;
 
 /* ------------------------------------------------------------ compile state */
 
@@ -72,9 +45,14 @@ typedef struct compile_ctx {
     const niff_eval_opts *opts; /* resolved: never NULL */
     niff_error *err;
     int failed;
-    float *buf;      /* compiled buffer (aligned) being filled */
-    size_t used;     /* floats of it handed out */
-    size_t out_used; /* output layout assigned so far */
+    float *buf;           /* compiled buffer (aligned) being filled */
+    size_t used;          /* floats of it handed out */
+    size_t out_used;      /* output layout assigned so far */
+    uint32_t flags;       /* NIFF_EVAL_* */
+    w_plan *wplan;        /* weighted_part_num */
+    uint32_t *slot_of;    /* node id -> matrix slot, NIFF_NONE while unused */
+    uint32_t *slot_store; /* the parts' slot lists */
+    size_t slot_used;
     /* the part being checked, for the paths and offsets of its errors */
     const niffi_type *part_type;
     const void *part;
@@ -233,39 +211,17 @@ static uint32_t nv_num_of(const niff_vtx_nv_group *g)
 
 /* ----------------------------------------------------------- float buffers */
 
-/* The next `floats` floats of the compiled buffer (aligned); pass 1 counted
- * exactly these requests. */
+/* The next `floats` floats of the compiled buffer, zeroed (the padding of
+ * the last chunk must be 0); the plan counted exactly these requests. */
 static float *take(compile_ctx *c, size_t floats)
 {
     float *p = c->buf + c->used;
+    memset(p, 0, floats * sizeof(float));
     c->used += round_up(floats);
     return p;
 }
 
-static void copy_vtx_soa(compile_ctx *c, const niff_vtx_group *g, uint32_t n, const float **x,
-                         const float **y, const float **z)
-{
-    float *px = take(c, n), *py = take(c, n), *pz = take(c, n);
-    for (uint32_t i = 0; i < n; i++) {
-        px[i] = g->vtx[i].x_coordinate;
-        py[i] = g->vtx[i].y_coordinate;
-        pz[i] = g->vtx[i].z_coordinate;
-    }
-    *x = px, *y = py, *z = pz;
-}
-
-static void copy_nv_soa(compile_ctx *c, const niff_vtx_nv_group *g, uint32_t n, const float **x,
-                        const float **y, const float **z)
-{
-    float *px = take(c, n), *py = take(c, n), *pz = take(c, n);
-    for (uint32_t i = 0; i < n; i++) {
-        px[i] = g->vtx_nv[i].x_vector;
-        py[i] = g->vtx_nv[i].y_vector;
-        pz[i] = g->vtx_nv[i].z_vector;
-    }
-    *x = px, *y = py, *z = pz;
-}
-
+/* Output arrays of one part. */
 /* Output arrays of one part. */
 static void layout_part(compile_ctx *c, niff_eval_part *p)
 {
@@ -278,15 +234,9 @@ static void layout_part(compile_ctx *c, niff_eval_part *p)
     if (p->kind == NIFF_TAG_MORPH_PART) p->angle = c->out_used, c->out_used += ARRAY_ALIGN;
 }
 
-static int add_xyz(size_t *floats, uint32_t n)
-{
-    return add_size(floats, n) && add_size(floats, n) && add_size(floats, n);
-}
-
 /* ------------------------------------------------------ FullWeightedPart */
 
-static void check_fw(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *ep,
-                     uint32_t *node_store)
+static void check_fw(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint32_t *node_store)
 {
     const niff_full_weighted_part *p = &c->env->full_weighted_part[k];
     const niff_vtx_group *vg;
@@ -306,36 +256,15 @@ static void check_fw(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part 
     ep->vtx_num = vtx_num_of(vg);
     ep->nv_num = nv_num_of(ng);
     ep->node_num = 1;
-    if (!add_xyz(floats, ep->vtx_num) || !add_xyz(floats, ep->nv_num))
-        fail_field(c, NIFF_E_LIMIT_ALLOC,
-                   FIELD_(niff_full_weighted_part, full_weighted_vtx_group_index), NIFF_NONE,
-                   "part too large");
-}
-
-static void fill_fw(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
-{
-    const niff_full_weighted_part *p = &c->env->full_weighted_part[k];
-    fw_part *d = &c->in->fw[k];
-    d->node = ep->node[0];
-    d->n = ep->vtx_num;
-    d->nn = ep->nv_num;
-    if (d->n)
-        copy_vtx_soa(c, &c->f->vtx_list.vtx_group[p->full_weighted_vtx_group_index], d->n, &d->px,
-                     &d->py, &d->pz);
-    if (d->nn)
-        copy_nv_soa(c, &c->f->vector_list.vtx_nv_group[p->full_weighted_vtx_nv_group_index], d->nn,
-                    &d->nx, &d->ny, &d->nz);
 }
 
 /* ------------------------------------------------------------ WeightedPart */
 
-static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *ep,
-                    uint32_t *node_store)
+static void check_w(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint32_t *node_store)
 {
     const niff_weighted_part *p = &c->env->weighted_part[k];
     const niff_file *f = c->f;
     uint32_t n, nn, j;
-    size_t need;
     set_part(c, &niffi_t_weighted_part, p, "weighted_part", k);
     if (p->external_affected_obj_num != 0) {
         fail_field(c, NIFF_E_EXTERNAL, FIELD_(niff_weighted_part, external_affected_obj_num),
@@ -374,142 +303,11 @@ static void check_w(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
     ep->vtx_num = n;
     ep->nv_num = nn;
     ep->node_num = p->affected_node_num;
-    if (p->affected_node_num > c->in->max_nodes) c->in->max_nodes = p->affected_node_num;
-    /* one kernel part with normals when they align with the vertices, else two */
-    if (!niffi_skin_weighted_size(p->affected_node_num, n, nn == n && nn > 0, &need) ||
-        !add_size(floats, need))
-        goto too_large;
-    if (nn != n && nn > 0 &&
-        (!niffi_skin_weighted_size(p->affected_node_num, nn, 0, &need) || !add_size(floats, need)))
-        goto too_large;
-    return;
-too_large:
-    fail_field(c, NIFF_E_LIMIT_ALLOC, FIELD_(niff_weighted_part, weight_vtx_group_index), NIFF_NONE,
-               "part too large");
-}
-
-/* Which vertex's weights normal `nv` of WeightedPart k takes when the
- * normals are not index-aligned with the vertices (R10): the vertex of the
- * first EnvelopeTri corner in this part that uses the normal, else vertex
- * nv itself, else none (NIFF_NONE: the normal comes out 0 0 0). */
-static uint32_t normal_owner(const compile_ctx *c, uint32_t k, uint32_t nv, uint32_t n)
-{
-    const niff_envelope *e = c->env;
-    for (uint32_t t = 0; t < e->envelope_tri_num; t++)
-        for (int v = 0; v < 3; v++) {
-            const niff_envelope_vtx *x = &e->envelope_tri[t].envelope_vtx[v];
-            if (x->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART && x->envelope_part_index == k &&
-                x->vtx_nv_index == nv && x->vtx_index < n)
-                return x->vtx_index;
-        }
-    return nv < n ? nv : NIFF_NONE;
-}
-
-/* Plain per-node inputs for niffi_skin_weighted_build, in malloc'd scratch
- * (compile time only). */
-typedef struct w_inputs {
-    float **pos, **nrm, **weight;
-    float *block;
-} w_inputs;
-
-static int w_inputs_alloc(w_inputs *in, const niff_allocator *a, uint32_t node_num, uint32_t count,
-                          int with_nrm)
-{
-    size_t per = (size_t)count * 3u, rec = per * (with_nrm ? 2u : 1u) + count, total;
-    memset(in, 0, sizeof *in);
-    in->pos = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->pos);
-    in->nrm = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->nrm);
-    in->weight = niffi_calloc(a, node_num ? node_num : 1, sizeof *in->weight);
-    if (!niffi_mul_size((size_t)node_num, rec, &total) ||
-        !niffi_mul_size(total ? total : 1, sizeof(float), &total))
-        return 0;
-    in->block = niffi_malloc(a, total);
-    if (!in->pos || !in->nrm || !in->weight || !in->block) return 0;
-    for (uint32_t j = 0; j < node_num; j++) {
-        float *b = in->block + (size_t)j * rec;
-        in->pos[j] = b;
-        in->weight[j] = b + per;
-        in->nrm[j] = with_nrm ? b + per + count : NULL;
-    }
-    return 1;
-}
-
-static void w_inputs_free(w_inputs *in, const niff_allocator *a)
-{
-    niffi_free(a, in->pos);
-    niffi_free(a, in->nrm);
-    niffi_free(a, in->weight);
-    niffi_free(a, in->block);
-}
-
-static void fill_w(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
-{
-    const niff_weighted_part *p = &c->env->weighted_part[k];
-    const niff_file *f = c->f;
-    w_part *d = &c->in->w[k];
-    uint32_t nodes = p->affected_node_num, n = ep->vtx_num, nn = ep->nv_num;
-    w_inputs in;
-    size_t need;
-    d->node = ep->node;
-    d->node_num = nodes;
-    d->nn = nn;
-    d->kernel_normals = nn == n && nn > 0;
-    if (!w_inputs_alloc(&in, &c->opts->allocator, nodes, n > nn ? n : nn, d->kernel_normals)) {
-        w_inputs_free(&in, &c->opts->allocator);
-        fail_at(c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
-        return;
-    }
-    /* positions (and aligned normals) */
-    for (uint32_t j = 0; j < nodes && n > 0; j++) {
-        const niff_vtx_group *vg = &f->vtx_list.vtx_group[p->weight_vtx_group_index[j]];
-        const float *w = f->weight_list.weight_group[p->weight_group_index[j]].weight;
-        for (uint32_t i = 0; i < n; i++) {
-            in.pos[j][3 * i] = vg->vtx[i].x_coordinate;
-            in.pos[j][3 * i + 1] = vg->vtx[i].y_coordinate;
-            in.pos[j][3 * i + 2] = vg->vtx[i].z_coordinate;
-            in.weight[j][i] = w[i];
-        }
-        if (d->kernel_normals) {
-            const niff_vtx_nv_group *ng =
-                &f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]];
-            for (uint32_t i = 0; i < n; i++) {
-                in.nrm[j][3 * i] = ng->vtx_nv[i].x_vector;
-                in.nrm[j][3 * i + 1] = ng->vtx_nv[i].y_vector;
-                in.nrm[j][3 * i + 2] = ng->vtx_nv[i].z_vector;
-            }
-        }
-    }
-    niffi_skin_weighted_size(nodes, n, d->kernel_normals, &need);
-    niffi_skin_weighted_build(&d->pos, take(c, need), need, nodes, n, (const float *const *)in.pos,
-                              d->kernel_normals ? (const float *const *)in.nrm : NULL,
-                              (const float *const *)in.weight);
-    /* normals that are not aligned with the vertices: their own pass */
-    if (nn > 0 && !d->kernel_normals) {
-        for (uint32_t j = 0; j < nodes; j++) {
-            const niff_vtx_nv_group *ng =
-                &f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]];
-            const float *w =
-                n ? f->weight_list.weight_group[p->weight_group_index[j]].weight : NULL;
-            for (uint32_t i = 0; i < nn; i++) {
-                uint32_t owner = normal_owner(c, k, i, n);
-                in.pos[j][3 * i] = ng->vtx_nv[i].x_vector;
-                in.pos[j][3 * i + 1] = ng->vtx_nv[i].y_vector;
-                in.pos[j][3 * i + 2] = ng->vtx_nv[i].z_vector;
-                in.weight[j][i] = owner == NIFF_NONE ? 0.0f : w[owner];
-            }
-        }
-        niffi_skin_weighted_size(nodes, nn, 0, &need);
-        niffi_skin_weighted_build(&d->nrm, take(c, need), need, nodes, nn,
-                                  (const float *const *)in.pos, NULL,
-                                  (const float *const *)in.weight);
-    }
-    w_inputs_free(&in, &c->opts->allocator);
 }
 
 /* --------------------------------------------------------------- MorphPart */
 
-static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *ep,
-                    uint32_t *node_store)
+static void check_m(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint32_t *node_store)
 {
     const niff_morph_part *p = &c->env->morph_part[k];
     uint32_t n, nn;
@@ -541,47 +339,510 @@ static void check_m(compile_ctx *c, uint32_t k, size_t *floats, niff_eval_part *
     ep->vtx_num = n;
     ep->nv_num = nn;
     ep->node_num = 2;
-    for (uint32_t t = 0; t < p->table_num; t++)
-        if (!add_xyz(floats, n) || !add_xyz(floats, nn)) {
-            fail_field(c, NIFF_E_LIMIT_ALLOC, FIELD_(niff_morph_part, morph_vtx_group_index),
-                       NIFF_NONE, "part too large");
-            return;
-        }
 }
 
-static void fill_m(compile_ctx *c, uint32_t k, const niff_eval_part *ep)
+/* ---------------------------------------------------------------- streams */
+
+/* Largest residual of consistent copies: 2^-22 of the largest coordinate
+ * (about 4 float ulps at that size), so that evaluating from one copy stays
+ * within 1e-6 relative of evaluating the file's copies (docs/decisions.md). */
+#define COPY_TOL 0x1p-22
+
+/* Counts a stream of n vertices, `arrays` per chunk, `tables` times over;
+ * 0 when the size overflows. */
+static int plan_stream(size_t *floats, uint32_t *streams, uint32_t n, size_t arrays,
+                       uint32_t tables)
 {
-    const niff_morph_part *p = &c->env->morph_part[k];
+    size_t f;
+    if (n == 0) return 1;
+    if (arrays > UINT32_MAX ||
+        !niffi_mul_size((size_t)niffi_skin_chunks(n) * NIFFI_SKIN_CHUNK, arrays, &f) ||
+        !niffi_mul_size(f, tables, &f) || !add_size(floats, f))
+        return 0;
+    (*streams)++;
+    return 1;
+}
+
+static void vtx3(const niff_vtx *v, uint32_t n, float *o)
+{
+    for (uint32_t i = 0; i < n; i++) {
+        o[3 * (size_t)i] = v[i].x_coordinate;
+        o[3 * (size_t)i + 1] = v[i].y_coordinate;
+        o[3 * (size_t)i + 2] = v[i].z_coordinate;
+    }
+}
+
+static void nv3(const niff_vector *v, uint32_t n, float *o)
+{
+    for (uint32_t i = 0; i < n; i++) {
+        o[3 * (size_t)i] = v[i].x_vector;
+        o[3 * (size_t)i + 1] = v[i].y_vector;
+        o[3 * (size_t)i + 2] = v[i].z_vector;
+    }
+}
+
+/* The weights (percent) that the normals of WeightedPart k take when they
+ * are not index-aligned with its n vertices (R10): per normal the weights
+ * of the vertex of the first EnvelopeTri corner in this part that uses it,
+ * else of the vertex with its index, else 0 (the normal comes out 0 0 0).
+ * nodes · nn floats, node j's at j · nn; NULL when memory runs out. */
+static float *normal_weights(const compile_ctx *c, uint32_t k, uint32_t n, uint32_t nn)
+{
+    const niff_envelope *e = c->env;
+    const niff_weighted_part *p = &e->weighted_part[k];
+    const niff_allocator *a = &c->opts->allocator;
+    uint32_t *owner = niffi_calloc(a, nn, sizeof *owner);
+    float *w = niffi_calloc(a, (size_t)p->affected_node_num * nn + 1, sizeof *w);
+    if (!owner || !w) {
+        niffi_free(a, owner);
+        niffi_free(a, w);
+        return NULL;
+    }
+    for (uint32_t i = 0; i < nn; i++) owner[i] = NIFF_NONE;
+    for (uint32_t t = 0; t < e->envelope_tri_num; t++)
+        for (int v = 0; v < 3; v++) {
+            const niff_envelope_vtx *x = &e->envelope_tri[t].envelope_vtx[v];
+            if (x->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART && x->envelope_part_index == k &&
+                x->vtx_nv_index < nn && x->vtx_index < n && owner[x->vtx_nv_index] == NIFF_NONE)
+                owner[x->vtx_nv_index] = x->vtx_index;
+        }
+    for (uint32_t i = 0; i < nn; i++)
+        if (owner[i] == NIFF_NONE && i < n) owner[i] = i;
+    for (uint32_t j = 0; j < p->affected_node_num; j++) {
+        const float *wj =
+            n ? c->f->weight_list.weight_group[p->weight_group_index[j]].weight : NULL;
+        for (uint32_t i = 0; i < nn; i++)
+            w[(size_t)j * nn + i] = owner[i] == NIFF_NONE ? 0.0f : wj[owner[i]];
+    }
+    niffi_free(a, owner);
+    return w;
+}
+
+/* The points with a weight for node j (w[i] != 0): node 0's copy into src,
+ * node j's into dst, as doubles for the fits; returns how many, and the
+ * largest |coordinate| of dst in *mag. */
+static size_t gather(const float *a0, const float *aj, const float *w, uint32_t n, double *src,
+                     double *dst, double *mag)
+{
+    size_t m = 0;
+    *mag = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        if (w[i] == 0.0f) continue;
+        for (int r = 0; r < 3; r++) {
+            src[3 * m + r] = a0[3 * (size_t)i + r];
+            dst[3 * m + r] = aj[3 * (size_t)i + r];
+            if (fabs(dst[3 * m + r]) > *mag) *mag = fabs(dst[3 * m + r]);
+        }
+        m++;
+    }
+    return m;
+}
+
+/* Whether m (as evaluation will use it, in float) takes every src point to
+ * its dst within COPY_TOL of mag; directions (no translation) unless
+ * `points`. */
+static int maps_within(const niffi_mat34 *m, const double *src, const double *dst, size_t cnt,
+                       int points, double mag)
+{
+    for (size_t i = 0; i < cnt; i++) {
+        double e2 = 0.0;
+        for (int r = 0; r < 3; r++) {
+            double e = (double)m->m[r][0] * src[3 * i] + (double)m->m[r][1] * src[3 * i + 1] +
+                       (double)m->m[r][2] * src[3 * i + 2] + (points ? m->m[r][3] : 0.0f) -
+                       dst[3 * i + r];
+            e2 += e * e;
+        }
+        if (!(sqrt(e2) <= COPY_TOL * mag)) return 0; /* also NaN */
+    }
+    return 1;
+}
+
+/* The positions' copy transform: the least-squares affine map, or, for
+ * points that span no volume (a flat part, which leaves an affine map
+ * undetermined), the rigid one (src/eval/fit.h). */
+static int fit_positions(const double *src, const double *dst, size_t cnt, double mag,
+                         niffi_mat34 *out)
+{
+    niffi_aff a;
+    niffi_mat34_identity(out);
+    if (cnt == 0) return 1;
+    if (!niffi_fit_affine(cnt, src, dst, NULL, &a)) niffi_fit_rigid(cnt, src, dst, NULL, &a);
+    for (int r = 0; r < 3; r++)
+        for (int col = 0; col < 4; col++) out->m[r][col] = (float)a.m[r][col];
+    return maps_within(out, src, dst, cnt, 1, mag);
+}
+
+/* The normals' copy transform, given the positions' t: normals go by t's
+ * normal matrix, times the one factor that keeps the copies' lengths
+ * (least squares). That is exact for a rotation and uniform scale, and for
+ * normals that all point one way; anything else fails the tolerance. */
+static int fit_normals(const niffi_mat34 *t, const double *src, const double *dst, size_t cnt,
+                       double mag, niffi_mat34 *out)
+{
+    niffi_mat34 nt;
+    double num = 0.0, den = 0.0, k;
+    niffi_mat34_identity(out);
+    if (cnt == 0) return 1;
+    niffi_mat34_normal(&nt, t);
+    for (size_t i = 0; i < cnt; i++)
+        for (int r = 0; r < 3; r++) {
+            double v = (double)nt.m[r][0] * src[3 * i] + (double)nt.m[r][1] * src[3 * i + 1] +
+                       (double)nt.m[r][2] * src[3 * i + 2];
+            num += v * dst[3 * i + r];
+            den += v * v;
+        }
+    k = den > 0.0 ? num / den : 0.0;
+    for (int r = 0; r < 3; r++) {
+        for (int col = 0; col < 3; col++) out->m[r][col] = (float)(k * nt.m[r][col]);
+        out->m[r][3] = 0.0f;
+    }
+    return maps_within(out, src, dst, cnt, 0, mag);
+}
+
+static int same_vtx(const niff_vtx *a, const niff_vtx *b, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; i++)
+        if (a[i].x_coordinate != b[i].x_coordinate || a[i].y_coordinate != b[i].y_coordinate ||
+            a[i].z_coordinate != b[i].z_coordinate)
+            return 0;
+    return 1;
+}
+
+static int same_nv(const niff_vector *a, const niff_vector *b, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; i++)
+        if (a[i].x_vector != b[i].x_vector || a[i].y_vector != b[i].y_vector ||
+            a[i].z_vector != b[i].z_vector)
+            return 0;
+    return 1;
+}
+
+/* Are WeightedPart k's per-node copies (n vertices, nn normals) node 0's
+ * moved by a fixed transform per node, at every point the node has a
+ * weight for (docs/decisions.md, "Consistent copies")? 1 with *copy = NULL
+ * when they are node 0's as they are, 1 with the transforms in *copy
+ * (arena) when they fit, else 0 (also when a transform would be needed
+ * for more than NIFFI_BLEND_COPY_MAX nodes, or memory runs out). */
+static int consistent_copies(compile_ctx *c, uint32_t k, uint32_t n, uint32_t nn,
+                             niffi_skin_mat **copy)
+{
+    const niff_weighted_part *p = &c->env->weighted_part[k];
     const niff_file *f = c->f;
-    m_part *d = &c->in->m[k];
-    size_t bytes = (size_t)p->table_num * sizeof *d->tab; /* table_num <= 65 */
-    d->node0 = ep->node[0];
-    d->node1 = ep->node[1];
-    d->n = ep->vtx_num;
-    d->nn = ep->nv_num;
-    d->table_num = p->table_num;
-    d->tab = niffi_arena_alloc(c->in->arena, bytes);
-    d->nrm = d->nn && d->nn != d->n ? niffi_arena_alloc(c->in->arena, bytes) : NULL;
-    if (!d->tab || (d->nn && d->nn != d->n && !d->nrm)) {
+    const niff_allocator *al = &c->opts->allocator;
+    uint32_t nodes = p->affected_node_num, m = n > nn ? n : nn, j;
+    const niff_vtx *v0 = n ? f->vtx_list.vtx_group[p->weight_vtx_group_index[0]].vtx : NULL;
+    const niff_vector *nv0 =
+        nn ? f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[0]].vtx_nv : NULL;
+    float *fl, *a0, *aj, *wn = NULL;
+    double *src, *dst;
+    niffi_skin_mat *cp;
+    int ok = 1;
+    *copy = NULL;
+    for (j = 1; j < nodes; j++) {
+        if (n && !same_vtx(v0, f->vtx_list.vtx_group[p->weight_vtx_group_index[j]].vtx, n)) break;
+        if (nn &&
+            !same_nv(nv0, f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]].vtx_nv, nn))
+            break;
+    }
+    if (j >= nodes) return 1;
+    /* the normals' transform comes from the positions' */
+    if (nodes > NIFFI_BLEND_COPY_MAX || n == 0) return 0;
+    cp = niffi_arena_alloc(c->in->arena, nodes * sizeof *cp);
+    fl = niffi_calloc(al, (size_t)m * 6u, sizeof(float));
+    src = niffi_calloc(al, (size_t)m * 6u, sizeof(double));
+    if (nn && nn != n) wn = normal_weights(c, k, n, nn);
+    if (!cp || !fl || !src || (nn && nn != n && !wn)) {
+        niffi_free(al, fl);
+        niffi_free(al, src);
+        niffi_free(al, wn);
+        fail_at(c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
+        return 0;
+    }
+    a0 = fl, aj = fl + 3 * (size_t)m, dst = src + 3 * (size_t)m;
+    niffi_mat34_identity(&cp[0].m);
+    niffi_mat34_identity(&cp[0].n);
+    for (j = 1; j < nodes && ok; j++) {
+        const float *w = f->weight_list.weight_group[p->weight_group_index[j]].weight;
+        double mag;
+        size_t cnt;
+        vtx3(v0, n, a0);
+        vtx3(f->vtx_list.vtx_group[p->weight_vtx_group_index[j]].vtx, n, aj);
+        cnt = gather(a0, aj, w, n, src, dst, &mag);
+        ok = fit_positions(src, dst, cnt, mag, &cp[j].m);
+        niffi_mat34_identity(&cp[j].n);
+        if (ok && nn) {
+            nv3(nv0, nn, a0);
+            nv3(f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]].vtx_nv, nn, aj);
+            cnt = gather(a0, aj, wn ? wn + (size_t)j * nn : w, nn, src, dst, &mag);
+            ok = fit_normals(&cp[j].m, src, dst, cnt, mag, &cp[j].n);
+        }
+    }
+    niffi_free(al, fl);
+    niffi_free(al, src);
+    niffi_free(al, wn);
+    if (ok) *copy = cp;
+    return ok;
+}
+
+/* Arrays per chunk of a part's streams: positions and normals together,
+ * positions alone, normals alone (skin.h's layouts). */
+typedef struct arrays3 {
+    size_t both, pos, nrm;
+} arrays3;
+
+static arrays3 part_arrays(const compile_ctx *c, const niff_eval_part *ep)
+{
+    arrays3 a = {6, 3, 3};
+    size_t k = ep->node_num;
+    if (ep->kind != NIFF_TAG_WEIGHTED_PART) return a;
+    if (c->wplan[ep->index].one_copy) {
+        a.both = 6 + k, a.pos = 3 + k, a.nrm = 3 + k;
+    } else {
+        a.both = 7 * k, a.pos = 4 * k, a.nrm = 3 * k;
+    }
+    return a;
+}
+
+/* Counts the streams of part ep and their floats; a WeightedPart first
+ * gets its plan. */
+static void plan_part(compile_ctx *c, const niff_eval_part *ep, size_t *floats, uint32_t *streams)
+{
+    uint32_t n = ep->vtx_num, nn = ep->nv_num, tables = 1;
+    arrays3 a;
+    int ok;
+    if (ep->kind == NIFF_TAG_MORPH_PART) tables = c->env->morph_part[ep->index].table_num;
+    if (ep->kind == NIFF_TAG_WEIGHTED_PART) {
+        w_plan *pl = &c->wplan[ep->index];
+        pl->one_copy = !(c->flags & NIFF_EVAL_PER_NODE_COPIES) &&
+                       consistent_copies(c, ep->index, n, nn, &pl->copy);
+        if (c->failed) return;
+    }
+    a = part_arrays(c, ep);
+    if (n > 0 && nn == n)
+        ok = plan_stream(floats, streams, n, a.both, tables);
+    else
+        ok = plan_stream(floats, streams, n, a.pos, tables) &&
+             plan_stream(floats, streams, nn, a.nrm, tables);
+    if (!ok) fail_at(c, NIFF_E_LIMIT_ALLOC, "", "envelope too large to compile");
+}
+
+/* Node id -> matrix slot, giving the node one on first use. */
+static uint32_t slot_for(compile_ctx *c, uint32_t node)
+{
+    struct niffi_compiled_envelope *in = c->in;
+    if (c->slot_of[node] == NIFF_NONE) {
+        c->slot_of[node] = in->mat_num;
+        in->mat_node[in->mat_num++] = node;
+    }
+    return c->slot_of[node];
+}
+
+/* The slots of the first `nodes` nodes of part ep. */
+static const uint32_t *part_slots(compile_ctx *c, const niff_eval_part *ep, uint32_t nodes)
+{
+    uint32_t *s = c->slot_store + c->slot_used;
+    c->slot_used += nodes;
+    for (uint32_t j = 0; j < nodes; j++) s[j] = slot_for(c, ep->node[j]);
+    return s;
+}
+
+/* A new stream of part `at` (n vertices; tables of them for a MorphPart);
+ * returns its data (zeroed) to fill. */
+static float *new_stream(compile_ctx *c, uint32_t at, uint32_t kind, uint32_t attrs, uint32_t n,
+                         size_t arrays, uint32_t tables, const uint32_t *slot, uint32_t node_num)
+{
+    const niff_eval_part *ep = &c->in->part[at];
+    niffi_stream *s = &c->in->stream[c->in->stream_num++];
+    float *d;
+    memset(s, 0, sizeof *s);
+    s->kind = kind;
+    s->attrs = attrs;
+    s->part = at;
+    s->chunks = niffi_skin_chunks(n);
+    s->arrays = (uint32_t)arrays;
+    s->node_num = node_num;
+    s->slot = slot;
+    s->table_num = tables;
+    d = take(c, (size_t)s->chunks * arrays * NIFFI_SKIN_CHUNK * tables);
+    s->data = d;
+    if (attrs & NIFFI_SKIN_POS) s->out[0] = ep->x, s->out[1] = ep->y, s->out[2] = ep->z;
+    if (attrs & NIFFI_SKIN_NRM) s->out[3] = ep->nx, s->out[4] = ep->ny, s->out[5] = ep->nz;
+    return d;
+}
+
+/* Array a (and a + 1, a + 2) of a chunked buffer: the positions, times
+ * weight / 100 when w (percent) is not NULL. */
+static void put_vtx(float *d, uint32_t arrays, uint32_t a, const niff_vtx *v, uint32_t n,
+                    const float *w)
+{
+    for (uint32_t i = 0; i < n; i++) {
+        float s = w ? w[i] / 100.0f : 1.0f;
+        d[niffi_skin_at(arrays, a, i)] = s * v[i].x_coordinate;
+        d[niffi_skin_at(arrays, a + 1, i)] = s * v[i].y_coordinate;
+        d[niffi_skin_at(arrays, a + 2, i)] = s * v[i].z_coordinate;
+    }
+}
+
+static void put_nv(float *d, uint32_t arrays, uint32_t a, const niff_vector *v, uint32_t n,
+                   const float *w)
+{
+    for (uint32_t i = 0; i < n; i++) {
+        float s = w ? w[i] / 100.0f : 1.0f;
+        d[niffi_skin_at(arrays, a, i)] = s * v[i].x_vector;
+        d[niffi_skin_at(arrays, a + 1, i)] = s * v[i].y_vector;
+        d[niffi_skin_at(arrays, a + 2, i)] = s * v[i].z_vector;
+    }
+}
+
+/* Array a: the weights / 100. */
+static void put_w(float *d, uint32_t arrays, uint32_t a, const float *w, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; i++) d[niffi_skin_at(arrays, a, i)] = w[i] / 100.0f;
+}
+
+static void fill_fw(compile_ctx *c, uint32_t at)
+{
+    const niff_eval_part *ep = &c->in->part[at];
+    const niff_full_weighted_part *p = &c->env->full_weighted_part[ep->index];
+    uint32_t n = ep->vtx_num, nn = ep->nv_num;
+    const uint32_t *slot = part_slots(c, ep, 1);
+    const niff_vtx *v = n ? c->f->vtx_list.vtx_group[p->full_weighted_vtx_group_index].vtx : NULL;
+    const niff_vector *nv =
+        nn ? c->f->vector_list.vtx_nv_group[p->full_weighted_vtx_nv_group_index].vtx_nv : NULL;
+    float *d;
+    if (n > 0 && nn == n) {
+        d = new_stream(c, at, NIFFI_STREAM_RIGID, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, n, 6, 1, slot,
+                       1);
+        put_vtx(d, 6, 0, v, n, NULL);
+        put_nv(d, 6, 3, nv, n, NULL);
+        return;
+    }
+    if (n)
+        put_vtx(new_stream(c, at, NIFFI_STREAM_RIGID, NIFFI_SKIN_POS, n, 3, 1, slot, 1), 3, 0, v, n,
+                NULL);
+    if (nn)
+        put_nv(new_stream(c, at, NIFFI_STREAM_RIGID, NIFFI_SKIN_NRM, nn, 3, 1, slot, 1), 3, 0, nv,
+               nn, NULL);
+}
+
+static void fill_w(compile_ctx *c, uint32_t at)
+{
+    niff_eval_part *ep = &c->in->part[at];
+    const niff_weighted_part *p = &c->env->weighted_part[ep->index];
+    const niff_file *f = c->f;
+    const w_plan *pl = &c->wplan[ep->index];
+    uint32_t nodes = ep->node_num, n = ep->vtx_num, nn = ep->nv_num, kind;
+    const uint32_t *slot = part_slots(c, ep, nodes);
+    arrays3 a = part_arrays(c, ep);
+    uint32_t ab = (uint32_t)a.both, ap = (uint32_t)a.pos, an = (uint32_t)a.nrm;
+    float *wn = NULL, *dp = NULL, *dn = NULL;
+    uint32_t first_stream = c->in->stream_num;
+    if (nn && nn != n && !(wn = normal_weights(c, ep->index, n, nn))) {
         fail_at(c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
         return;
     }
-    for (uint32_t t = 0; t < p->table_num; t++) {
-        niffi_skin_soa *s = &d->tab[t];
-        if (d->n)
-            copy_vtx_soa(c, &f->vtx_list.vtx_group[p->morph_vtx_group_index[t]], d->n, &s->px,
-                         &s->py, &s->pz);
-        if (d->nn) {
-            const niff_vtx_nv_group *g =
-                &f->vector_list.vtx_nv_group[p->morph_vtx_nv_group_index[t]];
-            if (d->nn == d->n)
-                copy_nv_soa(c, g, d->nn, &s->nx, &s->ny, &s->nz);
-            else
-                copy_nv_soa(c, g, d->nn, &d->nrm[t].px, &d->nrm[t].py, &d->nrm[t].pz);
+    kind = pl->one_copy ? NIFFI_STREAM_BLEND : NIFFI_STREAM_PERNODE;
+    if (n > 0 && nn == n) {
+        dp = dn = new_stream(c, at, kind, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, n, ab, 1, slot, nodes);
+        ap = an = ab;
+    } else {
+        if (n) dp = new_stream(c, at, kind, NIFFI_SKIN_POS, n, ap, 1, slot, nodes);
+        if (nn) dn = new_stream(c, at, kind, NIFFI_SKIN_NRM, nn, an, 1, slot, nodes);
+    }
+    for (uint32_t j = 0; j < nodes; j++) {
+        const niff_vtx *v = n ? f->vtx_list.vtx_group[p->weight_vtx_group_index[j]].vtx : NULL;
+        const niff_vector *nv =
+            nn ? f->vector_list.vtx_nv_group[p->weight_vtx_nv_group_index[j]].vtx_nv : NULL;
+        const float *w = n ? f->weight_list.weight_group[p->weight_group_index[j]].weight : NULL;
+        const float *wnj = wn ? wn + (size_t)j * nn : w;
+        uint32_t nrm_at = dp == dn ? 3 : 0; /* where the normals start in a shared stream */
+        if (pl->one_copy) {
+            /* node 0's copy, then every node's weight */
+            if (dp) {
+                if (j == 0) put_vtx(dp, ap, 0, v, n, NULL);
+                put_w(dp, ap, (dp == dn ? 6 : 3) + j, w, n);
+            }
+            if (dn) {
+                if (j == 0) put_nv(dn, an, nrm_at, nv, nn, NULL);
+                if (dn != dp) put_w(dn, an, 3 + j, wnj, nn);
+            }
+        } else {
+            /* per node: w·x w·y w·z w (positions), w·nx w·ny w·nz (normals) */
+            uint32_t rec = dp == dn ? 7 : 0;
+            if (dp) {
+                put_vtx(dp, ap, (dp == dn ? rec : 4) * j, v, n, w);
+                put_w(dp, ap, (dp == dn ? rec : 4) * j + 3, w, n);
+            }
+            if (dn) put_nv(dn, an, dp == dn ? rec * j + 4 : 3 * j, nv, nn, wnj);
         }
+    }
+    niffi_free(&c->opts->allocator, wn);
+    if (pl->one_copy) {
+        ep->flags |= NIFF_EVAL_PART_ONE_COPY;
+        for (uint32_t s = first_stream; s < c->in->stream_num; s++)
+            c->in->stream[s].copy = pl->copy;
     }
 }
 
+static void fill_m(compile_ctx *c, uint32_t at)
+{
+    const niff_eval_part *ep = &c->in->part[at];
+    const niff_morph_part *p = &c->env->morph_part[ep->index];
+    const niff_file *f = c->f;
+    uint32_t n = ep->vtx_num, nn = ep->nv_num, tables = p->table_num;
+    const uint32_t *slot = part_slots(c, ep, 1);
+    int both = n > 0 && nn == n;
+    float *dp = NULL, *dn = NULL;
+    size_t tp, tn; /* floats per table */
+    if (both) {
+        dp = dn = new_stream(c, at, NIFFI_STREAM_MORPH, NIFFI_SKIN_POS | NIFFI_SKIN_NRM, n, 6,
+                             tables, slot, 1);
+    } else {
+        if (n) dp = new_stream(c, at, NIFFI_STREAM_MORPH, NIFFI_SKIN_POS, n, 3, tables, slot, 1);
+        if (nn) dn = new_stream(c, at, NIFFI_STREAM_MORPH, NIFFI_SKIN_NRM, nn, 3, tables, slot, 1);
+    }
+    tp = (size_t)niffi_skin_chunks(n) * (both ? 6 : 3) * NIFFI_SKIN_CHUNK;
+    tn = both ? tp : (size_t)niffi_skin_chunks(nn) * 3 * NIFFI_SKIN_CHUNK;
+    for (uint32_t t = 0; t < tables; t++) {
+        if (dp)
+            put_vtx(dp + t * tp, both ? 6 : 3, 0,
+                    f->vtx_list.vtx_group[p->morph_vtx_group_index[t]].vtx, n, NULL);
+        if (dn)
+            put_nv(dn + t * tn, both ? 6 : 3, both ? 3 : 0,
+                   f->vector_list.vtx_nv_group[p->morph_vtx_nv_group_index[t]].vtx_nv, nn, NULL);
+    }
+}
+
+/* Cuts the streams into units and sums their costs (floats moved). */
+static int make_units(compile_ctx *c)
+{
+    struct niffi_compiled_envelope *in = c->in;
+    uint32_t count = 0, s, u = 0;
+    uint64_t cost = 0;
+    for (s = 0; s < in->stream_num; s++)
+        count += in->stream[s].chunks / NIFFI_UNIT_CHUNKS +
+                 (in->stream[s].chunks % NIFFI_UNIT_CHUNKS != 0);
+    in->unit = niffi_arena_alloc(in->arena, ((size_t)count + 1) * sizeof *in->unit);
+    in->begin = niffi_arena_alloc(in->arena, ((size_t)count + 1) * sizeof *in->begin);
+    if (!in->unit || !in->begin) return 0;
+    for (s = 0; s < in->stream_num; s++) {
+        const niffi_stream *st = &in->stream[s];
+        uint64_t per = (uint64_t)st->arrays * (st->kind == NIFFI_STREAM_MORPH ? 2u : 1u) +
+                       niffi_skin_geom_arrays(st->attrs);
+        for (uint32_t first = 0; first < st->chunks; first += NIFFI_UNIT_CHUNKS, u++) {
+            niffi_unit *un = &in->unit[u];
+            un->stream = s;
+            un->first = first;
+            un->count =
+                st->chunks - first < NIFFI_UNIT_CHUNKS ? st->chunks - first : NIFFI_UNIT_CHUNKS;
+            in->begin[u] = cost;
+            cost += per * un->count;
+        }
+    }
+    in->unit_num = count;
+    in->cost_total = cost;
+    return 1;
+}
 /* ----------------------------------------------------------------- compile */
 
 niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envelope_index,
@@ -591,7 +852,7 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     niff_compiled_envelope *env = NULL;
     struct niffi_compiled_envelope *in = NULL;
     size_t floats = 0, bytes;
-    uint32_t part_num, node_total, k, at;
+    uint32_t part_num, node_total, k, at, streams = 0;
     uint32_t *nodes;
     niff_eval_part *parts;
     memset(&c, 0, sizeof c);
@@ -620,6 +881,9 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     c.in = in;
     env->envelope_index = envelope_index;
     env->node_num = niff_node_num(f);
+    c.flags = env->opts.flags;
+    in->kernels = niffi_skin_kernels_get(env->opts.simd);
+    env->simd = in->kernels->level;
     in->morph_interior = env->opts.morph_angle == NIFF_MORPH_ANGLE_INTERIOR;
     in->morph_nearest = env->opts.morph_interp == NIFF_MORPH_INTERP_NEAREST;
     env->full_weighted_part_num = c.env->full_weighted_part_num;
@@ -633,7 +897,7 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
         size_t nt = (size_t)c.env->full_weighted_part_num + 2u * (size_t)c.env->morph_part_num;
         for (k = 0; k < c.env->weighted_part_num; k++)
             nt += c.env->weighted_part[k].affected_node_num;
-        if (nt > UINT32_MAX || part_num < c.env->full_weighted_part_num) goto oom;
+        if (nt > UINT32_MAX / 2u || part_num < c.env->full_weighted_part_num) goto oom;
         node_total = (uint32_t)nt;
     }
     if (!niffi_mul_size(part_num ? part_num : 1, sizeof *parts, &bytes) ||
@@ -645,26 +909,33 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     in->part = parts;
     env->part = parts;
 
-    /* pass 1: check, count the floats, give each part its node list */
+    /* pass 1: check, give each part its node list */
     at = 0;
     for (k = 0; k < c.env->full_weighted_part_num && !c.failed; k++, at++) {
         parts[at].node = nodes;
-        check_fw(&c, k, &floats, &parts[at], nodes);
+        check_fw(&c, k, &parts[at], nodes);
         nodes += 1;
     }
     for (k = 0; k < c.env->weighted_part_num && !c.failed; k++, at++) {
         parts[at].node = nodes;
-        check_w(&c, k, &floats, &parts[at], nodes);
+        check_w(&c, k, &parts[at], nodes);
         nodes += c.env->weighted_part[k].affected_node_num;
     }
     for (k = 0; k < c.env->morph_part_num && !c.failed; k++, at++) {
         parts[at].node = nodes;
-        check_m(&c, k, &floats, &parts[at], nodes);
+        check_m(&c, k, &parts[at], nodes);
         nodes += 2;
     }
     if (c.failed) goto fail;
+    for (k = 0; k < part_num; k++) layout_part(&c, &parts[k]);
 
-    /* the compiled buffer, 64-byte aligned, and the part tables */
+    /* pass 2: plan the streams (and how each WeightedPart is evaluated) */
+    c.wplan = niffi_calloc(&o.allocator, (size_t)c.env->weighted_part_num + 1u, sizeof *c.wplan);
+    if (!c.wplan) goto oom;
+    for (k = 0; k < part_num && !c.failed; k++) plan_part(&c, &parts[k], &floats, &streams);
+    if (c.failed) goto fail;
+
+    /* the compiled buffer, 64-byte aligned, the streams and the slots */
     if (!niffi_mul_size(floats + 2u * ARRAY_ALIGN, sizeof(float), &bytes)) goto oom;
     {
         unsigned char *raw = niffi_arena_alloc_uninit(in->arena, bytes);
@@ -673,32 +944,42 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
         a = ((uintptr_t)raw + 63u) & ~(uintptr_t)63u;
         c.buf = (float *)(void *)(raw + (a - (uintptr_t)raw));
     }
-    in->fw =
-        niffi_arena_alloc(in->arena, ((size_t)c.env->full_weighted_part_num + 1u) * sizeof *in->fw);
-    in->w = niffi_arena_alloc(in->arena, ((size_t)c.env->weighted_part_num + 1u) * sizeof *in->w);
-    in->m = niffi_arena_alloc(in->arena, ((size_t)c.env->morph_part_num + 1u) * sizeof *in->m);
-    if (!in->fw || !in->w || !in->m) goto oom;
+    in->stream = niffi_arena_alloc(in->arena, ((size_t)streams + 1u) * sizeof *in->stream);
+    in->mat_node = niffi_arena_alloc(in->arena, ((size_t)node_total + 1u) * sizeof *in->mat_node);
+    c.slot_store = niffi_arena_alloc(in->arena, ((size_t)node_total + 1u) * sizeof *c.slot_store);
+    c.slot_of = niffi_calloc(&o.allocator, (size_t)env->node_num + 1u, sizeof *c.slot_of);
+    if (!in->stream || !in->mat_node || !c.slot_store || !c.slot_of) goto oom;
+    for (k = 0; k < env->node_num; k++) c.slot_of[k] = NIFF_NONE;
 
-    /* pass 2: copy the data, lay out the output */
-    at = 0;
-    for (k = 0; k < c.env->full_weighted_part_num; k++, at++) fill_fw(&c, k, &parts[at]);
-    for (k = 0; k < c.env->weighted_part_num && !c.failed; k++, at++) fill_w(&c, k, &parts[at]);
-    for (k = 0; k < c.env->morph_part_num && !c.failed; k++, at++) fill_m(&c, k, &parts[at]);
+    /* pass 3: copy the data into the streams */
+    for (k = 0; k < part_num && !c.failed; k++) {
+        if (parts[k].kind == NIFF_TAG_FULL_WEIGHTED_PART)
+            fill_fw(&c, k);
+        else if (parts[k].kind == NIFF_TAG_WEIGHTED_PART)
+            fill_w(&c, k);
+        else
+            fill_m(&c, k);
+    }
     if (c.failed) goto fail;
-    for (k = 0; k < part_num; k++) layout_part(&c, &parts[k]);
-    in->scratch = c.out_used;
-    env->output_floats = c.out_used + 2u * (size_t)in->max_nodes * 12u;
+    if (!make_units(&c)) goto oom;
+    /* working space after the results: the node matrices */
+    in->mat_at = round_up(c.out_used);
+    env->output_floats =
+        in->mat_at + (size_t)in->mat_num * (sizeof(niffi_skin_mat) / sizeof(float));
+    niffi_free(&o.allocator, c.wplan);
+    niffi_free(&o.allocator, c.slot_of);
     return env;
 oom:
     fail_at(&c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
 fail:
+    niffi_free(&o.allocator, c.wplan);
+    niffi_free(&o.allocator, c.slot_of);
     if (env)
         niff_envelope_free(env);
     else
         niffi_free(&o.allocator, in); /* it has no arena yet */
     return NULL;
 }
-
 void niff_envelope_free(niff_compiled_envelope *env)
 {
     if (!env) return;
@@ -731,102 +1012,4 @@ uint32_t niff_weighted_part_vtx_color_group(const niff_file *f, const niff_weigh
             return g;
     }
     return NIFF_NONE;
-}
-
-/* ---------------------------------------------------------------- evaluate */
-
-static void load(niffi_mat34 *m, const niff_mat34 *w)
-{
-    memcpy(m->m, w->m, sizeof m->m);
-}
-
-/* Normals that went through a kernel as positions (by a normal matrix,
- * whose translation is 0): renormalise; a zero vector stays zero. */
-static void renormalise(uint32_t n, float *x, float *y, float *z)
-{
-    for (uint32_t i = 0; i < n; i++) {
-        float s = x[i] * x[i] + y[i] * y[i] + z[i] * z[i];
-        float inv = s > 0.0f ? 1.0f / sqrtf(s) : 0.0f;
-        x[i] *= inv;
-        y[i] *= inv;
-        z[i] *= inv;
-    }
-}
-
-static void eval_fw(const fw_part *d, const niff_eval_part *ep, const niff_mat34 *world, float *out)
-{
-    niffi_mat34 m, nm;
-    load(&m, &world[d->node]);
-    niffi_mat34_normal(&nm, &m);
-    if (d->nn == d->n) {
-        niffi_skin_rigid(&m, &nm, d->n, d->px, d->py, d->pz, d->nx, d->ny, d->nz, out + ep->x,
-                         out + ep->y, out + ep->z, out + ep->nx, out + ep->ny, out + ep->nz);
-        return;
-    }
-    niffi_skin_rigid(&m, NULL, d->n, d->px, d->py, d->pz, NULL, NULL, NULL, out + ep->x,
-                     out + ep->y, out + ep->z, NULL, NULL, NULL);
-    niffi_skin_rigid(&nm, NULL, d->nn, d->nx, d->ny, d->nz, NULL, NULL, NULL, out + ep->nx,
-                     out + ep->ny, out + ep->nz, NULL, NULL, NULL);
-    renormalise(d->nn, out + ep->nx, out + ep->ny, out + ep->nz);
-}
-
-static void eval_w(const w_part *d, const niff_eval_part *ep, const niff_mat34 *world,
-                   niffi_mat34 *sm, niffi_mat34 *snm, float *out)
-{
-    for (uint32_t j = 0; j < d->node_num; j++) {
-        load(&sm[j], &world[d->node[j]]);
-        niffi_mat34_normal(&snm[j], &sm[j]);
-    }
-    niffi_skin_weighted(&d->pos, sm, snm, out + ep->x, out + ep->y, out + ep->z,
-                        d->kernel_normals ? out + ep->nx : NULL, out + ep->ny, out + ep->nz);
-    if (d->nn && !d->kernel_normals) {
-        niffi_skin_weighted(&d->nrm, snm, snm, out + ep->nx, out + ep->ny, out + ep->nz, NULL, NULL,
-                            NULL);
-        renormalise(d->nn, out + ep->nx, out + ep->ny, out + ep->nz);
-    }
-}
-
-static void eval_m(const m_part *d, const niff_eval_part *ep, const niff_mat34 *world, int interior,
-                   int nearest, float *out)
-{
-    niffi_mat34 m, nm;
-    float x0[3], x1[3], theta, frac;
-    uint32_t i0, i1;
-    load(&m, &world[d->node0]);
-    niffi_mat34_normal(&nm, &m);
-    /* the world X axes; interior: the angle between -x0 and x1 (§6.2) */
-    for (int r = 0; r < 3; r++) {
-        x0[r] = interior ? -world[d->node0].m[r][0] : world[d->node0].m[r][0];
-        x1[r] = world[d->node1].m[r][0];
-    }
-    theta = niffi_vec3_angle_deg(x0, x1);
-    niffi_morph_select(d->table_num, theta, nearest, &i0, &i1, &frac);
-    out[ep->angle] = theta;
-    if (d->nn == d->n) {
-        niffi_skin_morph(&m, &nm, d->n, &d->tab[i0], &d->tab[i1], frac, out + ep->x, out + ep->y,
-                         out + ep->z, out + ep->nx, out + ep->ny, out + ep->nz);
-        return;
-    }
-    niffi_skin_morph(&m, NULL, d->n, &d->tab[i0], &d->tab[i1], frac, out + ep->x, out + ep->y,
-                     out + ep->z, NULL, NULL, NULL);
-    if (d->nn) {
-        niffi_skin_morph(&nm, NULL, d->nn, &d->nrm[i0], &d->nrm[i1], frac, out + ep->nx,
-                         out + ep->ny, out + ep->nz, NULL, NULL, NULL);
-        renormalise(d->nn, out + ep->nx, out + ep->ny, out + ep->nz);
-    }
-}
-
-void niff_envelope_evaluate(const niff_compiled_envelope *env, const niff_mat34 *node_world,
-                            float *out)
-{
-    const struct niffi_compiled_envelope *in = env->internal_;
-    /* working space after the results: the WeightedPart slot matrices */
-    niffi_mat34 *sm = (niffi_mat34 *)(void *)(out + in->scratch), *snm = sm + in->max_nodes;
-    uint32_t at = 0, k;
-    for (k = 0; k < env->full_weighted_part_num; k++, at++)
-        eval_fw(&in->fw[k], &env->part[at], node_world, out);
-    for (k = 0; k < env->weighted_part_num; k++, at++)
-        eval_w(&in->w[k], &env->part[at], node_world, sm, snm, out);
-    for (k = 0; k < env->morph_part_num; k++, at++)
-        eval_m(&in->m[k], &env->part[at], node_world, in->morph_interior, in->morph_nearest, out);
 }

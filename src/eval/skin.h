@@ -1,30 +1,37 @@
 /* Envelope System evaluation kernels (internal; spec §4.2-4.4, §6).
  *
- * The kernels work on flat structure-of-arrays (SoA) float buffers that a
- * compile step prepares once per part; per call they take node matrices
- * (niffi_mat34, see mat.h) and write positions and normals. Nothing here
- * allocates. Every kernel has a plain per-vertex reference version
- * (niffi_skin_*_ref) that tests compare against and the benchmark uses as a
+ * The compile step (eval.c) copies each part into a chunked layout once;
+ * per evaluation a kernel reads that data and the node matrices and writes
+ * positions and normals as structure-of-arrays (SoA) output. Nothing here
+ * allocates. Every kernel exists once in portable C (skin.c) and, on
+ * x86-64 / x86 with GCC or clang, once per instruction-set level behind
+ * target attributes (skin_sse2.c, skin_avx2.c, skin_avx512.c, all made from
+ * skin_x86.h); niffi_skin_kernels() picks a level at run time (cpuid), so
+ * one binary runs the best kernels the CPU has. The plain per-vertex
+ * reference kernels (niffi_skin_*_ref) take the file's own layout; tests
+ * compare every level against them and the benchmark uses them as a
  * baseline.
  *
- * Common rules:
- * - Output arrays must not overlap any input array (the kernels use
- *   restrict). Arrays need no particular alignment, but give the SoA inputs
- *   and the outputs 64-byte alignment where you can: AVX2 / AVX-512 builds
- *   otherwise split a cache line on every other or every vector access.
- *   (The compiled weighted data aligns itself.) No stack scratch beyond
- *   384 bytes; the kernels are reentrant and thread-safe on distinct
- *   outputs.
- * - Normals are optional: pass NULL for the input nx (or the output onx) and
- *   no normal is read or written; the normal matrix may then be NULL too.
- * - Normals are transformed by the normal matrix (niffi_mat34_normal) and
- *   renormalised; a normal that comes out as (0, 0, 0) stays (0, 0, 0), no
- *   NaN. The optimised kernels also give (0, 0, 0) for a transformed normal
- *   shorter than 1.1e-19 (the reference kernels still normalise it).
- * - Optimised and reference kernels agree to about 1e-6 relative; they are
- *   not bit-identical (summation order, FMA where the target has it, and a
- *   Newton-refined reciprocal square root that vectorises where 1/sqrtf
- *   does not under the default -fmath-errno). */
+ * Chunked layout: vertices go in chunks of NIFFI_SKIN_CHUNK (16); chunk c
+ * holds `arrays` arrays of 16 floats one after the other, so array a of
+ * vertex i is at niffi_skin_at(arrays, a, i). The vertices of the last
+ * chunk past the count are padding, which the compile step fills with
+ * zeros. A job's input is chunks · arrays · 16 floats; what the arrays are
+ * depends on the kernel (below). Inputs need only float alignment; 64-byte
+ * alignment (the compile step's) keeps AVX-512 loads on one cache line.
+ *
+ * Outputs: out[0..2] = x, y, z (written when attrs has NIFFI_SKIN_POS),
+ * out[3..5] = normal x, y, z (when attrs has NIFFI_SKIN_NRM), each
+ * chunks · 16 floats: the kernels write the padding entries too. Outputs
+ * must not overlap the inputs or each other.
+ *
+ * Normals are transformed by the normal matrix (niffi_mat34_normal) and
+ * renormalised; a normal that comes out as (0, 0, 0) stays (0, 0, 0), no
+ * NaN, and so does one shorter than 1.1e-19 (|n|^2 below FLT_MIN; the
+ * reference kernels still normalise that). The optimised kernels agree with
+ * the reference to 1e-6 relative to the size of the result; they are not
+ * bit-identical (summation order, FMA where the level has it, and a
+ * Newton-refined reciprocal square root estimate). */
 #ifndef NIFF_SKIN_H
 #define NIFF_SKIN_H
 
@@ -33,91 +40,133 @@
 
 #include "eval/mat.h"
 
-/* ------------------------------------------------------------------ rigid */
+#define NIFFI_SKIN_CHUNK 16u
 
-/* FullWeightedPart (§4.2): every vertex follows one node 100 %.
- * o = m · p for the n positions; on = normalise(nm · n) for the normals. */
-void niffi_skin_rigid(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *px,
-                      const float *py, const float *pz, const float *nx, const float *ny,
-                      const float *nz, float *ox, float *oy, float *oz, float *onx, float *ony,
-                      float *onz);
-void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *px,
-                          const float *py, const float *pz, const float *nx, const float *ny,
-                          const float *nz, float *ox, float *oy, float *oz, float *onx, float *ony,
-                          float *onz);
+/* What a job reads and writes: positions, normals, or both. */
+#define NIFFI_SKIN_POS 1u
+#define NIFFI_SKIN_NRM 2u
 
-/* --------------------------------------------------------------- weighted */
+/* Offset of array a of vertex i in a chunked buffer of `arrays` arrays. */
+static inline size_t niffi_skin_at(uint32_t arrays, uint32_t a, uint32_t i)
+{
+    return ((size_t)(i / NIFFI_SKIN_CHUNK) * arrays + a) * NIFFI_SKIN_CHUNK + i % NIFFI_SKIN_CHUNK;
+}
+
+/* Chunks that hold n vertices. */
+static inline uint32_t niffi_skin_chunks(uint32_t n)
+{
+    return n / NIFFI_SKIN_CHUNK + (n % NIFFI_SKIN_CHUNK != 0);
+}
+
+/* The geometry arrays of one chunk: x y z (POS), nx ny nz (NRM), or both
+ * (x y z nx ny nz). */
+static inline uint32_t niffi_skin_geom_arrays(uint32_t attrs)
+{
+    return ((attrs & NIFFI_SKIN_POS) ? 3u : 0u) + ((attrs & NIFFI_SKIN_NRM) ? 3u : 0u);
+}
+
+/* A node's matrices for one evaluation: m for positions, n = its normal
+ * matrix (translation 0). */
+typedef struct niffi_skin_mat {
+    niffi_mat34 m, n;
+} niffi_skin_mat;
+
+/* One kernel call.
+ *
+ * rigid (FullWeightedPart, §4.2): arrays = geom_arrays(attrs), the vertices
+ *   in the node's space; o = mat[0].m · p, on = normalise(mat[0].n · n).
+ * morph (MorphPart, §4.4): `in` and `in_b` are the two table entries
+ *   (layout as rigid); the vertex is (1 − frac) · a + frac · b, then as
+ *   rigid with mat[0].
+ * blend (WeightedPart whose per-node copies are consistent, §4.3): one copy
+ *   of each vertex and weights: arrays = geom_arrays(attrs) + node_num, the
+ *   geometry then w_0 .. w_(k−1) (w = weight / 100);
+ *     p = Σ_j w_j · (mat[slot[j]].m · v),  n = normalise(Σ_j w_j · (mat[slot[j]].n · n))
+ *   The compile step folds each node's fixed copy transform into the
+ *   matrices (eval.c), so this is exactly the per-node result.
+ * pernode (WeightedPart, the file's per-node copies as they are): per node
+ *   j a record of 4 arrays w·x, w·y, w·z, w (POS) then 3 arrays w·nx, w·ny,
+ *   w·nz (NRM), nodes one after the other: arrays = node_num · record;
+ *     p = Σ_j mat[slot[j]].m · (w·v, w),  n = normalise(Σ_j mat[slot[j]].n · (w·n))
+ * A weighted job with node_num 0 writes zeros. */
+typedef struct niffi_skin_job {
+    const float *in;
+    const float *in_b; /* morph only */
+    float frac;        /* morph only: in (0, 1) */
+    uint32_t chunks;
+    uint32_t attrs;    /* NIFFI_SKIN_POS | NIFFI_SKIN_NRM */
+    uint32_t node_num; /* blend, pernode */
+    const niffi_skin_mat *mat;
+    const uint32_t *slot; /* blend, pernode: node j uses mat[slot[j]] */
+    float *out[6];
+} niffi_skin_job;
+
+typedef void (*niffi_skin_fn)(const niffi_skin_job *job);
+
+/* Instruction-set levels, best last; the values of niff_simd (eval.h). */
+enum {
+    NIFFI_SIMD_PORTABLE = 1,
+    NIFFI_SIMD_SSE2 = 2,
+    NIFFI_SIMD_AVX2 = 3, /* AVX2 + FMA */
+    NIFFI_SIMD_AVX512 = 4,
+    NIFFI_SIMD_LEVELS = 5
+};
+
+typedef struct niffi_skin_kernels {
+    uint32_t level;
+    const char *name; /* "portable", "sse2", "avx2", "avx512" */
+    niffi_skin_fn rigid, morph, blend, pernode;
+} niffi_skin_kernels;
+
+/* The kernels of `level` if this build has them and this CPU runs them,
+ * else of the best level below it (portable at least). level 0 means the
+ * NIFF_SIMD environment variable's level ("portable", "sse2", "avx2",
+ * "avx512"; anything else or unset: the best). Never NULL. */
+const niffi_skin_kernels *niffi_skin_kernels_get(uint32_t level);
+
+/* 1 if `level`'s kernels are in this build and this CPU runs them. */
+int niffi_skin_level_available(uint32_t level);
+
+/* The tables of each level (skin.c, skin_sse2.c, ...); a level absent from
+ * the build (another architecture or compiler) has none. */
+extern const niffi_skin_kernels niffi_skin_portable;
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define NIFFI_SKIN_X86 1
+extern const niffi_skin_kernels niffi_skin_sse2, niffi_skin_avx2, niffi_skin_avx512;
+#endif
+
+/* ------------------------------------------------------------ reference */
+
+/* The plain per-vertex kernels, on the file's layout: xyz triples per
+ * vertex (pos[3i..3i+2]), weights in percent, no padding. NULL normal
+ * inputs (or outputs) skip the normals. Outputs are SoA, n entries. */
+
+/* FullWeightedPart: o = m · p, on = normalise(nm · n). */
+void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *pos,
+                          const float *nrm, float *const out[6]);
 
 /* WeightedPart (§4.3): vertex i is stored once per node j, in node j's local
- * space, with weight w_ij in percent. The result is
+ * space, with weight w_ij in percent:
  *   p_i = Σ_j (w_ij / 100) · (M_j · v_ij)
  *   n_i = normalise(Σ_j (w_ij / 100) · (N_j · n_ij))
  * Weights are used as given: a vertex whose weights sum to less than 100 %
- * (real files have ~97.4 %) is pulled towards the origin accordingly.
- *
- * Compiled layout (one float buffer, read strictly front to back):
- * vertices are padded with zero weights to vtx_pad, a multiple of
- * NIFFI_SKIN_PAD, and cut into blocks of NIFFI_SKIN_BLOCK vertices (the last
- * block holds nb = vtx_pad - b·NIFFI_SKIN_BLOCK). Block b starts at float
- * b · NIFFI_SKIN_BLOCK · node_num · stride; inside it node j's record starts
- * at j · stride · nb and holds `stride` arrays of nb floats each:
- *   w·x, w·y, w·z, w            (stride 4: positions only)
- *   w·x, w·y, w·z, w, w·nx, w·ny, w·nz   (stride 7: with normals)
- * with w = w_ij / 100. Per node the kernel then computes
- *   p += M3x3 · (w·v) + w · t   and   n += N3x3 · (w·n)
- * with two nodes' matrices held in registers while it sweeps a block.
- * The data starts at the first 64-byte boundary of the caller's buffer
- * (niffi_skin_weighted_size counts 15 floats of slack for that), so every
- * array is 64-byte aligned whatever the allocator returned. */
-#define NIFFI_SKIN_BLOCK 512u
-#define NIFFI_SKIN_PAD   16u
-
-typedef struct niffi_skin_weighted_part {
-    const float *data; /* the compiled buffer, layout above */
-    uint32_t node_num; /* nodes (slots n + e of the WeightedPart) */
-    uint32_t vtx_num;  /* vertices, = the length of every output array */
-    uint32_t vtx_pad;  /* vtx_num rounded up to NIFFI_SKIN_PAD */
-    uint32_t stride;   /* arrays per node record: 7 with normals, 4 without */
-} niffi_skin_weighted_part;
-
-/* Floats that the compiled buffer needs (the layout above plus 15 floats of
- * alignment slack; 0 for a part with no vertices or no nodes). Returns 0
- * (and *floats = 0) when the size does not fit in size_t, else 1. */
-int niffi_skin_weighted_size(uint32_t node_num, uint32_t vtx_num, int with_normals, size_t *floats);
-
-/* Fills buf (buf_floats floats, at least niffi_skin_weighted_size) and *part
- * from plain per-node inputs, as the file stores them:
- *   pos[j]    vtx_num xyz triples: node j's VtxGroup (local space of node j)
- *   nrm       NULL (no normals), or nrm[j]: vtx_num xyz triples (VtxNvGroup)
- *   weight[j] vtx_num percents (WeightGroup)
- * Returns 1, or 0 (part zeroed, buf untouched) if buf is too small or the
- * size overflows. part->data points into buf (at its first 64-byte
- * boundary), and buf must outlive the part. buf needs no alignment. */
-int niffi_skin_weighted_build(niffi_skin_weighted_part *part, float *buf, size_t buf_floats,
-                              uint32_t node_num, uint32_t vtx_num, const float *const *pos,
-                              const float *const *nrm, const float *const *weight);
-
-/* Evaluates a compiled part. node_m[j] / node_nm[j] are node j's matrix and
- * normal matrix (j in slot order). Writes part->vtx_num entries of every
- * output array. Normals are written only if the part has them (stride 7)
- * and onx is not NULL. A part with node_num 0 yields zeros. */
-void niffi_skin_weighted(const niffi_skin_weighted_part *part, const niffi_mat34 *node_m,
-                         const niffi_mat34 *node_nm, float *ox, float *oy, float *oz, float *onx,
-                         float *ony, float *onz);
-
-/* Reference: the same result straight from the plain inputs of
- * niffi_skin_weighted_build (no compile step, no blocking). */
-void niffi_skin_weighted_ref(uint32_t node_num, uint32_t vtx_num, const float *const *pos,
+ * (real files have ~97.4 %) is pulled towards the origin accordingly. */
+void niffi_skin_weighted_ref(uint32_t node_num, uint32_t n, const float *const *pos,
                              const float *const *nrm, const float *const *weight,
-                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm, float *ox,
-                             float *oy, float *oz, float *onx, float *ony, float *onz);
+                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
+                             float *const out[6]);
 
-/* ------------------------------------------------------------------ morph */
+/* MorphPart: o = m · ((1 − frac) · a + frac · b), normals blended the same
+ * way, then nm, then renormalised. */
+void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, float frac,
+                          const float *pos_a, const float *nrm_a, const float *pos_b,
+                          const float *nrm_b, float *const out[6]);
 
-/* MorphPart (§4.4, §6): table_num ∈ {9, 17, 33, 65} tables, entry t at angle
- * t · 180 / (table_num − 1) degrees, all in node0's local space.
- *
- * Selection for an angle theta_deg (computed by the caller, §6.2): with
+/* ------------------------------------------------------------ morph */
+
+/* MorphPart table selection (§4.4, §6): table_num ∈ {9, 17, 33, 65}
+ * tables, entry t at angle t · 180 / (table_num − 1) degrees. For an angle
+ * theta_deg (computed by the caller, §6.2): with
  * f = theta_deg · (table_num − 1) / 180 clamped to [0, table_num − 1]
  * (a NaN angle counts as 0),
  *   linear  (nearest == 0): i0 = ⌊f⌋, i1 = min(i0 + 1, table_num − 1),
@@ -127,22 +176,5 @@ void niffi_skin_weighted_ref(uint32_t node_num, uint32_t vtx_num, const float *c
  * table_num; any value >= 2 works). */
 void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest, uint32_t *i0,
                         uint32_t *i1, float *frac);
-
-/* One table entry as SoA arrays; nx == NULL means no normals. */
-typedef struct niffi_skin_soa {
-    const float *px, *py, *pz;
-    const float *nx, *ny, *nz;
-} niffi_skin_soa;
-
-/* o = m · ((1 − frac) · a + frac · b) for the n positions; normals blended
- * the same way, then nm, then renormalised. Normals are written only if
- * both a->nx and b->nx and onx are non-NULL. frac <= 0 reads only a,
- * frac >= 1 only b (then it costs the same as niffi_skin_rigid). */
-void niffi_skin_morph(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                      const niffi_skin_soa *a, const niffi_skin_soa *b, float frac, float *ox,
-                      float *oy, float *oz, float *onx, float *ony, float *onz);
-void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n,
-                          const niffi_skin_soa *a, const niffi_skin_soa *b, float frac, float *ox,
-                          float *oy, float *oz, float *onx, float *ony, float *onz);
 
 #endif
