@@ -121,55 +121,68 @@ static uint32_t cluster_shape_vtx_num(const niff_file *f, const niff_cluster_sha
     return n;
 }
 
-/* Adds node (kind, index) to the set `node` (ids, *num of them) unless it is
- * there or does not exist. */
-static void node_add(const niff_file *f, uint32_t kind, uint32_t index, uint32_t *node,
-                     uint32_t *num)
+/* Working memory of one file: a set of node ids (node, in insertion order,
+ * and a stamp per id telling membership in O(1)), and the node tree as child
+ * lists with a stack to walk it without recursion. Every array has
+ * niff_node_num(f) entries. */
+typedef struct scratch {
+    uint32_t *node, num; /* the set */
+    uint32_t *mark, stamp;
+    uint32_t *first_child, *next_sibling, *stack;
+} scratch;
+
+static void set_begin(scratch *s)
+{
+    s->num = 0;
+    s->stamp++;
+}
+
+/* Adds node (kind, index) to the set unless it is there or does not exist. */
+static void set_add(const niff_file *f, uint32_t kind, uint32_t index, scratch *s)
 {
     uint32_t id = niff_node_id(f, kind, index);
-    if (id == NIFF_NONE) return;
-    for (uint32_t i = 0; i < *num; i++)
-        if (node[i] == id) return;
-    node[(*num)++] = id;
+    if (id == NIFF_NONE || s->mark[id] == s->stamp) return;
+    s->mark[id] = s->stamp;
+    s->node[s->num++] = id;
 }
 
-/* The nodes an envelope's parts are bound to, in part order; `node` has
- * room for niff_node_num(f). */
-static uint32_t envelope_nodes(const niff_file *f, const niff_envelope *e, uint32_t *node)
+/* The nodes an envelope's parts are bound to, in part order, into the set. */
+static void envelope_nodes(const niff_file *f, const niff_envelope *e, scratch *s)
 {
-    uint32_t n = 0;
+    set_begin(s);
     for (uint32_t i = 0; i < e->full_weighted_part_num; i++)
-        node_add(f, e->full_weighted_part[i].kind_of_transform_node_full,
-                 e->full_weighted_part[i].transform_node_index_full, node, &n);
+        set_add(f, e->full_weighted_part[i].kind_of_transform_node_full,
+                e->full_weighted_part[i].transform_node_index_full, s);
     for (uint32_t i = 0; i < e->weighted_part_num; i++)
         for (uint32_t j = 0; j < e->weighted_part[i].affected_node_num; j++)
-            node_add(f, e->weighted_part[i].kind_of_affected_node[j],
-                     e->weighted_part[i].affected_node_index[j], node, &n);
+            set_add(f, e->weighted_part[i].kind_of_affected_node[j],
+                    e->weighted_part[i].affected_node_index[j], s);
     for (uint32_t i = 0; i < e->morph_part_num; i++) {
-        node_add(f, e->morph_part[i].kind_of_node0, e->morph_part[i].node_index0, node, &n);
-        node_add(f, e->morph_part[i].kind_of_node1, e->morph_part[i].node_index1, node, &n);
+        set_add(f, e->morph_part[i].kind_of_node0, e->morph_part[i].node_index0, s);
+        set_add(f, e->morph_part[i].kind_of_node1, e->morph_part[i].node_index1, s);
     }
-    return n;
 }
 
-/* The nodes of IK chain `c` (ChainRoot, its Joints, the Effector) as ids,
- * following joint_index and effector_index; `node` has room for
- * niff_node_num(f). */
-static uint32_t ik_chain_nodes(const niff_file *f, uint32_t c, uint32_t *node)
+/* Joints followed from a ChainRoot: NIFF chains have two (format.md §4.8);
+ * the bound keeps a damaged file's long or circular joint_index links cheap. */
+#define IK_CHAIN_JOINTS_MAX 16
+
+/* The nodes of IK chain `c` (ChainRoot, its Joints, the Effector) into the
+ * set, following joint_index and effector_index. */
+static void ik_chain_nodes(const niff_file *f, uint32_t c, scratch *s)
 {
-    uint32_t n = 0, joint = f->chain_root_list.chain_root[c].joint_index;
-    node_add(f, NIFF_TAG_CHAIN_ROOT_LIST, c, node, &n);
-    for (uint32_t step = 0; joint < f->joint_list.joint_num && step < f->joint_list.joint_num;
-         step++) {
+    uint32_t joint = f->chain_root_list.chain_root[c].joint_index;
+    set_begin(s);
+    set_add(f, NIFF_TAG_CHAIN_ROOT_LIST, c, s);
+    for (int step = 0; joint < f->joint_list.joint_num && step < IK_CHAIN_JOINTS_MAX; step++) {
         const niff_joint *j = &f->joint_list.joint[joint];
-        node_add(f, NIFF_TAG_JOINT_LIST, joint, node, &n);
+        set_add(f, NIFF_TAG_JOINT_LIST, joint, s);
         if (j->effector_index < f->effector_list.effector_num) {
-            node_add(f, NIFF_TAG_EFFECTOR_LIST, j->effector_index, node, &n);
+            set_add(f, NIFF_TAG_EFFECTOR_LIST, j->effector_index, s);
             break;
         }
         joint = j->joint_index;
     }
-    return n;
 }
 
 /* What a Shape's geometry is: its kind_of_node_for_geometry (0 in a NIFF 1.0
@@ -280,6 +293,9 @@ static void count(const niff_file *f, const niff_pose *pose, content *c)
 
 /* ------------------------------------------------------------------- text */
 
+/* Tree levels indented; deeper ones are printed at this indent with their depth. */
+#define TREE_INDENT_MAX 32
+
 static void print_name(const char *name)
 {
     if (name && *name) {
@@ -311,32 +327,68 @@ static void text_lists(const niff_file *f)
     }
 }
 
-/* The node `id` and, below it, its children (in id order). depth bounds the
- * recursion where a damaged hierarchy would not. */
-static void text_node(const niff_file *f, const niff_pose *pose, uint32_t id, uint32_t depth)
+/* One line of the node tree. */
+static void text_node(const niff_file *f, uint32_t id, uint32_t depth)
 {
     uint32_t index;
     uint32_t kind = niff_node_kind(f, id, &index);
-    printf("%*s%s[%u]", (int)(2 + 2 * depth), "", niff_node_kind_name(f, id), (unsigned)index);
+    /* deeper than any real hierarchy: the indent stops growing and says how deep */
+    if (depth <= TREE_INDENT_MAX)
+        printf("%*s", (int)(2 + 2 * depth), "");
+    else
+        printf("%*s(depth %u) ", (int)(2 + 2 * TREE_INDENT_MAX), "", (unsigned)depth);
+    printf("%s[%u]", niff_node_kind_name(f, id), (unsigned)index);
     print_name(niff_node_name(f, id));
     if (kind == NIFF_TAG_OBJ_LIST) {
-        uint32_t s = f->obj_list.obj[index].obj_shape_link;
-        if (s < f->shape_list.shape_num) {
-            const niff_shape *sh = &f->shape_list.shape[s];
+        uint32_t sh_index = f->obj_list.obj[index].obj_shape_link;
+        if (sh_index < f->shape_list.shape_num) {
+            const niff_shape *sh = &f->shape_list.shape[sh_index];
             const char *geometry = geometry_word(sh->kind_of_node_for_geometry);
-            printf(": shape[%u]", (unsigned)s);
+            printf(": shape[%u]", (unsigned)sh_index);
             print_name(name_of(f, sh->shape_name_index));
             if (geometry) printf(" (%s %u)", geometry, (unsigned)sh->shape_tri_link);
         }
     }
     putchar('\n');
-    if (depth >= pose->node_num) return;
-    for (uint32_t c = 0; c < pose->node_num; c++)
-        if (pose->parent[c] == id) text_node(f, pose, c, depth + 1);
+}
+
+/* The hierarchy the evaluator builds: the roots in id order, each followed
+ * by its children (in id order), indented, depth first. The pose's parents
+ * form a forest (niff_pose_create breaks cycles), so every node is printed
+ * once; the walk uses s's child lists and stack, not recursion. */
+static void text_tree(const niff_file *f, const niff_pose *pose, scratch *s)
+{
+    uint32_t n = pose->node_num, top = 0;
+    for (uint32_t id = 0; id < n; id++) s->first_child[id] = s->next_sibling[id] = NIFF_NONE;
+    for (uint32_t id = n; id-- > 0;) {
+        uint32_t p = pose->parent[id];
+        if (p >= n) continue;
+        s->next_sibling[id] = s->first_child[p];
+        s->first_child[p] = id;
+    }
+    /* the stack holds the next node to print at each depth */
+    for (uint32_t root = 0; root < n; root++) {
+        if (pose->parent[root] < n) continue;
+        s->stack[top++] = root;
+        while (top > 0) {
+            uint32_t id = s->stack[top - 1];
+            if (id == NIFF_NONE) {
+                top--;
+                if (top > 0) s->stack[top - 1] = s->next_sibling[s->stack[top - 1]];
+                continue;
+            }
+            text_node(f, id, top - 1);
+            if (top < n && s->first_child[id] != NIFF_NONE) {
+                s->stack[top++] = s->first_child[id];
+            } else {
+                s->stack[top - 1] = s->next_sibling[id];
+            }
+        }
+    }
 }
 
 static void print_text(const char *name, const niff_file *f, const niff_pose *pose, int lists,
-                       uint32_t *node)
+                       scratch *s)
 {
     uint32_t v = f->file_header.version;
     content c;
@@ -373,7 +425,8 @@ static void print_text(const char *name, const niff_file *f, const niff_pose *po
                (unsigned)e->full_weighted_part_num, (unsigned)e->weighted_part_num,
                (unsigned)e->morph_part_num, (unsigned)envelope_vtx_num(f, e),
                (unsigned)e->envelope_tri_num);
-        print_node_names(f, node, envelope_nodes(f, e, node));
+        envelope_nodes(f, e, s);
+        print_node_names(f, s->node, s->num);
         putchar('\n');
     }
     if (f->tex_list.tex_num) printf("textures:\n");
@@ -388,12 +441,12 @@ static void print_text(const char *name, const niff_file *f, const niff_pose *po
     if (f->chain_root_list.chain_root_num) printf("ik chains:\n");
     for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++) {
         printf("  ");
-        print_node_names(f, node, ik_chain_nodes(f, i, node));
+        ik_chain_nodes(f, i, s);
+        print_node_names(f, s->node, s->num);
         putchar('\n');
     }
     if (pose->node_num) printf("nodes:\n");
-    for (uint32_t id = 0; id < pose->node_num; id++)
-        if (pose->parent[id] == NIFF_NONE) text_node(f, pose, id, 0);
+    text_tree(f, pose, s);
     if (f->anim_list.anim_group_num) printf("anim groups:\n");
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
@@ -503,7 +556,7 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
 }
 
 static void print_json(const char *name, const niff_file *f, const niff_pose *pose, int lists,
-                       uint32_t *node)
+                       scratch *s)
 {
     json_writer w;
     char niff_version[16];
@@ -533,7 +586,8 @@ static void print_json(const char *name, const niff_file *f, const niff_pose *po
         json_u32(&w, "morph_part_num", e->morph_part_num);
         json_u32(&w, "envelope_tri_num", e->envelope_tri_num);
         json_u32(&w, "vertices", envelope_vtx_num(f, e));
-        json_ids(&w, "nodes", node, envelope_nodes(f, e, node));
+        envelope_nodes(f, e, s);
+        json_ids(&w, "nodes", s->node, s->num);
         json_end_object(&w);
     }
     json_end_array(&w);
@@ -556,7 +610,8 @@ static void print_json(const char *name, const niff_file *f, const niff_pose *po
         json_begin_object(&w, NULL);
         json_u32(&w, "index", i);
         json_name(&w, "name", name_of(f, f->chain_root_list.chain_root[i].chain_root_name_index));
-        json_ids(&w, "nodes", node, ik_chain_nodes(f, i, node));
+        ik_chain_nodes(f, i, s);
+        json_ids(&w, "nodes", s->node, s->num);
         json_end_object(&w);
     }
     json_end_array(&w);
@@ -624,18 +679,26 @@ static int info_one(const char *path, int json, int lists, int first)
         return CLI_INVALID;
     }
     niff_pose *pose = niff_pose_create(f, NULL, &err);
-    uint32_t *node = malloc(((size_t)niff_node_num(f) + 1) * sizeof *node);
+    size_t n = (size_t)niff_node_num(f) + 1;
+    scratch s = {malloc(n * sizeof *s.node),        0,
+                 calloc(n, sizeof *s.mark),         0,
+                 malloc(n * sizeof *s.first_child), malloc(n * sizeof *s.next_sibling),
+                 malloc(n * sizeof *s.stack)};
     int rc = CLI_OK;
-    if (!pose || !node) {
+    if (!pose || !s.node || !s.mark || !s.first_child || !s.next_sibling || !s.stack) {
         cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
         rc = CLI_INVALID;
     } else if (json) {
-        print_json(name, f, pose, lists, node);
+        print_json(name, f, pose, lists, &s);
     } else {
         if (!first) putchar('\n');
-        print_text(name, f, pose, lists, node);
+        print_text(name, f, pose, lists, &s);
     }
-    free(node);
+    free(s.node);
+    free(s.mark);
+    free(s.first_child);
+    free(s.next_sibling);
+    free(s.stack);
     niff_pose_free(pose);
     niff_free(f);
     return rc;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <niff/build.h>
 #include <niff/niff.h>
 
 #include "test.h"
@@ -264,6 +265,44 @@ static void test_info_text(void)
     CHECK(starts_with(&r.out, want));
     CHECK(contains(&r.out, "lists (28, in file order):\n"));
     CHECK(contains(&r.out, "  EnvelopeList       0x00220000 0x000025d0       6112        1\n"));
+    run_free(&r);
+}
+
+/* A hierarchy deeper than any real one (a chain of 5000 Objs): printed
+ * without recursion, every node once, the indent stopping at 32 levels. */
+static void test_info_deep_tree(void)
+{
+    enum { DEPTH = 5000 };
+    char path[512], want[128];
+    niff_error err;
+    NEED_CLI();
+    niff_file *f = niff_new(NIFF_VERSION_2_0, &err);
+    uint32_t parent = NIFF_NONE;
+    for (int i = 0; f && i < DEPTH; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "n%d", i);
+        parent = niff_add_obj(f, niff_add_name(f, name, &err), parent, NULL, &err);
+        if (parent == NIFF_NONE) TEST_FAIL_("niff_add_obj %d: %s", i, err.message);
+    }
+    tmp_path(path, sizeof path, "deep.niff");
+    CHECK(f && niff_write_file(f, path, NULL, &err) == 0);
+    niff_free(f);
+    run_result r = run_cli(ARGS("info", path));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(contains(&r.out, "\nnodes:\n  obj[0] \"n0\"\n    obj[1] \"n1\"\n"));
+    snprintf(want, sizeof want, "\n%*sobj[32] \"n32\"\n", 66, "");
+    CHECK(contains(&r.out, want));
+    snprintf(want, sizeof want, "%*s(depth 33) obj[33] \"n33\"\n", 66, "");
+    CHECK(contains(&r.out, want));
+    snprintf(want, sizeof want, "%*s(depth %d) obj[%d] \"n%d\"\nanim groups:\n", 66, "", DEPTH - 1,
+             DEPTH - 1, DEPTH - 1);
+    CHECK(contains(&r.out, want));
+    size_t lines = 0;
+    for (const char *p = r.out.data ? strstr(r.out.data, "\nnodes:\n") : NULL; p && *p; p++) {
+        if (strncmp(p, "\nanim groups:", 13) == 0) break;
+        lines += *p == '\n';
+    }
+    CHECK_EQ_U64(lines, 1 + DEPTH); /* the header's newline and one per node */
     run_free(&r);
 }
 
@@ -643,6 +682,7 @@ int main(void)
     RUN(test_info_real_file);
     RUN(test_info_text);
     RUN(test_info_several_files);
+    RUN(test_info_deep_tree);
     RUN(test_dump_json);
     RUN(test_dump_text);
     RUN(test_dump_nonfinite);
