@@ -129,6 +129,53 @@ function(niff_add_internal_program name)
         NIFF_SHARED_DIR="${NIFF_SHARED_DIR}")
 endfunction()
 
+# ---------------------------------------------------------------- Assimp front end
+# niff import reads models through Debian's libassimp-dev (frontend/assimp/, a static library
+# the CLI and the model tests link; libniff itself never depends on Assimp). AUTO builds it where
+# Assimp is found, ON requires it, OFF leaves it out; without it niff import says so and exits 1.
+# Cross builds look only in their sysroot (find_package), never at the host's pkg-config.
+set(NIFF_IMPORT_ASSIMP AUTO CACHE STRING "Build niff import's Assimp front end: AUTO, ON or OFF")
+set_property(CACHE NIFF_IMPORT_ASSIMP PROPERTY STRINGS AUTO ON OFF)
+set(NIFF_ASSIMP_LIBS "")
+if(NOT NIFF_IMPORT_ASSIMP STREQUAL "OFF")
+    find_package(assimp CONFIG QUIET)
+    if(TARGET assimp::assimp)
+        set(NIFF_ASSIMP_LIBS assimp::assimp)
+    elseif(NOT CMAKE_CROSSCOMPILING)
+        find_package(PkgConfig QUIET)
+        if(PKG_CONFIG_FOUND)
+            pkg_check_modules(NIFF_ASSIMP_PC QUIET IMPORTED_TARGET assimp)
+            if(NIFF_ASSIMP_PC_FOUND)
+                set(NIFF_ASSIMP_LIBS PkgConfig::NIFF_ASSIMP_PC)
+            endif()
+        endif()
+    endif()
+    if(NOT NIFF_ASSIMP_LIBS AND NIFF_IMPORT_ASSIMP STREQUAL "ON")
+        message(FATAL_ERROR "NIFF_IMPORT_ASSIMP=ON but Assimp was not found (apt-get install libassimp-dev)")
+    elseif(NOT NIFF_ASSIMP_LIBS)
+        message(STATUS "Assimp not found: niff import is built without its front end")
+    endif()
+endif()
+if(NIFF_ASSIMP_LIBS)
+    file(GLOB NIFF_ASSIMP_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/frontend/assimp/*.c")
+    add_library(niff_assimp STATIC ${NIFF_ASSIMP_SOURCES})
+    target_include_directories(niff_assimp PUBLIC "${PROJECT_SOURCE_DIR}/frontend/assimp")
+    target_link_libraries(niff_assimp PUBLIC niff ${NIFF_ASSIMP_LIBS})
+    # Textures: PNG through libspng (found above for the exporter), JPEG through libjpeg, each
+    # where found (else such textures are left out, with a note).
+    if(NIFF_HAVE_SPNG)
+        target_include_directories(niff_assimp SYSTEM PRIVATE "${NIFF_SPNG_INCLUDE_DIR}")
+        target_link_libraries(niff_assimp PRIVATE "${NIFF_SPNG_LIBRARY}")
+        target_compile_definitions(niff_assimp PRIVATE NIFF_HAVE_SPNG=1)
+    endif()
+    find_package(JPEG QUIET)
+    if(JPEG_FOUND)
+        target_link_libraries(niff_assimp PRIVATE JPEG::JPEG)
+        target_compile_definitions(niff_assimp PRIVATE NIFF_HAVE_JPEG=1)
+    endif()
+    message(STATUS "niff import: Assimp front end on (PNG: ${NIFF_HAVE_SPNG}, JPEG: ${JPEG_FOUND})")
+endif()
+
 # ---------------------------------------------------------------- CLI
 # The target is niff_cli because the library owns the target name niff; the file is still niff.
 if(NIFF_BUILD_CLI)
@@ -141,6 +188,10 @@ if(NIFF_BUILD_CLI)
         # Public API only: no src/ on the include path.
         target_link_libraries(niff_cli PRIVATE niff)
         target_compile_definitions(niff_cli PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+        if(TARGET niff_assimp)
+            target_link_libraries(niff_cli PRIVATE niff_assimp)
+            target_compile_definitions(niff_cli PRIVATE NIFF_HAVE_ASSIMP=1)
+        endif()
         # The installed niff finds a shared libniff relative to itself ($ORIGIN), so
         # an installed tree works from any prefix and after it is moved. Not where
         # libdir is one the loader searches anyway (/usr/lib/...).
@@ -190,6 +241,27 @@ if(NIFF_BUILD_TESTS)
         target_link_libraries(test_gltf_eval PRIVATE "${NIFF_CJSON_LIBRARY}")
     endif()
     message(STATUS "niff: glTF evaluator test (cJSON): ${NIFF_CJSON_LIBRARY}")
+    if(TARGET test_import AND TARGET niff_assimp)
+        target_compile_definitions(test_import PRIVATE NIFF_TEST_HAVE_ASSIMP=1)
+    endif()
+    # tests/assimp/: niff import on Debian's assimp-testmodels, against poses computed from
+    # Assimp's own scene (needs the front end, and libcjson to read niff pose --json).
+    if(TARGET niff_assimp AND TARGET niff_cli)
+        if(NIFF_CJSON_INCLUDE_DIR AND NIFF_CJSON_LIBRARY)
+            # public API and the front end only
+            add_executable(test_import_models "${PROJECT_SOURCE_DIR}/tests/assimp/test_import_models.c")
+            target_link_libraries(test_import_models PRIVATE niff_assimp "${NIFF_CJSON_LIBRARY}")
+            target_include_directories(test_import_models PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+            target_include_directories(test_import_models SYSTEM PRIVATE "${NIFF_CJSON_INCLUDE_DIR}")
+            target_compile_definitions(test_import_models PRIVATE
+                NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>" NIFF_EMULATOR="${NIFF_EMULATOR}")
+            add_dependencies(test_import_models niff_cli)
+            add_test(NAME test_import_models COMMAND test_import_models)
+            set_tests_properties(test_import_models PROPERTIES TIMEOUT 600)
+        else()
+            message(WARNING "libcjson not found: test_import_models is not built")
+        endif()
+    endif()
 endif()
 
 # ---------------------------------------------------------------- benchmarks

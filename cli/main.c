@@ -17,6 +17,7 @@
     X(check, "check files against the NIFF rules (compiler-style diagnostics)")   \
     X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)") \
     X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")   \
+    X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")   \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

@@ -431,7 +431,9 @@ static void test_arm_animation(void)
     CHECK_EQ_U32(g->use_animation_channel,
                  NIFF2_ANIM_CHANNEL_ROTATE_X | NIFF2_ANIM_CHANNEL_ROTATE_Y |
                      NIFF2_ANIM_CHANNEL_ROTATE_Z | NIFF2_ANIM_CHANNEL_TRANSLATION |
-                     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE);
+                     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE | NIFF2_ANIM_CHANNEL_UNIQUE_SCALE);
+    CHECK_EQ_U32(g->unique_scale_num, 1);
+    CHECK_NEAR(g->unique_scale[0].scale_y, 1, 0);
     CHECK_EQ_U32(g->frame_rate, 30);
     /* a turn about Z alone: Z follows the keys exactly, X and Y stay 0 */
     CHECK(g->rotate_z_num >= 3);
@@ -683,6 +685,60 @@ static void test_rest_differs_from_bind(void)
     niff_free(f);
 }
 
+/* A general 4x4 affine inverse, for bind matrices made here. */
+static void inverse(double o[16], const double m[16])
+{
+    double c[9] = {
+        m[5] * m[10] - m[6] * m[9], m[2] * m[9] - m[1] * m[10], m[1] * m[6] - m[2] * m[5],
+        m[6] * m[8] - m[4] * m[10], m[0] * m[10] - m[2] * m[8], m[2] * m[4] - m[0] * m[6],
+        m[4] * m[9] - m[5] * m[8],  m[1] * m[8] - m[0] * m[9],  m[0] * m[5] - m[1] * m[4]};
+    double det = m[0] * c[0] + m[1] * c[3] + m[2] * c[6];
+    m4_identity(o);
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++) o[r * 4 + k] = c[r * 3 + k] / det;
+    for (int r = 0; r < 3; r++)
+        o[r * 4 + 3] = -(o[r * 4] * m[3] + o[r * 4 + 1] * m[7] + o[r * 4 + 2] * m[11]);
+}
+
+/* Scales as a description's matrix products have them: the arm's root
+ * scaled 10 (uniform), upper by (1, 2, 1) with lower turned under it (the
+ * non-uniform case, where the runtime's unique scale would differ from the
+ * classical one), bound where it rests, then animated. */
+static void test_scales(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    float *root = a.node[0].transform, *up = a.node[1].transform;
+    root[0] = root[5] = root[10] = 10;
+    up[5] = 2;
+    double w[3][16], mesh[16], off[16];
+    ref_worlds(&a.scene, NULL, 0, w);
+    memcpy(mesh, w[0], sizeof mesh);
+    for (int b = 0; b < 2; b++) { /* O = (bind world)⁻¹ · mesh node's world */
+        double inv[16];
+        inverse(inv, w[b + 1]);
+        m4_mul(off, inv, mesh);
+        for (int k = 0; k < 16; k++) a.bone[b].offset[k] = (float)off[k];
+    }
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, NULL, &r);
+    if (!f) return;
+    /* upper's non-uniform scale needs channels even though it is not animated */
+    const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[2].obj_anim_link];
+    CHECK_EQ_U32(g->classical_scale_num, 1);
+    CHECK_NEAR(g->classical_scale[0].scale_y, 2, 1e-6);
+    CHECK_NEAR(g->anim[0].scale_y, 2, 1e-6);
+    CHECK_EQ_U32(f->anim_list.anim_group[f->obj_list.obj[1].obj_anim_link].classical_scale_num, 0);
+    CHECK_EQ_U32(check_errors(f), 0);
+    CHECK_NEAR(r.model_size, 10 * sqrt(4 * 4 + 1), 1e-4);
+    double times[3] = {0, 7.5, 20};
+    for (int i = 0; i < 3; i++)
+        CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, times[i], (float)times[i], 0.01, 4), 0,
+                   1e-4);
+    niff_free(f);
+}
+
 static void test_morph(void)
 {
     arm a;
@@ -795,6 +851,7 @@ int main(void)
     RUN(test_many_children);
     RUN(test_rigid_textured);
     RUN(test_rest_differs_from_bind);
+    RUN(test_scales);
     RUN(test_morph);
     RUN(test_builder_additions);
     return test_summary();

@@ -152,6 +152,12 @@ enum {
     NIFF_IMPORT_NO_ANIMATION = 1u << 1
 };
 
+/* Frames the importer writes: 1/30 s each, the glTF exporter's convention and
+ * what the N64 runtime plays (docs/decisions.md, "Frames to seconds"); every
+ * AnimGroup's frame_rate says 30. */
+#define NIFF_IMPORT_SECONDS_PER_FRAME (1.0 / 30.0)
+#define NIFF_IMPORT_FRAME_RATE        30u
+
 #define NIFF_IMPORT_DEFAULT_MIN_WEIGHT 1.0f /* percent */
 #define NIFF_IMPORT_DEFAULT_MAX_NODES  4u
 #define NIFF_IMPORT_MAX_NODES_LIMIT    16u

@@ -1,25 +1,30 @@
 /* Animation as NIFF 2.0 channels (docs/import.md, "Animation").
  *
  * Every Obj whose pose differs from its STATIC Anim (the bind pose) gets the
- * five channels RotateX/Y/Z, Translation and ClassicalScale: the animated
- * nodes their keys, the others one CONST key holding the rest transform
- * (where it differs from the bind pose), so that the file evaluates to what
- * the description does at every time.
+ * channels RotateX/Y/Z, Translation, ClassicalScale and UniqueScale: the
+ * animated nodes their keys, the others one CONST key holding the rest
+ * transform (where it differs from the bind pose), so that the file
+ * evaluates to what the description does at every time. The scale is
+ * classical (inherited as the matrix products of the description are);
+ * UniqueScale holds 1 so that the STATIC Anim's scale, which the runtime
+ * reads as a unique scale, does not apply twice. A node with a non-uniform
+ * bind-pose scale gets channels for the same reason (unique and classical
+ * scale differ only then).
  *
- * Frames: the keys are whole frames. The frame rate is the first of 30, the
- * source's ticks per second, 60, 24, 25, 50, 120, 240 and 1000 on which every
- * source key falls on a whole frame (docs/decisions.md, "Importing: frames");
- * it is written as each AnimGroup's frame_rate and seconds_per_frame is its
- * inverse.
+ * Frames are 1/30 s (NIFF_IMPORT_SECONDS_PER_FRAME, the glTF exporter's and
+ * the N64 runtime's frame): a source key at t seconds is at frame 30 t. Keys
+ * are whole frames, so a source key between two frames is bracketed by keys
+ * at both (the source sampled there), and the frame between them only
+ * approximates the source (anim_fit_error says how well).
  *
  * Translation and scale interpolate linearly in the description and in
  * NIFF: LINEAR keys at the source's keys are exact. Rotation keys
  * interpolate spherically, which Euler angles cannot follow exactly: each
- * segment between two source keys is fitted with HERMITE keys (the slopes
- * the source has at the segment's ends) and split at whole frames until its
- * rotation error is below ROT_TOL. Where the slopes on the two sides of a
- * source key differ, the key is written twice at the same frame, once with
- * each slope (the builder's "break"). */
+ * stretch between two keys is fitted with HERMITE keys (the slopes the
+ * source has at its ends) and split at whole frames until its rotation
+ * error is below ROT_TOL. Where the slopes on the two sides of a key differ,
+ * the key is written twice at the same frame, once with each slope (the
+ * builder's "break"). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,48 +59,11 @@ static double ticks_per_second(const niff_import_animation *a)
     return a->ticks_per_second > 0.0 ? a->ticks_per_second : 25.0;
 }
 
-static int on_frames(const niff_import_animation *a, double frames_per_tick)
-{
-    for (uint32_t c = 0; c < a->channel_num; c++) {
-        const niff_import_channel *ch = &a->channel[c];
-        for (uint32_t k = 0; k < ch->position_num; k++) {
-            double f = ch->position[k].time * frames_per_tick;
-            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
-        }
-        for (uint32_t k = 0; k < ch->rotation_num; k++) {
-            double f = ch->rotation[k].time * frames_per_tick;
-            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
-        }
-        for (uint32_t k = 0; k < ch->scale_num; k++) {
-            double f = ch->scale[k].time * frames_per_tick;
-            if (fabs(f - floor(f + 0.5)) > FRAME_EPS) return 0;
-        }
-    }
-    return 1;
-}
-
-/* The one place that decides frames: returns the frame rate and sets
- * *exact when every key lands on a whole frame. */
-static uint32_t choose_frame_rate(const niff_import_animation *a, int *exact)
-{
-    double tps = ticks_per_second(a);
-    double candidates[9] = {30, 0, 60, 24, 25, 50, 120, 240, 1000};
-    if (tps >= 1.0 && tps <= 1000.0 && tps == floor(tps)) candidates[1] = tps;
-    for (int i = 0; i < 9; i++) {
-        if (candidates[i] == 0) continue;
-        if (on_frames(a, candidates[i] / tps)) {
-            *exact = 1;
-            return (uint32_t)candidates[i];
-        }
-    }
-    *exact = 0;
-    return 30;
-}
-
 typedef struct node_src {
     const niff_import_channel *ch;
     double rest_t[3], rest_q[4], rest_s[3];
     double frames_per_tick;
+    double size; /* model size: translation errors count relative to it */
 } node_src;
 
 /* Value of a vector key list at `ticks`; side < 0 takes the first of keys
@@ -300,39 +268,75 @@ static int same3(const double a[3], const double b[3], double eps)
     return fabs(a[0] - b[0]) <= eps && fabs(a[1] - b[1]) <= eps && fabs(a[2] - b[2]) <= eps;
 }
 
-static uint32_t key_frame(const node_src *s, double ticks)
+/* A key list's frames: every source key on a whole frame is a break there;
+ * one between frames is bracketed by breaks at the frames on both sides.
+ * smooth[i] says whether the stretch from f[i] to f[i + 1] holds no source
+ * key (then the source is one interpolation there and can be fitted as
+ * closely as wanted). */
+typedef struct breaks {
+    uint32_t *f;
+    unsigned char *smooth;
+    uint32_t num;
+} breaks;
+
+static int add_break(breaks *b, double f)
 {
-    double f = floor(ticks * s->frames_per_tick + 0.5);
-    return f <= 0.0 ? 0u : f >= 4294967295.0 ? 0xffffffffu : (uint32_t)f;
+    uint32_t v = f <= 0.0 ? 0u : f >= 4294967294.0 ? 4294967294u : (uint32_t)f;
+    if (b->num && b->f[b->num - 1] >= v) return b->f[b->num - 1] == v;
+    b->f[b->num++] = v;
+    return 1;
 }
 
-/* The frames of a key list's keys, each once, ascending (n of them at most). */
-static uint32_t key_frames(const node_src *s, const double *times, size_t stride, uint32_t n,
-                           uint32_t *out)
+static int make_breaks(const node_src *s, const double *times, size_t stride, uint32_t n, breaks *b)
 {
-    uint32_t m = 0;
+    b->num = 0;
+    b->f = malloc(((size_t)n * 2 + 1) * sizeof *b->f);
+    b->smooth = malloc(((size_t)n * 2 + 1) * sizeof *b->smooth);
+    if (!b->f || !b->smooth) return 0;
     for (uint32_t i = 0; i < n; i++) {
-        uint32_t f = key_frame(s, *(const double *)((const char *)times + stride * i));
-        if (m == 0 || f > out[m - 1]) out[m++] = f;
+        double f = *(const double *)((const char *)times + stride * i) * s->frames_per_tick;
+        double r = floor(f + 0.5);
+        if (fabs(f - r) <= FRAME_EPS) {
+            add_break(b, r);
+        } else {
+            add_break(b, floor(f));
+            add_break(b, floor(f) + 1.0);
+        }
     }
-    return m;
+    for (uint32_t i = 0; i + 1 < b->num; i++) {
+        b->smooth[i] = 1;
+        for (uint32_t k = 0; k < n; k++) {
+            double f = *(const double *)((const char *)times + stride * k) * s->frames_per_tick;
+            if (fabs(f - floor(f + 0.5)) <= FRAME_EPS) f = floor(f + 0.5);
+            if (f > b->f[i] && f < b->f[i + 1]) b->smooth[i] = 0;
+        }
+    }
+    return 1;
 }
 
-/* Rotation keys for one node: the source's key frames are the breaks; each
- * segment between them is fitted on its own. */
-static void fit_rotation(rot_fit *fit, const uint32_t *bp, uint32_t m, const double near0[3])
+static void free_breaks(breaks *b)
+{
+    free(b->f);
+    free(b->smooth);
+}
+
+/* Rotation keys for one node: a key at every break, the smooth stretches
+ * between them fitted closely, the others (a source key inside a frame)
+ * only measured. */
+static void fit_rotation(rot_fit *fit, const breaks *br, const double near0[3])
 {
     const node_src *s = fit->src;
     static const double zero[3] = {0, 0, 0};
     double r[9], e[3], ea[3], da[3], eb[3], db[3];
-    rot_at(s, m ? bp[0] : 0.0, 1, r);
+    uint32_t m = br->num;
+    rot_at(s, m ? br->f[0] : 0.0, 1, r);
     niffi_euler_from_rot(r, fit->order, near0, e);
     if (m <= 1) {
-        push_key(fit, m ? bp[0] : 0, e, zero);
+        push_key(fit, m ? br->f[0] : 0, e, zero);
         return;
     }
     for (uint32_t j = 0; j + 1 < m; j++) {
-        uint32_t a = bp[j], b = bp[j + 1];
+        uint32_t a = br->f[j], b = br->f[j + 1];
         euler_walk(fit, a, e, a, 1, ea); /* the right limit at a, continuous with e */
         slope(fit, a, b, a, ea, da);
         euler_walk(fit, a, ea, b, -1, eb);
@@ -343,7 +347,10 @@ static void fit_rotation(rot_fit *fit, const uint32_t *bp, uint32_t m, const dou
         } else {
             push_key(fit, a, ea, da); /* the first key, or a break */
         }
-        fit_segment(fit, a, ea, da, b, eb, db, 0);
+        if (br->smooth[j])
+            fit_segment(fit, a, ea, da, b, eb, db, 0);
+        else
+            fit->worst = fmax(fit->worst, segment_error(fit, a, ea, da, b, eb, db));
         push_key(fit, b, eb, db);
         memcpy(e, eb, sizeof e);
     }
@@ -371,45 +378,65 @@ static int add_rotation(niffi_import *im, uint32_t group, const rot_fit *fit)
     return 1;
 }
 
-/* Translation or ClassicalScale: LINEAR keys at the source's keys (exact
- * when they fall on whole frames), or one CONST key when nothing moves. */
+/* Translation or ClassicalScale: LINEAR keys at the breaks (exact where the
+ * source's keys fall on whole frames), one CONST key when nothing moves.
+ * Returns the largest error between the breaks in *worst (translation
+ * relative to the model size, scale as it is). */
 static int add_vector(niffi_import *im, uint32_t group, const node_src *s,
-                      const niff_import_vec_key *k, uint32_t n, const double rest[3], int scale)
+                      const niff_import_vec_key *k, uint32_t n, const double rest[3], int scale,
+                      double *worst)
 {
-    uint32_t frames_cap = n ? n : 1, *f = malloc(frames_cap * sizeof *f), m;
-    if (!f) return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
-    m = n ? key_frames(s, &k[0].time, sizeof *k, n, f) : 0;
+    breaks br;
+    memset(&br, 0, sizeof br);
+    if (!make_breaks(s, n ? &k[0].time : NULL, sizeof *k, n, &br)) {
+        free_breaks(&br);
+        return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+    }
     int constant = 1;
     for (uint32_t i = 1; i < n; i++)
         for (int c = 0; c < 3; c++)
             if (k[i].value[c] != k[0].value[c]) constant = 0;
-    if (m <= 1 || constant) m = 1, f[0] = n ? key_frame(s, k[0].time) : 0;
+    if (n == 0)
+        br.num = 1, br.f[0] = 0;
+    else if (br.num <= 1 || constant)
+        br.num = 1;
+    double unit = scale ? 1.0 : s->size;
     int ok = 1;
-    for (uint32_t i = 0; i < m && ok; i++) {
-        double v[3];
+    for (uint32_t i = 0; i < br.num && ok; i++) {
+        double ticks = br.f[i] / s->frames_per_tick, l[3], v[3];
+        vec_at(k, n, rest, ticks, -1, l);
+        vec_at(k, n, rest, ticks, 1, v);
         /* a step (two keys at one time) is two keys at one frame */
-        for (int side = -1; side <= 1 && ok; side += 2) {
-            vec_at(k, n, rest, f[i] / s->frames_per_tick, side, v);
-            if (side > 0) {
-                double l[3];
-                vec_at(k, n, rest, f[i] / s->frames_per_tick, -1, l);
-                if (same3(l, v, 0.0)) break;
-            }
+        for (int side = 0; side < 2 && ok; side++) {
+            const double *x = side ? v : l;
+            if (side && same3(l, v, 0.0)) break;
             uint32_t interp =
-                m == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_LINEAR;
+                br.num == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_LINEAR;
             if (scale) {
-                niff_scale_key key = {interp, f[i], (float)v[0], (float)v[1], (float)v[2], 0, 0, 0};
+                niff_scale_key key = {interp,      br.f[i], (float)x[0], (float)x[1],
+                                      (float)x[2], 0,       0,           0};
                 ok = niff_add_scale_key(im->f, group, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, &key,
                                         im->err) != NIFF_NONE;
             } else {
-                niff_translation_key key = {interp,      f[i], (float)v[0], (float)v[1],
-                                            (float)v[2], 0,    0,           0};
+                niff_translation_key key = {interp,      br.f[i], (float)x[0], (float)x[1],
+                                            (float)x[2], 0,       0,           0};
                 ok = niff_add_translation_key(im->f, group, &key, im->err) != NIFF_NONE;
             }
             im->report->anim_key_num++;
         }
+        if (i + 1 < br.num && !br.smooth[i]) { /* how far LINEAR is from the source */
+            double a = br.f[i], b = br.f[i + 1], va[3], vb[3];
+            vec_at(k, n, rest, a / s->frames_per_tick, 1, va);
+            vec_at(k, n, rest, b / s->frames_per_tick, -1, vb);
+            for (int q = 1; q < 16; q++) {
+                double u = q / 16.0, src[3];
+                vec_at(k, n, rest, (a + (b - a) * u) / s->frames_per_tick, 1, src);
+                for (int c = 0; c < 3; c++)
+                    *worst = fmax(*worst, fabs(va[c] + (vb[c] - va[c]) * u - src[c]) / unit);
+            }
+        }
     }
-    free(f);
+    free_breaks(&br);
     return ok;
 }
 
@@ -434,6 +461,7 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
     memset(&s, 0, sizeof s);
     s.ch = ch;
     s.frames_per_tick = frames_per_tick;
+    s.size = im->size;
     rest_of(n, &s);
     /* without animation, only a rest pose that differs from the bind pose */
     if (!ch) {
@@ -443,8 +471,13 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
                 d = fmax(d, fabs(n->rest_local[r * 4 + c] - n->bind_local[r * 4 + c]));
             d = fmax(d, fabs(n->rest_local[r * 4 + 3] - n->bind_local[r * 4 + 3]) / im->size);
         }
-        if (d <= 1e-6) return 1;
-        im->report->bind_channel_node_num++;
+        /* the STATIC Anim's scale is the runtime's unique scale (docs/eval.md), which
+         * matches the description's matrix products only when it is uniform */
+        const double *sc = n->bind_trs.s;
+        double big = fmax(fabs(sc[0]), fmax(fabs(sc[1]), fabs(sc[2])));
+        int uniform = fabs(sc[0] - sc[1]) <= 1e-6 * big && fabs(sc[0] - sc[2]) <= 1e-6 * big;
+        if (d <= 1e-6 && uniform) return 1;
+        if (d > 1e-6) im->report->bind_channel_node_num++;
     } else {
         im->report->animated_node_num++;
     }
@@ -453,20 +486,29 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
     memset(&fit, 0, sizeof fit);
     fit.src = &s;
     fit.order = n->bind_trs.order;
-    uint32_t rn = ch ? ch->rotation_num : 0, *bp = malloc((rn ? rn : 1) * sizeof *bp);
-    if (!bp) return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
-    uint32_t m = rn ? key_frames(&s, &ch->rotation[0].time, sizeof *ch->rotation, rn, bp) : 0;
-    fit_rotation(&fit, bp, m, n->bind_trs.e);
-    free(bp);
-    int ok = !fit.oom;
+    uint32_t rn = ch ? ch->rotation_num : 0;
+    breaks br;
+    memset(&br, 0, sizeof br);
+    int ok = make_breaks(&s, rn ? &ch->rotation[0].time : NULL, sizeof *ch->rotation, rn, &br);
+    if (ok) fit_rotation(&fit, &br, n->bind_trs.e);
+    free_breaks(&br);
+    ok = ok && !fit.oom;
     if (!ok) niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
     if (ok) ok = add_rotation(im, group, &fit);
+    double worst = fit.worst;
     if (ok)
         ok = add_vector(im, group, &s, ch ? ch->position : NULL, ch ? ch->position_num : 0,
-                        s.rest_t, 0);
+                        s.rest_t, 0, &worst);
     if (ok)
-        ok = add_vector(im, group, &s, ch ? ch->scale : NULL, ch ? ch->scale_num : 0, s.rest_s, 1);
-    im->report->anim_fit_error = fmax(im->report->anim_fit_error, fit.worst);
+        ok = add_vector(im, group, &s, ch ? ch->scale : NULL, ch ? ch->scale_num : 0, s.rest_s, 1,
+                        &worst);
+    if (ok) { /* the channels' scale is classical: no unique scale from the STATIC Anim */
+        niff_scale_key one = {NIFF2_INTERPOLATION_TYPE_CONST, 0, 1, 1, 1, 0, 0, 0};
+        ok = niff_add_scale_key(im->f, group, NIFF2_ANIM_CHANNEL_UNIQUE_SCALE, &one, im->err) !=
+             NIFF_NONE;
+        im->report->anim_key_num++;
+    }
+    im->report->anim_fit_error = fmax(im->report->anim_fit_error, worst);
     free(fit.key);
     return ok;
 }
@@ -474,31 +516,40 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
 int niffi_import_animation(niffi_import *im)
 {
     const niff_import_animation *a = chosen(im);
-    uint32_t frame_rate = 30;
     double frames_per_tick = 1.0;
     if (a) {
-        int exact;
-        frame_rate = choose_frame_rate(a, &exact);
-        frames_per_tick = frame_rate / ticks_per_second(a);
-        im->report->seconds_per_frame = 1.0 / frame_rate;
-        if (!exact)
-            niffi_import_note(im, "animation keys do not fall on whole frames at any usual rate: "
-                                  "they were moved to the nearest 1/30 s");
+        frames_per_tick = 1.0 / (ticks_per_second(a) * NIFF_IMPORT_SECONDS_PER_FRAME);
+        im->report->seconds_per_frame = NIFF_IMPORT_SECONDS_PER_FRAME;
         if (a->ticks_per_second <= 0.0)
             niffi_import_note(im, "animation has no ticks per second: 25 assumed");
         uint32_t seen = 0;
-        for (uint32_t c = 0; c < a->channel_num; c++)
+        double off_unit = 0.0;
+        for (uint32_t c = 0; c < a->channel_num; c++) {
             if (channel_of(im, a->channel[c].node) != &a->channel[c]) seen++;
+            for (uint32_t k = 0; k < a->channel[c].rotation_num; k++) {
+                const float *q = a->channel[c].rotation[k].value;
+                double l = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] +
+                                (double)q[3] * q[3]);
+                off_unit = fmax(off_unit, fabs(l - 1.0));
+            }
+        }
+        if (off_unit > 1e-5)
+            niffi_import_note(im, "rotation keys up to %.2g off unit length: normalised", off_unit);
         if (seen)
             niffi_import_note(im, "%u animation channels repeat a node: the first is used", seen);
     }
     if (im->scene->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
         niffi_import_note(im, "the scene has %u animations: only animation %u is imported",
                           im->scene->animation_num, im->opts.animation);
-    im->report->frame_rate = frame_rate;
+    im->report->frame_rate = NIFF_IMPORT_FRAME_RATE;
     for (uint32_t i = 0; i < im->node_num; i++)
         if (!node_channels(im, i, frames_per_tick)) return 0;
     for (uint32_t g = 0; g < im->f->anim_list.anim_group_num; g++)
-        im->f->anim_list.anim_group[g].frame_rate = frame_rate;
+        im->f->anim_list.anim_group[g].frame_rate = NIFF_IMPORT_FRAME_RATE;
+    if (a && im->report->anim_fit_error > 1e-5)
+        niffi_import_note(im,
+                          "animation keys between 1/30 s frames: between those frames the pose "
+                          "is within %.2g (radians, or of the model size) of the source",
+                          im->report->anim_fit_error);
     return 1;
 }

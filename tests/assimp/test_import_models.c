@@ -1,0 +1,634 @@
+/* niff import on Debian's assimp-testmodels (/usr/share/assimp/models): every
+ * output checks with 0 errors and rewrites byte-identically, and niff pose
+ * (the CLI, --json) reproduces the skinned mesh Assimp's own scene gives at
+ * that time, computed here from Assimp's node animation and bone offset
+ * matrices with linear blend skinning (nothing of src/import/ is used), after
+ * the documented pruning; the pruning's own error is printed beside it. Bad
+ * input: exit 1, a named error, no output file.
+ *
+ * Built only with the Assimp front end (CMakeLists.txt); the models are a
+ * Debian package (assimp-testmodels): a missing one skips, and fails under
+ * CI=true. */
+#define _POSIX_C_SOURCE 200809L /* for test_util.h */
+#include <assimp/cimport.h>
+#include <assimp/scene.h>
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <niff/check.h>
+#include <niff/niff.h>
+
+#include "niff_assimp.h"
+#include "test.h"
+#include "test_util.h"
+
+#define MODELS "/usr/share/assimp/models"
+
+/* The documented pruning (docs/import.md): weights below 1 %, beyond the 4
+ * largest, dropped; the rest renormalised. */
+#define MIN_WEIGHT 0.01f
+#define MAX_NODES  4
+
+/* ---- Assimp's pose at a time ------------------------------------------------------ */
+
+typedef struct ref {
+    const struct aiScene *ai;
+    const struct aiAnimation *anim; /* the one niff import takes: the first */
+    const struct aiNode **node;     /* depth first, parents before children */
+    uint32_t *parent, node_num;
+    double (*world)[16];
+} ref;
+
+static void from_ai(const struct aiMatrix4x4 *m, double o[16])
+{
+    const double r[16] = {m->a1, m->a2, m->a3, m->a4, m->b1, m->b2, m->b3, m->b4,
+                          m->c1, m->c2, m->c3, m->c4, 0,     0,     0,     1};
+    memcpy(o, r, sizeof r);
+}
+
+static void mul(double o[16], const double a[16], const double b[16])
+{
+    double t[16];
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++) {
+            t[r * 4 + c] = 0;
+            for (int k = 0; k < 4; k++) t[r * 4 + c] += a[r * 4 + k] * b[k * 4 + c];
+        }
+    memcpy(o, t, sizeof t);
+}
+
+static void point(const double m[16], const struct aiVector3D *v, double o[3])
+{
+    for (int r = 0; r < 3; r++)
+        o[r] = m[r * 4] * v->x + m[r * 4 + 1] * v->y + m[r * 4 + 2] * v->z + m[r * 4 + 3];
+}
+
+static uint32_t add_nodes(ref *r, const struct aiNode *n, uint32_t parent)
+{
+    uint32_t id = r->node_num++;
+    r->node[id] = n;
+    r->parent[id] = parent;
+    for (unsigned i = 0; i < n->mNumChildren; i++) add_nodes(r, n->mChildren[i], id);
+    return id;
+}
+
+static uint32_t count(const struct aiNode *n)
+{
+    uint32_t c = 1;
+    for (unsigned i = 0; i < n->mNumChildren; i++) c += count(n->mChildren[i]);
+    return c;
+}
+
+static int ref_open(ref *r, const char *path)
+{
+    memset(r, 0, sizeof *r);
+    r->ai = aiImportFile(path, niff_assimp_postprocess());
+    if (!r->ai) return 0;
+    r->anim = r->ai->mNumAnimations ? r->ai->mAnimations[0] : NULL;
+    uint32_t n = count(r->ai->mRootNode);
+    r->node = calloc(n, sizeof *r->node);
+    r->parent = calloc(n, sizeof *r->parent);
+    r->world = calloc(n, sizeof *r->world);
+    add_nodes(r, r->ai->mRootNode, NIFF_NONE);
+    return 1;
+}
+
+static void ref_close(ref *r)
+{
+    if (r->ai) aiReleaseImport(r->ai);
+    free(r->node);
+    free(r->parent);
+    free(r->world);
+}
+
+static uint32_t ref_node(const ref *r, const char *name)
+{
+    for (uint32_t i = 0; i < r->node_num; i++)
+        if (strcmp(r->node[i]->mName.data, name) == 0) return i;
+    return NIFF_NONE;
+}
+
+/* Key lists as Assimp defines them: linear, spherical for rotations, the
+ * end value held outside the keys. A rotation key is a rotation: the
+ * quaternion is normalised before it becomes a matrix (simple_skin.gltf's
+ * keys are up to 5e-4 off unit length, which Assimp's formula would turn
+ * into a scale of the same size; niff import normalises them too). */
+static void vec_at(const struct aiVectorKey *k, unsigned n, double t, double o[3])
+{
+    unsigned i = 0;
+    while (i + 1 < n && k[i + 1].mTime <= t) i++;
+    double u = 0;
+    if (i + 1 < n && t > k[i].mTime) u = (t - k[i].mTime) / (k[i + 1].mTime - k[i].mTime);
+    const struct aiVector3D *a = &k[i].mValue, *b = &k[i + 1 < n ? i + 1 : i].mValue;
+    o[0] = a->x + (b->x - a->x) * u, o[1] = a->y + (b->y - a->y) * u,
+    o[2] = a->z + (b->z - a->z) * u;
+}
+
+static void quat_at(const struct aiQuatKey *k, unsigned n, double t, struct aiQuaternion *o)
+{
+    unsigned i = 0;
+    while (i + 1 < n && k[i + 1].mTime <= t) i++;
+    float u = 0;
+    if (i + 1 < n && t > k[i].mTime) u = (float)((t - k[i].mTime) / (k[i + 1].mTime - k[i].mTime));
+    struct aiQuaternion a = k[i].mValue, b = k[i + 1 < n ? i + 1 : i].mValue;
+    aiQuaternionNormalize(&a);
+    aiQuaternionNormalize(&b);
+    aiQuaternionInterpolate(o, &a, &b, u);
+}
+
+/* Every node's world matrix at `ticks`. */
+static void ref_pose(ref *r, double ticks)
+{
+    for (uint32_t i = 0; i < r->node_num; i++) {
+        const struct aiNode *n = r->node[i];
+        double local[16];
+        from_ai(&n->mTransformation, local);
+        for (unsigned c = 0; r->anim && c < r->anim->mNumChannels; c++) {
+            const struct aiNodeAnim *ch = r->anim->mChannels[c];
+            if (strcmp(ch->mNodeName.data, n->mName.data) != 0 || ref_node(r, n->mName.data) != i)
+                continue;
+            struct aiVector3D rs, rt;
+            struct aiQuaternion rq;
+            aiDecomposeMatrix(&n->mTransformation, &rs, &rq, &rt); /* a missing key list keeps it */
+            double t[3] = {rt.x, rt.y, rt.z}, s[3] = {rs.x, rs.y, rs.z};
+            struct aiQuaternion q = rq;
+            if (ch->mNumPositionKeys) vec_at(ch->mPositionKeys, ch->mNumPositionKeys, ticks, t);
+            if (ch->mNumScalingKeys) vec_at(ch->mScalingKeys, ch->mNumScalingKeys, ticks, s);
+            if (ch->mNumRotationKeys) quat_at(ch->mRotationKeys, ch->mNumRotationKeys, ticks, &q);
+            struct aiMatrix3x3 m3;
+            aiQuaternionNormalize(&q);
+            aiMatrix3FromQuaternion(&m3, &q);
+            const double rot[9] = {m3.a1, m3.a2, m3.a3, m3.b1, m3.b2, m3.b3, m3.c1, m3.c2, m3.c3};
+            for (int a = 0; a < 3; a++) {
+                for (int b = 0; b < 3; b++) local[a * 4 + b] = rot[a * 3 + b] * s[b];
+                local[a * 4 + 3] = t[a];
+            }
+            break;
+        }
+        if (r->parent[i] == NIFF_NONE)
+            memcpy(r->world[i], local, sizeof local);
+        else
+            mul(r->world[i], r->world[r->parent[i]], local);
+    }
+}
+
+/* Skinned vertex v of mesh m (shown by node `holder`): raw = Assimp's
+ * weights as they are, pruned = after the documented pruning. A bone that
+ * names no node moves with the mesh's node at its bind pose (docs/import.md). */
+static void ref_skin(const ref *r, const struct aiMesh *m, uint32_t holder, unsigned v,
+                     double raw[3], double pruned[3])
+{
+    double w[64], p[64][3];
+    unsigned n = 0;
+    raw[0] = raw[1] = raw[2] = 0;
+    for (unsigned b = 0; b < m->mNumBones && n < 64; b++) {
+        const struct aiBone *bone = m->mBones[b];
+        for (unsigned k = 0; k < bone->mNumWeights; k++) {
+            if (bone->mWeights[k].mVertexId != v || !(bone->mWeights[k].mWeight > 0)) continue;
+            double off[16], bw[16];
+            uint32_t node = ref_node(r, bone->mName.data);
+            from_ai(&bone->mOffsetMatrix, off);
+            if (node != NIFF_NONE) {
+                mul(bw, r->world[node], off);
+            } else { /* world = mesh node · O⁻¹, so bw = mesh node's world */
+                memcpy(bw, r->world[holder], sizeof bw);
+            }
+            point(bw, &m->mVertices[v], p[n]);
+            w[n] = bone->mWeights[k].mWeight;
+            for (int c = 0; c < 3; c++) raw[c] += w[n] * p[n][c];
+            n++;
+        }
+    }
+    for (unsigned i = 0; i < n; i++) /* largest first, the earlier bone on a tie */
+        for (unsigned j = i + 1; j < n; j++)
+            if (w[j] > w[i]) {
+                double t = w[i], tp[3];
+                w[i] = w[j], w[j] = t;
+                memcpy(tp, p[i], sizeof tp), memcpy(p[i], p[j], sizeof tp),
+                    memcpy(p[j], tp, sizeof tp);
+            }
+    double sum = 0;
+    unsigned keep = 0;
+    while (keep < n && keep < MAX_NODES && (float)w[keep] >= MIN_WEIGHT) sum += w[keep++];
+    pruned[0] = pruned[1] = pruned[2] = 0;
+    for (unsigned i = 0; i < keep; i++)
+        for (int c = 0; c < 3; c++) pruned[c] += w[i] / sum * p[i][c];
+}
+
+/* ---- niff's side -------------------------------------------------------------------- */
+
+static cJSON *run_json(const char *const *args)
+{
+    run_result rr = run_cli(args);
+    cJSON *j = rr.status == 0 && rr.out.data ? cJSON_Parse(rr.out.data) : NULL;
+    if (!j) TEST_FAIL_("niff %s %s: exit %d: %s", args[0], args[1], rr.status, rr.err.data);
+    run_free(&rr);
+    return j;
+}
+
+static double num(const cJSON *o, const char *key)
+{
+    const cJSON *x = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsNumber(x) ? x->valuedouble : NAN;
+}
+
+static void position(const cJSON *parts, uint32_t index, uint32_t vtx, double o[3])
+{
+    const cJSON *p = cJSON_GetArrayItem(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(parts, (int)index), "positions"),
+        (int)vtx);
+    for (int c = 0; c < 3; c++)
+        o[c] = cJSON_GetArrayItem(p, c) ? cJSON_GetArrayItem(p, c)->valuedouble : NAN;
+}
+
+static double dist(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+static int is_triangles(const struct aiMesh *m)
+{
+    return (m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) != 0;
+}
+
+/* Largest distances (niff vs pruned skin, pruned vs raw) over every triangle
+ * corner of every mesh, at `frame`. */
+static void compare(const ref *r, const niff_file *f, const char *out, double frame,
+                    double *residual, double *pruning)
+{
+    char t[32];
+    snprintf(t, sizeof t, "%.6f", frame);
+    cJSON *pose = run_json(ARGS("pose", out, "--time", t, "--json"));
+    *residual = *pruning = INFINITY;
+    if (!pose) return;
+    double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
+    ref_pose((ref *)r, frame / 30.0 * tps);
+    const cJSON *envs = cJSON_GetObjectItemCaseSensitive(pose, "envelopes");
+    const cJSON *nodes = cJSON_GetObjectItemCaseSensitive(pose, "nodes");
+    uint32_t env = 0, tg = 0;
+    double res = 0, pru = 0;
+    for (uint32_t i = 0; i < r->node_num; i++) {
+        const struct aiNode *n = r->node[i];
+        int skinned = 0, rigid = 0;
+        for (unsigned k = 0; k < n->mNumMeshes; k++) {
+            const struct aiMesh *m = r->ai->mMeshes[n->mMeshes[k]];
+            if (!is_triangles(m)) continue;
+            if (m->mNumBones)
+                skinned = 1;
+            else
+                rigid = 1;
+        }
+        if (skinned) { /* EnvelopeTri j is the node's j-th skinned triangle */
+            const niff_envelope *e = &f->envelope_list.envelope[env];
+            const cJSON *je = cJSON_GetArrayItem(envs, (int)env);
+            const cJSON *part[3] = {cJSON_GetObjectItemCaseSensitive(je, "full_weighted_parts"),
+                                    cJSON_GetObjectItemCaseSensitive(je, "weighted_parts"),
+                                    cJSON_GetObjectItemCaseSensitive(je, "morph_parts")};
+            uint32_t tri = 0;
+            for (unsigned k = 0; k < n->mNumMeshes; k++) {
+                const struct aiMesh *m = r->ai->mMeshes[n->mMeshes[k]];
+                if (!is_triangles(m) || !m->mNumBones) continue;
+                for (unsigned fi = 0; fi < m->mNumFaces; fi++) {
+                    if (m->mFaces[fi].mNumIndices != 3) continue;
+                    for (int c = 0; c < 3 && tri < e->envelope_tri_num; c++) {
+                        const niff_envelope_vtx *v = &e->envelope_tri[tri].envelope_vtx[c];
+                        int kind = v->kind_of_envelope_part == NIFF_TAG_FULL_WEIGHTED_PART ? 0
+                                   : v->kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART    ? 1
+                                                                                           : 2;
+                        double got[3], raw[3], want[3];
+                        position(part[kind], v->envelope_part_index, v->vtx_index, got);
+                        ref_skin(r, m, i, m->mFaces[fi].mIndices[c], raw, want);
+                        res = fmax(res, isnan(got[0]) ? INFINITY : dist(got, want));
+                        pru = fmax(pru, dist(raw, want));
+                    }
+                    tri++;
+                }
+            }
+            CHECK_EQ_U32(tri, e->envelope_tri_num);
+            env++;
+        }
+        if (rigid) { /* Tri j of the node's TriGroup is its j-th rigid triangle */
+            const niff_tri_group *g = &f->tri_list.tri_group[tg];
+            const niff_vtx_group *vg = &f->vtx_list.vtx_group[g->vtx.group_index[0]];
+            uint32_t obj = NIFF_NONE;
+            for (uint32_t s = 0; s < f->shape_list.shape_num && obj == NIFF_NONE; s++) {
+                const niff_shape *sh = &f->shape_list.shape[s];
+                if (sh->kind_of_node_for_geometry != NIFF_TAG_TRI_GROUP || sh->shape_tri_link != tg)
+                    continue;
+                for (uint32_t o = 0; o < f->obj_list.obj_num; o++)
+                    if (f->obj_list.obj[o].obj_shape_link == s) obj = o;
+            }
+            const cJSON *w =
+                cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(nodes, (int)obj), "world");
+            double m4[16] = {0};
+            for (int a = 0; a < 4; a++)
+                for (int b = 0; b < 4; b++)
+                    m4[a * 4 + b] = cJSON_GetArrayItem(cJSON_GetArrayItem(w, a), b)->valuedouble;
+            uint32_t tri = 0;
+            for (unsigned k = 0; k < n->mNumMeshes; k++) {
+                const struct aiMesh *m = r->ai->mMeshes[n->mMeshes[k]];
+                if (!is_triangles(m) || m->mNumBones) continue;
+                for (unsigned fi = 0; fi < m->mNumFaces; fi++) {
+                    if (m->mFaces[fi].mNumIndices != 3) continue;
+                    const niff_tri *nt = &g->tri[tri++];
+                    const uint32_t vi[3] = {nt->vtx_index0, nt->vtx_index1, nt->vtx_index2};
+                    for (int c = 0; c < 3; c++) {
+                        const niff_vtx *x = &vg->vtx[vi[c]];
+                        struct aiVector3D pv = {x->x_coordinate, x->y_coordinate, x->z_coordinate};
+                        double got[3], want[3];
+                        point(m4, &pv, got);
+                        point(r->world[i], &m->mVertices[m->mFaces[fi].mIndices[c]], want);
+                        res = fmax(res, dist(got, want));
+                    }
+                }
+            }
+            tg++;
+        }
+    }
+    CHECK_EQ_U32(env, f->envelope_list.envelope_num);
+    CHECK_EQ_U32(tg, f->tri_list.tri_group_num);
+    *residual = res;
+    *pruning = pru;
+    cJSON_Delete(pose);
+}
+
+/* ---- one model ------------------------------------------------------------------------- */
+
+static int models_present(const char *path)
+{
+    if (access(path, R_OK) == 0) return 1;
+    return 0;
+}
+
+#define NEED_MODEL(path)                                                               \
+    do {                                                                               \
+        if (!models_present(path)) {                                                   \
+            if (test_in_ci()) {                                                        \
+                TEST_FAIL_("%s is missing (apt-get install assimp-testmodels)", path); \
+                return;                                                                \
+            }                                                                          \
+            SKIP("assimp-testmodels is not installed");                                \
+        }                                                                              \
+    } while (0)
+
+/* Key range of the animation in frames (1/30 s), or 0..0. */
+static void key_range(const ref *r, double *lo, double *hi)
+{
+    *lo = INFINITY, *hi = -INFINITY;
+    for (unsigned c = 0; r->anim && c < r->anim->mNumChannels; c++) {
+        const struct aiNodeAnim *ch = r->anim->mChannels[c];
+        for (unsigned k = 0; k < ch->mNumRotationKeys; k++)
+            *lo = fmin(*lo, ch->mRotationKeys[k].mTime),
+            *hi = fmax(*hi, ch->mRotationKeys[k].mTime);
+        for (unsigned k = 0; k < ch->mNumPositionKeys; k++)
+            *lo = fmin(*lo, ch->mPositionKeys[k].mTime),
+            *hi = fmax(*hi, ch->mPositionKeys[k].mTime);
+    }
+    if (!(*lo <= *hi)) {
+        *lo = *hi = 0;
+        return;
+    }
+    double tps = r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
+    *lo = *lo / tps * 30.0, *hi = *hi / tps * 30.0;
+}
+
+/* Imports `model`, checks and rewrites the output, and compares poses at
+ * three whole frames (exact: the keys sample the source there) and five
+ * between frames (exact too where the source's keys fall on frames; else
+ * within what the report's fit_error allows). Returns the report. */
+static cJSON *model(const char *rel, const char *const *extra)
+{
+    char path[512], out[512], out2[512];
+    snprintf(path, sizeof path, "%s/%s", MODELS, rel);
+    tmp_path(out, sizeof out, "model.niff");
+    tmp_path(out2, sizeof out2, "model2.niff");
+    const char *args[12] = {"import", path, "-o", out, "--json"};
+    int na = 5;
+    for (; extra && *extra && na < 11; extra++) args[na++] = *extra;
+    args[na] = NULL;
+    cJSON *rep = run_json(args);
+    if (!rep) return NULL;
+    /* checks with 0 errors (and 0 warnings), rewrites byte-identically */
+    run_result rr = run_cli(ARGS("check", out));
+    CHECK_EQ_INT(rr.status, 0);
+    CHECK(rr.err.data && strstr(rr.err.data, ": 0 errors, 0 warnings"));
+    run_free(&rr);
+    rr = run_cli(ARGS("rewrite", out, out2));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    test_buf a = slurp(out), b = slurp(out2);
+    CHECK(a.data && b.data && a.size == b.size && memcmp(a.data, b.data, a.size) == 0);
+    free(a.data);
+    free(b.data);
+
+    niff_error err;
+    niff_file *f = niff_read_file(out, NULL, &err);
+    ref r;
+    CHECK(f != NULL);
+    CHECK(ref_open(&r, path));
+    if (f && r.ai) {
+        double size = num(rep, "model_size"), lo, hi, fit;
+        const cJSON *an = cJSON_GetObjectItemCaseSensitive(rep, "animation");
+        fit = cJSON_IsObject(an) ? num(an, "fit_error") : 0;
+        key_range(&r, &lo, &hi);
+        double span = hi - lo, frames[8];
+        frames[0] = ceil(lo + 0.25 * span);
+        frames[1] = floor(lo + 0.5 * span);
+        frames[2] = floor(lo + 0.9 * span);
+        for (int k = 3; k < 8; k++) frames[k] = frames[k % 3] + 0.15 + 0.17 * (k - 3); /* between */
+        if (span <= 0)
+            for (int k = 0; k < 8; k++) frames[k] = k * 1.5;
+        for (int k = 0; k < 8; k++) {
+            double res, pru;
+            compare(&r, f, out, frames[k], &res, &pru);
+            printf("  %-40s frame %8.2f  residual %.3g  pruning %.3g  (of the model size %.5g)\n",
+                   rel, frames[k], res / size, pru / size, size);
+            if (k < 3 || fit <= 1e-6)
+                CHECK(res <= 1e-4 * size);
+            else /* between frames the resampling error, chains of bones adding up */
+                CHECK(res <= (1e-4 + 20 * fit) * size);
+        }
+    }
+    ref_close(&r);
+    niff_free(f);
+    return rep;
+}
+
+static const cJSON *get(const cJSON *o, const char *a, const char *b)
+{
+    const cJSON *x = cJSON_GetObjectItemCaseSensitive(o, a);
+    return b ? cJSON_GetObjectItemCaseSensitive(x, b) : x;
+}
+
+static void test_simple_skin(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/glTF2/simple_skin/simple_skin.gltf");
+    cJSON *j = model("glTF2/simple_skin/simple_skin.gltf", NULL);
+    if (!j) return;
+    /* two joints: the vertices below each move with one, the middle ring with both */
+    CHECK_EQ_INT(num(get(j, "parts", NULL), "full_weighted"), 2);
+    CHECK_EQ_INT(num(get(j, "parts", NULL), "weighted"), 1);
+    CHECK_EQ_INT(num(get(j, "vertices", NULL), "source"), 10);
+    CHECK_EQ_INT(num(j, "envelope_tris"), 8);
+    CHECK_NEAR(num(get(j, "animation", NULL), "seconds_per_frame"), 1.0 / 30, 1e-7);
+    CHECK_NEAR(num(j, "seconds_per_frame"), 1.0 / 30, 1e-7);
+    CHECK_EQ_INT(num(get(j, "animation", NULL), "frame_rate"), 30);
+    CHECK(num(get(j, "animation", NULL), "fit_error") < 1e-6);
+    cJSON_Delete(j);
+}
+
+static void test_anim_test_x(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/anim_test.x");
+    cJSON *j = model("X/anim_test.x", NULL);
+    if (!j) return;
+    /* joint3 and joint4 name no frame of the file: Objs of their own */
+    const cJSON *notes = get(j, "notes", NULL);
+    CHECK(cJSON_GetArraySize(notes) >= 2 &&
+          strstr(cJSON_GetArrayItem(notes, 0)->valuestring, "joint3 names no node"));
+    CHECK_EQ_INT(num(j, "objs"), 8);
+    CHECK_EQ_INT(num(get(j, "vertices", NULL), "source"), 485);
+    cJSON_Delete(j);
+}
+
+static void test_huesitos_fbx(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/FBX/huesitos.fbx");
+    cJSON *j = model("FBX/huesitos.fbx", NULL);
+    if (!j) return;
+    CHECK_EQ_INT(num(get(j, "animation", NULL), "animated_objs"), 10);
+    CHECK_EQ_INT(num(get(j, "vertices", NULL), "envelope"), 128);
+    cJSON_Delete(j);
+}
+
+static void test_simple_cube_md5(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/MD5/SimpleCube.md5mesh");
+    cJSON *j = model("MD5/SimpleCube.md5mesh", NULL);
+    if (!j) return;
+    CHECK(cJSON_IsNull(get(j, "animation", NULL)));
+    CHECK_EQ_INT(num(j, "seconds_per_frame"), 0);
+    CHECK_EQ_INT(num(get(j, "parts", NULL), "weighted"), 1);
+    cJSON_Delete(j);
+}
+
+/* Every other model of the package with bones. */
+static void test_more_models(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/Testwuson.X");
+    static const char *const more[] = {
+        "X/Testwuson.X",         "X/BCN_Epileptic.X", "FBX/animation_with_skeleton.fbx",
+        "MDL/MDL (HL1)/man.mdl", "SMD/WusonSMD.smd",  "Collada/box_nested_animation.dae",
+        "X/test_cube_binary.x",  "BVH/01_01.bvh",
+    };
+    for (size_t i = 0; i < sizeof more / sizeof more[0]; i++) {
+        cJSON *j = model(more[i], NULL);
+        CHECK(j != NULL);
+        cJSON_Delete(j);
+    }
+}
+
+/* --morph on the glTF skin: its middle ring blends a parent and child that
+ * turn about Z, but to +90° and to -90°: no single angle says which, so it
+ * stays a WeightedPart, and the report says why. (The arm of test_import.c
+ * bends one way and becomes a MorphPart.) */
+static void test_morph_option(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/glTF2/simple_skin/simple_skin.gltf");
+    char out[512];
+    tmp_path(out, sizeof out, "morph.niff");
+    cJSON *j = run_json(ARGS("import", MODELS "/glTF2/simple_skin/simple_skin.gltf", "-o", out,
+                             "--morph=9", "--json"));
+    if (!j) return;
+    CHECK_EQ_INT(num(get(j, "parts", NULL), "morph"), 0);
+    CHECK_EQ_INT(num(get(j, "parts", NULL), "weighted"), 1);
+    const cJSON *notes = get(j, "notes", NULL);
+    int said = 0;
+    for (int i = 0; i < cJSON_GetArraySize(notes); i++)
+        if (strstr(cJSON_GetArrayItem(notes, i)->valuestring, "bends to both sides")) said = 1;
+    CHECK(said);
+    run_result rr = run_cli(ARGS("check", out));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    cJSON_Delete(j);
+}
+
+static void expect_failure(const char *model, const char *code, const char *what)
+{
+    char out[512];
+    tmp_path(out, sizeof out, "bad.niff");
+    unlink(out);
+    run_result rr = run_cli(ARGS("import", model, "-o", out));
+    CHECK_EQ_INT(rr.status, 1);
+    CHECK(rr.err.data && strstr(rr.err.data, code) && strstr(rr.err.data, what));
+    if (!(rr.err.data && strstr(rr.err.data, code) && strstr(rr.err.data, what)))
+        fprintf(stderr, "  %s: got: %s", model, rr.err.data);
+    CHECK(access(out, F_OK) != 0);
+    run_free(&rr);
+}
+
+static void write_text(const char *path, const char *text, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    if (fp) {
+        fwrite(text, 1, n, fp);
+        fclose(fp);
+    }
+}
+
+static void test_bad_models(void)
+{
+    NEED_CLI();
+    char p[512];
+    tmp_path(p, sizeof p, "garbage.fbx");
+    write_text(p, "\x01\x02garbage\x00\xff", 11);
+    expect_failure(p, "E0701", "Assimp cannot read it");
+    tmp_path(p, sizeof p, "nan.obj");
+    static const char nan_obj[] = "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    write_text(p, nan_obj, sizeof nan_obj - 1);
+    expect_failure(p, "E0703", "mesh[0](defaultobject).vertex[0].position");
+    tmp_path(p, sizeof p, "missing.fbx");
+    expect_failure(p, "E0701", "Assimp cannot read it");
+    /* test_cube_text.x with six of its 24 weights zero: those vertices have none */
+    NEED_MODEL(MODELS "/X/test_cube_text.x");
+    test_buf x = slurp(MODELS "/X/test_cube_text.x");
+    char *w = x.data ? strstr(x.data, "\n   SkinWeights {") : NULL; /* not the template */
+    if (w) w = strstr(w, "23;"); /* the last vertex index; the weights follow */
+    CHECK(w != NULL);
+    if (w) {
+        for (int i = 0; i < 6 && (w = strstr(w, "1.000000")) != NULL; i++, w += 8) w[0] = '0';
+        tmp_path(p, sizeof p, "zero.x");
+        write_text(p, x.data, x.size);
+        expect_failure(p, "E0704", "mesh[0](Cube).vertex[");
+    }
+    free(x.data);
+    run_result rr = run_cli(ARGS("import", MODELS "/X/anim_test.x"));
+    CHECK_EQ_INT(rr.status, 2); /* no -o */
+    run_free(&rr);
+    rr = run_cli(ARGS("import", MODELS "/X/anim_test.x", "-o", "x.niff", "--max-nodes", "17"));
+    CHECK_EQ_INT(rr.status, 2);
+    run_free(&rr);
+}
+
+int main(void)
+{
+    if (make_tmpdir("niff_import_models") != 0) return 1;
+    RUN(test_simple_skin);
+    RUN(test_anim_test_x);
+    RUN(test_huesitos_fbx);
+    RUN(test_simple_cube_md5);
+    RUN(test_more_models);
+    RUN(test_morph_option);
+    RUN(test_bad_models);
+    remove_tmpdir();
+    return test_summary();
+}
