@@ -842,8 +842,30 @@ static void test_builder_additions(void)
     niff_free(f);
 }
 
+/* A niff built without Assimp still has the command, which says why it
+ * cannot read models (the MIPS stage builds this way). */
+static void test_cli_without_assimp(void)
+{
+#ifdef NIFF_TEST_HAVE_ASSIMP
+    SKIP("this niff has the Assimp front end (tests/assimp/ tests it)");
+#else
+    NEED_CLI();
+    char out[512];
+    tmp_path(out, sizeof out, "out.niff");
+    run_result r = run_cli(ARGS("import", "model.gltf", "-o", out));
+    CHECK_EQ_INT(r.status, 1);
+    CHECK(r.err.data && strstr(r.err.data, "error E0701") && strstr(r.err.data, "without Assimp"));
+    CHECK(read_file(out, NULL) == NULL);
+    run_free(&r);
+    r = run_cli(ARGS("import", "model.gltf"));
+    CHECK_EQ_INT(r.status, 2);
+    run_free(&r);
+#endif
+}
+
 int main(void)
 {
+    if (make_tmpdir("niff_import") != 0) return 1;
     RUN(test_arm_layout);
     RUN(test_arm_animation);
     RUN(test_pruning);
@@ -854,5 +876,7 @@ int main(void)
     RUN(test_scales);
     RUN(test_morph);
     RUN(test_builder_additions);
+    RUN(test_cli_without_assimp);
+    remove_tmpdir();
     return test_summary();
 }
