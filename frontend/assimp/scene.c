@@ -414,12 +414,15 @@ static int list_materials(niff_assimp_scene *s)
         niff_import_material *x = &a->material[i];
         struct aiString name;
         x->name = "";
-        if (aiGetMaterialString(m, AI_MATKEY_NAME, &name) == aiReturn_SUCCESS) {
+        if (aiGetMaterialString(m, AI_MATKEY_NAME, &name) == aiReturn_SUCCESS && name.length) {
             char *copy = keep(a, name.length + 1, 1);
             if (!copy) return 0;
             memcpy(copy, name.data, name.length);
             x->name = copy;
         }
+        char label[64];
+        snprintf(label, sizeof label, "%.60s", x->name);
+        if (!label[0]) snprintf(label, sizeof label, "material%u", i);
         float base[4];
         color_or(m, AI_MATKEY_COLOR_DIFFUSE, white, base);
         color_or(m, AI_MATKEY_BASE_COLOR, base, x->diffuse);
@@ -442,8 +445,8 @@ static int list_materials(niff_assimp_scene *s)
                 aiReturn_SUCCESS)
                 continue;
             if (uv != 0)
-                note(s, "material %s: its texture uses UV set %u; set 0 is used", x->name, uv);
-            x->image = image_for(s, path.data, x->name);
+                note(s, "material %s: its texture uses UV set %u; set 0 is used", label, uv);
+            x->image = image_for(s, path.data, label);
             x->wrap_s = wrap_of(mode[0]);
             x->wrap_t = wrap_of(mode[1]);
             if (x->image == NIFF_NONE) break;

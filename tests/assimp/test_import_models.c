@@ -562,6 +562,92 @@ static void test_morph_option(void)
     cJSON_Delete(j);
 }
 
+/* Triangle corners of every triangle mesh of a scene at `frame` (1/30 s), in
+ * node order: skinned meshes skinned (raw weights: glTF's are normalised
+ * already), the others by their node. */
+static double *corners(ref *r, double frame, size_t *n)
+{
+    double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
+    ref_pose(r, frame / 30.0 * tps);
+    size_t cap = 0, k = 0;
+    for (uint32_t i = 0; i < r->node_num; i++)
+        for (unsigned j = 0; j < r->node[i]->mNumMeshes; j++)
+            cap += 9 * (size_t)r->ai->mMeshes[r->node[i]->mMeshes[j]]->mNumFaces;
+    double *p = malloc((cap ? cap : 1) * sizeof *p);
+    for (uint32_t i = 0; i < r->node_num; i++) {
+        for (unsigned j = 0; j < r->node[i]->mNumMeshes; j++) {
+            const struct aiMesh *m = r->ai->mMeshes[r->node[i]->mMeshes[j]];
+            if (!is_triangles(m)) continue;
+            for (unsigned f = 0; f < m->mNumFaces; f++) {
+                if (m->mFaces[f].mNumIndices != 3) continue;
+                for (int c = 0; c < 3; c++, k += 3) {
+                    unsigned v = m->mFaces[f].mIndices[c];
+                    double raw[3];
+                    if (m->mNumBones)
+                        ref_skin(r, m, i, v, raw, &p[k]);
+                    else
+                        point(r->world[i], &m->mVertices[v], &p[k]);
+                }
+            }
+        }
+    }
+    *n = k / 3;
+    return p;
+}
+
+/* niff import, then niff export to glTF: Khronos glTF-Validator runs on the
+ * output in .ci/run; here the exported skin, read back by Assimp and posed
+ * from its own animation, is compared with the source's at whole frames. */
+static void test_round_trip_gltf(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/anim_test.x");
+    static const char *const models[] = {"glTF2/simple_skin/simple_skin.gltf", "X/anim_test.x",
+                                         "FBX/huesitos.fbx", "MD5/SimpleCube.md5mesh"};
+    for (size_t i = 0; i < sizeof models / sizeof models[0]; i++) {
+        char src[512], niff[512], glb[512];
+        snprintf(src, sizeof src, "%s/%s", MODELS, models[i]);
+        tmp_path(niff, sizeof niff, "rt.niff");
+        tmp_path(glb, sizeof glb, "rt.glb");
+        run_result rr = run_cli(ARGS("import", src, "-o", niff));
+        CHECK_EQ_INT(rr.status, 0);
+        run_free(&rr);
+        rr = run_cli(ARGS("export", niff, "-o", glb));
+        CHECK_EQ_INT(rr.status, 0);
+        if (rr.status) fprintf(stderr, "  %s: %s", models[i], rr.err.data);
+        run_free(&rr);
+        ref a, b;
+        CHECK(ref_open(&a, src));
+        CHECK(ref_open(&b, glb));
+        if (a.ai && b.ai) {
+            double lo, hi, size = 0;
+            key_range(&a, &lo, &hi);
+            const double frames[3] = {ceil(lo + 0.25 * (hi - lo)), floor(lo + 0.5 * (hi - lo)),
+                                      floor(lo + 0.9 * (hi - lo))};
+            for (int k = 0; k < 3; k++) {
+                size_t na, nb;
+                double *pa = corners(&a, frames[k], &na), *pb = corners(&b, frames[k], &nb), d = 0;
+                double lo3[3] = {INFINITY, INFINITY, INFINITY},
+                       hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
+                CHECK_EQ_U64(na, nb);
+                for (size_t c = 0; c < na && c < nb; c++) {
+                    d = fmax(d, dist(&pa[3 * c], &pb[3 * c]));
+                    for (int x = 0; x < 3; x++)
+                        lo3[x] = fmin(lo3[x], pa[3 * c + x]), hi3[x] = fmax(hi3[x], pa[3 * c + x]);
+                }
+                if (k == 0) size = dist(lo3, hi3);
+                printf("  round trip %-34s frame %5.1f  glTF vs source %.3g of the size %.5g\n",
+                       models[i], frames[k], d / size, size);
+                CHECK(d <= 1e-4 * size);
+                free(pa);
+                free(pb);
+            }
+        }
+        ref_close(&a);
+        ref_close(&b);
+    }
+}
+
 static void expect_failure(const char *model, const char *code, const char *what)
 {
     char out[512];
@@ -628,6 +714,7 @@ int main(void)
     RUN(test_simple_cube_md5);
     RUN(test_more_models);
     RUN(test_morph_option);
+    RUN(test_round_trip_gltf);
     RUN(test_bad_models);
     remove_tmpdir();
     return test_summary();
