@@ -16,6 +16,7 @@
 #include "niff/check.h"
 #include "niff/niff.h"
 #include "rules/rules.h"
+#include "util/error.h"
 
 typedef struct niffi_check {
     const niff_file *f;  /* the model the rules look at (read from bytes) */
@@ -50,17 +51,12 @@ typedef struct niffi_at {
 #define NIFFI_F(st, m) offsetof(st, m), #m
 
 /* Fill *at; the path is printf-formatted. */
-#if defined(__GNUC__)
-#define NIFFI_PRINTF_(a, b) __attribute__((format(printf, a, b)))
-#else
-#define NIFFI_PRINTF_(a, b)
-#endif
 void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const char *fmt, ...)
-    NIFFI_PRINTF_(4, 5);
+    NIFFI_PRINTF(4, 5);
 
 /* A record of plain u32 words in file order (struct member offset = word
  * position * 4) that starts at file offset `base`. */
-void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...) NIFFI_PRINTF_(3, 4);
+void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...) NIFFI_PRINTF(3, 4);
 
 /* Byte offset of a field (entry `index` of an array field; NIFF_NONE for a
  * scalar). Falls back to the element's own offset. */
@@ -73,10 +69,10 @@ int niffi_check_wants(const niffi_check *c, niff_code code);
 
 /* Report a diagnostic on a field of an element. */
 void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_t member,
-                       const char *name, uint32_t index, const char *fmt, ...) NIFFI_PRINTF_(7, 8);
+                       const char *name, uint32_t index, const char *fmt, ...) NIFFI_PRINTF(7, 8);
 /* Report a diagnostic at an explicit offset and path. */
 void niffi_check_add(niffi_check *c, niff_code code, int has_offset, uint32_t offset,
-                     const char *path, const char *fmt, ...) NIFFI_PRINTF_(6, 7);
+                     const char *path, const char *fmt, ...) NIFFI_PRINTF(6, 7);
 /* Report a diagnostic that came from elsewhere (the reader, the writer). */
 void niffi_check_add_error(niffi_check *c, const niff_error *e);
 

@@ -240,7 +240,7 @@ int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_c
                              niff_error *err)
 {
     copy_set s;
-    if (err) memset(err, 0, sizeof *err);
+    niffi_error_clear(err);
     if (!f || !world || !out) {
         set_error(err, NIFF_E_INVALID_ARGUMENT, "no file, matrices or result");
         return -1;
