@@ -10,14 +10,14 @@
 #endif
 
 /* X(name, one-line help): cli_<name>() in cli/<name>.c (help: here). One line per command. */
-#define CLI_COMMANDS(X)                                                           \
-    X(info, "what files hold: counts, envelopes, textures, node tree, animation") \
-    X(dump, "every field of files, as text or JSON")                              \
-    X(rewrite, "read a file and write it again (atomically, byte for byte)")      \
-    X(check, "check files against the NIFF rules (compiler-style diagnostics)")   \
-    X(pose, "node world matrices and deformed envelopes at a time (JSON or OBJ)") \
-    X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")   \
-    X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")   \
+#define CLI_COMMANDS(X)                                                               \
+    X(info, "what files hold: counts, envelopes, textures, node tree, animation")     \
+    X(dump, "every field of files, as text or JSON")                                  \
+    X(rewrite, "read a file and write it again (atomically, byte for byte)")          \
+    X(check, "check files against the NIFF rules (compiler-style diagnostics)")       \
+    X(pose, "the scene posed at a time: OBJ, or node matrices and envelopes as JSON") \
+    X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")       \
+    X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")       \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);
