@@ -253,6 +253,11 @@ if(NIFF_BUILD_TESTS)
             target_link_libraries(test_import_models PRIVATE niff_assimp "${NIFF_CJSON_LIBRARY}")
             target_include_directories(test_import_models PRIVATE "${PROJECT_SOURCE_DIR}/tests")
             target_include_directories(test_import_models SYSTEM PRIVATE "${NIFF_CJSON_INCLUDE_DIR}")
+            if(NIFF_HAVE_SPNG) # to decode a PNG texture the test compares with
+                target_include_directories(test_import_models SYSTEM PRIVATE "${NIFF_SPNG_INCLUDE_DIR}")
+                target_link_libraries(test_import_models PRIVATE "${NIFF_SPNG_LIBRARY}")
+                target_compile_definitions(test_import_models PRIVATE NIFF_HAVE_SPNG=1)
+            endif()
             target_compile_definitions(test_import_models PRIVATE
                 NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>" NIFF_EMULATOR="${NIFF_EMULATOR}")
             add_dependencies(test_import_models niff_cli)

@@ -842,6 +842,62 @@ static void test_builder_additions(void)
     niff_free(f);
 }
 
+/* A counting allocator that fails from the `fail_at`-th allocation on. */
+typedef struct counting {
+    long count, fail_at, live;
+} counting;
+
+static void *c_alloc(void *user, size_t size)
+{
+    counting *c = user;
+    if (++c->count >= c->fail_at && c->fail_at > 0) return NULL;
+    c->live++;
+    return malloc(size);
+}
+
+static void *c_realloc(void *user, void *ptr, size_t size)
+{
+    counting *c = user;
+    if (++c->count >= c->fail_at && c->fail_at > 0) return NULL;
+    if (!ptr) c->live++;
+    return realloc(ptr, size);
+}
+
+static void c_free(void *user, void *ptr)
+{
+    counting *c = user;
+    if (ptr) c->live--;
+    free(ptr);
+}
+
+/* The importer's working memory comes from opts.allocator: every
+ * allocation failing in turn gives E0204 (or, past the working memory, the
+ * model), and nothing is left allocated. */
+static void test_allocation_failures(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    counting c = {0, 0, 0};
+    niff_import_opts o = {0};
+    o.morph_table_num = 9;
+    o.allocator = (niff_allocator){c_alloc, c_realloc, c_free, &c};
+    niff_error err;
+    niff_file *f = niff_import(&a.scene, &o, NULL, &err);
+    CHECK(f != NULL);
+    niff_free(f);
+    CHECK_EQ_INT(c.live, 0);
+    long total = c.count;
+    CHECK(total > 20);
+    for (long n = 1; n <= total; n++) {
+        c = (counting){0, n, 0};
+        f = niff_import(&a.scene, &o, NULL, &err);
+        if (!f) CHECK_EQ_INT(err.code, NIFF_E_OUT_OF_MEMORY);
+        niff_free(f);
+        CHECK_EQ_INT(c.live, 0);
+    }
+}
+
 /* A niff built without Assimp still has the command, which says why it
  * cannot read models (the MIPS stage builds this way). */
 static void test_cli_without_assimp(void)
@@ -876,6 +932,7 @@ int main(void)
     RUN(test_scales);
     RUN(test_morph);
     RUN(test_builder_additions);
+    RUN(test_allocation_failures);
     RUN(test_cli_without_assimp);
     remove_tmpdir();
     return test_summary();

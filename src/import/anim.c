@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 
 #define FRAME_EPS 1e-4 /* a source key this close to a whole frame is on it */
 #define ROT_TOL   1e-6 /* radians: the largest rotation error a fitted segment may have */
@@ -60,6 +61,7 @@ static double ticks_per_second(const niff_import_animation *a)
 }
 
 typedef struct node_src {
+    const niff_allocator *alloc;
     const niff_import_channel *ch;
     double rest_t[3], rest_q[4], rest_s[3];
     double frames_per_tick;
@@ -162,6 +164,7 @@ typedef struct rot_key {
 
 typedef struct rot_fit {
     const node_src *src;
+    const niff_allocator *alloc;
     uint32_t order;
     rot_key *key;
     uint32_t num, cap;
@@ -173,7 +176,7 @@ static void push_key(rot_fit *fit, uint32_t frame, const double e[3], const doub
 {
     if (fit->num == fit->cap) {
         uint32_t cap = fit->cap ? fit->cap * 2 : 16;
-        rot_key *k = realloc(fit->key, (size_t)cap * sizeof *k);
+        rot_key *k = niffi_realloc(fit->alloc, fit->key, (size_t)cap * sizeof *k);
         if (!k) {
             fit->oom = 1;
             return;
@@ -274,6 +277,7 @@ static int same3(const double a[3], const double b[3], double eps)
  * key (then the source is one interpolation there and can be fitted as
  * closely as wanted). */
 typedef struct breaks {
+    const niff_allocator *alloc;
     uint32_t *f;
     unsigned char *smooth;
     uint32_t num;
@@ -290,8 +294,9 @@ static int add_break(breaks *b, double f)
 static int make_breaks(const node_src *s, const double *times, size_t stride, uint32_t n, breaks *b)
 {
     b->num = 0;
-    b->f = malloc(((size_t)n * 2 + 1) * sizeof *b->f);
-    b->smooth = malloc(((size_t)n * 2 + 1) * sizeof *b->smooth);
+    b->alloc = s->alloc;
+    b->f = niffi_malloc(s->alloc, ((size_t)n * 2 + 1) * sizeof *b->f);
+    b->smooth = niffi_malloc(s->alloc, ((size_t)n * 2 + 1) * sizeof *b->smooth);
     if (!b->f || !b->smooth) return 0;
     for (uint32_t i = 0; i < n; i++) {
         double f = *(const double *)((const char *)times + stride * i) * s->frames_per_tick;
@@ -316,8 +321,8 @@ static int make_breaks(const node_src *s, const double *times, size_t stride, ui
 
 static void free_breaks(breaks *b)
 {
-    free(b->f);
-    free(b->smooth);
+    niffi_free(b->alloc, b->f);
+    niffi_free(b->alloc, b->smooth);
 }
 
 /* Rotation keys for one node: a key at every break, the smooth stretches
@@ -462,6 +467,7 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
     s.ch = ch;
     s.frames_per_tick = frames_per_tick;
     s.size = im->size;
+    s.alloc = &im->opts.allocator;
     rest_of(n, &s);
     /* without animation, only a rest pose that differs from the bind pose */
     if (!ch) {
@@ -485,6 +491,7 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
     rot_fit fit;
     memset(&fit, 0, sizeof fit);
     fit.src = &s;
+    fit.alloc = &im->opts.allocator;
     fit.order = n->bind_trs.order;
     uint32_t rn = ch ? ch->rotation_num : 0;
     breaks br;
@@ -509,7 +516,7 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
         im->report->anim_key_num++;
     }
     im->report->anim_fit_error = fmax(im->report->anim_fit_error, worst);
-    free(fit.key);
+    niffi_free(&im->opts.allocator, fit.key);
     return ok;
 }
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 int niffi_import_fail(niffi_import *im, niff_code code, const char *message, const char *path_fmt,
@@ -65,11 +66,11 @@ const char *niffi_import_label(const char *name, char buf[48])
 
 static void free_work(niffi_import *im)
 {
-    free(im->node);
-    free(im->bone_node);
-    free(im->bone_base);
-    free(im->mat_of);
-    free(im->tex_of);
+    niffi_free(&im->opts.allocator, im->node);
+    niffi_free(&im->opts.allocator, im->bone_node);
+    niffi_free(&im->opts.allocator, im->bone_base);
+    niffi_free(&im->opts.allocator, im->mat_of);
+    niffi_free(&im->opts.allocator, im->tex_of);
 }
 
 niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *opts,

@@ -78,7 +78,7 @@ uint32_t niffi_import_rot_order(const niffi_import *im, uint32_t node);
 void niffi_import_face_normal(const niff_import_mesh *m, uint32_t t, double n[3]);
 void niffi_import_vertex_normal(const niff_import_mesh *m, const double *smooth, uint32_t v,
                                 double n[3]);
-double *niffi_import_smooth_normals(const niff_import_mesh *m);
+double *niffi_import_smooth_normals(const niff_import_mesh *m, const niff_allocator *alloc);
 
 /* morph.c: a WeightedPart over nodes a and b (either order) qualifies for
  * a MorphPart when one is the other's parent and the child only turns

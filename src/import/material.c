@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 
 /* The Tex format the converter is asked for: 16-bit RGBA, the N64's usual
  * full-colour format (the TexImg itself is always RGBA8888). */
@@ -48,8 +49,10 @@ static int add_texture(niffi_import *im, uint32_t material, uint32_t mat)
 int niffi_import_materials(niffi_import *im)
 {
     const niff_import_scene *s = im->scene;
-    im->mat_of = malloc((s->material_num ? s->material_num : 1) * sizeof *im->mat_of);
-    im->tex_of = malloc((s->image_num ? s->image_num : 1) * sizeof *im->tex_of);
+    im->mat_of = niffi_malloc(&im->opts.allocator,
+                              (s->material_num ? s->material_num : 1) * sizeof *im->mat_of);
+    im->tex_of =
+        niffi_malloc(&im->opts.allocator, (s->image_num ? s->image_num : 1) * sizeof *im->tex_of);
     if (!im->mat_of || !im->tex_of)
         return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
     for (uint32_t i = 0; i < s->image_num; i++) im->tex_of[i] = NIFF_NONE;

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 
 void niffi_import_face_normal(const niff_import_mesh *m, uint32_t t, double n[3])
 {
@@ -39,10 +40,10 @@ void niffi_import_vertex_normal(const niff_import_mesh *m, const double *smooth,
     for (int k = 0; k < 3; k++) n[k] = smooth[(size_t)v * 3 + k];
 }
 
-double *niffi_import_smooth_normals(const niff_import_mesh *m)
+double *niffi_import_smooth_normals(const niff_import_mesh *m, const niff_allocator *alloc)
 {
     if (m->normal) return NULL;
-    double *n = calloc((size_t)m->vertex_num * 3, sizeof *n);
+    double *n = niffi_calloc(alloc, (size_t)m->vertex_num * 3, sizeof *n);
     if (!n) return NULL;
     for (uint32_t t = 0; t < m->triangle_num; t++) {
         double f[3];
@@ -63,6 +64,7 @@ static int is_rigid(const niff_import_mesh *m, uint32_t node)
 }
 
 typedef struct rigid_arrays {
+    const niff_allocator *alloc;
     niff_vtx *vtx;
     niff_vector *nv, *tri_nv;
     niff_color *color;
@@ -71,11 +73,11 @@ typedef struct rigid_arrays {
 
 static void free_arrays(rigid_arrays *a)
 {
-    free(a->vtx);
-    free(a->nv);
-    free(a->tri_nv);
-    free(a->color);
-    free(a->st);
+    niffi_free(a->alloc, a->vtx);
+    niffi_free(a->alloc, a->nv);
+    niffi_free(a->alloc, a->tri_nv);
+    niffi_free(a->alloc, a->color);
+    niffi_free(a->alloc, a->st);
 }
 
 /* Concatenates the node's rigid meshes into a. */
@@ -83,18 +85,18 @@ static int gather(niffi_import *im, uint32_t node, rigid_arrays *a, uint32_t vtx
                   uint32_t tri_num, int *has_color, int *has_st)
 {
     const niff_import_scene *s = im->scene;
-    a->vtx = malloc((size_t)vtx_num * sizeof *a->vtx);
-    a->nv = malloc((size_t)vtx_num * sizeof *a->nv);
-    a->tri_nv = malloc((size_t)tri_num * sizeof *a->tri_nv);
-    a->color = malloc((size_t)vtx_num * sizeof *a->color);
-    a->st = malloc((size_t)vtx_num * sizeof *a->st);
+    a->vtx = niffi_malloc(&im->opts.allocator, (size_t)vtx_num * sizeof *a->vtx);
+    a->nv = niffi_malloc(&im->opts.allocator, (size_t)vtx_num * sizeof *a->nv);
+    a->tri_nv = niffi_malloc(&im->opts.allocator, (size_t)tri_num * sizeof *a->tri_nv);
+    a->color = niffi_malloc(&im->opts.allocator, (size_t)vtx_num * sizeof *a->color);
+    a->st = niffi_malloc(&im->opts.allocator, (size_t)vtx_num * sizeof *a->st);
     if (!a->vtx || !a->nv || !a->tri_nv || !a->color || !a->st)
         return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
     uint32_t v0 = 0, t0 = 0;
     for (uint32_t m = 0; m < s->mesh_num; m++) {
         const niff_import_mesh *mesh = &s->mesh[m];
         if (!is_rigid(mesh, node)) continue;
-        double *smooth = niffi_import_smooth_normals(mesh);
+        double *smooth = niffi_import_smooth_normals(mesh, &im->opts.allocator);
         if (!mesh->normal && !smooth)
             return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
         for (uint32_t v = 0; v < mesh->vertex_num; v++) {
@@ -117,7 +119,7 @@ static int gather(niffi_import *im, uint32_t node, rigid_arrays *a, uint32_t vtx
                 a->st[v0 + v] = (niff_st){0, 0};
             }
         }
-        free(smooth);
+        niffi_free(&im->opts.allocator, smooth);
         for (uint32_t t = 0; t < mesh->triangle_num; t++) {
             double n[3];
             niffi_import_face_normal(mesh, t, n);
@@ -150,6 +152,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
                                  "node[%u](%s)", node, niffi_import_label(s->node[node].name, b));
     rigid_arrays a;
     memset(&a, 0, sizeof a);
+    a.alloc = &im->opts.allocator;
     int has_color = 0, has_st = 0, ok = 0;
     if (!gather(im, node, &a, (uint32_t)vtx_num, (uint32_t)tri_num, &has_color, &has_st)) goto done;
     uint32_t obj = im->node[im->node[node].rigid_node].obj;
@@ -181,7 +184,8 @@ static int rigid_node(niffi_import *im, uint32_t node)
     for (uint32_t m = 0; m < s->mesh_num; m++) {
         const niff_import_mesh *mesh = &s->mesh[m];
         if (!is_rigid(mesh, node)) continue;
-        uint32_t *tri_index = malloc((size_t)mesh->triangle_num * sizeof *tri_index);
+        uint32_t *tri_index =
+            niffi_malloc(&im->opts.allocator, (size_t)mesh->triangle_num * sizeof *tri_index);
         if (!tri_index) {
             niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
             goto done;
@@ -203,7 +207,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
             tri.vtx_color_index2 = has_color ? v0 + c[2] : NIFF_NONE;
             tri_index[t] = niff_add_tri(f, tg, &tri, im->err);
             if (tri_index[t] == NIFF_NONE) {
-                free(tri_index);
+                niffi_free(&im->opts.allocator, tri_index);
                 goto done;
             }
         }
@@ -212,7 +216,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
                             ? NIFF_NONE
                             : niff_add_part(f, part_name, shape, mat_index(im, mesh), tri_index,
                                             mesh->triangle_num, im->err);
-        free(tri_index);
+        niffi_free(&im->opts.allocator, tri_index);
         if (part == NIFF_NONE) goto done;
         v0 += mesh->vertex_num;
         t0 += mesh->triangle_num;

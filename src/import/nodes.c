@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 
 #define CHILD_MAX 32u
 
@@ -54,9 +55,10 @@ static int collect_nodes(niffi_import *im)
             if (s->mesh[m].bone[k].node == NIFF_NONE) extra++;
     }
     extra += s->node_num; /* at most one rigid holder per node */
-    im->node = calloc((size_t)s->node_num + extra, sizeof *im->node);
-    im->bone_node = calloc(bones ? bones : 1, sizeof *im->bone_node);
-    im->bone_base = calloc(s->mesh_num ? s->mesh_num : 1, sizeof *im->bone_base);
+    im->node = niffi_calloc(&im->opts.allocator, (size_t)s->node_num + extra, sizeof *im->node);
+    im->bone_node = niffi_calloc(&im->opts.allocator, bones ? bones : 1, sizeof *im->bone_node);
+    im->bone_base =
+        niffi_calloc(&im->opts.allocator, s->mesh_num ? s->mesh_num : 1, sizeof *im->bone_base);
     if (!im->node || !im->bone_node || !im->bone_base) return oom(im);
     for (uint32_t i = 0; i < s->node_num; i++) {
         niffi_import_node *n = &im->node[i];

@@ -13,8 +13,11 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/alloc.h"
 
 #define SET_MAX NIFF_IMPORT_MAX_NODES_LIMIT
+/* working memory: the caller's allocator (every function here has its skin k) */
+#define ALLOC (&k->im->opts.allocator)
 
 typedef struct canon_bone {
     uint32_t node;
@@ -50,6 +53,7 @@ typedef struct skin {
     part_info *part;
     uint32_t part_num;
     uint32_t *tri_owner, *tri_local;
+    uint32_t *owned, *owned_first; /* part p's triangles: owned[owned_first[p] ..], in order */
     int has_color, has_st;
     uint32_t envelope;
 } skin;
@@ -62,24 +66,26 @@ static int oom(niffi_import *im)
 static void skin_free(skin *k)
 {
     if (k->smooth)
-        for (uint32_t i = 0; i < k->mesh_num; i++) free(k->smooth[i]);
-    free(k->smooth);
-    free(k->mesh);
-    free(k->vbase);
-    free(k->tbase);
-    free(k->vmesh);
-    free(k->bone);
-    free(k->bone_canon);
-    free(k->cbase);
-    free(k->inf_num);
-    free(k->inf_bone);
-    free(k->inf_w);
-    free(k->order);
-    free(k->vpart);
-    free(k->vlocal);
-    free(k->part);
-    free(k->tri_owner);
-    free(k->tri_local);
+        for (uint32_t i = 0; i < k->mesh_num; i++) niffi_free(ALLOC, k->smooth[i]);
+    niffi_free(ALLOC, k->smooth);
+    niffi_free(ALLOC, k->mesh);
+    niffi_free(ALLOC, k->vbase);
+    niffi_free(ALLOC, k->tbase);
+    niffi_free(ALLOC, k->vmesh);
+    niffi_free(ALLOC, k->bone);
+    niffi_free(ALLOC, k->bone_canon);
+    niffi_free(ALLOC, k->cbase);
+    niffi_free(ALLOC, k->inf_num);
+    niffi_free(ALLOC, k->inf_bone);
+    niffi_free(ALLOC, k->inf_w);
+    niffi_free(ALLOC, k->order);
+    niffi_free(ALLOC, k->vpart);
+    niffi_free(ALLOC, k->vlocal);
+    niffi_free(ALLOC, k->part);
+    niffi_free(ALLOC, k->tri_owner);
+    niffi_free(ALLOC, k->tri_local);
+    niffi_free(ALLOC, k->owned);
+    niffi_free(ALLOC, k->owned_first);
 }
 
 static const niff_import_mesh *mesh_of(const skin *k, uint32_t listed)
@@ -97,11 +103,11 @@ static int list_meshes(skin *k)
         if (s->mesh[m].node == k->node && s->mesh[m].bone_num && s->mesh[m].triangle_num)
             k->mesh_num++;
     if (k->mesh_num == 0) return 1;
-    k->mesh = malloc(k->mesh_num * sizeof *k->mesh);
-    k->vbase = malloc(k->mesh_num * sizeof *k->vbase);
-    k->tbase = malloc(k->mesh_num * sizeof *k->tbase);
-    k->cbase = malloc(k->mesh_num * sizeof *k->cbase);
-    k->smooth = calloc(k->mesh_num, sizeof *k->smooth);
+    k->mesh = niffi_malloc(ALLOC, k->mesh_num * sizeof *k->mesh);
+    k->vbase = niffi_malloc(ALLOC, k->mesh_num * sizeof *k->vbase);
+    k->tbase = niffi_malloc(ALLOC, k->mesh_num * sizeof *k->tbase);
+    k->cbase = niffi_malloc(ALLOC, k->mesh_num * sizeof *k->cbase);
+    k->smooth = niffi_calloc(ALLOC, k->mesh_num, sizeof *k->smooth);
     if (!k->mesh || !k->vbase || !k->tbase || !k->cbase || !k->smooth) return oom(k->im);
     uint32_t i = 0;
     for (uint32_t m = 0; m < s->mesh_num; m++) {
@@ -116,7 +122,8 @@ static int list_meshes(skin *k)
         b += mesh->bone_num;
         if (mesh->color) k->has_color = 1;
         if (mesh->st) k->has_st = 1;
-        if (!mesh->normal && !(k->smooth[i] = niffi_import_smooth_normals(mesh))) return oom(k->im);
+        if (!mesh->normal && !(k->smooth[i] = niffi_import_smooth_normals(mesh, ALLOC)))
+            return oom(k->im);
         i++;
     }
     char nb[48];
@@ -127,9 +134,9 @@ static int list_meshes(skin *k)
                                  niffi_import_label(s->node[k->node].name, nb));
     k->vtx_num = (uint32_t)v;
     k->tri_num = (uint32_t)t;
-    k->vmesh = malloc((size_t)k->vtx_num * sizeof *k->vmesh);
-    k->bone = malloc((size_t)b * sizeof *k->bone);
-    k->bone_canon = malloc((size_t)b * sizeof *k->bone_canon);
+    k->vmesh = niffi_malloc(ALLOC, (size_t)k->vtx_num * sizeof *k->vmesh);
+    k->bone = niffi_malloc(ALLOC, (size_t)b * sizeof *k->bone);
+    k->bone_canon = niffi_malloc(ALLOC, (size_t)b * sizeof *k->bone_canon);
     if (!k->vmesh || !k->bone || !k->bone_canon) return oom(k->im);
     for (i = 0; i < k->mesh_num; i++)
         for (uint32_t x = 0; x < mesh_of(k, i)->vertex_num; x++) k->vmesh[k->vbase[i] + x] = i;
@@ -240,21 +247,21 @@ static int mesh_influences(skin *k, uint32_t i, uint32_t *count, uint32_t *start
 static int influences(skin *k)
 {
     size_t slots = (size_t)k->vtx_num * k->max_nodes;
-    k->inf_num = malloc(k->vtx_num);
-    k->inf_bone = malloc(slots * sizeof *k->inf_bone);
-    k->inf_w = malloc(slots * sizeof *k->inf_w);
+    k->inf_num = niffi_malloc(ALLOC, k->vtx_num);
+    k->inf_bone = niffi_malloc(ALLOC, slots * sizeof *k->inf_bone);
+    k->inf_w = niffi_malloc(ALLOC, slots * sizeof *k->inf_w);
     if (!k->inf_num || !k->inf_bone || !k->inf_w) return oom(k->im);
     for (uint32_t i = 0; i < k->mesh_num; i++) {
         const niff_import_mesh *mesh = mesh_of(k, i);
         uint64_t entries = 0;
         for (uint32_t b = 0; b < mesh->bone_num; b++) entries += mesh->bone[b].weight_num;
-        uint32_t *count = malloc((size_t)mesh->vertex_num * sizeof *count);
-        uint32_t *start = malloc((size_t)mesh->vertex_num * sizeof *start);
-        influence *all = malloc((size_t)(entries ? entries : 1) * sizeof *all);
+        uint32_t *count = niffi_malloc(ALLOC, (size_t)mesh->vertex_num * sizeof *count);
+        uint32_t *start = niffi_malloc(ALLOC, (size_t)mesh->vertex_num * sizeof *start);
+        influence *all = niffi_malloc(ALLOC, (size_t)(entries ? entries : 1) * sizeof *all);
         int ok = count && start && all ? mesh_influences(k, i, count, start, all) : oom(k->im);
-        free(count);
-        free(start);
-        free(all);
+        niffi_free(ALLOC, count);
+        niffi_free(ALLOC, start);
+        niffi_free(ALLOC, all);
         if (!ok) return 0;
     }
     return 1;
@@ -305,21 +312,21 @@ static void try_morph(skin *k, part_info *p)
 
 static int make_parts(skin *k)
 {
-    uint32_t n = k->vtx_num, *tmp = malloc((size_t)n * sizeof *tmp);
-    k->order = malloc((size_t)n * sizeof *k->order);
-    k->vpart = malloc((size_t)n * sizeof *k->vpart);
-    k->vlocal = malloc((size_t)n * sizeof *k->vlocal);
+    uint32_t n = k->vtx_num, *tmp = niffi_malloc(ALLOC, (size_t)n * sizeof *tmp);
+    k->order = niffi_malloc(ALLOC, (size_t)n * sizeof *k->order);
+    k->vpart = niffi_malloc(ALLOC, (size_t)n * sizeof *k->vpart);
+    k->vlocal = niffi_malloc(ALLOC, (size_t)n * sizeof *k->vlocal);
     if (!tmp || !k->order || !k->vpart || !k->vlocal) {
-        free(tmp);
+        niffi_free(ALLOC, tmp);
         return oom(k->im);
     }
     for (uint32_t v = 0; v < n; v++) k->order[v] = v;
     sort_by_set(k, k->order, tmp, n);
-    free(tmp);
+    niffi_free(ALLOC, tmp);
     uint32_t sets = 0;
     for (uint32_t i = 0; i < n; i++)
         if (i == 0 || set_cmp(k, k->order[i - 1], k->order[i]) != 0) sets++;
-    k->part = malloc((size_t)sets * sizeof *k->part);
+    k->part = niffi_malloc(ALLOC, (size_t)sets * sizeof *k->part);
     if (!k->part) return oom(k->im);
     uint32_t kinds[3] = {0, 0, 0};
     for (uint32_t i = 0; i < n; i++) {
@@ -366,8 +373,8 @@ static uint32_t owner_of(const skin *k, const uint32_t c[3])
 
 static int owners(skin *k)
 {
-    k->tri_owner = malloc((size_t)k->tri_num * sizeof *k->tri_owner);
-    k->tri_local = malloc((size_t)k->tri_num * sizeof *k->tri_local);
+    k->tri_owner = niffi_malloc(ALLOC, (size_t)k->tri_num * sizeof *k->tri_owner);
+    k->tri_local = niffi_malloc(ALLOC, (size_t)k->tri_num * sizeof *k->tri_local);
     if (!k->tri_owner || !k->tri_local) return oom(k->im);
     for (uint32_t i = 0; i < k->mesh_num; i++) {
         const niff_import_mesh *mesh = mesh_of(k, i);
@@ -378,6 +385,14 @@ static int owners(skin *k)
             k->tri_local[g] = k->part[k->tri_owner[g]].tri_num++;
         }
     }
+    k->owned = niffi_malloc(ALLOC, ((size_t)k->tri_num + 1) * sizeof *k->owned);
+    k->owned_first = niffi_malloc(ALLOC, ((size_t)k->part_num + 1) * sizeof *k->owned_first);
+    if (!k->owned || !k->owned_first) return oom(k->im);
+    k->owned_first[0] = 0;
+    for (uint32_t p = 0; p < k->part_num; p++)
+        k->owned_first[p + 1] = k->owned_first[p] + k->part[p].tri_num;
+    for (uint32_t t = 0; t < k->tri_num; t++)
+        k->owned[k->owned_first[k->tri_owner[t]] + k->tri_local[t]] = t;
     return 1;
 }
 
@@ -429,6 +444,7 @@ static niff_vector to_vector(const double n[3])
 
 /* Scratch arrays for one part's groups. */
 typedef struct part_arrays {
+    const niff_allocator *alloc;
     niff_vtx *vtx;
     niff_vector *nv, *tri_nv;
     niff_color *color;
@@ -436,26 +452,27 @@ typedef struct part_arrays {
     float *weight;
 } part_arrays;
 
-static int arrays_alloc(part_arrays *a, uint32_t vn, uint32_t tn)
+static int arrays_alloc(part_arrays *a, const niff_allocator *alloc, uint32_t vn, uint32_t tn)
 {
     memset(a, 0, sizeof *a);
-    a->vtx = malloc(((size_t)vn + 1) * sizeof *a->vtx);
-    a->nv = malloc(((size_t)vn + 1) * sizeof *a->nv);
-    a->tri_nv = malloc(((size_t)tn + 1) * sizeof *a->tri_nv);
-    a->color = malloc(((size_t)vn + 1) * sizeof *a->color);
-    a->st = malloc(((size_t)vn + 1) * sizeof *a->st);
-    a->weight = malloc(((size_t)vn + 1) * sizeof *a->weight);
+    a->alloc = alloc;
+    a->vtx = niffi_malloc(a->alloc, ((size_t)vn + 1) * sizeof *a->vtx);
+    a->nv = niffi_malloc(a->alloc, ((size_t)vn + 1) * sizeof *a->nv);
+    a->tri_nv = niffi_malloc(a->alloc, ((size_t)tn + 1) * sizeof *a->tri_nv);
+    a->color = niffi_malloc(a->alloc, ((size_t)vn + 1) * sizeof *a->color);
+    a->st = niffi_malloc(a->alloc, ((size_t)vn + 1) * sizeof *a->st);
+    a->weight = niffi_malloc(a->alloc, ((size_t)vn + 1) * sizeof *a->weight);
     return a->vtx && a->nv && a->tri_nv && a->color && a->st && a->weight;
 }
 
 static void arrays_free(part_arrays *a)
 {
-    free(a->vtx);
-    free(a->nv);
-    free(a->tri_nv);
-    free(a->color);
-    free(a->st);
-    free(a->weight);
+    niffi_free(a->alloc, a->vtx);
+    niffi_free(a->alloc, a->nv);
+    niffi_free(a->alloc, a->tri_nv);
+    niffi_free(a->alloc, a->color);
+    niffi_free(a->alloc, a->st);
+    niffi_free(a->alloc, a->weight);
 }
 
 /* Positions and normals of the part's vertices, and its owned triangles'
@@ -471,8 +488,8 @@ static void fill_moved(const skin *k, const part_info *p, uint32_t part, const d
         niffi_m4_normal(m, n, q);
         a->nv[i] = to_vector(q);
     }
-    for (uint32_t t = 0; t < k->tri_num; t++) {
-        if (k->tri_owner[t] != part) continue;
+    for (uint32_t o = 0; o < p->tri_num; o++) {
+        uint32_t t = k->owned[k->owned_first[part] + o];
         double n[3], q[3];
         face_of(k, t, n);
         niffi_m4_normal(m, n, q);
@@ -614,8 +631,8 @@ static void morph_entry(const skin *k, const part_info *p, uint32_t part, double
         for (int c = 0; c < 3; c++) out[c] = l > 0.0 ? out[c] / l : 0.0;
         a->nv[i] = to_vector(out);
     }
-    for (uint32_t t = 0; t < k->tri_num; t++) {
-        if (k->tri_owner[t] != part) continue;
+    for (uint32_t o = 0; o < p->tri_num; o++) {
+        uint32_t t = k->owned[k->owned_first[part] + o];
         /* the face of the blended positions */
         uint32_t i = 0;
         while (i + 1 < k->mesh_num && k->tbase[i + 1] <= t) i++;
@@ -689,7 +706,7 @@ static int build_parts(skin *k)
             part_info *p = &k->part[i];
             if (p->kind != kinds[kind]) continue;
             part_arrays a;
-            int ok = arrays_alloc(&a, p->vtx_num, p->tri_num);
+            int ok = arrays_alloc(&a, ALLOC, p->vtx_num, p->tri_num);
             if (!ok) {
                 arrays_free(&a);
                 return oom(k->im);
@@ -750,7 +767,7 @@ static int build_tris(skin *k)
     if (shape == NIFF_NONE) return 0;
     for (uint32_t i = 0; i < k->mesh_num; i++) {
         const niff_import_mesh *mesh = mesh_of(k, i);
-        uint32_t *tri_index = malloc((size_t)mesh->triangle_num * sizeof *tri_index);
+        uint32_t *tri_index = niffi_malloc(ALLOC, (size_t)mesh->triangle_num * sizeof *tri_index);
         if (!tri_index) return oom(im);
         for (uint32_t t = 0; t < mesh->triangle_num; t++) tri_index[t] = k->tbase[i] + t;
         uint32_t pn = niffi_import_name(im, mesh->name, "mesh", k->mesh[i]);
@@ -759,7 +776,7 @@ static int build_tris(skin *k)
         uint32_t part = pn == NIFF_NONE ? NIFF_NONE
                                         : niff_add_part(f, pn, shape, mat, tri_index,
                                                         mesh->triangle_num, im->err);
-        free(tri_index);
+        niffi_free(ALLOC, tri_index);
         if (part == NIFF_NONE) return 0;
     }
     im->report->envelope_tri_num += k->tri_num;

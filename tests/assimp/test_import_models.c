@@ -19,6 +19,9 @@
 
 #include <niff/check.h>
 #include <niff/niff.h>
+#ifdef NIFF_HAVE_SPNG
+#include <spng.h>
+#endif
 
 #include "niff_assimp.h"
 #include "test.h"
@@ -648,6 +651,80 @@ static void test_round_trip_gltf(void)
     }
 }
 
+/* TexImg i of the file imported from `rel` (NULL on failure), with its size. */
+static niff_file *import_textured(const char *rel)
+{
+    char src[512], out[512];
+    snprintf(src, sizeof src, "%s/%s", MODELS, rel);
+    tmp_path(out, sizeof out, "tex.niff");
+    run_result rr = run_cli(ARGS("import", src, "-o", out));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    niff_error err;
+    return niff_read_file(out, NULL, &err);
+}
+
+/* Textures arrive as RGBA8888 with row 0 at the bottom (NIFF's TexImgData):
+ * man.mdl's embedded raw texels (Assimp's BGRA, top row first) and
+ * BoxTextured.gltf's PNG beside it (decoded here with libspng). */
+static void test_textures(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/MDL/MDL (HL1)/man.mdl");
+    niff_file *f = import_textured("MDL/MDL (HL1)/man.mdl");
+    ref r;
+    CHECK(f && ref_open(&r, MODELS "/MDL/MDL (HL1)/man.mdl"));
+    if (f && r.ai) {
+        CHECK_EQ_U32(f->tex_img_list.tex_img_num, r.ai->mNumTextures);
+        for (uint32_t i = 0; i < f->tex_img_list.tex_img_num && i < r.ai->mNumTextures; i++) {
+            const struct aiTexture *t = r.ai->mTextures[i];
+            const niff_blob *b = &f->tex_img_list.tex_img[i].tex_img_data;
+            CHECK(t->mHeight > 0);
+            CHECK_EQ_U32(b->size, t->mWidth * t->mHeight * 4);
+            int same = b->size == t->mWidth * t->mHeight * 4;
+            for (unsigned y = 0; same && y < t->mHeight; y++)
+                for (unsigned x = 0; x < t->mWidth; x++) {
+                    const struct aiTexel *s = &t->pcData[(t->mHeight - 1 - y) * t->mWidth + x];
+                    const uint8_t *d = b->data + ((size_t)y * t->mWidth + x) * 4;
+                    if (d[0] != s->r || d[1] != s->g || d[2] != s->b || d[3] != s->a) same = 0;
+                }
+            CHECK(same);
+        }
+        const niff_tex *t = &f->tex_list.tex[0];
+        CHECK_EQ_U32(t->tex_type, 0x205); /* RGBA 16-bit for the converter */
+        CHECK_EQ_U32(t->tex_data_area.tex_img_width, r.ai->mTextures[0]->mWidth);
+    }
+    ref_close(&r);
+    niff_free(f);
+#ifdef NIFF_HAVE_SPNG
+    f = import_textured("glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    test_buf png = slurp(MODELS "/glTF2/BoxTextured-glTF/CesiumLogoFlat.png");
+    CHECK(f && png.data);
+    if (f && png.data) {
+        spng_ctx *ctx = spng_ctx_new(0);
+        size_t n = 0;
+        struct spng_ihdr h;
+        spng_set_png_buffer(ctx, png.data, png.size);
+        spng_get_ihdr(ctx, &h);
+        spng_decoded_image_size(ctx, SPNG_FMT_RGBA8, &n);
+        uint8_t *px = malloc(n);
+        CHECK(spng_decode_image(ctx, px, n, SPNG_FMT_RGBA8, SPNG_DECODE_TRNS) == 0);
+        const niff_blob *b = &f->tex_img_list.tex_img[0].tex_img_data;
+        CHECK_EQ_U32(b->size, n);
+        size_t row = (size_t)h.width * 4;
+        int same = b->size == n;
+        for (uint32_t y = 0; same && y < h.height; y++)
+            if (memcmp(b->data + y * row, px + (h.height - 1 - y) * row, row) != 0) same = 0;
+        CHECK(same);
+        CHECK_EQ_U32(f->tex_list.tex[0].tex_data_area.tex_img_width, h.width);
+        free(px);
+        spng_ctx_free(ctx);
+    }
+    free(png.data);
+    niff_free(f);
+#endif
+}
+
 static void expect_failure(const char *model, const char *code, const char *what)
 {
     char out[512];
@@ -715,6 +792,7 @@ int main(void)
     RUN(test_more_models);
     RUN(test_morph_option);
     RUN(test_round_trip_gltf);
+    RUN(test_textures);
     RUN(test_bad_models);
     remove_tmpdir();
     return test_summary();
