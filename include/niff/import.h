@@ -193,7 +193,7 @@ typedef struct niff_import_report {
     double seconds_per_frame;       /* source seconds per NIFF frame (0: no animation) */
     uint32_t frame_rate;            /* the AnimGroups' frame_rate */
     double anim_fit_error;          /* largest channel fit error, in model-size units */
-    double model_size;              /* bounding-box diagonal of the bind-pose skin */
+    double model_size;              /* bounding-box diagonal of the meshes at rest */
     uint32_t note_num;              /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */
     char note[NIFF_IMPORT_NOTE_MAX][NIFF_IMPORT_NOTE_LEN];
 } niff_import_report;
