@@ -141,7 +141,7 @@ static void compare_frame(const char *file, const niff_file *f, const gl_doc *d,
     cJSON_Delete(pose);
 }
 
-static void check_file(const char *path, int shared)
+static void check_file_at(const char *path, int shared, float extra_frame)
 {
     size_t size;
     niff_error err;
@@ -166,8 +166,8 @@ static void check_file(const char *path, int shared)
     (void)size;
     const niff_gltf_report *r = &g->report;
     double tol = r->bind_max + 1e-5 * r->model_size;
-    float frames[3] = {0, (float)(r->frame_last / 2), (float)r->frame_last};
-    for (int k = 0; k < 3; k++) {
+    float frames[4] = {0, (float)(r->frame_last / 2), (float)r->frame_last, extra_frame};
+    for (int k = 0; k < (extra_frame >= 0 ? 4 : 3); k++) {
         residual res = {0, 0, 0, 0};
         compare_frame(path, f, &d, v, frames[k], r->seconds_per_frame, &res);
         printf("%s frame %g: %u skinned vertices, max residual %.3g; %u rigid, max %.3g "
@@ -183,6 +183,11 @@ static void check_file(const char *path, int shared)
     niff_gltf_free(g);
     niff_view_free(v);
     niff_free(f);
+}
+
+static void check_file(const char *path, int shared)
+{
+    check_file_at(path, shared, -1);
 }
 
 static void test_env_animal(void)
@@ -241,6 +246,54 @@ static void test_arm_bending(void)
     check_file(path, 0);
 }
 
+/* The NIFF 1.0 cube moved by KEY Anims that hold (STATIC interpolation):
+ * the export's STEP channels give the held value between integer frames
+ * too (at 9.5 the cube has not moved yet; LINEAR samples would be half way). */
+static void test_step_keys(void)
+{
+    niff_error err;
+    char path[512];
+    NEED_CLI();
+    niff_file *f = niff_read_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", NULL, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_anim_group *g = &f->anim_list.anim_group[0];
+    niff_anim *a = niffi_alloc(f, 2 * sizeof *a);
+    CHECK(a != NULL);
+    if (!a) {
+        niff_free(f);
+        return;
+    }
+    for (int k = 0; k < 2; k++) {
+        a[k] = g->anim[0];
+        a[k].anim_tag = NIFF_TAG_ANIM_KEY;
+        a[k].this_anim_index = (uint32_t)k;
+        a[k].key = k ? 10u : 0u;
+        a[k].next_key = 10;
+        a[k].interpolation_type = 0; /* STATIC: hold */
+        a[k].translate_y = k ? 3.0f : 0.5f;
+    }
+    g->anim = a;
+    g->anim_num = 2;
+    g->anim_type = 3;
+    tmp_path(path, sizeof path, "cube_steps.niff");
+    niff_write_opts wo;
+    memset(&wo, 0, sizeof wo);
+    wo.flags = NIFF_WRITE_NO_CHECK;
+    CHECK_EQ_INT(niff_write_file(f, path, &wo, &err), 0);
+    niff_gltf *gl = niff_gltf_export(f, NULL, &err);
+    CHECK(gl != NULL);
+    gl_doc d;
+    if (gl && gl_open(&d, gl->data, gl->size) == 0) {
+        const cJSON *smp = cJSON_GetArrayItem(gl_get(gl_at(&d, "animations", 0), "samplers"), 0);
+        CHECK_STR(cJSON_GetStringValue(gl_get(smp, "interpolation")), "STEP");
+        gl_close(&d);
+    }
+    niff_gltf_free(gl);
+    niff_free(f);
+    check_file_at(path, 0, 9.5f);
+}
+
 static void test_rigid_files(void)
 {
     static const char *const files[] = {"bathroom.niff", "pump.nif", "LMS-lod.niff", "cube.niff"};
@@ -259,6 +312,7 @@ int main(void)
     RUN(test_kirikobu);
     RUN(test_arm);
     RUN(test_arm_bending);
+    RUN(test_step_keys);
     RUN(test_rigid_files);
     remove_tmpdir();
     return test_summary();

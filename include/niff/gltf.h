@@ -45,14 +45,18 @@ enum {
 /* NIFF frames to glTF seconds unless the options say otherwise: the N64
  * runtime plays one key unit per 1/30 s (docs/decisions.md). */
 #define NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME (1.0f / 30.0f)
+#define NIFF_GLTF_DEFAULT_MAX_SAMPLES       ((uint32_t)1 << 22)
 
 typedef struct niff_gltf_opts {
-    uint32_t format;          /* NIFF_GLTF_GLB (0) or NIFF_GLTF_JSON */
-    uint32_t flags;           /* NIFF_GLTF_* */
-    float seconds_per_frame;  /* 0: NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME */
-    uint32_t lod;             /* LOD level that keeps its geometry (0: the nearest) */
-    niff_eval_opts eval;      /* MorphPart angle convention and interpolation */
-    size_t max_alloc;         /* bytes the export may hold; 0: NIFF_DEFAULT_MAX_ALLOC */
+    uint32_t format;         /* NIFF_GLTF_GLB (0) or NIFF_GLTF_JSON */
+    uint32_t flags;          /* NIFF_GLTF_* */
+    float seconds_per_frame; /* 0: NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME */
+    uint32_t lod;            /* LOD level that keeps its geometry (0: the nearest) */
+    niff_eval_opts eval;     /* MorphPart angle convention and interpolation */
+    size_t max_alloc;        /* bytes the export may hold; 0: NIFF_DEFAULT_MAX_ALLOC */
+    /* node samples (nodes x frames) the animation may take before it samples
+     * every k-th frame only; 0: NIFF_GLTF_DEFAULT_MAX_SAMPLES */
+    uint32_t max_samples;
     niff_allocator allocator; /* zero: the C library; the result keeps it */
 } niff_gltf_opts;
 

@@ -22,10 +22,6 @@
 #define GLTF_ARRAY_BUFFER   34962u
 #define GLTF_ELEMENT_BUFFER 34963u
 
-/* At most this many node samples (nodes x frames) are taken; longer
- * animations are sampled every frame_step frames. */
-#define GLTF_SAMPLE_MAX ((size_t)1 << 22)
-
 /* A local transform. */
 typedef struct gltf_trs {
     float t[3], r[4], s[3]; /* r: quaternion x, y, z, w */

@@ -193,7 +193,15 @@ int gltf_sample(gltf_ctx *c)
                   (unsigned)GLTF_FRAME_LIMIT);
         last = GLTF_FRAME_LIMIT;
     }
-    while (((size_t)(last / step) + 2) * per > GLTF_SAMPLE_MAX) step *= 2;
+    size_t cap = c->opts.max_samples ? c->opts.max_samples : NIFF_GLTF_DEFAULT_MAX_SAMPLES;
+    /* posing the view every frame (MorphParts) costs a pass over its vertices */
+    for (uint32_t m = 0; m < c->view->mesh_num; m++)
+        for (uint32_t p = 0; p < c->view->mesh[m].part_num; p++)
+            if (c->view->mesh[m].part[p].kind == NIFF_TAG_MORPH_PART) {
+                per += c->view->mesh[m].vtx_num / 16;
+                break;
+            }
+    while (((size_t)(last / step) + 2) * per > cap && step < 0x40000000u) step *= 2;
     c->frame_step = step;
     c->frame_last = last;
     c->frame_num = last / step + 1 + (last % step ? 1 : 0);
@@ -637,8 +645,56 @@ static int channel(gltf_ctx *c, uint32_t input, uint32_t output, uint32_t node, 
     return 0;
 }
 
+/* Does node `id` hold every key's value until the next key (NIFF 1.0 KEY
+ * Anims with STATIC interpolation, NIFF 2.0 channel keys with CONST)? Then
+ * its channels are STEP. Not for nodes that IK, constraints or billboards
+ * move, nor for one that hangs under the scene root (its world transform
+ * also follows its parent). */
+static int node_steps(const gltf_ctx *c, uint32_t id)
+{
+    const niff_file *f = c->f;
+    uint32_t index, kind = niff_node_kind(f, id, &index), ag = NIFF_NONE;
+    if (c->gl_parent[id] != c->pose->parent[id]) return 0;
+    if (kind == NIFF_TAG_OBJ_LIST) {
+        if (f->obj_list.obj[index].obj_type == 2) return 0; /* OBJ_TYPE_BILLBOARD */
+        ag = f->obj_list.obj[index].obj_anim_link;
+    } else if (kind == NIFF_TAG_CHAIN_ROOT_LIST) {
+        ag = f->chain_root_list.chain_root[index].anim_index;
+    } else {
+        return 0; /* Joints and Effectors: the IK solver moves them */
+    }
+    if (ag >= f->anim_list.anim_group_num) return 0;
+    const niff_anim_group *g = &f->anim_list.anim_group[ag];
+    int keys = 0;
+    if (g->use_animation_channel & 0x7f00u) return 0; /* constraints */
+    for (uint32_t a = 0; a < g->anim_num; a++) {
+        const niff_anim *an = &g->anim[a];
+        if (an->anim_tag == NIFF_TAG_ANIM_FULL || an->anim_tag == NIFF_TAG_ANIM_BILLBOARD_OBJ)
+            return 0;
+        if (an->anim_tag != NIFF_TAG_ANIM_KEY) continue;
+        if (a + 1 < g->anim_num && an->interpolation_type != 0) return 0;
+        keys++;
+    }
+#define STEP_KEYS_(arr, num)                                               \
+    for (uint32_t k_ = 0; (arr) && k_ < (num); k_++) {                     \
+        if (k_ + 1 < (num) && (arr)[k_].interpolation_type != 0) return 0; \
+        keys++;                                                            \
+    }
+    STEP_KEYS_(g->rotate_axis, g->rotate_axis_num)
+    STEP_KEYS_(g->rotate_x, g->rotate_x_num)
+    STEP_KEYS_(g->rotate_y, g->rotate_y_num)
+    STEP_KEYS_(g->rotate_z, g->rotate_z_num)
+    STEP_KEYS_(g->orientation_xy, g->orientation_xy_num)
+    STEP_KEYS_(g->translation, g->translation_num)
+    STEP_KEYS_(g->unique_scale, g->unique_scale_num)
+    STEP_KEYS_(g->classical_scale, g->classical_scale_num)
+#undef STEP_KEYS_
+    return keys > 1;
+}
+
 /* TRS channels of one node whose samples are trs[k * stride]. */
-static int node_channels(gltf_ctx *c, uint32_t node, const gltf_trs *trs, size_t stride)
+static int node_channels(gltf_ctx *c, uint32_t node, const gltf_trs *trs, size_t stride,
+                         const char *interp)
 {
     static const char *const path[3] = {"translation", "rotation", "scale"};
     uint32_t n = c->frame_num;
@@ -665,7 +721,7 @@ static int node_channels(gltf_ctx *c, uint32_t node, const gltf_trs *trs, size_t
         uint32_t a = gltf_accessor_f32(c, out, n, comp, comp == 4 ? "VEC4" : "VEC3", 0, 0);
         niffi_free(GA(c), out);
         if (c->time_accessor == NIFF_NONE) return -1;
-        channel(c, c->time_accessor, a, node, path[p], "LINEAR");
+        channel(c, c->time_accessor, a, node, path[p], interp);
     }
     return 0;
 }
@@ -674,9 +730,12 @@ int gltf_write_animation(gltf_ctx *c, niffi_json *doc)
 {
     if (c->frame_num > 1) {
         for (uint32_t id = 0; id < c->node_num; id++)
-            if (node_channels(c, id, &c->trs[id], c->node_num) != 0) return -1;
+            if (node_channels(c, id, &c->trs[id], c->node_num,
+                              node_steps(c, id) ? "STEP" : "LINEAR") != 0)
+                return -1;
         for (uint32_t i = 0; i < c->extra_num; i++)
-            if (c->extra[i].anim && node_channels(c, c->node_num + i, c->extra[i].anim, 1) != 0)
+            if (c->extra[i].anim &&
+                node_channels(c, c->node_num + i, c->extra[i].anim, 1, "LINEAR") != 0)
                 return -1;
     }
     for (uint32_t w = 0; w < c->weights_num; w++) {

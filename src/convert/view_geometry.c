@@ -455,10 +455,16 @@ static int envelope_part(niff_view *s, const niff_envelope *e, const niff_eval_p
     return 0;
 }
 
+/* Index of part (kind, index) in env->part, which lists the
+ * FullWeightedParts, then the WeightedParts, then the MorphParts, each in
+ * file order (niff/eval.h); NIFF_NONE when there is no such part. */
 static uint32_t part_slot(const niff_compiled_envelope *env, uint32_t kind, uint32_t index)
 {
-    const niff_eval_part *p = niff_envelope_part(env, kind, index);
-    return p ? (uint32_t)(p - env->part) : NIFF_NONE;
+    uint32_t fw = env->full_weighted_part_num, w = env->weighted_part_num, m = env->morph_part_num;
+    if (kind == NIFF_TAG_FULL_WEIGHTED_PART && index < fw) return index;
+    if (kind == NIFF_TAG_WEIGHTED_PART && index < w) return fw + index;
+    if (kind == NIFF_TAG_MORPH_PART && index < m) return fw + w + index;
+    return NIFF_NONE;
 }
 
 int niffi_view_envelope(niffi_mesh_build *b, uint32_t envelope)
@@ -485,8 +491,10 @@ int niffi_view_envelope(niffi_mesh_build *b, uint32_t envelope)
     in->eval_part = niffi_view_alloc(s, m->part_num ? m->part_num : 1, sizeof(uint32_t));
     if (!in->out || !m->part || !in->eval_part) return -1;
     for (uint32_t k = 0; k < m->part_num; k++) {
+        const niff_eval_part *ep = &in->env->part[k];
+        if (part_slot(in->env, ep->kind, ep->index) != k) return 1; /* not the documented order */
         in->eval_part[k] = k;
-        if (envelope_part(s, e, &in->env->part[k], &m->part[k]) != 0) return -1;
+        if (envelope_part(s, e, ep, &m->part[k]) != 0) return -1;
     }
 
     tri_part = niffi_view_tri_parts(s, b->shape, e->envelope_tri_num);
