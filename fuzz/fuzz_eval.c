@@ -12,7 +12,10 @@
  *  - a compiled envelope describes its output buffer: output_floats as
  *    niff_envelope_output_floats says, every part's arrays inside it, its
  *    nodes below node_num, and part counts that add up;
- *  - a failed compile fills the error object;
+ *  - a failed compile fills the error object, and the checker finds an
+ *    error in the file too, unless compile refused something it does not
+ *    support (an external node, E0443) or a part too large (E0203): the
+ *    checker and the compile step share their rules (src/rules/);
  *  - a bind pose is returned unless an envelope does not compile (then the
  *    error object is filled), with a source and an anchor in range for
  *    every node.
@@ -22,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "niff/check.h"
 #include "niff/eval.h"
 #include "niff/niff.h"
 
@@ -74,8 +78,25 @@ static void check_envelope(const niff_compiled_envelope *e, uint32_t node_num)
     }
 }
 
-static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32_t bits)
+/* Errors the checker finds in the input (computed once, on demand). */
+static uint32_t check_errors(const uint8_t *data, size_t size, int *done, uint32_t *errors)
 {
+    if (!*done) {
+        niff_check_opts co = {.flags = NIFF_CHECK_NO_WARNINGS};
+        niff_check_result r;
+        int rc = niff_check_memory(data, size, &co, &r);
+        *errors = rc < 0 ? UINT32_MAX : r.error_num; /* out of memory: no verdict */
+        niff_check_result_free(&r);
+        *done = 1;
+    }
+    return *errors;
+}
+
+static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32_t bits,
+                               const uint8_t *data, size_t size)
+{
+    int checked = 0;
+    uint32_t errors = 0;
     /* the angle convention, the interpolation, the kernels' level and the
      * copies' path, all from the input */
     niff_eval_opts o = {.morph_angle = bits & 1,
@@ -87,6 +108,10 @@ static void evaluate_envelopes(const niff_file *f, const niff_pose *pose, uint32
         niff_compiled_envelope *e = niff_envelope_compile(f, i, &o, &err);
         if (!e) {
             if (err.code == NIFF_E_OK || err.message[0] == 0) abort();
+            if (err.code != NIFF_E_EXTERNAL && err.code != NIFF_E_LIMIT_ALLOC &&
+                err.code != NIFF_E_OUT_OF_MEMORY &&
+                check_errors(data, size, &checked, &errors) == 0)
+                abort(); /* checked clean, yet does not compile */
             continue;
         }
         check_envelope(e, pose->node_num);
@@ -135,7 +160,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         niff_pose *pose = niff_pose_create(f, &po, &err);
         if (!pose) abort(); /* only out of memory, which the limits rule out */
         check_pose(pose, f);
-        if (flags == 0) evaluate_envelopes(f, pose, bits);
+        if (flags == 0) evaluate_envelopes(f, pose, bits, data, size);
         for (size_t k = 0; k < sizeof frames / sizeof frames[0]; k++) {
             niff_pose_set_time(pose, frames[k]);
             niff_pose_update(pose);
@@ -154,7 +179,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             niff_pose_update(pose);
         }
         check_pose(pose, f);
-        if (flags == 3) evaluate_envelopes(f, pose, bits >> 2);
+        if (flags == 3) evaluate_envelopes(f, pose, bits >> 2, data, size);
         niff_pose_free(pose);
     }
     check_bind(f, bits);
