@@ -18,8 +18,9 @@
  *   mem   memcpy moving the same bytes (reads + writes = B/v per vertex),
  *         as the Mvert/s evaluate would reach at memcpy speed
  * then niff/ref and niff/mem, and per case the kernels of every level this
- * CPU runs (opts.simd), and 2 threads through niff_envelope_evaluate_parallel
- * against 1.
+ * CPU runs (opts.simd), and 2 threads (8 tasks) through
+ * niff_envelope_evaluate_parallel against 1. Pin it to one core (taskset -c
+ * 1) for the single-thread columns, not for the threads.
  *
  * Usage: bench_skin [min_seconds [case [vertices]]]
  *   min_seconds  time per measurement, default 0.2
@@ -130,11 +131,12 @@ static const bench_case cases[] = {
 typedef struct scene {
     uint32_t n, P, parts, k;
     const bench_case *bc;
-    float *pos, *nrm;         /* n xyz triples: the bind-space mesh */
-    float *w;                 /* n · k percents */
-    float *wn[MAX_K];         /* the same per node, as the file's WeightGroups */
-    uint32_t *node;           /* parts · k node ids */
-    float *tab_pos, *tab_nrm; /* morph: MORPH_TAB · n triples */
+    float *pos, *nrm;          /* n xyz triples: the bind-space mesh */
+    float *w;                  /* n · k percents */
+    float *wn[MAX_K];          /* the same per node, as the file's WeightGroups */
+    float *wblock, *ref_block; /* wn and ref_out, staggered (see stagger) */
+    uint32_t *node;            /* parts · k node ids */
+    float *tab_pos, *tab_nrm;  /* morph: MORPH_TAB · n triples */
     niff_mat34 world[NODES];
     niffi_mat34 m[NODES], nm[NODES];
     niff_file *f;
@@ -143,6 +145,19 @@ typedef struct scene {
     float frac; /* morph: the blend between the two tables it lands on */
     uint32_t i0, i1;
 } scene;
+
+/* `count` arrays of n floats in one block, each starting 1040 bytes
+ * further into a 4 KiB page than the one before: separately allocated
+ * arrays of this size all start at the same page offset, where their
+ * streams fight over the same cache sets and the reference loses half its
+ * speed to that alone. */
+static float *stagger(float **arrays, uint32_t count, uint32_t n)
+{
+    size_t step = ((size_t)n + 1023u) / 1024u * 1024u + 260u; /* floats */
+    float *block = xmalloc(sizeof(float) * (step * count + 1));
+    for (uint32_t a = 0; a < count; a++) arrays[a] = block + a * step;
+    return block;
+}
 
 static void random_world(niff_mat34 *w)
 {
@@ -199,10 +214,9 @@ static void scene_build(scene *s, const bench_case *bc, uint32_t n, uint32_t P)
         for (uint32_t a = 0; a < k; a++) sum += (s->w[k * i + a] = rnd(0.05f, 1));
         for (uint32_t a = 0; a < k; a++) s->w[k * i + a] *= 100.0f / sum;
     }
-    for (uint32_t a = 0; a < k; a++) {
-        if (!(s->wn[a] = malloc(sizeof(float) * n))) exit(1);
+    s->wblock = stagger(s->wn, k, n);
+    for (uint32_t a = 0; a < k; a++)
         for (uint32_t i = 0; i < n; i++) s->wn[a][i] = s->w[k * i + a];
-    }
     for (uint32_t p = 0; p < s->parts; p++)
         for (uint32_t a = 0; a < k; a++) {
             uint32_t j;
@@ -306,8 +320,8 @@ static void scene_free(scene *s)
     free(s->node);
     free(s->tab_pos);
     free(s->tab_nrm);
-    for (uint32_t a = 0; a < s->k; a++) free(s->wn[a]);
-    for (int a = 0; a < 6; a++) free(s->ref_out[a]);
+    free(s->wblock);
+    free(s->ref_block);
 }
 
 /* Bytes the kernels move per vertex in the compiled layout. */
@@ -474,7 +488,7 @@ static void bench(const bench_case *bc, uint32_t n, uint32_t P, pool *pl)
     char lv[128] = "";
     scene_build(&s, bc, n, P);
     scene_compile(&s, 0);
-    for (int a = 0; a < 6; a++) s.ref_out[a] = xmalloc(sizeof(float) * n);
+    s.ref_block = stagger(s.ref_out, 6, n);
     if (bc->morph) { /* the angle of part 0 (every part's differs; the ref uses this one) */
         const niff_eval_part *p0 = &s.env->part[0];
         run_eval(&s);
@@ -508,9 +522,10 @@ static void bench(const bench_case *bc, uint32_t n, uint32_t P, pool *pl)
         strncat(lv, one, sizeof lv - strlen(lv) - 1);
     }
     scene_compile(&s, 0);
-    /* threads: 2 tasks on 1 worker + the caller, against 1 task */
+    /* threads: 1 worker + the caller sharing 8 tasks (so a worker that
+     * wakes late still gets its share), against 1 thread */
     {
-        par_ctx pc = {&s, {2, pool_for, pl}};
+        par_ctx pc = {&s, {8, pool_for, pl}};
         subject par = {run_par, &pc};
         double t2 = median_seconds(par, NULL);
         printf("%s %5.0f | %4.2f |\n", lv, mvs(n, t2), t_opt / t2);
