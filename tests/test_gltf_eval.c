@@ -294,6 +294,80 @@ static void test_step_keys(void)
     check_file_at(path, 0, 9.5f);
 }
 
+/* The NIFF 1.0 cube with FULL shape animation (tri_anim_type VTX_FULL):
+ * frame 1 stretches it to twice its height, frame 2 flattens it; the
+ * export's morph targets and weights give the posed view's shape at every
+ * frame and between frames (linear, like the view). */
+static void test_shape_animation(void)
+{
+    niff_error err;
+    char path[512];
+    NEED_CLI();
+    niff_file *f = niff_read_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", NULL, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_tri_group *tg = &f->tri_list.tri_group[0];
+    const niff_vtx_group *base = &f->vtx_list.vtx_group[tg->vtx.group_index[0]];
+    /* two more VtxGroups (the builder extends only its own models) */
+    uint32_t n = f->vtx_list.vtx_group_num, g[3] = {tg->vtx.group_index[0], n, n + 1};
+    niff_vtx_group *groups = niffi_alloc(f, (n + 2) * sizeof *groups);
+    CHECK(groups != NULL);
+    if (!groups) {
+        niff_free(f);
+        return;
+    }
+    memcpy(groups, f->vtx_list.vtx_group, n * sizeof *groups);
+    for (int k = 0; k < 2; k++) {
+        niff_vtx_group *ng = &groups[n + k];
+        *ng = *base;
+        ng->this_vtx_group_index = n + (uint32_t)k;
+        ng->vtx = niffi_alloc(f, 8 * sizeof *ng->vtx);
+        CHECK(ng->vtx != NULL);
+        if (!ng->vtx) {
+            niff_free(f);
+            return;
+        }
+        for (int i = 0; i < 8; i++) {
+            ng->vtx[i] = base->vtx[i];
+            ng->vtx[i].y_coordinate *= k ? 0.25f : 2.0f;
+        }
+    }
+    f->vtx_list.vtx_group = groups;
+    f->vtx_list.vtx_group_num = n + 2;
+    uint32_t *gi = niffi_alloc(f, sizeof g);
+    CHECK(gi != NULL);
+    if (!gi) {
+        niff_free(f);
+        return;
+    }
+    memcpy(gi, g, sizeof g);
+    tg->vtx.group_index = gi;
+    tg->tri_anim_type = NIFF_TRI_ANIM_VTX_FULL;
+    tg->tri_anim_frame_num = 2;
+    tmp_path(path, sizeof path, "cube_shapes.niff");
+    niff_write_opts wo;
+    memset(&wo, 0, sizeof wo);
+    wo.flags = NIFF_WRITE_NO_CHECK;
+    CHECK_EQ_INT(niff_write_file(f, path, &wo, &err), 0);
+    niff_gltf *gl = niff_gltf_export(f, NULL, &err);
+    CHECK(gl && gl->report.morph_target_num == 2 && gl->report.frame_last == 2);
+    niff_gltf_free(gl);
+    /* the view's vertex 0 (corner 1, y = -0.5, lifted by 0.5) at frame 1 and 1.5 */
+    niff_view *v = niff_view_create(f, NULL, &err);
+    niff_pose *p = niff_pose_create(f, NULL, &err);
+    CHECK(v && p && v->mesh[0].key_num == 3);
+    if (v && p) {
+        niff_view_pose(v, p->world, 1);
+        CHECK_NEAR(v->mesh[0].posed_position[1], -0.5, 1e-6);
+        niff_view_pose(v, p->world, 1.5f);
+        CHECK_NEAR(v->mesh[0].posed_position[1], 0.5 - 0.5 * (2.0 + 0.25) / 2, 1e-6);
+    }
+    niff_pose_free(p);
+    niff_view_free(v);
+    niff_free(f);
+    check_file_at(path, 0, 1.5f);
+}
+
 static void test_rigid_files(void)
 {
     static const char *const files[] = {"bathroom.niff", "pump.nif", "LMS-lod.niff", "cube.niff"};
@@ -313,6 +387,7 @@ int main(void)
     RUN(test_arm);
     RUN(test_arm_bending);
     RUN(test_step_keys);
+    RUN(test_shape_animation);
     RUN(test_rigid_files);
     remove_tmpdir();
     return test_summary();

@@ -86,9 +86,11 @@ static void world_pos(const niff_mat34 *w, float p[3])
 }
 
 /* A glTF camera looks along its -Z with +Y up. The camera sits at the eye
- * Obj, looks at the look-at Obj, and its up is the direction from the
- * look-at Obj to the up Obj (Softimage's camera rig: Camera_pos, Camera_int,
- * Camera_up); without a look-at Obj it takes the eye Obj's orientation. */
+ * Obj and looks at the look-at Obj; its up is the up Obj's position read as
+ * a direction (creators 2 and 3: the up Obj at (0, 1, 0)) or as the eye plus
+ * the direction (creator 5), whichever is nearer perpendicular to the view,
+ * as niff_pose reads it for billboards facing the camera (docs/eval.md).
+ * Without a look-at Obj it takes the eye Obj's orientation. */
 static void camera_trs(const gltf_ctx *c, const niff_cam *cam, const niff_mat34 *world,
                        gltf_trs *out)
 {
@@ -110,9 +112,17 @@ static void camera_trs(const gltf_ctx *c, const niff_cam *cam, const niff_mat34 
     sub3(eye, at, z); /* -forward */
     if (!unit3(z)) return;
     if (cam->cam_up_obj < n) {
-        float u[3];
+        float u[3], rel[3];
         world_pos(&world[cam->cam_up_obj], u);
-        sub3(u, at, up);
+        sub3(u, eye, rel);
+        double cu =
+            fabs((double)u[0] * z[0] + (double)u[1] * z[1] + (double)u[2] * z[2]) /
+            (sqrt((double)u[0] * u[0] + (double)u[1] * u[1] + (double)u[2] * u[2]) + 1e-300);
+        double cr =
+            fabs((double)rel[0] * z[0] + (double)rel[1] * z[1] + (double)rel[2] * z[2]) /
+            (sqrt((double)rel[0] * rel[0] + (double)rel[1] * rel[1] + (double)rel[2] * rel[2]) +
+             1e-300);
+        memcpy(up, cr < cu ? rel : u, sizeof up);
     }
     cross3(up, z, x);
     if (!unit3(x)) {
