@@ -1,4 +1,4 @@
-/* Tests for src/eval/eval.c and sweep.c (niff_envelope_compile / _evaluate):
+/* Tests for src/eval/compile*.c, copies.c and sweep.c (niff_envelope_compile / _evaluate):
  * exact results for models built in memory with the builder (FullWeighted
  * under a known transform, Weighted blends, MorphParts whose tables encode a
  * known function of the angle, for every table_num and both angle

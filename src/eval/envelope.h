@@ -1,5 +1,5 @@
 /* The compiled form of an envelope (internal): what niff_envelope_compile
- * (eval.c) builds and niff_envelope_evaluate (sweep.c) runs.
+ * (compile.c) builds and niff_envelope_evaluate (sweep.c) runs.
  *
  * Each part becomes one or two streams: chunked kernel input (skin.h) with
  * the kernel to run and where its results go; positions and normals share

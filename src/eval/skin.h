@@ -1,6 +1,6 @@
 /* Envelope System evaluation kernels (internal; spec §4.2-4.4, §6).
  *
- * The compile step (eval.c) copies each part into a chunked layout once;
+ * The compile step (compile.c) copies each part into a chunked layout once;
  * per evaluation a kernel reads that data and the node matrices and writes
  * positions and normals as structure-of-arrays (SoA) output. Nothing here
  * allocates. Every kernel exists once in portable C (skin.c) and, on
@@ -82,8 +82,9 @@ typedef struct niffi_skin_mat {
  *   of each vertex and weights: arrays = geom_arrays(attrs) + node_num, the
  *   geometry then w_0 .. w_(k−1) (w = weight / 100);
  *     p = Σ_j w_j · (mat[slot[j]].m · v),  n = normalise(Σ_j w_j · (mat[slot[j]].n · n))
- *   The compile step folds each node's fixed copy transform into the
- *   matrices (eval.c), so this is exactly the per-node result.
+ *   The compile step finds each node's fixed copy transform (copies.c)
+ *   and evaluation folds it into the matrices (sweep.c), so this is exactly
+ *   the per-node result.
  * pernode (WeightedPart, the file's per-node copies as they are): per node
  *   j a record of 4 arrays w·x, w·y, w·z, w (POS) then 3 arrays w·nx, w·ny,
  *   w·nz (NRM), nodes one after the other: arrays = node_num · record;
