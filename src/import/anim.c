@@ -68,6 +68,22 @@ typedef struct node_src {
     double size; /* model size: translation errors count relative to it */
 } node_src;
 
+/* The key a segment starts at: the last key before `ticks` (side > 0: at or
+ * before), or 0. Binary search: keys are in time order. */
+static uint32_t segment_of(const double *time, size_t stride, uint32_t n, double ticks, int side)
+{
+    uint32_t lo = 0, hi = n; /* the first key not before ticks lies in [lo, hi] */
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        double t = *(const double *)((const char *)time + stride * mid);
+        if (t < ticks || (side > 0 && t == ticks))
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo > 0 ? lo - 1 : 0;
+}
+
 /* Value of a vector key list at `ticks`; side < 0 takes the first of keys
  * at one time (the left limit), side > 0 the last. */
 static void vec_at(const niff_import_vec_key *k, uint32_t n, const double rest[3], double ticks,
@@ -77,8 +93,7 @@ static void vec_at(const niff_import_vec_key *k, uint32_t n, const double rest[3
         memcpy(out, rest, 3 * sizeof *out);
         return;
     }
-    uint32_t i = 0;
-    while (i + 1 < n && (k[i + 1].time < ticks || (side > 0 && k[i + 1].time == ticks))) i++;
+    uint32_t i = segment_of(&k[0].time, sizeof *k, n, ticks, side);
     if (i + 1 >= n || ticks <= k[i].time) {
         const niff_import_vec_key *x = ticks <= k[0].time && side < 0 ? &k[0] : &k[i];
         for (int c = 0; c < 3; c++) out[c] = x->value[c];
@@ -96,8 +111,7 @@ static void quat_at(const niff_import_quat_key *k, uint32_t n, const double rest
         memcpy(out, rest, 4 * sizeof *out);
         return;
     }
-    uint32_t i = 0;
-    while (i + 1 < n && (k[i + 1].time < ticks || (side > 0 && k[i + 1].time == ticks))) i++;
+    uint32_t i = segment_of(&k[0].time, sizeof *k, n, ticks, side);
     double a[4], b[4];
     if (i + 1 >= n || ticks <= k[i].time) {
         const niff_import_quat_key *x = ticks <= k[0].time && side < 0 ? &k[0] : &k[i];
@@ -308,13 +322,13 @@ static int make_breaks(const node_src *s, const double *times, size_t stride, ui
             add_break(b, floor(f) + 1.0);
         }
     }
-    for (uint32_t i = 0; i + 1 < b->num; i++) {
-        b->smooth[i] = 1;
-        for (uint32_t k = 0; k < n; k++) {
-            double f = *(const double *)((const char *)times + stride * k) * s->frames_per_tick;
-            if (fabs(f - floor(f + 0.5)) <= FRAME_EPS) f = floor(f + 0.5);
-            if (f > b->f[i] && f < b->f[i + 1]) b->smooth[i] = 0;
-        }
+    for (uint32_t i = 0; i + 1 < b->num; i++) b->smooth[i] = 1;
+    uint32_t i = 0; /* keys and breaks both ascend: one walk */
+    for (uint32_t k = 0; k < n && b->num > 1; k++) {
+        double f = *(const double *)((const char *)times + stride * k) * s->frames_per_tick;
+        if (fabs(f - floor(f + 0.5)) <= FRAME_EPS) f = floor(f + 0.5);
+        while (i + 2 < b->num && f >= b->f[i + 1]) i++;
+        if (f > b->f[i] && f < b->f[i + 1]) b->smooth[i] = 0;
     }
     return 1;
 }
@@ -323,6 +337,36 @@ static void free_breaks(breaks *b)
 {
     niffi_free(b->alloc, b->f);
     niffi_free(b->alloc, b->smooth);
+}
+
+/* A stretch with a source key inside (a frame the key falls within): the
+ * source has a kink there that one cubic cannot follow, so instead of the
+ * end slopes the cubic takes the slopes that fit the source best (least
+ * squares of the Euler angles at 31 points; the keys at a and b become
+ * breaks where these differ from the neighbours'). */
+static void best_slopes(const rot_fit *fit, double a, const double ea[3], double da[3], double b,
+                        const double eb[3], double db[3])
+{
+    double span = b - a, m00 = 0, m01 = 0, m11 = 0, r0[3] = {0}, r1[3] = {0}, prev[3], e[3];
+    memcpy(prev, ea, sizeof prev);
+    for (int k = 1; k < 32; k++) {
+        double u = k / 32.0, u2 = u * u, u3 = u2 * u;
+        double h00 = 2 * u3 - 3 * u2 + 1, h10 = (u3 - 2 * u2 + u) * span, h01 = -2 * u3 + 3 * u2,
+               h11 = (u3 - u2) * span;
+        euler_walk(fit, a + span * (k - 1) / 32.0, prev, a + span * u, 1, e);
+        memcpy(prev, e, sizeof prev);
+        m00 += h10 * h10, m01 += h10 * h11, m11 += h11 * h11;
+        for (int c = 0; c < 3; c++) {
+            double r = e[c] - h00 * ea[c] - h01 * eb[c];
+            r0[c] += h10 * r, r1[c] += h11 * r;
+        }
+    }
+    double det = m00 * m11 - m01 * m01;
+    if (!(fabs(det) > 0)) return;
+    for (int c = 0; c < 3; c++) {
+        da[c] = (m11 * r0[c] - m01 * r1[c]) / det;
+        db[c] = (m00 * r1[c] - m01 * r0[c]) / det;
+    }
 }
 
 /* Rotation keys for one node: a key at every break, the smooth stretches
@@ -346,6 +390,7 @@ static void fit_rotation(rot_fit *fit, const breaks *br, const double near0[3])
         slope(fit, a, b, a, ea, da);
         euler_walk(fit, a, ea, b, -1, eb);
         slope(fit, a, b, b, eb, db);
+        if (!br->smooth[j]) best_slopes(fit, a, ea, da, b, eb, db);
         rot_key *last = j > 0 && !fit->oom ? &fit->key[fit->num - 1] : NULL;
         if (last && same3(last->e, ea, 1e-9) && same3(last->d, da, SLOPE_EPS)) {
             for (int c = 0; c < 3; c++) last->d[c] = da[c] = 0.5 * (last->d[c] + da[c]);
@@ -383,14 +428,69 @@ static int add_rotation(niffi_import *im, uint32_t group, const rot_fit *fit)
     return 1;
 }
 
-/* Translation or ClassicalScale: LINEAR keys at the breaks (exact where the
- * source's keys fall on whole frames), one CONST key when nothing moves.
- * Returns the largest error between the breaks in *worst (translation
- * relative to the model size, scale as it is). */
+/* Translation or ClassicalScale at the breaks: LINEAR where the source is
+ * one interpolation (exact), HERMITE with least-squares slopes across a
+ * frame that holds a source key (the source's kink), one CONST key when
+ * nothing moves. Returns the largest error between the breaks in *worst
+ * (translation relative to the model size, scale as it is). */
+typedef struct vec_seg {
+    uint32_t interp;
+    double d0[3], d1[3]; /* HERMITE: slopes at its start and end, per frame */
+} vec_seg;
+
+static void vec_best_slopes(const node_src *s, const niff_import_vec_key *k, uint32_t n,
+                            const double rest[3], double a, double b, vec_seg *g, double unit,
+                            double *worst)
+{
+    double span = b - a, m00 = 0, m01 = 0, m11 = 0, r0[3] = {0}, r1[3] = {0}, va[3], vb[3];
+    double src[31][3], h[31][4];
+    vec_at(k, n, rest, a / s->frames_per_tick, 1, va);
+    vec_at(k, n, rest, b / s->frames_per_tick, -1, vb);
+    for (int q = 0; q < 31; q++) {
+        double u = (q + 1) / 32.0, u2 = u * u, u3 = u2 * u;
+        h[q][0] = 2 * u3 - 3 * u2 + 1, h[q][1] = (u3 - 2 * u2 + u) * span;
+        h[q][2] = -2 * u3 + 3 * u2, h[q][3] = (u3 - u2) * span;
+        vec_at(k, n, rest, (a + span * u) / s->frames_per_tick, 1, src[q]);
+        m00 += h[q][1] * h[q][1], m01 += h[q][1] * h[q][3], m11 += h[q][3] * h[q][3];
+        for (int c = 0; c < 3; c++) {
+            double r = src[q][c] - h[q][0] * va[c] - h[q][2] * vb[c];
+            r0[c] += h[q][1] * r, r1[c] += h[q][3] * r;
+        }
+    }
+    double det = m00 * m11 - m01 * m01;
+    g->interp = NIFF2_INTERPOLATION_TYPE_HERMITE;
+    for (int c = 0; c < 3; c++) {
+        g->d0[c] = det != 0 ? (m11 * r0[c] - m01 * r1[c]) / det : 0;
+        g->d1[c] = det != 0 ? (m00 * r1[c] - m01 * r0[c]) / det : 0;
+    }
+    for (int q = 0; q < 31; q++)
+        for (int c = 0; c < 3; c++) {
+            double fit =
+                h[q][0] * va[c] + h[q][1] * g->d0[c] + h[q][2] * vb[c] + h[q][3] * g->d1[c];
+            *worst = fmax(*worst, fabs(fit - src[q][c]) / unit);
+        }
+}
+
+static int put_vector_key(niffi_import *im, uint32_t group, int scale, uint32_t interp,
+                          uint32_t frame, const double v[3], const double d[3])
+{
+    im->report->anim_key_num++;
+    if (scale) {
+        niff_scale_key key = {interp,      frame,       (float)v[0], (float)v[1],
+                              (float)v[2], (float)d[0], (float)d[1], (float)d[2]};
+        return niff_add_scale_key(im->f, group, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, &key,
+                                  im->err) != NIFF_NONE;
+    }
+    niff_translation_key key = {interp,      frame,       (float)v[0], (float)v[1],
+                                (float)v[2], (float)d[0], (float)d[1], (float)d[2]};
+    return niff_add_translation_key(im->f, group, &key, im->err) != NIFF_NONE;
+}
+
 static int add_vector(niffi_import *im, uint32_t group, const node_src *s,
                       const niff_import_vec_key *k, uint32_t n, const double rest[3], int scale,
                       double *worst)
 {
+    static const double zero[3] = {0, 0, 0};
     breaks br;
     memset(&br, 0, sizeof br);
     if (!make_breaks(s, n ? &k[0].time : NULL, sizeof *k, n, &br)) {
@@ -407,39 +507,28 @@ static int add_vector(niffi_import *im, uint32_t group, const node_src *s,
         br.num = 1;
     double unit = scale ? 1.0 : s->size;
     int ok = 1;
+    vec_seg in = {NIFF2_INTERPOLATION_TYPE_LINEAR, {0}, {0}}, out;
     for (uint32_t i = 0; i < br.num && ok; i++) {
         double ticks = br.f[i] / s->frames_per_tick, l[3], v[3];
         vec_at(k, n, rest, ticks, -1, l);
         vec_at(k, n, rest, ticks, 1, v);
-        /* a step (two keys at one time) is two keys at one frame */
-        for (int side = 0; side < 2 && ok; side++) {
-            const double *x = side ? v : l;
-            if (side && same3(l, v, 0.0)) break;
-            uint32_t interp =
-                br.num == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_LINEAR;
-            if (scale) {
-                niff_scale_key key = {interp,      br.f[i], (float)x[0], (float)x[1],
-                                      (float)x[2], 0,       0,           0};
-                ok = niff_add_scale_key(im->f, group, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, &key,
-                                        im->err) != NIFF_NONE;
-            } else {
-                niff_translation_key key = {interp,      br.f[i], (float)x[0], (float)x[1],
-                                            (float)x[2], 0,       0,           0};
-                ok = niff_add_translation_key(im->f, group, &key, im->err) != NIFF_NONE;
-            }
-            im->report->anim_key_num++;
+        out.interp = br.num == 1 ? NIFF2_INTERPOLATION_TYPE_CONST : NIFF2_INTERPOLATION_TYPE_LINEAR;
+        if (i + 1 < br.num && !br.smooth[i])
+            vec_best_slopes(s, k, n, rest, br.f[i], br.f[i + 1], &out, unit, worst);
+        int in_h = in.interp == NIFF2_INTERPOLATION_TYPE_HERMITE,
+            out_h = out.interp == NIFF2_INTERPOLATION_TYPE_HERMITE;
+        if (!same3(l, v, 0.0) || (in_h && out_h && !same3(in.d1, out.d0, 1e-9))) {
+            /* a step, or two slopes: the segment before ends at the first key */
+            ok = put_vector_key(im, group, scale, NIFF2_INTERPOLATION_TYPE_LINEAR, br.f[i], l,
+                                in_h ? in.d1 : zero) &&
+                 put_vector_key(im, group, scale, out.interp, br.f[i], v, out_h ? out.d0 : zero);
+        } else {
+            ok = put_vector_key(im, group, scale, out.interp, br.f[i], v,
+                                out_h  ? out.d0
+                                : in_h ? in.d1
+                                       : zero);
         }
-        if (i + 1 < br.num && !br.smooth[i]) { /* how far LINEAR is from the source */
-            double a = br.f[i], b = br.f[i + 1], va[3], vb[3];
-            vec_at(k, n, rest, a / s->frames_per_tick, 1, va);
-            vec_at(k, n, rest, b / s->frames_per_tick, -1, vb);
-            for (int q = 1; q < 16; q++) {
-                double u = q / 16.0, src[3];
-                vec_at(k, n, rest, (a + (b - a) * u) / s->frames_per_tick, 1, src);
-                for (int c = 0; c < 3; c++)
-                    *worst = fmax(*worst, fabs(va[c] + (vb[c] - va[c]) * u - src[c]) / unit);
-            }
-        }
+        in = out;
     }
     free_breaks(&br);
     return ok;

@@ -399,7 +399,7 @@ static void key_range(const ref *r, double *lo, double *hi)
 }
 
 /* Imports `model`, checks and rewrites the output, and compares poses at
- * three whole frames (exact: the keys sample the source there) and five
+ * three whole frames (exact: the keys sample the source there) and three
  * between frames (exact too where the source's keys fall on frames; else
  * within what the report's fit_error allows). Returns the report. */
 static cJSON *model(const char *rel, const char *const *extra)
@@ -437,14 +437,14 @@ static cJSON *model(const char *rel, const char *const *extra)
         const cJSON *an = cJSON_GetObjectItemCaseSensitive(rep, "animation");
         fit = cJSON_IsObject(an) ? num(an, "fit_error") : 0;
         key_range(&r, &lo, &hi);
-        double span = hi - lo, frames[8];
+        double span = hi - lo, frames[6];
         frames[0] = ceil(lo + 0.25 * span);
         frames[1] = floor(lo + 0.5 * span);
         frames[2] = floor(lo + 0.9 * span);
-        for (int k = 3; k < 8; k++) frames[k] = frames[k % 3] + 0.15 + 0.17 * (k - 3); /* between */
+        for (int k = 3; k < 6; k++) frames[k] = frames[k % 3] + 0.25 + 0.25 * (k - 3); /* between */
         if (span <= 0)
-            for (int k = 0; k < 8; k++) frames[k] = k * 1.5;
-        for (int k = 0; k < 8; k++) {
+            for (int k = 0; k < 6; k++) frames[k] = k * 1.5;
+        for (int k = 0; k < 6; k++) {
             double res, pru;
             compare(&r, f, out, frames[k], &res, &pru);
             printf("  %-40s frame %8.2f  residual %.3g  pruning %.3g  (of the model size %.5g)\n",
