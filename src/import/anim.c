@@ -18,7 +18,8 @@
  * approximates the source (anim_fit_error says how well).
  *
  * Translation and scale interpolate linearly in the description and in
- * NIFF: LINEAR keys at the source's keys are exact. Rotation keys
+ * NIFF: LINEAR keys at the source's keys are exact (across a frame holding
+ * a source key, a HERMITE segment with least-squares slopes). Rotation keys
  * interpolate spherically, which Euler angles cannot follow exactly: each
  * stretch between two keys is fitted with HERMITE keys (the slopes the
  * source has at its ends) and split at whole frames until its rotation
