@@ -11,16 +11,22 @@
 #include <niff/niff.h>
 
 /* A build in progress: after the first failure every further step is
- * skipped, so *err keeps the first error. */
+ * skipped, and *err gets the first error. A call whose argument is a failed
+ * call (EX(c, niff_add_obj(f, EX_NAME(c, "x"), ...))) still runs, with
+ * NIFF_NONE, and sets *err again: hence the copy of the first. */
 typedef struct ex_ctx {
     niff_file *f;
     niff_error *err;
     int failed;
+    niff_error first;
 } ex_ctx;
 
 static uint32_t ex_check(ex_ctx *c, uint32_t v)
 {
-    if (v == NIFF_NONE) c->failed = 1;
+    if (v == NIFF_NONE && !c->failed) {
+        c->failed = 1;
+        if (c->err) c->first = *c->err;
+    }
     return v;
 }
 
@@ -31,6 +37,7 @@ static uint32_t ex_check(ex_ctx *c, uint32_t v)
 static niff_file *ex_finish(ex_ctx *c)
 {
     if (!c->failed) return c->f;
+    if (c->err) *c->err = c->first;
     niff_free(c->f);
     return NULL;
 }
@@ -348,10 +355,11 @@ static void arm_add_shape(ex_ctx *c, uint32_t skin_obj, uint32_t env)
     EX(c, niff_add_part(c->f, EX_NAME(c, "arm_part"), shape, mat, tri_index, ARM_TRI_NUM, c->err));
 }
 
-niff_file *make_arm(niff_error *err);
-niff_file *make_arm(niff_error *err)
+/* The arm, its memory from opts->allocator (opts NULL: the C library). */
+niff_file *make_arm_opts(const niff_build_opts *opts, niff_error *err);
+niff_file *make_arm_opts(const niff_build_opts *opts, niff_error *err)
 {
-    ex_ctx c = {niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), err), err, 0};
+    ex_ctx c = {.f = niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), opts, err), .err = err};
     if (!c.f) return NULL;
     niff_transform elbow_xf = {{2, 0, 0}, {0, 0, 0}, {1, 1, 1}, NIFF_ANIM_ROT_ORDER_XYZ};
     uint32_t shoulder = EX(&c, niff_add_obj(c.f, EX_NAME(&c, "shoulder"), NIFF_NONE, NULL, err));
@@ -365,6 +373,12 @@ niff_file *make_arm(niff_error *err)
     arm_add_tris(&c, env);
     arm_add_shape(&c, skin, env);
     return ex_finish(&c);
+}
+
+niff_file *make_arm(niff_error *err);
+niff_file *make_arm(niff_error *err)
+{
+    return make_arm_opts(NULL, err);
 }
 
 /* ---- the NIFF 1.0 cube --------------------------------------------------------
@@ -421,10 +435,11 @@ static niff_groups cube_add_groups(ex_ctx *c)
     return g;
 }
 
-niff_file *make_cube_niff1(niff_error *err);
-niff_file *make_cube_niff1(niff_error *err)
+/* The cube, its memory from opts->allocator (opts NULL: the C library). */
+niff_file *make_cube_niff1_opts(const niff_build_opts *opts, niff_error *err);
+niff_file *make_cube_niff1_opts(const niff_build_opts *opts, niff_error *err)
 {
-    ex_ctx c = {niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_1_0), err), err, 0};
+    ex_ctx c = {.f = niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_1_0), opts, err), .err = err};
     if (!c.f) return NULL;
     niff_transform xf = {{0, 0.5f, 0}, {0, 0, 0}, {1, 1, 1}, NIFF_ANIM_ROT_ORDER_XYZ};
     uint32_t obj = EX(&c, niff_add_obj(c.f, EX_NAME(&c, "cube"), NIFF_NONE, &xf, err));
@@ -438,6 +453,12 @@ niff_file *make_cube_niff1(niff_error *err)
                                            group, mat, err));
     EX(&c, niff_add_part(c.f, EX_NAME(&c, "cube_part"), shape, mat, tri_index, 12, err));
     return ex_finish(&c);
+}
+
+niff_file *make_cube_niff1(niff_error *err);
+niff_file *make_cube_niff1(niff_error *err)
+{
+    return make_cube_niff1_opts(NULL, err);
 }
 
 #ifndef NIFF_EXAMPLES_NO_MAIN

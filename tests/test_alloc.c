@@ -2,7 +2,8 @@
  * sample (the examples and the real files in ../shared/real) and every pass
  * that allocates (read from memory and from a file, check a model and bytes,
  * write to memory and to a file, compile every envelope, create a pose,
- * recover the bind pose), the
+ * recover the bind pose; and for the examples, building them with the
+ * builder as examples/make_examples.c does), the
  * pass is run once with a counting allocator to learn its result and its
  * number of allocations A, then again for every N in 1..A with the N-th
  * allocation failing (and, a second sweep, the N-th and every later one).
@@ -16,11 +17,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "niff/build.h"
 #include "niff/check.h"
 #include "niff/eval.h"
 #include "niff/niff.h"
 #include "test_util.h"
 #include "util/diag.h"
+
+#define NIFF_EXAMPLES_NO_MAIN
+#include "../examples/make_examples.c"
 
 /* ---------------------------------------------------------------- allocator */
 
@@ -101,6 +106,8 @@ typedef struct sample {
     const uint8_t *data;
     size_t size;
     const niff_file *f; /* read with the C library */
+    /* the builder's recipe of the sample (make_examples.c), or NULL */
+    niff_file *(*make)(const niff_build_opts *opts, niff_error *err);
 } sample;
 
 typedef outcome (*pass_fn)(const sample *s, counting *c);
@@ -287,6 +294,46 @@ static outcome pass_bind(const sample *s, counting *c)
     return r;
 }
 
+/* Building the sample with the builder (examples/make_examples.c) on the
+ * allocator: the model's blocks must come from it, and a model that was
+ * built must write the sample's bytes (the writer on the C library). */
+static outcome build_with(const sample *s, counting *c, size_t max_alloc)
+{
+    niff_build_opts o = {.max_alloc = max_alloc, .allocator = allocator(c)};
+    niff_error err;
+    niff_file *f = s->make(&o, &err);
+    if (!f) return (outcome){err.code, 0};
+    outcome r = {NIFF_E_OK, 0};
+    if (c->live == 0) r.code = NIFF_E_MODEL; /* the model is not on the allocator */
+    size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+    uint8_t *buf = n ? malloc(n) : NULL;
+    if (!buf || niff_write_memory(f, NULL, buf, n, &err) != n || n != s->size ||
+        memcmp(buf, s->data, n) != 0)
+        r.code = NIFF_E_MODEL;
+    else
+        r.digest = mix(0, buf, n);
+    free(buf);
+    niff_free(f);
+    return r;
+}
+
+/* With the defaults the arena takes 64 KiB blocks, so an example costs the
+ * allocator two calls (the arena, one block) and only niff_new sees them
+ * fail. Under a budget below one block the arena asks for exactly what each
+ * call needs (docs/limits.md), so every allocation of every builder call is
+ * an allocator call of its own, and this sweep fails each of them. */
+#define TIGHT_BUDGET ((size_t)(64 << 10) - 1)
+
+static outcome pass_build(const sample *s, counting *c)
+{
+    return build_with(s, c, 0);
+}
+
+static outcome pass_build_tight(const sample *s, counting *c)
+{
+    return build_with(s, c, TIGHT_BUDGET);
+}
+
 /* -------------------------------------------------------------------- sweep */
 
 typedef struct pass {
@@ -304,6 +351,11 @@ static const pass passes[] = {
     {"compile", pass_compile},
     {"bind", pass_bind},
     {"pose", pass_pose},
+};
+
+static const pass build_passes[] = {
+    {"build", pass_build},
+    {"build_tight", pass_build_tight},
 };
 
 static long total_runs;
@@ -340,9 +392,12 @@ static long sweep(const sample *s, const pass *p)
     return n;
 }
 
-static void sweep_file(const char *path)
+/* Every pass over the file at `path`; and building it with `make` (NULL:
+ * a file the builder did not make). */
+static void sweep_file(const char *path,
+                       niff_file *(*make)(const niff_build_opts *opts, niff_error *err))
 {
-    sample s = {path, NULL, 0, NULL};
+    sample s = {path, NULL, 0, NULL, make};
     size_t size;
     uint8_t *data = read_file(path, &size);
     if (!data) {
@@ -362,6 +417,14 @@ static void sweep_file(const char *path)
     printf("%-36s", strrchr(path, '/') + 1);
     for (size_t k = 0; k < sizeof passes / sizeof passes[0]; k++)
         printf(" %s %ld", passes[k].name, sweep(&s, &passes[k]));
+    for (size_t k = 0; make && k < sizeof build_passes / sizeof build_passes[0]; k++) {
+        counting c = {0};
+        outcome ref = build_passes[k].fn(&s, &c);
+        if (ref.code != NIFF_E_OK)
+            TEST_FAIL_("%s %s: building it with all memory gives code %d, not the file", path,
+                       build_passes[k].name, (int)ref.code);
+        printf(" %s %ld", build_passes[k].name, sweep(&s, &build_passes[k]));
+    }
     printf("\n");
     niff_free(f);
     free(data);
@@ -369,8 +432,8 @@ static void sweep_file(const char *path)
 
 static void test_examples(void)
 {
-    sweep_file(NIFF_SOURCE_DIR "/examples/arm.niff");
-    sweep_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff");
+    sweep_file(NIFF_SOURCE_DIR "/examples/arm.niff", make_arm_opts);
+    sweep_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", make_cube_niff1_opts);
 }
 
 static const char *const real_files[] = {"env_animal.niff",  "kirikobu.niff", "bathroom.niff",
@@ -386,7 +449,7 @@ static void test_real_files(void)
     fclose(probe);
     for (size_t i = 0; i < sizeof real_files / sizeof real_files[0]; i++) {
         snprintf(path, sizeof path, "%s/real/%s", NIFF_SHARED_DIR, real_files[i]);
-        sweep_file(path);
+        sweep_file(path, NULL);
     }
 }
 

@@ -203,6 +203,32 @@ static void test_many_names(void)
     niff_free(f);
 }
 
+/* niff_build_opts: max_alloc bounds what the model's arena requests; a
+ * model over it fails with E0203 on the call that would exceed it (the
+ * first error, which make_examples.c keeps), and all-zero options are
+ * niff_new's. Allocator failures: tests/test_alloc.c. */
+static void test_max_alloc(void)
+{
+    niff_error err;
+    niff_build_opts tiny = {.max_alloc = 64}; /* less than the niff_file itself */
+    CHECK(niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &tiny, &err) == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_LIMIT_ALLOC);
+    CHECK_STR(err.path, "");
+    niff_build_opts small = {.max_alloc = 16u << 10};
+    CHECK(make_arm_opts(&small, &err) == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_LIMIT_ALLOC);
+    CHECK(err.path[0] != '\0');
+    niff_build_opts zero = {0};
+    niff_file *a = make_arm_opts(&zero, &err), *b = make_arm(&err);
+    bytes wa = a ? write_model(a) : (bytes){NULL, 0};
+    bytes wb = b ? write_model(b) : (bytes){NULL, 0};
+    CHECK(wa.size > 0 && wa.size == wb.size && memcmp(wa.data, wb.data, wa.size) == 0);
+    free(wa.data);
+    free(wb.data);
+    niff_free(a);
+    niff_free(b);
+}
+
 /* ---- argument checks -------------------------------------------------------------------- */
 
 static void test_obj_links_and_limits(void)
@@ -865,6 +891,7 @@ int main(void)
     RUN(test_name_padding);
     RUN(test_name_rules);
     RUN(test_many_names);
+    RUN(test_max_alloc);
     RUN(test_obj_links_and_limits);
     RUN(test_niff2_only);
     RUN(test_read_model_refused);

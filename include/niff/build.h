@@ -11,8 +11,9 @@
  * Every niff_add_* function appends one element to its list and returns the
  * element's index (its this_*_index), or NIFF_NONE with *err set (err may be
  * NULL) when an argument is out of range or memory runs out. A failed call
- * leaves the model as it was. All memory belongs to the model and is
- * released by niff_free().
+ * leaves the model as it was. All memory belongs to the model, comes from
+ * the allocator it was made with (niff_new_opts) and is released by
+ * niff_free().
  *
  * The builder fills every field it does not take as an argument with a
  * documented default: NIFF_NONE for "none" links and external references,
@@ -24,7 +25,9 @@
  * For the same reason the add functions refuse a model that was read from a
  * file (file_header.file_size != 0): its arrays have no spare room. An array
  * holds at most NIFF_DEFAULT_MAX_COUNT elements (what the reader accepts by
- * default), and the model at most NIFF_DEFAULT_MAX_ALLOC bytes.
+ * default), and the model at most max_alloc bytes (niff_build_opts; by
+ * default NIFF_DEFAULT_MAX_ALLOC): a call that would go over it fails with
+ * NIFF_E_LIMIT_ALLOC, one whose allocator fails with NIFF_E_OUT_OF_MEMORY.
  *
  * References are checked when they are made, so build in dependency order:
  * names and groups first, then the parts and elements that use them. */
@@ -77,13 +80,24 @@ extern "C" {
 
 /* ---- the model ----------------------------------------------------------- */
 
+/* Options of a new model; all-zero (or NULL) means the defaults. */
+typedef struct niff_build_opts {
+    size_t max_alloc;         /* bytes the model's arena may request; 0: NIFF_DEFAULT_MAX_ALLOC */
+    niff_allocator allocator; /* zero: the C library. The model keeps it: every block the
+                                 builder adds to it comes from it, niff_free returns them */
+} niff_build_opts;
+
 /* An empty, valid model of `version` (low 16 bits NIFF_VERSION_1_0 or
  * NIFF_VERSION_2_0; use NIFF_BUILD_VERSION for our creator code). It has a
  * FileHeader, the SceneList with its SceneHeader (scene_cfg 0 = NTSC, no
  * links) and every list of that version, empty, in the canonical order
  * (list_order: NIFF_LIST_SCENE .. NIFF_LIST_NAME for NIFF 1.0, all 28 lists
  * for NIFF 2.0). The scene needs a name, so NameList holds one Name, index 0,
- * "scene" (rename it with niff_set_name). Returns NULL on failure. */
+ * "scene" (rename it with niff_set_name). Returns NULL on failure
+ * (NIFF_E_OUT_OF_MEMORY when the allocator fails). */
+niff_file *niff_new_opts(uint32_t version, const niff_build_opts *opts, niff_error *err);
+
+/* niff_new_opts with the default options (the C library's memory). */
 niff_file *niff_new(uint32_t version, niff_error *err);
 
 /* ---- names --------------------------------------------------------------- */

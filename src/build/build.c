@@ -26,17 +26,28 @@ static void set_list_order(niff_file *f)
 
 niff_file *niff_new(uint32_t version, niff_error *err)
 {
+    return niff_new_opts(version, NULL, err);
+}
+
+niff_file *niff_new_opts(uint32_t version, const niff_build_opts *opts, niff_error *err)
+{
     uint32_t niff_version = NIFF_VERSION_NIFF(version);
     if (niff_version != NIFF_VERSION_1_0 && niff_version != NIFF_VERSION_2_0) {
         niffi_build_fail(err, NIFF_E_VERSION, "version is neither NIFF 1.0 nor NIFF 2.0", "%s",
                          "FileHeader.version");
         return NULL;
     }
-    niffi_arena *arena = niffi_arena_new(NIFF_DEFAULT_MAX_ALLOC, NULL);
+    size_t budget = opts && opts->max_alloc ? opts->max_alloc : NIFF_DEFAULT_MAX_ALLOC;
+    /* every later allocation of the builder is a block of this arena */
+    niffi_arena *arena = niffi_arena_new(budget, opts ? &opts->allocator : NULL);
     niff_file *f = arena ? niffi_arena_alloc(arena, sizeof *f) : NULL;
     if (!f) {
+        if (arena && niffi_arena_over_budget(arena))
+            niffi_build_fail(err, NIFF_E_LIMIT_ALLOC, "model would exceed the allocation limit",
+                             "%s", "");
+        else
+            niffi_build_fail(err, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "");
         niffi_arena_free(arena);
-        niffi_build_fail(err, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "");
         return NULL;
     }
     f->arena_ = arena;
