@@ -241,6 +241,17 @@ if(NIFF_BUILD_TESTS)
         target_link_libraries(test_gltf_eval PRIVATE "${NIFF_CJSON_LIBRARY}")
     endif()
     message(STATUS "niff: glTF evaluator test (cJSON): ${NIFF_CJSON_LIBRARY}")
+    # The rooms of src/ as layers (tests/layers.sh): includes, and the symbols each object of the
+    # library takes from another room's objects (with the toolchain's nm, where there is one).
+    find_program(NIFF_BASH bash)
+    if(NIFF_BASH)
+        set(NIFF_LAYERS_NM "")
+        if(CMAKE_NM)
+            set(NIFF_LAYERS_NM "${CMAKE_NM}" "$<TARGET_OBJECTS:niff_objects>")
+        endif()
+        add_test(NAME layers COMMAND "${NIFF_BASH}" "${PROJECT_SOURCE_DIR}/tests/layers.sh"
+            "${PROJECT_SOURCE_DIR}" ${NIFF_LAYERS_NM})
+    endif()
     if(TARGET test_import AND TARGET niff_assimp)
         target_compile_definitions(test_import PRIVATE NIFF_TEST_HAVE_ASSIMP=1)
     endif()

@@ -1,4 +1,4 @@
-/* When niff_write_* refuse a model (check/write_policy.c, docs/decisions.md
+/* When niff_write_* refuse a model (api/write_policy.c, docs/decisions.md
  * "When the writer refuses a model"): a built model with an error is refused
  * by default, a model read from a file is written as it is, NIFF_WRITE_CHECK
  * and NIFF_WRITE_NO_CHECK override, and `niff rewrite` copies any readable

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "check/check_internal.h"
+#include "check/serialised.h"
 #include "format/write.h"
 #include "util/alloc.h"
 #include "util/diag.h"

@@ -31,12 +31,6 @@ typedef struct niffi_check {
     int oom;                     /* a rule or the plumbing failed to allocate */
 } niffi_check;
 
-/* niff_check_memory for bytes that niffi_write_buffer just produced (the
- * writer's refusal check): the size fields are computed, so with warnings
- * off the canonical-rewrite comparison is skipped. */
-int niffi_check_serialised(const void *data, size_t size, const niff_check_opts *opts,
-                           niff_check_result *out);
-
 /* Where an element lives: its schema type, the element, and its path with
  * the spec's names ("EnvelopeList.envelope[0].weighted_part[1]"). */
 #define NIFFI_AT_PATH_MAX 160

@@ -13,7 +13,7 @@ enum {
 };
 
 /* Serialise without checking (the writer never calls the checker; the
- * policy of niff_write_* that may refuse a model is check/write_policy.c).
+ * policy of niff_write_* that may refuse a model is api/write_policy.c).
  * *out comes from `alloc` (NULL: the C library); the caller frees it with
  * niffi_free(alloc, *out). */
 int niffi_write_buffer(const niff_file *f, uint32_t flags, const niff_allocator *alloc,

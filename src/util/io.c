@@ -1,4 +1,6 @@
-/* Files: read whole; write safely (niff_write_bytes, niff_write_file).
+/* Files as bytes: read whole (niffi_read_bytes); write safely
+ * (niff_write_bytes, niffi_write_bytes). What the bytes mean is for the layers
+ * above: niff_read_file and niff_write_file are in src/api/.
  *
  * Writing follows what users expect of `cp SRC PATH` or `cmd > PATH`, with
  * the atomic replacement of a regular file added:
@@ -25,22 +27,22 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "check/write_policy.h"
+#include "util/io.h"
+
 #include "niff/niff.h"
 #include "util/alloc.h"
 #include "util/error.h"
 
-niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_error *err)
+int niffi_read_bytes(const niff_allocator *a, const char *path, size_t limit, uint8_t **out,
+                     size_t *out_size, niff_error *err)
 {
-    niff_read_opts o = {0};
-    if (opts) o = *opts;
-    size_t limit = o.max_file_size ? o.max_file_size : NIFF_DEFAULT_MAX_FILE_SIZE;
+    *out = NULL;
+    *out_size = 0;
     FILE *fp = fopen(path, "rb");
     if (!fp) {
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot open %s: %s", path, strerror(errno));
-        return NULL;
+        return -1;
     }
-    const niff_allocator *a = &o.allocator;
     size_t cap = 1 << 16, n = 0;
     uint8_t *buf = niffi_malloc(a, cap);
     int read_errno = 0;
@@ -66,17 +68,17 @@ niff_file *niff_read_file(const char *path, const niff_read_opts *opts, niff_err
     fclose(fp);
     if (!buf) {
         niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory reading %s", path);
-        return NULL;
+        return -1;
     }
     if (bad) {
         niffi_free(a, buf);
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s: %s", path,
                         strerror(read_errno ? read_errno : EIO));
-        return NULL;
+        return -1;
     }
-    niff_file *f = niff_read_memory(buf, n, opts, err);
-    niffi_free(a, buf);
-    return f;
+    *out = buf;
+    *out_size = n;
+    return 0;
 }
 
 /* ------------------------------------------------------------------ writing */
@@ -287,9 +289,8 @@ static int write_replace(const niff_allocator *a, const char *target, const char
     return e ? -1 : 0;
 }
 
-/* niff_write_bytes, with the memory for paths from `a`. */
-static int write_bytes(const niff_allocator *a, const char *path, const void *data, size_t size,
-                       niff_error *err)
+int niffi_write_bytes(const niff_allocator *a, const char *path, const void *data, size_t size,
+                      niff_error *err)
 {
     struct stat st;
     int exists = 0, rc;
@@ -313,17 +314,5 @@ static int write_bytes(const niff_allocator *a, const char *path, const void *da
 
 int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err)
 {
-    return write_bytes(NULL, path, data, size, err);
-}
-
-int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
-                    niff_error *err)
-{
-    const niff_allocator *a = opts ? &opts->allocator : NULL;
-    uint8_t *buf;
-    size_t size;
-    if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return -1;
-    int rc = write_bytes(a, path, buf, size, err);
-    niffi_free(a, buf);
-    return rc;
+    return niffi_write_bytes(NULL, path, data, size, err);
 }

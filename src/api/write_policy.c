@@ -1,16 +1,23 @@
-/* When the writer's output is checked first (write_policy.h). By default a
- * model read from a file (file_header.file_size != 0, as the reader leaves
- * it) is written as it is, whatever the checker thinks of its contents, so
- * every readable file rewrites byte-identically; a model made with the
- * builder (file_size 0) is refused when the checker finds an error.
+/* niff_write_memory and niff_write_file: the layer above the writer and the
+ * checker that decides, from the options and where the model came from,
+ * whether the checker runs and whether its errors refuse the model
+ * (docs/decisions.md, "When the writer refuses a model"). format/write.c only
+ * serialises; the checker only judges; util/io.c only puts bytes in a file.
+ *
+ * By default a model read from a file (file_header.file_size != 0, as the
+ * reader leaves it) is written as it is, whatever the checker thinks of its
+ * contents, so every readable file rewrites byte-identically; a model made
+ * with the builder (file_size 0) is refused when the checker finds an error.
  * NIFF_WRITE_CHECK refuses any model with errors, NIFF_WRITE_NO_CHECK none. */
 #include <string.h>
 
-#include "check/check_internal.h"
-#include "check/write_policy.h"
+#include "check/serialised.h"
 #include "format/write.h"
+#include "niff/check.h"
+#include "niff/niff.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/io.h"
 
 /* Does this write run the checker? -1: contradictory flags. */
 static int wants_check(const niff_file *f, const niff_write_opts *opts)
@@ -22,8 +29,13 @@ static int wants_check(const niff_file *f, const niff_write_opts *opts)
     return f->file_header.file_size == 0; /* built, not read */
 }
 
-int niffi_write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
-                        size_t *out_size, niff_error *err)
+/* Serialise `f` into *out (from the options' allocator; the caller frees it)
+ * as niff_write_* do. Returns 0, or -1 with *err set and *out NULL: the model
+ * cannot be serialised, it is refused (the checker's first error in file
+ * order, with its own code, offset and path), or the arguments are bad (f
+ * NULL, both NIFF_WRITE_CHECK and NIFF_WRITE_NO_CHECK). */
+static int write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
+                         size_t *out_size, niff_error *err)
 {
     *out = NULL;
     *out_size = 0;
@@ -68,8 +80,20 @@ size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, voi
 {
     uint8_t *buf;
     size_t size;
-    if (niffi_write_checked(file, opts, &buf, &size, err) != 0) return 0;
+    if (write_checked(file, opts, &buf, &size, err) != 0) return 0;
     if (buffer) memcpy(buffer, buf, size < capacity ? size : capacity);
     niffi_free(opts ? &opts->allocator : NULL, buf);
     return size;
+}
+
+int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
+                    niff_error *err)
+{
+    const niff_allocator *a = opts ? &opts->allocator : NULL;
+    uint8_t *buf;
+    size_t size;
+    if (write_checked(file, opts, &buf, &size, err) != 0) return -1;
+    int rc = niffi_write_bytes(a, path, buf, size, err);
+    niffi_free(a, buf);
+    return rc;
 }
