@@ -1,9 +1,10 @@
-/* Two-bone IK as the N64 runtime solves it (include/niff/eval.h,
- * docs/eval.md "IK"; ../shared/spec/nvf-runtime.md, whose model of the
- * runtime's MIPS solver matches it to 6e-5): the chain ChainRoot -> Joint0 ->
- * Joint1 -> Effector, the goal, the resolution plane by Joint0's constraint
- * (none, UpVector or PreferredAxis) turned by resplane_axis, the knee, and
- * the states of the two Joints and the Effector. */
+/* Two-bone IK as Nintendo's NVF runtime solves it (include/niff/eval.h;
+ * docs/eval.md "IK" states the rules, recovered from the runtime's MIPS code
+ * and reproducing it to 6e-5: "Where the rules come from"): the chain
+ * ChainRoot -> Joint0 -> Joint1 -> Effector, the goal, the resolution plane
+ * by Joint0's constraint (none, UpVector or PreferredAxis) turned by
+ * resplane_axis, the knee, and the states of the two Joints and the
+ * Effector. */
 #include <math.h>
 #include <string.h>
 

@@ -1,6 +1,6 @@
 /* The N64 runtime's transform state and the steps that change it
- * (docs/eval.md "Transform state", "Constraints", "Billboards"; the rules
- * are those of ../shared/spec/nvf-runtime.md, for column vectors here).
+ * (docs/eval.md "Transform state", "Constraints", "Billboards": the rules of
+ * Nintendo's NVF runtime, recovered from its MIPS code, for column vectors).
  *
  * A node starts from its parent's state (r, a, p, s) and applies its own
  * steps: Translate (p += a·(s ⊙ t)), its rotations (r = r·R, a = a·R),
