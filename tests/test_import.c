@@ -601,6 +601,98 @@ static void test_many_children(void)
     niff_free(f);
 }
 
+/* A counting allocator that fails the `fail_at`-th allocation and, unless
+ * `only`, every later one. */
+typedef struct counting {
+    long count, fail_at, live;
+    int only;
+} counting;
+
+static int c_fails(counting *c)
+{
+    ++c->count;
+    return c->fail_at > 0 && (c->only ? c->count == c->fail_at : c->count >= c->fail_at);
+}
+
+static void *c_alloc(void *user, size_t size)
+{
+    counting *c = user;
+    if (c_fails(c)) return NULL;
+    c->live++;
+    return malloc(size);
+}
+
+static void *c_realloc(void *user, void *ptr, size_t size)
+{
+    counting *c = user;
+    if (c_fails(c)) return NULL;
+    if (!ptr) c->live++;
+    return realloc(ptr, size);
+}
+
+static void c_free(void *user, void *ptr)
+{
+    counting *c = user;
+    if (ptr) c->live--;
+    free(ptr);
+}
+
+/* The file's bytes (malloc'd; NULL when it cannot be written). */
+static uint8_t *bytes_of(const niff_file *f, size_t *n)
+{
+    niff_error err;
+    *n = niff_write_memory(f, NULL, NULL, 0, &err);
+    uint8_t *b = *n ? malloc(*n) : NULL;
+    if (b && niff_write_memory(f, NULL, b, *n, &err) != *n) free(b), b = NULL;
+    return b;
+}
+
+/* The importer's working memory and the model it returns come from
+ * opts.allocator: the model holds blocks of it until niff_free, and with
+ * the N-th allocation failing (only that one, then that one and every
+ * later one), for every N, the import gives E0204 or the very bytes of the
+ * full-memory import, and leaves nothing allocated. */
+static void alloc_sweep(const niff_import_scene *s, niff_import_opts o, long min_total)
+{
+    counting c = {0, 0, 0, 0};
+    o.allocator = (niff_allocator){c_alloc, c_realloc, c_free, &c};
+    niff_error err;
+    niff_file *f = niff_import(s, &o, NULL, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    long total = c.count;
+    CHECK(c.live > 0); /* the model's own blocks */
+    size_t want_n;
+    uint8_t *want = bytes_of(f, &want_n);
+    CHECK(want != NULL);
+    niff_free(f);
+    CHECK_EQ_INT(c.live, 0);
+    CHECK(total >= min_total);
+    long failed = 0, whole = 0;
+    for (int only = 0; only < 2; only++)
+        for (long n = 1; n <= total; n++) {
+            c = (counting){0, n, 0, only};
+            f = niff_import(s, &o, NULL, &err);
+            c.fail_at = 0;
+            if (!f) {
+                CHECK_EQ_INT(err.code, NIFF_E_OUT_OF_MEMORY);
+                failed++;
+            } else {
+                size_t got_n;
+                uint8_t *got = bytes_of(f, &got_n);
+                CHECK(got && want && got_n == want_n && memcmp(got, want, got_n) == 0);
+                free(got);
+                whole++;
+            }
+            niff_free(f);
+            CHECK_EQ_INT(c.live, 0);
+        }
+    CHECK(failed > 0);
+    printf("  alloc sweep: %ld allocations, %ld runs failed with E0204, %ld gave the model\n",
+           total, failed, whole);
+    free(want);
+}
+
 /* A textured quad without bones: a TriGroup, a Mat with its Tex. */
 static void test_rigid_textured(void)
 {
@@ -659,6 +751,8 @@ static void test_rigid_textured(void)
     CHECK_EQ_U32(check_errors(f), 0);
     check_rewrite(f);
     niff_free(f);
+    niff_import_opts none = {0};
+    alloc_sweep(&s, none, 10); /* TriGroup, Mat, Tex, TexImg, smooth normals */
 }
 
 /* The rest pose bends the elbow by 30° while the skin was bound straight:
@@ -842,60 +936,14 @@ static void test_builder_additions(void)
     niff_free(f);
 }
 
-/* A counting allocator that fails from the `fail_at`-th allocation on. */
-typedef struct counting {
-    long count, fail_at, live;
-} counting;
-
-static void *c_alloc(void *user, size_t size)
-{
-    counting *c = user;
-    if (++c->count >= c->fail_at && c->fail_at > 0) return NULL;
-    c->live++;
-    return malloc(size);
-}
-
-static void *c_realloc(void *user, void *ptr, size_t size)
-{
-    counting *c = user;
-    if (++c->count >= c->fail_at && c->fail_at > 0) return NULL;
-    if (!ptr) c->live++;
-    return realloc(ptr, size);
-}
-
-static void c_free(void *user, void *ptr)
-{
-    counting *c = user;
-    if (ptr) c->live--;
-    free(ptr);
-}
-
-/* The importer's working memory comes from opts.allocator: every
- * allocation failing in turn gives E0204 (or, past the working memory, the
- * model), and nothing is left allocated. */
 static void test_allocation_failures(void)
 {
     arm a;
     make_arm(&a);
     animate_arm(&a);
-    counting c = {0, 0, 0};
     niff_import_opts o = {0};
     o.morph_table_num = 9;
-    o.allocator = (niff_allocator){c_alloc, c_realloc, c_free, &c};
-    niff_error err;
-    niff_file *f = niff_import(&a.scene, &o, NULL, &err);
-    CHECK(f != NULL);
-    niff_free(f);
-    CHECK_EQ_INT(c.live, 0);
-    long total = c.count;
-    CHECK(total > 20);
-    for (long n = 1; n <= total; n++) {
-        c = (counting){0, n, 0};
-        f = niff_import(&a.scene, &o, NULL, &err);
-        if (!f) CHECK_EQ_INT(err.code, NIFF_E_OUT_OF_MEMORY);
-        niff_free(f);
-        CHECK_EQ_INT(c.live, 0);
-    }
+    alloc_sweep(&a.scene, o, 20);
 }
 
 /* A niff built without Assimp still has the command, which says why it

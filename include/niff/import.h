@@ -168,8 +168,9 @@ typedef struct niff_import_opts {
     uint32_t max_nodes;       /* influences kept per vertex, 1..16. 0: 4 */
     uint32_t morph_table_num; /* 0: no MorphParts; else 9, 17, 33 or 65 */
     uint32_t animation;       /* which animation to import (default the first) */
-    niff_allocator allocator; /* the importer's working memory; zero: the C library. The model
-                                 itself is made by niff_new (the C library). */
+    niff_allocator allocator; /* the importer's working memory and the model it returns (which
+                                 keeps it, as niff_new_opts does; niff_free returns its blocks
+                                 there); zero: the C library */
 } niff_import_opts;
 
 #define NIFF_IMPORT_NOTE_MAX 32

@@ -1,7 +1,7 @@
 /* niff_import: the entry point (niff/import.h). It resolves the options,
  * runs the importer's passes in dependency order (names and groups before
  * the parts that use them, as the builder requires) and owns the working
- * memory. */
+ * memory. Working memory and the model both come from opts.allocator. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -112,7 +112,10 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
 
     int ok = niffi_import_validate(&im);
     if (ok) {
-        im.f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), im.err);
+        niff_build_opts bo;
+        memset(&bo, 0, sizeof bo);
+        bo.allocator = im.opts.allocator; /* the model's blocks too come from the caller's */
+        im.f = niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &bo, im.err);
         ok = im.f != NULL;
     }
     if (ok) ok = niffi_import_nodes(&im);
