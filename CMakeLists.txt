@@ -101,6 +101,7 @@ endif()
 # find_path / find_library honour the cross toolchain's root path, so a cross build never
 # picks up the host's library.
 set(NIFF_PC_SPNG "")
+set(NIFF_PC_SPNG_MODULE "")
 set(NIFF_HAVE_SPNG OFF)
 if(NIFF_PNG)
     find_path(NIFF_SPNG_INCLUDE_DIR spng.h)
@@ -109,11 +110,33 @@ if(NIFF_PNG)
         set(NIFF_HAVE_SPNG ON)
         target_compile_definitions(niff_objects PRIVATE NIFF_HAVE_SPNG=1)
         target_include_directories(niff_objects SYSTEM PRIVATE "${NIFF_SPNG_INCLUDE_DIR}")
-        target_link_libraries(niff PRIVATE "${NIFF_SPNG_LIBRARY}")
+        # Linked as a target, not as a path: a static libniff's exported link interface then
+        # names niff::spng, which the installed niffConfig.cmake finds again on the consumer's
+        # machine (cmake/niffConfig.cmake.in), instead of this machine's file path.
+        get_filename_component(NIFF_SPNG_LIBRARY_DIR "${NIFF_SPNG_LIBRARY}" DIRECTORY)
+        add_library(niff::spng UNKNOWN IMPORTED)
+        set_target_properties(niff::spng PROPERTIES IMPORTED_LOCATION "${NIFF_SPNG_LIBRARY}")
+        target_link_libraries(niff PRIVATE niff::spng)
         if(NOT NIFF_INTERNAL_LIB STREQUAL "niff")
-            target_link_libraries(${NIFF_INTERNAL_LIB} PUBLIC "${NIFF_SPNG_LIBRARY}")
+            target_link_libraries(${NIFF_INTERNAL_LIB} PUBLIC niff::spng)
         endif()
-        set(NIFF_PC_SPNG " -lspng")
+        # niff.pc names libspng by its pkg-config module where that module describes the
+        # library found here (Debian's spng.pc), so that pkg-config --static also adds what a
+        # static libspng needs (zlib); else as -lspng. The host's pkg-config knows nothing of
+        # a cross build's sysroot.
+        set(NIFF_PC_SPNG_MODULE "")
+        if(NOT CMAKE_CROSSCOMPILING)
+            find_package(PkgConfig QUIET)
+            if(PKG_CONFIG_FOUND)
+                pkg_check_modules(NIFF_SPNG_PC QUIET spng)
+                if(NIFF_SPNG_PC_FOUND AND NIFF_SPNG_PC_LIBDIR STREQUAL NIFF_SPNG_LIBRARY_DIR)
+                    set(NIFF_PC_SPNG_MODULE spng)
+                endif()
+            endif()
+        endif()
+        if(NOT NIFF_PC_SPNG_MODULE)
+            set(NIFF_PC_SPNG " -lspng")
+        endif()
     endif()
 endif()
 message(STATUS "niff: PNG export (libspng): ${NIFF_HAVE_SPNG}")
@@ -365,6 +388,12 @@ if(TARGET niff_cli)
 endif()
 
 install(EXPORT niffTargets NAMESPACE niff:: DESTINATION "${NIFF_CMAKE_DIR}")
+# What niffConfig.cmake must find before niffTargets.cmake: the libraries a static libniff
+# passes on to its consumers (a shared one carries them itself), as this build was configured.
+set(NIFF_CONFIG_NEEDS_SPNG OFF)
+if(NIFF_HAVE_SPNG AND NOT BUILD_SHARED_LIBS)
+    set(NIFF_CONFIG_NEEDS_SPNG ON)
+endif()
 configure_package_config_file(cmake/niffConfig.cmake.in
     "${PROJECT_BINARY_DIR}/niffConfig.cmake"
     INSTALL_DESTINATION "${NIFF_CMAKE_DIR}")
@@ -384,13 +413,18 @@ foreach(dir LIBDIR INCLUDEDIR)
 endforeach()
 # A static libniff needs libm on every link line; a shared one carries its own
 # dependency on it, which only a static link (pkg-config --static) must name.
-# With PNG export a static libniff needs libspng the same way.
+# With PNG export a static libniff needs libspng the same way: its module in Requires
+# (Requires.private for a shared libniff), or -lspng where it has no module.
+set(NIFF_PC_REQUIRES "")
+set(NIFF_PC_REQUIRES_PRIVATE "")
 if(BUILD_SHARED_LIBS)
     set(NIFF_PC_LIBS "-L\${libdir} -lniff")
     set(NIFF_PC_LIBS_PRIVATE "-lm${NIFF_PC_SPNG}")
+    set(NIFF_PC_REQUIRES_PRIVATE "${NIFF_PC_SPNG_MODULE}")
 else()
     set(NIFF_PC_LIBS "-L\${libdir} -lniff${NIFF_PC_SPNG} -lm")
     set(NIFF_PC_LIBS_PRIVATE "")
+    set(NIFF_PC_REQUIRES "${NIFF_PC_SPNG_MODULE}")
 endif()
 # The prefix is the one the install goes to (cmake --install --prefix P may differ from
 # CMAKE_INSTALL_PREFIX at configure time), so niff.pc is finished when it is installed.

@@ -6,7 +6,11 @@
 # the install holds: only the public niff_* symbols exported by a shared
 # libniff, an installed `niff` that finds its library through RUNPATH ($ORIGIN)
 # even after the prefix is moved, and pkg-config flags that link a static
-# libniff without --static.
+# libniff without --static. Where the tree was built with PNG export (libspng),
+# the consumer takes a PNG-encoding path (a textured glTF export) without
+# naming libspng itself: a static libniff links only if niff.pc (Requires) and
+# niffConfig.cmake (niff::spng) pass libspng on; and find_package(niff) must
+# fail with a clear message where libspng cannot be found.
 #
 #   bash tests/package/run.sh static|shared [BUILD_DIR]
 #
@@ -40,6 +44,17 @@ else
     [[ ${built_shared^^} == "$shared" || ( $shared == OFF && -z $built_shared ) ]] ||
         fail "$build was configured with BUILD_SHARED_LIBS='$built_shared'"
 fi
+# The tree has PNG export where CMakeLists.txt found libspng (its NIFF_PNG condition).
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+png=no
+if [[ $(cache NIFF_PNG) == ON && $(cache NIFF_SPNG_LIBRARY) != *NOTFOUND* &&
+    $(cache NIFF_SPNG_INCLUDE_DIR) != *NOTFOUND* && -n $(cache NIFF_SPNG_LIBRARY) ]]; then
+    png=yes
+fi
+# CI installs libspng-dev: there the PNG half of this test must run, not vanish.
+[[ $png == yes || ${CI:-} != true ]] || fail "$build has no PNG export (libspng) under CI"
+step "PNG export (libspng): $png"
+
 step "install into a temporary prefix"
 # The prefix differs from the one the tree was configured with, as with any --prefix.
 cmake --install "$build" --prefix "$work/prefix" >"$work/install.log" ||
@@ -65,7 +80,7 @@ run() { # run NAME PROGRAM [ENV...]: the consumer must print "ok ..." and exit 0
     local name=$1 prog=$2 out
     shift 2
     out=$(env "$@" "$prog" "$arm") || fail "$name: exit $? ($out)"
-    [[ $out == "ok libniff "* ]] || fail "$name: printed '$out'"
+    [[ $out == "ok libniff "*", png $png" ]] || fail "$name: printed '$out' (want png $png)"
     echo "   $name: $out"
 }
 
@@ -83,16 +98,34 @@ else
 fi
 # shellcheck disable=SC2046 # the flags are words
 cc -std=c11 -Wall -Wextra -Wpedantic -Werror "$src/tests/package/consumer.c" \
-    $(pkg-config --cflags --libs niff) -o "$work/consumer_pc"
+    $(pkg-config --cflags --libs niff) -o "$work/consumer_pc" || fail "pkg-config link: '$libs'"
 if [[ $kind == shared ]]; then
     run pkg-config "$work/consumer_pc" LD_LIBRARY_PATH="$libdir"
 else
     run pkg-config "$work/consumer_pc"
     # shellcheck disable=SC2046
     cc -std=c11 -static-libgcc "$src/tests/package/consumer.c" \
-        $(pkg-config --static --cflags --libs niff) -o "$work/consumer_pc_static"
+        $(pkg-config --static --cflags --libs niff) -o "$work/consumer_pc_static" ||
+        fail "pkg-config --static link: '$(echo $(pkg-config --static --libs niff))'"
     run "pkg-config --static" "$work/consumer_pc_static"
 fi
+
+# libspng (checked after the links, which fail first without it): on the plain link line of
+# a static libniff, and with --static for either kind, with everything a static link of
+# libspng itself needs (its own module's --static flags).
+static_libs=" $(echo $(pkg-config --static --libs niff)) "
+if [[ $png == yes ]]; then
+    [[ $kind == shared || $libs == *" -lspng "* ]] || fail "pkg-config --libs has no -lspng: '$libs'"
+    [[ $static_libs == *" -lspng "* ]] || fail "pkg-config --static --libs: '$static_libs'"
+    if grep -q '^Requires.*spng' "$pc"; then
+        for w in $(pkg-config --static --libs spng); do
+            [[ $static_libs == *" $w "* ]] || fail "pkg-config --static --libs lacks libspng's $w"
+        done
+    fi
+elif grep -q spng "$pc"; then
+    fail "niff.pc names libspng, but the tree has no PNG export"
+fi
+echo "   pkg-config --libs:$libs| --static:$static_libs"
 
 step "CMake: find_package(niff) and niff::niff"
 cmake -S "$src/tests/package" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
@@ -100,6 +133,20 @@ cmake -S "$src/tests/package" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" 
     { cat "$work/consumer.log"; exit 1; }
 cmake --build "$work/consumer" >>"$work/consumer.log" || { cat "$work/consumer.log"; exit 1; }
 run find_package "$work/consumer/consumer" # CMake gives it the library's directory as RUNPATH
+if [[ $kind == static && $png == yes ]]; then
+    # Without libspng where the consumer looks, find_package(niff) says what is missing
+    # instead of failing at link time (or linking the build machine's file).
+    # (find_library looks only under an empty root; find_package still finds niff)
+    mkdir "$work/empty"
+    if cmake -S "$src/tests/package" -B "$work/consumer_nospng" -DCMAKE_PREFIX_PATH="$prefix" \
+        -DCMAKE_FIND_ROOT_PATH="$work/empty" -DCMAKE_FIND_ROOT_PATH_MODE_LIBRARY=ONLY \
+        >"$work/consumer_nospng.log" 2>&1; then
+        fail "find_package(niff) succeeded where find_library finds no libspng"
+    fi
+    [[ $(tr -s ' \n' '  ' <"$work/consumer_nospng.log") == *"it needs libspng, which was not found"* ]] ||
+        { cat "$work/consumer_nospng.log"; fail "find_package(niff) without libspng: no clear message"; }
+    echo "   find_package without libspng: fails, naming libspng"
+fi
 
 step "the installed niff"
 "$prefix/bin/niff" info "$arm" >/dev/null || fail "installed niff does not run"
