@@ -1,8 +1,9 @@
 /* The importer's shared state (internal): one niffi_import lives for one
  * niff_import call. Each file of src/import/ does one job on it:
  * validate.c checks the description, nodes.c makes the Obj hierarchy and
- * the bind pose, mesh.c the TriGroups, skin.c the Envelopes, morph.c the
- * MorphParts, material.c the Mats and Texs, anim.c the channels. */
+ * the bind pose, mesh.c the TriGroups, skin.c (with skin_group.c and
+ * skin_parts.c, skin.h) the Envelopes, morph.c the MorphParts, material.c
+ * the Mats and Texs, anim.c the channels. */
 #ifndef NIFF_IMPORT_INTERNAL_H
 #define NIFF_IMPORT_INTERNAL_H
 
