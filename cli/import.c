@@ -19,7 +19,7 @@
 
 #define IMPORT_USAGE                                                                   \
     "MODEL -o OUT.niff [--min-weight PERCENT] [--max-nodes N] [--morph[=TABLE_NUM]]\n" \
-    "       [--animation N | --no-animation] [--json]"
+    "       [--animation N | --no-animation] [--fps F | --fps source] [--json]"
 
 static const char import_help[] =
     "Reads a model with Assimp (glTF, FBX, Collada, DirectX .x, MD5, OBJ, ... any\n"
@@ -36,6 +36,10 @@ static const char import_help[] =
     "  --animation N       import animation N (default 0, the first)\n"
     "  --no-animation      import none (the rest pose still becomes channels\n"
     "                      where it differs from the bind pose)\n"
+    "  --fps F             NIFF frames per source second (default 30, what the N64\n"
+    "                      and niff export play; give F to niff export --fps too)\n"
+    "  --fps source        one frame per source key: the source's own key rate,\n"
+    "                      where its keys are evenly spaced (else exit 1, E0206)\n"
     "  --json              print what was made as JSON on standard output\n"
     "\n"
     "MODEL \"-\" is standard input (Assimp then guesses the format; no textures\n"
@@ -116,6 +120,16 @@ static int parse_args(int argc, char **argv, import_args *a)
             if (!parse_number(v, 0, 4294967295.0, &x) || x != floor(x))
                 return usage("--animation: '%s' is not an animation number", v);
             a->opts.animation = (uint32_t)x;
+        } else if ((v = value_of(argc, argv, &i, "--fps", &missing)) != NULL) {
+            if (strcmp(v, "source") == 0) {
+                a->opts.flags |= NIFF_IMPORT_SOURCE_RATE;
+                a->opts.seconds_per_frame = 0;
+            } else if (parse_number(v, 0, INFINITY, &x) && x > 0 && isfinite(x)) {
+                a->opts.flags &= ~(uint32_t)NIFF_IMPORT_SOURCE_RATE;
+                a->opts.seconds_per_frame = 1.0 / x;
+            } else {
+                return usage("--fps: '%s' is neither a positive number nor 'source'", v);
+            }
         } else if (strcmp(arg, "--no-animation") == 0) {
             a->opts.flags |= NIFF_IMPORT_NO_ANIMATION;
         } else if (strcmp(arg, "--json") == 0) {
@@ -200,8 +214,17 @@ static void print_json(const import_args *a, const niff_import_report *r,
     json_finish(&w);
 }
 
-static void print_notes(const char *name, const niff_import_report *r, const niff_assimp_scene *s)
+/* Without --json: the frame the animation was resampled to, then the notes
+ * (stderr: stdout may be the NIFF file). */
+static void print_notes(const char *name, const import_args *a, const niff_import_report *r,
+                        const niff_assimp_scene *s)
 {
+    if (r->seconds_per_frame > 0)
+        fprintf(stderr,
+                "%s: animation %u: frames of %.9g s (seconds_per_frame; %.9g a second, "
+                "frame_rate %u), %u keys, fit error %.3g\n",
+                name, (unsigned)a->opts.animation, r->seconds_per_frame, 1.0 / r->seconds_per_frame,
+                (unsigned)r->frame_rate, (unsigned)r->anim_key_num, r->anim_fit_error);
     for (uint32_t i = 0; i < s->note_num && i < NIFF_ASSIMP_NOTE_MAX; i++)
         fprintf(stderr, "%s: note: %s\n", name, s->note[i]);
     for (uint32_t i = 0; i < r->note_num && i < NIFF_IMPORT_NOTE_MAX; i++)
@@ -258,7 +281,7 @@ int cli_import(int argc, char **argv)
         if (a.json)
             print_json(&a, &r, s);
         else
-            print_notes(name, &r, s);
+            print_notes(name, &a, &r, s);
     }
     niff_assimp_free(s);
     return rc;

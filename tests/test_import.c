@@ -519,6 +519,117 @@ static void expect_error(const niff_import_scene *s, const niff_import_opts *o, 
     CHECK_STR(err.path, path);
 }
 
+static int has_note(const niff_import_report *r, const char *text)
+{
+    for (uint32_t i = 0; i < r->note_num && i < NIFF_IMPORT_NOTE_MAX; i++)
+        if (strstr(r->note[i], text)) return 1;
+    return 0;
+}
+
+/* The frame: opts.seconds_per_frame, or the source's key rate
+ * (NIFF_IMPORT_SOURCE_RATE); the arm's keys are 10 ticks apart at 30 ticks
+ * a second. The keys' frames, frame_rate, the report and the pose at and
+ * between frames follow. */
+static void test_frames(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    niff_import_opts o = {0};
+    o.flags = NIFF_IMPORT_SOURCE_RATE;
+    o.seconds_per_frame = 1.0 / 60; /* ignored: the flag wins */
+    niff_import_report r;
+    niff_error err;
+    niff_file *f = niff_import(&a.scene, &o, &r, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    CHECK_NEAR(r.seconds_per_frame, 1.0 / 3, 1e-15);
+    CHECK_EQ_U32(r.frame_rate, 3);
+    CHECK(has_note(&r, "frames at the source's key rate: 3 per second (keys 10 ticks apart at 30 "
+                       "ticks per second)"));
+    const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
+    CHECK_EQ_U32(g->frame_rate, 3);
+    CHECK_EQ_U32(f->anim_list.anim_group[0].frame_rate, 3);
+    /* a key per source key, the middle one twice (90, then 60 degrees a frame):
+     * a turn about Z is linear in RotateZ, so nothing between */
+    CHECK_EQ_U32(g->rotate_z_num, 4);
+    const uint32_t key[4] = {0, 1, 1, 2};
+    const double slope[4] = {90, 90, 60, 60};
+    for (uint32_t k = 0; k < g->rotate_z_num && k < 4; k++) {
+        CHECK_EQ_U32(g->rotate_z[k].key, key[k]);
+        CHECK_NEAR(g->rotate_z[k].differential_rotate_angle, PI * slope[k] / 180, 1e-5);
+    }
+    CHECK_NEAR(g->rotate_z[3].rotate_angle, PI * 150 / 180, 1e-6);
+    CHECK_EQ_U32(check_errors(f), 0);
+    for (int i = 0; i <= 8; i++) /* whole and between frames: ticks = 10 frames */
+        CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, i * 2.5, (float)(i * 0.25), 0.01, 4), 0,
+                   1e-5);
+    niff_free(f);
+
+    o.flags = 0; /* 60 frames a second: the keys at frames 0, 20, 40 */
+    f = niff_import(&a.scene, &o, &r, &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    CHECK_NEAR(r.seconds_per_frame, 1.0 / 60, 0);
+    CHECK_EQ_U32(r.frame_rate, 60);
+    g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
+    CHECK_EQ_U32(g->frame_rate, 60);
+    CHECK_EQ_U32(g->rotate_z[0].key, 0);
+    CHECK_EQ_U32(g->rotate_z[g->rotate_z_num - 1].key, 40);
+    CHECK_EQ_U32(check_errors(f), 0);
+    const double ticks[4] = {0, 7.5, 15, 20};
+    for (int i = 0; i < 4; i++)
+        CHECK_NEAR(pose_error(f, 0, &a.scene, 0, &a.anim, ticks[i], (float)(ticks[i] * 2), 0.01, 4),
+                   0, 1e-5);
+    niff_free(f);
+
+    o.seconds_per_frame = 2.5; /* frame_rate is the nearest whole number: 0 */
+    f = import_ok(&a.scene, &o, &r);
+    CHECK_EQ_U32(r.frame_rate, 0);
+    niff_free(f);
+
+    /* one key per list: no spacing, so 1/30 s, with a note */
+    a.channel.rotation_num = 1;
+    o.flags = NIFF_IMPORT_SOURCE_RATE;
+    f = import_ok(&a.scene, &o, &r);
+    CHECK_NEAR(r.seconds_per_frame, 1.0 / 30, 0);
+    CHECK_EQ_U32(r.frame_rate, 30);
+    CHECK(has_note(&r, "no spacing"));
+    niff_free(f);
+}
+
+/* Frames that cannot be: a bad seconds_per_frame, keys off the source's
+ * grid, a last key beyond frame 2^24. E0206 naming the option or the key. */
+static void test_bad_frames(void)
+{
+    arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    niff_import_opts o = {0};
+    const double bad[5] = {-1.0 / 30, NAN, INFINITY, 1e-7, -0.0 - 1e-300};
+    for (int i = 0; i < 5; i++) {
+        o.seconds_per_frame = bad[i];
+        expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "opts.seconds_per_frame");
+    }
+    o.seconds_per_frame = NIFF_IMPORT_MIN_SECONDS_PER_FRAME; /* 10^6 a second: 20 ticks at frame
+                                                               666,667, within 2^24 */
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, &o, &r);
+    CHECK_EQ_U32(r.frame_rate, 1000000);
+    niff_free(f);
+    a.rot[2].time = 600; /* 20 s: frame 2 * 10^7 */
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "opts.seconds_per_frame");
+    o.seconds_per_frame = 0; /* 1/30 s, and a key at 10^6 s */
+    a.rot[2].time = 30e6;
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "opts.seconds_per_frame");
+    a.rot[2].time = 25; /* keys 0, 10, 25: spacing 10, 25 is off it */
+    o.flags = NIFF_IMPORT_SOURCE_RATE;
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "animation[0].channel[0].rotation[2]");
+    a.rot[2].time = 20;
+    a.rot[1].time = 1e-6; /* keys 10^-6 ticks apart: 3 * 10^7 frames a second */
+    expect_error(&a.scene, &o, NIFF_E_INVALID_ARGUMENT, "animation[0]");
+}
+
 static void test_bad_input(void)
 {
     arm a;
@@ -972,6 +1083,8 @@ int main(void)
     if (make_tmpdir("niff_import") != 0) return 1;
     RUN(test_arm_layout);
     RUN(test_arm_animation);
+    RUN(test_frames);
+    RUN(test_bad_frames);
     RUN(test_pruning);
     RUN(test_bad_input);
     RUN(test_many_children);

@@ -149,14 +149,27 @@ enum {
     NIFF_IMPORT_KEEP_ALL_WEIGHTS = 1u << 0,
     /* Import no animation: the Objs get the bind pose and, where the rest
      * pose differs, the rest pose as channels. */
-    NIFF_IMPORT_NO_ANIMATION = 1u << 1
+    NIFF_IMPORT_NO_ANIMATION = 1u << 1,
+    /* Frames at the source's own key rate (seconds_per_frame is then
+     * ignored): one frame per key spacing, the smallest time between two
+     * keys of one key list, when every key of the animation lies a whole
+     * number of spacings from time 0 (else NIFF_E_INVALID_ARGUMENT naming the
+     * first key that does not); 1/30 s when no key list has two times. Every
+     * source key is then on a whole frame (docs/import.md, "Frames"). */
+    NIFF_IMPORT_SOURCE_RATE = 1u << 2
 };
 
-/* Frames the importer writes: 1/30 s each, the glTF exporter's convention and
- * what the N64 runtime plays (docs/decisions.md, "Frames to seconds"); every
- * AnimGroup's frame_rate says 30. */
+/* Frames the importer writes by default: 1/30 s each, the glTF exporter's
+ * convention and what the N64 runtime plays (docs/decisions.md, "Frames to
+ * seconds"); every AnimGroup's frame_rate then says 30. With another
+ * seconds_per_frame it says the nearest whole number of frames a second. */
 #define NIFF_IMPORT_SECONDS_PER_FRAME (1.0 / 30.0)
 #define NIFF_IMPORT_FRAME_RATE        30u
+/* seconds_per_frame is at least this (at most 10^6 frames a second) ... */
+#define NIFF_IMPORT_MIN_SECONDS_PER_FRAME 1e-6
+/* ... and the last key's frame at most this: every key's frame is then an
+ * exact float time (niff_pose_set_time takes a float frame). */
+#define NIFF_IMPORT_MAX_FRAME 16777216u /* 2^24 */
 
 #define NIFF_IMPORT_DEFAULT_MIN_WEIGHT 1.0f /* percent */
 #define NIFF_IMPORT_DEFAULT_MAX_NODES  4u
@@ -168,6 +181,8 @@ typedef struct niff_import_opts {
     uint32_t max_nodes;       /* influences kept per vertex, 1..16. 0: 4 */
     uint32_t morph_table_num; /* 0: no MorphParts; else 9, 17, 33 or 65 */
     uint32_t animation;       /* which animation to import (default the first) */
+    double seconds_per_frame; /* source seconds per NIFF frame, at least
+                                 NIFF_IMPORT_MIN_SECONDS_PER_FRAME; 0: 1/30 s */
     niff_allocator allocator; /* the importer's working memory and the model it returns (which
                                  keeps it, as niff_new_opts does; niff_free returns its blocks
                                  there); zero: the C library */
@@ -191,8 +206,8 @@ typedef struct niff_import_report {
     uint32_t bind_channel_node_num; /* Objs whose rest pose differs from the bind pose */
     uint32_t animated_node_num;     /* Objs with animation channels */
     uint32_t anim_key_num;          /* channel keys written */
-    double seconds_per_frame;       /* source seconds per NIFF frame (0: no animation) */
-    uint32_t frame_rate;            /* the AnimGroups' frame_rate */
+    double seconds_per_frame;       /* source seconds per NIFF frame used (0: no animation) */
+    uint32_t frame_rate;            /* the AnimGroups' frame_rate: 1 / seconds_per_frame rounded */
     double anim_fit_error;          /* largest channel fit error, in model-size units */
     double model_size;              /* bounding-box diagonal of the meshes at rest */
     uint32_t note_num;              /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */

@@ -11,11 +11,13 @@
  * bind-pose scale gets channels for the same reason (unique and classical
  * scale differ only then).
  *
- * Frames are 1/30 s (NIFF_IMPORT_SECONDS_PER_FRAME, the glTF exporter's and
- * the N64 runtime's frame): a source key at t seconds is at frame 30 t. Keys
- * are whole frames, so a source key between two frames is bracketed by keys
- * at both (the source sampled there), and the frame between them only
- * approximates the source (anim_fit_error says how well).
+ * Frames are 1/30 s by default (NIFF_IMPORT_SECONDS_PER_FRAME, the glTF
+ * exporter's and the N64 runtime's frame), else what frames.c settles
+ * (opts.seconds_per_frame, or the source's key rate): a source key at t
+ * seconds is at frame t / seconds_per_frame. Keys are whole frames, so a
+ * source key between two frames is bracketed by keys at both (the source
+ * sampled there), and the frame between them only approximates the source
+ * (anim_fit_error says how well).
  *
  * Translation and scale interpolate linearly in the description and in
  * NIFF: LINEAR keys at the source's keys are exact (across a frame holding
@@ -33,7 +35,6 @@
 #include "import/internal.h"
 #include "util/alloc.h"
 
-#define FRAME_EPS 1e-4 /* a source key this close to a whole frame is on it */
 #define ROT_TOL   1e-6 /* radians: the largest rotation error a fitted segment may have */
 #define SLOPE_EPS 1e-7 /* radians per frame: slopes this close are one */
 #define WALK_STEP 0.1  /* radians: Euler angles are followed in steps this small */
@@ -54,11 +55,6 @@ static const niff_import_channel *channel_of(const niffi_import *im, uint32_t no
     for (uint32_t c = 0; c < a->channel_num; c++)
         if (a->channel[c].node == node) return &a->channel[c];
     return NULL;
-}
-
-static double ticks_per_second(const niff_import_animation *a)
-{
-    return a->ticks_per_second > 0.0 ? a->ticks_per_second : 25.0;
 }
 
 typedef struct node_src {
@@ -316,7 +312,7 @@ static int make_breaks(const node_src *s, const double *times, size_t stride, ui
     for (uint32_t i = 0; i < n; i++) {
         double f = *(const double *)((const char *)times + stride * i) * s->frames_per_tick;
         double r = floor(f + 0.5);
-        if (fabs(f - r) <= FRAME_EPS) {
+        if (fabs(f - r) <= NIFFI_IMPORT_FRAME_EPS) {
             add_break(b, r);
         } else {
             add_break(b, floor(f));
@@ -327,7 +323,7 @@ static int make_breaks(const node_src *s, const double *times, size_t stride, ui
     uint32_t i = 0; /* keys and breaks both ascend: one walk */
     for (uint32_t k = 0; k < n && b->num > 1; k++) {
         double f = *(const double *)((const char *)times + stride * k) * s->frames_per_tick;
-        if (fabs(f - floor(f + 0.5)) <= FRAME_EPS) f = floor(f + 0.5);
+        if (fabs(f - floor(f + 0.5)) <= NIFFI_IMPORT_FRAME_EPS) f = floor(f + 0.5);
         while (i + 2 < b->num && f >= b->f[i + 1]) i++;
         if (f > b->f[i] && f < b->f[i + 1]) b->smooth[i] = 0;
     }
@@ -615,8 +611,6 @@ int niffi_import_animation(niffi_import *im)
     const niff_import_animation *a = chosen(im);
     double frames_per_tick = 1.0;
     if (a) {
-        frames_per_tick = 1.0 / (ticks_per_second(a) * NIFF_IMPORT_SECONDS_PER_FRAME);
-        im->report->seconds_per_frame = NIFF_IMPORT_SECONDS_PER_FRAME;
         if (a->ticks_per_second <= 0.0)
             niffi_import_note(im, "animation has no ticks per second: 25 assumed");
         uint32_t seen = 0;
@@ -635,18 +629,19 @@ int niffi_import_animation(niffi_import *im)
         if (seen)
             niffi_import_note(im, "%u animation channels repeat a node: the first is used", seen);
     }
+    if (a && !niffi_import_frames(im, a, &frames_per_tick)) return 0;
     if (im->scene->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
         niffi_import_note(im, "the scene has %u animations: only animation %u is imported",
                           im->scene->animation_num, im->opts.animation);
-    im->report->frame_rate = NIFF_IMPORT_FRAME_RATE;
+    if (!a) im->report->frame_rate = NIFF_IMPORT_FRAME_RATE;
     for (uint32_t i = 0; i < im->node_num; i++)
         if (!node_channels(im, i, frames_per_tick)) return 0;
     for (uint32_t g = 0; g < im->f->anim_list.anim_group_num; g++)
-        im->f->anim_list.anim_group[g].frame_rate = NIFF_IMPORT_FRAME_RATE;
+        im->f->anim_list.anim_group[g].frame_rate = im->report->frame_rate;
     if (a && im->report->anim_fit_error > 1e-5)
         niffi_import_note(im,
-                          "animation keys between 1/30 s frames: between those frames the pose "
-                          "is within %.2g (radians, or of the model size) of the source",
-                          im->report->anim_fit_error);
+                          "between whole frames (of %.6g s) the pose is within %.2g (radians, or "
+                          "of the model size) of the source (keys between frames, or fast turns)",
+                          im->report->seconds_per_frame, im->report->anim_fit_error);
     return 1;
 }

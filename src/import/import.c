@@ -98,6 +98,13 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
         return niffi_import_fail(&im, NIFF_E_INVALID_ARGUMENT, "max_nodes must be 1..16", "%s",
                                  "opts.max_nodes"),
                NULL;
+    double spf = im.opts.seconds_per_frame;
+    if (!(spf == 0.0 || (spf >= NIFF_IMPORT_MIN_SECONDS_PER_FRAME && isfinite(spf))))
+        return niffi_import_fail(&im, NIFF_E_INVALID_ARGUMENT,
+                                 "seconds_per_frame must be 0 (1/30 s) or a finite number of at "
+                                 "least 1e-6 (at most 10^6 frames a second)",
+                                 "%s", "opts.seconds_per_frame"),
+               NULL;
     uint32_t t = im.opts.morph_table_num;
     if (t != 0 && t != 9 && t != 17 && t != 33 && t != 65)
         return niffi_import_fail(&im, NIFF_E_INVALID_ARGUMENT,

@@ -3,7 +3,7 @@
  * validate.c checks the description, nodes.c makes the Obj hierarchy and
  * the bind pose, mesh.c the TriGroups, skin.c (with skin_group.c and
  * skin_parts.c, skin.h) the Envelopes, morph.c the MorphParts, material.c
- * the Mats and Texs, anim.c the channels. */
+ * the Mats and Texs, anim.c the channels, frames.c the frame they count. */
 #ifndef NIFF_IMPORT_INTERNAL_H
 #define NIFF_IMPORT_INTERNAL_H
 
@@ -98,6 +98,16 @@ int niffi_import_morph_hinge(const niffi_import *im, uint32_t a, uint32_t b, nif
                              char why[160]);
 /* node1's transform in node0's space when the axis-dot angle is theta. */
 void niffi_import_morph_rel(const niffi_import_hinge *h, double theta, double rel[16]);
+
+/* A source key this close (in frames) to a whole frame is on it. */
+#define NIFFI_IMPORT_FRAME_EPS 1e-4
+
+/* frames.c: the frame of animation `a` (opts.seconds_per_frame, its default
+ * or the source's key rate) as NIFF frames per source tick; sets the
+ * report's seconds_per_frame and frame_rate. 0 with *im->err set (E0206)
+ * when there is no source rate or the last key lies beyond
+ * NIFF_IMPORT_MAX_FRAME. */
+int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double *frames_per_tick);
 
 int niffi_import_validate(niffi_import *im);
 int niffi_import_nodes(niffi_import *im);

@@ -42,6 +42,7 @@ typedef struct ref {
     const struct aiNode **node;     /* depth first, parents before children */
     uint32_t *parent, node_num;
     double (*world)[16];
+    double seconds_per_frame; /* of the NIFF frames compared: 1/30 s unless --fps */
 } ref;
 
 static void from_ai(const struct aiMatrix4x4 *m, double o[16])
@@ -87,6 +88,7 @@ static uint32_t count(const struct aiNode *n)
 static int ref_open(ref *r, const char *path)
 {
     memset(r, 0, sizeof *r);
+    r->seconds_per_frame = 1.0 / 30;
     r->ai = aiImportFile(path, niff_assimp_postprocess());
     if (!r->ai) return 0;
     r->anim = r->ai->mNumAnimations ? r->ai->mAnimations[0] : NULL;
@@ -268,7 +270,7 @@ static void compare(const ref *r, const niff_file *f, const char *out, double fr
     *residual = *pruning = INFINITY;
     if (!pose) return;
     double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
-    ref_pose((ref *)r, frame / 30.0 * tps);
+    ref_pose((ref *)r, frame * r->seconds_per_frame * tps);
     const cJSON *envs = cJSON_GetObjectItemCaseSensitive(pose, "envelopes");
     const cJSON *nodes = cJSON_GetObjectItemCaseSensitive(pose, "nodes");
     uint32_t env = 0, tg = 0;
@@ -377,7 +379,7 @@ static int models_present(const char *path)
         }                                                                              \
     } while (0)
 
-/* Key range of the animation in frames (1/30 s), or 0..0. */
+/* Key range of the animation in frames (r->seconds_per_frame), or 0..0. */
 static void key_range(const ref *r, double *lo, double *hi)
 {
     *lo = INFINITY, *hi = -INFINITY;
@@ -395,14 +397,20 @@ static void key_range(const ref *r, double *lo, double *hi)
         return;
     }
     double tps = r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
-    *lo = *lo / tps * 30.0, *hi = *hi / tps * 30.0;
+    *lo = *lo / tps / r->seconds_per_frame, *hi = *hi / tps / r->seconds_per_frame;
 }
 
 /* Imports `model`, checks and rewrites the output, and compares poses at
  * three whole frames (exact: the keys sample the source there) and three
  * between frames (exact too where the source's keys fall on frames; else
- * within what the report's fit_error allows). Returns the report. */
-static cJSON *model(const char *rel, const char *const *extra)
+ * within what the report's fit_error allows). Frames are
+ * `seconds_per_frame` long (the report must say so); the largest residual
+ * at the whole and the between frames, relative to the model size, goes to
+ * worst[0] and worst[1] when worst is not NULL, and the residual at each of
+ * the `more_num` frames `more` (compared too, checked by the caller) to
+ * more_res. Returns the report. */
+static cJSON *model_at(const char *rel, const char *const *extra, double seconds_per_frame,
+                       double worst[2], const double *more, int more_num, double *more_res)
 {
     char path[512], out[512], out2[512];
     snprintf(path, sizeof path, "%s/%s", MODELS, rel);
@@ -414,6 +422,10 @@ static cJSON *model(const char *rel, const char *const *extra)
     args[na] = NULL;
     cJSON *rep = run_json(args);
     if (!rep) return NULL;
+    const cJSON *rep_an = cJSON_GetObjectItemCaseSensitive(rep, "animation");
+    if (cJSON_IsObject(rep_an))
+        CHECK_NEAR(num(rep_an, "seconds_per_frame"), seconds_per_frame, 1e-6 * seconds_per_frame);
+    if (worst) worst[0] = worst[1] = 0;
     /* checks with 0 errors (and 0 warnings), rewrites byte-identically */
     run_result rr = run_cli(ARGS("check", out));
     CHECK_EQ_INT(rr.status, 0);
@@ -432,6 +444,7 @@ static cJSON *model(const char *rel, const char *const *extra)
     ref r;
     CHECK(f != NULL);
     CHECK(ref_open(&r, path));
+    r.seconds_per_frame = seconds_per_frame;
     if (f && r.ai) {
         double size = num(rep, "model_size"), lo, hi, fit;
         const cJSON *an = cJSON_GetObjectItemCaseSensitive(rep, "animation");
@@ -449,15 +462,26 @@ static cJSON *model(const char *rel, const char *const *extra)
             compare(&r, f, out, frames[k], &res, &pru);
             printf("  %-40s frame %8.2f  residual %.3g  pruning %.3g  (of the model size %.5g)\n",
                    rel, frames[k], res / size, pru / size, size);
+            if (worst) worst[k >= 3] = fmax(worst[k >= 3], res / size);
             if (k < 3 || fit <= 1e-6)
                 CHECK(res <= 1e-4 * size);
             else /* between frames the resampling error, chains of bones adding up */
                 CHECK(res <= (1e-4 + 20 * fit) * size);
         }
+        for (int k = 0; k < more_num; k++) {
+            double res, pru;
+            compare(&r, f, out, more[k], &res, &pru);
+            more_res[k] = res / size;
+        }
     }
     ref_close(&r);
     niff_free(f);
     return rep;
+}
+
+static cJSON *model(const char *rel, const char *const *extra)
+{
+    return model_at(rel, extra, 1.0 / 30, NULL, NULL, 0, NULL);
 }
 
 static const cJSON *get(const cJSON *o, const char *a, const char *b)
@@ -522,6 +546,79 @@ static void test_simple_cube_md5(void)
     cJSON_Delete(j);
 }
 
+/* The source's key spacing in seconds (Assimp's own numbers: the first
+ * channel's first two rotation keys), which --fps source must take. */
+static double source_spacing(const char *path)
+{
+    const struct aiScene *ai = aiImportFile(path, 0);
+    double spf = NAN;
+    if (ai && ai->mNumAnimations && ai->mAnimations[0]->mNumChannels &&
+        ai->mAnimations[0]->mChannels[0]->mNumRotationKeys > 1) {
+        const struct aiAnimation *an = ai->mAnimations[0];
+        const struct aiQuatKey *k = an->mChannels[0]->mRotationKeys;
+        spf = (k[1].mTime - k[0].mTime) / an->mTicksPerSecond;
+    }
+    if (ai) aiReleaseImport(ai);
+    return spf;
+}
+
+/* --fps source: one frame per source key, so every source key is on a
+ * whole frame and no frame is bracketed. The rotation between two keys is
+ * then one HERMITE segment of a frame, which the fit cannot split (keys
+ * are whole frames): it follows the source's slerp as closely as a cubic in
+ * Euler angles can over the turn of one key. anim_test.x's joint2 turns up
+ * to 0.233 rad a key: 1.28e-6 of the model size at worst between frames
+ * (the fit error 5.17e-6 rad). 01_01.bvh turns at most a few degrees a key
+ * (1.9e-7) except from key 0, its reference pose, to key 1 (LeftForeArm
+ * 2.38 rad, fit error 0.276 rad): 0.0345 of the model size inside frame 0-1.
+ * At twice the rate (--fps 48) every stretch between keys can be split
+ * once, and anim_test.x is within 1e-6 everywhere. */
+static void test_source_rate(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/anim_test.x");
+    static const char *const models[] = {"X/anim_test.x", "BVH/01_01.bvh", "X/anim_test.x"};
+    static const char *const source[] = {"--fps", "source", NULL}, *const f48[] = {"--fps", "48",
+                                                                                   NULL};
+    static const double rate[3] = {24, 120, 48};
+    double rest[3] = {0}, first[3] = {0};
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", MODELS, models[i]);
+        double spf = i < 2 ? source_spacing(path) : 1.0 / 48, worst[2], more[160], res[160];
+        int n = 0;
+        if (i == 0) /* keys at frames 1..24: a quarter, half and three quarters into each */
+            for (int k = 1; k < 24; k++)
+                for (int q = 1; q < 4; q++) more[n++] = k + q / 4.0;
+        else if (i == 1) /* 2752 keys: frame 0-1, then 40 frames spread over the rest */
+            for (int k = 0; k < 43; k++) more[n++] = k < 3 ? (k + 1) / 4.0 : 1.5 + (k - 3) * 68;
+        else /* keys at frames 2, 4, .., 48 */
+            for (int k = 2; k < 48; k++)
+                for (int q = 1; q < 4; q++) more[n++] = k + q / 4.0;
+        if (i < 2) CHECK_NEAR(1 / spf, rate[i], 1e-3); /* BVH: 120.000477 */
+        cJSON *j = model_at(models[i], i < 2 ? source : f48, spf, worst, more, n, res);
+        if (!j) continue;
+        for (int k = 0; k < n; k++) {
+            if (more[k] < 1)
+                first[i] = fmax(first[i], res[k]);
+            else
+                rest[i] = fmax(rest[i], res[k]);
+        }
+        const cJSON *an = get(j, "animation", NULL);
+        printf("  %s %s: %.9g s a frame (frame_rate %g), whole frames %.3g, between %.3g (%d "
+               "more: %.4g, in frame 0-1 %.4g) of the model size; fit_error %.3g, %g keys\n",
+               models[i], i < 2 ? "--fps source" : "--fps 48", spf, num(an, "frame_rate"), worst[0],
+               worst[1], n, rest[i], first[i], num(an, "fit_error"), num(an, "keys"));
+        CHECK_EQ_INT(num(an, "frame_rate"), rate[i]);
+        CHECK(worst[0] <= 2e-7); /* whole frames: float keys */
+        cJSON_Delete(j);
+    }
+    CHECK_NEAR(rest[0], 1.28e-6, 0.03e-6);
+    CHECK(rest[1] <= 1e-6);
+    CHECK_NEAR(first[1], 0.0345, 0.0005);
+    CHECK(rest[2] <= 1e-6);
+}
+
 /* Every other model of the package with bones. */
 static void test_more_models(void)
 {
@@ -571,7 +668,7 @@ static void test_morph_option(void)
 static double *corners(ref *r, double frame, size_t *n)
 {
     double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
-    ref_pose(r, frame / 30.0 * tps);
+    ref_pose(r, frame * r->seconds_per_frame * tps);
     size_t cap = 0, k = 0;
     for (uint32_t i = 0; i < r->node_num; i++)
         for (unsigned j = 0; j < r->node[i]->mNumMeshes; j++)
@@ -782,11 +879,67 @@ static void test_bad_models(void)
     run_free(&rr);
 }
 
+/* --fps: a value that is not a positive number or "source" is a usage
+ * error (exit 2); one the library cannot use exits 1 with E0206 naming the
+ * option or the key; nothing is written either way. */
+static void test_bad_fps(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/anim_test.x");
+    char out[512];
+    tmp_path(out, sizeof out, "fps.niff");
+    static const char *const usage[] = {"0", "-24", "nan", "inf", "1e400", "abc", "", "24x"};
+    for (size_t i = 0; i < sizeof usage / sizeof usage[0]; i++) {
+        unlink(out);
+        run_result rr =
+            run_cli(ARGS("import", MODELS "/X/anim_test.x", "-o", out, "--fps", usage[i]));
+        CHECK_EQ_INT(rr.status, 2);
+        CHECK(rr.err.data && strstr(rr.err.data, "--fps: '") &&
+              strstr(rr.err.data, "is neither a positive number nor 'source'"));
+        CHECK(access(out, F_OK) != 0);
+        run_free(&rr);
+    }
+    struct {
+        const char *model, *fps, *what;
+    } const fail[] = {
+        /* more than 10^6 frames a second */
+        {"X/anim_test.x", "2e6", "opts.seconds_per_frame: seconds_per_frame must be 0"},
+        /* 10^6 a second: the last key, 22.9 s, would be frame 2.29e7 */
+        {"BVH/01_01.bvh", "1e6",
+         "opts.seconds_per_frame: the last key (22.924909 s) would be frame 22924909 at 1e-06 s "
+         "per frame: beyond frame 2^24"},
+        /* keys 41.67 ticks apart, and key 6 off that grid */
+        {"Collada/box_nested_animation.dae", "source",
+         "animation[0].channel[0].position[6]: the source's keys are not evenly spaced"},
+    };
+    for (size_t i = 0; i < sizeof fail / sizeof fail[0]; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", MODELS, fail[i].model);
+        unlink(out);
+        run_result rr = run_cli(ARGS("import", path, "-o", out, "--fps", fail[i].fps));
+        CHECK_EQ_INT(rr.status, 1);
+        CHECK(rr.err.data && strstr(rr.err.data, "error E0206") &&
+              strstr(rr.err.data, fail[i].what));
+        if (!(rr.err.data && strstr(rr.err.data, fail[i].what)))
+            fprintf(stderr, "  %s --fps %s: got: %s", fail[i].model, fail[i].fps, rr.err.data);
+        CHECK(access(out, F_OK) != 0);
+        run_free(&rr);
+    }
+    /* the text report names the frame */
+    run_result rr = run_cli(ARGS("import", MODELS "/X/anim_test.x", "-o", out, "--fps=source"));
+    CHECK_EQ_INT(rr.status, 0);
+    CHECK(rr.err.data && strstr(rr.err.data, "anim_test.x: animation 0: frames of 0.0416666667 s "
+                                             "(seconds_per_frame; 24 a second, frame_rate 24)"));
+    run_free(&rr);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_import_models") != 0) return 1;
     RUN(test_simple_skin);
     RUN(test_anim_test_x);
+    RUN(test_source_rate);
+    RUN(test_bad_fps);
     RUN(test_huesitos_fbx);
     RUN(test_simple_cube_md5);
     RUN(test_more_models);
