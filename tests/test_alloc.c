@@ -3,7 +3,9 @@
  * that allocates (read from memory and from a file, check a model and bytes,
  * write to memory and to a file, compile every envelope, create a pose,
  * recover the bind pose; and for the examples, building them with the
- * builder as examples/make_examples.c does), the
+ * builder as examples/make_examples.c does; and for a textured quad and the
+ * textured real file, the glTF and the OBJ export, whose PNG encoding takes
+ * libspng's and zlib's memory from the same allocator), the
  * pass is run once with a counting allocator to learn its result and its
  * number of allocations A, then again for every N in 1..A with the N-th
  * allocation failing (and, a second sweep, the N-th and every later one).
@@ -17,10 +19,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "convert/png.h"
 #include "niff/build.h"
 #include "niff/check.h"
 #include "niff/eval.h"
+#include "niff/gltf.h"
+#include "niff/import.h"
 #include "niff/niff.h"
+#include "niff/view.h"
+#include "niff/wavefront.h"
 #include "test_util.h"
 #include "util/diag.h"
 
@@ -229,9 +236,10 @@ static outcome pass_write_file(const sample *s, counting *c)
     niff_write_opts o = {.flags = NIFF_WRITE_NO_CHECK, .allocator = allocator(c)};
     niff_error err;
     outcome r = {NIFF_E_OK, 0};
+    int before = dir_entries(); /* (the sample may be in tmpdir) */
     if (niff_write_file(s->f, path, &o, &err) != 0) {
         r.code = err.code;
-        if (dir_entries() != 0) r.code = NIFF_E_MODEL; /* a temporary file was left */
+        if (dir_entries() != before) r.code = NIFF_E_MODEL; /* a temporary file was left */
         return r;
     }
     size_t n;
@@ -334,6 +342,46 @@ static outcome pass_build_tight(const sample *s, counting *c)
     return build_with(s, c, TIGHT_BUDGET);
 }
 
+/* The glTF export (GLB), PNG images included. */
+static outcome pass_gltf(const sample *s, counting *c)
+{
+    niff_gltf_opts o = {.allocator = allocator(c)};
+    niff_error err;
+    niff_gltf *g = niff_gltf_export(s->f, &o, &err);
+    if (!g) return (outcome){err.code, 0};
+    outcome r = {NIFF_E_OK, mix_u32(mix(0, g->data, g->size), g->report.image_num)};
+    niff_gltf_free(g);
+    return r;
+}
+
+/* niff pose -o OUT.obj: the view, its pose and the OBJ writer (OBJ, MTL and
+ * the PNGs), all on the allocator. */
+static outcome pass_obj(const sample *s, counting *c)
+{
+    niff_view_opts vo = {.allocator = allocator(c)};
+    niff_pose_opts po = {.allocator = allocator(c)};
+    niff_wavefront_opts wo = {.allocator = allocator(c)};
+    niff_error err;
+    outcome r = {NIFF_E_OK, 0xcbf29ce484222325ull};
+    niff_view *v = niff_view_create(s->f, &vo, &err);
+    niff_pose *pose = v ? niff_pose_create(s->f, &po, &err) : NULL;
+    niff_wavefront *w = NULL;
+    if (pose) {
+        niff_pose_update(pose);
+        niff_view_pose(v, pose->world, 0);
+        w = niff_wavefront_export(v, &wo, &err);
+    }
+    if (!w) r.code = err.code;
+    for (uint32_t i = 0; w && i < w->file_num; i++)
+        r.digest = mix(mix(r.digest, w->file[i].name, strlen(w->file[i].name)), w->file[i].data,
+                       w->file[i].size);
+    if (w) r.digest = mix_u32(r.digest, w->image_fail);
+    niff_wavefront_free(w);
+    niff_pose_free(pose);
+    niff_view_free(v);
+    return r;
+}
+
 /* -------------------------------------------------------------------- sweep */
 
 typedef struct pass {
@@ -351,6 +399,12 @@ static const pass passes[] = {
     {"compile", pass_compile},
     {"bind", pass_bind},
     {"pose", pass_pose},
+};
+
+/* the exports that encode PNG images (for the textured samples) */
+static const pass png_passes[] = {
+    {"gltf", pass_gltf},
+    {"obj", pass_obj},
 };
 
 static const pass build_passes[] = {
@@ -417,6 +471,17 @@ static void sweep_file(const char *path,
     printf("%-36s", strrchr(path, '/') + 1);
     for (size_t k = 0; k < sizeof passes / sizeof passes[0]; k++)
         printf(" %s %ld", passes[k].name, sweep(&s, &passes[k]));
+    /* a textured model: the exports, and with PNG built in they must hold its images */
+    for (size_t k = 0; f->tex_img_list.tex_img_num + f->ci_img_list.ci_img_num > 0 &&
+                       k < sizeof png_passes / sizeof png_passes[0];
+         k++)
+        printf(" %s %ld", png_passes[k].name, sweep(&s, &png_passes[k]));
+    if (f->tex_img_list.tex_img_num + f->ci_img_list.ci_img_num > 0 && niff_gltf_has_png()) {
+        niff_gltf *g = niff_gltf_export(f, NULL, &err);
+        CHECK(g != NULL);
+        if (g && g->report.image_num == 0) TEST_FAIL_("%s: the glTF export has no image", path);
+        niff_gltf_free(g);
+    }
     for (size_t k = 0; make && k < sizeof build_passes / sizeof build_passes[0]; k++) {
         counting c = {0};
         outcome ref = build_passes[k].fn(&s, &c);
@@ -434,6 +499,39 @@ static void test_examples(void)
 {
     sweep_file(NIFF_SOURCE_DIR "/examples/arm.niff", make_arm_opts);
     sweep_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", make_cube_niff1_opts);
+}
+
+/* A 2 x 2 textured quad (niff_import, the colour combiner TEX0 x PRIM),
+ * written to a file and swept as one. */
+static void test_textured_quad(void)
+{
+    static const float pos[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    static const float st[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+    static const uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
+    static const uint8_t rgba[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 9, 9, 9, 128};
+    niff_import_node node = {"board", NIFF_NONE, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+    niff_import_image img = {"checker", 2, 2, rgba};
+    niff_import_material mat = {"paint", {1, 1, 1, 1}, {0, 0, 0, 1}, {0, 0, 0, 1}, 0, 0, 0};
+    niff_import_mesh mesh = {"quad", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL};
+    niff_import_scene scene = {0};
+    scene.node_num = 1, scene.node = &node;
+    scene.mesh_num = 1, scene.mesh = &mesh;
+    scene.material_num = 1, scene.material = &mat;
+    scene.image_num = 1, scene.image = &img;
+    niff_error err;
+    niff_file *f = niff_import(&scene, NULL, NULL, &err);
+    if (!f) {
+        TEST_FAIL_("niff_import: %s", err.message);
+        return;
+    }
+    f->mat_list.mat[0].mat_color_type0 = 0x8u | 0x4u;         /* TEX0, PRIM */
+    f->mat_list.mat[0].mat_alpha_type0 = 0x80000u | 0x40000u; /* TEX0_ALPHA, PRIM_ALPHA */
+    char path[512];
+    snprintf(path, sizeof path, "%s/textured_quad.niff", tmpdir);
+    CHECK_EQ_INT(niff_write_file(f, path, NULL, &err), 0);
+    niff_free(f);
+    sweep_file(path, NULL);
+    remove(path);
 }
 
 static const char *const real_files[] = {"env_animal.niff",  "kirikobu.niff", "bathroom.niff",
@@ -501,12 +599,60 @@ static void test_diag_sort_without_memory(void)
     }
 }
 
+/* PNG encoding on its own: libspng's and zlib's blocks come from the
+ * allocator of the output buffer (docs/decisions.md, "libspng's memory"),
+ * every one of them failing in turn is NIFFI_PNG_NO_MEMORY with the buffer as
+ * it was and nothing left allocated. */
+static void test_png_encode(void)
+{
+    static const uint8_t rgba[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 9, 9, 9, 128};
+    counting c = {0};
+    niff_allocator a = allocator(&c);
+    niffi_bytes out = {0};
+    out.alloc = &a;
+    niffi_bytes_str(&out, "abc");
+    long before = c.count;
+    int rc = niffi_png_encode(rgba, 2, 2, &out);
+    if (!niffi_png_available()) {
+        CHECK_EQ_INT(rc, -1);
+        CHECK_EQ_U32((uint32_t)out.size, 3);
+        niffi_bytes_free(&out);
+        return;
+    }
+    CHECK_EQ_INT(rc, 0);
+    CHECK(out.size > 3 + 8 && memcmp(out.data, "abc\x89PNG\r\n\x1a\n", 11) == 0);
+    long n = c.count - before;
+    /* the context and its stream buffer, zlib's deflate state and window: the
+     * encoder's own blocks, not only the output's growth */
+    CHECK(n >= 5);
+    niffi_bytes_free(&out);
+    CHECK_EQ_INT(c.live, 0);
+    for (long k = 1; k <= n; k++) {
+        c = (counting){0};
+        niffi_bytes_str(&out, "abc");
+        c.fail_at = c.count + k;
+        rc = niffi_png_encode(rgba, 2, 2, &out);
+        CHECK(c.hit);
+        CHECK_EQ_INT(rc, NIFFI_PNG_NO_MEMORY);
+        /* the output is as it was, or failed itself (its own growth refused) */
+        if (niffi_bytes_ok(&out)) CHECK_EQ_U32((uint32_t)out.size, 3);
+        niffi_bytes_free(&out);
+        out.failed = 0;
+        CHECK_EQ_INT(c.live, 0);
+    }
+    printf("PNG encoding of 2 x 2 pixels: %ld allocations, each failing in turn\n", n);
+    CHECK_EQ_INT(niffi_png_encode(rgba, 0, 2, &out), -1);
+    niffi_bytes_free(&out);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_alloc") != 0) return 1;
     RUN(test_allocator_defaults);
     RUN(test_diag_sort_without_memory);
+    RUN(test_png_encode);
     RUN(test_examples);
+    RUN(test_textured_quad);
     RUN(test_real_files);
     printf("%ld runs with a failing allocation\n", total_runs);
     remove_tmpdir();

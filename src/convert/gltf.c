@@ -318,7 +318,15 @@ static uint32_t gl_image(gltf_ctx *c, uint32_t vi)
     if (c->gl_image[vi]) return c->gl_image[vi] - 1;
     const niff_view_image *img = &c->view->image[vi];
     niffi_bytes png = {0};
-    if (niffi_png_encode(img->rgba, img->width, img->height, &png) != 0) {
+    png.alloc = GA(c);
+    png.limit = c->bin.limit;
+    int rc = niffi_png_encode(img->rgba, img->width, img->height, &png);
+    if (rc == NIFFI_PNG_NO_MEMORY) { /* the export fails as for its own memory */
+        c->bin.failed = png.failed ? png.failed : 1;
+        niffi_bytes_free(&png);
+        return NIFF_NONE;
+    }
+    if (rc != 0) {
         niffi_bytes_free(&png);
         gltf_note(c, "image of %s %u: PNG encoding failed: its texture is left out",
                   img->source_kind == NIFF_TAG_CI_IMG ? "CiImg" : "TexImg",
@@ -698,6 +706,9 @@ niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff
     if (rc == 0) rc = gltf_lights(&c);
     if (rc == 0) rc = write_document(&c, &json);
     if (rc == 0) rc = package(&c, &json, &file);
+    /* a part that ran out of memory is missing from the document, not merely short */
+    for (size_t i = 0; rc == 0 && i < sizeof bufs / sizeof bufs[0]; i++)
+        if (!niffi_bytes_ok(bufs[i])) rc = -1;
     niffi_bytes_free(&json);
     if (rc != 0) {
         niffi_bytes_free(&file);

@@ -328,10 +328,10 @@ static int add_mesh(niff_view *s, uint32_t obj, uint32_t shape_index)
     if (rc == 0 && kind == NIFF_TAG_TRI_GROUP) rc = niffi_view_tri_group_keys(&b, geometry);
     niffi_free(VA(s), b.tri_mat);
     niffi_free(VA(s), b.corner);
-    if (rc < 0) return -1;
-    if (rc > 0) {
+    if (rc != 0) { /* the mesh is not counted: niff_view_free would not see these */
         if (m->internal_->env) niff_envelope_free(m->internal_->env);
         niffi_free(VA(s), m->internal_->out);
+        if (rc < 0) return -1;
         s->dropped_mesh_num++;
         return 0;
     }

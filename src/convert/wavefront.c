@@ -289,9 +289,16 @@ static int write_mtl(obj_ctx *c)
             const niff_view_image *im = &v->image[img];
             char name[512];
             snprintf(name, sizeof name, "%s%u.png", prefix, (unsigned)img);
-            if (niffi_png_encode(im->rgba, im->width, im->height, &png) == 0) {
-                if (add_file(c, name, &png) != 0) return -1;
+            int rc = niffi_png_encode(im->rgba, im->width, im->height, &png);
+            if (rc == 0) {
+                if (add_file(c, name, &png) != 0) {
+                    niffi_bytes_free(&png);
+                    return -1;
+                }
                 c->image_used[img] = 1;
+            } else if (rc == NIFFI_PNG_NO_MEMORY) {
+                niffi_bytes_free(&png);
+                return -1;
             } else {
                 niffi_bytes_free(&png);
                 c->image_used[img] = 2;
@@ -366,8 +373,10 @@ niff_wavefront *niff_wavefront_export(const niff_view *view, const niff_wavefron
         niffi_bytes placeholder = {0};
         placeholder.alloc = c.alloc;
         niffi_bytes_byte(&placeholder, 0);
-        if (add_file(&c, c.opts.mtl_name ? c.opts.mtl_name : "scene.mtl", &placeholder) != 0)
+        if (add_file(&c, c.opts.mtl_name ? c.opts.mtl_name : "scene.mtl", &placeholder) != 0) {
+            niffi_bytes_free(&placeholder);
             goto done;
+        }
         if (write_mtl(&c) != 0) goto done;
         niff_wavefront_file *mf = &c.result->file[1];
         niffi_free(c.alloc, mf->data);
