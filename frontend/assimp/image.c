@@ -15,6 +15,7 @@
 
 #define MAX_PIXELS ((uint64_t)1 << 26)
 
+#ifdef NIFF_HAVE_SPNG
 /* Rows top-first (as files store them) to bottom-first (as NIFF does). */
 static void flip_rows(uint8_t *p, uint32_t width, uint32_t height)
 {
@@ -30,7 +31,6 @@ static void flip_rows(uint8_t *p, uint32_t width, uint32_t height)
     free(tmp);
 }
 
-#ifdef NIFF_HAVE_SPNG
 static uint8_t *decode_png(const uint8_t *data, size_t size, uint32_t *w, uint32_t *h, char *why)
 {
     spng_ctx *ctx = spng_ctx_new(0);
