@@ -501,7 +501,7 @@ static void test_examples(void)
     sweep_file(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", make_cube_niff1_opts);
 }
 
-/* A 2 x 2 textured quad (niff_import, the colour combiner TEX0 x PRIM),
+/* A 2 x 2 textured quad (niff_import: its colour combiner is TEX0 x PRIM),
  * written to a file and swept as one. */
 static void test_textured_quad(void)
 {
@@ -524,8 +524,6 @@ static void test_textured_quad(void)
         TEST_FAIL_("niff_import: %s", err.message);
         return;
     }
-    f->mat_list.mat[0].mat_color_type0 = 0x8u | 0x4u;         /* TEX0, PRIM */
-    f->mat_list.mat[0].mat_alpha_type0 = 0x80000u | 0x40000u; /* TEX0_ALPHA, PRIM_ALPHA */
     char path[512];
     snprintf(path, sizeof path, "%s/textured_quad.niff", tmpdir);
     CHECK_EQ_INT(niff_write_file(f, path, NULL, &err), 0);

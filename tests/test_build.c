@@ -812,6 +812,8 @@ static void test_cube(void)
         CHECK_EQ_U32(g->shape_list.shape[0].shape_tri_link, 0);
         CHECK_EQ_U32(g->part_list.part[0].tri_group_index, 0);
         CHECK_EQ_U32(g->part_list.part[0].part_tri_num, 12);
+        CHECK_EQ_U32(g->mat_list.mat[0].mat_color_type0, NIFF_MAT_CC_NIFF_PRIM);
+        CHECK_EQ_U32(g->mat_list.mat[0].mat_alpha_type1, NIFF_MAT_CC_NIFF_PRIM_ALPHA);
         /* every triangle winds outwards along its stored normal */
         for (uint32_t i = 0; i < 12; i++) {
             const niff_tri *r = &tg->tri[i];
@@ -830,6 +832,90 @@ static void test_cube(void)
         bytes b2 = write_model(g);
         CHECK(b2.size == b.size && memcmp(b.data, b2.data, b.size) == 0);
         free(b2.data);
+    }
+    free(b.data);
+    niff_free(g);
+    niff_free(f);
+}
+
+/* The colour combiner of a built Mat (docs/decisions.md "A built Mat shows
+ * its colour"): niff_add_mat's shows the primitive colour in both cycles and
+ * under fog, the first niff_add_mat_tex multiplies TEX0 into every
+ * MAT_TYPE_NIFF word (not NIFF_NONE ones), the second adds nothing, and an
+ * N64 combiner is the caller's. The words survive writing and reading. */
+static void test_mat_combiner(void)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint32_t name = niff_add_name(f, "m", &err);
+    static const niff_color red = {1, 0, 0, 0.5f};
+    uint32_t plain = niff_add_mat(f, name, &red, &err);
+    uint32_t textured = niff_add_mat(f, name, &red, &err);
+    uint32_t vtx = niff_add_mat(f, name, NULL, &err);
+    uint32_t n64 = niff_add_mat(f, name, NULL, &err);
+    CHECK_EQ_U32(n64, 3);
+    const uint32_t prim = NIFF_MAT_CC_NIFF_PRIM, prim_a = NIFF_MAT_CC_NIFF_PRIM_ALPHA;
+    const uint32_t tex = NIFF_MAT_CC_NIFF_TEX0, tex_a = NIFF_MAT_CC_NIFF_TEX0_ALPHA;
+    niff_mat *m = &f->mat_list.mat[plain];
+    CHECK_EQ_U32(m->mat_type, NIFF_MAT_TYPE_NIFF);
+    CHECK_EQ_U32(m->mat_color_type0, 0x4);
+    CHECK_EQ_U32(m->mat_color_type1, 0x4);
+    CHECK_EQ_U32(m->mat_alpha_type0, 0x40000);
+    CHECK_EQ_U32(m->mat_alpha_type1, 0x40000);
+    CHECK_EQ_U32(m->mat_type_for_fog, NIFF_MAT_TYPE_NIFF);
+    CHECK_EQ_U32(m->mat_color_type0_for_fog, prim);
+    CHECK_EQ_U32(m->mat_color_type1_for_fog, prim);
+    CHECK_EQ_U32(m->mat_alpha_type0_for_fog, prim_a);
+    CHECK_EQ_U32(m->mat_alpha_type1_for_fog, prim_a);
+    /* vertex colours chosen by the caller, cycle 1 unused */
+    m = &f->mat_list.mat[vtx];
+    m->mat_color_type0 = NIFF_MAT_CC_NIFF_VTX;
+    m->mat_alpha_type0 = NIFF_MAT_CC_NIFF_VTX_ALPHA;
+    m->mat_color_type1 = m->mat_alpha_type1 = NIFF_NONE;
+    /* a MAT_TYPE_N64 combiner (bathroom.niff's TEXEL0 x SHADE words) */
+    m = &f->mat_list.mat[n64];
+    m->mat_type = m->mat_type_for_fog = NIFF_MAT_TYPE_N64;
+    m->mat_color_type0 = m->mat_color_type0_for_fog = 0x010f040f;
+    m->mat_alpha_type0 = m->mat_alpha_type0_for_fog = 0x0f0f0f04;
+    m->mat_color_type1 = m->mat_alpha_type1 = 0xffffffff;
+    uint8_t px[16] = {0};
+    uint32_t img = niff_add_tex_img(f, px, 2, 2, &err);
+    uint32_t t = niff_add_tex(f, name, img, 2, 2, NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_16,
+                              NIFF_TEX_WRAP, NIFF_TEX_WRAP, &err);
+    CHECK_EQ_U32(t, 0);
+    for (uint32_t i = textured; i <= n64; i++) CHECK_EQ_U32(niff_add_mat_tex(f, i, t, &err), 0);
+    CHECK_EQ_U32(niff_add_mat_tex(f, textured, t, &err), 1); /* the second: no TEX1 */
+    bytes b;
+    niff_file *g = round_trip(f, &b);
+    CHECK(g != NULL);
+    if (g) {
+        m = &g->mat_list.mat[plain];
+        CHECK_EQ_U32(m->mat_color_type0, prim);
+        CHECK_EQ_U32(m->mat_alpha_type1_for_fog, prim_a);
+        m = &g->mat_list.mat[textured];
+        CHECK_EQ_U32(m->tex_num, 2);
+        CHECK_EQ_U32(m->mat_color_type0, 0xc); /* as bathroom.niff's textured Mat */
+        CHECK_EQ_U32(m->mat_color_type1, prim | tex);
+        CHECK_EQ_U32(m->mat_alpha_type0, 0xc0000);
+        CHECK_EQ_U32(m->mat_alpha_type1, prim_a | tex_a);
+        CHECK_EQ_U32(m->mat_color_type0_for_fog, prim | tex);
+        CHECK_EQ_U32(m->mat_color_type1_for_fog, prim | tex);
+        CHECK_EQ_U32(m->mat_alpha_type0_for_fog, prim_a | tex_a);
+        CHECK_EQ_U32(m->mat_alpha_type1_for_fog, prim_a | tex_a);
+        m = &g->mat_list.mat[vtx];
+        CHECK_EQ_U32(m->mat_color_type0, 0x9); /* VTX | TEX0 */
+        CHECK_EQ_U32(m->mat_alpha_type0, 0x90000);
+        CHECK_EQ_U32(m->mat_color_type1, NIFF_NONE);
+        CHECK_EQ_U32(m->mat_alpha_type1, NIFF_NONE);
+        CHECK_EQ_U32(m->mat_color_type0_for_fog, prim | tex); /* fog kept niff_add_mat's */
+        m = &g->mat_list.mat[n64];
+        CHECK_EQ_U32(m->mat_color_type0, 0x010f040f);
+        CHECK_EQ_U32(m->mat_alpha_type0, 0x0f0f0f04);
+        CHECK_EQ_U32(m->mat_color_type1, 0xffffffff);
+        CHECK_EQ_U32(m->mat_color_type0_for_fog, 0x010f040f);
+        CHECK_EQ_U32(m->mat_color_type1_for_fog, prim); /* N64 words are the caller's */
     }
     free(b.data);
     niff_free(g);
@@ -900,6 +986,7 @@ int main(void)
     RUN(test_ik_chain);
     RUN(test_arm);
     RUN(test_cube);
+    RUN(test_mat_combiner);
     RUN(test_checker_accepts);
     RUN(test_committed_examples);
     return test_summary();

@@ -13,8 +13,10 @@
 #include <niff/build.h>
 #include <niff/check.h>
 #include <niff/eval.h>
+#include <niff/gltf.h>
 #include <niff/import.h>
 #include <niff/niff.h>
+#include <niff/view.h>
 
 #include "test.h"
 #include "test_util.h"
@@ -804,6 +806,54 @@ static void alloc_sweep(const niff_import_scene *s, niff_import_opts o, long min
     free(want);
 }
 
+/* The textured quad's material exported: the colour combiner multiplies the
+ * texture by the Mat's colour, so glTF's material has the source's diffuse
+ * colour as its factor and the texture (a PNG where the build has PNG
+ * export; without, niff_view still has the texture and the glTF has none). */
+static void check_textured_export(const niff_file *f)
+{
+    niff_error err;
+    niff_view *v = niff_view_create(f, NULL, &err);
+    CHECK(v != NULL);
+    if (v) {
+        CHECK_EQ_U32(v->material_num, 1);
+        const niff_view_material *vm = &v->material[0];
+        CHECK_EQ_U32(vm->mat, 0);
+        CHECK_EQ_U32(vm->texture, 0);
+        CHECK_EQ_U32(v->texture[0].tex, 0);
+        CHECK_EQ_U32(vm->lit, 1);
+        CHECK_NEAR(vm->base_color[0], 0.5, 0);
+        CHECK_NEAR(vm->base_color[1], 0.25, 0);
+        CHECK_NEAR(vm->base_color[2], 1, 0);
+        CHECK_NEAR(vm->base_color[3], 0.75, 0);
+        CHECK_EQ_U32(vm->combiner_approx, 0);
+        niff_view_free(v);
+    }
+    niff_gltf_opts o = {0};
+    o.format = NIFF_GLTF_JSON;
+    niff_gltf *g = niff_gltf_export(f, &o, &err);
+    CHECK(g != NULL);
+    if (!g) return;
+    char *json = malloc(g->size + 1);
+    if (!json) {
+        niff_gltf_free(g);
+        return;
+    }
+    memcpy(json, g->data, g->size);
+    json[g->size] = '\0';
+    const char *want =
+        niff_gltf_has_png()
+            ? "\"materials\":[{\"name\":\"paint\",\"pbrMetallicRoughness\":{\"baseColorFactor\":"
+              "[0.5,0.25,1,0.75],\"baseColorTexture\":{\"index\":0},\"metallicFactor\":0,"
+              "\"roughnessFactor\":1}}]"
+            : "\"materials\":[{\"name\":\"paint\",\"pbrMetallicRoughness\":{\"baseColorFactor\":"
+              "[0.5,0.25,1,0.75],\"metallicFactor\":0,\"roughnessFactor\":1}}]";
+    if (!strstr(json, want)) TEST_FAIL_("glTF material: want %s in %s", want, json);
+    CHECK_EQ_U32(g->report.image_num, niff_gltf_has_png() ? 1 : 0);
+    free(json);
+    niff_gltf_free(g);
+}
+
 /* A textured quad without bones: a TriGroup, a Mat with its Tex. */
 static void test_rigid_textured(void)
 {
@@ -848,6 +898,12 @@ static void test_rigid_textured(void)
     CHECK_NEAR(m->diffuse_alpha, 0.75, 0);
     CHECK_NEAR(m->ambient_red, 0.1f, 0);
     CHECK_EQ_U32(m->tex_num, 1);
+    /* the colour combiner: texture times primitive colour, in colour and alpha */
+    CHECK_EQ_U32(m->mat_type, NIFF_MAT_TYPE_NIFF);
+    CHECK_EQ_U32(m->mat_color_type0, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_TEX0);
+    CHECK_EQ_U32(m->mat_color_type1, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_TEX0);
+    CHECK_EQ_U32(m->mat_alpha_type0, NIFF_MAT_CC_NIFF_PRIM_ALPHA | NIFF_MAT_CC_NIFF_TEX0_ALPHA);
+    CHECK_EQ_U32(m->mat_alpha_type1, NIFF_MAT_CC_NIFF_PRIM_ALPHA | NIFF_MAT_CC_NIFF_TEX0_ALPHA);
     const niff_tex *t = &f->tex_list.tex[m->tex_index[0]];
     CHECK_STR(name_of(f, t->tex_name_index), "checker");
     CHECK_EQ_U32(t->tex_type, NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_16);
@@ -861,6 +917,7 @@ static void test_rigid_textured(void)
     CHECK_EQ_U32(r.tex_num, 1);
     CHECK_EQ_U32(check_errors(f), 0);
     check_rewrite(f);
+    check_textured_export(f);
     niff_free(f);
     niff_import_opts none = {0};
     alloc_sweep(&s, none, 10); /* TriGroup, Mat, Tex, TexImg, smooth normals */

@@ -167,10 +167,14 @@ uint32_t niff_add_obj(niff_file *f, uint32_t name_index, uint32_t parent, const 
 
 /* ---- shapes, parts, materials ------------------------------------------- */
 
-/* Append a Mat: MAT_TYPE_NIFF, shade LIGHT_GLOBAL | SMOOTH, colour and alpha
- * types 0, primitive colour `prim` (NULL: opaque white), no texture,
- * local_light_index NIFF_NONE. NIFF 2.0: ambient and diffuse = prim,
- * emission 0, the *_for_fog fields repeat the normal ones. */
+/* Append a Mat that shows its primitive colour `prim` (NULL: opaque white):
+ * MAT_TYPE_NIFF, shade LIGHT_GLOBAL | SMOOTH, mat_color_type0/1
+ * NIFF_MAT_CC_NIFF_PRIM and mat_alpha_type0/1 NIFF_MAT_CC_NIFF_PRIM_ALPHA
+ * (cycle 1 repeats cycle 0; lit, the N64 takes the colour from the Mat, not
+ * from vertex colours), no texture, local_light_index NIFF_NONE. NIFF 2.0:
+ * ambient and diffuse = prim, emission 0, the *_for_fog fields repeat the
+ * normal ones. For vertex or triangle colours, set the combiner words
+ * (NIFF_MAT_CC_NIFF_VTX / _TRI, niff/model.h) after this call. */
 uint32_t niff_add_mat(niff_file *f, uint32_t name_index, const niff_color *prim, niff_error *err);
 
 /* Append a Shape whose geometry is element `shape_tri_link` of the list that
@@ -305,7 +309,13 @@ uint32_t niff_add_tex(niff_file *f, uint32_t name_index, uint32_t tex_img, uint3
                       niff_error *err);
 
 /* Append Tex `tex` to Mat `mat`'s tex_index (a Mat has at most 2, spec §3.11).
- * Returns its position there. */
+ * Returns its position there. The first Tex is also put into the combiner:
+ * where mat_type (and, separately, mat_type_for_fog) is MAT_TYPE_NIFF, every
+ * colour and alpha word of both cycles that is not NIFF_NONE gains
+ * NIFF_MAT_CC_NIFF_TEX0 / NIFF_MAT_CC_NIFF_TEX0_ALPHA, so niff_add_mat's
+ * Mat becomes PRIM | TEX0 (the texture times the Mat's colour) and a Mat set
+ * to vertex colours VTX | TEX0. A MAT_TYPE_N64 combiner is the caller's and
+ * is left alone, and so is every combiner on the second Tex (TEX1). */
 uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *err);
 
 /* ---- IK chains (NIFF 2.0 only, spec §4.8) ------------------------------- */

@@ -128,6 +128,25 @@ extern "C" {
 #define NIFF_TRI_ANIM_ST_FULL        0x100000u
 #define NIFF_TRI_ANIM_ST_KEY         0x200000u
 
+/* Mat mat_type (§3.13): how mat_color_type0/1 and mat_alpha_type0/1 are read. */
+#define NIFF_MAT_TYPE_NIFF 0x00000000u
+#define NIFF_MAT_TYPE_N64  0x01010101u
+
+/* MAT_TYPE_NIFF combiner bits (the SDK's MAT_CC_NIFF_* names): the inputs
+ * multiplied into the colour (mat_color_type*) and the alpha
+ * (mat_alpha_type*): vertex colour, triangle colour, the Mat's primitive
+ * colour, its first and second texture. */
+#define NIFF_MAT_CC_NIFF_VTX        0x00000001u
+#define NIFF_MAT_CC_NIFF_TRI        0x00000002u
+#define NIFF_MAT_CC_NIFF_PRIM       0x00000004u
+#define NIFF_MAT_CC_NIFF_TEX0       0x00000008u
+#define NIFF_MAT_CC_NIFF_TEX1       0x00000010u
+#define NIFF_MAT_CC_NIFF_VTX_ALPHA  0x00010000u
+#define NIFF_MAT_CC_NIFF_TRI_ALPHA  0x00020000u
+#define NIFF_MAT_CC_NIFF_PRIM_ALPHA 0x00040000u
+#define NIFF_MAT_CC_NIFF_TEX0_ALPHA 0x00080000u
+#define NIFF_MAT_CC_NIFF_TEX1_ALPHA 0x00100000u
+
 /* AnimGroup anim_rot_mtx_order (§3.14). */
 #define NIFF_ANIM_ROT_ORDER_XYZ 0x00010203u
 #define NIFF_ANIM_ROT_ORDER_XZY 0x00010302u

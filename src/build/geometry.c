@@ -20,7 +20,14 @@ uint32_t niff_add_mat(niff_file *f, uint32_t name_index, const niff_color *prim,
     niff_mat *m = &l->mat[l->mat_num];
     m->this_mat_index = l->mat_num;
     m->mat_name_index = name_index;
+    m->mat_type = m->mat_type_for_fog = NIFF_MAT_TYPE_NIFF;
     m->mat_shade_type = NIFF_MAT_SHADE_LIGHT_GLOBAL | NIFF_MAT_SHADE_SMOOTH;
+    /* lit, so the colour is the primitive colour (docs/decisions.md); both
+     * cycles and the fog words say the same, as real files do */
+    m->mat_color_type0 = m->mat_color_type1 = NIFF_MAT_CC_NIFF_PRIM;
+    m->mat_color_type0_for_fog = m->mat_color_type1_for_fog = NIFF_MAT_CC_NIFF_PRIM;
+    m->mat_alpha_type0 = m->mat_alpha_type1 = NIFF_MAT_CC_NIFF_PRIM_ALPHA;
+    m->mat_alpha_type0_for_fog = m->mat_alpha_type1_for_fog = NIFF_MAT_CC_NIFF_PRIM_ALPHA;
     m->prim_red = m->prim_red_for_fog = m->ambient_red = m->diffuse_red = prim->red_component;
     m->prim_green = m->prim_green_for_fog = m->ambient_green = m->diffuse_green =
         prim->green_component;
@@ -200,6 +207,14 @@ uint32_t niff_add_tex(niff_file *f, uint32_t name_index, uint32_t tex_img, uint3
     return l->tex_num++;
 }
 
+/* A MAT_TYPE_NIFF cycle's combiner words also multiply in the first texture
+ * (a word of NIFF_NONE, an unused cycle, stays so). */
+static void use_tex0(uint32_t *color, uint32_t *alpha)
+{
+    if (*color != NIFF_NONE) *color |= NIFF_MAT_CC_NIFF_TEX0;
+    if (*alpha != NIFF_NONE) *alpha |= NIFF_MAT_CC_NIFF_TEX0_ALPHA;
+}
+
 uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 0, err)) return NIFF_NONE;
@@ -211,7 +226,21 @@ uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *
     if (m->tex_num >= 2)
         return niffi_build_fail_arg(err, "a Mat has at most 2 textures", "MatList.mat[%u].tex_num",
                                     mat);
-    return niffi_build_push_u32(f, &m->tex_index, &m->tex_num, tex, "MatList.mat.tex_index", err);
+    uint32_t slot =
+        niffi_build_push_u32(f, &m->tex_index, &m->tex_num, tex, "MatList.mat.tex_index", err);
+    if (slot == 0) {
+        if (m->mat_type == NIFF_MAT_TYPE_NIFF) {
+            uint32_t *color[2] = {&m->mat_color_type0, &m->mat_color_type1};
+            uint32_t *alpha[2] = {&m->mat_alpha_type0, &m->mat_alpha_type1};
+            for (int i = 0; i < 2; i++) use_tex0(color[i], alpha[i]);
+        }
+        if (m->mat_type_for_fog == NIFF_MAT_TYPE_NIFF) {
+            uint32_t *color[2] = {&m->mat_color_type0_for_fog, &m->mat_color_type1_for_fog};
+            uint32_t *alpha[2] = {&m->mat_alpha_type0_for_fog, &m->mat_alpha_type1_for_fog};
+            for (int i = 0; i < 2; i++) use_tex0(color[i], alpha[i]);
+        }
+    }
+    return slot;
 }
 
 /* ---- TriList ---------------------------------------------------------------------------- */

@@ -11,20 +11,11 @@
 #include "util/alloc.h"
 #include "util/arena.h"
 
-/* Tags of the spec's flag words the gathering reads (nifftags.h values). */
+/* Tags of the spec's flag words the gathering reads (nifftags.h values);
+ * mat_type and the MAT_TYPE_NIFF combiner bits are niff/model.h's. */
 #define NIFFI_USE_SHAPE_MAT        0x80000000u
-#define NIFFI_MAT_TYPE_N64         0x01010101u
 #define NIFFI_MAT_SHADE_LIGHT_MASK 0x3u
 #define NIFFI_MAT_SHADE_SMOOTH     0x10u
-#define NIFFI_CC_NIFF_VTX          0x1u
-#define NIFFI_CC_NIFF_TRI          0x2u
-#define NIFFI_CC_NIFF_PRIM         0x4u
-#define NIFFI_CC_NIFF_TEX0         0x8u
-#define NIFFI_CC_NIFF_TEX1         0x10u
-#define NIFFI_CC_NIFF_VTX_ALPHA    0x10000u
-#define NIFFI_CC_NIFF_TRI_ALPHA    0x20000u
-#define NIFFI_CC_NIFF_PRIM_ALPHA   0x40000u
-#define NIFFI_CC_NIFF_TEX0_ALPHA   0x80000u
 #define NIFFI_SHAPE_CULL_BACK      0x10u
 #define NIFFI_SHAPE_CULL_FRONT     0x20u
 #define NIFFI_OBJ_RENDER_CYC_2CYC  1u

@@ -280,7 +280,7 @@ static void material_from_mat(niff_view *s, niff_view_material *sm, niffi_corner
     const niff_mat *mat = &s->file->mat_list.mat[mat_index];
     cc_use col = {0, 0, 0, 0, 0}, alp = {0, 0, 0, 0, 0};
     float prim[4] = {mat->prim_red, mat->prim_green, mat->prim_blue, mat->prim_alpha};
-    int n64 = mat->mat_type == NIFFI_MAT_TYPE_N64;
+    int n64 = mat->mat_type == NIFF_MAT_TYPE_N64;
 
     sm->lit = (mat->mat_shade_type & NIFFI_MAT_SHADE_LIGHT_MASK) != 0;
     sm->flat = (mat->mat_shade_type & NIFFI_MAT_SHADE_SMOOTH) == 0;
@@ -310,14 +310,14 @@ static void material_from_mat(niff_view *s, niff_view_material *sm, niffi_corner
     } else {
         uint32_t c = mat->mat_color_type0 == NIFF_NONE ? 0 : mat->mat_color_type0;
         uint32_t a = mat->mat_alpha_type0 == NIFF_NONE ? 0 : mat->mat_alpha_type0;
-        col.prim = (c & NIFFI_CC_NIFF_PRIM) != 0;
-        col.tex0 = (c & NIFFI_CC_NIFF_TEX0) != 0;
-        col.tex1 = (c & NIFFI_CC_NIFF_TEX1) != 0;
-        alp.prim = (a & NIFFI_CC_NIFF_PRIM_ALPHA) != 0;
-        alp.tex0 = (a & NIFFI_CC_NIFF_TEX0_ALPHA) != 0;
-        int vrgb = (c & (NIFFI_CC_NIFF_VTX | NIFFI_CC_NIFF_TRI)) != 0;
-        int valpha = (a & (NIFFI_CC_NIFF_VTX_ALPHA | NIFFI_CC_NIFF_TRI_ALPHA)) != 0;
-        int tri_first = (c & NIFFI_CC_NIFF_TRI) && !(c & NIFFI_CC_NIFF_VTX);
+        col.prim = (c & NIFF_MAT_CC_NIFF_PRIM) != 0;
+        col.tex0 = (c & NIFF_MAT_CC_NIFF_TEX0) != 0;
+        col.tex1 = (c & NIFF_MAT_CC_NIFF_TEX1) != 0;
+        alp.prim = (a & NIFF_MAT_CC_NIFF_PRIM_ALPHA) != 0;
+        alp.tex0 = (a & NIFF_MAT_CC_NIFF_TEX0_ALPHA) != 0;
+        int vrgb = (c & (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_TRI)) != 0;
+        int valpha = (a & (NIFF_MAT_CC_NIFF_VTX_ALPHA | NIFF_MAT_CC_NIFF_TRI_ALPHA)) != 0;
+        int tri_first = (c & NIFF_MAT_CC_NIFF_TRI) && !(c & NIFF_MAT_CC_NIFF_VTX);
         needs->vertex_color = tri_first ? 2 : 1;
         needs->color_rgb = vrgb;
         needs->color_alpha = valpha;

@@ -787,6 +787,17 @@ static void test_textures(void)
                 }
             CHECK(same);
         }
+        /* every textured Mat shows its texture times its colour */
+        uint32_t textured = 0;
+        for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
+            const niff_mat *m = &f->mat_list.mat[i];
+            if (!m->tex_num) continue;
+            textured++;
+            CHECK_EQ_U32(m->mat_color_type0, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_TEX0);
+            CHECK_EQ_U32(m->mat_alpha_type0,
+                         NIFF_MAT_CC_NIFF_PRIM_ALPHA | NIFF_MAT_CC_NIFF_TEX0_ALPHA);
+        }
+        CHECK(textured > 0);
         const niff_tex *t = &f->tex_list.tex[0];
         CHECK_EQ_U32(t->tex_type, 0x205); /* RGBA 16-bit for the converter */
         CHECK_EQ_U32(t->tex_data_area.tex_img_width, r.ai->mTextures[0]->mWidth);

@@ -53,12 +53,6 @@ static int textured_export(void)
     scene.material_num = 1, scene.material = &mat;
     scene.image_num = 1, scene.image = &img;
     niff_file *f = niff_import(&scene, NULL, NULL, &err);
-    /* niff_import leaves the colour combiner words at 0, which the exporter reads as
-     * untextured: this one multiplies TEX0 by PRIM, in colour and in alpha (NIFF bits) */
-    if (f) {
-        f->mat_list.mat[0].mat_color_type0 = 0x8u | 0x4u;
-        f->mat_list.mat[0].mat_alpha_type0 = 0x80000u | 0x40000u;
-    }
     niff_gltf *g = f ? niff_gltf_export(f, NULL, &err) : NULL;
     if (!g) {
         fprintf(stderr, "textured quad: %s\n", err.message);
