@@ -13,6 +13,7 @@
 
 #include <stdlib.h>
 
+#include "format/layout.h"
 #include "format/schema.h"
 #include "format/write.h"
 #include "niff/check.h"
@@ -781,6 +782,137 @@ static void test_external_ignored(void)
 
 /* ---- the Obj hierarchy (NIFF 1.0 links) ----------------------------------------------- */
 
+/* ---- blend2niff's patterns (docs/decisions.md, "Files written by blend2niff") ---- */
+
+/* A colour index past its group where no Mat of the triangles reads that
+ * colour is W0453 (blend2niff: a one-colour VtxColorGroup for a mesh without
+ * vertex colours, PRIM-only Mats); E0440 once a combiner word takes it, or
+ * the Mat is an N64 combiner. */
+static void test_color_index_unused(void)
+{
+    bytes b = fresh(cube());
+    const niff_tri *t = &b.g->tri_list.tri_group[0].tri[3];
+    const niff_mat *m = &b.g->mat_list.mat[0];
+    CHECK_EQ_U32(b.g->color_list.vtx_color_group[0].vtx_color_num, 8);
+    uint32_t at = OFF(b.g, niffi_t_tri, t, niff_tri, vtx_color_index1, 0);
+    patch(&b, at, t->vtx_color_index1, 8);
+    expect_bytes(&b, &base_cube,
+                 WANT1(COLOR_INDEX_UNUSED, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 0);
+    /* the Mat's second cycle multiplies in the vertex colour */
+    uint32_t cc = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type1, 0);
+    patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX);
+    expect_bytes(&b, &base_cube,
+                 WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 1);
+    patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX, NIFF_MAT_CC_NIFF_PRIM);
+    /* an N64 combiner is not decoded: it may read the colour */
+    uint32_t ty = OFF(b.g, niffi_t_mat, m, niff_mat, mat_type, 0);
+    patch(&b, ty, NIFF_MAT_TYPE_NIFF, NIFF_MAT_TYPE_N64);
+    expect_bytes(&b, &base_cube,
+                 WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 1);
+    patch(&b, ty, NIFF_MAT_TYPE_N64, NIFF_MAT_TYPE_NIFF);
+    patch(&b, at, 8, t->vtx_color_index1);
+    /* a triangle colour: the alpha word takes TRI_ALPHA */
+    uint32_t tn = b.g->color_list.tri_color_group[0].tri_color_num;
+    uint32_t tat = OFF(b.g, niffi_t_tri, t, niff_tri, tri_color_index, 0);
+    patch(&b, tat, t->tri_color_index, tn);
+    expect_bytes(&b, &base_cube,
+                 WANT1(COLOR_INDEX_UNUSED, tat, "TriList.tri_group[0].tri[3].tri_color_index"), 0);
+    uint32_t ca = OFF(b.g, niffi_t_mat, m, niff_mat, mat_alpha_type0, 0);
+    patch(&b, ca, NIFF_MAT_CC_NIFF_PRIM_ALPHA, NIFF_MAT_CC_NIFF_TRI_ALPHA);
+    expect_bytes(&b, &base_cube,
+                 WANT1(INDEX_IN_GROUP, tat, "TriList.tri_group[0].tri[3].tri_color_index"), 1);
+    bytes_free(&b);
+}
+
+#define MAT_SHADE_LIGHT_LOCAL 0x1u /* the builder only makes globally lit Mats */
+
+/* One Light, added to a built model (the builder has no call for Lights). */
+static void add_light(niff_file *f)
+{
+    niff_light *l = niffi_alloc(f, sizeof *l);
+    memset(l, 0, sizeof *l);
+    l->light_header_size = 48;
+    l->light_name_index = NIFF_NONE;
+    f->light_list.light = l;
+    f->light_list.light_num = 1;
+}
+
+/* Mat local_light_index outside LightList: W0454 where no local light is read
+ * (no Light in the file, as blend2niff writes 0 and LIGHT_LOCAL for a scene
+ * without lights; or a Mat not lit by a local light), E0425 for a LIGHT_LOCAL
+ * Mat in a file with Lights. */
+static void test_local_light_unused(void)
+{
+    bytes b = fresh(cube());
+    const niff_mat *m = &b.g->mat_list.mat[0];
+    CHECK_EQ_U32(b.g->light_list.light_num, 0);
+    uint32_t at = OFF(b.g, niffi_t_mat, m, niff_mat, local_light_index, 0);
+    patch(&b, at, NIFF_NONE, 0);
+    expect_bytes(&b, &base_cube, WANT1(LOCAL_LIGHT_UNUSED, at, "MatList.mat[0].local_light_index"),
+                 0);
+    uint32_t sh = OFF(b.g, niffi_t_mat, m, niff_mat, mat_shade_type, 0);
+    patch(&b, sh, NIFF_MAT_SHADE_LIGHT_GLOBAL | NIFF_MAT_SHADE_SMOOTH,
+          MAT_SHADE_LIGHT_LOCAL | NIFF_MAT_SHADE_SMOOTH);
+    expect_bytes(&b, &base_cube, WANT1(LOCAL_LIGHT_UNUSED, at, "MatList.mat[0].local_light_index"),
+                 0);
+    bytes_free(&b);
+
+    niff_file *f = cube();
+    add_light(f);
+    f->mat_list.mat[0].local_light_index = 0; /* in range: nothing */
+    f->mat_list.mat[0].mat_shade_type = MAT_SHADE_LIGHT_LOCAL | NIFF_MAT_SHADE_SMOOTH;
+    niff_check_result r;
+    niff_check(f, NULL, &r);
+    CHECK_EQ_U32(r.error_num, 0);
+    niff_check_result_free(&r);
+    f->mat_list.mat[0].local_light_index = 1;
+    b = to_bytes(f);
+    at = OFF(b.g, niffi_t_mat, &b.g->mat_list.mat[0], niff_mat, local_light_index, 0);
+    expect_model(f, &base_cube, WANT1(REF_LIGHT, at, "MatList.mat[0].local_light_index"), 1);
+    f->mat_list.mat[0].mat_shade_type = NIFF_MAT_SHADE_LIGHT_GLOBAL | NIFF_MAT_SHADE_SMOOTH;
+    expect_model(f, &base_cube, WANT1(LOCAL_LIGHT_UNUSED, at, "MatList.mat[0].local_light_index"),
+                 0);
+    bytes_free(&b);
+    niff_free(f);
+}
+
+/* A Tex no Mat names may lack its image (W0455: blend2niff writes a Tex per
+ * image texture node, no TexImg); a Tex a Mat names may not (E0442). */
+static void test_tex_img_unused(void)
+{
+    niff_file *f = arm();
+    niff_error err;
+    static const uint8_t rgba[4] = {255, 0, 0, 255};
+    uint32_t img = niff_add_tex_img(f, rgba, 1, 1, &err);
+    uint32_t tex =
+        niff_add_tex(f, niff_add_name(f, "brick.tex", &err), img, 1, 1,
+                     NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_32, NIFF_TEX_WRAP, NIFF_TEX_WRAP, &err);
+    CHECK_EQ_U32(tex, 0);
+    if (tex != 0) {
+        niff_free(f);
+        return;
+    }
+    f->tex_list.tex[0].tex_data_area.tex_tile_img_index[0] = NIFF_NONE;
+    bytes b = to_bytes(f);
+    const niff_tex *t = &b.g->tex_list.tex[0];
+    uint32_t at =
+        OFF(b.g, niffi_t_tex, t, niff_tex, tex_data_area, 0) + niffi_tex_img_index_at(t, 0);
+    CHECK_EQ_U32(get_word(&b, at), NIFF_NONE);
+    const char *path = "TexList.tex[0].tex_data_area.tex_tile_img_index[0]";
+    expect_model(f, &base_arm, WANT1(TEX_IMG_UNUSED, at, path), 0);
+    f->tex_list.tex[0].tex_data_area.tex_tile_img_index[0] = 7;
+    expect_model(f, &base_arm, WANT1(TEX_IMG_UNUSED, at, path), 0);
+    f->tex_list.tex[0].tex_data_area.tex_tile_img_index[0] = NIFF_NONE;
+    CHECK_EQ_U32(niff_add_mat_tex(f, 0, tex, &err), 0);
+    bytes_free(&b);
+    b = to_bytes(f); /* the Mat's tex_index moves what follows it */
+    t = &b.g->tex_list.tex[0];
+    at = OFF(b.g, niffi_t_tex, t, niff_tex, tex_data_area, 0) + niffi_tex_img_index_at(t, 0);
+    expect_model(f, &base_arm, WANT1(NONE_NOT_ALLOWED, at, path), 1);
+    bytes_free(&b);
+    niff_free(f);
+}
+
 static void test_obj_cycle(void)
 {
     niff_file *f = arm();
@@ -1361,6 +1493,9 @@ int main(void)
     RUN(test_index_no_group);
     RUN(test_external);
     RUN(test_external_ignored);
+    RUN(test_color_index_unused);
+    RUN(test_local_light_unused);
+    RUN(test_tex_img_unused);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);
     RUN(test_obj_parent_none);

@@ -69,6 +69,11 @@
     X(PART_SHAPES, 450, WARNING, "Part linked by Shapes with different geometry")                  \
     X(INDEX_NO_GROUP, 451, WARNING, "index given where the group index is 0xffffffff (no data)")   \
     X(EXTERNAL_IGNORED, 452, WARNING, "external indices beside an internal reference")             \
+    X(COLOR_INDEX_UNUSED, 453, WARNING,                                                            \
+      "colour index outside its group where no Mat of the triangles reads that colour")            \
+    X(LOCAL_LIGHT_UNUSED, 454, WARNING,                                                            \
+      "Mat local_light_index names no Light, and no local light is read")                          \
+    X(TEX_IMG_UNUSED, 455, WARNING, "Tex no Mat names has no TexImg")                              \
     /* 05xx Envelope System */                                                                     \
     X(ENVELOPE_TYPE, 501, WARNING, "envelope_type is not 0")                                       \
     X(TABLE_NUM, 502, ERROR, "MorphPart table_num is not 9, 17, 33 or 65")                         \

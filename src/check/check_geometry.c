@@ -132,9 +132,88 @@ static void tri_group_area(niffi_check *c, const niffi_at *at, const niff_tri_gr
     }
 }
 
+static uint32_t shape_kind(const niffi_check *c, const niff_shape *s)
+{
+    /* NIFF 1.0 has no NEB: the geometry is a TriGroup (§3.6) */
+    return c->niff2 ? s->kind_of_node_for_geometry : NIFF_TAG_TRI_GROUP;
+}
+
+/* ---- which colours a TriGroup's Mats read ------------------------------------------ */
+
+#define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
+enum { READS_VTX_COLOR = 1, READS_TRI_COLOR = 2, READS_ANY = 3 };
+
+/* The colour inputs of Mat `mi`'s combiner: for MAT_TYPE_NIFF the VTX / TRI
+ * bits (colour or alpha) of both cycles and, in NIFF 2.0, of the fog words
+ * (0xffffffff: no input). An N64 combiner is not decoded, and an index that
+ * names no Mat is its own error: both may read any colour. */
+static unsigned mat_reads(const niffi_check *c, uint32_t mi)
+{
+    if (mi == NIFF_NONE) return 0;
+    if (mi >= c->f->mat_list.mat_num) return READS_ANY;
+    const niff_mat *m = &c->f->mat_list.mat[mi];
+    uint32_t w[8] = {m->mat_color_type0,         m->mat_color_type1,
+                     m->mat_alpha_type0,         m->mat_alpha_type1,
+                     m->mat_color_type0_for_fog, m->mat_color_type1_for_fog,
+                     m->mat_alpha_type0_for_fog, m->mat_alpha_type1_for_fog};
+    int n = 4;
+    if (m->mat_type != NIFF_MAT_TYPE_NIFF) return READS_ANY;
+    if (c->niff2) {
+        if (m->mat_type_for_fog != NIFF_MAT_TYPE_NIFF) return READS_ANY;
+        n = 8;
+    }
+    unsigned r = 0;
+    for (int k = 0; k < n; k++) {
+        uint32_t v = w[k] == NIFF_NONE ? 0 : w[k];
+        if (v & (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_VTX_ALPHA)) r |= READS_VTX_COLOR;
+        if (v & (NIFF_MAT_CC_NIFF_TRI | NIFF_MAT_CC_NIFF_TRI_ALPHA)) r |= READS_TRI_COLOR;
+    }
+    return r;
+}
+
+/* Per TriGroup, the colours some Mat that can draw its triangles reads: the
+ * Mats of every Shape with that TriGroup as its geometry (shape_mat_link, its
+ * Parts' mat_index) and of every Obj showing such a Shape (obj_mat_link).
+ * NULL (all may be read) when the file has no TriGroup or memory runs out. */
+static unsigned char *color_readers(niffi_check *c)
+{
+    const niff_file *f = c->f;
+    uint32_t n = f->tri_list.tri_group_num;
+    if (!n) return NULL;
+    unsigned char *r = niffi_calloc(c->alloc, n, 1);
+    if (!r) {
+        c->oom = 1;
+        return NULL;
+    }
+    for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
+        const niff_shape *s = &f->shape_list.shape[i];
+        if (shape_kind(c, s) != NIFF_TAG_TRI_GROUP || s->shape_tri_link >= n) continue;
+        unsigned u = mat_reads(c, s->shape_mat_link);
+        for (uint32_t k = 0; k < s->shape_part_num; k++) {
+            uint32_t p = s->shape_part_link[k];
+            if (p >= f->part_list.part_num) continue;
+            uint32_t mi = f->part_list.part[p].mat_index;
+            u |= mat_reads(c, mi == USE_SHAPE_MAT ? s->shape_mat_link : mi);
+        }
+        r[s->shape_tri_link] |= (unsigned char)u;
+    }
+    for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
+        const niff_obj *o = &f->obj_list.obj[i];
+        if (o->obj_shape_link >= f->shape_list.shape_num) continue;
+        const niff_shape *s = &f->shape_list.shape[o->obj_shape_link];
+        if (shape_kind(c, s) != NIFF_TAG_TRI_GROUP || s->shape_tri_link >= n) continue;
+        r[s->shape_tri_link] |= (unsigned char)mat_reads(c, o->obj_mat_link);
+    }
+    return r;
+}
+
 #define TRI_F(m) NIFFI_F(niff_tri, m)
 
-static void tri_group(niffi_check *c, uint32_t gi)
+/* `reads`: the colours a Mat of the group's triangles reads (color_readers).
+ * A colour index outside its group where none is read is W0453: the colour
+ * never reaches the screen (blend2niff gives a mesh without vertex colours a
+ * one-colour VtxColorGroup and vtx_color_index = vtx_index). */
+static void tri_group(niffi_check *c, uint32_t gi, unsigned reads)
 {
     const niff_tri_group *g = &c->f->tri_list.tri_group[gi];
     niffi_at at;
@@ -143,13 +222,16 @@ static void tri_group(niffi_check *c, uint32_t gi)
     for (int k = 0; k < 6; k++) tri_group_area(c, &at, g, &areas[k], &gl[k]);
     char owner[32];
     snprintf(owner, sizeof owner, "TriGroup %u", gi);
+    niff_code code[6];
+    for (int k = 0; k < 6; k++) code[k] = NIFF_E_INDEX_IN_GROUP;
+    if (!(reads & READS_VTX_COLOR)) code[A_VTX_COLOR] = NIFF_E_COLOR_INDEX_UNUSED;
+    if (!(reads & READS_TRI_COLOR)) code[A_TRI_COLOR] = NIFF_E_COLOR_INDEX_UNUSED;
     for (uint32_t t = 0; t < g->tri_num; t++) {
         const niff_tri *r = &g->tri[t];
         niffi_at ta;
         niffi_at_set(&ta, &niffi_t_tri, r, "%s.tri[%u]", at.path, t);
-#define IN(area, m)                                                                              \
-    niffi_check_in_group(c, NIFF_E_INDEX_IN_GROUP, &ta, TRI_F(m), NIFF_NONE, r->m, &gl[area], 0, \
-                         owner)
+#define IN(area, m) \
+    niffi_check_in_group(c, code[area], &ta, TRI_F(m), NIFF_NONE, r->m, &gl[area], 0, owner)
         IN(A_TRI_NV, tri_nv_index);
         IN(A_TRI_COLOR, tri_color_index);
 /* an untextured corner has st_index 0xffffffff even when its TriGroup has an StGroup (R26) */
@@ -173,12 +255,6 @@ static void tri_group(niffi_check *c, uint32_t gi)
 }
 
 /* ---- Shapes and Parts ----------------------------------------------------------- */
-
-static uint32_t shape_kind(const niffi_check *c, const niff_shape *s)
-{
-    /* NIFF 1.0 has no NEB: the geometry is a TriGroup (§3.6) */
-    return c->niff2 ? s->kind_of_node_for_geometry : NIFF_TAG_TRI_GROUP;
-}
 
 /* Triangles of the geometry a valid Shape names; NIFF_NONE if it names none. */
 static uint32_t geometry_tris(const niffi_check *c, uint32_t kind, uint32_t link, const char **what)
@@ -424,7 +500,10 @@ static void cluster_shapes(niffi_check *c)
 void niffi_check_geometry(niffi_check *c)
 {
     const niff_file *f = c->f;
-    for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) tri_group(c, i);
+    unsigned char *reads = color_readers(c);
+    for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++)
+        tri_group(c, i, reads ? reads[i] : READS_ANY);
+    niffi_free(c->alloc, reads);
     uint32_t *part_shape = NULL;
     if (f->part_list.part_num) {
         part_shape = niffi_calloc(c->alloc, f->part_list.part_num, sizeof *part_shape);

@@ -11,8 +11,11 @@
 
 #include "check/check_internal.h"
 #include "format/layout.h"
+#include "util/alloc.h"
 
-#define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
+#define USE_SHAPE_MAT         0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
+#define MAT_SHADE_LIGHT_MASK  0x3u /* mat_shade_type: LIGHT_OFF 0, LIGHT_LOCAL 1, LIGHT_GLOBAL 2 */
+#define MAT_SHADE_LIGHT_LOCAL 0x1u
 
 /* ---- helpers for the lists below -------------------------------------------- */
 
@@ -142,6 +145,32 @@ static void objs(niffi_check *c)
     }
 }
 
+/* Mat local_light_index is a reference when the Mat is lit by its local light
+ * and the file has a Light to name. Otherwise nothing reads it, and an index
+ * out of range is W0454: a Mat lit globally or not at all (real files write 0
+ * there), or a file with no Light (blend2niff writes 0 and LIGHT_LOCAL for a
+ * scene without lights). */
+static void local_light(niffi_check *c, const niffi_at *at, const niff_mat *m)
+{
+    uint32_t v = m->local_light_index, n = c->f->light_list.light_num;
+    char b[16];
+    if (v == NIFF_NONE || v < n ||
+        ((m->mat_shade_type & MAT_SHADE_LIGHT_MASK) == MAT_SHADE_LIGHT_LOCAL && n > 0)) {
+        REF(at, niff_mat, local_light_index, v, NIFF_E_REF_LIGHT, 1);
+        return;
+    }
+    if (n == 0)
+        niffi_check_field(c, NIFF_E_LOCAL_LIGHT_UNUSED, at, NIFFI_F(niff_mat, local_light_index),
+                          NIFF_NONE, "%s, but the file has no Light: nothing to light the Mat with",
+                          niffi_check_value(v, b));
+    else
+        niffi_check_field(c, NIFF_E_LOCAL_LIGHT_UNUSED, at, NIFFI_F(niff_mat, local_light_index),
+                          NIFF_NONE,
+                          "%s out of range (LightList has %u Lights), but mat_shade_type 0x%x "
+                          "does not light the Mat by a local light: nothing reads it",
+                          niffi_check_value(v, b), n, m->mat_shade_type);
+}
+
 static void shapes_mats(niffi_check *c)
 {
     const niff_file *f = c->f;
@@ -162,7 +191,7 @@ static void shapes_mats(niffi_check *c)
         const niff_mat *m = &f->mat_list.mat[i];
         niffi_at_set(&at, &niffi_t_mat, m, "MatList.mat[%u]", i);
         REF(&at, niff_mat, mat_name_index, m->mat_name_index, NIFF_E_REF_NAME, 1);
-        REF(&at, niff_mat, local_light_index, m->local_light_index, NIFF_E_REF_LIGHT, 1);
+        local_light(c, &at, m);
         REF_ARR(&at, niff_mat, m, tex_index, tex_num, NIFF_E_REF_TEX, 0);
         if (!c->niff2) continue;
         niffi_ext x = NIFFI_EXT(niff_mat, m, external_local_light_file_name_index,
@@ -183,10 +212,26 @@ static uint32_t tex_img_index_offset(const niff_file *f, const niff_tex *t, uint
     return area + niffi_tex_img_index_at(t, k);
 }
 
+/* A Tex no Mat names is drawn by nothing: its missing image is W0455
+ * (blend2niff writes a Tex per image texture node, with no TexImg and no Mat
+ * naming it). */
 static void texs(niffi_check *c)
 {
     const niff_file *f = c->f;
     char b[16];
+    unsigned char *used = NULL;
+    if (f->tex_list.tex_num) {
+        used = niffi_calloc(c->alloc, f->tex_list.tex_num, 1);
+        if (!used) {
+            c->oom = 1;
+            return;
+        }
+        for (uint32_t m = 0; m < f->mat_list.mat_num; m++)
+            for (uint32_t k = 0; k < f->mat_list.mat[m].tex_num && f->mat_list.mat[m].tex_index;
+                 k++)
+                if (f->mat_list.mat[m].tex_index[k] < f->tex_list.tex_num)
+                    used[f->mat_list.mat[m].tex_index[k]] = 1;
+    }
     for (uint32_t i = 0; i < f->tex_list.tex_num; i++) {
         const niff_tex *t = &f->tex_list.tex[i];
         niffi_at at;
@@ -199,7 +244,12 @@ static void texs(niffi_check *c)
             if (v < n) continue;
             char path[NIFF_PATH_MAX];
             snprintf(path, sizeof path, "%s.tex_data_area.tex_tile_img_index[%u]", at.path, k);
-            if (v == NIFF_NONE)
+            if (!used[i])
+                niffi_check_add(c, NIFF_E_TEX_IMG_UNUSED, 1, tex_img_index_offset(f, t, k), path,
+                                "%s, and TexImgList has %u TexImgs; no Mat names this Tex, so "
+                                "nothing draws it",
+                                niffi_check_value(v, b), n);
+            else if (v == NIFF_NONE)
                 niffi_check_add(c, NIFF_E_NONE_NOT_ALLOWED, 1, tex_img_index_offset(f, t, k), path,
                                 "0xffffffff not allowed here: needs an index into TexImgList "
                                 "(%u TexImgs)",
@@ -223,6 +273,7 @@ static void texs(niffi_check *c)
             niffi_check_ext(c, &at, &x, -1, "");
         }
     }
+    niffi_free(c->alloc, used);
 }
 
 /* The seven constraint nodes of a NIFF 2.0 AnimGroup (§3.14). */
