@@ -798,6 +798,15 @@ static void test_color_index_unused(void)
     patch(&b, at, t->vtx_color_index1, 8);
     expect_bytes(&b, &base_cube,
                  WANT1(COLOR_INDEX_UNUSED, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 0);
+    niff_check_result r;
+    niff_check_memory(b.data, b.size, NULL, &r);
+    int said = 0;
+    for (uint32_t i = 0; i < r.diag_num; i++)
+        said |= r.diag[i].code == NIFF_E_COLOR_INDEX_UNUSED &&
+                strcmp(r.diag[i].message, "8 outside ColorList.vtx_color_group[0] (8 colours); no "
+                                          "Mat of its triangles reads it") == 0;
+    CHECK(said);
+    niff_check_result_free(&r);
     /* the Mat's second cycle multiplies in the vertex colour */
     uint32_t cc = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type1, 0);
     patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX);

@@ -79,15 +79,17 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
         return;
     }
     if (value < lim) return;
+    /* W0453 says why it is no error */
+    const char *why = code == NIFF_E_COLOR_INDEX_UNUSED ? "; no Mat of its triangles reads it" : "";
     if (g->n == 1)
-        niffi_check_field(c, code, at, member, name, index, "%s outside %s[%u] (%u %s)",
+        niffi_check_field(c, code, at, member, name, index, "%s outside %s[%u] (%u %s)%s",
                           niffi_check_value(value, b), group_path(g->code), g->group, lim,
-                          niffi_group_unit(g->code));
+                          niffi_group_unit(g->code), why);
     else
         niffi_check_field(c, code, at, member, name, index,
-                          "%s outside the %u %ss of %s (the %s has %u %s)",
+                          "%s outside the %u %ss of %s (the %s has %u %s)%s",
                           niffi_check_value(value, b), g->n, niffi_group_kind(g->code), owner,
-                          use_max ? "longest" : "shortest", lim, niffi_group_unit(g->code));
+                          use_max ? "longest" : "shortest", lim, niffi_group_unit(g->code), why);
 }
 
 /* ---- TriGroups ---------------------------------------------------------------- */
