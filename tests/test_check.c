@@ -922,6 +922,53 @@ static void test_tex_img_unused(void)
     niff_free(f);
 }
 
+/* All three at once, as blend2niff writes a scene without lights or vertex
+ * colours but with an image texture: a built model with a one-colour
+ * VtxColorGroup (vtx_color_index = vtx_index), a LIGHT_LOCAL Mat naming Light
+ * 0 in a file without Lights, and a Tex without TexImg no Mat names. 0
+ * errors, so the writer does not refuse it. */
+static void test_blend2niff_style(void)
+{
+    niff_file *f = cube();
+    niff_error err;
+    niff_vtx_color_group *vc = &f->color_list.vtx_color_group[0];
+    CHECK_EQ_U32(vc->vtx_color_num, 8);
+    vc->vtx_color_num = 1;
+    f->mat_list.mat[0].local_light_index = 0;
+    f->mat_list.mat[0].mat_shade_type = MAT_SHADE_LIGHT_LOCAL | NIFF_MAT_SHADE_SMOOTH;
+    static const uint8_t rgba[4] = {0, 0, 255, 255};
+    uint32_t img = niff_add_tex_img(f, rgba, 1, 1, &err);
+    uint32_t tex =
+        niff_add_tex(f, niff_add_name(f, "brick.tex", &err), img, 1, 1,
+                     NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_32, NIFF_TEX_WRAP, NIFF_TEX_WRAP, &err);
+    CHECK_EQ_U32(tex, 0);
+    if (tex == 0) f->tex_list.tex[0].tex_data_area.tex_tile_img_index[0] = NIFF_NONE;
+    niff_check_result r;
+    niff_check(f, NULL, &r);
+    CHECK_EQ_U32(r.error_num, 0);
+    uint32_t n453 = 0, n454 = 0, n455 = 0;
+    for (uint32_t i = 0; i < r.diag_num; i++) {
+        n453 += r.diag[i].code == NIFF_E_COLOR_INDEX_UNUSED;
+        n454 += r.diag[i].code == NIFF_E_LOCAL_LIGHT_UNUSED;
+        n455 += r.diag[i].code == NIFF_E_TEX_IMG_UNUSED;
+    }
+    /* every corner but those of vertex 0: 12 triangles, 36 corners */
+    uint32_t corners = 0;
+    for (uint32_t t = 0; t < f->tri_list.tri_group[0].tri_num; t++) {
+        const niff_tri *x = &f->tri_list.tri_group[0].tri[t];
+        corners +=
+            (x->vtx_color_index0 != 0) + (x->vtx_color_index1 != 0) + (x->vtx_color_index2 != 0);
+    }
+    CHECK(corners > 0);
+    CHECK_EQ_U32(n453, corners);
+    CHECK_EQ_U32(n454, 1);
+    CHECK_EQ_U32(n455, 1);
+    if (r.error_num) print_diags(&r);
+    niff_check_result_free(&r);
+    CHECK(niff_write_memory(f, NULL, NULL, 0, &err) > 0);
+    niff_free(f);
+}
+
 static void test_obj_cycle(void)
 {
     niff_file *f = arm();
@@ -1505,6 +1552,7 @@ int main(void)
     RUN(test_color_index_unused);
     RUN(test_local_light_unused);
     RUN(test_tex_img_unused);
+    RUN(test_blend2niff_style);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);
     RUN(test_obj_parent_none);
