@@ -969,6 +969,135 @@ static void test_blend2niff_style(void)
     niff_free(f);
 }
 
+/* A Tri st_index past its StGroup where no Mat of the triangles is textured
+ * is W0456 (no TEX0 / TEX1 bit in any combiner word, tex_num 0, no N64
+ * combiner); E0440 once a Mat reads texture coordinates: a TEX bit in a
+ * colour or alpha word of either cycle, an N64 combiner, or a Tex named. */
+static void test_st_index_unused(void)
+{
+    bytes b = fresh(cube());
+    const niff_tri *t = &b.g->tri_list.tri_group[0].tri[3];
+    const niff_mat *m = &b.g->mat_list.mat[0];
+    CHECK_EQ_U32(b.g->st_list.st_group[0].st_num, 4);
+    CHECK_EQ_U32(m->tex_num, 0);
+    const char *path = "TriList.tri_group[0].tri[3].st_index1";
+    uint32_t at = OFF(b.g, niffi_t_tri, t, niff_tri, st_index1, 0);
+    patch(&b, at, t->st_index1, 4);
+    expect_bytes(&b, &base_cube, WANT1(ST_INDEX_UNUSED, at, path), 0);
+    /* the message says why it is no error */
+    niff_check_result r;
+    niff_check_memory(b.data, b.size, NULL, &r);
+    CHECK_EQ_U32(r.error_num, 0);
+    int said = 0;
+    for (uint32_t i = 0; i < r.diag_num; i++)
+        said |= r.diag[i].code == NIFF_E_ST_INDEX_UNUSED &&
+                strcmp(r.diag[i].message,
+                       "4 outside StList.st_group[0] (4 St entries); no Mat of its triangles is "
+                       "textured") == 0;
+    CHECK(said);
+    if (!said) print_diags(&r);
+    niff_check_result_free(&r);
+    /* a TEX bit in any word of either cycle makes it read */
+    static const struct {
+        size_t member;
+        uint32_t was, tex;
+    } words[] = {
+        {offsetof(niff_mat, mat_color_type0), NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_TEX0},
+        {offsetof(niff_mat, mat_color_type1), NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_TEX1},
+        {offsetof(niff_mat, mat_alpha_type0), NIFF_MAT_CC_NIFF_PRIM_ALPHA,
+         NIFF_MAT_CC_NIFF_TEX0_ALPHA},
+        {offsetof(niff_mat, mat_alpha_type1), NIFF_MAT_CC_NIFF_PRIM_ALPHA,
+         NIFF_MAT_CC_NIFF_TEX1_ALPHA},
+    };
+    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
+        uint32_t w = field_off(b.g, &niffi_t_mat, m, words[k].member, 0);
+        patch(&b, w, words[k].was, words[k].was | words[k].tex);
+        expect_bytes(&b, &base_cube, WANT1(INDEX_IN_GROUP, at, path), 1);
+        patch(&b, w, words[k].was | words[k].tex, words[k].was);
+    }
+    /* the VTX / TRI bits read colours, not texture coordinates */
+    uint32_t cc = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type0, 0);
+    patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM,
+          NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_TRI);
+    expect_bytes(&b, &base_cube, WANT1(ST_INDEX_UNUSED, at, path), 0);
+    patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_TRI,
+          NIFF_MAT_CC_NIFF_PRIM);
+    /* an N64 combiner is not decoded: it may sample a texture */
+    uint32_t ty = OFF(b.g, niffi_t_mat, m, niff_mat, mat_type, 0);
+    patch(&b, ty, NIFF_MAT_TYPE_NIFF, NIFF_MAT_TYPE_N64);
+    expect_bytes(&b, &base_cube, WANT1(INDEX_IN_GROUP, at, path), 1);
+    bytes_free(&b);
+
+    /* a Mat that names a Tex is textured whatever its combiner says */
+    niff_file *f = cube();
+    niff_error err;
+    static const uint8_t rgba[4] = {255, 0, 0, 255};
+    uint32_t img = niff_add_tex_img(f, rgba, 1, 1, &err);
+    uint32_t tex =
+        niff_add_tex(f, niff_add_name(f, "brick.tex", &err), img, 1, 1,
+                     NIFF_TEX_FORM_RGBA | NIFF_TEX_DEPTH_32, NIFF_TEX_WRAP, NIFF_TEX_WRAP, &err);
+    CHECK_EQ_U32(niff_add_mat_tex(f, 0, tex, &err), 0);
+    niff_mat *fm = &f->mat_list.mat[0];
+    fm->mat_color_type0 = fm->mat_color_type1 = NIFF_MAT_CC_NIFF_PRIM;
+    fm->mat_alpha_type0 = fm->mat_alpha_type1 = NIFF_MAT_CC_NIFF_PRIM_ALPHA;
+    f->tri_list.tri_group[0].tri[3].st_index1 = 4;
+    b = to_bytes(f);
+    at = OFF(b.g, niffi_t_tri, &b.g->tri_list.tri_group[0].tri[3], niff_tri, st_index1, 0);
+    expect_model(f, &base_cube, WANT1(INDEX_IN_GROUP, at, path), 1);
+    bytes_free(&b);
+    niff_free(f);
+}
+
+/* The arm's Mat takes PRIM only: a colour or ST index of an EnvelopeVtx or
+ * EnvelopeTri outside its part's groups is W0453 / W0456, and 0xffffffff is
+ * accepted there; E0509 / E0510 (E0442 for 0xffffffff) once a combiner word
+ * of the Envelope's Shape's Mat -- here a fog word -- reads the data. */
+static void test_env_index_unused(void)
+{
+    bytes b = fresh(arm());
+    const niff_envelope_vtx *v = &ETRI(b.g, 0)->envelope_vtx[1];
+    const niff_mat *m = &b.g->mat_list.mat[0];
+    CHECK_EQ_U32(b.g->mat_list.mat_num, 1);
+    CHECK_EQ_U32(v->kind_of_envelope_part, NIFF_TAG_FULL_WEIGHTED_PART);
+    const char *st_path = "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].st_index";
+    const char *vc_path =
+        "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].vtx_color_index";
+    const char *tc_path = "EnvelopeList.envelope[0].envelope_tri[0].tri_color_index";
+    uint32_t st = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, st_index));
+    uint32_t vc = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, vtx_color_index));
+    uint32_t tc =
+        OFF(b.g, niffi_t_envelope_tri, ETRI(b.g, 0), niff_envelope_tri, tri_color_index, 0);
+    uint32_t st_was = v->st_index, vc_was = v->vtx_color_index,
+             tc_was = ETRI(b.g, 0)->tri_color_index;
+    CHECK(st_was != NIFF_NONE && vc_was != NIFF_NONE && tc_was != NIFF_NONE);
+    uint32_t fog = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type1_for_fog, 0);
+    uint32_t fog_alpha = OFF(b.g, niffi_t_mat, m, niff_mat, mat_alpha_type0_for_fog, 0);
+
+    patch(&b, st, st_was, 99);
+    expect_bytes(&b, &base_arm, WANT1(ST_INDEX_UNUSED, st, st_path), 0);
+    patch(&b, fog, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_TEX0);
+    expect_bytes(&b, &base_arm, WANT1(ENV_VTX_INDEX, st, st_path), 1);
+    patch(&b, st, 99, NIFF_NONE);
+    expect_bytes(&b, &base_arm, WANT1(NONE_NOT_ALLOWED, st, st_path), 1);
+    patch(&b, fog, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_TEX0, NIFF_MAT_CC_NIFF_PRIM);
+    expect_bytes(&b, &base_arm, NULL, 0, 0);
+    patch(&b, st, NIFF_NONE, st_was);
+
+    patch(&b, vc, vc_was, 99);
+    expect_bytes(&b, &base_arm, WANT1(COLOR_INDEX_UNUSED, vc, vc_path), 0);
+    patch(&b, fog, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX);
+    expect_bytes(&b, &base_arm, WANT1(ENV_VTX_INDEX, vc, vc_path), 1);
+    patch(&b, fog, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX, NIFF_MAT_CC_NIFF_PRIM);
+    patch(&b, vc, 99, vc_was);
+
+    patch(&b, tc, tc_was, 99);
+    expect_bytes(&b, &base_arm, WANT1(COLOR_INDEX_UNUSED, tc, tc_path), 0);
+    patch(&b, fog_alpha, NIFF_MAT_CC_NIFF_PRIM_ALPHA,
+          NIFF_MAT_CC_NIFF_PRIM_ALPHA | NIFF_MAT_CC_NIFF_TRI_ALPHA);
+    expect_bytes(&b, &base_arm, WANT1(ENV_TRI_INDEX, tc, tc_path), 1);
+    bytes_free(&b);
+}
+
 static void test_obj_cycle(void)
 {
     niff_file *f = arm();
@@ -1187,12 +1316,16 @@ static void test_morph_align(void)
 static void test_env_vtx_index(void)
 {
     bytes b = fresh(arm());
-    uint32_t at = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, st_index));
-    patch(&b, at, ETRI(b.g, 0)->envelope_vtx[1].st_index, 99);
-    expect_bytes(&b, &base_arm,
-                 WANT1(ENV_VTX_INDEX, at,
-                       "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].st_index"),
-                 1);
+    /* (the texture coordinates: test_env_index_unused) */
+    uint32_t at = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, vtx_index));
+    uint32_t nv = env_vtx_off(b.g, 0, 1, offsetof(niff_envelope_vtx, vtx_nv_index));
+    patch(&b, at, ETRI(b.g, 0)->envelope_vtx[1].vtx_index, 99);
+    /* vtx_nv_index now differs from vtx_index: R10's warning too */
+    want w[2] = {{NIFF_E_ENV_VTX_INDEX, at,
+                  "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].vtx_index"},
+                 {NIFF_E_VTX_NV_INDEX, nv,
+                  "EnvelopeList.envelope[0].envelope_tri[0].envelope_vtx[1].vtx_nv_index"}};
+    expect_bytes(&b, &base_arm, w, 2, 1);
     bytes_free(&b);
 }
 
@@ -1552,6 +1685,8 @@ int main(void)
     RUN(test_color_index_unused);
     RUN(test_local_light_unused);
     RUN(test_tex_img_unused);
+    RUN(test_st_index_unused);
+    RUN(test_env_index_unused);
     RUN(test_blend2niff_style);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);

@@ -74,6 +74,8 @@
     X(LOCAL_LIGHT_UNUSED, 454, WARNING,                                                            \
       "Mat local_light_index names no Light, and no local light is read")                          \
     X(TEX_IMG_UNUSED, 455, WARNING, "Tex no Mat names has no TexImg")                              \
+    X(ST_INDEX_UNUSED, 456, WARNING,                                                               \
+      "texture coordinate index outside its group where no Mat of the triangles is textured")      \
     /* 05xx Envelope System */                                                                     \
     X(ENVELOPE_TYPE, 501, WARNING, "envelope_type is not 0")                                       \
     X(TABLE_NUM, 502, ERROR, "MorphPart table_num is not 9, 17, 33 or 65")                         \

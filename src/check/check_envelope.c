@@ -7,7 +7,8 @@
  *
  * Real-file deviations (warnings): one filled per-node VtxColorGroup (R11,
  * vertex colours then index the filled one), vtx_nv_index != vtx_index
- * (R10). */
+ * (R10). A colour or ST index no Mat of the Envelope's Shapes reads is W0453 /
+ * W0456 (check_reads.c), not E0509 / E0510. */
 #include <stdio.h>
 
 #include "check/check_internal.h"
@@ -25,6 +26,7 @@ typedef struct env_ctx {
     uint32_t index;
     niffi_at at;
     part_groups *fwp, *wp, *mp;
+    unsigned reads; /* NIFFI_READS_*: what the Mats of the Envelope's Shapes read */
     uint32_t r10_num, r10_tri, r10_vtx;
 } env_ctx;
 
@@ -197,13 +199,15 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
     int multi = v->kind_of_envelope_part != NIFF_TAG_FULL_WEIGHTED_PART;
     snprintf(owner, sizeof owner, "%s %u", kind_word(v->kind_of_envelope_part),
              v->envelope_part_index);
-#define IN(m, gl, use_max)                                                                  \
-    niffi_check_in_group(x->c, NIFF_E_ENV_VTX_INDEX, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, \
-                         use_max, owner)
-    IN(vtx_index, vtx, multi);
-    IN(st_index, st, multi);
-    IN(vtx_nv_index, vtx_nv, multi);
-    IN(vtx_color_index, vtx_color, multi); /* R11: the filled group */
+    /* colours and ST no Mat of the Envelope reads: W0453 / W0456 */
+    niff_code st = niffi_index_code(x->reads, NIFFI_READS_ST, NIFF_E_ENV_VTX_INDEX);
+    niff_code color = niffi_index_code(x->reads, NIFFI_READS_VTX_COLOR, NIFF_E_ENV_VTX_INDEX);
+#define IN(code, m, gl, use_max) \
+    niffi_check_in_group(x->c, code, va, VTX_F(m), NIFF_NONE, v->m, &g->gl, use_max, owner)
+    IN(NIFF_E_ENV_VTX_INDEX, vtx_index, vtx, multi);
+    IN(st, st_index, st, multi);
+    IN(NIFF_E_ENV_VTX_INDEX, vtx_nv_index, vtx_nv, multi);
+    IN(color, vtx_color_index, vtx_color, multi); /* R11: the filled group */
 #undef IN
     if (v->vtx_nv_index != v->vtx_index && x->r10_num++ == 0) x->r10_tri = t, x->r10_vtx = j;
     if (!wp) {
@@ -241,8 +245,9 @@ static void env_tri(env_ctx *x, uint32_t t)
         int multi = r->kind_of_envelope_for_tri != NIFF_TAG_FULL_WEIGHTED_PART;
         niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_nv_index), NIFF_NONE,
                              r->tri_nv_index, &og->tri_nv, multi, owner);
-        niffi_check_in_group(x->c, NIFF_E_ENV_TRI_INDEX, &ta, TRI_F(tri_color_index), NIFF_NONE,
-                             r->tri_color_index, &og->tri_color, multi, owner);
+        niffi_check_in_group(
+            x->c, niffi_index_code(x->reads, NIFFI_READS_TRI_COLOR, NIFF_E_ENV_TRI_INDEX), &ta,
+            TRI_F(tri_color_index), NIFF_NONE, r->tri_color_index, &og->tri_color, multi, owner);
     }
     const part_groups *last_wp = NULL;
     uint32_t last_j = 0;
@@ -325,11 +330,12 @@ static void unreferenced_parts(env_ctx *x)
                  "MorphPart");
 }
 
-static void envelope(niffi_check *c, uint32_t i)
+static void envelope(niffi_check *c, uint32_t i, unsigned reads)
 {
     const niff_envelope *e = &c->f->envelope_list.envelope[i];
     env_ctx x = {0};
     x.c = c;
+    x.reads = reads;
     x.e = e;
     x.index = i;
     niffi_at_set(&x.at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
@@ -382,5 +388,8 @@ static void envelope(niffi_check *c, uint32_t i)
 void niffi_check_envelope(niffi_check *c)
 {
     if (!c->niff2) return;
-    for (uint32_t i = 0; i < c->f->envelope_list.envelope_num; i++) envelope(c, i);
+    uint32_t n = c->f->envelope_list.envelope_num;
+    unsigned char *reads = niffi_geometry_reads(c, NIFF_TAG_ENVELOPE, n);
+    for (uint32_t i = 0; i < n; i++) envelope(c, i, reads ? reads[i] : NIFFI_READS_ANY);
+    niffi_free(c->alloc, reads);
 }

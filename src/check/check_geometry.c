@@ -72,6 +72,9 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
         return;
     }
     uint32_t lim = use_max ? g->max : g->min;
+    /* where nothing reads the data, "none" is the honest value */
+    if (value == NIFF_NONE && (code == NIFF_E_COLOR_INDEX_UNUSED || code == NIFF_E_ST_INDEX_UNUSED))
+        return;
     if (value == NIFF_NONE) {
         niffi_check_field(c, NIFF_E_NONE_NOT_ALLOWED, at, member, name, index,
                           "0xffffffff not allowed here: %s has a %s", owner,
@@ -79,8 +82,10 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
         return;
     }
     if (value < lim) return;
-    /* W0453 says why it is no error */
-    const char *why = code == NIFF_E_COLOR_INDEX_UNUSED ? "; no Mat of its triangles reads it" : "";
+    /* W0453 / W0456 say why they are no error */
+    const char *why = code == NIFF_E_COLOR_INDEX_UNUSED ? "; no Mat of its triangles reads it"
+                      : code == NIFF_E_ST_INDEX_UNUSED  ? "; no Mat of its triangles is textured"
+                                                        : "";
     if (g->n == 1)
         niffi_check_field(c, code, at, member, name, index, "%s outside %s[%u] (%u %s)%s",
                           niffi_check_value(value, b), group_path(g->code), g->group, lim,
@@ -134,87 +139,13 @@ static void tri_group_area(niffi_check *c, const niffi_at *at, const niff_tri_gr
     }
 }
 
-static uint32_t shape_kind(const niffi_check *c, const niff_shape *s)
-{
-    /* NIFF 1.0 has no NEB: the geometry is a TriGroup (§3.6) */
-    return c->niff2 ? s->kind_of_node_for_geometry : NIFF_TAG_TRI_GROUP;
-}
-
-/* ---- which colours a TriGroup's Mats read ------------------------------------------ */
-
-#define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
-enum { READS_VTX_COLOR = 1, READS_TRI_COLOR = 2, READS_ANY = 3 };
-
-/* The colour inputs of Mat `mi`'s combiner: for MAT_TYPE_NIFF the VTX / TRI
- * bits (colour or alpha) of both cycles and, in NIFF 2.0, of the fog words
- * (0xffffffff: no input). An N64 combiner is not decoded, and an index that
- * names no Mat is its own error: both may read any colour. */
-static unsigned mat_reads(const niffi_check *c, uint32_t mi)
-{
-    if (mi == NIFF_NONE) return 0;
-    if (mi >= c->f->mat_list.mat_num) return READS_ANY;
-    const niff_mat *m = &c->f->mat_list.mat[mi];
-    uint32_t w[8] = {m->mat_color_type0,         m->mat_color_type1,
-                     m->mat_alpha_type0,         m->mat_alpha_type1,
-                     m->mat_color_type0_for_fog, m->mat_color_type1_for_fog,
-                     m->mat_alpha_type0_for_fog, m->mat_alpha_type1_for_fog};
-    int n = 4;
-    if (m->mat_type != NIFF_MAT_TYPE_NIFF) return READS_ANY;
-    if (c->niff2) {
-        if (m->mat_type_for_fog != NIFF_MAT_TYPE_NIFF) return READS_ANY;
-        n = 8;
-    }
-    unsigned r = 0;
-    for (int k = 0; k < n; k++) {
-        uint32_t v = w[k] == NIFF_NONE ? 0 : w[k];
-        if (v & (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_VTX_ALPHA)) r |= READS_VTX_COLOR;
-        if (v & (NIFF_MAT_CC_NIFF_TRI | NIFF_MAT_CC_NIFF_TRI_ALPHA)) r |= READS_TRI_COLOR;
-    }
-    return r;
-}
-
-/* Per TriGroup, the colours some Mat that can draw its triangles reads: the
- * Mats of every Shape with that TriGroup as its geometry (shape_mat_link, its
- * Parts' mat_index) and of every Obj showing such a Shape (obj_mat_link).
- * NULL (all may be read) when the file has no TriGroup or memory runs out. */
-static unsigned char *color_readers(niffi_check *c)
-{
-    const niff_file *f = c->f;
-    uint32_t n = f->tri_list.tri_group_num;
-    if (!n) return NULL;
-    unsigned char *r = niffi_calloc(c->alloc, n, 1);
-    if (!r) {
-        c->oom = 1;
-        return NULL;
-    }
-    for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
-        const niff_shape *s = &f->shape_list.shape[i];
-        if (shape_kind(c, s) != NIFF_TAG_TRI_GROUP || s->shape_tri_link >= n) continue;
-        unsigned u = mat_reads(c, s->shape_mat_link);
-        for (uint32_t k = 0; k < s->shape_part_num; k++) {
-            uint32_t p = s->shape_part_link[k];
-            if (p >= f->part_list.part_num) continue;
-            uint32_t mi = f->part_list.part[p].mat_index;
-            u |= mat_reads(c, mi == USE_SHAPE_MAT ? s->shape_mat_link : mi);
-        }
-        r[s->shape_tri_link] |= (unsigned char)u;
-    }
-    for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
-        const niff_obj *o = &f->obj_list.obj[i];
-        if (o->obj_shape_link >= f->shape_list.shape_num) continue;
-        const niff_shape *s = &f->shape_list.shape[o->obj_shape_link];
-        if (shape_kind(c, s) != NIFF_TAG_TRI_GROUP || s->shape_tri_link >= n) continue;
-        r[s->shape_tri_link] |= (unsigned char)mat_reads(c, o->obj_mat_link);
-    }
-    return r;
-}
-
 #define TRI_F(m) NIFFI_F(niff_tri, m)
 
-/* `reads`: the colours a Mat of the group's triangles reads (color_readers).
- * A colour index outside its group where none is read is W0453: the colour
- * never reaches the screen (blend2niff gives a mesh without vertex colours a
- * one-colour VtxColorGroup and vtx_color_index = vtx_index). */
+/* `reads`: what a Mat of the group's triangles reads (niffi_geometry_reads).
+ * A colour index outside its group where none is read is W0453, an ST index
+ * where no Mat is textured W0456: the data never reaches the screen
+ * (blend2niff gives a mesh without vertex colours a one-colour VtxColorGroup
+ * and vtx_color_index = vtx_index). Group indices stay references (E0417). */
 static void tri_group(niffi_check *c, uint32_t gi, unsigned reads)
 {
     const niff_tri_group *g = &c->f->tri_list.tri_group[gi];
@@ -226,8 +157,9 @@ static void tri_group(niffi_check *c, uint32_t gi, unsigned reads)
     snprintf(owner, sizeof owner, "TriGroup %u", gi);
     niff_code code[6];
     for (int k = 0; k < 6; k++) code[k] = NIFF_E_INDEX_IN_GROUP;
-    if (!(reads & READS_VTX_COLOR)) code[A_VTX_COLOR] = NIFF_E_COLOR_INDEX_UNUSED;
-    if (!(reads & READS_TRI_COLOR)) code[A_TRI_COLOR] = NIFF_E_COLOR_INDEX_UNUSED;
+    code[A_VTX_COLOR] = niffi_index_code(reads, NIFFI_READS_VTX_COLOR, NIFF_E_INDEX_IN_GROUP);
+    code[A_TRI_COLOR] = niffi_index_code(reads, NIFFI_READS_TRI_COLOR, NIFF_E_INDEX_IN_GROUP);
+    code[A_ST] = niffi_index_code(reads, NIFFI_READS_ST, NIFF_E_INDEX_IN_GROUP);
     for (uint32_t t = 0; t < g->tri_num; t++) {
         const niff_tri *r = &g->tri[t];
         niffi_at ta;
@@ -292,7 +224,7 @@ static void part_tris(niffi_check *c, uint32_t pi, uint32_t si)
 {
     const niff_part *p = &c->f->part_list.part[pi];
     const niff_shape *s = &c->f->shape_list.shape[si];
-    uint32_t kind = shape_kind(c, s);
+    uint32_t kind = niffi_shape_kind(c, s);
     const char *what;
     uint32_t n = geometry_tris(c, kind, s->shape_tri_link, &what);
     if (n == NIFF_NONE) return; /* the Shape's own error */
@@ -315,7 +247,7 @@ static void shapes(niffi_check *c, uint32_t *part_shape)
         const niff_shape *s = &f->shape_list.shape[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
-        uint32_t kind = shape_kind(c, s);
+        uint32_t kind = niffi_shape_kind(c, s);
         if (!niffi_check_kind(c, &at, NIFFI_F(niff_shape, kind_of_node_for_geometry), NIFF_NONE,
                               kind, kinds, 3))
             continue;
@@ -332,7 +264,7 @@ static void shapes(niffi_check *c, uint32_t *part_shape)
                 continue;
             }
             const niff_shape *o = &f->shape_list.shape[part_shape[p]];
-            if (shape_kind(c, o) == kind && o->shape_tri_link == s->shape_tri_link) continue;
+            if (niffi_shape_kind(c, o) == kind && o->shape_tri_link == s->shape_tri_link) continue;
             /* tri_index then counts in both geometries: each must hold it */
             niffi_check_field(c, NIFF_E_PART_SHAPES, &at, NIFFI_F(niff_shape, shape_part_link), k,
                               "Part %u is also linked by Shape %u, whose geometry differs", p,
@@ -354,7 +286,7 @@ static void parts(niffi_check *c, const uint32_t *part_shape)
          * only meaningful next to the Shape's link): nothing to check */
         if (part_shape[i] == NIFF_NONE) continue;
         const niff_shape *s = &f->shape_list.shape[part_shape[i]];
-        uint32_t kind = shape_kind(c, s);
+        uint32_t kind = niffi_shape_kind(c, s);
         const char *what;
         if (geometry_tris(c, kind, s->shape_tri_link, &what) == NIFF_NONE) continue;
         part_tris(c, i, part_shape[i]);
@@ -502,9 +434,9 @@ static void cluster_shapes(niffi_check *c)
 void niffi_check_geometry(niffi_check *c)
 {
     const niff_file *f = c->f;
-    unsigned char *reads = color_readers(c);
+    unsigned char *reads = niffi_geometry_reads(c, NIFF_TAG_TRI_GROUP, f->tri_list.tri_group_num);
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++)
-        tri_group(c, i, reads ? reads[i] : READS_ANY);
+        tri_group(c, i, reads ? reads[i] : NIFFI_READS_ANY);
     niffi_free(c->alloc, reads);
     uint32_t *part_shape = NULL;
     if (f->part_list.part_num) {

@@ -169,6 +169,27 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
                           const char *name, uint32_t index, uint32_t value, const niffi_glen *g,
                           int use_max, const char *owner);
 
+/* ---- what the Mats of a geometry read (check_reads.c) ---- */
+
+/* A Shape's geometry kind (a TriGroup in NIFF 1.0, which has no NEB). */
+uint32_t niffi_shape_kind(const niffi_check *c, const niff_shape *s);
+enum {
+    NIFFI_READS_VTX_COLOR = 1,
+    NIFFI_READS_TRI_COLOR = 2,
+    NIFFI_READS_ST = 4,
+    NIFFI_READS_ANY = 7
+};
+/* Per element of the geometry list `kind` names (TAG_TRI_GROUP, TAG_ENVELOPE,
+ * TAG_CLUSTER_SHAPE; n elements), the NIFFI_READS_* data some Mat that can
+ * draw it reads: the Mats of every Shape with it as geometry, of their Parts
+ * and of every Obj showing such a Shape. NULL when n is 0 or memory runs out
+ * (then take NIFFI_READS_ANY). */
+unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n);
+/* The code for an index of NIFFI_READS_* `data` outside its group: `error`
+ * where `reads` has it, else the warning that nothing reads it (W0453 for
+ * colours, W0456 for texture coordinates). */
+niff_code niffi_index_code(unsigned reads, unsigned data, niff_code error);
+
 /* ---- rule passes, one per file ---- */
 void niffi_check_structure(niffi_check *c); /* check_structure.c: lists, this_*_index */
 void niffi_check_sizes(niffi_check *c);     /* check_sizes.c: canonical-rewrite diff */

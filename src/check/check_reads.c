@@ -1,0 +1,89 @@
+/* Which per-corner data the Mats that can draw a geometry read: vertex
+ * colours, triangle colours, texture coordinates. The index rules ask it
+ * (docs/decisions.md, "Files written by blend2niff"): a colour or ST index
+ * outside its group is an error only where some Mat reads that data; where
+ * none does, it is a warning (W0453 / W0456). */
+#include "check/check_internal.h"
+#include "util/alloc.h"
+
+#define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
+
+#define CC_VTX (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_VTX_ALPHA)
+#define CC_TRI (NIFF_MAT_CC_NIFF_TRI | NIFF_MAT_CC_NIFF_TRI_ALPHA)
+#define CC_TEX                                                                     \
+    (NIFF_MAT_CC_NIFF_TEX0 | NIFF_MAT_CC_NIFF_TEX1 | NIFF_MAT_CC_NIFF_TEX0_ALPHA | \
+     NIFF_MAT_CC_NIFF_TEX1_ALPHA)
+
+uint32_t niffi_shape_kind(const niffi_check *c, const niff_shape *s)
+{
+    /* NIFF 1.0 has no NEB: the geometry is a TriGroup (§3.6) */
+    return c->niff2 ? s->kind_of_node_for_geometry : NIFF_TAG_TRI_GROUP;
+}
+
+/* What Mat `mi` reads. MAT_TYPE_NIFF: the VTX / TRI / TEX bits (colour or
+ * alpha) of both cycles and, in NIFF 2.0, of the fog words (0xffffffff: no
+ * input); a Mat that names a Tex (tex_num > 0) is textured whatever its
+ * combiner says, as the Tex it names must have its image (E0442). An N64
+ * combiner is not decoded, and an index that names no Mat is its own error:
+ * both may read anything. */
+static unsigned mat_reads(const niffi_check *c, uint32_t mi)
+{
+    if (mi == NIFF_NONE) return 0;
+    if (mi >= c->f->mat_list.mat_num) return NIFFI_READS_ANY;
+    const niff_mat *m = &c->f->mat_list.mat[mi];
+    uint32_t w[8] = {m->mat_color_type0,         m->mat_color_type1,
+                     m->mat_alpha_type0,         m->mat_alpha_type1,
+                     m->mat_color_type0_for_fog, m->mat_color_type1_for_fog,
+                     m->mat_alpha_type0_for_fog, m->mat_alpha_type1_for_fog};
+    int n = 4;
+    if (m->mat_type != NIFF_MAT_TYPE_NIFF) return NIFFI_READS_ANY;
+    if (c->niff2) {
+        if (m->mat_type_for_fog != NIFF_MAT_TYPE_NIFF) return NIFFI_READS_ANY;
+        n = 8;
+    }
+    unsigned r = m->tex_num > 0 ? NIFFI_READS_ST : 0;
+    for (int k = 0; k < n; k++) {
+        uint32_t v = w[k] == NIFF_NONE ? 0 : w[k];
+        if (v & CC_VTX) r |= NIFFI_READS_VTX_COLOR;
+        if (v & CC_TRI) r |= NIFFI_READS_TRI_COLOR;
+        if (v & CC_TEX) r |= NIFFI_READS_ST;
+    }
+    return r;
+}
+
+unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n)
+{
+    const niff_file *f = c->f;
+    if (!n) return NULL;
+    unsigned char *r = niffi_calloc(c->alloc, n, 1);
+    if (!r) {
+        c->oom = 1;
+        return NULL;
+    }
+    for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
+        const niff_shape *s = &f->shape_list.shape[i];
+        if (niffi_shape_kind(c, s) != kind || s->shape_tri_link >= n) continue;
+        unsigned u = mat_reads(c, s->shape_mat_link);
+        for (uint32_t k = 0; k < s->shape_part_num; k++) {
+            uint32_t p = s->shape_part_link[k];
+            if (p >= f->part_list.part_num) continue;
+            uint32_t mi = f->part_list.part[p].mat_index;
+            u |= mat_reads(c, mi == USE_SHAPE_MAT ? s->shape_mat_link : mi);
+        }
+        r[s->shape_tri_link] |= (unsigned char)u;
+    }
+    for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
+        const niff_obj *o = &f->obj_list.obj[i];
+        if (o->obj_shape_link >= f->shape_list.shape_num) continue;
+        const niff_shape *s = &f->shape_list.shape[o->obj_shape_link];
+        if (niffi_shape_kind(c, s) != kind || s->shape_tri_link >= n) continue;
+        r[s->shape_tri_link] |= (unsigned char)mat_reads(c, o->obj_mat_link);
+    }
+    return r;
+}
+
+niff_code niffi_index_code(unsigned reads, unsigned data, niff_code error)
+{
+    if (reads & data) return error;
+    return data == NIFFI_READS_ST ? NIFF_E_ST_INDEX_UNUSED : NIFF_E_COLOR_INDEX_UNUSED;
+}
