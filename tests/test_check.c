@@ -1098,6 +1098,23 @@ static void test_env_index_unused(void)
     bytes_free(&b);
 }
 
+/* Where no Mat reads the colour, 0xffffffff is an honest "none": accepted;
+ * E0442 once the Mat takes the vertex colour. */
+static void test_unread_none(void)
+{
+    bytes b = fresh(cube());
+    const niff_tri *t = &b.g->tri_list.tri_group[0].tri[3];
+    const niff_mat *m = &b.g->mat_list.mat[0];
+    uint32_t at = OFF(b.g, niffi_t_tri, t, niff_tri, vtx_color_index1, 0);
+    patch(&b, at, t->vtx_color_index1, NIFF_NONE);
+    expect_bytes(&b, &base_cube, NULL, 0, 0);
+    uint32_t cc = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type0, 0);
+    patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX);
+    expect_bytes(&b, &base_cube,
+                 WANT1(NONE_NOT_ALLOWED, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 1);
+    bytes_free(&b);
+}
+
 static void test_obj_cycle(void)
 {
     niff_file *f = arm();
@@ -1687,6 +1704,7 @@ int main(void)
     RUN(test_tex_img_unused);
     RUN(test_st_index_unused);
     RUN(test_env_index_unused);
+    RUN(test_unread_none);
     RUN(test_blend2niff_style);
     RUN(test_obj_cycle);
     RUN(test_obj_parent);

@@ -5,6 +5,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
+#include <niff/check.h>
 #include <niff/gltf.h>
 
 static niff_file *read_example(const char *name)
@@ -340,11 +341,74 @@ static void test_cli(void)
     run_free(&r);
 }
 
+/* Colour and ST indices past their groups where no Mat reads them (W0453 /
+ * W0456, no error: docs/decisions.md) are not read: no TEXCOORD_0 or COLOR_0
+ * from what lies past the groups, every triangle exported. The cube's Tris
+ * export as the unbroken file; the arm's EnvelopeVtx and EnvelopeTri too, but
+ * for fewer vertices (in the unbroken arm, unread STs still split corners). */
+static void export_same(niff_file *f, niff_file *broken, int same_bytes)
+{
+    niff_error err;
+    niff_check_result r;
+    CHECK_EQ_INT(niff_check(broken, NULL, &r), 0);
+    CHECK_EQ_U32(r.error_num, 0);
+    CHECK(r.warning_num > 0);
+    niff_check_result_free(&r);
+    niff_gltf *a = niff_gltf_export(f, NULL, &err), *b = niff_gltf_export(broken, NULL, &err);
+    CHECK(a != NULL && b != NULL);
+    if (a && b) {
+        CHECK_EQ_U32(b->report.triangle_num, a->report.triangle_num);
+        CHECK(b->report.vertex_num <= a->report.vertex_num);
+        if (same_bytes) CHECK_EQ_U64(b->size, a->size);
+        if (same_bytes && a->size == b->size) CHECK_MEM(b->data, a->data, a->size);
+        const uint8_t *bin;
+        uint32_t bin_size;
+        char *json = glb_json(b, &bin, &bin_size);
+        CHECK(json != NULL);
+        CHECK(json && !strstr(json, "TEXCOORD_0") && !strstr(json, "COLOR_0"));
+        free(json);
+    }
+    niff_gltf_free(a);
+    niff_gltf_free(b);
+    niff_free(f);
+    niff_free(broken);
+}
+
+static void test_unread_indices(void)
+{
+    niff_file *f = read_example("cube_niff1.niff"), *g = read_example("cube_niff1.niff");
+    CHECK(f && g);
+    if (!f || !g) return;
+    niff_tri_group *tg = &g->tri_list.tri_group[0];
+    for (uint32_t t = 0; t < tg->tri_num; t++) {
+        niff_tri *x = &tg->tri[t];
+        x->st_index0 = x->st_index1 = x->st_index2 = 0x7fffffffu - t;
+        x->vtx_color_index0 = x->vtx_color_index1 = x->vtx_color_index2 = 1000 + t;
+        x->tri_color_index = 2000 + t;
+    }
+    export_same(f, g, 1);
+
+    f = read_example("arm.niff"), g = read_example("arm.niff");
+    CHECK(f && g);
+    if (!f || !g) return;
+    niff_envelope *e = &g->envelope_list.envelope[0];
+    for (uint32_t t = 0; t < e->envelope_tri_num; t++) {
+        niff_envelope_tri *x = &e->envelope_tri[t];
+        x->tri_color_index = 0x7fffffffu - t;
+        for (int k = 0; k < 3; k++) {
+            x->envelope_vtx[k].st_index = 1000 + t;
+            x->envelope_vtx[k].vtx_color_index = 2000 + t;
+        }
+    }
+    export_same(f, g, 0);
+}
+
 int main(void)
 {
     if (make_tmpdir("test_gltf") != 0) return 1;
     RUN(test_cube_glb);
     RUN(test_arm_skin);
+    RUN(test_unread_indices);
     RUN(test_kirikobu_report);
     RUN(test_options);
     RUN(test_same_bytes_everywhere);
