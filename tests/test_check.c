@@ -819,6 +819,28 @@ static void test_color_index_unused(void)
     expect_bytes(&b, &base_cube,
                  WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 1);
     patch(&b, ty, NIFF_MAT_TYPE_N64, NIFF_MAT_TYPE_NIFF);
+    /* no Mat on the way up (Part, Shape, Obj): the default material takes
+     * the vertex colours */
+    const niff_shape *sh = &b.g->shape_list.shape[0];
+    const niff_part *pa = &b.g->part_list.part[0];
+    uint32_t sm = OFF(b.g, niffi_t_shape, sh, niff_shape, shape_mat_link, 0);
+    uint32_t pm = OFF(b.g, niffi_t_part, pa, niff_part, mat_index, 0);
+    CHECK_EQ_U32(b.g->obj_list.obj[0].obj_mat_link, NIFF_NONE);
+    patch(&b, sm, 0, NIFF_NONE);
+    expect_bytes(&b, &base_cube,
+                 WANT1(COLOR_INDEX_UNUSED, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 0);
+    patch(&b, pm, 0, 0x80000000u); /* the Part takes the Shape's Mat, which is none */
+    expect_bytes(&b, &base_cube,
+                 WANT1(INDEX_IN_GROUP, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 1);
+    /* the Obj's Mat takes over */
+    const niff_obj *ob = &b.g->obj_list.obj[0];
+    uint32_t om = OFF(b.g, niffi_t_obj, ob, niff_obj, obj_mat_link, 0);
+    patch(&b, om, NIFF_NONE, 0);
+    expect_bytes(&b, &base_cube,
+                 WANT1(COLOR_INDEX_UNUSED, at, "TriList.tri_group[0].tri[3].vtx_color_index1"), 0);
+    patch(&b, om, 0, NIFF_NONE);
+    patch(&b, pm, 0x80000000u, 0);
+    patch(&b, sm, NIFF_NONE, 0);
     patch(&b, at, 8, t->vtx_color_index1);
     /* a triangle colour: the alpha word takes TRI_ALPHA */
     uint32_t tn = b.g->color_list.tri_color_group[0].tri_color_num;

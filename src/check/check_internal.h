@@ -182,7 +182,9 @@ enum {
 /* Per element of the geometry list `kind` names (TAG_TRI_GROUP, TAG_ENVELOPE,
  * TAG_CLUSTER_SHAPE; n elements), the NIFFI_READS_* data some Mat that can
  * draw it reads: the Mats of every Shape with it as geometry, of their Parts
- * and of every Obj showing such a Shape. NULL when n is 0 or memory runs out
+ * and of every Obj showing such a Shape, and the colours where an Obj
+ * without Mat shows a Shape whose triangles find no Mat (the default
+ * material). NULL when n is 0 or memory runs out
  * (then take NIFFI_READS_ANY). */
 unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n);
 /* The code for an index of NIFFI_READS_* `data` outside its group: `error`

@@ -51,34 +51,51 @@ static unsigned mat_reads(const niffi_check *c, uint32_t mi)
     return r;
 }
 
+/* What triangles read that find no Mat on their way up (Part, Shape, Obj:
+ * the lowest Mat given wins, §2-2): the converter's default material, which
+ * takes the vertex or triangle colours (the spec's colour nodes; niff export
+ * does the same) and no texture. */
+#define READS_NO_MAT (NIFFI_READS_VTX_COLOR | NIFFI_READS_TRI_COLOR)
+
 unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n)
 {
     const niff_file *f = c->f;
+    uint32_t shape_num = f->shape_list.shape_num;
     if (!n) return NULL;
     unsigned char *r = niffi_calloc(c->alloc, n, 1);
-    if (!r) {
+    /* per Shape: some of its triangles have no Mat below the Obj */
+    unsigned char *open = niffi_calloc(c->alloc, shape_num ? shape_num : 1, 1);
+    if (!r || !open) {
+        niffi_free(c->alloc, r);
+        niffi_free(c->alloc, open);
         c->oom = 1;
         return NULL;
     }
-    for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
+    for (uint32_t i = 0; i < shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
         if (niffi_shape_kind(c, s) != kind || s->shape_tri_link >= n) continue;
         unsigned u = mat_reads(c, s->shape_mat_link);
+        open[i] = s->shape_mat_link == NIFF_NONE && s->shape_part_num == 0;
         for (uint32_t k = 0; k < s->shape_part_num; k++) {
             uint32_t p = s->shape_part_link[k];
             if (p >= f->part_list.part_num) continue;
             uint32_t mi = f->part_list.part[p].mat_index;
-            u |= mat_reads(c, mi == USE_SHAPE_MAT ? s->shape_mat_link : mi);
+            if (mi == USE_SHAPE_MAT || mi == NIFF_NONE) mi = s->shape_mat_link;
+            u |= mat_reads(c, mi);
+            if (mi == NIFF_NONE) open[i] = 1;
         }
         r[s->shape_tri_link] |= (unsigned char)u;
     }
     for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
         const niff_obj *o = &f->obj_list.obj[i];
-        if (o->obj_shape_link >= f->shape_list.shape_num) continue;
+        if (o->obj_shape_link >= shape_num) continue;
         const niff_shape *s = &f->shape_list.shape[o->obj_shape_link];
         if (niffi_shape_kind(c, s) != kind || s->shape_tri_link >= n) continue;
-        r[s->shape_tri_link] |= (unsigned char)mat_reads(c, o->obj_mat_link);
+        unsigned u = mat_reads(c, o->obj_mat_link);
+        if (open[o->obj_shape_link] && o->obj_mat_link == NIFF_NONE) u |= READS_NO_MAT;
+        r[s->shape_tri_link] |= (unsigned char)u;
     }
+    niffi_free(c->alloc, open);
     return r;
 }
 
