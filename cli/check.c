@@ -120,16 +120,9 @@ static void print_json(const char *name, const file_report *fr)
     for (uint32_t i = 0; i < r->diag_num; i++) {
         if (!fr->shown[i]) continue;
         const niff_error *d = &r->diag[i];
-        char code[8];
         json_begin_object(&w, NULL);
         json_string(&w, "severity", d->severity == NIFF_SEVERITY_WARNING ? "warning" : "error");
-        json_string(&w, "code", niff_code_name(d->code, code));
-        if (d->has_offset)
-            json_u32(&w, "offset", d->offset);
-        else
-            json_null(&w, "offset");
-        json_string(&w, "path", d->path);
-        json_string(&w, "message", d->message);
+        json_diagnostic(&w, d);
         json_end_object(&w);
     }
     json_end_array(&w);

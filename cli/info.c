@@ -650,18 +650,11 @@ static void print_json(const char *name, const niff_file *f, const niff_pose *po
 static void print_json_error(const char *name, const niff_error *err)
 {
     json_writer w;
-    char code[8];
     json_init(&w, stdout);
     json_begin_object(&w, NULL);
     json_string(&w, "file", name);
     json_begin_object(&w, "error");
-    json_string(&w, "code", niff_code_name(err->code, code));
-    if (err->has_offset)
-        json_u32(&w, "offset", err->offset);
-    else
-        json_null(&w, "offset");
-    json_string(&w, "path", err->path);
-    json_string(&w, "message", err->message);
+    json_diagnostic(&w, err);
     json_end_object(&w);
     json_end_object(&w);
     json_finish(&w);

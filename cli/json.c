@@ -143,6 +143,18 @@ void json_null(json_writer *w, const char *key)
     fputs("null", w->out);
 }
 
+void json_diagnostic(json_writer *w, const niff_error *e)
+{
+    char code[8];
+    json_string(w, "code", niff_code_name(e->code, code));
+    if (e->has_offset)
+        json_u32(w, "offset", e->offset);
+    else
+        json_null(w, "offset");
+    json_string(w, "path", e->path);
+    json_string(w, "message", e->message);
+}
+
 void json_string(json_writer *w, const char *key, const char *s)
 {
     item(w, key);

@@ -17,6 +17,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include <niff/niff.h>
+
 #define JSON_MAX_DEPTH 64
 
 typedef struct json_writer {
@@ -47,6 +49,10 @@ void json_bool(json_writer *w, const char *key, int v);
 void json_string(json_writer *w, const char *key, const char *s);
 /* Bytes as a string of lowercase hex digits, two per byte. */
 void json_hex(json_writer *w, const char *key, const void *data, size_t size);
+
+/* A diagnostic's members, into the object being written: "code" (E0412),
+ * "offset" (null when the error has none), "path", "message". */
+void json_diagnostic(json_writer *w, const niff_error *e);
 
 /* Ends the document with a newline. */
 void json_finish(json_writer *w);
