@@ -288,6 +288,16 @@ static int shape_targets(gltf_ctx *c, const niff_view_mesh *m, mesh_arrays *a, u
 
 /* ------------------------------------------------------------ one mesh */
 
+/* A mesh's name (and its skinned node's): the Shape's name, or shape:N. */
+static void mesh_name(const gltf_ctx *c, const niff_view_mesh *m, char *buf, size_t size)
+{
+    const char *nm = niff_view_name(c->f, m->name_index);
+    if (nm && nm[0])
+        snprintf(buf, size, "%s", nm);
+    else
+        snprintf(buf, size, "shape:%u", (unsigned)m->shape);
+}
+
 static int write_mesh(gltf_ctx *c, uint32_t mi, const mesh_arrays *a, int skinned)
 {
     const niff_view_mesh *m = &c->view->mesh[mi];
@@ -355,12 +365,8 @@ static int write_mesh(gltf_ctx *c, uint32_t mi, const mesh_arrays *a, int skinne
     }
 
     niffi_json *j = &c->j_meshes;
-    const char *nm = niff_view_name(c->f, m->name_index);
     char name[96];
-    if (nm && nm[0])
-        snprintf(name, sizeof name, "%s", nm);
-    else
-        snprintf(name, sizeof name, "shape:%u", (unsigned)m->shape);
+    mesh_name(c, m, name, sizeof name);
     niffi_json_object(j, NULL);
     niffi_json_string(j, "name", name);
     niffi_json_array(j, "primitives");
@@ -535,12 +541,8 @@ int gltf_meshes(gltf_ctx *c)
 
         uint32_t node;
         if (skinned) {
-            const char *nm = niff_view_name(c->f, m->name_index);
             char name[96];
-            if (nm && nm[0])
-                snprintf(name, sizeof name, "%s", nm);
-            else
-                snprintf(name, sizeof name, "shape:%u", (unsigned)m->shape);
+            mesh_name(c, m, name, sizeof name);
             gltf_extra_node *e = gltf_add_extra(c, name);
             if (!e) {
                 arrays_free(c, &a);
