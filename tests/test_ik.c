@@ -338,30 +338,31 @@ static void test_chain_out_of_reach(void)
 
 /* Scale. Joint1's translation (2.5, 0, 0) with joint_length0 3 stretches
  * Joint0's X by 3 / 2.5 = 1.2, which Joint1 inherits; Joint1's own scale
- * (0.5, 1, 1) halves its bone: L1 = 2·0.5 = 1, so a goal 4 away is exactly
- * in reach, straight along +X (knee at (3, 10, 0)); the ChainRoot's unique
- * scale (1, 1, 2) reaches both Joints. Joint0's geometry X axis: 1.2·(1,
- * 0, 0); Joint1's: 1.2·0.5 = 0.6. */
+ * (0.5, 1, 1) goes into its frame only: the bones are the declared
+ * lengths, L1 = 2 (not 2·0.5), so a goal 5 away is exactly in reach,
+ * straight along +X (knee at (3, 10, 0)); the ChainRoot's unique scale
+ * (1, 1, 2) reaches both Joints. Joint0's geometry X axis: 1.2·(1, 0, 0);
+ * Joint1's: 1.2·0.5 = 0.6. */
 static void test_chain_scale(void)
 {
     const float t1[3] = {2.5f, 0, 0}, s1[3] = {0.5f, 1, 1}, zero[3] = {0, 0, 0},
                 s_root[3] = {1, 1, 2};
-    chain c = make_chain(1, 4, 10, 0);
+    chain c = make_chain(1, 5, 10, 0);
     c.f->joint_list.joint[c.j1_index].anim_index = new_group(c.f, t1, s1);
     c.f->chain_root_list.chain_root[c.cr_index].anim_index = new_group(c.f, zero, s_root);
     niff_pose *p = pose_of(&c, 0);
     CHECK_T(&p->world[c.j1], 3, 10, 0);
-    CHECK_T(&p->world[c.eff], 4, 10, 0);
+    CHECK_T(&p->world[c.eff], 5, 10, 0);
     CHECK_COL(&p->world[c.j0], 0, 1.2, 0, 0);
     CHECK_COL(&p->world[c.j0], 2, 0, 0, 2);
     CHECK_COL(&p->world[c.j1], 0, 0.6, 0, 0);
     CHECK_COL(&p->world[c.j1], 1, 0, 1, 0);
     CHECK_COL(&p->world[c.j1], 2, 0, 0, 2);
     /* forward (no IK): Joint1 at Joint0's stretched frame · (2.5, 0, 0) =
-     * 3 along +X, the Effector 1 further */
+     * 3 along +X, the Effector L1 = 2 further */
     niff_pose *q = pose_of(&c, NIFF_POSE_NO_IK);
     CHECK_T(&q->world[c.j1], 3, 10, 0);
-    CHECK_T(&q->world[c.eff], 4, 10, 0);
+    CHECK_T(&q->world[c.eff], 5, 10, 0);
     niff_pose_free(q);
     niff_pose_free(p);
     niff_free(c.f);

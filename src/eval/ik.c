@@ -124,10 +124,12 @@ static const niff_joint *joint_of(const niff_pose *p, uint32_t node)
     return &p->file->joint_list.joint[i];
 }
 
+/* The declared length is the bone's world length: the joints' scales are
+ * already in it (kirikobu's joint_length1 1.412 = 1.8 · 1.06 · 0.74) and go
+ * into their frames only, never a second time into the bone. */
 double niffi_bone_length(const niff_pose *p, uint32_t joint)
 {
-    const niff_local_transform *l = &p->local[joint];
-    return (double)joint_of(p, joint)->joint_length * l->unique_scale[0] * l->scale[0];
+    return (double)joint_of(p, joint)->joint_length;
 }
 
 double niffi_joint_stretch(const niff_pose *p, const niffi_chain *c)

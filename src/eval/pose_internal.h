@@ -148,7 +148,7 @@ void niffi_chain_solve(niff_pose *p, const niffi_chain *c);
 /* Joint0's X stretch: joint_length0 / |Joint1 translation| (1 when that is
  * 0): the factor the runtime's bone stretch hands down (docs/eval.md). */
 double niffi_joint_stretch(const niff_pose *p, const niffi_chain *c);
-/* The bone length joint_length · the joint's own X scale. */
+/* The bone's world length: the declared joint_length (docs/eval.md "IK"). */
 double niffi_bone_length(const niff_pose *p, uint32_t joint);
 
 #endif
