@@ -125,4 +125,15 @@ FILE *cli_output_open(cli_output *o, const char *path);
  * cli_write(). Returns CLI_OK, or CLI_INVALID (also when keep is 0). */
 int cli_output_close(cli_output *o, int keep);
 
+/* ---- the process (cli/io.c; main() calls both) ------------------------------ */
+
+/* SIGINT, SIGTERM, SIGHUP and SIGXFSZ (unless ignored at start) remove the temporary
+ * file of a write in progress (niff_write_remove_temp), then end the process
+ * as the signal would. */
+void cli_guard_signals(void);
+/* Flushes and closes standard output: a command's exit code `rc`, or
+ * CLI_INVALID with a message when what it printed could not be written
+ * (a full disk, /dev/full, a closed pipe). */
+int cli_finish(int rc);
+
 #endif

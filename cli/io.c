@@ -2,6 +2,7 @@
  * output; files are read whole and written with niff_write_bytes(). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,6 +103,9 @@ niff_file *cli_read(const char *path)
     return cli_read_err(path, &err);
 }
 
+/* cli_write has said that standard output failed (cli_finish then need not) */
+static int stdout_reported;
+
 int cli_write(const char *path, const void *data, size_t size)
 {
     niff_error err;
@@ -111,6 +115,7 @@ int cli_write(const char *path, const void *data, size_t size)
             set_error(&err, NIFF_E_IO, "cannot write %s: %s", cli_output_name(path),
                       strerror(errno));
             cli_print_diagnostic(stderr, cli_output_name(path), &err);
+            stdout_reported = 1;
             return CLI_INVALID;
         }
         return CLI_OK;
@@ -149,4 +154,44 @@ int cli_output_close(cli_output *o, int keep)
     o->data = NULL;
     o->size = 0;
     return rc;
+}
+
+/* ---- the process as a whole ------------------------------------------------ */
+
+static void on_fatal_signal(int sig)
+{
+    niff_write_remove_temp();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void cli_guard_signals(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGXFSZ};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction sa, old;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_fatal_signal;
+        sigemptyset(&sa.sa_mask);
+        /* a signal ignored when niff started (nohup, a background job) stays ignored */
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
+            sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+int cli_finish(int rc)
+{
+    /* errno is known only when this flush fails; an earlier automatic flush that
+     * failed left only the stream's error flag */
+    int bad = 0, e = 0;
+    errno = 0;
+    if (fflush(stdout) != 0) bad = 1, e = errno;
+    if (ferror(stdout)) bad = 1;
+    if (fclose(stdout) != 0 && !bad) bad = 1, e = errno;
+    if (!bad) return rc;
+    if (!stdout_reported && e)
+        cli_report("<stdout>", NIFF_E_IO, "cannot write <stdout>: %s", strerror(e));
+    else if (!stdout_reported)
+        cli_report("<stdout>", NIFF_E_IO, "cannot write <stdout>: the output is incomplete");
+    return rc == CLI_OK ? CLI_INVALID : rc;
 }

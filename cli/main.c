@@ -172,7 +172,7 @@ int cli_help(int argc, char **argv)
     return c->run(2, args);
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     if (argc < 2) {
         print_help(stderr);
@@ -190,4 +190,10 @@ int main(int argc, char **argv)
     if (c) return c->run(argc - 1, argv + 1);
     fprintf(stderr, "niff: unknown command '%s' (niff help lists them)\n", argv[1]);
     return CLI_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+    cli_guard_signals();
+    return cli_finish(run(argc, argv));
 }

@@ -548,6 +548,131 @@ static void test_cli_output_modes(void)
     CHECK_EQ_INT(entries_in(dir), 3); /* no temporary file left */
 }
 
+/* ---- lost output, long names, signals (issue 20, section 4) ----------------------- */
+
+/* Every command whose standard output cannot be written (/dev/full) exits 1
+ * with a message; before, check --json, info, dump and pose --json exited 0. */
+static void test_stdout_full(void)
+{
+    NEED_CLI();
+    if (!have_arm()) return;
+    const char *const *cmds[] = {
+        ARGS("info", arm),
+        ARGS("info", "--json", arm),
+        ARGS("dump", arm),
+        ARGS("dump", "--json", arm),
+        ARGS("check", "--json", arm),
+        ARGS("pose", arm, "--json"),
+        ARGS("pose", arm, "-o", "-"),
+        ARGS("export", arm, "-o", "-"),
+        ARGS("rewrite", arm, "-"),
+        ARGS("--version"),
+        ARGS("help"),
+        ARGS("help", "import"),
+    };
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        run_result r = run_cli_with(cmds[i], "> /dev/full");
+        if (r.status != 1)
+            TEST_FAIL_("niff %s ... > /dev/full: exit %d (%s)", cmds[i][0], r.status,
+                       r.err.data ? r.err.data : "");
+        CHECK(r.err.data && strstr(r.err.data, "<stdout>: error E0205: cannot write <stdout>"));
+        /* said once */
+        CHECK(r.err.data && strstr(strstr(r.err.data, "E0205") + 1, "E0205") == NULL);
+        run_free(&r);
+    }
+    /* plain check prints its diagnostics on stdout: a real file with warnings */
+    const char *real = NIFF_SHARED_DIR "/real/bathroom.niff";
+    if (access(real, R_OK) != 0) SKIP_SHARED("../shared/real/bathroom.niff is absent");
+    run_result r = run_cli_with(ARGS("check", real), "> /dev/full");
+    CHECK_EQ_INT(r.status, 1);
+    CHECK(r.err.data && strstr(r.err.data, "<stdout>: error E0205: cannot write <stdout>"));
+    run_free(&r);
+}
+
+/* Output names of 246 to 255 bytes (NAME_MAX): the temporary name keeps
+ * within the limit (before, "NAME.tmpXXXXXX" did not, ENAMETOOLONG). */
+static void test_long_names(void)
+{
+    char dir[512], path[1024], name[256];
+    niff_error err;
+    fresh_dir(dir, sizeof dir, "long");
+    for (size_t len = 240; len <= 255; len++) {
+        memset(name, 'n', len);
+        name[len] = '\0';
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        CHECK_EQ_INT(write_str(path, new_bytes, &err), 0);
+        check_contents(path, new_bytes);
+        CHECK_EQ_INT(write_str(path, old_bytes, &err), 0); /* replacing it too */
+        check_contents(path, old_bytes);
+    }
+    CHECK_EQ_INT(entries_in(dir), 16);
+    NEED_CLI();
+    if (!have_arm()) return;
+    memset(name, 'c', 255);
+    name[255] = '\0';
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    run_result r = run_cli(ARGS("rewrite", arm, path));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK_EQ_U64(r.err.size, 0);
+    run_free(&r);
+    test_buf a = slurp(arm), b = slurp(path);
+    CHECK(a.size == 16064 && b.size == a.size && memcmp(a.data, b.data, a.size) == 0);
+    free(a.data);
+    free(b.data);
+    CHECK_EQ_INT(entries_in(dir), 17);
+}
+
+static void remove_temp_and_exit(int sig)
+{
+    (void)sig;
+    niff_write_remove_temp();
+    _exit(3);
+}
+
+/* A signal that ends the process in the middle of a write (here SIGXFSZ,
+ * raised inside write() by a file size limit, so the moment is exact) with
+ * a handler calling niff_write_remove_temp leaves no temporary file. */
+static void test_signal_removes_temp(void)
+{
+    char dir[512], path[1024];
+    fresh_dir(dir, sizeof dir, "signal");
+    snprintf(path, sizeof path, "%s/out.bin", dir);
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGXFSZ, remove_temp_and_exit);
+        struct rlimit lim = {100, 100};
+        setrlimit(RLIMIT_FSIZE, &lim);
+        static char big[4096];
+        niff_error err;
+        niff_write_bytes(path, big, sizeof big, &err);
+        _exit(4); /* the write returned: no signal */
+    }
+    int status = 0;
+    CHECK(pid > 0 && waitpid(pid, &status, 0) == pid);
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 3);
+    CHECK_EQ_INT(entries_in(dir), 0);
+
+    /* the CLI: its handler removes the temporary file, then the signal ends it */
+    NEED_CLI();
+    if (!have_arm()) return;
+    char cmd[2048] = "ulimit -f 4; exec ";
+    snprintf(cmd + strlen(cmd), sizeof cmd - strlen(cmd), "%s", NIFF_EMULATOR);
+    append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
+    append_quoted(cmd, sizeof cmd, "rewrite");
+    append_quoted(cmd, sizeof cmd, arm);
+    append_quoted(cmd, sizeof cmd, path);
+    strncat(cmd, " 2>/dev/null", sizeof cmd - strlen(cmd) - 1);
+    pid = fork();
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_DFL);
+        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+        _exit(127);
+    }
+    CHECK(pid > 0 && waitpid(pid, &status, 0) == pid);
+    CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGXFSZ);
+    CHECK_EQ_INT(entries_in(dir), 0);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_test_io") != 0) return 1;
@@ -564,6 +689,9 @@ int main(void)
     RUN(test_stdout);
     RUN(test_stdout_link);
     RUN(test_cli_output_modes);
+    RUN(test_stdout_full);
+    RUN(test_long_names);
+    RUN(test_signal_removes_temp);
     remove_tmpdir();
     return test_summary();
 }

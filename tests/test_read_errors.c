@@ -285,6 +285,38 @@ static void test_version(void)
     EXPECT_ERROR(with_word(file_a(), 0, 0x05000300), NIFF_E_VERSION, 0, "FileHeader.version");
 }
 
+/* A file that is not NIFF at all says what it looks like (E0117), not that
+ * its version is wrong (E0110, as before for every one of these). */
+static void test_not_niff(void)
+{
+    static const struct {
+        const char *bytes;
+        size_t size;
+        const char *message;
+    } cases[] = {
+        {"glTF\x02\0\0\0\x10\0\0\0JSON", 16, "not a NIFF file (looks like glTF binary)"},
+        {"Kaydara FBX Binary  \0\x1a\0", 23, "not a NIFF file (looks like FBX binary)"},
+        {"PK\x03\x04\x14\0\0\0", 8, "not a NIFF file (looks like ZIP archive)"},
+        {"\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16, "not a NIFF file (looks like PNG image)"},
+        {"xof 0303bin 0032", 16, "not a NIFF file (looks like DirectX .x model)"},
+        {"{\"asset\":{\"version\":\"2.0\"}}", 27,
+         "not a NIFF file (looks like JSON text (a .gltf?))"},
+        {"# Blender OBJ\nv 0 0 0\n", 22, "not a NIFF file (looks like text)"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        niff_error err;
+        niff_file *f = niff_read_memory(cases[i].bytes, cases[i].size, NULL, &err);
+        CHECK(f == NULL);
+        CHECK_EQ_INT(err.code, NIFF_E_NOT_NIFF);
+        CHECK(err.has_offset && err.offset == 0);
+        CHECK_STR(err.path, "FileHeader");
+        CHECK_STR(err.message, cases[i].message);
+        niff_free(f);
+    }
+    /* binary bytes of no known format keep E0110 */
+    EXPECT_ERROR(with_word(file_a(), 0, 0x00000003), NIFF_E_VERSION, 0, "FileHeader.version");
+}
+
 /* NIFF 2.0 fields that do not fit in their NintendoExtensionBlock: at the
  * first field that is cut off. */
 static void test_neb_short(void)
@@ -343,6 +375,7 @@ int main(void)
     RUN(test_bad_tag);
     RUN(test_lists);
     RUN(test_version);
+    RUN(test_not_niff);
     RUN(test_neb_short);
     RUN(test_ext_size);
     RUN(test_name_padding);

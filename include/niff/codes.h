@@ -27,6 +27,7 @@
     X(ANIM_FORM, 114, ERROR, "reference area form flags FULL and KEY both set")          \
     X(AREA_SIZE, 115, ERROR, "sub-area size disagrees with its contents")                \
     X(NIFF2_LIST_IN_NIFF1, 116, ERROR, "NIFF 2.0 list in a NIFF 1.0 file")               \
+    X(NOT_NIFF, 117, ERROR, "not a NIFF file: the bytes are another known format")       \
     /* resources and I/O */                                                              \
     X(LIMIT_FILE_SIZE, 201, ERROR, "file larger than the max_file_size limit")           \
     X(LIMIT_COUNT, 202, ERROR, "count larger than the max_count limit")                  \

@@ -155,6 +155,13 @@ int niff_write_file(const niff_file *file, const char *path, const niff_write_op
  * system's reason) on failure. */
 int niff_write_bytes(const char *path, const void *data, size_t size, niff_error *err);
 
+/* Removes the temporary file that a niff_write_* call of this thread is
+ * writing at this moment, if there is one. Async-signal-safe: for a SIGINT or
+ * SIGTERM handler that then re-raises the signal, so that an interrupted
+ * write leaves neither a partial target nor "PATH.tmpXXXXXX" behind (the
+ * niff tool does this). */
+void niff_write_remove_temp(void);
+
 /* ---- names ------------------------------------------------------------- */
 
 /* Spec name of a list ("EnvelopeList"), its tag, and the spec field name of

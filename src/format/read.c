@@ -668,6 +668,39 @@ static void resolve_opts(const niff_read_opts *o, niff_read_opts *out)
     if (!out->max_alloc) out->max_alloc = NIFF_DEFAULT_MAX_ALLOC;
 }
 
+/* What a file that is not NIFF at all is, from its first bytes, for a
+ * message better than a bad version (NULL: nothing known). */
+static const char *foreign_format(const uint8_t *d, size_t n)
+{
+    static const struct {
+        const char *magic;
+        size_t len;
+        const char *what;
+    } known[] = {
+        {"glTF", 4, "glTF binary"},
+        {"Kaydara FBX Binary", 18, "FBX binary"},
+        {"PK\x03\x04", 4, "ZIP archive"},
+        {"\x89PNG\r\n\x1a\n", 8, "PNG image"},
+        {"\xff\xd8\xff", 3, "JPEG image"},
+        {"\x1f\x8b", 2, "gzip data"},
+        {"\x7f"
+         "ELF",
+         4, "ELF executable"},
+        {"%PDF", 4, "PDF document"},
+        {"xof ", 4, "DirectX .x model"},
+        {"NVF", 3, "NVF file"},
+    };
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
+        if (n >= known[i].len && memcmp(d, known[i].magic, known[i].len) == 0) return known[i].what;
+    /* text: the first bytes (up to 64) printable ASCII, tabs or line ends */
+    size_t m = n < 64 ? n : 64;
+    for (size_t i = 0; i < m; i++)
+        if (!((d[i] >= 0x20 && d[i] < 0x7f) || d[i] == '\t' || d[i] == '\n' || d[i] == '\r'))
+            return NULL;
+    if (m >= 4) return d[0] == '{' || d[0] == '[' ? "JSON text (a .gltf?)" : "text";
+    return NULL;
+}
+
 static int read_file_header(rd *r)
 {
     niff_file_header *h = &r->f->file_header;
@@ -678,6 +711,9 @@ static int read_file_header(rd *r)
     }
     uint32_t version = niffi_be32(r->data);
     uint32_t niff = NIFF_VERSION_NIFF(version);
+    const char *foreign = foreign_format(r->data, r->size);
+    if (niff != NIFF_VERSION_1_0 && niff != NIFF_VERSION_2_0 && foreign)
+        return fail_at(r, NIFF_E_NOT_NIFF, 0, "not a NIFF file (looks like %s)", foreign);
     if (niff != NIFF_VERSION_1_0 && niff != NIFF_VERSION_2_0) {
         niffi_path_push(&r->path, "version", NIFFI_PATH_NO_INDEX);
         return fail_at(r, NIFF_E_VERSION, 0,

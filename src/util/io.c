@@ -20,6 +20,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,12 +226,38 @@ static int write_direct(const char *path, const char *shown, const void *data, s
     return failed ? io_error(err, "cannot write", shown, e) : 0;
 }
 
+/* The temporary file being written, for niff_write_remove_temp() in a signal
+ * handler: its name is complete before `temp_live` says so, and `temp_live`
+ * drops before the name is renamed, unlinked or freed. Per thread, as the
+ * write is (a handler runs on the thread the signal interrupted). */
+static _Thread_local char temp_name[PATH_MAX];
+static _Thread_local volatile sig_atomic_t temp_live;
+
+void niff_write_remove_temp(void)
+{
+    if (temp_live) {
+        temp_live = 0;
+        unlink(temp_name); /* async-signal-safe */
+    }
+}
+
+#ifndef NAME_MAX
+#define NAME_MAX 255
+#endif
+#define TEMP_SUFFIX_LEN 10 /* ".tmp" and six hex digits */
+
 /* Creates a new file "<target>.tmpXXXXXX" (mode `mode` less the umask) and
- * returns its descriptor, its name in *tmp (from `a`). */
+ * returns its descriptor, its name in *tmp (from `a`). Where the target's
+ * last component leaves no room for the suffix within NAME_MAX, the
+ * temporary name keeps only its first NAME_MAX - 10 bytes (docs/decisions.md,
+ * "Temporary files"). */
 static int create_temp(const niff_allocator *a, const char *target, mode_t mode, char **tmp)
 {
     static unsigned long counter;
-    size_t len = strlen(target) + 16;
+    const char *slash = strrchr(target, '/');
+    size_t dir = slash ? (size_t)(slash - target) + 1 : 0, base = strlen(target) - dir;
+    if (base > NAME_MAX - TEMP_SUFFIX_LEN) base = NAME_MAX - TEMP_SUFFIX_LEN;
+    size_t len = dir + base + TEMP_SUFFIX_LEN + 1;
     *tmp = niffi_malloc(a, len);
     if (!*tmp) {
         errno = ENOMEM;
@@ -239,8 +266,12 @@ static int create_temp(const niff_allocator *a, const char *target, mode_t mode,
     unsigned long seed = (unsigned long)getpid() * 2654435761ul ^ (unsigned long)time(NULL);
     for (int attempt = 0; attempt < 100; attempt++) {
         unsigned long r = (seed + ++counter * 0x9e3779b9ul) & 0xffffff;
-        snprintf(*tmp, len, "%s.tmp%06lx", target, r);
+        snprintf(*tmp, len, "%.*s.tmp%06lx", (int)(dir + base), target, r);
         int fd = open(*tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOCTTY, mode);
+        if (fd >= 0 && len <= sizeof temp_name) {
+            memcpy(temp_name, *tmp, len);
+            temp_live = 1;
+        }
         if (fd >= 0 || errno != EEXIST) return fd;
     }
     errno = EEXIST;
@@ -281,10 +312,9 @@ static int write_replace(const niff_allocator *a, const char *target, const char
     if (!e && fsync(fd) != 0) e = errno;
     if (close(fd) != 0 && !e) e = errno;
     if (!e && rename(tmp, target) != 0) e = errno;
-    if (e) {
-        unlink(tmp);
-        io_error(err, "cannot write", shown, e);
-    }
+    if (e) unlink(tmp);
+    temp_live = 0; /* after: a signal before it unlinks a name that is gone or going */
+    if (e) io_error(err, "cannot write", shown, e);
     niffi_free(a, tmp);
     return e ? -1 : 0;
 }
