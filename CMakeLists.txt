@@ -18,6 +18,12 @@ option(NIFF_LIBFUZZER "With NIFF_BUILD_FUZZ and clang, also build libFuzzer prog
 # (or where it is absent, e.g. the MIPS cross build) the exporters leave textures out.
 option(NIFF_PNG "Encode exported textures as PNG with libspng when it is found" ON)
 
+# With no build type given (single-config generators), build optimised: a plain
+# `cmake -B build` is what users install and benchmark.
+if(NOT CMAKE_CONFIGURATION_TYPES AND NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Debug, Release, RelWithDebInfo, MinSizeRel)" FORCE)
+endif()
+
 include(GNUInstallDirs)
 
 # Strict C11 without GNU extensions: the library must build with any C11 compiler.
@@ -36,7 +42,9 @@ if(NIFF_SANITIZE)
     add_link_options(${NIFF_SANITIZE_FLAGS})
 endif()
 
-set(NIFF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+# The SDK's real files and the judges (../shared beside the clone). Tests that need one skip
+# where it is missing, and fail instead with NIFF_REQUIRE_REAL=1 in the environment (.ci/run).
+set(NIFF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder of real NIFF files")
 # Tests that run the CLI prefix it with this (space-separated, "" when native):
 # under qemu-user, a program that the test execs through the shell runs on the host.
 set(NIFF_EMULATOR "")
@@ -240,6 +248,9 @@ target_link_libraries(make_examples PRIVATE niff)
 if(NIFF_BUILD_TESTS)
     enable_testing()
     file(GLOB NIFF_TEST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/test_*.c")
+    # Every test is in the inner loop's `ctest -L quick` (under 15 s in all) but these,
+    # the sweeps that take seconds each; a new test over about a second goes here.
+    set(NIFF_SLOW_TESTS test_alloc test_damage test_check_damage)
     foreach(source IN LISTS NIFF_TEST_SOURCES)
         get_filename_component(name "${source}" NAME_WE)
         niff_add_internal_program(${name} "${source}")
@@ -252,7 +263,11 @@ if(NIFF_BUILD_TESTS)
         endif()
         target_compile_definitions(${name} PRIVATE NIFF_EMULATOR="${NIFF_EMULATOR}")
         add_test(NAME ${name} COMMAND ${name})
-        set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+        # test.h's test_summary() exits 77 when tests skipped and none failed.
+        set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+        if(NOT name IN_LIST NIFF_SLOW_TESTS)
+            set_tests_properties(${name} PROPERTIES LABELS quick)
+        endif()
     endforeach()
     # The independent glTF evaluator (tests/gltf_eval.h) reads JSON with cJSON, not with
     # niff's code; without libcjson (e.g. the MIPS cross build) its test only skips.
@@ -274,6 +289,7 @@ if(NIFF_BUILD_TESTS)
         endif()
         add_test(NAME layers COMMAND "${NIFF_BASH}" "${PROJECT_SOURCE_DIR}/tests/layers.sh"
             "${PROJECT_SOURCE_DIR}" ${NIFF_LAYERS_NM})
+        set_tests_properties(layers PROPERTIES LABELS quick)
     endif()
     if(TARGET test_import AND TARGET niff_assimp)
         target_compile_definitions(test_import PRIVATE NIFF_TEST_HAVE_ASSIMP=1)
@@ -296,7 +312,7 @@ if(NIFF_BUILD_TESTS)
                 NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>" NIFF_EMULATOR="${NIFF_EMULATOR}")
             add_dependencies(test_import_models niff_cli)
             add_test(NAME test_import_models COMMAND test_import_models)
-            set_tests_properties(test_import_models PROPERTIES TIMEOUT 600)
+            set_tests_properties(test_import_models PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
         else()
             message(WARNING "libcjson not found: test_import_models is not built")
         endif()

@@ -38,6 +38,18 @@ static const cli_command commands[] = {
 
 #define COMMAND_NUM (sizeof commands / sizeof commands[0])
 
+/* `niff --version`'s second line: the optional parts built in, yes or no each. */
+static void print_features(FILE *out)
+{
+#ifdef NIFF_HAVE_ASSIMP
+    const char *assimp = "yes";
+#else
+    const char *assimp = "no";
+#endif
+    fprintf(out, "features: png %s, assimp %s\n", niff_features() & NIFF_FEATURE_PNG ? "yes" : "no",
+            assimp);
+}
+
 int cli_is_help(const char *arg)
 {
     return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
@@ -184,6 +196,7 @@ static int run(int argc, char **argv)
     }
     if (strcmp(argv[1], "--version") == 0) {
         printf("niff %s (libniff %s)\n", NIFF_VERSION_STRING, niff_version_string());
+        print_features(stdout);
         return CLI_OK;
     }
     const cli_command *c = find_command(argv[1]);

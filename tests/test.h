@@ -84,32 +84,42 @@ static int test_skipped_;
         return;                                                \
     } while (0)
 
-/* Is this a CI run (CI set, and not "false" or "0")? CI has ../shared. */
-static inline int test_in_ci(void)
+/* Must the ../shared files be there? The project's own variable, set by .ci/run:
+ * NIFF_REQUIRE_REAL=1 (anything but empty, "0" or "false"). Not CI=true, which every
+ * hosted CI sets, also for clones that have no ../shared beside them. */
+static inline int test_require_shared(void)
 {
-    const char *ci = getenv("CI");
-    return ci && *ci && strcmp(ci, "false") != 0 && strcmp(ci, "0") != 0;
+    const char *v = getenv("NIFF_REQUIRE_REAL");
+    return v && *v && strcmp(v, "false") != 0 && strcmp(v, "0") != 0;
 }
 
 /* A test whose ../shared file is absent: a user's clone may lack ../shared
- * and skips, but CI has it, so under CI a missing file fails the test.
- * Every test that needs a ../shared file ends this way when it is missing. */
-#define SKIP_SHARED(why)                                                      \
-    do {                                                                      \
-        if (test_in_ci()) {                                                   \
-            TEST_FAIL_("%s (a ../shared file is missing, and CI=true)", why); \
-            return;                                                           \
-        }                                                                     \
-        SKIP(why);                                                            \
+ * and skips, but CI has it, so with NIFF_REQUIRE_REAL=1 a missing file fails
+ * the test. Every test that needs a ../shared file ends this way when it is
+ * missing. */
+#define SKIP_SHARED(why)                                                                  \
+    do {                                                                                  \
+        if (test_require_shared()) {                                                      \
+            TEST_FAIL_("%s (a ../shared file is missing, and NIFF_REQUIRE_REAL=1)", why); \
+            return;                                                                       \
+        }                                                                                 \
+        SKIP(why);                                                                        \
     } while (0)
 
+/* The exit status that tells ctest a program skipped (SKIP_RETURN_CODE in CMakeLists.txt). */
+#define TEST_SKIP_STATUS 77
+
+/* The closing line, and the exit status: 1 when a test failed, TEST_SKIP_STATUS when
+ * none failed but some skipped (ctest then shows the program as Skipped, not Passed,
+ * so a clone without ../shared does not claim checks it never ran), else 0. */
 static int test_summary(void)
 {
     if (test_skipped_)
         printf("%d passed, %d failed, %d skipped\n", test_passed_, test_failed_, test_skipped_);
     else
         printf("%d passed, %d failed\n", test_passed_, test_failed_);
-    return test_failed_ ? 1 : 0;
+    if (test_failed_) return 1;
+    return test_skipped_ ? TEST_SKIP_STATUS : 0;
 }
 
 #endif

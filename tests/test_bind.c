@@ -502,7 +502,7 @@ static void test_bind_long_chain(void)
 
 /* The real envelope files: their copies coincide at the recovered bind pose
  * to float precision (1e-6 of the model size), far from frame 0. A missing
- * file fails under CI=true and skips elsewhere. */
+ * file fails with NIFF_REQUIRE_REAL=1 and skips elsewhere. */
 static void bind_real(const char *name, double frame0_max_at_least)
 {
     char path[512];

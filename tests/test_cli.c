@@ -544,6 +544,10 @@ static void test_help_and_version(void)
     CHECK_EQ_INT(r.status, 0);
     CHECK(starts_with(&r.out, "niff "));
     CHECK(contains(&r.out, want));
+    /* the second line lists the optional parts, the library's as niff_features() says */
+    snprintf(want, sizeof want, "\nfeatures: png %s, assimp ",
+             niff_features() & NIFF_FEATURE_PNG ? "yes" : "no");
+    CHECK(contains(&r.out, want));
     run_free(&r);
 }
 
@@ -657,10 +661,8 @@ static void test_rewrite(void)
     check_rewrite(arm);
     check_rewrite(cube);
     snprintf(real, sizeof real, "%s/real/env_animal.niff", NIFF_SHARED_DIR);
-    if (access(real, R_OK) == 0)
-        check_rewrite(real);
-    else if (test_in_ci())
-        TEST_FAIL_("%s is missing (CI=true)", real);
+    int have_real = access(real, R_OK) == 0;
+    if (have_real) check_rewrite(real);
     /* in place */
     test_buf before = slurp(cube);
     run_result r = run_cli(ARGS("rewrite", cube, cube));
@@ -670,6 +672,7 @@ static void test_rewrite(void)
     free(before.data);
     free(after.data);
     run_free(&r);
+    if (!have_real) SKIP_SHARED("real/env_animal.niff is missing: its rewrite was not tried");
 }
 
 /* ---- main ------------------------------------------------------------------------- */

@@ -1115,12 +1115,10 @@ static void test_allocation_failures(void)
 }
 
 /* A niff built without Assimp still has the command, which says why it
- * cannot read models (the MIPS stage builds this way). */
+ * cannot read models (the MIPS stage builds this way; tests/assimp/ tests the other). */
+#ifndef NIFF_TEST_HAVE_ASSIMP
 static void test_cli_without_assimp(void)
 {
-#ifdef NIFF_TEST_HAVE_ASSIMP
-    SKIP("this niff has the Assimp front end (tests/assimp/ tests it)");
-#else
     NEED_CLI();
     char out[512];
     tmp_path(out, sizeof out, "out.niff");
@@ -1132,8 +1130,8 @@ static void test_cli_without_assimp(void)
     r = run_cli(ARGS("import", "model.gltf"));
     CHECK_EQ_INT(r.status, 2);
     run_free(&r);
-#endif
 }
+#endif
 
 int main(void)
 {
@@ -1151,7 +1149,9 @@ int main(void)
     RUN(test_morph);
     RUN(test_builder_additions);
     RUN(test_allocation_failures);
+#ifndef NIFF_TEST_HAVE_ASSIMP
     RUN(test_cli_without_assimp);
+#endif
     remove_tmpdir();
     return test_summary();
 }

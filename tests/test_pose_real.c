@@ -18,7 +18,7 @@
  * frames is pinned in tests/golden/kirikobu_world.txt (written by this
  * program with --write-golden kirikobu after that fix).
  *
- * A missing ../shared file fails under CI=true and skips elsewhere
+ * A missing ../shared file fails with NIFF_REQUIRE_REAL=1 and skips elsewhere
  * (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>

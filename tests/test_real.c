@@ -5,8 +5,8 @@
  * `niff check` exits 0 on it, and `niff dump` prints it (JSON: valid, with
  * the spec's names).
  *
- * A user's clone without ../shared skips; under CI (CI=true) a missing file
- * is a failure (SKIP_SHARED). */
+ * A user's clone without ../shared skips; with NIFF_REQUIRE_REAL=1 (as .ci/run sets it) a missing
+ * file is a failure (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>

@@ -28,6 +28,10 @@ extern "C" {
 #define NIFF_VERSION_PATCH 0
 const char *niff_version_string(void);
 
+/* The optional parts this libniff was built with (NIFF_FEATURE_* bits). */
+#define NIFF_FEATURE_PNG 1u /* PNG texture encoding in exports (libspng) */
+unsigned niff_features(void);
+
 /* ---- memory ---------------------------------------------------------- */
 
 /* Where libniff takes its memory from. Every options struct has one; all-zero

@@ -7,6 +7,15 @@ const char *niff_version_string(void)
     return NIFF_VERSION_STRING;
 }
 
+unsigned niff_features(void)
+{
+    unsigned features = 0;
+#ifdef NIFF_HAVE_SPNG
+    features |= NIFF_FEATURE_PNG;
+#endif
+    return features;
+}
+
 const char *niff_list_name(niff_list_id id)
 {
     return (unsigned)id < NIFF_LIST_COUNT ? niffi_lists[id].name : "?";

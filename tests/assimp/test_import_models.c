@@ -8,7 +8,7 @@
  *
  * Built only with the Assimp front end (CMakeLists.txt); the models are a
  * Debian package (assimp-testmodels): a missing one skips, and fails under
- * CI=true. */
+ * NIFF_REQUIRE_REAL=1. */
 #define _POSIX_C_SOURCE 200809L /* for test_util.h */
 #include <assimp/cimport.h>
 #include <assimp/scene.h>
@@ -371,7 +371,7 @@ static int models_present(const char *path)
 #define NEED_MODEL(path)                                                               \
     do {                                                                               \
         if (!models_present(path)) {                                                   \
-            if (test_in_ci()) {                                                        \
+            if (test_require_shared()) {                                               \
                 TEST_FAIL_("%s is missing (apt-get install assimp-testmodels)", path); \
                 return;                                                                \
             }                                                                          \
@@ -578,8 +578,8 @@ static void test_source_rate(void)
     NEED_CLI();
     NEED_MODEL(MODELS "/X/anim_test.x");
     static const char *const models[] = {"X/anim_test.x", "BVH/01_01.bvh", "X/anim_test.x"};
-    static const char *const source[] = {"--fps", "source", NULL}, *const f48[] = {"--fps", "48",
-                                                                                   NULL};
+    /* sized for model_at's 6 extras: gcc -O3 unrolls its copy loop and cannot see the NULL */
+    static const char *const source[7] = {"--fps", "source"}, *const f48[7] = {"--fps", "48"};
     static const double rate[3] = {24, 120, 48};
     double rest[3] = {0}, first[3] = {0};
     for (int i = 0; i < 3; i++) {
