@@ -363,6 +363,76 @@ static void test_channels(void)
     niff_free(f);
 }
 
+/* x of Obj o at each frame, against want (1e-4). */
+static void check_x_at(niff_pose *p, uint32_t o, const float *frame, const double *want, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        niff_pose_set_time(p, frame[i]);
+        niff_pose_update(p);
+        if (!(fabs(p->world[o].m[0][3] - want[i]) <= 1e-4))
+            TEST_FAIL_("frame %g: x %.6f, want %.6f", frame[i], p->world[o].m[0][3], want[i]);
+    }
+}
+
+/* Finding the segment (binary search over keys in order): a long LINEAR
+ * channel at its start, middle and end, equal keys (the last of them holds
+ * from its frame on), and keys that go back in time, which take what the
+ * runtime's scan from the first key takes: the segment before the first
+ * key after key 0 that is later than the frame (frame 25 among keys 0 10
+ * 20 5 30: the segment 5 -> 30). NIFF 1.0 KEY Anims alike. A channel that
+ * loses keys after the pose was made is sampled over the keys it has. */
+static void test_key_search(void)
+{
+    static niff_translation_key tr[1001], back[5];
+    static niff_anim anims[4];
+    niff_file *f = new_file();
+    uint32_t a = add_obj(f, "a", NIFF_NONE, 0, 0, 0, 0);
+    uint32_t b = add_obj(f, "b", NIFF_NONE, 0, 0, 0, 0);
+    uint32_t c = add_obj(f, "c", NIFF_NONE, 0, 0, 0, 0);
+    niff_anim_group *g = group_of(f, a);
+    for (uint32_t k = 0; k < 1000; k++) {
+        niff_translation_key t = {2, 3 * k, (float)k, 0, 0, 0, 0, 0};
+        tr[k] = t;
+    }
+    /* keys 500 and 501 at the same frame 1500, x 500 and 700 */
+    for (uint32_t k = 1000; k > 501; k--) tr[k] = tr[k - 1];
+    tr[501].key = 1500, tr[501].translate_x = 700;
+    g->use_animation_channel = NIFF2_ANIM_CHANNEL_TRANSLATION;
+    g->translation = tr, g->translation_num = 1001;
+    static const float back_frame[] = {0, 7, 15, 20, 22, 25, 40};
+    static const double back_x[] = {0, 7, 15, 38, 36.4, 34, 30};
+    static const uint32_t back_key[] = {0, 10, 20, 5, 30};
+    static const float back_val[] = {0, 10, 20, 50, 30};
+    for (int k = 0; k < 5; k++) {
+        niff_translation_key t = {2, back_key[k], back_val[k], 0, 0, 0, 0, 0};
+        back[k] = t;
+    }
+    g = group_of(f, b);
+    g->use_animation_channel = NIFF2_ANIM_CHANNEL_TRANSLATION;
+    g->translation = back, g->translation_num = 5;
+    anims[0] = key_anim(0, 10, 1, 0, 0);
+    anims[1] = key_anim(10, 4, 1, 10, 0);
+    anims[2] = key_anim(4, 20, 1, 40, 0);
+    anims[3] = key_anim(20, NIFF_NONE, 1, 20, 0);
+    g = group_of(f, c);
+    g->anim = anims, g->anim_num = 4, g->anim_type = 3; /* KEY */
+    niff_pose *p = pose_of(f, 0);
+    static const float long_frame[] = {-1,   0,       1.5f,    4,    1497, 1498.5f,
+                                       1500, 1501.5f, 2995.5f, 2997, 3000};
+    static const double long_x[] = {0, 0, 0.5, 4.0 / 3, 499, 499.5, 700, 600.5, 998.5, 999, 999};
+    check_x_at(p, a, long_frame, long_x, sizeof long_frame / sizeof long_frame[0]);
+    check_x_at(p, b, back_frame, back_x, sizeof back_frame / sizeof back_frame[0]);
+    static const float key_frame[] = {8, 12, 30};
+    static const double key_x[] = {8, 30, 20};
+    check_x_at(p, c, key_frame, key_x, sizeof key_frame / sizeof key_frame[0]);
+    group_of(f, a)->translation_num = 3; /* after the pose read the key order */
+    static const float short_frame[] = {4.5f, 100};
+    static const double short_x[] = {1.5, 2};
+    check_x_at(p, a, short_frame, short_x, 2);
+    niff_pose_free(p);
+    niff_free(f);
+}
+
 /* y translation of the Hermite case above, and the y key: a separate check
  * of the per-component Hermite (y: 0 -> 5, slopes 0: 5·smoothstep). */
 static void test_channel_hermite_components(void)
@@ -657,6 +727,7 @@ int main(void)
     RUN(test_full_anims);
     RUN(test_channels);
     RUN(test_channel_hermite_components);
+    RUN(test_key_search);
     RUN(test_scales_and_rotation_channels);
     RUN(test_overrides);
     RUN(test_cli_arm_obj);

@@ -153,7 +153,11 @@ typedef struct niff_pose {
 niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff_error *err);
 
 /* Samples every node's AnimGroup at `frame` into pose->local, keeping the
- * overridden channels; does not update world (call niff_pose_update). */
+ * overridden channels; does not update world (call niff_pose_update). The
+ * cost does not grow with the frame: a segment is found by binary search
+ * over the keys that niff_pose_create found in ascending order (a list
+ * whose keys go back in time is scanned past that point, with the same
+ * result). Keys moved out of order after the pose was made need a new pose. */
 void niff_pose_set_time(niff_pose *pose, float frame);
 
 /* Override one channel of a node's local transform (node out of range:

@@ -2,6 +2,7 @@
  * "Local transform"): NIFF 1.0 STATIC / FULL / KEY Anims and the NIFF 2.0
  * channels, into a niff_local_transform. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "niff/eval.h"
@@ -90,31 +91,68 @@ static float key_ease(uint32_t interpolation_type, float u)
     }
 }
 
-/* Segment of `frame` among n keys key(0..n-1), ascending: i with
- * key(i) <= frame < key(i+1) and u in [0, 1); u = 0 before the first key,
- * i = n-1 (u = 0) at or after the last. */
-typedef uint32_t (*key_at_fn)(const void *keys, uint32_t i);
-
-static uint32_t find_segment(const void *keys, uint32_t n, key_at_fn key_at, float frame, float *u)
+/* The frame of key i of a key list: n records of `stride` bytes, each with
+ * its uint32 frame `off` bytes in. */
+static uint32_t key_frame(const void *keys, size_t stride, size_t off, uint32_t i)
 {
-    uint32_t i = 0;
+    uint32_t k;
+    memcpy(&k, (const unsigned char *)keys + (size_t)i * stride + off, sizeof k);
+    return k;
+}
+
+/* How many of n keys, from the first, are in ascending order. */
+static uint32_t keys_in_order(const void *keys, size_t stride, size_t off, uint32_t n)
+{
+    uint32_t i = 1;
+    if (n == 0) return 0;
+    while (i < n && key_frame(keys, stride, off, i) >= key_frame(keys, stride, off, i - 1)) i++;
+    return i;
+}
+
+/* The segment of `frame` (which is later than key 0) as a scan from the
+ * first key finds it, keys in order or not: i such that key i + 1 is the
+ * first key after key 0 that is later than `frame` (i = n - 1 when there is
+ * none). The first `sorted` keys are in ascending order (keys_in_order),
+ * so over them that key is found by binary search; only past them (a file
+ * whose keys go back in time) is the scan needed. Flat in the time sampled:
+ * a long clip costs log2(keys) steps at its end as at its start. */
+static uint32_t find_later_key(const void *keys, size_t stride, size_t off, uint32_t n,
+                               uint32_t sorted, float frame)
+{
+    uint32_t end = sorted < n ? sorted : n, lo = 1, hi;
+    if (end < 1) end = 1;
+    hi = end;
+    while (lo < hi) { /* the first in [lo, hi) later than frame, else hi */
+        uint32_t mid = lo + (hi - lo) / 2;
+        if ((float)key_frame(keys, stride, off, mid) > frame)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    if (lo == end)
+        while (lo < n && !((float)key_frame(keys, stride, off, lo) > frame)) lo++;
+    return lo - 1;
+}
+
+/* Segment of `frame` among n keys: i with key(i) <= frame < key(i+1) and
+ * u in [0, 1); u = 0 before the first key, i = n-1 (u = 0) at or after the
+ * last. */
+static uint32_t find_segment(const niff_anim *keys, uint32_t n, uint32_t sorted, float frame,
+                             float *u)
+{
+    uint32_t i;
     *u = 0.0f;
-    if (n == 0 || !(frame > (float)key_at(keys, 0))) return 0;
-    while (i + 1 < n && (float)key_at(keys, i + 1) <= frame) i++;
+    if (n == 0 || !(frame > (float)keys[0].key)) return 0;
+    i = find_later_key(keys, sizeof *keys, offsetof(niff_anim, key), n, sorted, frame);
     if (i + 1 < n) {
-        float k0 = (float)key_at(keys, i), k1 = (float)key_at(keys, i + 1);
+        float k0 = (float)keys[i].key, k1 = (float)keys[i + 1].key;
         if (k1 > k0) *u = (frame - k0) / (k1 - k0);
     }
     return i;
 }
 
-static uint32_t anim_key_at(const void *keys, uint32_t i)
-{
-    return ((const niff_anim *)keys)[i].key;
-}
-
 /* NIFF 1.0 Anims of a group at `frame` (spec §3.14). */
-static trs sample_anims(const niff_anim_group *g, float frame)
+static trs sample_anims(const niff_anim_group *g, uint32_t sorted, float frame)
 {
     uint32_t type = g->anim_type, n = g->anim_num;
     trs a = anim_trs(&g->anim[0]);
@@ -139,7 +177,7 @@ static trs sample_anims(const niff_anim_group *g, float frame)
     }
     if (type == ANIM_TYPE_KEY) {
         float u;
-        uint32_t i = find_segment(g->anim, n, anim_key_at, frame, &u);
+        uint32_t i = find_segment(g->anim, n, sorted, frame, &u);
         a = anim_trs(&g->anim[i]);
         if (u > 0.0f) {
             trs b = anim_trs(&g->anim[i + 1]);
@@ -157,6 +195,14 @@ typedef struct chan_key {
 } chan_key;
 
 typedef void (*chan_get_fn)(const void *keys, uint32_t i, chan_key *out);
+
+/* Where every NIFF 2.0 key type keeps its frame. */
+#define KEY_OFF offsetof(niff_rotate_key, key)
+_Static_assert(offsetof(niff_translation_key, key) == KEY_OFF &&
+                   offsetof(niff_scale_key, key) == KEY_OFF &&
+                   offsetof(niff_rotate_axis_key, key) == KEY_OFF &&
+                   offsetof(niff_orientation_xy_key, key) == KEY_OFF,
+               "NIFF 2.0 keys keep their frame at one offset");
 
 static void get_rotate(const void *keys, uint32_t i, chan_key *o)
 {
@@ -214,8 +260,8 @@ static void get_orientation_xy(const void *keys, uint32_t i, chan_key *o)
  * is the cubic Hermite curve with the keys' differentials as slopes per
  * frame (docs/eval.md). Before the first key: the first value; at or after
  * the last: the last value. */
-static void sample_channel(const void *keys, uint32_t n, chan_get_fn get, int dim, float frame,
-                           float *out)
+static void sample_channel(const void *keys, uint32_t n, size_t stride, uint32_t sorted,
+                           chan_get_fn get, int dim, float frame, float *out)
 {
     chan_key k0, k1;
     uint32_t i = 0;
@@ -223,12 +269,10 @@ static void sample_channel(const void *keys, uint32_t n, chan_get_fn get, int di
     memset(&k1, 0, sizeof k1);
     get(keys, 0, &k0);
     if (frame > (float)k0.key) {
-        while (i + 1 < n) {
-            get(keys, i + 1, &k1);
-            if ((float)k1.key > frame) break;
-            i++;
-            k0 = k1;
-        }
+        /* every key type has its frame at the same place (KEY_OFF) */
+        i = find_later_key(keys, stride, KEY_OFF, n, sorted, frame);
+        get(keys, i, &k0);
+        if (i + 1 < n) get(keys, i + 1, &k1);
     }
     if (i + 1 >= n || !(frame > (float)k0.key) || k1.key <= k0.key ||
         k0.interpolation_type == NIFF2_INTERPOLATION_TYPE_CONST) {
@@ -315,44 +359,72 @@ static int chan_on(const niff_anim_group *g, uint32_t bit, uint32_t num)
     return (g->use_animation_channel & bit) && num > 0;
 }
 
-/* The local transform of AnimGroup g at `frame`, into l (docs/eval.md). */
+/* The group's key lists in the order of niffi_key_order. */
+#define GROUP_KEYS(g, X)                                                          \
+    X(NIFFI_KEYS_ROTATE_X, (g)->rotate_x, (g)->rotate_x_num)                      \
+    X(NIFFI_KEYS_ROTATE_Y, (g)->rotate_y, (g)->rotate_y_num)                      \
+    X(NIFFI_KEYS_ROTATE_Z, (g)->rotate_z, (g)->rotate_z_num)                      \
+    X(NIFFI_KEYS_TRANSLATION, (g)->translation, (g)->translation_num)             \
+    X(NIFFI_KEYS_CLASSICAL_SCALE, (g)->classical_scale, (g)->classical_scale_num) \
+    X(NIFFI_KEYS_UNIQUE_SCALE, (g)->unique_scale, (g)->unique_scale_num)          \
+    X(NIFFI_KEYS_ROTATE_AXIS, (g)->rotate_axis, (g)->rotate_axis_num)             \
+    X(NIFFI_KEYS_ORIENTATION_XY, (g)->orientation_xy, (g)->orientation_xy_num)
+
+void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o)
+{
+    o->sorted[NIFFI_KEYS_ANIM] =
+        keys_in_order(g->anim, sizeof *g->anim, offsetof(niff_anim, key), g->anim_num);
+#define IN_ORDER(slot, keys, num) \
+    o->sorted[slot] = keys_in_order(keys, sizeof *(keys), KEY_OFF, num);
+    GROUP_KEYS(g, IN_ORDER)
+#undef IN_ORDER
+}
 
 /* The local transform of AnimGroup g at `frame` (docs/eval.md). The NIFF
  * 1.0 Anim scale is a unique scale in the runtime (inherited per local
  * axis), so it goes to unique_scale, as the UniqueScale channel does. */
-void niffi_sample_group(const niff_anim_group *g, float frame, niff_local_transform *l)
+void niffi_sample_group(const niff_anim_group *g, const niffi_key_order *o, float frame,
+                        niff_local_transform *l)
 {
+    static const niffi_key_order none; /* every list scanned from its first key */
+    if (!o) o = &none;
     niffi_local_identity(l);
     l->anim_rot_mtx_order = g->anim_rot_mtx_order;
     if (g->anim_num > 0 && !niffi_billboard_anim(g)) {
-        trs a = sample_anims(g, frame);
+        trs a = sample_anims(g, o->sorted[NIFFI_KEYS_ANIM], frame);
         memcpy(l->translate, a.t, sizeof a.t);
         memcpy(l->rotate, a.r, sizeof a.r);
         memcpy(l->unique_scale, a.s, sizeof a.s);
     }
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_X, g->rotate_x_num))
-        sample_channel(g->rotate_x, g->rotate_x_num, get_rotate, 1, frame, &l->rotate[0]);
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_Y, g->rotate_y_num))
-        sample_channel(g->rotate_y, g->rotate_y_num, get_rotate, 1, frame, &l->rotate[1]);
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_Z, g->rotate_z_num))
-        sample_channel(g->rotate_z, g->rotate_z_num, get_rotate, 1, frame, &l->rotate[2]);
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_TRANSLATION, g->translation_num))
-        sample_channel(g->translation, g->translation_num, get_translation, 3, frame, l->translate);
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, g->classical_scale_num))
-        sample_channel(g->classical_scale, g->classical_scale_num, get_scale, 3, frame, l->scale);
-    if (chan_on(g, NIFF2_ANIM_CHANNEL_UNIQUE_SCALE, g->unique_scale_num))
-        sample_channel(g->unique_scale, g->unique_scale_num, get_scale, 3, frame, l->unique_scale);
+#define CHANNEL(bit, keys, num, slot, get, dim, out) \
+    if (chan_on(g, bit, num))                        \
+    sample_channel(keys, num, sizeof *(keys), o->sorted[slot], get, dim, frame, out)
+    CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_X, g->rotate_x, g->rotate_x_num, NIFFI_KEYS_ROTATE_X,
+            get_rotate, 1, &l->rotate[0]);
+    CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_Y, g->rotate_y, g->rotate_y_num, NIFFI_KEYS_ROTATE_Y,
+            get_rotate, 1, &l->rotate[1]);
+    CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_Z, g->rotate_z, g->rotate_z_num, NIFFI_KEYS_ROTATE_Z,
+            get_rotate, 1, &l->rotate[2]);
+    CHANNEL(NIFF2_ANIM_CHANNEL_TRANSLATION, g->translation, g->translation_num,
+            NIFFI_KEYS_TRANSLATION, get_translation, 3, l->translate);
+    CHANNEL(NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE, g->classical_scale, g->classical_scale_num,
+            NIFFI_KEYS_CLASSICAL_SCALE, get_scale, 3, l->scale);
+    CHANNEL(NIFF2_ANIM_CHANNEL_UNIQUE_SCALE, g->unique_scale, g->unique_scale_num,
+            NIFFI_KEYS_UNIQUE_SCALE, get_scale, 3, l->unique_scale);
     /* rotate_matrix = R_orientation_xy · R_rotate_axis (docs/eval.md) */
     if (chan_on(g, NIFF2_ANIM_CHANNEL_ROTATE_AXIS, g->rotate_axis_num)) {
         float v[4], m[3][3];
-        sample_channel(g->rotate_axis, g->rotate_axis_num, get_rotate_axis, 4, frame, v);
+        CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_AXIS, g->rotate_axis, g->rotate_axis_num,
+                NIFFI_KEYS_ROTATE_AXIS, get_rotate_axis, 4, v);
         axis_angle_matrix(v, m);
         mat3_mul(l->rotate_matrix, m, l->rotate_matrix);
     }
     if (chan_on(g, NIFF2_ANIM_CHANNEL_ORIENTATION_XY, g->orientation_xy_num)) {
         float v[6], m[3][3];
-        sample_channel(g->orientation_xy, g->orientation_xy_num, get_orientation_xy, 6, frame, v);
+        CHANNEL(NIFF2_ANIM_CHANNEL_ORIENTATION_XY, g->orientation_xy, g->orientation_xy_num,
+                NIFFI_KEYS_ORIENTATION_XY, get_orientation_xy, 6, v);
         orientation_matrix(v, m);
         mat3_mul(l->rotate_matrix, m, l->rotate_matrix);
     }
+#undef CHANNEL
 }

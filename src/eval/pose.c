@@ -80,6 +80,9 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
     POSE_ALLOC(in->billboard, n);
     POSE_ALLOC(in->chain, chains);
     POSE_ALLOC(in->chain_of, n);
+    POSE_ALLOC(in->key_order, f->anim_list.anim_group_num);
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++)
+        niffi_key_order_of(&f->anim_list.anim_group[g], &in->key_order[g]);
     for (uint32_t id = 0; id < n; id++) {
         in->anim[id] = niffi_node_anim(f, id);
         if (in->anim[id] >= f->anim_list.anim_group_num) in->anim[id] = NIFF_NONE;
@@ -117,7 +120,7 @@ void niff_pose_set_time(niff_pose *p, float frame)
         if (g == NIFF_NONE)
             niffi_local_identity(&l);
         else
-            niffi_sample_group(&f->anim_list.anim_group[g], frame, &l);
+            niffi_sample_group(&f->anim_list.anim_group[g], &p->internal_->key_order[g], frame, &l);
         if (mask & NIFF_POSE_OVERRIDE_TRANSLATE)
             memcpy(l.translate, dst->translate, sizeof l.translate);
         if (mask & NIFF_POSE_OVERRIDE_ROTATE) {

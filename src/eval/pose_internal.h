@@ -81,12 +81,34 @@ typedef struct niffi_chain {
     double goal[3], up[3];
 } niffi_chain;
 
+/* An AnimGroup's key lists: the NIFF 1.0 Anims, then the NIFF 2.0 channels. */
+enum {
+    NIFFI_KEYS_ANIM,
+    NIFFI_KEYS_ROTATE_X,
+    NIFFI_KEYS_ROTATE_Y,
+    NIFFI_KEYS_ROTATE_Z,
+    NIFFI_KEYS_TRANSLATION,
+    NIFFI_KEYS_CLASSICAL_SCALE,
+    NIFFI_KEYS_UNIQUE_SCALE,
+    NIFFI_KEYS_ROTATE_AXIS,
+    NIFFI_KEYS_ORIENTATION_XY,
+    NIFFI_KEYS_NUM
+};
+
+/* How many keys of each list, from the first, are in ascending order of
+ * frame (the whole list in a well-made file): sampling finds a segment
+ * among them by binary search (anim.c). */
+typedef struct niffi_key_order {
+    uint32_t sorted[NIFFI_KEYS_NUM];
+} niffi_key_order;
+
 struct niffi_pose {
     niffi_arena *arena;
     niff_allocator allocator;          /* of the options: frees the pose itself */
     int oom;                           /* a warning could not be stored */
     uint32_t base[NIFFI_KIND_NUM + 1]; /* first id of each kind; [NUM] = node_num */
     uint32_t *anim;                    /* AnimGroup of each node, or NIFF_NONE */
+    niffi_key_order *key_order;        /* per AnimGroup, read at creation */
     uint32_t *order;                   /* evaluation order: every node after its dependencies */
     niffi_xf *xf;                      /* the state of each node after update */
     uint32_t (*target)[NIFFI_C_NUM];   /* constraint targets (node ids or NIFF_NONE) */
@@ -110,8 +132,12 @@ void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char 
 /* ---- anim.c */
 int niffi_valid_rot_order(uint32_t order);
 void niffi_local_identity(niff_local_transform *l);
-/* The local transform of AnimGroup g at `frame`. */
-void niffi_sample_group(const niff_anim_group *g, float frame, niff_local_transform *l);
+/* The local transform of AnimGroup g at `frame`; o from niffi_key_order_of
+ * (NULL: every key list scanned from its first key, the same result). */
+void niffi_sample_group(const niff_anim_group *g, const niffi_key_order *o, float frame,
+                        niff_local_transform *l);
+void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o);
+
 /* The group's billboard Anim (BILLBOARD_OBJ type or tag), or NULL. */
 const niff_anim *niffi_billboard_anim(const niff_anim_group *g);
 
