@@ -136,13 +136,20 @@ static uint32_t clip_end(const niff_file *f, unsigned long *keys)
         for (uint32_t k = 0; k < g->anim_num; k++)
             if (g->anim[k].key > end) end = g->anim[k].key;
         if (g->anim_type == 2 && g->anim_num > end) end = g->anim_num - 1; /* FULL */
-#define LAST(member)                               \
-    *keys += g->member##_num;                      \
-    for (uint32_t k = 0; k < g->member##_num; k++) \
-        if (g->member[k].key > end) end = g->member[k].key;
-        LAST(rotate_x)
-        LAST(rotate_y) LAST(rotate_z) LAST(translation) LAST(classical_scale) LAST(unique_scale)
-            LAST(rotate_axis) LAST(orientation_xy)
+#define LAST(member)                                            \
+    do {                                                        \
+        *keys += g->member##_num;                               \
+        for (uint32_t k = 0; k < g->member##_num; k++)          \
+            if (g->member[k].key > end) end = g->member[k].key; \
+    } while (0)
+        LAST(rotate_x);
+        LAST(rotate_y);
+        LAST(rotate_z);
+        LAST(translation);
+        LAST(classical_scale);
+        LAST(unique_scale);
+        LAST(rotate_axis);
+        LAST(orientation_xy);
 #undef LAST
     }
     return end;
