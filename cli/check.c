@@ -22,13 +22,14 @@
 
 #include "cli.h"
 #include "json.h"
+#include "n64.h"
 
 #define CHECK_DEFAULT_MAX_ISSUES 100u
 
 static const char *const check_flags[] = {"--json", "--strict", NULL};
 
 static const cli_spec check_spec = {
-    "FILE... [--json] [--strict] [--max-issues N]",
+    "FILE... [--json] [--strict] [--max-issues N] [--target n64[:scale=S,cache=N,budget=P]]",
     "Check each FILE against the NIFF 1.0/2.0 rules: tags and sizes, list order,\n"
     "every reference and index, the Envelope System rules, weights. Prints one\n"
     "line per diagnostic (FILE:0xOFFSET: error|warning CODE PATH: message; codes\n"
@@ -39,7 +40,13 @@ static const cli_spec check_spec = {
     "                  \"offset\",\"path\",\"message\"}, ...]}\n"
     "  --strict        exit 1 on warnings too\n"
     "  --max-issues N  show at most N diagnostics per file, errors first\n"
-    "                  (default 100; 0 shows all)\n\n"
+    "                  (default 100; 0 shows all)\n"
+    "  --target n64[:scale=S,cache=N,budget=P]\n"
+    "                  also what niff2nvf and the N64 refuse (codes 08xx,\n"
+    "                  docs/n64.md) at niff2nvf's scale S (default 20) with an\n"
+    "                  N-entry vertex buffer (default 32), warning past P%% of\n"
+    "                  4 MB RDRAM (default 50); notes with the budget figures\n"
+    "                  on stderr, and in --json an \"n64\" object per file\n\n"
     "exit codes: 0 no errors, 1 errors (or warnings with --strict) in some FILE,\n"
     "2 usage error\n",
     check_flags, 1};
@@ -51,6 +58,8 @@ typedef struct file_report {
     uint8_t *shown;     /* per stored diagnostic: is it shown */
     uint32_t shown_num; /* how many are */
     uint32_t not_shown; /* every counted diagnostic that is not */
+    int has_budget;     /* --target n64, and the file reads */
+    niff_n64_budget budget;
 } file_report;
 
 /* Mark what --max-issues lets through: errors first, then warnings, each
@@ -75,14 +84,19 @@ static int select_shown(file_report *fr, uint32_t max)
 
 /* Check one file. A file that does not load becomes a result with its one
  * diagnostic (counted as an error), so every file is reported alike. */
-static int check_one(const char *path, uint32_t max, file_report *fr)
+static int check_one(const char *path, uint32_t max, const niff_check_opts *opts, file_report *fr)
 {
     memset(fr, 0, sizeof *fr);
     niff_error err;
     size_t size = 0;
     void *data = cli_load(path, &size, &err);
     if (data) {
-        niff_check_memory(data, size, NULL, &fr->r);
+        niff_check_memory(data, size, opts, &fr->r);
+        niff_file *f =
+            opts->target == NIFF_TARGET_N64 ? niff_read_memory(data, size, NULL, NULL) : NULL;
+        if (f && niff_n64_budget_of(f, &opts->n64, NULL, &fr->budget, NULL) == 0)
+            fr->has_budget = 1;
+        niff_free(f);
         free(data);
     } else {
         fr->r.diag = malloc(sizeof *fr->r.diag);
@@ -101,6 +115,7 @@ static void print_text(const char *name, const file_report *fr)
         if (fr->shown[i]) cli_print_diagnostic(stdout, name, &r->diag[i]);
     /* the summary after the diagnostics it sums up, even though it goes to stderr */
     fflush(stdout);
+    if (fr->has_budget) cli_n64_print(stderr, name, &fr->budget);
     fprintf(stderr, "%s: %u error%s, %u warning%s, %u not shown\n", name, r->error_num,
             r->error_num == 1 ? "" : "s", r->warning_num, r->warning_num == 1 ? "" : "s",
             fr->not_shown);
@@ -126,6 +141,7 @@ static void print_json(const char *name, const file_report *fr)
         json_end_object(&w);
     }
     json_end_array(&w);
+    if (fr->has_budget) cli_n64_json(&w, &fr->budget);
     json_end_object(&w);
     json_finish(&w);
 }
@@ -169,6 +185,11 @@ int cli_check(int argc, char **argv)
     uint32_t max;
     int rc = take_max_issues(&argc, argv, &max);
     if (rc != CLI_OK) return rc;
+    niff_check_opts opts = {0};
+    int target;
+    rc = cli_take_target(&argc, argv, check_spec.usage, &target, &opts.n64);
+    if (rc != CLI_OK) return rc;
+    if (target) opts.target = NIFF_TARGET_N64;
     int flag[2], n;
     const char **path = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *path);
     if (!path) {
@@ -184,7 +205,7 @@ int cli_check(int argc, char **argv)
     for (int i = 0; i < n; i++) {
         const char *name = cli_input_name(path[i]);
         file_report fr;
-        if (check_one(path[i], max, &fr) != 0) {
+        if (check_one(path[i], max, &opts, &fr) != 0) {
             cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
             failed = 1;
         } else {
@@ -196,6 +217,7 @@ int cli_check(int argc, char **argv)
         }
         free(fr.shown);
         niff_check_result_free(&fr.r);
+        niff_n64_budget_free(&fr.budget);
     }
     free(path);
     if (fflush(stdout) != 0) failed = 1;

@@ -4,8 +4,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "niff/build.h"
+#include "niff/check.h"
+#include "niff/niff.h"
 #include "rules/n64.h"
 #include "test_util.h"
+
+#define ARM NIFF_SOURCE_DIR "/examples/arm.niff"
 
 /* Triangle fan around vertex 0: (0, i, i + 1) for i = 1 .. n. */
 static uint32_t *fan(uint32_t n)
@@ -149,12 +154,398 @@ static void test_texels(void)
     CHECK(!niffi_n64_pow2(0) && !niffi_n64_pow2(30) && !niffi_n64_pow2(211));
 }
 
+/* ---- check --target n64 on built files ------------------------------------------ */
+
+/* A quad (two triangles) at the given corners, with a texture of w x h
+ * texels of `colours` colours when w is not 0. */
+typedef struct quad_spec {
+    niff_vtx v[4];
+    uint32_t w, h, tex_type, wrap_s, wrap_t, colours;
+} quad_spec;
+
+static niff_file *quad(const quad_spec *q)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    if (!f) return NULL;
+    niff_st st[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    niff_groups g = {NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE};
+    uint32_t name = niff_add_name(f, "quad", &err);
+    g.vtx_group_index = niff_add_vtx_group(f, name, q->v, 4, &err);
+    g.st_group_index = q->w ? niff_add_st_group(f, st, 4, &err) : NIFF_NONE;
+    uint32_t tg = niff_add_tri_group(f, name, &g, &err);
+    niff_tri t = {0};
+    t.tri_nv_index = t.tri_color_index = NIFF_NONE;
+    t.vtx_nv_index0 = t.vtx_nv_index1 = t.vtx_nv_index2 = NIFF_NONE;
+    t.vtx_color_index0 = t.vtx_color_index1 = t.vtx_color_index2 = NIFF_NONE;
+    const uint32_t corner[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (int k = 0; k < 2; k++) {
+        t.vtx_index0 = t.st_index0 = corner[k][0];
+        t.vtx_index1 = t.st_index1 = corner[k][1];
+        t.vtx_index2 = t.st_index2 = corner[k][2];
+        if (!q->w) t.st_index0 = t.st_index1 = t.st_index2 = NIFF_NONE;
+        niff_add_tri(f, tg, &t, &err);
+    }
+    uint32_t mat = niff_add_mat(f, name, NULL, &err);
+    if (q->w) {
+        uint8_t *rgba = malloc(4 * (size_t)q->w * q->h);
+        if (!rgba) {
+            niff_free(f);
+            return NULL;
+        }
+        for (uint32_t i = 0; i < q->w * q->h; i++) {
+            uint32_t c = q->colours ? i % q->colours : 0;
+            rgba[4 * i] = (uint8_t)c;
+            rgba[4 * i + 1] = (uint8_t)(c >> 8);
+            rgba[4 * i + 2] = 0;
+            rgba[4 * i + 3] = 255;
+        }
+        uint32_t img = niff_add_tex_img(f, rgba, q->w, q->h, &err);
+        free(rgba);
+        uint32_t tex =
+            niff_add_tex(f, name, img, q->w, q->h, q->tex_type, q->wrap_s, q->wrap_t, &err);
+        niff_add_mat_tex(f, mat, tex, &err);
+    }
+    uint32_t obj = niff_add_obj(f, name, NIFF_NONE, NULL, &err);
+    if (niff_add_shape(f, name, obj, NIFF_TAG_TRI_GROUP, tg, mat, &err) == NIFF_NONE) {
+        TEST_FAIL_("build: %s", err.message);
+        niff_free(f);
+        return NULL;
+    }
+    return f;
+}
+
+static const quad_spec unit = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, 0, 0, 0, 0, 0, 0};
+#define RGBA16 (NIFFI_TEX_FORM_RGBA | NIFFI_TEX_DEPTH_16)
+#define CLAMP  (NIFF_TEX_CLAMP_S), (NIFF_TEX_CLAMP_T)
+
+/* Checks f at the target; returns the result (free it). */
+static niff_check_result check_n64(const niff_file *f, float scale, uint32_t budget)
+{
+    niff_check_opts o = {0};
+    o.target = NIFF_TARGET_N64;
+    o.n64.scale = scale;
+    o.n64.budget_percent = budget;
+    niff_check_result r;
+    niff_check(f, &o, &r);
+    return r;
+}
+
+static uint32_t count(const niff_check_result *r, niff_code code)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < r->diag_num; i++) n += r->diag[i].code == code;
+    return n;
+}
+
+static const niff_error *find(const niff_check_result *r, niff_code code)
+{
+    for (uint32_t i = 0; i < r->diag_num; i++)
+        if (r->diag[i].code == code) return &r->diag[i];
+    return NULL;
+}
+
+/* No 08xx diagnostic on a small clamped quad; the figures are exact. */
+static void test_clean_quad(void)
+{
+    quad_spec q = unit;
+    q.w = q.h = 32;
+    q.tex_type = RGBA16;
+    q.wrap_s = NIFF_TEX_CLAMP_S;
+    q.wrap_t = NIFF_TEX_CLAMP_T;
+    niff_file *f = quad(&q);
+    if (!f) return;
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.error_num, 0);
+    CHECK_EQ_U32(r.warning_num, 0);
+    niff_check_result_free(&r);
+    niff_n64_budget b;
+    CHECK_EQ_INT(niff_n64_budget_of(f, NULL, NULL, &b, NULL), 0);
+    CHECK_NEAR(b.scale, 20, 0);
+    CHECK_EQ_U32(b.cache, 32);
+    CHECK_NEAR(b.extent, 1, 0);
+    CHECK_NEAR(b.scale_max, 32767, 0);
+    CHECK_NEAR(b.finest, 1, 0);
+    CHECK_NEAR(b.scale_min, 1, 0);
+    CHECK_EQ_U32(b.mesh_num, 1);
+    CHECK_EQ_U32(b.mesh[0].triangles, 2);
+    CHECK_EQ_U32(b.mesh[0].vertices, 4);
+    CHECK_EQ_U32(b.mesh[0].loads, 1);
+    CHECK_EQ_U64(b.vertices_loaded, 4);
+    CHECK_EQ_U64(b.vtx_bytes, 64);
+    CHECK_EQ_U64(b.dl_commands, 4); /* one gsSPVertex, two triangles, the end */
+    CHECK_EQ_U64(b.dl_bytes, 32);
+    CHECK_EQ_U64(b.texture_bytes, 2048);
+    CHECK_EQ_U64(b.bytes, 64 + 32 + 2048);
+    niff_n64_budget_free(&b);
+    niff_n64_opts bad = {0};
+    bad.cache = 2;
+    niff_error err;
+    CHECK_EQ_INT(niff_n64_budget_of(f, &bad, NULL, &b, &err), -1);
+    CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
+    niff_free(f);
+}
+
+/* x = 2000 at scale 20 (limit 1638.35): W0801 on the coordinate, with the
+ * scales that fit; at scale 10 (limit 3276.7) none. */
+static void test_s16_range(void)
+{
+    quad_spec q = unit;
+    q.v[1].x_coordinate = 2000;
+    q.v[2].x_coordinate = 2000;
+    niff_file *f = quad(&q);
+    if (!f) return;
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.error_num, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_S16_RANGE), 1);
+    const niff_error *d = find(&r, NIFF_E_N64_S16_RANGE);
+    if (d) {
+        CHECK_STR(d->path, "VtxList.vtx_group[0].vtx[1].x_coordinate");
+        CHECK_STR(d->message, "2000 is beyond +-1638.35 (s16 at scale 20); 2 coordinates of "
+                              "this group are; scales 1 to 16.3835 fit the model above its "
+                              "detail 1");
+    }
+    niff_check_result_free(&r);
+    r = check_n64(f, 10, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_S16_RANGE), 0);
+    niff_check_result_free(&r);
+    niff_free(f);
+}
+
+/* Corners 0.01 apart: at 1/20 all four become (0, 0, 0); at scale 200 they
+ * stay apart (0, 2, 2, 0 units). */
+static void test_merge(void)
+{
+    quad_spec q = {{{0, 0, 0}, {0.01f, 0, 0}, {0.01f, 0.01f, 0}, {0, 0.01f, 0}}, 0, 0, 0, 0, 0, 0};
+    niff_file *f = quad(&q);
+    if (!f) return;
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_MERGE), 1);
+    const niff_error *d = find(&r, NIFF_E_N64_MERGE);
+    if (d) {
+        CHECK_STR(d->path, "VtxList.vtx_group[0].vtx[0].x_coordinate");
+        CHECK_STR(d->message, "4 of 4 vertices fall on another distinct one at 1/20 = 0.05 "
+                              "(vtx[0] and vtx[1] both become s16 (0, 0, 0)); a larger scale "
+                              "keeps them apart");
+    }
+    niff_check_result_free(&r);
+    r = check_n64(f, 200, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_MERGE), 0);
+    CHECK_EQ_U32(r.warning_num, 0);
+    niff_check_result_free(&r);
+    niff_free(f);
+}
+
+static void test_textures(void)
+{
+    quad_spec q = unit;
+    q.w = q.h = 128; /* 32768 bytes at 16 bits */
+    q.tex_type = RGBA16;
+    q.wrap_s = NIFF_TEX_CLAMP_S;
+    q.wrap_t = NIFF_TEX_CLAMP_T;
+    niff_file *f = quad(&q);
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.warning_num, 1);
+    const niff_error *d = find(&r, NIFF_E_N64_TMEM);
+    if (d) {
+        CHECK_STR(d->path, "TexList.tex[0].tex_type");
+        CHECK_STR(d->message, "128x128 texels at 16 bits need 32768 bytes of TMEM, more than "
+                              "4096; 32x64 fits (niff2nvf splits the texture per triangle "
+                              "otherwise)");
+    } else {
+        TEST_FAIL_("no W0803");
+    }
+    niff_check_result_free(&r);
+    /* 1% of RDRAM is 41943 bytes: 32768 + Vtx and display list fit, so W0809 only at 1% of a
+       256x128 */
+    r = check_n64(f, 0, 1);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_RDRAM), 0);
+    niff_check_result_free(&r);
+    niff_free(f);
+
+    q.w = 256;
+    f = quad(&q);
+    r = check_n64(f, 0, 1);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_RDRAM), 1);
+    d = find(&r, NIFF_E_N64_RDRAM);
+    if (d)
+        CHECK_STR(d->message, "65632 bytes (Vtx 64, display lists 32, textures 65536) are more "
+                              "than 1% of the N64's 4 MB RDRAM, which also holds code, frame "
+                              "buffers and the z-buffer");
+    niff_check_result_free(&r);
+    niff_free(f);
+
+    /* wrapped 30x30: W0804 on tex_wrap_s; clamped in S only: on tex_wrap_t */
+    q.w = q.h = 30;
+    q.wrap_s = q.wrap_t = 0;
+    f = quad(&q);
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.warning_num, 1);
+    d = find(&r, NIFF_E_N64_TEX_POW2);
+    if (d) CHECK_STR(d->path, "TexList.tex[0].tex_wrap_s");
+    niff_check_result_free(&r);
+    niff_free(f);
+    q.wrap_s = NIFF_TEX_CLAMP_S;
+    q.wrap_t = NIFF_TEX_MIRROR_T;
+    f = quad(&q);
+    r = check_n64(f, 0, 0);
+    d = find(&r, NIFF_E_N64_TEX_POW2);
+    if (d) CHECK_STR(d->path, "TexList.tex[0].tex_wrap_t");
+    CHECK(d != NULL);
+    niff_check_result_free(&r);
+    niff_free(f);
+
+    /* YUV: the one error */
+    q.w = q.h = 32;
+    q.wrap_s = NIFF_TEX_CLAMP_S;
+    q.wrap_t = NIFF_TEX_CLAMP_T;
+    q.tex_type = NIFFI_TEX_FORM_YUV | NIFFI_TEX_DEPTH_16;
+    f = quad(&q);
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.error_num, 1);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_YUV), 1);
+    niff_check_result_free(&r);
+    niff_free(f);
+
+    /* CI4 with 16 colours is fine, with 17 W0806 */
+    q.tex_type = NIFFI_TEX_FORM_CI | NIFFI_TEX_DEPTH_4;
+    q.colours = 16;
+    f = quad(&q);
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.warning_num, 0);
+    niff_check_result_free(&r);
+    niff_free(f);
+    q.colours = 17;
+    f = quad(&q);
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.warning_num, 1);
+    d = find(&r, NIFF_E_N64_PALETTE_COLORS);
+    if (d)
+        CHECK_STR(d->message, "TexImg 0 has 17 colours, more than the 16 entries of a CI4 "
+                              "palette: niff2nvf reduces them to similar colours (and stops "
+                              "with -noreduct)");
+    else
+        TEST_FAIL_("no W0806");
+    niff_check_result_free(&r);
+    niff_free(f);
+}
+
+/* The arm with one external name: W0807 on ExternalNameList. */
+static void test_external(void)
+{
+    niff_error err;
+    niff_file *f = niff_read_file(ARM, NULL, &err);
+    if (!f) {
+        TEST_FAIL_("%s: %s", ARM, err.message);
+        return;
+    }
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.error_num + r.warning_num, 0);
+    niff_check_result_free(&r);
+    niff_external_name_list *l = &f->external_name_list;
+    l->external_name = calloc(1, sizeof *l->external_name);
+    if (!l->external_name) return;
+    l->external_name[0].external_name = malloc(8);
+    if (l->external_name[0].external_name) memcpy(l->external_name[0].external_name, "lib.nif", 8);
+    l->external_name_num = 1;
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_EXTERNAL), 1);
+    const niff_error *d = find(&r, NIFF_E_N64_EXTERNAL);
+    if (d) CHECK_STR(d->path, "ExternalNameList");
+    niff_check_result_free(&r);
+    niff_free(f);
+}
+
+/* ---- the real files: none gets an error; their 08xx warnings, pinned ----------- */
+
+#define REAL NIFF_SHARED_DIR "/real/"
+static const struct {
+    const char *name;
+    const char *warn; /* the 08xx warnings "CODE path; ..." */
+} real_n64[] = {
+    {"LMS-lod.niff", ""},
+    {"bathroom.niff", "W0802 VtxList.vtx_group[11].vtx[4].x_coordinate; "
+                      "W0806 TexList.tex[4].tex_type; "},
+    {"cube.niff", ""},
+    {"env_animal.niff", ""},
+    {"kirikobu.niff", ""},
+    {"pump.nif", ""},
+    {"xy_bgm.niff", ""},
+    {"yellow-cube.niff", ""},
+};
+
+static void test_real_files(void)
+{
+    for (size_t k = 0; k < sizeof real_n64 / sizeof real_n64[0]; k++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s%s", REAL, real_n64[k].name);
+        size_t size;
+        void *data = read_file(path, &size);
+        if (!data) SKIP_SHARED("a file of ../shared/real is absent");
+        niff_check_opts o = {0};
+        o.target = NIFF_TARGET_N64;
+        niff_check_result r;
+        niff_check_memory(data, size, &o, &r);
+        free(data);
+        CHECK_EQ_U32(r.error_num, 0);
+        char got[512] = "";
+        for (uint32_t i = 0; i < r.diag_num; i++) {
+            const niff_error *d = &r.diag[i];
+            if (d->code < 800 || d->code >= 900) continue;
+            char code[8];
+            size_t len = strlen(got);
+            snprintf(got + len, sizeof got - len, "%s %s; ", niff_code_name(d->code, code),
+                     d->path);
+        }
+        if (strcmp(got, real_n64[k].warn) != 0)
+            TEST_FAIL_("%s: got \"%s\", want \"%s\"", real_n64[k].name, got, real_n64[k].warn);
+        niff_check_result_free(&r);
+    }
+}
+
+/* niff check --json --target n64:cache=16: the figures of the real cube. */
+static void test_cli_json(void)
+{
+    NEED_CLI();
+    const char *cube = REAL "cube.niff";
+    FILE *fp = fopen(cube, "rb");
+    if (!fp) SKIP_SHARED("../shared/real/cube.niff is absent");
+    fclose(fp);
+    run_result r = run_cli(ARGS("check", "--json", "--target", "n64:cache=16", cube));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.out.data &&
+          strstr(r.out.data,
+                 "\"n64\":{\"scale\":20.0,\"cache\":16,\"extent\":10.0,\"scale_max\":3276.7,"
+                 "\"finest\":20.0,\"scale_min\":0.05,\"outside\":0,\"merged\":0,\"loads\":3,"
+                 "\"vertices_loaded\":36,\"vtx_bytes\":576,\"dl_commands\":16,\"dl_bytes\":128,"
+                 "\"texture_bytes\":2048,\"bytes\":2752,\"rdram_bytes\":4194304,\"meshes\":[{"
+                 "\"kind\":\"TriGroup\",\"index\":0,\"triangles\":12,\"vertices\":36,"
+                 "\"loads\":3,\"vertices_loaded\":36}]}}\n"));
+    run_free(&r);
+    r = run_cli(ARGS("check", "--target", "n64:cache=2", cube));
+    CHECK_EQ_INT(r.status, 2);
+    CHECK(r.err.data && strstr(r.err.data, "cache wants a count of vertex buffer entries"));
+    run_free(&r);
+    r = run_cli(ARGS("check", "--target", "gc", cube));
+    CHECK_EQ_INT(r.status, 2);
+    run_free(&r);
+}
+
 int main(void)
 {
+    if (make_tmpdir("niff_test_n64") != 0) return 1;
     RUN(test_batches_small);
     RUN(test_batches_fan);
     RUN(test_batches_bad_cache);
     RUN(test_vtx_commands);
     RUN(test_texels);
+    RUN(test_clean_quad);
+    RUN(test_s16_range);
+    RUN(test_merge);
+    RUN(test_textures);
+    RUN(test_external);
+    RUN(test_real_files);
+    RUN(test_cli_json);
+    remove_tmpdir();
     return test_summary();
 }

@@ -37,11 +37,27 @@ enum {
     NIFF_CHECK_NO_WARNINGS = 1u << 0
 };
 
+/* The N64 target (niff_check_opts.target, `niff check --target n64`):
+ * what the console and the SDK's converter niff2nvf refuse or handle badly
+ * (codes 08xx, docs/n64.md). All-zero means niff2nvf's defaults. */
+#define NIFF_N64_DEFAULT_SCALE          20.0f
+#define NIFF_N64_DEFAULT_CACHE          32u
+#define NIFF_N64_DEFAULT_BUDGET_PERCENT 50u
+typedef struct niff_n64_opts {
+    float scale;             /* niff2nvf -scale; 0 -> 20 */
+    uint32_t cache;          /* vertex buffer entries (-vtxcache), 3..1024; 0 -> 32 */
+    uint32_t budget_percent; /* W0809 past this share of 4 MB RDRAM, 1..100; 0 -> 50 */
+} niff_n64_opts;
+
+enum { NIFF_TARGET_NONE = 0, NIFF_TARGET_N64 = 1 };
+
 /* All-zero means the defaults. */
 typedef struct niff_check_opts {
     float weight_sum_tolerance; /* percent points; 0 -> NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE */
     uint32_t flags;             /* NIFF_CHECK_* */
     niff_allocator allocator;   /* zero: the C library; the result keeps it */
+    uint32_t target;            /* NIFF_TARGET_*: also check what the target refuses */
+    niff_n64_opts n64;          /* with NIFF_TARGET_N64 */
 } niff_check_opts;
 
 /* The diagnostics, sorted by offset (stable). */
@@ -69,6 +85,49 @@ int niff_check_format(const niff_error *d, char *buf, size_t size);
 
 /* = niff_diag_list_free. */
 void niff_check_result_free(niff_check_result *r);
+
+/* ---- N64 budget figures ------------------------------------------------------------
+ * What a model costs on the N64 at the options' scale and vertex buffer, as
+ * niff2nvf would convert it (docs/n64.md says how each figure is counted). */
+typedef struct niff_n64_mesh {
+    uint32_t kind;            /* NIFF_TAG_TRI_GROUP, NIFF_TAG_ENVELOPE or NIFF_TAG_CLUSTER_SHAPE */
+    uint32_t index;           /* in its list */
+    uint32_t triangles;       /* Tri / EnvelopeTri / ClusterTri */
+    uint32_t vertices;        /* distinct N64 vertices (position, St, normal / colour together) */
+    uint32_t loads;           /* vertex loads with `cache` entries, triangles in file order */
+    uint64_t vertices_loaded; /* summed over the loads */
+} niff_n64_mesh;
+
+typedef struct niff_n64_budget {
+    float scale;
+    uint32_t cache;
+    double extent;            /* largest |coordinate| of any VtxGroup */
+    double scale_max;         /* the largest scale at which every position fits s16 */
+    double finest;            /* smallest distance between two distinct positions of a
+                                 VtxGroup (largest coordinate difference); 0 if none */
+    double scale_min;         /* 1 / finest: below it that detail is lost (0 if none) */
+    uint64_t outside;         /* coordinates beyond +-32767 / scale */
+    uint64_t merged;          /* vertices that fall on another distinct one at 1 / scale */
+    uint64_t loads;           /* over every mesh */
+    uint64_t vertices_loaded; /* = Vtx table entries (a batch's vertices are stored together) */
+    uint64_t vtx_bytes;       /* 16 a Vtx */
+    uint64_t dl_commands;     /* gsSPVertex + one triangle command each + one end per mesh */
+    uint64_t dl_bytes;        /* 8 a command */
+    uint64_t texture_bytes;   /* texels of every Tex's images at its tex_type, + palettes */
+    uint64_t bytes;           /* vtx + dl + texture */
+    uint32_t rdram_bytes;     /* 4 MB */
+    uint32_t mesh_num;
+    niff_n64_mesh *mesh;       /* mesh_num, in TriList, EnvelopeList, ClusterList order */
+    niff_allocator allocator_; /* internal: what mesh was allocated with */
+} niff_n64_budget;
+
+/* Fill *out for a model (opts NULL: the defaults; alloc NULL: the C library).
+ * Returns 0, or -1 (out zeroed) when opts are out of range (E0206) or memory
+ * runs out (E0204), with err filled if not NULL. Indices out of range of
+ * their lists are skipped (niff_check reports them). */
+int niff_n64_budget_of(const niff_file *file, const niff_n64_opts *opts,
+                       const niff_allocator *alloc, niff_n64_budget *out, niff_error *err);
+void niff_n64_budget_free(niff_n64_budget *b);
 
 #ifdef __cplusplus
 }

@@ -42,11 +42,14 @@
     X(IMPORT_GEOMETRY, 703, ERROR, "mesh geometry cannot be imported")                   \
     X(IMPORT_WEIGHTS, 704, ERROR, "a skinned vertex has no usable weight")               \
     /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */        \
-    NIFF_CHECK_CODES(X)
+    NIFF_CHECK_CODES(X)                                                                  \
+    /* 08xx: what the N64 target refuses (check --target n64, docs/n64.md) */            \
+    NIFF_N64_CODES(X)
 
 /* The checker's codes live in their own table so that its rules can grow
  * without touching the reader's. */
 #include "niff/check_codes.h"
+#include "niff/n64_codes.h"
 
 typedef enum niff_severity { NIFF_SEVERITY_ERROR, NIFF_SEVERITY_WARNING } niff_severity;
 

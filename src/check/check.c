@@ -142,6 +142,8 @@ static void init(niffi_check *c, const niff_check_opts *opts, niff_check_result 
         /* a negative or NaN tolerance makes no sense: keep the default */
         if (opts->weight_sum_tolerance > 0) c->weight_sum_tolerance = opts->weight_sum_tolerance;
         c->flags = opts->flags;
+        c->target = opts->target;
+        c->n64 = opts->n64;
     }
 }
 
@@ -170,6 +172,7 @@ static void run_rules(niffi_check *c, const niff_file *f)
     niffi_check_weights(c);
     niffi_check_usage(c);
     niffi_check_semantics(c);
+    if (c->target == NIFF_TARGET_N64) niffi_check_n64(c, &c->n64);
 }
 
 /* Read `data`; a failure becomes the diagnostic. */

@@ -29,6 +29,8 @@ typedef struct niffi_check {
     niff_check_result *out;
     const niff_allocator *alloc; /* the options' allocator: every scratch array of a rule */
     int oom;                     /* a rule or the plumbing failed to allocate */
+    uint32_t target;             /* NIFF_TARGET_* */
+    niff_n64_opts n64;
 } niffi_check;
 
 /* Where an element lives: its schema type, the element, and its path with
@@ -193,6 +195,7 @@ unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n);
 niff_code niffi_index_code(unsigned reads, unsigned data, niff_code error);
 
 /* ---- rule passes, one per file ---- */
+void niffi_check_n64(niffi_check *c, const niff_n64_opts *o); /* check_n64.c: the N64 target */
 void niffi_check_structure(niffi_check *c); /* check_structure.c: lists, this_*_index */
 void niffi_check_sizes(niffi_check *c);     /* check_sizes.c: canonical-rewrite diff */
 void niffi_check_refs(niffi_check *c);      /* check_links.c: links between lists */
