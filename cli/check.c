@@ -44,7 +44,7 @@ static const cli_spec check_spec = {
     "  --target n64[:scale=S,cache=N,budget=P]\n"
     "                  also what niff2nvf and the N64 refuse (codes 08xx,\n"
     "                  docs/n64.md) at niff2nvf's scale S (default 20) with an\n"
-    "                  N-entry vertex buffer (default 32), warning past P%% of\n"
+    "                  N-entry vertex buffer (default 32), warning past P% of\n"
     "                  4 MB RDRAM (default 50); notes with the budget figures\n"
     "                  on stderr, and in --json an \"n64\" object per file\n\n"
     "exit codes: 0 no errors, 1 errors (or warnings with --strict) in some FILE,\n"
