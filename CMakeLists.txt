@@ -219,9 +219,26 @@ if(NIFF_BUILD_CLI)
         # Public API only: no src/ on the include path.
         target_link_libraries(niff_cli PRIVATE niff)
         target_compile_definitions(niff_cli PRIVATE NIFF_VERSION_STRING="${PROJECT_VERSION}")
+        # niff import runs niff-import, the same CLI sources built with the Assimp front end, as
+        # a child process (cli/import_run.c): niff itself never loads libassimp, and Assimp's
+        # crashes and hangs end the child, not niff (docs/decisions.md). niff-import sits beside
+        # niff in the build tree and in LIBEXECDIR/niff when installed.
         if(TARGET niff_assimp)
-            target_link_libraries(niff_cli PRIVATE niff_assimp)
-            target_compile_definitions(niff_cli PRIVATE NIFF_HAVE_ASSIMP=1)
+            set(NIFF_IMPORT_HELPER_DIR "${CMAKE_INSTALL_LIBEXECDIR}/niff")
+            file(RELATIVE_PATH NIFF_BIN_TO_HELPER
+                "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBEXECDIR}/niff")
+            target_compile_definitions(niff_cli PRIVATE
+                NIFF_IMPORT_HELPER="niff-import"
+                NIFF_IMPORT_HELPER_REL="${NIFF_BIN_TO_HELPER}"
+                NIFF_IMPORT_HELPER_FULL="${CMAKE_INSTALL_FULL_LIBEXECDIR}/niff/niff-import")
+            add_executable(niff_import_helper ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS})
+            set_target_properties(niff_import_helper PROPERTIES OUTPUT_NAME niff-import)
+            target_link_libraries(niff_import_helper PRIVATE niff niff_assimp)
+            target_compile_definitions(niff_import_helper PRIVATE
+                NIFF_HAVE_ASSIMP=1 NIFF_IMPORT_CHILD=1 NIFF_VERSION_STRING="${PROJECT_VERSION}")
+            add_dependencies(niff_cli niff_import_helper)
+            file(RELATIVE_PATH NIFF_HELPER_TO_LIB
+                "${CMAKE_INSTALL_FULL_LIBEXECDIR}/niff" "${CMAKE_INSTALL_FULL_LIBDIR}")
         endif()
         # The installed niff finds a shared libniff relative to itself ($ORIGIN), so
         # an installed tree works from any prefix and after it is moved. Not where
@@ -233,6 +250,11 @@ if(NIFF_BUILD_CLI)
             set_target_properties(niff_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${NIFF_BIN_TO_LIB}")
             # RUNPATH rather than the older RPATH, so LD_LIBRARY_PATH can still override it.
             target_link_options(niff_cli PRIVATE "LINKER:--enable-new-dtags")
+            if(TARGET niff_import_helper)
+                set_target_properties(niff_import_helper PROPERTIES
+                    INSTALL_RPATH "$ORIGIN/${NIFF_HELPER_TO_LIB}")
+                target_link_options(niff_import_helper PRIVATE "LINKER:--enable-new-dtags")
+            endif()
         endif()
     else()
         message(WARNING "cli/ has no .c files: the niff CLI is not built")
@@ -401,6 +423,9 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/niff"
     FILES_MATCHING PATTERN "*.h")
 if(TARGET niff_cli)
     install(TARGETS niff_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
+if(TARGET niff_import_helper)
+    install(TARGETS niff_import_helper RUNTIME DESTINATION "${NIFF_IMPORT_HELPER_DIR}")
 endif()
 
 install(EXPORT niffTargets NAMESPACE niff:: DESTINATION "${NIFF_CMAKE_DIR}")

@@ -11,6 +11,7 @@
 #include <niff/import.h>
 
 #include "cli.h"
+#include "import_run.h"
 #include "json.h"
 
 #ifdef NIFF_HAVE_ASSIMP
@@ -19,7 +20,8 @@
 
 #define IMPORT_USAGE                                                                   \
     "MODEL -o OUT.niff [--min-weight PERCENT] [--max-nodes N] [--morph[=TABLE_NUM]]\n" \
-    "       [--animation N | --no-animation] [--fps F | --fps source] [--json]"
+    "       [--animation N | --no-animation] [--fps F | --fps source] [--json]\n"      \
+    "       [--format EXT] [--time-limit SECONDS]"
 
 static const char import_help[] =
     "Reads a model with Assimp (glTF, FBX, Collada, DirectX .x, MD5, OBJ, ... any\n"
@@ -41,14 +43,25 @@ static const char import_help[] =
     "  --fps source        one frame per source key: the source's own key rate,\n"
     "                      where its keys are evenly spaced (else exit 1, E0206)\n"
     "  --json              print what was made as JSON on standard output\n"
+    "  --format EXT        MODEL - is in this format (glb, fbx, smd, ...: the file\n"
+    "                      extension Assimp knows it by); only with MODEL -\n"
+    "  --time-limit S      stop reading after S seconds (default 300; 0: none)\n"
     "\n"
-    "MODEL \"-\" is standard input (Assimp then guesses the format; no textures\n"
-    "beside it). Exit codes: 0 written, 1 the model cannot be imported or OUT\n"
+    "MODEL \"-\" is standard input (without --format Assimp guesses the format\n"
+    "from the bytes; no textures beside it). Assimp reads the model in a child\n"
+    "process (niff-import), so that a crash or a hang inside it is an error\n"
+    "here. Exit codes: 0 written, 1 the model cannot be imported or OUT\n"
     "written, 2 usage.\n";
+
+/* --time-limit's default: far beyond what any test model needs (the largest
+ * assimp-testmodels file imports in under 10 s), short of "forever". */
+#define IMPORT_DEFAULT_TIME_LIMIT 300.0
 
 typedef struct import_args {
     const char *model, *out;
+    const char *format; /* --format: the extension for MODEL -, or NULL */
     int json;
+    double time_limit; /* seconds; 0: none */
     niff_import_opts opts;
 } import_args;
 
@@ -130,6 +143,16 @@ static int parse_args(int argc, char **argv, import_args *a)
             } else {
                 return usage("--fps: '%s' is neither a positive number nor 'source'", v);
             }
+        } else if ((v = value_of(argc, argv, &i, "--format", &missing)) != NULL) {
+            size_t n = strlen(v);
+            if (n == 0 || n > 16 ||
+                strspn(v, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789") != n)
+                return usage("--format: '%s' is not a file extension (glb, fbx, smd, ...)", v);
+            a->format = v;
+        } else if ((v = value_of(argc, argv, &i, "--time-limit", &missing)) != NULL) {
+            if (!parse_number(v, 0, 1e6, &x))
+                return usage("--time-limit: '%s' is not 0..1000000 seconds", v);
+            a->time_limit = x;
         } else if (strcmp(arg, "--no-animation") == 0) {
             a->opts.flags |= NIFF_IMPORT_NO_ANIMATION;
         } else if (strcmp(arg, "--json") == 0) {
@@ -144,6 +167,9 @@ static int parse_args(int argc, char **argv, import_args *a)
     if (!a->out) return usage("missing %s", "-o OUT.niff");
     if (a->json && cli_is_stdio(a->out))
         return usage("%s: --json and -o - both want standard output", "-o -");
+    if (a->format && !cli_is_stdio(a->model))
+        return usage("--format %s: only for MODEL - (a file's extension names its format)",
+                     a->format);
     return CLI_OK;
 }
 
@@ -231,13 +257,13 @@ static void print_notes(const char *name, const import_args *a, const niff_impor
         fprintf(stderr, "%s: note: %s\n", name, r->note[i]);
 }
 
-static niff_assimp_scene *load(const char *model, niff_error *err)
+static niff_assimp_scene *load(const char *model, const char *format, niff_error *err)
 {
     if (!cli_is_stdio(model)) return niff_assimp_load(model, err);
     size_t size = 0;
     void *data = cli_load(model, &size, err);
     if (!data) return NULL;
-    niff_assimp_scene *s = niff_assimp_load_memory(data, size, "", err);
+    niff_assimp_scene *s = niff_assimp_load_memory(data, size, format ? format : "", err);
     free(data);
     return s;
 }
@@ -251,7 +277,7 @@ int cli_import(int argc, char **argv)
     const char *name = cli_input_name(a.model);
     niff_error err;
     memset(&err, 0, sizeof err);
-    niff_assimp_scene *s = load(a.model, &err);
+    niff_assimp_scene *s = load(a.model, a.format, &err);
     if (!s) {
         cli_print_diagnostic(stderr, name, &err);
         return CLI_INVALID;
@@ -285,6 +311,20 @@ int cli_import(int argc, char **argv)
     }
     niff_assimp_free(s);
     return rc;
+}
+
+#elif defined(NIFF_IMPORT_HELPER)
+
+/* niff itself: the arguments are checked here (usage errors and --help need no
+ * child), then niff-import does the work. */
+int cli_import(int argc, char **argv)
+{
+    import_args a;
+    memset(&a, 0, sizeof a);
+    a.time_limit = IMPORT_DEFAULT_TIME_LIMIT;
+    int rc = parse_args(argc, argv, &a);
+    if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
+    return cli_import_run(argc, argv, cli_input_name(a.model), a.time_limit);
 }
 
 #else

@@ -208,5 +208,11 @@ static int run(int argc, char **argv)
 int main(int argc, char **argv)
 {
     cli_guard_signals();
+#ifdef NIFF_IMPORT_CHILD
+    /* niff-import: the command niff import runs as a child (cli/import_run.c) */
+    (void)run;
+    return cli_finish(cli_import(argc, argv));
+#else
     return cli_finish(run(argc, argv));
+#endif
 }

@@ -15,6 +15,7 @@
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <niff/check.h>
@@ -944,6 +945,144 @@ static void test_bad_fps(void)
     run_free(&rr);
 }
 
+/* Built with AddressSanitizer, a child that touches a bad address exits 1
+ * through ASan's report rather than dying of SIGSEGV. */
+#if defined(__SANITIZE_ADDRESS__)
+#define TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEST_ASAN 1
+#endif
+#endif
+
+/* A test model with byte `at` set to `value`, written to tmpdir/name. */
+static int damaged(const char *model, size_t at, unsigned char value, const char *name, char *out,
+                   size_t size)
+{
+    test_buf b = slurp(model);
+    tmp_path(out, size, name);
+    int ok = b.data && b.size > at;
+    if (ok) {
+        b.data[at] = (char)value;
+        write_text(out, b.data, b.size);
+    } else {
+        TEST_FAIL_("cannot read %s", model);
+    }
+    free(b.data);
+    return ok;
+}
+
+/* Assimp's crashes and hangs (issue 20, section 4): each is exit 1 with a
+ * named error and nothing written; before, niff itself died (SIGABRT,
+ * SIGSEGV) or hung. The damaged files are made here from the test models
+ * (bytes found by fuzzing, docs/decisions.md "Assimp in a child process"). */
+static void test_assimp_isolated(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/FBX/huesitos.fbx");
+    NEED_MODEL(MODELS "/X/test_cube_binary.x");
+    char p[512], out[512];
+    /* one byte of huesitos.fbx: Assimp's FBX converter fails an assertion and aborts */
+    if (damaged(MODELS "/FBX/huesitos.fbx", 47633, 83, "abort.fbx", p, sizeof p))
+        expect_failure(p, "E0701",
+                       "the model reader (niff-import, Assimp) crashed: signal 6 (Aborted)");
+    /* one byte of test_cube_binary.x: Assimp's .x reader reads through a bad pointer */
+    if (damaged(MODELS "/X/test_cube_binary.x", 1796, 99, "segv.x", p, sizeof p)) {
+#ifdef TEST_ASAN
+        expect_failure(p, "", "AddressSanitizer");
+#else
+        expect_failure(p, "E0701",
+                       "the model reader (niff-import, Assimp) crashed: signal 11 "
+                       "(Segmentation fault)");
+#endif
+    }
+    /* a model Assimp never finishes opening (a FIFO nobody writes): --time-limit stops it */
+    tmp_path(p, sizeof p, "hang.off");
+    unlink(p);
+    CHECK_EQ_INT(mkfifo(p, 0600), 0);
+    tmp_path(out, sizeof out, "hang.niff");
+    unlink(out);
+    run_result rr = run_cli(ARGS("import", p, "-o", out, "--time-limit", "1"));
+    CHECK_EQ_INT(rr.status, 1);
+    CHECK(rr.err.data && strstr(rr.err.data, "hang.off: error E0701: reading and converting the "
+                                             "model took longer than 1 s (--time-limit): stopped, "
+                                             "nothing written\n"));
+    CHECK(access(out, F_OK) != 0);
+    run_free(&rr);
+    unlink(p);
+    /* --time-limit takes seconds, 0 for none */
+    rr = run_cli(ARGS("import", MODELS "/X/anim_test.x", "-o", out, "--time-limit", "-1"));
+    CHECK_EQ_INT(rr.status, 2);
+    run_free(&rr);
+}
+
+/* niff itself does not need libassimp (niff-import does): info and check
+ * never load it (issue 22, item 4). Before, niff was linked with it. */
+static void test_niff_without_libassimp(void)
+{
+    NEED_CLI();
+    if (NIFF_EMULATOR[0]) SKIP("readelf of a cross-built niff");
+    char cmd[2048], out[512];
+    tmp_path(out, sizeof out, "needed.txt");
+    snprintf(cmd, sizeof cmd, "readelf -d");
+    append_quoted(cmd, sizeof cmd, NIFF_CLI_PATH);
+    strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
+    append_quoted(cmd, sizeof cmd, out);
+    if (system(cmd) != 0) SKIP("no readelf");
+    test_buf b = slurp(out);
+    CHECK(b.data && strstr(b.data, "(NEEDED)") != NULL);
+    CHECK(b.data && strstr(b.data, "libassimp") == NULL);
+    free(b.data);
+    /* and the helper beside it does */
+    char helper[600];
+    snprintf(helper, sizeof helper, "%s", NIFF_CLI_PATH);
+    char *slash = strrchr(helper, '/');
+    if (slash) strcpy(slash + 1, "niff-import");
+    snprintf(cmd, sizeof cmd, "readelf -d");
+    append_quoted(cmd, sizeof cmd, helper);
+    strncat(cmd, " >", sizeof cmd - strlen(cmd) - 1);
+    append_quoted(cmd, sizeof cmd, out);
+    CHECK_EQ_INT(system(cmd), 0);
+    b = slurp(out);
+    CHECK(b.data && strstr(b.data, "libassimp") != NULL);
+    free(b.data);
+}
+
+/* import - --format EXT: Assimp cannot tell SMD from a stream; with the
+ * format named, the same bytes as importing the file (whose texture is
+ * missing either way). --format with a file is a usage error. */
+static void test_stdin_format(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/SMD/triangle.smd");
+    char in[600], a[512], b[512];
+    tmp_path(a, sizeof a, "smd_file.niff");
+    tmp_path(b, sizeof b, "smd_stdin.niff");
+    snprintf(in, sizeof in, "<");
+    append_quoted(in, sizeof in, MODELS "/SMD/triangle.smd");
+    run_result rr = run_cli_with(ARGS("import", "-", "-o", b), in);
+    CHECK_EQ_INT(rr.status, 1);
+    CHECK(rr.err.data && strstr(rr.err.data, "<stdin>: error E0701: Assimp cannot read it"));
+    run_free(&rr);
+    rr = run_cli_with(ARGS("import", "-", "--format", "smd", "-o", b), in);
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    rr = run_cli(ARGS("import", MODELS "/SMD/triangle.smd", "-o", a));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    test_buf x = slurp(a), y = slurp(b);
+    CHECK(x.size > 100 && x.size == y.size && memcmp(x.data, y.data, x.size) == 0);
+    free(x.data);
+    free(y.data);
+    rr = run_cli(ARGS("import", MODELS "/SMD/triangle.smd", "--format", "smd", "-o", a));
+    CHECK_EQ_INT(rr.status, 2);
+    CHECK(rr.err.data && strstr(rr.err.data, "--format smd: only for MODEL -"));
+    run_free(&rr);
+    rr = run_cli_with(ARGS("import", "-", "--format", "s/md", "-o", b), in);
+    CHECK_EQ_INT(rr.status, 2);
+    run_free(&rr);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_import_models") != 0) return 1;
@@ -958,6 +1097,9 @@ int main(void)
     RUN(test_round_trip_gltf);
     RUN(test_textures);
     RUN(test_bad_models);
+    RUN(test_assimp_isolated);
+    RUN(test_niff_without_libassimp);
+    RUN(test_stdin_format);
     remove_tmpdir();
     return test_summary();
 }

@@ -150,6 +150,20 @@ fi
 
 step "the installed niff"
 "$prefix/bin/niff" info "$arm" >/dev/null || fail "installed niff does not run"
+# niff import runs niff-import from LIBEXECDIR/niff (where the tree has the Assimp front end);
+# niff itself never needs libassimp.
+helper=$(find "$prefix" -name niff-import -type f)
+model=/usr/share/assimp/models/X/anim_test.x
+import_ok() { "$1/bin/niff" import "$model" -o "$work/imported.niff" 2>/dev/null &&
+    "$1/bin/niff" check "$work/imported.niff" >/dev/null; }
+if [[ -n $helper ]]; then
+    [[ $helper == "$prefix/"*"/niff/niff-import" ]] || fail "niff-import installed as $helper"
+    if readelf -d "$prefix/bin/niff" | grep -q 'libassimp'; then fail "bin/niff needs libassimp"; fi
+    if [[ -r $model ]]; then
+        import_ok "$prefix" || fail "the installed niff import does not run niff-import"
+        echo "   niff import runs ${helper#"$prefix/"}"
+    fi
+fi
 if [[ $kind == shared ]]; then
     exported=$(nm -D --defined-only "$libdir/libniff.so" | awk '{print $3}')
     others=$(grep -v '^niff_' <<<"$exported" || true)
@@ -160,6 +174,9 @@ if [[ $kind == shared ]]; then
     [[ $runpath == "\$ORIGIN/../${libdir#"$prefix/"}" ]] || fail "niff's RUNPATH is '$runpath'"
     mv "$prefix" "$work/moved"
     "$work/moved/bin/niff" info "$arm" >/dev/null || fail "niff does not run from a moved prefix"
+    if [[ -n $helper && -r $model ]]; then
+        import_ok "$work/moved" || fail "niff import does not run from a moved prefix"
+    fi
     mv "$work/moved" "$prefix"
     echo "   bin/niff: RUNPATH $runpath, runs from a moved prefix"
 else
