@@ -155,7 +155,7 @@ step "the installed niff"
 helper=$(find "$prefix" -name niff-import -type f)
 model=/usr/share/assimp/models/X/anim_test.x
 import_ok() { "$1/bin/niff" import "$model" -o "$work/imported.niff" 2>/dev/null &&
-    "$1/bin/niff" check "$work/imported.niff" >/dev/null; }
+    "$1/bin/niff" check "$work/imported.niff" >/dev/null 2>&1; }
 if [[ -n $helper ]]; then
     [[ $helper == "$prefix/"*"/niff/niff-import" ]] || fail "niff-import installed as $helper"
     if readelf -d "$prefix/bin/niff" | grep -q 'libassimp'; then fail "bin/niff needs libassimp"; fi
