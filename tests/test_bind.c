@@ -373,9 +373,13 @@ static void test_bind_scaled_chain(void)
     niff_free(f);
 }
 
-/* All of part 0 on one plane: the affine system is singular, B is fitted
- * as a rotation and translation, and its bind matrix (rigid here:
- * T(1, 3, 0)·Rz(90), i.e. B above without the scale) still comes back. */
+/* All of part 0 on one plane: the affine system is singular (nothing fixes
+ * B's Z column). The copies fix the rest, and the open column is drawn to
+ * the reference pose's (issue 20: before, the whole group was fitted as
+ * rotations, which cannot meet a scaled bind, as Monster.glb's pruned skin
+ * showed), so B's bind matrix (rigid here: T(1, 3, 0)·Rz(90), i.e. B above
+ * without the scale, whose Z column (0, 0, 1) is the reference pose's)
+ * comes back as an affine fit. */
 static void inverse_b_rigid(const double p[3], niff_vtx *v)
 {
     v->x_coordinate = (float)(p[1] - 3), v->y_coordinate = (float)(1 - p[0]);
@@ -398,8 +402,36 @@ static void test_bind_planar_copies(void)
     niff_bind_pose *b = niff_bind_pose_recover(f, NULL, &err);
     CHECK(b != NULL);
     if (b) {
-        CHECK_EQ_U32(b->source[bb], NIFF_BIND_SOURCE_RIGID);
+        CHECK_EQ_U32(b->source[bb], NIFF_BIND_SOURCE_AFFINE);
         CHECK_MAT(&b->world[bb], 1e-5, {{0, -1, 0, 1}, {1, 0, 0, 3}, {0, 0, 1, 0}});
+        CHECK(b->spread.max < 1e-5);
+        niff_bind_pose_free(b);
+    }
+    niff_free(f);
+}
+
+/* The same plane with B scaled (T(1, 3, 0)·Rz(90)·S(2, 1, 1)), as weight
+ * pruning leaves a joint of a scaled skin: no rotation meets the copies
+ * (the rigid fallback of before issue 20 left them 0.5 apart); the affine
+ * fit, its open Z column drawn to the reference pose's (0, 0, 1), does. */
+static void test_bind_planar_scaled(void)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    uint32_t a = add_obj(f, "A", NIFF_NONE, 1, 0, 0, 0);
+    uint32_t bb = add_obj(f, "B", a, 2, 0, 0, 30);
+    uint32_t env = MUST(niff_add_envelope(f, 0, &err));
+    double p0[5][3];
+    memcpy(p0, part_p[0], sizeof p0);
+    for (int i = 0; i < 5; i++) p0[i][2] = 0;
+    const uint32_t ab[2] = {a, bb};
+    const inverse_fn inv[2] = {inverse_a, inverse_b};
+    add_part(f, env, (const double(*)[3])p0, 5, ab, inv);
+    niff_bind_pose *b = niff_bind_pose_recover(f, NULL, &err);
+    CHECK(b != NULL);
+    if (b) {
+        CHECK_EQ_U32(b->source[bb], NIFF_BIND_SOURCE_AFFINE);
+        CHECK_MAT(&b->world[bb], 1e-5, {{0, -1, 0, 1}, {2, 0, 0, 3}, {0, 0, 1, 0}});
         CHECK(b->spread.max < 1e-5);
         niff_bind_pose_free(b);
     }
@@ -606,6 +638,7 @@ int main(void)
     RUN(test_bind_arm);
     RUN(test_bind_scaled_chain);
     RUN(test_bind_planar_copies);
+    RUN(test_bind_planar_scaled);
     RUN(test_bind_errors);
     RUN(test_bind_long_chain);
     RUN(test_bind_real_files);

@@ -141,7 +141,12 @@ static void compare_frame(const char *file, const niff_file *f, const gl_doc *d,
     cJSON_Delete(pose);
 }
 
-static void check_file_at(const char *path, int shared, float extra_frame)
+/* Compares frames first, first + step, ... up to the last frame the export
+ * samples (step 0: the first, middle and last, and extra_frame when it is not
+ * negative). Every skinned vertex within the skin fit's residual plus 1e-5 of
+ * the model size, and within max_relative of the model size. */
+static void check_frames(const char *path, int shared, float extra_frame, uint32_t step,
+                         double max_relative)
 {
     size_t size;
     niff_error err;
@@ -166,23 +171,39 @@ static void check_file_at(const char *path, int shared, float extra_frame)
     (void)size;
     const niff_gltf_report *r = &g->report;
     double tol = r->bind_max + 1e-5 * r->model_size;
+    if (tol > max_relative * r->model_size) tol = max_relative * r->model_size;
     float frames[4] = {0, (float)(r->frame_last / 2), (float)r->frame_last, extra_frame};
-    for (int k = 0; k < (extra_frame >= 0 ? 4 : 3); k++) {
+    uint32_t n = step ? (r->frame_last - r->frame_first) / step + 1 : extra_frame >= 0 ? 4 : 3;
+    double worst = 0;
+    for (uint32_t k = 0; k < n; k++) {
         residual res = {0, 0, 0, 0};
-        compare_frame(path, f, &d, v, frames[k], r->seconds_per_frame, &res);
-        printf("%s frame %g: %u skinned vertices, max residual %.3g; %u rigid, max %.3g "
-               "(tolerance %.3g = fit %.3g + 1e-5 x %.4g)\n",
-               path, (double)frames[k], (unsigned)res.skinned_num, res.skinned,
-               (unsigned)res.rigid_num, res.rigid, tol, (double)r->bind_max, (double)r->model_size);
+        float frame = step ? (float)(r->frame_first + k * step) : frames[k];
+        compare_frame(path, f, &d, v, frame, r->seconds_per_frame, &res);
+        if (!step || k + 1 == n)
+            printf("%s frame %g: %u skinned vertices, max residual %.3g; %u rigid, max %.3g "
+                   "(tolerance %.3g = fit %.3g + 1e-5 x %.4g, at most %.3g x the size)\n",
+                   path, (double)frame, (unsigned)res.skinned_num, res.skinned,
+                   (unsigned)res.rigid_num, res.rigid, tol, (double)r->bind_max,
+                   (double)r->model_size, max_relative);
         if (!(res.skinned <= tol) || !(res.rigid <= tol))
-            TEST_FAIL_("%s frame %g: residual %.9g / %.9g above %.9g", path, (double)frames[k],
+            TEST_FAIL_("%s frame %g: residual %.9g / %.9g above %.9g", path, (double)frame,
                        res.skinned, res.rigid, tol);
         CHECK(res.skinned_num + res.rigid_num > 0);
+        worst = fmax(worst, fmax(res.skinned, res.rigid));
     }
+    if (step)
+        printf("%s: frames %u .. %u every %u: largest residual %.3g (%.3g of the model size)\n",
+               path, (unsigned)r->frame_first, (unsigned)r->frame_last, (unsigned)step, worst,
+               worst / r->model_size);
     gl_close(&d);
     niff_gltf_free(g);
     niff_view_free(v);
     niff_free(f);
+}
+
+static void check_file_at(const char *path, int shared, float extra_frame)
+{
+    check_frames(path, shared, extra_frame, 0, 1.0);
 }
 
 static void check_file(const char *path, int shared)
@@ -368,6 +389,34 @@ static void test_shape_animation(void)
     check_file_at(path, 0, 1.5f);
 }
 
+/* ../shared/models/Monster.glb (a Khronos sample) through `niff import` with
+ * its default weight pruning: some joints then share only a few, nearly
+ * coplanar vertices with the others, which leaves their affine bind matrices
+ * open. Before issue 20 the bind-pose recovery fell back to rigid fits
+ * there (skin_fit.max_relative 0.092) and the GLB deformed up to 0.38 of the
+ * model size away from `niff pose`; now every frame is within 1e-4 of the
+ * model size. Needs the CLI's Assimp front end (skipped without it). */
+static void test_monster_import(void)
+{
+    char out[512];
+    NEED_CLI();
+    FILE *probe = fopen(NIFF_SHARED_DIR "/models/Monster.glb", "rb");
+    if (!probe) SKIP_SHARED(NIFF_SHARED_DIR "/models/Monster.glb is absent");
+    fclose(probe);
+    tmp_path(out, sizeof out, "monster.niff");
+    run_result r = run_cli(ARGS("import", NIFF_SHARED_DIR "/models/Monster.glb", "-o", out));
+#ifndef NIFF_TEST_HAVE_ASSIMP
+    if (r.status == 1 && r.err.data && strstr(r.err.data, "without Assimp")) {
+        run_free(&r);
+        SKIP("this niff has no Assimp front end");
+    }
+#endif
+    int status = r.status;
+    CHECK_EQ_INT(status, 0);
+    run_free(&r);
+    if (status == 0) check_frames(out, 0, -1, 1, 1e-4);
+}
+
 static void test_rigid_files(void)
 {
     static const char *const files[] = {"bathroom.niff", "pump.nif", "LMS-lod.niff", "cube.niff"};
@@ -389,6 +438,7 @@ int main(void)
     RUN(test_step_keys);
     RUN(test_shape_animation);
     RUN(test_rigid_files);
+    RUN(test_monster_import);
     remove_tmpdir();
     return test_summary();
 }

@@ -31,6 +31,9 @@
  * size grows with the square of this). */
 #define DIRECT_MAX_NODES 128u
 #define DESCENT_SWEEPS   200
+/* The pull towards the reference pose where the copies leave an affine
+ * bind matrix open (solve_or_regularise). */
+#define REGULARISE 1e-10
 
 /* The per-node copies of one WeightedPart. */
 typedef struct copy_part {
@@ -334,6 +337,68 @@ static void local4(const copy_part *cp, uint32_t j, uint32_t i, double out[4])
     out[3] = 1.0;
 }
 
+/* Solves the normal equations a·x = rhs (dim unknowns, 3 right-hand sides)
+ * of the group of `anchor`. Where the copies leave directions open (a node
+ * whose shared vertices lie in a plane, on a line, or are too few to fix an
+ * affine map: weight pruning makes such parts), a plain solve is singular;
+ * then the system is scaled to a unit diagonal (translations and linear
+ * terms differ by the model size squared) and each scaled unknown is drawn
+ * towards the reference pose's with the weight REGULARISE. Any solution that
+ * makes the copies coincide reproduces every vertex, so the pull only picks
+ * one of them, the one nearest the reference pose; it costs the data about
+ * sqrt(REGULARISE) of the distance to that pose. Returns 1, 0 when still
+ * singular, -1 out of memory. */
+static int solve_or_regularise(solver *sv, uint32_t anchor, double *a, double *rhs, size_t dim)
+{
+    const copy_set *s = sv->s;
+    size_t bytes;
+    if (!niffi_mul_size(dim * dim, sizeof *a, &bytes)) return -1;
+    double *a0 = niffi_malloc(s->alloc, bytes ? bytes : 1);
+    double *r0 = niffi_calloc(s->alloc, dim ? dim * 3u : 1, sizeof *r0);
+    double *scale = niffi_calloc(s->alloc, dim ? dim : 1, sizeof *scale);
+    if (!a0 || !r0 || !scale) {
+        niffi_free(s->alloc, a0);
+        niffi_free(s->alloc, r0);
+        niffi_free(s->alloc, scale);
+        return -1;
+    }
+    memcpy(a0, a, bytes);
+    memcpy(r0, rhs, dim * 3u * sizeof *rhs);
+    int ok = niffi_solve_spd(a, rhs, dim, 3);
+    if (!ok) {
+        double biggest = 0.0;
+        memcpy(a, a0, bytes);
+        memcpy(rhs, r0, dim * 3u * sizeof *rhs);
+        for (size_t k = 0; k < dim; k++)
+            if (a[k * dim + k] > biggest) biggest = a[k * dim + k];
+        for (size_t k = 0; k < dim; k++) {
+            double d = a[k * dim + k];
+            scale[k] = 1.0 / sqrt(d > 1e-12 * biggest && d > 0.0 ? d : 1e-12 * biggest + 1e-300);
+        }
+        for (size_t i = 0; i < dim; i++) {
+            for (size_t j = 0; j < dim; j++) a[i * dim + j] *= scale[i] * scale[j];
+            for (size_t row = 0; row < 3; row++) rhs[i * 3u + row] *= scale[i];
+        }
+        for (uint32_t n = 0; n < sv->node_num; n++) {
+            uint32_t u = sv->unknown[n];
+            if (u == NIFF_NONE || sv->group[n] != anchor) continue;
+            for (uint32_t c = 0; c < 4; c++) {
+                size_t k = u * 4u + c;
+                a[k * dim + k] += REGULARISE;
+                for (uint32_t row = 0; row < 3; row++)
+                    rhs[k * 3u + row] += REGULARISE * sv->b[n].m[row][c] / scale[k];
+            }
+        }
+        ok = niffi_solve_spd(a, rhs, dim, 3);
+        for (size_t k = 0; ok && k < dim; k++)
+            for (size_t row = 0; row < 3; row++) rhs[k * 3u + row] *= scale[k];
+    }
+    niffi_free(s->alloc, a0);
+    niffi_free(s->alloc, r0);
+    niffi_free(s->alloc, scale);
+    return ok;
+}
+
 /* Affine: the normal equations of E for the group of `anchor`, solved.
  * Returns 1, 0 when singular (the copies do not determine the matrices), -1
  * out of memory. */
@@ -387,7 +452,12 @@ static int solve_affine(solver *sv, uint32_t anchor, uint32_t unknowns)
                     }
                 }
     }
-    int ok = niffi_solve_spd(a, rhs, dim, 3);
+    int ok = solve_or_regularise(sv, anchor, a, rhs, dim);
+    if (ok < 0) {
+        niffi_free(s->alloc, a);
+        niffi_free(s->alloc, rhs);
+        return -1;
+    }
     if (ok)
         for (uint32_t n = 0; n < sv->node_num; n++) {
             uint32_t u = sv->unknown[n];
