@@ -214,7 +214,27 @@ if(NIFF_BUILD_CLI)
     file(GLOB NIFF_CLI_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cli/*.h")
     # Warn rather than fail, so the library and its tests build while cli/ is still being written.
     if(NIFF_CLI_SOURCES)
-        add_executable(niff_cli ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS})
+        # niff view's page and the three.js it runs on, carried by the binary (cli/embed.h), so
+        # that an installed niff writes a working page anywhere.
+        set(NIFF_EMBED_FILES
+            cli/view/view.html cli/view/view.css cli/view/view.js
+            third_party/three/LICENSE
+            third_party/three/build/three.core.js third_party/three/build/three.module.js
+            third_party/three/examples/jsm/loaders/GLTFLoader.js
+            third_party/three/examples/jsm/controls/OrbitControls.js
+            third_party/three/examples/jsm/utils/BufferGeometryUtils.js
+            third_party/three/examples/jsm/utils/SkeletonUtils.js)
+        list(TRANSFORM NIFF_EMBED_FILES PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE NIFF_EMBED_PATHS)
+        list(JOIN NIFF_EMBED_FILES "," NIFF_EMBED_LIST)
+        add_custom_command(OUTPUT "${PROJECT_BINARY_DIR}/cli_embed.c"
+            COMMAND "${CMAKE_COMMAND}" "-DOUT=${PROJECT_BINARY_DIR}/cli_embed.c"
+                "-DBASE=${PROJECT_SOURCE_DIR}" "-DFILES=${NIFF_EMBED_LIST}"
+                -P "${PROJECT_SOURCE_DIR}/cmake/embed.cmake"
+            DEPENDS ${NIFF_EMBED_PATHS} "${PROJECT_SOURCE_DIR}/cmake/embed.cmake"
+            COMMENT "Embedding niff view's page and three.js"
+            VERBATIM)
+        add_executable(niff_cli ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS} "${PROJECT_BINARY_DIR}/cli_embed.c")
+        target_include_directories(niff_cli PRIVATE "${PROJECT_SOURCE_DIR}/cli")
         set_target_properties(niff_cli PROPERTIES OUTPUT_NAME niff)
         # Public API only: no src/ on the include path.
         target_link_libraries(niff_cli PRIVATE niff)

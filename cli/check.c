@@ -82,29 +82,37 @@ static int select_shown(file_report *fr, uint32_t max)
     return 0;
 }
 
+/* Check the bytes of one file. */
+static int check_data(const void *data, size_t size, uint32_t max, const niff_check_opts *opts,
+                      file_report *fr)
+{
+    memset(fr, 0, sizeof *fr);
+    niff_check_memory(data, size, opts, &fr->r);
+    niff_file *f =
+        opts->target == NIFF_TARGET_N64 ? niff_read_memory(data, size, NULL, NULL) : NULL;
+    if (f && niff_n64_budget_of(f, &opts->n64, NULL, &fr->budget, NULL) == 0) fr->has_budget = 1;
+    niff_free(f);
+    return select_shown(fr, max);
+}
+
 /* Check one file. A file that does not load becomes a result with its one
  * diagnostic (counted as an error), so every file is reported alike. */
 static int check_one(const char *path, uint32_t max, const niff_check_opts *opts, file_report *fr)
 {
-    memset(fr, 0, sizeof *fr);
     niff_error err;
     size_t size = 0;
     void *data = cli_load(path, &size, &err);
     if (data) {
-        niff_check_memory(data, size, opts, &fr->r);
-        niff_file *f =
-            opts->target == NIFF_TARGET_N64 ? niff_read_memory(data, size, NULL, NULL) : NULL;
-        if (f && niff_n64_budget_of(f, &opts->n64, NULL, &fr->budget, NULL) == 0)
-            fr->has_budget = 1;
-        niff_free(f);
+        int rc = check_data(data, size, max, opts, fr);
         free(data);
-    } else {
-        fr->r.diag = malloc(sizeof *fr->r.diag);
-        if (!fr->r.diag) return -1;
-        fr->r.diag[0] = err;
-        fr->r.diag_num = 1;
-        fr->r.error_num = 1;
+        return rc;
     }
+    memset(fr, 0, sizeof *fr);
+    fr->r.diag = malloc(sizeof *fr->r.diag);
+    if (!fr->r.diag) return -1;
+    fr->r.diag[0] = err;
+    fr->r.diag_num = 1;
+    fr->r.error_num = 1;
     return select_shown(fr, max);
 }
 
@@ -121,11 +129,11 @@ static void print_text(const char *name, const file_report *fr)
             fr->not_shown);
 }
 
-static void print_json(const char *name, const file_report *fr)
+static void print_json(FILE *out, const char *name, const file_report *fr)
 {
     const niff_check_result *r = &fr->r;
     json_writer w;
-    json_init(&w, stdout);
+    json_init(&w, out);
     json_begin_object(&w, NULL);
     json_string(&w, "file", name);
     json_u32(&w, "errors", r->error_num);
@@ -180,6 +188,17 @@ static int take_max_issues(int *argc, char **argv, uint32_t *max)
     return CLI_OK;
 }
 
+int cli_check_json(FILE *out, const char *name, const void *data, size_t size)
+{
+    file_report fr;
+    niff_check_opts opts = {0};
+    int rc = check_data(data, size, CHECK_DEFAULT_MAX_ISSUES, &opts, &fr);
+    if (rc == 0) print_json(out, name, &fr); /* what check --json prints for the file */
+    free(fr.shown);
+    niff_check_result_free(&fr.r);
+    return rc == 0 ? CLI_OK : CLI_INVALID;
+}
+
 int cli_check(int argc, char **argv)
 {
     uint32_t max;
@@ -210,7 +229,7 @@ int cli_check(int argc, char **argv)
             failed = 1;
         } else {
             if (json)
-                print_json(name, &fr);
+                print_json(stdout, name, &fr);
             else
                 print_text(name, &fr);
             if (fr.r.error_num > 0 || (strict && fr.r.warning_num > 0)) failed = 1;

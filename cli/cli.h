@@ -8,6 +8,7 @@
 #ifndef NIFF_CLI_H
 #define NIFF_CLI_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include <niff/niff.h>
@@ -135,5 +136,18 @@ void cli_guard_signals(void);
  * CLI_INVALID with a message when what it printed could not be written
  * (a full disk, /dev/full, a closed pipe). */
 int cli_finish(int rc);
+
+/* ---- JSON of one command that niff view embeds too -------------------------
+ * Each writes what `niff COMMAND --json` prints for one file (one line). */
+
+/* niff info FILE --json (cli/info.c). CLI_OK, or CLI_INVALID after printing why. */
+int cli_info_json(FILE *out, const char *name, const niff_file *f);
+/* niff check FILE --json for the bytes of FILE, default --max-issues (cli/check.c). */
+int cli_check_json(FILE *out, const char *name, const void *data, size_t size);
+/* niff export FILE -o OUTPUT --json: the report of export `g`, made in
+ * `format` (NIFF_GLTF_GLB or NIFF_GLTF_JSON) (cli/export.c). */
+struct niff_gltf;
+void cli_export_json(FILE *out, const char *file, const char *output, uint32_t format,
+                     const struct niff_gltf *g);
 
 #endif

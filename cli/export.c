@@ -170,15 +170,16 @@ static int parse_args(int argc, char **argv, export_args *a)
     return CLI_OK;
 }
 
-static void report_json(const export_args *a, const niff_gltf *g)
+void cli_export_json(FILE *out, const char *file, const char *output, uint32_t format,
+                     const niff_gltf *g)
 {
     const niff_gltf_report *r = &g->report;
     json_writer w;
-    json_init(&w, stdout);
+    json_init(&w, out);
     json_begin_object(&w, NULL);
-    json_string(&w, "file", a->file);
-    json_string(&w, "output", a->out);
-    json_string(&w, "format", a->opts.format == NIFF_GLTF_JSON ? "gltf" : "glb");
+    json_string(&w, "file", file);
+    json_string(&w, "output", output);
+    json_string(&w, "format", format == NIFF_GLTF_JSON ? "gltf" : "glb");
     json_u64(&w, "bytes", (uint64_t)g->size);
     json_f32(&w, "seconds_per_frame", r->seconds_per_frame);
     json_begin_object(&w, "frames");
@@ -264,7 +265,7 @@ int cli_export(int argc, char **argv)
         return CLI_INVALID;
     }
     rc = cli_write(a.out, g->data, g->size);
-    if (rc == CLI_OK && a.json) report_json(&a, g);
+    if (rc == CLI_OK && a.json) cli_export_json(stdout, a.file, a.out, a.opts.format, g);
     if (rc == CLI_OK && !a.json)
         for (uint32_t i = 0; i < g->report.note_num; i++)
             fprintf(stderr, "%s: note: %s\n", a.file, g->report.note[i]);

@@ -555,8 +555,8 @@ static void json_nodes(json_writer *w, const niff_file *f, const niff_pose *pose
     json_end_array(w);
 }
 
-static void print_json(const char *name, const niff_file *f, const niff_pose *pose, int lists,
-                       scratch *s)
+static void print_json(FILE *out, const char *name, const niff_file *f, const niff_pose *pose,
+                       int lists, scratch *s)
 {
     json_writer w;
     char niff_version[16];
@@ -565,7 +565,7 @@ static void print_json(const char *name, const niff_file *f, const niff_pose *po
     count(f, pose, &c);
     snprintf(niff_version, sizeof niff_version, "%u.%u", (unsigned)(v >> 8 & 0xff),
              (unsigned)(v & 0xff));
-    json_init(&w, stdout);
+    json_init(&w, out);
     json_begin_object(&w, NULL);
     json_string(&w, "file", name);
     json_u32(&w, "version", v);
@@ -662,15 +662,11 @@ static void print_json_error(const char *name, const niff_error *err)
 
 /* ------------------------------------------------------------------- main */
 
-static int info_one(const char *path, int json, int lists, int first)
+/* What f holds, to `out` as JSON (json) or to stdout as text. */
+static int info_file(FILE *out, const char *name, const niff_file *f, int json, int lists,
+                     int first)
 {
-    const char *name = cli_input_name(path);
     niff_error err;
-    niff_file *f = cli_read_err(path, &err);
-    if (!f) {
-        if (json) print_json_error(name, &err);
-        return CLI_INVALID;
-    }
     niff_pose *pose = niff_pose_create(f, NULL, &err);
     size_t n = (size_t)niff_node_num(f) + 1;
     scratch s = {malloc(n * sizeof *s.node),        0,
@@ -682,7 +678,7 @@ static int info_one(const char *path, int json, int lists, int first)
         cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
         rc = CLI_INVALID;
     } else if (json) {
-        print_json(name, f, pose, lists, &s);
+        print_json(out, name, f, pose, lists, &s);
     } else {
         if (!first) putchar('\n');
         print_text(name, f, pose, lists, &s);
@@ -693,6 +689,24 @@ static int info_one(const char *path, int json, int lists, int first)
     free(s.next_sibling);
     free(s.stack);
     niff_pose_free(pose);
+    return rc;
+}
+
+int cli_info_json(FILE *out, const char *name, const niff_file *f)
+{
+    return info_file(out, name, f, 1, 0, 1);
+}
+
+static int info_one(const char *path, int json, int lists, int first)
+{
+    const char *name = cli_input_name(path);
+    niff_error err;
+    niff_file *f = cli_read_err(path, &err);
+    if (!f) {
+        if (json) print_json_error(name, &err);
+        return CLI_INVALID;
+    }
+    int rc = info_file(stdout, name, f, json, lists, first);
     niff_free(f);
     return rc;
 }
