@@ -418,31 +418,30 @@ int cli_view(int argc, char **argv)
     page_data d;
     memset(&d, 0, sizeof d);
     char dir[4096] = "", path[4096 + 256];
-    const char *out = a.out;
+    const char *out = a.out ? a.out : path;
     if (!g || !v) {
         cli_print_diagnostic(stderr, name, &err);
-    } else if (build_data(name, a.out ? cli_output_name(a.out) : "-", bytes, size, f, g, v,
-                          &d) != 0) {
-        cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
-    } else if (out || temp_output(a.file, dir, sizeof dir, path, sizeof path) == 0) {
+    } else if (a.out || temp_output(a.file, dir, sizeof dir, path, sizeof path) == 0) {
         cli_output o;
-        if (!out) out = path;
-        FILE *fp = cli_output_open(&o, out);
+        FILE *fp = NULL;
+        if (build_data(name, cli_output_name(out), bytes, size, f, g, v, &d) != 0)
+            cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
+        else
+            fp = cli_output_open(&o, out);
         if (fp) {
             char title[4096 + 16];
             snprintf(title, sizeof title, "niff view: %s", name);
             put_page(fp, title, &d, g);
             rc = cli_output_close(&o, 1);
         }
-        if (rc == CLI_OK) {
+        if (rc == CLI_OK)
             for (uint32_t i = 0; i < g->report.note_num; i++)
                 fprintf(stderr, "%s: note: %s\n", name, g->report.note[i]);
-        }
         if (rc == CLI_OK && !a.out) {
             printf("%s\n", path);
             if (fflush(stdout) != 0) rc = CLI_INVALID;
             if (rc == CLI_OK && !a.no_open) open_page(path);
-        } else if (rc != CLI_OK && !a.out) {
+        } else if (rc != CLI_OK && !a.out) { /* no stray directory */
             remove(path);
             rmdir(dir);
         }
