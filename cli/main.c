@@ -18,7 +18,7 @@
     X(pose, "the scene posed at a time: OBJ, or node matrices and envelopes as JSON") \
     X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")       \
     X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")       \
-    X(view, "one HTML page that shows the file in a browser (three.js, offline)")    \
+    X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

@@ -22,8 +22,7 @@
 
 static char *base64(const unsigned char *p, size_t n)
 {
-    static const char digit[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char digit[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     char *out = malloc((n + 2) / 3 * 4 + 1), *o = out;
     if (!out) return NULL;
     for (size_t i = 0; i < n; i += 3) {
@@ -73,7 +72,8 @@ static void check_json_element(const char *page, const char *id, const char *con
         size_t n = strlen(r.out.data);
         CHECK(n > 1 && r.out.data[n - 1] == '\n');
         if (n > 0) r.out.data[n - 1] = '\0';
-        if (strcmp(r.out.data, e) != 0) TEST_FAIL_("%s: got %.200s\nwant %.200s", id, e, r.out.data);
+        if (strcmp(r.out.data, e) != 0)
+            TEST_FAIL_("%s: got %.200s\nwant %.200s", id, e, r.out.data);
     }
     free(e);
     run_free(&r);
@@ -150,19 +150,20 @@ static void test_page(void)
      * (8 vertices) on shoulder and elbow, the WeightedPart (rings 2 and 4, 75 % and 25 % of
      * the shoulder), the MorphPart (ring 3); 35 mesh vertices, as the GLB has them */
     e = element(page.data, "niff-envelope");
-    CHECK(e && strncmp(e,
-                       "{\"meshes\":[{\"gltf_mesh\":0,\"obj\":2,\"shape\":0,\"geometry\":\"envelope\","
-                       "\"geometry_index\":0,\"vertices\":35,\"parts\":["
-                       "{\"kind\":\"full_weighted\",\"index\":0,\"nodes\":[0],\"vertices\":8,"
-                       "\"weights\":null},"
-                       "{\"kind\":\"full_weighted\",\"index\":1,\"nodes\":[1],\"vertices\":8,"
-                       "\"weights\":null},"
-                       "{\"kind\":\"weighted\",\"index\":0,\"nodes\":[0,1],\"vertices\":8,"
-                       "\"weights\":[0.75,0.75,0.75,0.75,0.25,0.25,0.25,0.25,"
-                       "0.25,0.25,0.25,0.25,0.75,0.75,0.75,0.75]},"
-                       "{\"kind\":\"morph\",\"index\":0,\"nodes\":[0,1],\"vertices\":4,"
-                       "\"weights\":null}],\"vertex_part\":[",
-                       380) == 0);
+    CHECK(e &&
+          strncmp(e,
+                  "{\"meshes\":[{\"gltf_mesh\":0,\"obj\":2,\"shape\":0,\"geometry\":\"envelope\","
+                  "\"geometry_index\":0,\"vertices\":35,\"parts\":["
+                  "{\"kind\":\"full_weighted\",\"index\":0,\"nodes\":[0],\"vertices\":8,"
+                  "\"weights\":null},"
+                  "{\"kind\":\"full_weighted\",\"index\":1,\"nodes\":[1],\"vertices\":8,"
+                  "\"weights\":null},"
+                  "{\"kind\":\"weighted\",\"index\":0,\"nodes\":[0,1],\"vertices\":8,"
+                  "\"weights\":[0.75,0.75,0.75,0.75,0.25,0.25,0.25,0.25,"
+                  "0.25,0.25,0.25,0.25,0.75,0.75,0.75,0.75]},"
+                  "{\"kind\":\"morph\",\"index\":0,\"nodes\":[0,1],\"vertices\":4,"
+                  "\"weights\":null}],\"vertex_part\":[",
+                  380) == 0);
     free(e);
 
     /* three.js as the repository has it, and its licence */
@@ -250,8 +251,9 @@ static void test_opens(void)
     tmp_path(tmp, sizeof tmp, "t2");
     CHECK(mkdir(bin, 0700) == 0 && mkdir(tmp, 0700) == 0);
     snprintf(opener, sizeof opener, "%s/xdg-open", bin);
-    snprintf(script, sizeof script, "#!/bin/sh\nprintf '%%s\\n' \"$1\" > '%s.part'\nmv '%s.part' '%s'\n",
-             noted, noted, noted);
+    snprintf(script, sizeof script,
+             "#!/bin/sh\nprintf '%%s\\n' \"$1\" > '%s.part'\nmv '%s.part' '%s'\n", noted, noted,
+             noted);
     FILE *fp = fopen(opener, "w");
     CHECK(fp && fputs(script, fp) >= 0 && fclose(fp) == 0 && chmod(opener, 0700) == 0);
     const char *old = getenv("PATH");
@@ -304,8 +306,8 @@ static void test_errors(void)
     CHECK(fp && fputs("not a NIFF file at all, just some text", fp) >= 0 && fclose(fp) == 0);
     run_result r = run_cli(ARGS("view", bad, "-o", out));
     CHECK_EQ_INT(r.status, 1);
-    CHECK(r.err.data && strncmp(r.err.data, bad, strlen(bad)) == 0 && strstr(r.err.data, ": error E") &&
-          count(r.err.data, "\n") == 1);
+    CHECK(r.err.data && strncmp(r.err.data, bad, strlen(bad)) == 0 &&
+          strstr(r.err.data, ": error E") && count(r.err.data, "\n") == 1);
     CHECK(access(out, F_OK) != 0);
     run_free(&r);
     setenv("TMPDIR", tmp, 1);
@@ -336,8 +338,8 @@ static void test_help(void)
     CHECK_EQ_INT(r.status, 0);
     static const char head[] = "usage: niff view FILE [-o OUT.html|-] [--no-open]\n";
     CHECK(r.out.data && strncmp(r.out.data, head, strlen(head)) == 0);
-    CHECK(r.out.data && strstr(r.out.data, "\n  -o OUT.html ") && strstr(r.out.data, "\n  --no-open ") &&
-          strstr(r.out.data, "\n  (no -o) "));
+    CHECK(r.out.data && strstr(r.out.data, "\n  -o OUT.html ") &&
+          strstr(r.out.data, "\n  --no-open ") && strstr(r.out.data, "\n  (no -o) "));
     run_free(&r);
     r = run_cli(ARGS("help"));
     CHECK(r.out.data && strstr(r.out.data, "\n  view       one HTML page"));
