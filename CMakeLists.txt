@@ -233,8 +233,9 @@ if(NIFF_BUILD_CLI)
             DEPENDS ${NIFF_EMBED_PATHS} "${PROJECT_SOURCE_DIR}/cmake/embed.cmake"
             COMMENT "Embedding niff view's page and three.js"
             VERBATIM)
-        add_executable(niff_cli ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS} "${PROJECT_BINARY_DIR}/cli_embed.c")
-        target_include_directories(niff_cli PRIVATE "${PROJECT_SOURCE_DIR}/cli")
+        add_library(niff_cli_embed OBJECT "${PROJECT_BINARY_DIR}/cli_embed.c")
+        target_include_directories(niff_cli_embed PRIVATE "${PROJECT_SOURCE_DIR}/cli")
+        add_executable(niff_cli ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS} $<TARGET_OBJECTS:niff_cli_embed>)
         set_target_properties(niff_cli PROPERTIES OUTPUT_NAME niff)
         # Public API only: no src/ on the include path.
         target_link_libraries(niff_cli PRIVATE niff)
@@ -251,7 +252,8 @@ if(NIFF_BUILD_CLI)
                 NIFF_IMPORT_HELPER="niff-import"
                 NIFF_IMPORT_HELPER_REL="${NIFF_BIN_TO_HELPER}"
                 NIFF_IMPORT_HELPER_FULL="${CMAKE_INSTALL_FULL_LIBEXECDIR}/niff/niff-import")
-            add_executable(niff_import_helper ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS})
+            add_executable(niff_import_helper ${NIFF_CLI_SOURCES} ${NIFF_CLI_HEADERS}
+                $<TARGET_OBJECTS:niff_cli_embed>)
             set_target_properties(niff_import_helper PROPERTIES OUTPUT_NAME niff-import)
             target_link_libraries(niff_import_helper PRIVATE niff niff_assimp)
             target_compile_definitions(niff_import_helper PRIVATE
