@@ -26,8 +26,9 @@ static const char export_help[] =
     "  -o OUT              .glb: binary glTF; .gltf: JSON with the buffer embedded\n"
     "                      as a data URI; - : standard output (GLB unless --format)\n"
     "  --format F          glb or gltf, whatever OUT is called\n"
-    "  --fps F             frames per second of the keys (default 30: the N64\n"
-    "                      runtime's rate; docs/decisions.md)\n"
+    "  --fps F             frames per second of the keys (default: the AnimGroups'\n"
+    "                      frame_rate where all state the same one from 2 up, else\n"
+    "                      30, the N64 runtime's rate; docs/decisions.md)\n"
     "  --lod N             which LOD level keeps its geometry (default 0, nearest)\n"
     "  --json              print a report: what was exported, dropped or\n"
     "                      approximated, the skin fit, seconds_per_frame\n"
@@ -182,6 +183,10 @@ void cli_export_json(FILE *out, const char *file, const char *output, uint32_t f
     json_string(&w, "format", format == NIFF_GLTF_JSON ? "gltf" : "glb");
     json_u64(&w, "bytes", (uint64_t)g->size);
     json_f32(&w, "seconds_per_frame", r->seconds_per_frame);
+    json_string(&w, "seconds_per_frame_from",
+                r->rate_source == NIFF_GLTF_RATE_FILE     ? "file"
+                : r->rate_source == NIFF_GLTF_RATE_OPTION ? "option"
+                                                          : "default");
     json_begin_object(&w, "frames");
     json_u32(&w, "first", r->frame_first);
     json_u32(&w, "last", r->frame_last);

@@ -291,6 +291,96 @@ static void test_same_bytes_everywhere(void)
     }
 }
 
+static int has_note(const niff_gltf *g, const char *text)
+{
+    for (uint32_t i = 0; g && i < g->report.note_num; i++)
+        if (strstr(g->report.note[i], text)) return 1;
+    return 0;
+}
+
+/* The frame length (docs/decisions.md "Frames to seconds"): the file's
+ * frame_rate where every AnimGroup states the same one from 2 up, else 1/30
+ * s; seconds_per_frame overrides. pump.nif's groups state 0 and 2 (1/30 s,
+ * and a note); set to 120, as `niff import --fps 120` writes them, the
+ * export plays at 120 a second (before issue 20: 1/30 s, 4x slower, with no
+ * note); all 1, as the other real files say: 1/30 s, no note. */
+static void test_frame_rate(void)
+{
+    niff_error err;
+    char path[512];
+    niff_file *f = niff_read_file(NIFF_SHARED_DIR "/real/pump.nif", NULL, &err);
+    if (!f) SKIP_SHARED("pump.nif");
+    niff_gltf_opts o;
+    memset(&o, 0, sizeof o);
+    niff_gltf *g = niff_gltf_export(f, &o, &err);
+    CHECK(g != NULL);
+    if (g) {
+        CHECK_EQ_U32(g->report.rate_source, NIFF_GLTF_RATE_DEFAULT);
+        CHECK_NEAR(g->report.seconds_per_frame, 1.0f / 30.0f, 0);
+        CHECK(has_note(g, "AnimGroups state frame_rate 0 .. 2, not one rate: animation at 30 "
+                          "frames a second"));
+    }
+    niff_gltf_free(g);
+    for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++)
+        f->anim_list.anim_group[i].frame_rate = 120;
+    o.format = NIFF_GLTF_JSON;
+    g = niff_gltf_export(f, &o, &err);
+    CHECK(g != NULL);
+    if (g) {
+        CHECK_EQ_U32(g->report.rate_source, NIFF_GLTF_RATE_FILE);
+        CHECK_NEAR(g->report.seconds_per_frame, 1.0f / 120.0f, 0);
+        CHECK(has_note(g, "animation at 120 frames a second: every AnimGroup's frame_rate"));
+        char *s = malloc(g->size + 1);
+        memcpy(s, g->data, g->size);
+        s[g->size] = '\0';
+        /* frame 30 at 1/120 s: the last key time is 0.25 s */
+        CHECK(strstr(s, "\"max\":[0.25]") != NULL);
+        free(s);
+    }
+    niff_gltf_free(g);
+    o.seconds_per_frame = 1.0f / 60.0f;
+    g = niff_gltf_export(f, &o, &err);
+    CHECK(g && g->report.rate_source == NIFF_GLTF_RATE_OPTION);
+    CHECK(g && g->report.seconds_per_frame == 1.0f / 60.0f);
+    CHECK(!has_note(g, "frames a second"));
+    niff_gltf_free(g);
+    o.seconds_per_frame = 0;
+    f->anim_list.anim_group[0].frame_rate = 24;
+    g = niff_gltf_export(f, &o, &err);
+    CHECK(g && g->report.rate_source == NIFF_GLTF_RATE_DEFAULT);
+    CHECK(has_note(g, "AnimGroups state frame_rate 24 .. 120, not one rate"));
+    niff_gltf_free(g);
+    for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++)
+        f->anim_list.anim_group[i].frame_rate = 1;
+    g = niff_gltf_export(f, &o, &err);
+    CHECK(g && g->report.rate_source == NIFF_GLTF_RATE_DEFAULT);
+    CHECK(g && g->report.seconds_per_frame == NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME);
+    CHECK(!has_note(g, "frames a second"));
+    niff_gltf_free(g);
+    /* the CLI: the report says which it used */
+    for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++)
+        f->anim_list.anim_group[i].frame_rate = 120;
+    tmp_path(path, sizeof path, "pump120.niff");
+    CHECK_EQ_INT(niff_write_file(f, path, NULL, &err), 0);
+    niff_free(f);
+    if (!NIFF_CLI_PATH[0]) return;
+    char out[512];
+    tmp_path(out, sizeof out, "pump120.glb");
+    run_result r = run_cli(ARGS("export", path, "-o", out, "--json"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"
+                                           "\"seconds_per_frame_from\":\"file\""));
+    run_free(&r);
+    r = run_cli(ARGS("export", path, "-o", out, "--fps", "30", "--json"));
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.033333335,"
+                                           "\"seconds_per_frame_from\":\"option\""));
+    run_free(&r);
+    r = run_cli(ARGS("export", path, "-o", out));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.err.data && strstr(r.err.data, "note: animation at 120 frames a second"));
+    run_free(&r);
+}
+
 /* niff export: exit codes and outputs. */
 static void test_cli(void)
 {
@@ -411,6 +501,7 @@ int main(void)
     RUN(test_unread_indices);
     RUN(test_kirikobu_report);
     RUN(test_options);
+    RUN(test_frame_rate);
     RUN(test_same_bytes_everywhere);
     RUN(test_cli);
     remove_tmpdir();

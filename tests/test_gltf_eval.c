@@ -415,6 +415,19 @@ static void test_monster_import(void)
     CHECK_EQ_INT(status, 0);
     run_free(&r);
     if (status == 0) check_frames(out, 0, -1, 1, 1e-4);
+    /* imported at 120 frames a second, it exports at 120 (docs/decisions.md
+     * "Frames to seconds"; before issue 20 at 30, 4x slower, no note) */
+    char glb[512];
+    tmp_path(glb, sizeof glb, "monster120.glb");
+    r = run_cli(ARGS("import", NIFF_SHARED_DIR "/models/Monster.glb", "-o", out, "--fps", "120"));
+    CHECK_EQ_INT(r.status, 0);
+    run_free(&r);
+    r = run_cli(ARGS("export", out, "-o", glb, "--json"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"
+                                           "\"seconds_per_frame_from\":\"file\""));
+    CHECK(r.out.data && strstr(r.out.data, "animation at 120 frames a second"));
+    run_free(&r);
 }
 
 static void test_rigid_files(void)

@@ -42,18 +42,33 @@ enum {
     NIFF_GLTF_NO_CONSTRAINTS = 1u << 3 /* NIFF_POSE_NO_CONSTRAINTS */
 };
 
-/* NIFF frames to glTF seconds unless the options say otherwise: the N64
- * runtime plays one key unit per 1/30 s (docs/decisions.md). */
+/* NIFF frames to glTF seconds unless the options or the file say otherwise:
+ * the N64 runtime plays one key unit per 1/30 s (docs/decisions.md). */
 #define NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME (1.0f / 30.0f)
-#define NIFF_GLTF_DEFAULT_MAX_SAMPLES       ((uint32_t)1 << 22)
+/* The file says otherwise where every AnimGroup states the same frame_rate
+ * in this range (frames a second; 0 and 1 mean "unset", as in the real SDK
+ * files; the upper bound is the importer's, 10^6 a second). */
+#define NIFF_GLTF_MIN_FRAME_RATE 2u
+#define NIFF_GLTF_MAX_FRAME_RATE 1000000u
+
+/* Where the report's seconds_per_frame came from. */
+enum {
+    NIFF_GLTF_RATE_DEFAULT = 0, /* 1/30 s: the file states no one plausible rate */
+    NIFF_GLTF_RATE_FILE = 1,    /* 1 / the frame_rate every AnimGroup states */
+    NIFF_GLTF_RATE_OPTION = 2   /* niff_gltf_opts.seconds_per_frame (--fps) */
+};
+#define NIFF_GLTF_DEFAULT_MAX_SAMPLES ((uint32_t)1 << 22)
 
 typedef struct niff_gltf_opts {
-    uint32_t format;         /* NIFF_GLTF_GLB (0) or NIFF_GLTF_JSON */
-    uint32_t flags;          /* NIFF_GLTF_* */
-    float seconds_per_frame; /* 0: NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME */
-    uint32_t lod;            /* LOD level that keeps its geometry (0: the nearest) */
-    niff_eval_opts eval;     /* MorphPart angle convention and interpolation */
-    size_t max_alloc;        /* bytes the export may hold; 0: NIFF_DEFAULT_MAX_ALLOC */
+    uint32_t format; /* NIFF_GLTF_GLB (0) or NIFF_GLTF_JSON */
+    uint32_t flags;  /* NIFF_GLTF_* */
+    /* 0: 1 / the file's frame_rate where every AnimGroup states the same
+     * one from NIFF_GLTF_MIN_FRAME_RATE to _MAX_, else
+     * NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME */
+    float seconds_per_frame;
+    uint32_t lod;        /* LOD level that keeps its geometry (0: the nearest) */
+    niff_eval_opts eval; /* MorphPart angle convention and interpolation */
+    size_t max_alloc;    /* bytes the export may hold; 0: NIFF_DEFAULT_MAX_ALLOC */
     /* node samples (nodes x frames) the animation may take before it samples
      * every k-th frame only; 0: NIFF_GLTF_DEFAULT_MAX_SAMPLES */
     uint32_t max_samples;
@@ -77,6 +92,7 @@ typedef struct niff_gltf_report {
     /* time: frames first .. last, sampled every frame_step frames */
     uint32_t frame_first, frame_last, frame_step, frame_num;
     float seconds_per_frame;
+    uint32_t rate_source; /* NIFF_GLTF_RATE_*: where seconds_per_frame came from */
     /* the skin fit (niff_bind_pose_recover): distance between the per-node
      * copies of the WeightedPart vertices under the bind pose, max and RMS,
      * absolute and relative to bind_model_size (the diagonal of the envelope

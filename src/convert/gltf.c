@@ -619,6 +619,52 @@ static niff_gltf *fail(gltf_ctx *c, niff_error *err, niff_code code, const char 
     return NULL;
 }
 
+/* The frame length the file states (include/niff/gltf.h, docs/decisions.md
+ * "Frames to seconds"): 1 / frame_rate where every AnimGroup states the
+ * same one from NIFF_GLTF_MIN_FRAME_RATE to _MAX_, else the default 1/30 s.
+ * *lo, *hi get the smallest and largest frame_rate stated (0, 0: no
+ * AnimGroup). */
+static float file_seconds_per_frame(const niff_file *f, uint32_t *source, uint32_t *lo,
+                                    uint32_t *hi)
+{
+    const niff_anim_list *l = &f->anim_list;
+    *lo = *hi = 0;
+    for (uint32_t g = 0; g < l->anim_group_num; g++) {
+        uint32_t r = l->anim_group[g].frame_rate;
+        if (g == 0 || r < *lo) *lo = r;
+        if (g == 0 || r > *hi) *hi = r;
+    }
+    if (l->anim_group_num && *lo == *hi && *lo >= NIFF_GLTF_MIN_FRAME_RATE &&
+        *lo <= NIFF_GLTF_MAX_FRAME_RATE) {
+        *source = NIFF_GLTF_RATE_FILE;
+        return (float)(1.0 / *lo);
+    }
+    *source = NIFF_GLTF_RATE_DEFAULT;
+    return NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME;
+}
+
+/* Says which frame length the animation plays at where the file's
+ * frame_rate decided it or was passed over. */
+static void note_rate(gltf_ctx *c, uint32_t source, uint32_t lo, uint32_t hi)
+{
+    if (c->frame_num <= 1) return; /* no animation to time */
+    if (source == NIFF_GLTF_RATE_FILE && lo != 30)
+        gltf_note(c,
+                  "animation at %u frames a second: every AnimGroup's frame_rate (give --fps / "
+                  "seconds_per_frame to change it)",
+                  (unsigned)lo);
+    else if (source == NIFF_GLTF_RATE_DEFAULT && lo != hi && hi >= NIFF_GLTF_MIN_FRAME_RATE)
+        gltf_note(c,
+                  "AnimGroups state frame_rate %u .. %u, not one rate: animation at 30 frames a "
+                  "second (give --fps / seconds_per_frame to change it)",
+                  (unsigned)lo, (unsigned)hi);
+    else if (source == NIFF_GLTF_RATE_DEFAULT && lo > NIFF_GLTF_MAX_FRAME_RATE)
+        gltf_note(c,
+                  "AnimGroups state frame_rate %u, more than 10^6 a second: animation at 30 "
+                  "frames a second (give --fps / seconds_per_frame to change it)",
+                  (unsigned)lo);
+}
+
 niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff_error *err)
 {
     gltf_ctx c;
@@ -631,8 +677,9 @@ niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff
     if (opts) c.opts = *opts;
     if (c.opts.format > NIFF_GLTF_JSON)
         return fail(&c, err, NIFF_E_INVALID_ARGUMENT, "unknown glTF format");
+    uint32_t rate_source = NIFF_GLTF_RATE_OPTION, rate_lo = 0, rate_hi = 0;
     if (c.opts.seconds_per_frame == 0)
-        c.opts.seconds_per_frame = NIFF_GLTF_DEFAULT_SECONDS_PER_FRAME;
+        c.opts.seconds_per_frame = file_seconds_per_frame(f, &rate_source, &rate_lo, &rate_hi);
     if (!(c.opts.seconds_per_frame > 0) || !isfinite(c.opts.seconds_per_frame))
         return fail(&c, err, NIFF_E_INVALID_ARGUMENT, "seconds_per_frame must be positive");
     size_t limit = c.opts.max_alloc ? c.opts.max_alloc : NIFF_DEFAULT_MAX_ALLOC;
@@ -700,6 +747,7 @@ niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff
     }
 
     int rc = gltf_sample(&c);
+    if (rc == 0) note_rate(&c, rate_source, rate_lo, rate_hi);
     if (rc == 0) rc = gltf_bind_pose(&c);
     if (rc == 0) rc = gltf_meshes(&c);
     if (rc == 0) rc = gltf_cameras(&c);
@@ -732,6 +780,7 @@ niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff
     r->light_num = c.light_num;
     r->animation_channel_num = c.channel_num;
     r->seconds_per_frame = c.opts.seconds_per_frame;
+    r->rate_source = rate_source;
     c.result->data = niffi_bytes_take(&file, &c.result->size);
     niff_gltf *g = c.result;
     c.result = NULL;
