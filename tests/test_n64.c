@@ -9,6 +9,7 @@
 #include "niff/niff.h"
 #include "rules/n64.h"
 #include "test_util.h"
+#include "util/arena.h"
 
 #define ARM NIFF_SOURCE_DIR "/examples/arm.niff"
 
@@ -443,10 +444,10 @@ static void test_external(void)
     CHECK_EQ_U32(r.error_num + r.warning_num, 0);
     niff_check_result_free(&r);
     niff_external_name_list *l = &f->external_name_list;
-    l->external_name = calloc(1, sizeof *l->external_name);
+    /* from the model's arena, which niff_free releases */
+    l->external_name = niffi_alloc(f, sizeof *l->external_name);
     if (!l->external_name) return;
-    l->external_name[0].external_name = malloc(8);
-    if (l->external_name[0].external_name) memcpy(l->external_name[0].external_name, "lib.nif", 8);
+    l->external_name[0].external_name = niffi_strdup(f, "lib.nif");
     l->external_name_num = 1;
     r = check_n64(f, 0, 0);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_EXTERNAL), 1);
