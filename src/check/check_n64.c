@@ -10,60 +10,7 @@
 #include "rules/n64.h"
 #include "util/alloc.h"
 #include "util/error.h"
-
-/* ---- sorting records of words (merge sort with a context) ------------------------ */
-
-typedef int (*cmp_fn)(const void *ctx, uint32_t a, uint32_t b);
-
-static void merge_sort(uint32_t *idx, uint32_t *tmp, uint32_t n, cmp_fn cmp, const void *ctx)
-{
-    for (uint32_t w = 1; w < n; w *= 2) {
-        for (uint32_t lo = 0; lo < n; lo += 2 * w) {
-            uint32_t mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
-            uint32_t i = lo, j = mid, k = lo;
-            while (i < mid && j < hi) tmp[k++] = cmp(ctx, idx[j], idx[i]) < 0 ? idx[j++] : idx[i++];
-            while (i < mid) tmp[k++] = idx[i++];
-            while (j < hi) tmp[k++] = idx[j++];
-        }
-        memcpy(idx, tmp, n * sizeof *idx);
-        if (w > UINT32_MAX / 2) break;
-    }
-}
-
-/* Records of `stride` words, at rec[i * stride], compared on their first k. */
-typedef struct records {
-    const uint32_t *rec;
-    uint32_t stride, k;
-} records;
-
-static int cmp_records(const void *ctx, uint32_t a, uint32_t b)
-{
-    const records *r = ctx;
-    const uint32_t *x = r->rec + (size_t)a * r->stride, *y = r->rec + (size_t)b * r->stride;
-    for (uint32_t i = 0; i < r->k; i++)
-        if (x[i] != y[i]) return x[i] < y[i] ? -1 : 1;
-    return 0;
-}
-
-/* id[i] = the number of the distinct record i is equal to (0, 1, ...);
- * returns how many distinct records there are, or UINT32_MAX out of memory. */
-static uint32_t distinct_ids(const niff_allocator *a, const uint32_t *rec, uint32_t n, uint32_t k,
-                             uint32_t *id)
-{
-    if (n == 0) return 0;
-    uint32_t *idx = niffi_malloc(a, 2 * (size_t)n * sizeof *idx);
-    if (!idx) return UINT32_MAX;
-    for (uint32_t i = 0; i < n; i++) idx[i] = i;
-    records r = {rec, k, k};
-    merge_sort(idx, idx + n, n, cmp_records, &r);
-    uint32_t num = 0;
-    for (uint32_t i = 0; i < n; i++) {
-        if (i > 0 && cmp_records(&r, idx[i - 1], idx[i]) != 0) num++;
-        id[idx[i]] = num;
-    }
-    niffi_free(a, idx);
-    return num + 1;
-}
+#include "util/sort.h"
 
 /* ---- the work shared by the checker and niff_n64_budget_of ------------------------ */
 
@@ -135,7 +82,7 @@ static double finest_of(n64 *s, const niff_vtx *v, uint32_t n, double noise)
     }
     for (uint32_t i = 0; i < n; i++) idx[i] = i;
     xs ctx = {v};
-    merge_sort(idx, idx + n, n, cmp_x, &ctx);
+    niffi_merge_sort(idx, idx + n, n, cmp_x, &ctx);
     for (uint32_t i = 0; i < n; i++) {
         const niff_vtx *p = &v[idx[i]];
         for (uint32_t j = i + 1; j < n && j <= i + 32; j++) {
@@ -174,15 +121,15 @@ static void merges_of(n64 *s, uint32_t g)
             rec[6 * j + 3 + k] = float_word(c);
         }
     for (uint32_t j = 0; j < n; j++) idx[j] = j;
-    records r = {rec, 6, 6}, q = {rec, 6, 3};
-    merge_sort(idx, idx + n, n, cmp_records, &r);
+    niffi_records r = {rec, 6, 6}, q = {rec, 6, 3};
+    niffi_merge_sort(idx, idx + n, n, niffi_cmp_records, &r);
     /* runs of one quantised point; in each, the distinct float positions */
     uint64_t merged = 0;
     uint32_t first_a = UINT32_MAX, first_b = 0;
     for (uint32_t i = 0; i < n;) {
         uint32_t end = i + 1, distinct = 1, lo = idx[i], other = UINT32_MAX;
-        while (end < n && cmp_records(&q, idx[i], idx[end]) == 0) {
-            if (cmp_records(&r, idx[end - 1], idx[end]) != 0) {
+        while (end < n && niffi_cmp_records(&q, idx[i], idx[end]) == 0) {
+            if (niffi_cmp_records(&r, idx[end - 1], idx[end]) != 0) {
                 distinct++;
                 if (other == UINT32_MAX || idx[end] < other) other = idx[end];
             }
@@ -300,7 +247,7 @@ static void add_mesh(n64 *s, uint32_t kind, uint32_t index, const uint32_t *rec,
         s->oom = 1;
         goto done;
     }
-    uint32_t num = distinct_ids(s->a, rec, 3 * tri_num, k, id);
+    uint32_t num = niffi_distinct_ids(s->a, rec, 3 * tri_num, k, id);
     if (num == UINT32_MAX) {
         s->oom = 1;
         goto done;
@@ -441,7 +388,7 @@ static uint32_t distinct_colours(n64 *s, const niff_tex_img *img, uint32_t stop)
         for (size_t i = 0; i < n; i++)
             px[i] = (uint32_t)p[4 * i] << 24 | (uint32_t)p[4 * i + 1] << 16 |
                     (uint32_t)p[4 * i + 2] << 8 | p[4 * i + 3];
-        num = distinct_ids(s->a, px, (uint32_t)n, 1, id);
+        num = niffi_distinct_ids(s->a, px, (uint32_t)n, 1, id);
         if (num == UINT32_MAX) {
             s->oom = 1;
             num = 0;
