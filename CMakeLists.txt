@@ -262,6 +262,25 @@ if(NIFF_BUILD_CLI)
             file(RELATIVE_PATH NIFF_HELPER_TO_LIB
                 "${CMAKE_INSTALL_FULL_LIBEXECDIR}/niff" "${CMAKE_INSTALL_FULL_LIBDIR}")
         endif()
+        # niff import --target n64 orders triangles with meshoptimizer's meshlets where it is
+        # found (Debian: libmeshoptimizer-dev, a CMake package; AUTO/ON/OFF as for Assimp); the
+        # library never depends on it, and without it the built-in order is used.
+        set(NIFF_MESHOPT AUTO CACHE STRING "Order import --target n64 triangles with meshoptimizer: AUTO, ON or OFF")
+        set_property(CACHE NIFF_MESHOPT PROPERTY STRINGS AUTO ON OFF)
+        if(NOT NIFF_MESHOPT STREQUAL "OFF")
+            find_package(meshoptimizer CONFIG QUIET)
+            if(TARGET meshoptimizer::meshoptimizer)
+                foreach(t niff_cli niff_import_helper) # the child does the work
+                    if(TARGET ${t})
+                        target_link_libraries(${t} PRIVATE meshoptimizer::meshoptimizer)
+                        target_compile_definitions(${t} PRIVATE NIFF_HAVE_MESHOPT=1)
+                    endif()
+                endforeach()
+            elseif(NIFF_MESHOPT STREQUAL "ON")
+                message(FATAL_ERROR "NIFF_MESHOPT=ON but meshoptimizer was not found (apt-get install libmeshoptimizer-dev)")
+            endif()
+        endif()
+        message(STATUS "niff import --target n64: meshoptimizer ${meshoptimizer_FOUND}")
         # The installed niff finds a shared libniff relative to itself ($ORIGIN), so
         # an installed tree works from any prefix and after it is moved. Not where
         # libdir is one the loader searches anyway (/usr/lib/...).

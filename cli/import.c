@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "import_run.h"
 #include "json.h"
+#include "n64.h"
 
 #ifdef NIFF_HAVE_ASSIMP
 #include "niff_assimp.h"
@@ -21,7 +22,8 @@
 #define IMPORT_USAGE                                                                   \
     "MODEL -o OUT.niff [--min-weight PERCENT] [--max-nodes N] [--morph[=TABLE_NUM]]\n" \
     "       [--animation N | --no-animation] [--fps F | --fps source] [--json]\n"      \
-    "       [--format EXT] [--time-limit SECONDS]"
+    "       [--format EXT] [--time-limit SECONDS]\n"                                   \
+    "       [--target n64[:scale=S,cache=N] [--scale K] [--texture-format F]]"
 
 static const char import_help[] =
     "Reads a model with Assimp (glTF, FBX, Collada, DirectX .x, MD5, OBJ, ... any\n"
@@ -46,6 +48,15 @@ static const char import_help[] =
     "  --format EXT        MODEL - is in this format (glb, fbx, smd, ...: the file\n"
     "                      extension Assimp knows it by); only with MODEL -\n"
     "  --time-limit S      stop reading after S seconds (default 300; 0: none)\n"
+    "  --target n64[:scale=S,cache=N]\n"
+    "                      make it fit the N64 (docs/n64.md): one model scale so that\n"
+    "                      positions fit s16 at niff2nvf's scale S (default 20) with\n"
+    "                      the most precision, textures resized to powers of two in\n"
+    "                      TMEM, triangles ordered for an N-entry vertex buffer\n"
+    "                      (default 32); reports each change and the budget\n"
+    "  --scale K           with --target: multiply the model by K instead\n"
+    "  --texture-format F  with --target: auto (default: per texture the format that\n"
+    "                      keeps the most detail), rgba16, ci8 or ci4\n"
     "\n"
     "MODEL \"-\" is standard input (without --format Assimp guesses the format\n"
     "from the bytes; no textures beside it). Assimp reads the model in a child\n"
@@ -176,7 +187,7 @@ static int parse_args(int argc, char **argv, import_args *a)
 #ifdef NIFF_HAVE_ASSIMP
 
 static void print_json(const import_args *a, const niff_import_report *r,
-                       const niff_assimp_scene *s)
+                       const niff_assimp_scene *s, const cli_n64_import *n64)
 {
     json_writer w;
     json_init(&w, stdout);
@@ -236,6 +247,7 @@ static void print_json(const import_args *a, const niff_import_report *r,
     json_u32(&w, "notes_not_shown",
              (s->note_num > NIFF_ASSIMP_NOTE_MAX ? s->note_num - NIFF_ASSIMP_NOTE_MAX : 0) +
                  (r->note_num > NIFF_IMPORT_NOTE_MAX ? r->note_num - NIFF_IMPORT_NOTE_MAX : 0));
+    cli_n64_import_json(&w, n64);
     json_end_object(&w);
     json_finish(&w);
 }
@@ -272,7 +284,9 @@ int cli_import(int argc, char **argv)
 {
     import_args a;
     memset(&a, 0, sizeof a);
-    int rc = parse_args(argc, argv, &a);
+    cli_n64_import n64;
+    int rc = cli_n64_import_args(&argc, argv, IMPORT_USAGE, &n64);
+    if (rc == CLI_OK) rc = parse_args(argc, argv, &a);
     if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     const char *name = cli_input_name(a.model);
     niff_error err;
@@ -290,25 +304,30 @@ int cli_import(int argc, char **argv)
         return CLI_INVALID;
     }
     rc = CLI_INVALID;
-    size_t size = niff_write_memory(f, NULL, NULL, 0, &err);
+    int fitted = cli_n64_import_fit(&n64, name, f) == 0; /* (prints its error) */
+    size_t size = fitted ? niff_write_memory(f, NULL, NULL, 0, &err) : 0;
     void *data = size ? malloc(size) : NULL;
     if (size == 0) {
-        cli_print_diagnostic(stderr, name, &err);
+        if (fitted) cli_print_diagnostic(stderr, name, &err);
     } else if (!data) {
         cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
     } else if (niff_write_memory(f, NULL, data, size, &err) != size) {
         cli_print_diagnostic(stderr, name, &err);
     } else {
         rc = cli_write(a.out, data, size);
+        cli_n64_import_check(&n64, data, size);
     }
     free(data);
     niff_free(f);
     if (rc == CLI_OK) {
-        if (a.json)
-            print_json(&a, &r, s);
-        else
+        if (a.json) {
+            print_json(&a, &r, s, &n64);
+        } else {
             print_notes(name, &a, &r, s);
+            cli_n64_import_print(&n64, name);
+        }
     }
+    cli_n64_import_free(&n64);
     niff_assimp_free(s);
     return rc;
 }
@@ -322,7 +341,19 @@ int cli_import(int argc, char **argv)
     import_args a;
     memset(&a, 0, sizeof a);
     a.time_limit = IMPORT_DEFAULT_TIME_LIMIT;
-    int rc = parse_args(argc, argv, &a);
+    /* the N64 options are checked on a copy: the child gets every argument */
+    char **copy = malloc(((size_t)argc + 1) * sizeof *copy);
+    if (!copy) {
+        cli_report("niff import", NIFF_E_OUT_OF_MEMORY, "out of memory");
+        return CLI_INVALID;
+    }
+    memcpy(copy, argv, (size_t)argc * sizeof *copy);
+    copy[argc] = NULL;
+    int copy_argc = argc;
+    cli_n64_import n64;
+    int rc = cli_n64_import_args(&copy_argc, copy, IMPORT_USAGE, &n64);
+    if (rc == CLI_OK) rc = parse_args(copy_argc, copy, &a);
+    free(copy);
     if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     return cli_import_run(argc, argv, cli_input_name(a.model), a.time_limit);
 }
@@ -333,7 +364,9 @@ int cli_import(int argc, char **argv)
 {
     import_args a;
     memset(&a, 0, sizeof a);
-    int rc = parse_args(argc, argv, &a);
+    cli_n64_import n64;
+    int rc = cli_n64_import_args(&argc, argv, IMPORT_USAGE, &n64);
+    if (rc == CLI_OK) rc = parse_args(argc, argv, &a);
     if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     cli_report(cli_input_name(a.model), NIFF_E_IMPORT_SOURCE,
                "this niff was built without Assimp (libassimp-dev), so it cannot read models; "

@@ -176,3 +176,198 @@ void cli_n64_json(json_writer *w, const niff_n64_budget *b)
     json_end_array(w);
     json_end_object(w);
 }
+
+/* ---- niff import --target n64 ------------------------------------------------------ */
+
+static const char *format_name(uint32_t tex_type)
+{
+    switch (tex_type) {
+    case 0x205u: return "RGBA16";
+    case 0x405u: return "RGBA32";
+    case 0x102u: return "CI8";
+    case 0x002u: return "CI4";
+    default: return "other";
+    }
+}
+
+int cli_n64_import_args(int *argc, char **argv, const char *usage, cli_n64_import *n)
+{
+    memset(n, 0, sizeof *n);
+    int rc = cli_take_target(argc, argv, usage, &n->on, &n->fit.target);
+    if (rc != CLI_OK) return rc;
+    int out = 1, scale_given = 0, format_given = 0;
+    for (int a = 1; a < *argc; a++) {
+        const char *arg = argv[a], *value = NULL, *opt = NULL;
+        if (strcmp(arg, "--") == 0) {
+            while (a < *argc) argv[out++] = argv[a++];
+            break;
+        }
+        static const char *const opts[] = {"--scale", "--texture-format"};
+        for (int k = 0; k < 2 && !opt; k++) {
+            size_t len = strlen(opts[k]);
+            if (strcmp(arg, opts[k]) == 0) {
+                if (a + 1 >= *argc) return cli_usage_error(argv[0], usage, "%s needs a value", arg);
+                opt = opts[k];
+                value = argv[++a];
+            } else if (strncmp(arg, opts[k], len) == 0 && arg[len] == '=') {
+                opt = opts[k];
+                value = arg + len + 1;
+            }
+        }
+        if (!opt) {
+            argv[out++] = argv[a];
+            continue;
+        }
+        if (strcmp(opt, "--scale") == 0) {
+            char *end;
+            errno = 0;
+            double k = strtod(value, &end);
+            if (!*value || *end || errno || !(k > 0) || !isfinite(k))
+                return cli_usage_error(argv[0], usage, "--scale wants a number above 0, not '%s'",
+                                       value);
+            n->fit.model_scale = k;
+            scale_given = 1;
+        } else {
+            static const char *const names[] = {"auto", "rgba16", "ci8", "ci4"};
+            uint32_t k = 0;
+            while (k < 4 && strcmp(value, names[k]) != 0) k++;
+            if (k == 4)
+                return cli_usage_error(argv[0], usage,
+                                       "--texture-format wants auto, rgba16, ci4 or ci8, not '%s'",
+                                       value);
+            n->fit.texture_format = k;
+            format_given = 1;
+        }
+    }
+    *argc = out;
+    if ((scale_given || format_given) && !n->on)
+        return cli_usage_error(argv[0], usage, "%s needs --target n64",
+                               scale_given ? "--scale" : "--texture-format");
+    n->fit.order = cli_n64_meshopt_order();
+    return CLI_OK;
+}
+
+int cli_n64_import_fit(cli_n64_import *n, const char *name, niff_file *f)
+{
+    if (!n->on) return 0;
+    niff_error err;
+    n->have_before = niff_n64_budget_of(f, &n->fit.target, NULL, &n->before, NULL) == 0;
+    if (niff_n64_fit(f, &n->fit, &n->report, &err) != 0) {
+        cli_print_diagnostic(stderr, name, &err);
+        return -1;
+    }
+    n->have_after = niff_n64_budget_of(f, &n->fit.target, NULL, &n->after, NULL) == 0;
+    return 0;
+}
+
+void cli_n64_import_check(cli_n64_import *n, const void *data, size_t size)
+{
+    if (!n->on) return;
+    niff_check_opts o = {0};
+    o.target = NIFF_TARGET_N64;
+    o.n64 = n->fit.target;
+    niff_check_memory(data, size, &o, &n->check);
+    n->checked = 1;
+}
+
+void cli_n64_import_print(const cli_n64_import *n, const char *name)
+{
+    if (!n->on) return;
+    const niff_n64_fit_report *r = &n->report;
+    double s = n->after.scale;
+    fprintf(stderr,
+            "%s: n64: model scale %.9g (%s): extent %g -> %g, within +-%g for s16 at scale %g; "
+            "positions step by 1/%g = %g (%g in the source's units)\n",
+            name, r->model_scale, r->scale_chosen ? "chosen for the most precision" : "--scale",
+            r->extent, r->new_extent, 32767.0 / s, s, s, r->quantum, r->quantum / r->model_scale);
+    for (uint32_t i = 0; i < r->tex_num && i < NIFF_N64_FIT_TEX_MAX; i++) {
+        const niff_n64_tex_fit *t = &r->tex[i];
+        fprintf(stderr,
+                "%s: n64: TexImg %u (%u Tex): %ux%u %s %llu bytes -> %ux%u %s %llu bytes of TMEM, "
+                "%u colours, RMS difference %.3g of 255\n",
+                name, t->tex_img, t->tex_num, t->width, t->height, format_name(t->tex_type),
+                (unsigned long long)t->bytes, t->new_width, t->new_height,
+                format_name(t->new_tex_type), (unsigned long long)t->new_bytes, t->colours, t->rms);
+    }
+    fprintf(stderr,
+            "%s: n64: triangles ordered for a %u-entry vertex buffer (%s): %llu -> %llu loads\n",
+            name, n->after.cache,
+            n->fit.order ? "meshoptimizer meshlets or the built-in order, the better"
+                         : "the built-in order",
+            (unsigned long long)r->loads, (unsigned long long)r->new_loads);
+    if (r->merged)
+        fprintf(stderr, "%s: n64: %llu vertices still merge at 1/%g (W0802 below)\n", name,
+                (unsigned long long)r->merged, s);
+    if (n->have_before && n->have_after)
+        fprintf(stderr,
+                "%s: n64: budget %llu -> %llu bytes (Vtx %llu -> %llu, display lists %llu -> %llu, "
+                "textures %llu -> %llu)\n",
+                name, (unsigned long long)n->before.bytes, (unsigned long long)n->after.bytes,
+                (unsigned long long)n->before.vtx_bytes, (unsigned long long)n->after.vtx_bytes,
+                (unsigned long long)n->before.dl_bytes, (unsigned long long)n->after.dl_bytes,
+                (unsigned long long)n->before.texture_bytes,
+                (unsigned long long)n->after.texture_bytes);
+    for (uint32_t i = 0; n->checked && i < n->check.diag_num; i++)
+        if (n->check.diag[i].code >= 800 && n->check.diag[i].code < 900)
+            cli_print_diagnostic(stderr, name, &n->check.diag[i]);
+}
+
+static void budget_json(json_writer *w, const char *key, const niff_n64_budget *b)
+{
+    json_begin_object(w, key);
+    json_u64(w, "loads", b->loads);
+    json_u64(w, "vtx_bytes", b->vtx_bytes);
+    json_u64(w, "dl_bytes", b->dl_bytes);
+    json_u64(w, "texture_bytes", b->texture_bytes);
+    json_u64(w, "bytes", b->bytes);
+    json_f32(w, "extent", (float)b->extent);
+    json_u64(w, "outside", b->outside);
+    json_u64(w, "merged", b->merged);
+    json_end_object(w);
+}
+
+void cli_n64_import_json(json_writer *w, const cli_n64_import *n)
+{
+    if (!n->on) return;
+    const niff_n64_fit_report *r = &n->report;
+    json_begin_object(w, "n64");
+    json_f32(w, "scale", n->after.scale);
+    json_u32(w, "cache", n->after.cache);
+    json_f32(w, "model_scale", (float)r->model_scale);
+    json_bool(w, "scale_chosen", r->scale_chosen);
+    json_f32(w, "quantum", (float)r->quantum);
+    json_u64(w, "loads", r->loads);
+    json_u64(w, "new_loads", r->new_loads);
+    json_begin_array(w, "textures");
+    for (uint32_t i = 0; i < r->tex_num && i < NIFF_N64_FIT_TEX_MAX; i++) {
+        const niff_n64_tex_fit *t = &r->tex[i];
+        json_begin_object(w, NULL);
+        json_u32(w, "tex_img", t->tex_img);
+        json_u32(w, "width", t->width);
+        json_u32(w, "height", t->height);
+        json_string(w, "format", format_name(t->tex_type));
+        json_u64(w, "bytes", t->bytes);
+        json_u32(w, "new_width", t->new_width);
+        json_u32(w, "new_height", t->new_height);
+        json_string(w, "new_format", format_name(t->new_tex_type));
+        json_u64(w, "new_bytes", t->new_bytes);
+        json_u32(w, "colours", t->colours);
+        json_f32(w, "rms", (float)t->rms);
+        json_end_object(w);
+    }
+    json_end_array(w);
+    if (n->have_before) budget_json(w, "before", &n->before);
+    if (n->have_after) budget_json(w, "after", &n->after);
+    uint32_t warnings = 0;
+    for (uint32_t i = 0; n->checked && i < n->check.diag_num; i++)
+        warnings += n->check.diag[i].code >= 800 && n->check.diag[i].code < 900;
+    json_u32(w, "n64_diagnostics", warnings);
+    json_end_object(w);
+}
+
+void cli_n64_import_free(cli_n64_import *n)
+{
+    niff_n64_budget_free(&n->before);
+    niff_n64_budget_free(&n->after);
+    niff_check_result_free(&n->check);
+}

@@ -23,3 +23,32 @@ void cli_n64_print(FILE *out, const char *name, const niff_n64_budget *b);
 void cli_n64_json(json_writer *w, const niff_n64_budget *b);
 
 #endif
+
+/* ---- niff import --target n64 ------------------------------------------------------ */
+#include <niff/n64.h>
+
+/* What --target, --scale and --texture-format asked for. */
+typedef struct cli_n64_import {
+    int on;                /* --target n64 given */
+    niff_n64_fit_opts fit; /* its options, with the meshoptimizer order where built */
+    niff_n64_fit_report report;
+    niff_check_result check; /* the written file checked at the target */
+    niff_n64_budget before, after;
+    int have_before, have_after, checked;
+} cli_n64_import;
+
+/* Takes --target, --scale K and --texture-format F out of argv (before the
+ * command's own parsing). Returns CLI_OK or CLI_USAGE (printed). */
+int cli_n64_import_args(int *argc, char **argv, const char *usage, cli_n64_import *n);
+/* Fits model f when --target was given: 0, or -1 after printing the error. */
+int cli_n64_import_fit(cli_n64_import *n, const char *name, niff_file *f);
+/* Checks the written bytes at the target (for the notes). */
+void cli_n64_import_check(cli_n64_import *n, const void *data, size_t size);
+/* The report: notes on stderr, or the value of "n64" in the open JSON object. */
+void cli_n64_import_print(const cli_n64_import *n, const char *name);
+void cli_n64_import_json(json_writer *w, const cli_n64_import *n);
+void cli_n64_import_free(cli_n64_import *n);
+
+/* meshoptimizer's triangle order (cli/n64_meshopt.c), or NULL when niff was
+ * built without it. */
+niff_n64_order_fn cli_n64_meshopt_order(void);
