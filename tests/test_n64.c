@@ -4,8 +4,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "import/n64_internal.h"
 #include "niff/build.h"
 #include "niff/check.h"
+#include "niff/eval.h"
+#include "niff/n64.h"
 #include "niff/niff.h"
 #include "rules/n64.h"
 #include "test_util.h"
@@ -532,6 +535,265 @@ static void test_cli_json(void)
     run_free(&r);
 }
 
+/* ---- niff_n64_fit -------------------------------------------------------------- */
+
+/* Posed with the elbow bent 90 degrees: every world translation and every
+ * deformed envelope vertex of the fitted arm is the source's times the
+ * model scale, the rotations unchanged. */
+static void pose_both(const niff_file *f, niff_pose **pose, niff_compiled_envelope **env,
+                      float **out)
+{
+    niff_error err;
+    *pose = niff_pose_create(f, NULL, &err);
+    *env = niff_envelope_compile(f, 0, NULL, &err);
+    *out = NULL;
+    if (!*pose || !*env) return;
+    const float bend[3] = {0, 0, 1.5707964f};
+    niff_pose_set_rotate(*pose, 1, bend);
+    niff_pose_update(*pose);
+    *out = malloc(niff_envelope_output_floats(*env) * sizeof **out);
+    if (*out) niff_envelope_evaluate(*env, (*pose)->world, *out);
+}
+
+static void test_fit_keeps_pose(void)
+{
+    niff_error err;
+    niff_file *a = niff_read_file(ARM, NULL, &err), *b = niff_read_file(ARM, NULL, &err);
+    if (!a || !b) {
+        TEST_FAIL_("%s: %s", ARM, err.message);
+        niff_free(a);
+        niff_free(b);
+        return;
+    }
+    niff_n64_fit_report r;
+    CHECK_EQ_INT(niff_n64_fit(b, NULL, &r, &err), 0);
+    /* the arm's VtxGroups (in joint space) reach 2.5: 32767 / 20 / 2.5 = 655.34, a
+       millionth under */
+    CHECK_NEAR(r.extent, 2.5, 0);
+    CHECK_NEAR(r.model_scale, 32767.0 / 20 / 2.5 * (1 - 1e-6), 1e-9);
+    CHECK_EQ_INT(r.scale_chosen, 1);
+    CHECK_NEAR(r.new_extent, 1638.35, 0.01);
+    CHECK_NEAR(r.quantum, 0.05, 1e-12);
+    CHECK_EQ_U64(r.merged, 0);
+    CHECK(r.new_loads <= r.loads);
+    CHECK_EQ_U32(r.tex_num, 0);
+    niff_check_result cr = check_n64(b, 0, 0);
+    CHECK_EQ_U32(cr.error_num, 0);
+    CHECK_EQ_U32(cr.warning_num, 0);
+    niff_check_result_free(&cr);
+
+    niff_pose *pa, *pb;
+    niff_compiled_envelope *ea, *eb;
+    float *oa, *ob;
+    pose_both(a, &pa, &ea, &oa);
+    pose_both(b, &pb, &eb, &ob);
+    double k = r.model_scale;
+    if (oa && ob) {
+        for (uint32_t n = 0; n < pa->node_num; n++)
+            for (int i = 0; i < 3; i++) {
+                for (int j = 0; j < 3; j++)
+                    CHECK_NEAR(pb->world[n].m[i][j], pa->world[n].m[i][j], 1e-6);
+                CHECK_NEAR(pb->world[n].m[i][3], k * pa->world[n].m[i][3], 1e-3);
+            }
+        uint32_t checked = 0;
+        for (uint32_t p = 0; p < ea->part_num; p++) {
+            const niff_eval_part *q = &ea->part[p];
+            for (uint32_t v = 0; v < q->vtx_num; v++, checked++) {
+                CHECK_NEAR(ob[q->x + v], k * oa[q->x + v], 2e-3);
+                CHECK_NEAR(ob[q->y + v], k * oa[q->y + v], 2e-3);
+                CHECK_NEAR(ob[q->z + v], k * oa[q->z + v], 2e-3);
+            }
+        }
+        CHECK(checked >= 28);
+    } else {
+        TEST_FAIL_("pose failed");
+    }
+    free(oa);
+    free(ob);
+    niff_envelope_free(ea);
+    niff_envelope_free(eb);
+    niff_pose_free(pa);
+    niff_pose_free(pb);
+
+    /* as given: --scale 2 doubles it */
+    niff_n64_fit_opts o = {0};
+    o.model_scale = 2;
+    niff_free(b);
+    b = niff_read_file(ARM, NULL, &err);
+    CHECK_EQ_INT(niff_n64_fit(b, &o, &r, &err), 0);
+    CHECK_NEAR(r.model_scale, 2, 0);
+    CHECK_EQ_INT(r.scale_chosen, 0);
+    CHECK_NEAR(r.new_extent, 5, 0);
+    o.model_scale = -1;
+    CHECK_EQ_INT(niff_n64_fit(b, &o, &r, &err), -1);
+    CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
+    niff_free(a);
+    niff_free(b);
+}
+
+/* A 128x128 texture (32768 bytes at RGBA16) becomes 32x64 RGBA16 (4096),
+ * 32x64 CI8 (2048) or 64x64 CI4 (2048) as asked; auto takes the one closest
+ * to the source; each result checks with no N64 diagnostic. */
+static void test_fit_textures(void)
+{
+    static const struct {
+        uint32_t format, w, h, tex_type;
+        uint64_t bytes;
+    } want[] = {
+        {NIFF_N64_TEX_RGBA16, 32, 64, 0x205, 4096},
+        {NIFF_N64_TEX_CI8, 32, 64, 0x102, 2048},
+        {NIFF_N64_TEX_CI4, 64, 64, 0x002, 2048},
+    };
+    quad_spec q = unit;
+    q.w = q.h = 128;
+    q.tex_type = RGBA16;
+    q.colours = 8; /* 8 colours in stripes: CI4 keeps them exactly at 64x64 */
+    for (size_t i = 0; i < 4; i++) {
+        niff_file *f = quad(&q);
+        if (!f) return;
+        niff_n64_fit_opts o = {0};
+        o.texture_format = i < 3 ? want[i].format : NIFF_N64_TEX_AUTO;
+        niff_n64_fit_report r;
+        niff_error err;
+        CHECK_EQ_INT(niff_n64_fit(f, &o, &r, &err), 0);
+        CHECK_EQ_U32(r.tex_num, 1);
+        size_t w = i < 3 ? i : 2; /* auto: CI4 */
+        CHECK_EQ_U32(r.tex[0].width, 128);
+        CHECK_EQ_U32(r.tex[0].height, 128);
+        CHECK_EQ_U64(r.tex[0].bytes, 32768);
+        CHECK_EQ_U32(r.tex[0].new_width, want[w].w);
+        CHECK_EQ_U32(r.tex[0].new_height, want[w].h);
+        CHECK_EQ_U32(r.tex[0].new_tex_type, want[w].tex_type);
+        CHECK_EQ_U64(r.tex[0].new_bytes, want[w].bytes);
+        CHECK_EQ_U32(f->tex_list.tex[0].tex_type, want[w].tex_type);
+        CHECK_EQ_U32(f->tex_list.tex[0].tex_data_area.tex_img_width, want[w].w);
+        CHECK_EQ_U32(f->tex_img_list.tex_img[0].tex_img_data.size, 4 * want[w].w * want[w].h);
+        if (w != 0) CHECK(r.tex[0].colours <= (w == 1 ? 256u : 16u));
+        niff_check_result cr = check_n64(f, 0, 0);
+        CHECK_EQ_U32(cr.error_num, 0);
+        CHECK_EQ_U32(cr.warning_num, 0);
+        niff_check_result_free(&cr);
+        niff_free(f);
+    }
+}
+
+/* The built-in order on a strip of 2 x 40 quads whose triangles come
+ * column-wise interleaved badly (every other quad first): 80 triangles,
+ * 82 vertices. */
+static void test_greedy_order(void)
+{
+    enum { Q = 40, T = 2 * Q };
+    uint32_t tri[3 * T], order[T], sorted[3 * T];
+    /* quad i: vertices 2i, 2i+1, 2i+2, 2i+3; even quads first, then odd */
+    uint32_t k = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (uint32_t i = (uint32_t)pass; i < Q; i += 2) {
+            const uint32_t t[6] = {2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 2, 2 * i + 1, 2 * i + 3};
+            memcpy(tri + 6 * k, t, sizeof t);
+            k++;
+        }
+    niffi_n64_loads before, after;
+    niffi_n64_batches(tri, T, 32, NULL, NULL, &before);
+    /* the even quads share no vertex: 8, 8 and 4 of them fill 32, 32 and 16 entries, the
+       last batch then takes odd quads 1-7, and 9-23, 25-39 fill two more */
+    CHECK_EQ_U32(before.batches, 5);
+    CHECK_EQ_U64(before.vertices, 160);
+    niff_allocator a = {0};
+    CHECK_EQ_INT(niffi_n64_greedy_order(&a, tri, T, 2 * Q + 2, 32, order), 0);
+    for (uint32_t t = 0; t < T; t++) memcpy(sorted + 3 * t, tri + 3 * order[t], 12);
+    niffi_n64_batches(sorted, T, 32, NULL, NULL, &after);
+    /* along the strip: 32 vertices take 15 quads, then 15 more (2 shared), then 10 */
+    CHECK_EQ_U32(after.batches, 3);
+    CHECK_EQ_U64(after.vertices, 86);
+}
+
+/* ---- niff import --target n64 on assimp-testmodels ------------------------------- */
+
+#define MODELS "/usr/share/assimp/models/"
+
+/* Imports `model` with --target n64 into the scratch directory, then checks
+ * the result at the target; returns both outputs (free them). */
+static int import_n64(const char *model, const char *out, run_result *imp, run_result *chk)
+{
+    memset(imp, 0, sizeof *imp);
+    memset(chk, 0, sizeof *chk);
+#ifndef NIFF_TEST_HAVE_ASSIMP
+    (void)model;
+    (void)out;
+    return 0;
+#else
+    FILE *fp = fopen(model, "rb");
+    if (!fp) return 0;
+    fclose(fp);
+    char path[512];
+    tmp_path(path, sizeof path, out);
+    *imp = run_cli(ARGS("import", model, "-o", path, "--target", "n64"));
+    *chk = run_cli(ARGS("check", "--target", "n64", path));
+    return 1;
+#endif
+}
+
+static int has(const run_result *r, const char *text)
+{
+    return r->err.data && strstr(r->err.data, text) != NULL;
+}
+
+/* spider.obj: five textures far past TMEM (250x250 to 768x768) become 64x64 CI4 or 32x64
+ * CI8; the result gets no N64 warning. */
+static void test_import_big_textures(void)
+{
+    NEED_CLI();
+    run_result imp, chk;
+    if (!import_n64(MODELS "OBJ/spider.obj", "spider.niff", &imp, &chk))
+        SKIP("no Assimp front end or no assimp-testmodels");
+    CHECK_EQ_INT(imp.status, 0);
+    CHECK(has(&imp, "n64: TexImg 0 (1 Tex): 250x250 RGBA16 125000 bytes -> 64x64 CI4 2048 bytes"));
+    CHECK(has(&imp, "n64: TexImg 3 (1 Tex): 768x768 RGBA16 1179648 bytes -> 64x64 CI4 2048 "));
+    CHECK(has(&imp, "textures 1586916 -> 10880)"));
+    CHECK_EQ_INT(chk.status, 0);
+    CHECK(has(&chk, ": 0 errors, 0 warnings, 0 not shown"));
+    run_free(&imp);
+    run_free(&chk);
+}
+
+/* E-AT-AT.q3o reaches 1920, past +-1638.35 at scale 20 (86 coordinates): scaled by
+ * 0.853306493 it fits; 4 vertices closer than 1/20 still merge (reported, W0802). */
+static void test_import_overflow(void)
+{
+    NEED_CLI();
+    run_result imp, chk;
+    if (!import_n64(MODELS "Q3D/E-AT-AT.q3o", "atat.niff", &imp, &chk))
+        SKIP("no Assimp front end or no assimp-testmodels");
+    CHECK_EQ_INT(imp.status, 0);
+    CHECK(has(&imp, "n64: model scale 0.853306493 (chosen for the most precision): extent 1920 "
+                    "-> 1638.35"));
+    CHECK(has(&imp, "n64: 4 vertices still merge at 1/20 (W0802 below)"));
+    CHECK_EQ_INT(chk.status, 0);
+    CHECK(has(&chk, "0 coordinates outside, 4 vertices merge"));
+    CHECK(has(&chk, ": 0 errors, 1 warning, 0 not shown"));
+    CHECK(!has(&chk, "W0801"));
+    run_free(&imp);
+    run_free(&chk);
+}
+
+/* sphere.dae, radius 1 with vertices 0.035 apart: 16 merge at 1/20; scaled by 1638.35
+ * none does. */
+static void test_import_too_fine(void)
+{
+    NEED_CLI();
+    run_result imp, chk;
+    if (!import_n64(MODELS "Collada/sphere.dae", "sphere.niff", &imp, &chk))
+        SKIP("no Assimp front end or no assimp-testmodels");
+    CHECK_EQ_INT(imp.status, 0);
+    CHECK(has(&imp, "n64: model scale 1638.34836 (chosen for the most precision): extent 1 -> "
+                    "1638.35"));
+    CHECK(has(&imp, "positions step by 1/20 = 0.05 (3.05185e-05 in the source's units)"));
+    CHECK_EQ_INT(chk.status, 0);
+    CHECK(has(&chk, ": 0 errors, 0 warnings, 0 not shown"));
+    run_free(&imp);
+    run_free(&chk);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_test_n64") != 0) return 1;
@@ -547,6 +809,12 @@ int main(void)
     RUN(test_external);
     RUN(test_real_files);
     RUN(test_cli_json);
+    RUN(test_fit_keeps_pose);
+    RUN(test_fit_textures);
+    RUN(test_greedy_order);
+    RUN(test_import_big_textures);
+    RUN(test_import_overflow);
+    RUN(test_import_too_fine);
     remove_tmpdir();
     return test_summary();
 }
