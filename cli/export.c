@@ -183,16 +183,16 @@ void cli_export_json(FILE *out, const char *file, const char *output, uint32_t f
     json_string(&w, "format", format == NIFF_GLTF_JSON ? "gltf" : "glb");
     json_u64(&w, "bytes", (uint64_t)g->size);
     json_f32(&w, "seconds_per_frame", r->seconds_per_frame);
-    json_string(&w, "seconds_per_frame_from",
-                r->rate_source == NIFF_GLTF_RATE_FILE     ? "file"
-                : r->rate_source == NIFF_GLTF_RATE_OPTION ? "option"
-                                                          : "default");
     json_begin_object(&w, "frames");
     json_u32(&w, "first", r->frame_first);
     json_u32(&w, "last", r->frame_last);
     json_u32(&w, "step", r->frame_step);
     json_u32(&w, "samples", r->frame_num);
     json_end_object(&w);
+    json_string(&w, "seconds_per_frame_from",
+                r->rate_source == NIFF_GLTF_RATE_FILE     ? "file"
+                : r->rate_source == NIFF_GLTF_RATE_OPTION ? "option"
+                                                          : "default");
     json_begin_object(&w, "exported");
     json_u32(&w, "nodes", r->node_num);
     json_u32(&w, "meshes", r->mesh_num);

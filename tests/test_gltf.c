@@ -368,12 +368,13 @@ static void test_frame_rate(void)
     tmp_path(out, sizeof out, "pump120.glb");
     run_result r = run_cli(ARGS("export", path, "-o", out, "--json"));
     CHECK_EQ_INT(r.status, 0);
-    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"
-                                           "\"seconds_per_frame_from\":\"file\""));
+    CHECK(r.out.data && strstr(r.out.data, "\"samples\":31},\"seconds_per_frame_from\":\"file\""));
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"));
     run_free(&r);
     r = run_cli(ARGS("export", path, "-o", out, "--fps", "30", "--json"));
-    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.033333335,"
-                                           "\"seconds_per_frame_from\":\"option\""));
+    CHECK(r.out.data &&
+          strstr(r.out.data, "\"samples\":31},\"seconds_per_frame_from\":\"option\""));
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.033333335,"));
     run_free(&r);
     r = run_cli(ARGS("export", path, "-o", out));
     CHECK_EQ_INT(r.status, 0);

@@ -424,8 +424,8 @@ static void test_monster_import(void)
     run_free(&r);
     r = run_cli(ARGS("export", out, "-o", glb, "--json"));
     CHECK_EQ_INT(r.status, 0);
-    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"
-                                           "\"seconds_per_frame_from\":\"file\""));
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame_from\":\"file\""));
+    CHECK(r.out.data && strstr(r.out.data, "\"seconds_per_frame\":0.008333334,"));
     CHECK(r.out.data && strstr(r.out.data, "animation at 120 frames a second"));
     run_free(&r);
 }
