@@ -241,6 +241,20 @@
         prims.push({ mesh: o, material: o.material, env: envelope.meshes.find((m) => m.gltf_mesh === k) });
     const white = new Map(), overlay = new Map();
     let shading = 'material', selected = null, marker = null;
+    // Flat white where the material draws: texels and vertices of alpha 0 in a blended or
+    // masked material are not drawn (as niff render's alpha 0), an opaque material's are.
+    function silhouetteMaterial(m) {
+      const cut = m.transparent || m.alphaTest > 0;
+      const s = new THREE.MeshBasicMaterial({
+        color: 0xffffff, side: m.side, map: cut ? m.map : null, vertexColors: cut && m.vertexColors,
+        opacity: cut ? m.opacity : 1, alphaTest: cut ? Math.max(m.alphaTest, 0.5 / 255) : 0,
+      });
+      s.onBeforeCompile = (shader) => {
+        shader.fragmentShader = shader.fragmentShader.replace('#include <opaque_fragment>', 'gl_FragColor = vec4(1.0);');
+      };
+      s.customProgramCacheKey = () => 'niff-silhouette';
+      return s;
+    }
     function colours(m, fn) {
       const a = new Float32Array(3 * m.vertices);
       for (let v = 0; v < m.vertices; v++) a.set(fn(v), 3 * v);
@@ -266,7 +280,7 @@
         const g = p.mesh.geometry;
         if (g.userData.niffColor === undefined) g.userData.niffColor = g.getAttribute('color') || null;
         if (shading === 'silhouette') {
-          if (!white.has(p.mesh)) white.set(p.mesh, new THREE.MeshBasicMaterial({ color: 0xffffff, side: p.material.side }));
+          if (!white.has(p.mesh)) white.set(p.mesh, silhouetteMaterial(p.material));
           p.mesh.material = white.get(p.mesh);
           continue;
         }

@@ -3,13 +3,14 @@
 //
 //   NODE_PATH=build-browser/node_modules node tests/browser/view.test.js \
 //       [--niff build/niff] [--chromium /usr/bin/chromium] [--out DIR] [--size WxH] FILE...
+// (--size: niff render's --size; default its default, 640x480)
 //
 // For each FILE: `niff view FILE -o DIR/NAME.html`, opened from file://, must load with no
 // console error and no page error, set document.title to "niff view: FILE" and
 // window.niffView.ready, have niffView.errors empty, niffView.nodes equal to the nodes
 // `niff pose FILE --json` lists, and niffView.duration_s equal to the export's animation length
 // (`niff export --json`: frames.last * seconds_per_frame). Then the page's first frame, in its
-// silhouette mode with the camera set from `niff render FILE --size WxH --json`'s view and
+// silhouette mode with the camera set from `niff render FILE --json`'s view and
 // projection matrices, is taken as a screenshot of its canvas (W x H), and its silhouette
 // (white, drawn) and the render's PNG (alpha > 0, drawn) must agree to an intersection over
 // union of at least 0.95. The envelope views and the node selection run too, without error.
@@ -24,7 +25,7 @@ const puppeteer = require('puppeteer-core');
 const IOU_MIN = 0.95;
 
 function parseArgs(argv) {
-  const a = { niff: 'build/niff', chromium: '/usr/bin/chromium', out: null, size: '320x240', files: [] };
+  const a = { niff: 'build/niff', chromium: '/usr/bin/chromium', out: null, size: null, files: [] };
   for (let i = 0; i < argv.length; i++) {
     const k = argv[i];
     if (k === '--niff' || k === '--chromium' || k === '--out' || k === '--size') a[k.slice(2)] = argv[++i];
@@ -72,7 +73,8 @@ async function testFile(browser, a, file) {
   const nodes = JSON.parse(niff(['pose', file, '--json'], a.niff)).nodes.length;
   const exp = JSON.parse(niff(['export', file, '-o', path.join(a.out, name + '.glb'), '--json'], a.niff));
   const duration = exp.frames.last * exp.seconds_per_frame;
-  const render = JSON.parse(niff(['render', file, '-o', png, '--size', a.size, '--json'], a.niff));
+  const size = a.size ? ['--size', a.size] : [];
+  const render = JSON.parse(niff(['render', file, '-o', png, ...size, '--json'], a.niff));
   const W = render.image.width, H = render.image.height;
 
   const problems = [];
