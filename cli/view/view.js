@@ -102,13 +102,15 @@
     for (const t of info.textures)
       rows.push(['tex[' + t.index + ']', (t.name ? '"' + t.name + '" ' : '') + t.width + 'x' + t.height +
         ', ' + t.images + ' image' + (t.images === 1 ? '' : 's')]);
-    for (const g of info.anim_groups)
-      rows.push(['anim_group[' + g.index + ']', (g.name ? '"' + g.name + '": ' : '') + g.anim_num +
-        ' Anim, frames ' + (g.first_frame === null ? '-' : g.first_frame + '-' + g.last_frame) +
-        ', frame_rate ' + g.frame_rate]);
     const table = el('table');
     for (const [k, v] of rows) table.append(el('tr', null, el('td', null, k), el('td', null, v)));
+    const groups = el('details', null, el('summary', null, info.anim_groups.length + ' AnimGroups'));
+    for (const g of info.anim_groups)
+      groups.append(el('div', { class: 'group' }, 'anim_group[' + g.index + '] ' + (g.name ? '"' + g.name + '": ' : '') +
+        g.anim_num + ' Anim, frames ' + (g.first_frame === null ? '-' : g.first_frame + '-' + g.last_frame) +
+        ', frame_rate ' + g.frame_rate));
     $('facts').replaceChildren(table);
+    if (info.anim_groups.length) $('facts').append(groups);
   }
 
   function showFindings(check) {
@@ -349,7 +351,10 @@
           const s = radius * 0.12, inv = new THREE.Vector3(1, 1, 1);
           o.getWorldScale(inv);
           marker.scale.set(s / (inv.x || 1), s / (inv.y || 1), s / (inv.z || 1));
-          marker.add(new THREE.AxesHelper(1));
+          const axes = new THREE.AxesHelper(1);
+          axes.material.depthTest = false;
+          axes.renderOrder = 10;
+          marker.add(axes);
           const dot = new THREE.Mesh(new THREE.SphereGeometry(0.12, 12, 8),
             new THREE.MeshBasicMaterial({ color: 0xffcc22, depthTest: false }));
           dot.renderOrder = 10;
