@@ -127,7 +127,8 @@ static void test_page(void)
     char *e = element(page.data, "niff-export");
     size_t n = export_json ? strlen(export_json) : 0;
     CHECK(e && n > 1 && strlen(e) == n - 1 && strncmp(e, export_json, n - 1) == 0);
-    CHECK(e && strstr(e, "\"seconds_per_frame\":0.033333335,\"frames\":{\"first\":0,\"last\":0,"));
+    CHECK(e && strstr(e, ",\"seconds_per_frame\":0.033333335,") &&
+          strstr(e, ",\"frames\":{\"first\":0,\"last\":0,"));
     free(e);
     free(export_json);
 
