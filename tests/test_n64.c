@@ -329,8 +329,8 @@ static void test_merge(void)
     if (d) {
         CHECK_STR(d->path, "VtxList.vtx_group[0].vtx[0].x_coordinate");
         CHECK_STR(d->message, "4 of 4 vertices fall on another distinct one at 1/20 = 0.05 "
-                              "(vtx[0] and vtx[1] both become s16 (0, 0, 0)); a larger scale "
-                              "keeps them apart");
+                              "(vtx[0] and vtx[3], 0.01 apart, both become s16 (0, 0, "
+                              "0)); a larger scale keeps them apart");
     }
     niff_check_result_free(&r);
     r = check_n64(f, 200, 0);
@@ -460,6 +460,38 @@ static void test_external(void)
     niff_free(f);
 }
 
+/* The arm with a Light of ambient 0 and no DirLight: W0808; with ambient
+ * 0.2 none. */
+static void test_dark_light(void)
+{
+    niff_error err;
+    niff_file *f = niff_read_file(ARM, NULL, &err);
+    if (!f) {
+        TEST_FAIL_("%s: %s", ARM, err.message);
+        return;
+    }
+    niff_light_list *l = &f->light_list;
+    l->light = niffi_alloc(f, sizeof *l->light);
+    if (!l->light) return;
+    l->light_num = 1;
+    l->light[0].light_name_index = 0;
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(r.error_num, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_DARK_LIGHT), 1);
+    const niff_error *d = find(&r, NIFF_E_N64_DARK_LIGHT);
+    if (d) {
+        CHECK_STR(d->path, "LightList.light[0].ambient_r");
+        CHECK_STR(d->message, "ambient 0, 0, 0 and no DirLight: niff2nvf drops this light (what "
+                              "it lit would be black)");
+    }
+    niff_check_result_free(&r);
+    l->light[0].ambient_g = 0.2f;
+    r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_DARK_LIGHT), 0);
+    niff_check_result_free(&r);
+    niff_free(f);
+}
+
 /* ---- the real files: none gets an error; their 08xx warnings, pinned ----------- */
 
 #define REAL NIFF_SHARED_DIR "/real/"
@@ -467,15 +499,10 @@ static const struct {
     const char *name;
     const char *warn; /* the 08xx warnings "CODE path; ..." */
 } real_n64[] = {
-    {"LMS-lod.niff", ""},
-    {"bathroom.niff", "W0802 VtxList.vtx_group[11].vtx[4].x_coordinate; "
-                      "W0806 TexList.tex[4].tex_type; "},
-    {"cube.niff", ""},
-    {"env_animal.niff", ""},
-    {"kirikobu.niff", ""},
-    {"pump.nif", ""},
-    {"xy_bgm.niff", ""},
-    {"yellow-cube.niff", ""},
+    {"LMS-lod.niff", ""},  {"bathroom.niff", "W0806 TexList.tex[4].tex_type; "},
+    {"cube.niff", ""},     {"env_animal.niff", ""},
+    {"kirikobu.niff", ""}, {"pump.nif", ""},
+    {"xy_bgm.niff", ""},   {"yellow-cube.niff", ""},
 };
 
 static void test_real_files(void)
@@ -807,6 +834,7 @@ int main(void)
     RUN(test_merge);
     RUN(test_textures);
     RUN(test_external);
+    RUN(test_dark_light);
     RUN(test_real_files);
     RUN(test_cli_json);
     RUN(test_fit_keeps_pose);

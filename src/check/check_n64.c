@@ -123,28 +123,32 @@ static void merges_of(n64 *s, uint32_t g)
     for (uint32_t j = 0; j < n; j++) idx[j] = j;
     niffi_records r = {rec, 6, 6}, q = {rec, 6, 3};
     niffi_merge_sort(idx, idx + n, n, niffi_cmp_records, &r);
-    /* runs of one quantised point; in each, the distinct float positions */
+    /* runs of one quantised point; in each, the positions more than `noise`
+       apart (a millionth of the extent: an exporter's rounding of one point is
+       no merge) */
+    double noise = s->b->extent * 1e-6;
     uint64_t merged = 0;
     uint32_t first_a = UINT32_MAX, first_b = 0;
     for (uint32_t i = 0; i < n;) {
-        uint32_t end = i + 1, distinct = 1, lo = idx[i], other = UINT32_MAX;
+        uint32_t end = i, rep[64], distinct = 0;
         while (end < n && niffi_cmp_records(&q, idx[i], idx[end]) == 0) {
-            if (niffi_cmp_records(&r, idx[end - 1], idx[end]) != 0) {
-                distinct++;
-                if (other == UINT32_MAX || idx[end] < other) other = idx[end];
+            const niff_vtx *p = &vg->vtx[idx[end]];
+            int same = 0;
+            for (uint32_t m = 0; m < distinct && !same; m++) {
+                double d = 0;
+                for (int k = 0; k < 3; k++) {
+                    double e = fabs((double)vtx_coord(p, k) - vtx_coord(&vg->vtx[rep[m]], k));
+                    if (e > d) d = e;
+                }
+                same = d <= noise;
             }
-            if (idx[end] < lo) lo = idx[end];
+            if (!same && distinct < 64) rep[distinct++] = idx[end];
             end++;
         }
         if (distinct > 1) {
             merged += distinct;
-            /* the pair to name: the run's lowest vertex and one at another position */
-            uint32_t a = idx[i], b = other;
-            if (a > b) {
-                uint32_t t = a;
-                a = b;
-                b = t;
-            }
+            /* the pair to name: the run's first two positions, lower index first */
+            uint32_t a = rep[0] < rep[1] ? rep[0] : rep[1], b = rep[0] < rep[1] ? rep[1] : rep[0];
             if (a < first_a) {
                 first_a = a;
                 first_b = b;
@@ -156,14 +160,23 @@ static void merges_of(n64 *s, uint32_t g)
     if (merged && s->c) {
         niffi_at at;
         vtx_at(s, &at, g, first_a);
-        const niff_vtx *p = &vg->vtx[first_a];
+        const niff_vtx *p = &vg->vtx[first_a], *o = &vg->vtx[first_b];
+        /* the pair's distance (largest coordinate difference) against the finest
+           step any scale that fits the model allows */
+        double d = 0;
+        for (int k = 0; k < 3; k++) {
+            double e = fabs((double)vtx_coord(o, k) - vtx_coord(p, k));
+            if (e > d) d = e;
+        }
+        int apart = s->b->scale_max > 0 && d * s->b->scale_max >= 2;
         niffi_check_field(s->c, NIFF_E_N64_MERGE, &at, 0, axis_name[0], NIFF_NONE,
                           "%llu of %u vertices fall on another distinct one at 1/%g = %g "
-                          "(vtx[%u] and vtx[%u] both become s16 (%d, %d, %d)); a larger scale "
-                          "keeps them apart",
+                          "(vtx[%u] and vtx[%u], %g apart, both become s16 (%d, %d, %d)); %s",
                           (unsigned long long)merged, n, s->scale, 1.0 / s->scale, first_a, first_b,
-                          quantise(p->x_coordinate, s->scale), quantise(p->y_coordinate, s->scale),
-                          quantise(p->z_coordinate, s->scale));
+                          d, quantise(p->x_coordinate, s->scale),
+                          quantise(p->y_coordinate, s->scale), quantise(p->z_coordinate, s->scale),
+                          apart ? "a larger scale keeps them apart"
+                                : "closer than any scale that fits the model keeps apart");
     }
 done:
     niffi_free(s->a, rec);
