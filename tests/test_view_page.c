@@ -282,7 +282,7 @@ static void test_opens(void)
 static void test_errors(void)
 {
     NEED_CLI();
-    static const char *const usage[][5] = {
+    static const char *const usage[][6] = {
         {"view", NULL},
         {"view", ARM, ARM, NULL},
         {"view", ARM, "--json", NULL},

@@ -2,7 +2,8 @@
 // SwiftShader) driven by puppeteer-core (npm, pinned in .ci/run; it never downloads a browser).
 //
 //   NODE_PATH=build-browser/node_modules node tests/browser/view.test.js \
-//       [--niff build/niff] [--chromium /usr/bin/chromium] [--out DIR] [--size WxH] FILE...
+//       [--niff build/niff] [--chromium /usr/bin/chromium] [--out DIR] [--size WxH]
+//       [--require-render] FILE...
 // (--size: niff render's --size; default its default, 640x480)
 //
 // For each FILE: `niff view FILE -o DIR/NAME.html`, opened from file://, must load with no
@@ -13,8 +14,9 @@
 // silhouette mode with the camera set from `niff render FILE --json`'s view and
 // projection matrices, is taken as a screenshot of its canvas (W x H), and its silhouette
 // (white, drawn) and the render's PNG (alpha > 0, drawn) must agree to an intersection over
-// union of at least 0.95. The envelope views and the node selection run too, without error.
-// Exit 0 when every FILE passes, 1 otherwise.
+// union of at least 0.95 (where this niff has no render command, that comparison is left out,
+// with a note, unless --require-render makes it a failure). The envelope views and the node
+// selection run too, without error. Exit 0 when every FILE passes, 1 otherwise.
 'use strict';
 const { execFileSync } = require('child_process');
 const fs = require('fs');
@@ -25,10 +27,11 @@ const puppeteer = require('puppeteer-core');
 const IOU_MIN = 0.95;
 
 function parseArgs(argv) {
-  const a = { niff: 'build/niff', chromium: '/usr/bin/chromium', out: null, size: null, files: [] };
+  const a = { niff: 'build/niff', chromium: '/usr/bin/chromium', out: null, size: null, requireRender: false, files: [] };
   for (let i = 0; i < argv.length; i++) {
     const k = argv[i];
     if (k === '--niff' || k === '--chromium' || k === '--out' || k === '--size') a[k.slice(2)] = argv[++i];
+    else if (k === '--require-render') a.requireRender = true;
     else a.files.push(k);
   }
   if (!a.files.length) throw new Error('usage: view.test.js [--niff N] [--chromium C] [--out DIR] [--size WxH] FILE...');
@@ -67,6 +70,7 @@ async function silhouettes(shot, render) {
 }
 
 async function testFile(browser, a, file) {
+  const start = Date.now();
   const name = path.basename(file).replace(/\.[^.]*$/, '');
   const html = path.join(a.out, name + '.html'), png = path.join(a.out, name + '.png');
   niff(['view', file, '-o', html], a.niff);
@@ -74,8 +78,8 @@ async function testFile(browser, a, file) {
   const exp = JSON.parse(niff(['export', file, '-o', path.join(a.out, name + '.glb'), '--json'], a.niff));
   const duration = exp.frames.last * exp.seconds_per_frame;
   const size = a.size ? ['--size', a.size] : [];
-  const render = JSON.parse(niff(['render', file, '-o', png, ...size, '--json'], a.niff));
-  const W = render.image.width, H = render.image.height;
+  const render = a.hasRender ? JSON.parse(niff(['render', file, '-o', png, ...size, '--json'], a.niff)) : null;
+  const W = render ? render.image.width : 640, H = render ? render.image.height : 480;
 
   const problems = [];
   const page = await browser.newPage();
@@ -98,6 +102,7 @@ async function testFile(browser, a, file) {
 
   let iou = null;
   if (s.ready) {
+    await page.evaluate(() => niffView.setShading('silhouette'));
     // the other views and a node selection draw without error
     await page.evaluate(() => {
       niffView.setShading('parts');
@@ -106,28 +111,30 @@ async function testFile(browser, a, file) {
       if (niffView.nodes > 0) niffView.selectNode(niffView.nodes - 1);
       niffView.selectNode(null);
     });
-    await page.evaluate((w, h, view, proj) => {
+    if (render) await page.evaluate((w, h, view, proj) => {
       niffView.setSize(w, h);
       niffView.setShading('silhouette');
       niffView.setTime(0);
       niffView.setCamera(view, proj);
     }, W, H, render.camera.view, render.camera.projection);
-    const shot = await page.screenshot({ clip: { x: 0, y: 0, width: W, height: H }, encoding: 'base64' });
-    fs.writeFileSync(path.join(a.out, name + '.page.png'), Buffer.from(shot, 'base64'));
-    const r = await page.evaluate(silhouettes, 'data:image/png;base64,' + shot,
-      'data:image/png;base64,' + fs.readFileSync(png).toString('base64'));
-    if (r.error) problems.push(r.error);
-    else if (r.rendered === 0) problems.push('niff render drew nothing');
-    else if (!(r.iou >= IOU_MIN))
-      problems.push('silhouettes: IoU ' + r.iou.toFixed(4) + ' < ' + IOU_MIN + ' (page ' + r.page + ' px, render ' +
-        r.rendered + ' px, both ' + r.both + ')');
-    iou = r.iou;
+    if (render) {
+      const shot = await page.screenshot({ clip: { x: 0, y: 0, width: W, height: H }, encoding: 'base64' });
+      fs.writeFileSync(path.join(a.out, name + '.page.png'), Buffer.from(shot, 'base64'));
+      const r = await page.evaluate(silhouettes, 'data:image/png;base64,' + shot,
+        'data:image/png;base64,' + fs.readFileSync(png).toString('base64'));
+      if (r.error) problems.push(r.error);
+      else if (r.rendered === 0) problems.push('niff render drew nothing');
+      else if (!(r.iou >= IOU_MIN))
+        problems.push('silhouettes: IoU ' + r.iou.toFixed(4) + ' < ' + IOU_MIN + ' (page ' + r.page + ' px, render ' +
+          r.rendered + ' px, both ' + r.both + ')');
+      iou = r.iou;
+    }
     const late = await page.evaluate(() => niffView.errors);
     if (late.length > s.errors.length) problems.push('niffView.errors: ' + late.slice(s.errors.length).join('; '));
   }
   await page.close();
   const facts = 'nodes ' + s.nodes + ', duration_s ' + s.duration.toFixed(4) + ', IoU ' +
-    (iou === null ? '-' : iou.toFixed(4)) + ' at ' + W + 'x' + H;
+    (iou === null ? '-' : iou.toFixed(4)) + ' at ' + W + 'x' + H + ' (' + ((Date.now() - start) / 1000).toFixed(1) + ' s)';
   if (problems.length) console.log('FAIL ' + file + ': ' + facts + '\n  ' + problems.join('\n  '));
   else console.log('ok   ' + file + ': ' + facts);
   return problems.length === 0;
@@ -135,6 +142,16 @@ async function testFile(browser, a, file) {
 
 async function main() {
   const a = parseArgs(process.argv.slice(2));
+  // niff render is another command's (issue 18, section 1): without it only the silhouette
+  // comparison is left out, and --require-render makes that a failure
+  try {
+    niff(['help', 'render'], a.niff);
+    a.hasRender = true;
+  } catch (e) {
+    a.hasRender = false;
+    if (a.requireRender) throw new Error(a.niff + ' has no render command (--require-render)');
+    console.log('note: ' + a.niff + ' has no render command: the silhouettes are not compared');
+  }
   a.out = a.out || fs.mkdtempSync(path.join(os.tmpdir(), 'niff-view-test-'));
   fs.mkdirSync(a.out, { recursive: true });
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'niff-chromium-'));
