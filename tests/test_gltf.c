@@ -189,12 +189,15 @@ static void test_kirikobu_report(void)
         CHECK_EQ_U32(r->frame_last, 159);
         CHECK_EQ_U32(r->frame_num, 160);
         CHECK_EQ_U32(r->skin_num, 1);
-        CHECK_EQ_U32(r->joint_num, 3);
+        /* null1, jnt11_1, jnt11_2 and the weight sink that keeps the 97.4 % */
+        CHECK_EQ_U32(r->joint_num, 4);
         CHECK_EQ_U32(r->camera_num, 1);
         CHECK_EQ_U32(r->has_ambient, 1);
         CHECK_NEAR(r->ambient[0], 0.3, 1e-6);
         int found = 0;
-        for (uint32_t i = 0; i < r->note_num; i++) found |= strstr(r->note[i], "97.4%") != NULL;
+        for (uint32_t i = 0; i < r->note_num; i++)
+            found |= strstr(r->note[i], "97.4%") != NULL &&
+                     strstr(r->note[i], "kept, the rest of 100% on the skin's weight_sink joint");
         CHECK(found);
     }
     niff_gltf_free(g);

@@ -2,8 +2,10 @@
  * cJSON), reproduces `niff pose FILE --time T --json` at the first, middle and
  * last frame of every real envelope file and of examples/arm.niff: every
  * skinned vertex within the reported skin-fit residual plus 1e-5 of the model
- * size (a WeightedPart vertex whose weights sum to S != 1 is compared with the
- * pose position / S, as the export renormalises weights to sum 1). Rigid
+ * size (a WeightedPart vertex whose weights sum to S > 1 is compared with the
+ * pose position / S, as the export renormalises those; one whose weights sum
+ * to S < 1, as kirikobu's 97.4 %, with the pose position itself: the export
+ * puts 1 - S on a weight sink joint at the origin, issue 20). Rigid
  * meshes are compared with the library's posed view. Needs cJSON (libcjson)
  * and the CLI; without cJSON (e.g. the MIPS cross build) it is skipped. */
 #define _POSIX_C_SOURCE 200809L
@@ -117,7 +119,9 @@ static void compare_frame(const char *file, const niff_file *f, const gl_doc *d,
                         float w = p->weight[(size_t)j * p->vtx_num + m->vtx_index[x]];
                         if (w > 0) sum += w;
                     }
-                    if (sum > 0)
+                    /* below 100 % the export keeps the sum (the weight
+                     * sink); above it renormalises */
+                    if (sum > 1)
                         for (int i = 0; i < 3; i++) want[i] /= sum;
                 }
             } else {
@@ -211,16 +215,20 @@ static void check_file(const char *path, int shared)
     check_file_at(path, shared, -1);
 }
 
+/* The real envelope files at every frame, within 1e-4 of the model size
+ * (issue 20). kirikobu has a vertex whose weights sum to 97.4 %: the export
+ * keeps that sum (before issue 20 it renormalised, and the vertex was 0.106
+ * from niff pose, 1 % of the model size). */
 static void test_env_animal(void)
 {
     NEED_CLI();
-    check_file(NIFF_SHARED_DIR "/real/env_animal.niff", 1);
+    check_frames(NIFF_SHARED_DIR "/real/env_animal.niff", 1, -1, 1, 1e-4);
 }
 
 static void test_kirikobu(void)
 {
     NEED_CLI();
-    check_file(NIFF_SHARED_DIR "/real/kirikobu.niff", 1);
+    check_frames(NIFF_SHARED_DIR "/real/kirikobu.niff", 1, -1, 1, 1e-4);
 }
 
 static void test_arm(void)

@@ -35,6 +35,7 @@ typedef struct gltf_extra_node {
     gltf_trs rest;
     gltf_trs *anim;        /* frame_num samples, or NULL */
     uint32_t weights_mesh; /* glTF mesh whose morph weights this node animates, or NIFF_NONE */
+    int under_root;        /* a child of the common root (c->wrap), not a scene root */
 } gltf_extra_node;
 
 /* A morph weight channel: the node that shows the mesh, the sample times

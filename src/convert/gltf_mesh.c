@@ -4,9 +4,15 @@
  * An Envelope or ClusterShape mesh is skinned: one root node holds it, its
  * joints are the nodes of its parts, and its positions are the bind-space
  * positions under the bind pose B (c->bind): B_j · v for a vertex of one
- * node j, Σ ŵ_j · B_j · v_j (weights renormalised to sum 1) for a
- * WeightedPart vertex whose copy in node j's space is v_j. MorphPart tables
- * and TriGroup shape keys are morph targets; their weights are animated. */
+ * node j, Σ ŵ_j · B_j · v_j (ŵ the weights renormalised to sum 1) for a
+ * WeightedPart vertex whose copy in node j's space is v_j. Its glTF weights
+ * are the stored w_j where they sum to S < 1 (niff pose gives Σ w_j·W_j·v_j,
+ * short of the full weight), the rest 1 − S on the skin's weight sink: a
+ * joint under the common root whose inverse bind matrix is zero, so its
+ * joint matrix takes every vertex to the origin, the part of the sum the
+ * stored weights leave out. Weights above 1 are renormalised (glTF has no
+ * negative weight). MorphPart tables and TriGroup shape keys are morph
+ * targets; their weights are animated. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +21,10 @@
 #include "convert/gltf_internal.h"
 
 #define MAX_INFLUENCES 8
+/* A WeightedPart vertex whose weights sum to less than 1 − this keeps them,
+ * the rest on the weight sink (docs/decisions.md "Weights that do not sum to
+ * 100 %"); float rounding stays below it. */
+#define SHORT_SUM 1e-6
 
 typedef struct mesh_arrays {
     float *pos, *nrm, *col, *uv;
@@ -75,8 +85,34 @@ static int by_weight(const void *a, const void *b)
 }
 
 /* Bind-space position and normal of vertex v and its influences. */
+/* The sum of the usable weights of vertex x of WeightedPart p. */
+static double weight_total(const niff_view_part *p, uint32_t x)
+{
+    double total = 0;
+    for (uint32_t j = 0; j < p->node_num; j++) {
+        float w = p->weight[(size_t)j * p->vtx_num + x];
+        if (w > 0 && isfinite(w)) total += w;
+    }
+    return total;
+}
+
+/* 1 when a WeightedPart vertex of m keeps weights short of 1 (the skin then
+ * needs its weight sink). */
+static int needs_sink(const niff_view_mesh *m)
+{
+    for (uint32_t v = 0; v < m->vtx_num; v++) {
+        const niff_view_part *p = &m->part[m->vtx_part[v]];
+        if (p->kind != NIFF_TAG_WEIGHTED_PART || p->node_num < 2) continue;
+        double total = weight_total(p, m->vtx_index[v]);
+        if (total > 0 && total < 1 - SHORT_SUM) return 1;
+    }
+    return 0;
+}
+
+/* Bind-space position and normal of vertex v and its influences; sink: the
+ * skin's weight sink joint, or NIFF_NONE. */
 static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const uint32_t *joint_of,
-                        mesh_arrays *a, uint32_t *clipped)
+                        uint32_t sink, mesh_arrays *a, uint32_t *clipped)
 {
     const niff_view_part *p = &m->part[m->vtx_part[v]];
     uint32_t x = m->vtx_index[v], nv = m->vtx_nv[v];
@@ -94,13 +130,8 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
         return;
     }
     influence inf[64];
-    double total = 0, acc[3] = {0, 0, 0}, nacc[3] = {0, 0, 0};
+    double total = weight_total(p, x), acc[3] = {0, 0, 0}, nacc[3] = {0, 0, 0};
     uint32_t n = 0;
-    for (uint32_t j = 0; j < p->node_num; j++) {
-        float w = p->weight[(size_t)j * p->vtx_num + x];
-        if (!(w > 0) || !isfinite(w)) continue;
-        total += w;
-    }
     for (uint32_t j = 0; j < p->node_num; j++) {
         float w = p->weight[(size_t)j * p->vtx_num + x];
         if (!(w > 0) || !isfinite(w)) continue;
@@ -132,6 +163,19 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
         gltf_normal(&c->bind[p->node[0]], &m->normal[3 * (size_t)v], no);
     }
     qsort(inf, n, sizeof *inf, by_weight);
+    if (sink != NIFF_NONE && total < 1 - SHORT_SUM && n < MAX_INFLUENCES) {
+        /* the stored weights, the rest on the sink (float sums of 1) */
+        float sum = 0;
+        for (uint32_t k = 0; k < n; k++) {
+            jo[k] = inf[k].joint;
+            wo[k] = (float)(inf[k].weight * total);
+            sum += wo[k];
+        }
+        jo[n] = sink;
+        wo[n] = 1.0f - sum;
+        if (n + 1 > 4 && a->influence_num < 8) a->influence_num = 8;
+        return;
+    }
     if (n > MAX_INFLUENCES) {
         (*clipped)++;
         n = MAX_INFLUENCES;
@@ -434,7 +478,7 @@ static int write_mesh(gltf_ctx *c, uint32_t mi, const mesh_arrays *a, int skinne
 
 /* The skin of a skinned mesh: joints in first-use order. */
 static uint32_t write_skin(gltf_ctx *c, const niff_view_mesh *m, uint32_t *joint_of,
-                           uint32_t *joint_node, uint32_t *joint_num)
+                           uint32_t *joint_node, uint32_t *joint_num, uint32_t *sink)
 {
     uint32_t n = 0;
     for (uint32_t p = 0; p < m->part_num; p++)
@@ -446,12 +490,28 @@ static uint32_t write_skin(gltf_ctx *c, const niff_view_mesh *m, uint32_t *joint
             joint_of[node] = n;
             joint_node[n++] = node;
         }
+    uint32_t niff_joints = n, sink_node = NIFF_NONE;
+    *sink = NIFF_NONE;
+    if (needs_sink(m)) {
+        char name[96];
+        mesh_name(c, m, name, sizeof name);
+        size_t len = strlen(name);
+        snprintf(name + (len < 80 ? len : 80), sizeof name - (len < 80 ? len : 80), "_weight_sink");
+        gltf_extra_node *e = gltf_add_extra(c, name);
+        if (!e) return NIFF_NONE;
+        e->under_root = 1;
+        c->wrap = 1;
+        sink_node = c->node_num + c->extra_num - 1;
+        *sink = n++;
+    }
     float *ibm = niffi_malloc(GA(c), ((size_t)n * 16 + 1) * sizeof *ibm);
     if (!ibm) return NIFF_NONE;
     for (uint32_t k = 0; k < n; k++) {
         niff_mat34 inv;
         float *o = &ibm[16 * (size_t)k];
-        if (!gltf_inverse(&c->bind[joint_node[k]], &inv)) {
+        if (k >= niff_joints) { /* the sink: every vertex to the origin */
+            memset(&inv, 0, sizeof inv);
+        } else if (!gltf_inverse(&c->bind[joint_node[k]], &inv)) {
             char name[96];
             gltf_node_name(c, joint_node[k], name, sizeof name);
             gltf_note(c, "joint %s: its bind matrix is singular: bound with the identity", name);
@@ -468,10 +528,11 @@ static uint32_t write_skin(gltf_ctx *c, const niff_view_mesh *m, uint32_t *joint
     niffi_json_object(j, NULL);
     niffi_json_u32(j, "inverseBindMatrices", acc);
     niffi_json_array(j, "joints");
-    for (uint32_t k = 0; k < n; k++) niffi_json_u32(j, NULL, joint_node[k]);
+    for (uint32_t k = 0; k < niff_joints; k++) niffi_json_u32(j, NULL, joint_node[k]);
+    if (sink_node != NIFF_NONE) niffi_json_u32(j, NULL, sink_node);
     niffi_json_end(j);
     niffi_json_end(j);
-    *joint_num = n;
+    *joint_num = niff_joints;
     c->result->report.joint_num += n;
     return c->skin_num++;
 }
@@ -502,7 +563,7 @@ int gltf_meshes(gltf_ctx *c)
     for (uint32_t mi = 0; mi < v->mesh_num; mi++) {
         const niff_view_mesh *m = &v->mesh[mi];
         mesh_arrays a;
-        uint32_t n = m->vtx_num, skin = NIFF_NONE, joint_num = 0;
+        uint32_t n = m->vtx_num, skin = NIFF_NONE, joint_num = 0, sink = NIFF_NONE;
         int skinned = m->geometry_kind != NIFF_TAG_TRI_GROUP;
         memset(&a, 0, sizeof a);
         if (n == 0 || m->prim_num == 0) continue;
@@ -515,7 +576,7 @@ int gltf_meshes(gltf_ctx *c)
             goto done;
         }
         if (skinned) {
-            skin = write_skin(c, m, joint_of, joint_node, &joint_num);
+            skin = write_skin(c, m, joint_of, joint_node, &joint_num, &sink);
             a.joints = niffi_malloc(GA(c), (size_t)n * MAX_INFLUENCES * sizeof *a.joints);
             a.weights = niffi_malloc(GA(c), (size_t)n * MAX_INFLUENCES * sizeof *a.weights);
             a.influence_num = 4;
@@ -524,7 +585,7 @@ int gltf_meshes(gltf_ctx *c)
                 goto done;
             }
             if (roots_differ(c, joint_node, joint_num)) c->wrap = 1;
-            for (uint32_t x = 0; x < n; x++) bind_vertex(c, m, x, joint_of, &a, &clipped);
+            for (uint32_t x = 0; x < n; x++) bind_vertex(c, m, x, joint_of, sink, &a, &clipped);
             for (uint32_t k = 0; k < joint_num; k++) joint_of[joint_node[k]] = NIFF_NONE;
         } else {
             const float *base = m->key_num ? m->key[0].position : m->position;

@@ -362,12 +362,17 @@ int gltf_bind_pose(gltf_ctx *c)
                 if (total > ws->max_sum) ws->max_sum = total;
                 if (fabsf(total - 1) > 0.001f) ws->off_num++;
             }
+            /* below 100 %: kept, the rest on the skin's weight sink
+             * (gltf_mesh.c); above: renormalised (no negative weights) */
             if (ws->off_num)
                 gltf_note(c,
                           "Envelope %u WeightedPart %u: %u vertices' weights sum to %.1f%% .. "
-                          "%.1f%%: renormalised to 100%%",
+                          "%.1f%%: %s",
                           (unsigned)ws->envelope, (unsigned)ws->part, (unsigned)ws->off_num,
-                          100.0 * ws->min_sum, 100.0 * ws->max_sum);
+                          100.0 * ws->min_sum, 100.0 * ws->max_sum,
+                          ws->max_sum > 1.001f ? "those above 100% are renormalised to 100%"
+                                               : "kept, the rest of 100% on the skin's "
+                                                 "weight_sink joint (the origin, as niff pose)");
         }
     }
     return 0;
@@ -588,6 +593,8 @@ int gltf_write_nodes(gltf_ctx *c, niffi_json *doc)
             niffi_json_array(doc, "children");
             for (uint32_t id = 0; id < nodes; id++)
                 if (parent[id] == NIFF_NONE) niffi_json_u32(doc, NULL, id);
+            for (uint32_t k = 0; k < c->extra_num; k++)
+                if (c->extra[k].under_root) niffi_json_u32(doc, NULL, nodes + k);
             niffi_json_end(doc);
         }
         write_trs(doc, &e->rest);
@@ -613,7 +620,8 @@ int gltf_write_nodes(gltf_ctx *c, niffi_json *doc)
     niffi_json_array(doc, "nodes");
     for (uint32_t id = 0; id < nodes && !c->wrap; id++)
         if (parent[id] == NIFF_NONE) niffi_json_u32(doc, NULL, id);
-    for (uint32_t i = 0; i < c->extra_num; i++) niffi_json_u32(doc, NULL, nodes + i);
+    for (uint32_t i = 0; i < c->extra_num; i++)
+        if (!c->extra[i].under_root) niffi_json_u32(doc, NULL, nodes + i);
     niffi_json_end(doc);
     niffi_json_end(doc);
     niffi_json_end(doc);
