@@ -460,6 +460,43 @@ static void test_external(void)
     niff_free(f);
 }
 
+/* The arm with a 128x64 CI8 CiImg (8192 bytes, past the 2048 beside a
+ * palette): W0803 on the CiImg with the size that fits. */
+static void test_ci_img(void)
+{
+    niff_error err;
+    niff_file *f = niff_read_file(ARM, NULL, &err);
+    if (!f) {
+        TEST_FAIL_("%s: %s", ARM, err.message);
+        return;
+    }
+    niff_ci_img_list *l = &f->ci_img_list;
+    l->ci_img = niffi_alloc(f, sizeof *l->ci_img);
+    uint32_t *px = niffi_alloc(f, 128 * 64 / 4);
+    if (!l->ci_img || !px) return;
+    l->ci_img_num = 1;
+    l->ci_img[0].ci_img_name_index = 0;
+    l->ci_img[0].ci_img_width = 128;
+    l->ci_img[0].ci_img_height = 64;
+    l->ci_img[0].ci_img_pixel_depth = 8;
+    l->ci_img[0].pixel_index_array = px;
+    l->ci_img[0].pixel_index_array_num = 128 * 64 / 4;
+    niff_check_result r = check_n64(f, 0, 0);
+    CHECK_EQ_U32(count(&r, NIFF_E_N64_TMEM), 1);
+    const niff_error *d = find(&r, NIFF_E_N64_TMEM);
+    if (d) {
+        CHECK_STR(d->path, "CiImgList.ci_img[0].ci_img_width");
+        CHECK_STR(d->message, "128x64 texels at 8 bits need 8192 bytes of TMEM, more than 2048 "
+                              "(the palette takes half); 32x64 fits");
+    }
+    niff_check_result_free(&r);
+    niff_n64_budget b;
+    CHECK_EQ_INT(niff_n64_budget_of(f, NULL, NULL, &b, NULL), 0);
+    CHECK_EQ_U64(b.texture_bytes, 8192);
+    niff_n64_budget_free(&b);
+    niff_free(f);
+}
+
 /* The arm with a Light of ambient 0 and no DirLight: W0808; with ambient
  * 0.2 none. */
 static void test_dark_light(void)
@@ -835,6 +872,7 @@ int main(void)
     RUN(test_textures);
     RUN(test_external);
     RUN(test_dark_light);
+    RUN(test_ci_img);
     RUN(test_real_files);
     RUN(test_cli_json);
     RUN(test_fit_keeps_pose);

@@ -491,6 +491,31 @@ static void textures(n64 *s)
     }
 }
 
+/* CiImgs (colour-index images, NIFF 2.0): their texels share TMEM with the
+ * palette, so 2048 bytes at ci_img_pixel_depth 4 or 8 bits. */
+static void ci_images(n64 *s)
+{
+    const niff_file *f = s->f;
+    for (uint32_t i = 0; i < f->ci_img_list.ci_img_num; i++) {
+        const niff_ci_img *e = &f->ci_img_list.ci_img[i];
+        uint32_t depth = e->ci_img_pixel_depth == 4 ? NIFFI_TEX_DEPTH_4 : NIFFI_TEX_DEPTH_8;
+        uint32_t type = NIFFI_TEX_FORM_CI | depth;
+        uint64_t bytes = niffi_n64_texel_bytes(type, e->ci_img_width, e->ci_img_height);
+        s->b->texture_bytes += bytes;
+        if (!s->c || bytes <= NIFFI_N64_TMEM_PALETTE_BYTES) continue;
+        uint32_t fw, fh;
+        fitting_size(e->ci_img_width, e->ci_img_height, type, NIFFI_N64_TMEM_PALETTE_BYTES, &fw,
+                     &fh);
+        niffi_at at;
+        niffi_at_set(&at, &niffi_t_ci_img, e, "CiImgList.ci_img[%u]", i);
+        niffi_check_field(s->c, NIFF_E_N64_TMEM, &at, NIFFI_F(niff_ci_img, ci_img_width), NIFF_NONE,
+                          "%ux%u texels at %u bits need %llu bytes of TMEM, more than %u (the "
+                          "palette takes half); %ux%u fits",
+                          e->ci_img_width, e->ci_img_height, niffi_n64_texel_bits(type),
+                          (unsigned long long)bytes, NIFFI_N64_TMEM_PALETTE_BYTES, fw, fh);
+    }
+}
+
 /* ---- scene ------------------------------------------------------------------------ */
 
 static void scene(n64 *s)
@@ -551,6 +576,7 @@ static void figures(n64 *s)
     positions(s);
     meshes(s);
     textures(s);
+    ci_images(s);
     b->vtx_bytes = b->vertices_loaded * NIFFI_N64_VTX_BYTES;
     b->dl_bytes = b->dl_commands * NIFFI_N64_DL_CMD_BYTES;
     b->bytes = b->vtx_bytes + b->dl_bytes + b->texture_bytes;
