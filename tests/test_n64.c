@@ -568,6 +568,22 @@ static void test_real_files(void)
         if (strcmp(got, real_n64[k].warn) != 0)
             TEST_FAIL_("%s: got \"%s\", want \"%s\"", real_n64[k].name, got, real_n64[k].warn);
         niff_check_result_free(&r);
+        /* fitted, each checks with no error and no N64 diagnostic */
+        niff_error err;
+        niff_file *f = niff_read_file(path, NULL, &err);
+        if (!f) {
+            TEST_FAIL_("%s: %s", real_n64[k].name, err.message);
+            continue;
+        }
+        CHECK_EQ_INT(niff_n64_fit(f, NULL, NULL, &err), 0);
+        niff_check(f, &o, &r);
+        CHECK_EQ_U32(r.error_num, 0);
+        uint32_t n64 = 0;
+        for (uint32_t i = 0; i < r.diag_num; i++)
+            n64 += r.diag[i].code >= 800 && r.diag[i].code < 900;
+        if (n64) TEST_FAIL_("%s fitted: %u N64 diagnostics", real_n64[k].name, n64);
+        niff_check_result_free(&r);
+        niff_free(f);
     }
 }
 
