@@ -515,13 +515,13 @@ static void test_overrides(void)
     g->anim_type = 3;
     niff_pose *p = pose_of(f, 0);
     const float r[3] = {0, 0, RAD(180)}, s[3] = {2, 2, 2};
-    niff_pose_set_rotate(p, o, r);
-    niff_pose_set_scale(p, o, s);
+    CHECK_EQ_INT(niff_pose_set_rotate(p, o, r), 1);
+    CHECK_EQ_INT(niff_pose_set_scale(p, o, s), 1);
     niff_pose_set_time(p, 5);
     niff_pose_update(p);
     CHECK_MAT(&p->world[o], {{-2, 0, 0, 5}, {0, -2, 0, 0}, {0, 0, 2, 0}});
     const float t[3] = {7, 8, 9};
-    niff_pose_set_translate(p, o, t);
+    CHECK_EQ_INT(niff_pose_set_translate(p, o, t), 1);
     niff_pose_set_time(p, 10);
     niff_pose_update(p);
     CHECK_T(&p->world[o], 7, 8, 9);
@@ -529,7 +529,12 @@ static void test_overrides(void)
     niff_pose_set_time(p, 10);
     niff_pose_update(p);
     CHECK_MAT(&p->world[o], {{0, -1, 0, 10}, {1, 0, 0, 0}, {0, 0, 1, 0}});
-    niff_pose_set_rotate(p, 99, r); /* out of range: ignored */
+    /* out of range: said, and nothing changes */
+    CHECK_EQ_INT(niff_pose_set_rotate(p, 99, r), 0);
+    CHECK_EQ_INT(niff_pose_set_translate(p, 99, t), 0);
+    CHECK_EQ_INT(niff_pose_set_scale(p, 99, s), 0);
+    niff_pose_update(p);
+    CHECK_MAT(&p->world[o], {{0, -1, 0, 10}, {1, 0, 0, 0}, {0, 0, 1, 0}});
     niff_pose_free(p);
     niff_free(f);
 }

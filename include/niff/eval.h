@@ -160,16 +160,15 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
  * result). Keys moved out of order after the pose was made need a new pose. */
 void niff_pose_set_time(niff_pose *pose, float frame);
 
-/* Override one channel of a node's local transform (node out of range:
- * ignored). Rotation in radians about the node's own X, Y, Z axes, applied in
- * its own anim_rot_mtx_order; it replaces the file's rotation, including
- * any RotateAxis / OrientationXY channel (rotate_matrix becomes the
- * identity). niff_pose_set_scale sets `unique_scale` (the NIFF 1.0 kind)
- * and resets the classical `scale` to 1. An Effector's translation is its
- * chain's goal, never an offset. */
-void niff_pose_set_translate(niff_pose *pose, uint32_t node, const float translate[3]);
-void niff_pose_set_rotate(niff_pose *pose, uint32_t node, const float radians[3]);
-void niff_pose_set_scale(niff_pose *pose, uint32_t node, const float scale[3]);
+/* Override one channel of a node's local transform. Returns 1, or 0 (nothing
+ * changed) when `node` is out of range. Rotation in radians about the node's own X, Y, Z axes,
+ * applied in its own anim_rot_mtx_order; it replaces the file's rotation, including any RotateAxis
+ * / OrientationXY channel (rotate_matrix becomes the identity). niff_pose_set_scale sets
+ * `unique_scale` (the NIFF 1.0 kind) and resets the classical `scale` to 1. An Effector's
+ * translation is its chain's goal, never an offset. */
+int niff_pose_set_translate(niff_pose *pose, uint32_t node, const float translate[3]);
+int niff_pose_set_rotate(niff_pose *pose, uint32_t node, const float radians[3]);
+int niff_pose_set_scale(niff_pose *pose, uint32_t node, const float scale[3]);
 
 /* Override a two-bone chain's goal, or the point its bend plane passes
  * through (the UpVector rule with this point as the up object, whatever

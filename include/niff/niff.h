@@ -9,7 +9,17 @@
  *
  * One entry, one result, one free; options structs where all-zero means the
  * defaults; errors are objects with a code, a message, a byte offset and a
- * field path. */
+ * field path.
+ *
+ * What a call returns says how it failed, by the kind of result:
+ * - a new object (niff_file *, niff_pose *, ...): NULL, with *err set;
+ * - an action (int): 0 done, -1 failed with *err set (niff_check: 1 when the
+ *   file has errors);
+ * - an index of something added or found (uint32_t): NIFF_NONE when there is
+ *   none, with *err set where the call takes one;
+ * - a size (size_t, e.g. niff_write_memory): 0 on failure, with *err set;
+ * - a setter on an existing object (int): 1 applied, 0 nothing changed (the
+ *   id names nothing it can set), never silently ignored. */
 #ifndef NIFF_NIFF_H
 #define NIFF_NIFF_H
 

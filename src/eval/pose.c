@@ -137,32 +137,35 @@ void niff_pose_set_time(niff_pose *p, float frame)
 
 /* ------------------------------------------------------------ overrides */
 
-void niff_pose_set_translate(niff_pose *p, uint32_t node, const float translate[3])
+int niff_pose_set_translate(niff_pose *p, uint32_t node, const float translate[3])
 {
-    if (node >= p->node_num) return;
+    if (node >= p->node_num) return 0;
     memcpy(p->local[node].translate, translate, sizeof p->local[node].translate);
     p->override_mask[node] |= NIFF_POSE_OVERRIDE_TRANSLATE;
+    return 1;
 }
 
-void niff_pose_set_rotate(niff_pose *p, uint32_t node, const float radians[3])
+int niff_pose_set_rotate(niff_pose *p, uint32_t node, const float radians[3])
 {
     niff_local_transform *l;
-    if (node >= p->node_num) return;
+    if (node >= p->node_num) return 0;
     l = &p->local[node];
     memcpy(l->rotate, radians, sizeof l->rotate);
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) l->rotate_matrix[r][c] = r == c ? 1.0f : 0.0f;
     p->override_mask[node] |= NIFF_POSE_OVERRIDE_ROTATE;
+    return 1;
 }
 
-void niff_pose_set_scale(niff_pose *p, uint32_t node, const float scale[3])
+int niff_pose_set_scale(niff_pose *p, uint32_t node, const float scale[3])
 {
     niff_local_transform *l;
-    if (node >= p->node_num) return;
+    if (node >= p->node_num) return 0;
     l = &p->local[node];
     memcpy(l->unique_scale, scale, sizeof l->unique_scale);
     for (int k = 0; k < 3; k++) l->scale[k] = 1.0f;
     p->override_mask[node] |= NIFF_POSE_OVERRIDE_SCALE;
+    return 1;
 }
 
 /* The two-bone chain `node` belongs to (as ChainRoot, Joint or Effector). */
