@@ -66,26 +66,45 @@ void niffi_check_add_error(niffi_check *c, const niff_error *err)
     e->severity = niff_code_severity(code);
 }
 
-void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const char *fmt, ...)
+/* at->path = parent's path + (name, index). */
+static void at_path(niffi_at *at, const niffi_at *parent, const char *name, uint32_t index)
+{
+    if (parent) {
+        int d = parent->path.depth < NIFFI_PATH_DEPTH ? parent->path.depth : NIFFI_PATH_DEPTH;
+        memcpy(at->path.name, parent->path.name, (size_t)d * sizeof at->path.name[0]);
+        memcpy(at->path.index, parent->path.index, (size_t)d * sizeof at->path.index[0]);
+        at->path.depth = parent->path.depth;
+    } else {
+        niffi_path_reset(&at->path);
+    }
+    if (name) niffi_path_push(&at->path, name, index);
+}
+
+void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const niffi_at *parent,
+                  const char *name, uint32_t index)
 {
     at->type = type;
     at->elem = elem;
     at->base = 0;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(at->path, sizeof at->path, fmt, ap);
-    va_end(ap);
+    at_path(at, parent, name, index);
 }
 
-void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...)
+void niffi_at_set_record(niffi_at *at, uint32_t base, const niffi_at *parent, const char *name,
+                         uint32_t index)
 {
     at->type = NULL;
     at->elem = NULL;
     at->base = base;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(at->path, sizeof at->path, fmt, ap);
-    va_end(ap);
+    at_path(at, parent, name, index);
+}
+
+const char *niffi_at_path(const niffi_at *at, const char *name, uint32_t index, char *buf,
+                          size_t size)
+{
+    niffi_path p = at->path;
+    if (name) niffi_path_push(&p, name, index == NIFF_NONE ? NIFFI_PATH_NO_INDEX : index);
+    niffi_path_format(&p, buf, size);
+    return buf;
 }
 
 uint32_t niffi_check_offset(const niffi_check *c, const niffi_at *at, size_t member, uint32_t index)
@@ -110,10 +129,7 @@ void niffi_check_field(niffi_check *c, niff_code code, const niffi_at *at, size_
         return;
     }
     char path[NIFF_PATH_MAX];
-    if (index == NIFF_NONE)
-        snprintf(path, sizeof path, "%s%s%s", at->path, at->path[0] ? "." : "", name);
-    else
-        snprintf(path, sizeof path, "%s%s%s[%u]", at->path, at->path[0] ? "." : "", name, index);
+    niffi_at_path(at, name, index, path, sizeof path);
     va_list ap;
     va_start(ap, fmt);
     vadd(c, code, 1, niffi_check_offset(c, at, member, index), path, fmt, ap);

@@ -235,7 +235,7 @@ static void env_tri(env_ctx *x, uint32_t t)
 {
     const niff_envelope_tri *r = &x->e->envelope_tri[t];
     niffi_at ta;
-    niffi_at_set(&ta, &niffi_t_envelope_tri, r, "%s.envelope_tri[%u]", x->at.path, t);
+    niffi_at_set(&ta, &niffi_t_envelope_tri, r, &x->at, "envelope_tri", t);
     char owner[64], b[16];
     part_groups *og = part_ref(x, &ta, TRI_F(kind_of_envelope_for_tri), r->kind_of_envelope_for_tri,
                                TRI_F(envelope_part_index_for_tri), r->envelope_part_index_for_tri);
@@ -256,7 +256,7 @@ static void env_tri(env_ctx *x, uint32_t t)
         uint32_t at = 0;
         niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r,
                            offsetof(niff_envelope_tri, envelope_vtx), j, &at);
-        niffi_at_set_record(&va, at, "%s.envelope_vtx[%u]", ta.path, j);
+        niffi_at_set_record(&va, at, &ta, "envelope_vtx", j);
         const part_groups *g = env_vtx(x, &va, &r->envelope_vtx[j], t, j);
         if (g) last_wp = g, last_j = j;
     }
@@ -313,7 +313,7 @@ static void unreferenced(env_ctx *x, const part_groups *g, uint32_t n, const voi
         if (g[k].used) continue;
         uint32_t off = *(const uint32_t *)((const uint8_t *)parts + k * stride); /* .offset */
         char path[NIFF_PATH_MAX];
-        snprintf(path, sizeof path, "%s.%s[%u]", x->at.path, member, k);
+        niffi_at_path(&x->at, member, k, path, sizeof path);
         niffi_check_add(x->c, NIFF_E_UNREFERENCED_NODE, 1, off, path,
                         "no EnvelopeTri of the Envelope names this %s", word);
     }
@@ -338,7 +338,7 @@ static void envelope(niffi_check *c, uint32_t i, unsigned reads)
     x.reads = reads;
     x.e = e;
     x.index = i;
-    niffi_at_set(&x.at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
+    niffi_at_set(&x.at, &niffi_t_envelope, e, NULL, "EnvelopeList.envelope", i);
     if (e->envelope_type != 0)
         niffi_check_field(c, NIFF_E_ENVELOPE_TYPE, &x.at, NIFFI_F(niff_envelope, envelope_type),
                           NIFF_NONE, "0x%x; must be 0", e->envelope_type);
@@ -355,13 +355,11 @@ static void envelope(niffi_check *c, uint32_t i, unsigned reads)
 
     niffi_at pa;
     for (uint32_t k = 0; k < e->weighted_part_num; k++) {
-        niffi_at_set(&pa, &niffi_t_weighted_part, &e->weighted_part[k], "%s.weighted_part[%u]",
-                     x.at.path, k);
+        niffi_at_set(&pa, &niffi_t_weighted_part, &e->weighted_part[k], &x.at, "weighted_part", k);
         weighted_part_align(&x, &pa, &e->weighted_part[k]);
     }
     for (uint32_t k = 0; k < e->morph_part_num; k++) {
-        niffi_at_set(&pa, &niffi_t_morph_part, &e->morph_part[k], "%s.morph_part[%u]", x.at.path,
-                     k);
+        niffi_at_set(&pa, &niffi_t_morph_part, &e->morph_part[k], &x.at, "morph_part", k);
         morph_part_check(&x, &pa, &e->morph_part[k]);
     }
     for (uint32_t t = 0; t < e->envelope_tri_num; t++) env_tri(&x, t);
@@ -373,8 +371,8 @@ static void envelope(niffi_check *c, uint32_t i, unsigned reads)
         niffi_field_offset(c->f, &niffi_t_envelope_tri, r,
                            offsetof(niff_envelope_tri, envelope_vtx), x.r10_vtx, &at);
         niffi_at va;
-        niffi_at_set_record(&va, at, "%s.envelope_tri[%u].envelope_vtx[%u]", x.at.path, x.r10_tri,
-                            x.r10_vtx);
+        niffi_at_set_record(&va, at, &x.at, "envelope_tri", x.r10_tri);
+        niffi_path_push(&va.path, "envelope_vtx", x.r10_vtx);
         niffi_check_field(c, NIFF_E_VTX_NV_INDEX, &va, VTX_F(vtx_nv_index), NIFF_NONE,
                           "%u differs from vtx_index %u (%u EnvelopeVtx of this Envelope differ); "
                           "the spec wants them equal, some real files index normals separately "

@@ -131,7 +131,8 @@ static void tri_group_area(niffi_check *c, const niffi_at *at, const niff_tri_gr
     uint32_t base = 0;
     niffi_field_offset(c->f, &niffi_t_tri_group, g, d->member, 0, &base);
     niffi_at ra;
-    niffi_at_set_record(&ra, base + niffi_ref_area_group_at(g, a, d->full_flag), "%s", at->path);
+    niffi_at_set_record(&ra, base + niffi_ref_area_group_at(g, a, d->full_flag), at, NULL,
+                        NIFFI_PATH_NO_INDEX);
     for (uint32_t k = 0; k < n; k++) {
         uint32_t v = a->group_index[k];
         niffi_glen_add(c->f, out, v);
@@ -150,7 +151,7 @@ static void tri_group(niffi_check *c, uint32_t gi, unsigned reads)
 {
     const niff_tri_group *g = &c->f->tri_list.tri_group[gi];
     niffi_at at;
-    niffi_at_set(&at, &niffi_t_tri_group, g, "TriList.tri_group[%u]", gi);
+    niffi_at_set(&at, &niffi_t_tri_group, g, NULL, "TriList.tri_group", gi);
     niffi_glen gl[6];
     for (int k = 0; k < 6; k++) tri_group_area(c, &at, g, &areas[k], &gl[k]);
     char owner[32];
@@ -163,7 +164,7 @@ static void tri_group(niffi_check *c, uint32_t gi, unsigned reads)
     for (uint32_t t = 0; t < g->tri_num; t++) {
         const niff_tri *r = &g->tri[t];
         niffi_at ta;
-        niffi_at_set(&ta, &niffi_t_tri, r, "%s.tri[%u]", at.path, t);
+        niffi_at_set(&ta, &niffi_t_tri, r, &at, "tri", t);
 #define IN(area, m) \
     niffi_check_in_group(c, code[area], &ta, TRI_F(m), NIFF_NONE, r->m, &gl[area], 0, owner)
         IN(A_TRI_NV, tri_nv_index);
@@ -229,7 +230,7 @@ static void part_tris(niffi_check *c, uint32_t pi, uint32_t si)
     uint32_t n = geometry_tris(c, kind, s->shape_tri_link, &what);
     if (n == NIFF_NONE) return; /* the Shape's own error */
     niffi_at at;
-    niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", pi);
+    niffi_at_set(&at, &niffi_t_part, p, NULL, "PartList.part", pi);
     char b[16];
     for (uint32_t k = 0; k < p->part_tri_num; k++)
         if (p->tri_index[k] >= n)
@@ -246,7 +247,7 @@ static void shapes(niffi_check *c, uint32_t *part_shape)
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
+        niffi_at_set(&at, &niffi_t_shape, s, NULL, "ShapeList.shape", i);
         uint32_t kind = niffi_shape_kind(c, s);
         if (!niffi_check_kind(c, &at, NIFFI_F(niff_shape, kind_of_node_for_geometry), NIFF_NONE,
                               kind, kinds, 3))
@@ -281,7 +282,7 @@ static void parts(niffi_check *c, const uint32_t *part_shape)
     for (uint32_t i = 0; i < f->part_list.part_num; i++) {
         const niff_part *p = &f->part_list.part[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", i);
+        niffi_at_set(&at, &niffi_t_part, p, NULL, "PartList.part", i);
         /* no Shape says what tri_index counts (and R12: tri_group_index is
          * only meaningful next to the Shape's link): nothing to check */
         if (part_shape[i] == NIFF_NONE) continue;
@@ -375,7 +376,7 @@ static void cluster_tri(niffi_check *c, const niffi_at *at, const niff_cluster_s
         uint32_t vat = 0;
         niffi_field_offset(c->f, &niffi_t_cluster_tri, t, offsetof(niff_cluster_tri, cluster_vtx),
                            j, &vat);
-        niffi_at_set_record(&va, vat, "%s.cluster_vtx[%u]", at->path, j);
+        niffi_at_set_record(&va, vat, at, "cluster_vtx", j);
         if (!niffi_check_kind(c, &va, NIFFI_F(niff_cluster_vtx, kind_of_cluster), NIFF_NONE,
                               v->kind_of_cluster, kinds, 1) ||
             !niffi_check_ref_n(c, &va, NIFFI_F(niff_cluster_vtx, cluster_index), NIFF_NONE,
@@ -407,7 +408,7 @@ static void cluster_shapes(niffi_check *c)
     for (uint32_t i = 0; i < f->cluster_list.cluster_shape_num; i++) {
         const niff_cluster_shape *s = &f->cluster_list.cluster_shape[i];
         niffi_at at, ka;
-        niffi_at_set(&at, &niffi_t_cluster_shape, s, "ClusterList.cluster_shape[%u]", i);
+        niffi_at_set(&at, &niffi_t_cluster_shape, s, NULL, "ClusterList.cluster_shape", i);
         niffi_check_ref(c, &at, NIFFI_F(niff_cluster_shape, cluster_shape_name_index), NIFF_NONE,
                         s->cluster_shape_name_index, NIFF_E_REF_NAME, 1);
         cluster_glen *cg =
@@ -417,14 +418,13 @@ static void cluster_shapes(niffi_check *c)
             return;
         }
         for (uint32_t k = 0; k < s->cluster_num; k++) {
-            niffi_at_set(&ka, &niffi_t_cluster, &s->cluster[k], "%s.cluster[%u]", at.path, k);
+            niffi_at_set(&ka, &niffi_t_cluster, &s->cluster[k], &at, "cluster", k);
             cluster(c, &ka, &s->cluster[k]);
             cluster_groups(f, &s->cluster[k], &cg[k]);
         }
         uint32_t r10 = 0;
         for (uint32_t k = 0; k < s->cluster_tri_num; k++) {
-            niffi_at_set(&ka, &niffi_t_cluster_tri, &s->cluster_tri[k], "%s.cluster_tri[%u]",
-                         at.path, k);
+            niffi_at_set(&ka, &niffi_t_cluster_tri, &s->cluster_tri[k], &at, "cluster_tri", k);
             cluster_tri(c, &ka, s, &s->cluster_tri[k], cg, &r10);
         }
         niffi_free(c->alloc, cg);

@@ -30,7 +30,7 @@ static size_t link_member(const link *l)
 
 static void at_obj(niffi_at *at, const niff_file *f, uint32_t i)
 {
-    niffi_at_set(at, &niffi_t_obj, &f->obj_list.obj[i], "ObjList.obj[%u]", i);
+    niffi_at_set(at, &niffi_t_obj, &f->obj_list.obj[i], NULL, "ObjList.obj", i);
 }
 
 /* Every edge p -> child (each counted once per link). */

@@ -17,6 +17,7 @@
 #include "niff/niff.h"
 #include "rules/rules.h"
 #include "util/error.h"
+#include "util/path.h"
 
 typedef struct niffi_check {
     const niff_file *f;  /* the model the rules look at (read from bytes) */
@@ -34,25 +35,34 @@ typedef struct niffi_check {
 } niffi_check;
 
 /* Where an element lives: its schema type, the element, and its path with
- * the spec's names ("EnvelopeList.envelope[0].weighted_part[1]"). */
-#define NIFFI_AT_PATH_MAX 160
+ * the spec's names ("EnvelopeList.envelope[0].weighted_part[1]"), kept as
+ * pieces (util/path.h) and formatted only for a diagnostic (niffi_at_path):
+ * a rule visits every element, and a clean file formats no path at all. */
 typedef struct niffi_at {
     const niffi_type *type; /* NULL for a record of plain words (EnvelopeVtx, ClusterVtx) */
     const void *elem;
     uint32_t base; /* without a type: file offset of the record's first word */
-    char path[NIFFI_AT_PATH_MAX];
+    niffi_path path;
 } niffi_at;
 
 /* A field of a model struct: its offsetof and its spec name. */
 #define NIFFI_F(st, m) offsetof(st, m), #m
 
-/* Fill *at; the path is printf-formatted. */
-void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const char *fmt, ...)
-    NIFFI_PRINTF(4, 5);
+/* Fill *at: the path is parent's (NULL: none) and then `name`, with
+ * [index] unless index is NIFFI_PATH_NO_INDEX (name NULL: parent's path
+ * alone). A list's element is e.g. (NULL, "LightList.light", i). */
+void niffi_at_set(niffi_at *at, const niffi_type *type, const void *elem, const niffi_at *parent,
+                  const char *name, uint32_t index);
 
 /* A record of plain u32 words in file order (struct member offset = word
- * position * 4) that starts at file offset `base`. */
-void niffi_at_set_record(niffi_at *at, uint32_t base, const char *fmt, ...) NIFFI_PRINTF(3, 4);
+ * position * 4) that starts at file offset `base`; path as niffi_at_set. */
+void niffi_at_set_record(niffi_at *at, uint32_t base, const niffi_at *parent, const char *name,
+                         uint32_t index);
+
+/* The path of at, then `name` ([index] unless NIFF_NONE; name NULL: at's
+ * own path), into buf; returns buf. */
+const char *niffi_at_path(const niffi_at *at, const char *name, uint32_t index, char *buf,
+                          size_t size);
 
 /* Byte offset of a field (entry `index` of an array field; NIFF_NONE for a
  * scalar). Falls back to the element's own offset. */

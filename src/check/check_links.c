@@ -54,7 +54,7 @@ static void scene(niffi_check *c)
 {
     const niff_scene *s = &c->f->scene_list;
     niffi_at at;
-    niffi_at_set(&at, &niffi_t_scene, s, "SceneList");
+    niffi_at_set(&at, &niffi_t_scene, s, NULL, "SceneList", NIFFI_PATH_NO_INDEX);
     REF(&at, niff_scene, scene_name_index, s->scene_name_index, NIFF_E_REF_NAME, 1);
     for (uint32_t k = 0; k < s->scene_obj_link_num; k++)
         ref_or_switch(c, &at, NIFFI_F(niff_scene, scene_obj_link_index), k,
@@ -81,12 +81,12 @@ static void env_cam_light(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->env_list.env_num; i++) {
         const niff_env *e = &f->env_list.env[i];
-        niffi_at_set(&at, &niffi_t_env, e, "EnvList.env[%u]", i);
+        niffi_at_set(&at, &niffi_t_env, e, NULL, "EnvList.env", i);
         REF(&at, niff_env, env_name_index, e->env_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->cam_list.cam_num; i++) {
         const niff_cam *m = &f->cam_list.cam[i];
-        niffi_at_set(&at, &niffi_t_cam, m, "CamList.cam[%u]", i);
+        niffi_at_set(&at, &niffi_t_cam, m, NULL, "CamList.cam", i);
         REF(&at, niff_cam, cam_name_index, m->cam_name_index, NIFF_E_REF_NAME, 1);
         /* each of the three Objs is internal, external (§3.3) or absent: files
          * written by NIFFAPI leave all three 0xffffffff with no external name (R27) */
@@ -113,7 +113,7 @@ static void env_cam_light(niffi_check *c)
     }
     for (uint32_t i = 0; i < f->light_list.light_num; i++) {
         const niff_light *l = &f->light_list.light[i];
-        niffi_at_set(&at, &niffi_t_light, l, "LightList.light[%u]", i);
+        niffi_at_set(&at, &niffi_t_light, l, NULL, "LightList.light", i);
         REF(&at, niff_light, light_name_index, l->light_name_index, NIFF_E_REF_NAME, 1);
     }
 }
@@ -124,7 +124,7 @@ static void objs(niffi_check *c)
     for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
         const niff_obj *o = &f->obj_list.obj[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_obj, o, "ObjList.obj[%u]", i);
+        niffi_at_set(&at, &niffi_t_obj, o, NULL, "ObjList.obj", i);
         REF(&at, niff_obj, obj_name_index, o->obj_name_index, NIFF_E_REF_NAME, 1);
         REF(&at, niff_obj, obj_parent_link, o->obj_parent_link, NIFF_E_REF_OBJ, 1);
         REF(&at, niff_obj, obj_shape_link, o->obj_shape_link, NIFF_E_REF_SHAPE, 1);
@@ -177,7 +177,7 @@ static void shapes_mats(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
-        niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
+        niffi_at_set(&at, &niffi_t_shape, s, NULL, "ShapeList.shape", i);
         REF(&at, niff_shape, shape_name_index, s->shape_name_index, NIFF_E_REF_NAME, 1);
         REF(&at, niff_shape, shape_mat_link, s->shape_mat_link, NIFF_E_REF_MAT, 1);
         REF_ARR(&at, niff_shape, s, shape_part_link, shape_part_num, NIFF_E_REF_PART, 0);
@@ -189,7 +189,7 @@ static void shapes_mats(niffi_check *c)
     }
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
-        niffi_at_set(&at, &niffi_t_mat, m, "MatList.mat[%u]", i);
+        niffi_at_set(&at, &niffi_t_mat, m, NULL, "MatList.mat", i);
         REF(&at, niff_mat, mat_name_index, m->mat_name_index, NIFF_E_REF_NAME, 1);
         local_light(c, &at, m);
         REF_ARR(&at, niff_mat, m, tex_index, tex_num, NIFF_E_REF_TEX, 0);
@@ -235,7 +235,7 @@ static void texs(niffi_check *c)
     for (uint32_t i = 0; i < f->tex_list.tex_num; i++) {
         const niff_tex *t = &f->tex_list.tex[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_tex, t, "TexList.tex[%u]", i);
+        niffi_at_set(&at, &niffi_t_tex, t, NULL, "TexList.tex", i);
         REF(&at, niff_tex, tex_name_index, t->tex_name_index, NIFF_E_REF_NAME, 1);
         const niff_tex_data_area *a = &t->tex_data_area;
         uint32_t n = f->tex_img_list.tex_img_num;
@@ -243,7 +243,7 @@ static void texs(niffi_check *c)
             uint32_t v = a->tex_tile_img_index[k];
             if (v < n) continue;
             char path[NIFF_PATH_MAX];
-            snprintf(path, sizeof path, "%s.tex_data_area.tex_tile_img_index[%u]", at.path, k);
+            niffi_at_path(&at, "tex_data_area.tex_tile_img_index", k, path, sizeof path);
             if (!used[i])
                 niffi_check_add(c, NIFF_E_TEX_IMG_UNUSED, 1, tex_img_index_offset(f, t, k), path,
                                 "%s, and TexImgList has %u TexImgs; no Mat names this Tex, so "
@@ -329,13 +329,13 @@ static void anims(niffi_check *c)
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_anim_group, g, "AnimList.anim_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
         REF(&at, niff_anim_group, anim_name_index, g->anim_name_index, NIFF_E_REF_NAME, 1);
         for (uint32_t k = 0; k < g->anim_num; k++) {
             const niff_anim *a = &g->anim[k];
             if (a->anim_tag != NIFF_TAG_ANIM_BILLBOARD_OBJ) continue;
             niffi_at aat;
-            niffi_at_set(&aat, &niffi_t_anim_billboard, a, "%s.anim[%u]", at.path, k);
+            niffi_at_set(&aat, &niffi_t_anim_billboard, a, &at, "anim", k);
             REF(&aat, niff_anim, lookat_obj_index, a->lookat_obj_index, NIFF_E_REF_OBJ, 0);
             REF(&aat, niff_anim, upper_obj_index, a->upper_obj_index, NIFF_E_REF_OBJ, 0);
         }
@@ -349,18 +349,18 @@ static void names_of_niff2(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->ci_img_list.ci_img_num; i++) {
         const niff_ci_img *e = &f->ci_img_list.ci_img[i];
-        niffi_at_set(&at, &niffi_t_ci_img, e, "CiImgList.ci_img[%u]", i);
+        niffi_at_set(&at, &niffi_t_ci_img, e, NULL, "CiImgList.ci_img", i);
         REF(&at, niff_ci_img, ci_img_name_index, e->ci_img_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->color_palette_list.color_palette_num; i++) {
         const niff_color_palette *e = &f->color_palette_list.color_palette[i];
-        niffi_at_set(&at, &niffi_t_color_palette, e, "ColorPaletteList.color_palette[%u]", i);
+        niffi_at_set(&at, &niffi_t_color_palette, e, NULL, "ColorPaletteList.color_palette", i);
         REF(&at, niff_color_palette, color_palette_name_index, e->color_palette_name_index,
             NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->weight_list.weight_group_num; i++) {
         const niff_weight_group *e = &f->weight_list.weight_group[i];
-        niffi_at_set(&at, &niffi_t_weight_group, e, "WeightList.weight_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_weight_group, e, NULL, "WeightList.weight_group", i);
         REF(&at, niff_weight_group, weight_group_name_index, e->weight_group_name_index,
             NIFF_E_REF_NAME, 1);
     }
@@ -372,17 +372,17 @@ static void geometry_names(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->vtx_list.vtx_group_num; i++) {
         const niff_vtx_group *g = &f->vtx_list.vtx_group[i];
-        niffi_at_set(&at, &niffi_t_vtx_group, g, "VtxList.vtx_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_vtx_group, g, NULL, "VtxList.vtx_group", i);
         REF(&at, niff_vtx_group, vtx_group_name_index, g->vtx_group_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
         const niff_tri_group *g = &f->tri_list.tri_group[i];
-        niffi_at_set(&at, &niffi_t_tri_group, g, "TriList.tri_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_tri_group, g, NULL, "TriList.tri_group", i);
         REF(&at, niff_tri_group, tri_group_name_index, g->tri_group_name_index, NIFF_E_REF_NAME, 1);
     }
     for (uint32_t i = 0; i < f->part_list.part_num; i++) {
         const niff_part *p = &f->part_list.part[i];
-        niffi_at_set(&at, &niffi_t_part, p, "PartList.part[%u]", i);
+        niffi_at_set(&at, &niffi_t_part, p, NULL, "PartList.part", i);
         REF(&at, niff_part, part_name_index, p->part_name_index, NIFF_E_REF_NAME, 1);
         if (p->mat_index != USE_SHAPE_MAT)
             REF(&at, niff_part, mat_index, p->mat_index, NIFF_E_REF_MAT, 0);
@@ -405,7 +405,7 @@ static void ik(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++) {
         const niff_chain_root *r = &f->chain_root_list.chain_root[i];
-        niffi_at_set(&at, &niffi_t_chain_root, r, "ChainRootList.chain_root[%u]", i);
+        niffi_at_set(&at, &niffi_t_chain_root, r, NULL, "ChainRootList.chain_root", i);
         REF(&at, niff_chain_root, chain_root_name_index, r->chain_root_name_index, NIFF_E_REF_NAME,
             1);
         IK_COMMON(&at, niff_chain_root, r);
@@ -413,7 +413,7 @@ static void ik(niffi_check *c)
     }
     for (uint32_t i = 0; i < f->joint_list.joint_num; i++) {
         const niff_joint *j = &f->joint_list.joint[i];
-        niffi_at_set(&at, &niffi_t_joint, j, "JointList.joint[%u]", i);
+        niffi_at_set(&at, &niffi_t_joint, j, NULL, "JointList.joint", i);
         REF(&at, niff_joint, joint_name_index, j->joint_name_index, NIFF_E_REF_NAME, 1);
         IK_COMMON(&at, niff_joint, j);
         REF(&at, niff_joint, joint_index, j->joint_index, NIFF_E_REF_JOINT, 1);
@@ -421,7 +421,7 @@ static void ik(niffi_check *c)
     }
     for (uint32_t i = 0; i < f->effector_list.effector_num; i++) {
         const niff_effector *e = &f->effector_list.effector[i];
-        niffi_at_set(&at, &niffi_t_effector, e, "EffectorList.effector[%u]", i);
+        niffi_at_set(&at, &niffi_t_effector, e, NULL, "EffectorList.effector", i);
         REF(&at, niff_effector, effector_name_index, e->effector_name_index, NIFF_E_REF_NAME, 1);
         IK_COMMON(&at, niff_effector, e);
     }
@@ -511,21 +511,20 @@ static void envelopes(niffi_check *c)
     for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
         const niff_envelope *e = &f->envelope_list.envelope[i];
         niffi_at at, pat;
-        niffi_at_set(&at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
+        niffi_at_set(&at, &niffi_t_envelope, e, NULL, "EnvelopeList.envelope", i);
         REF(&at, niff_envelope, envelope_name_index, e->envelope_name_index, NIFF_E_REF_NAME, 1);
         for (uint32_t k = 0; k < e->full_weighted_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_full_weighted_part, &e->full_weighted_part[k],
-                         "%s.full_weighted_part[%u]", at.path, k);
+            niffi_at_set(&pat, &niffi_t_full_weighted_part, &e->full_weighted_part[k], &at,
+                         "full_weighted_part", k);
             full_weighted_part(c, &pat, &e->full_weighted_part[k]);
         }
         for (uint32_t k = 0; k < e->weighted_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_weighted_part, &e->weighted_part[k], "%s.weighted_part[%u]",
-                         at.path, k);
+            niffi_at_set(&pat, &niffi_t_weighted_part, &e->weighted_part[k], &at, "weighted_part",
+                         k);
             weighted_part(c, &pat, &e->weighted_part[k]);
         }
         for (uint32_t k = 0; k < e->morph_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_morph_part, &e->morph_part[k], "%s.morph_part[%u]", at.path,
-                         k);
+            niffi_at_set(&pat, &niffi_t_morph_part, &e->morph_part[k], &at, "morph_part", k);
             morph_part(c, &pat, &e->morph_part[k]);
         }
     }

@@ -47,14 +47,14 @@ static void objs_shapes_mats(niffi_check *c)
     for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
         const niff_obj *o = &f->obj_list.obj[i];
         if (o->obj_child_num <= 32) continue;
-        niffi_at_set(&at, &niffi_t_obj, o, "ObjList.obj[%u]", i);
+        niffi_at_set(&at, &niffi_t_obj, o, NULL, "ObjList.obj", i);
         niffi_check_field(c, NIFF_E_OBJ_CHILD_NUM, &at, NIFFI_F(niff_obj, obj_child_num), NIFF_NONE,
                           "%u; an Obj has at most 32 children", o->obj_child_num);
     }
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
         if ((s->shape_type & 0x3u) != 0x3u) continue;
-        niffi_at_set(&at, &niffi_t_shape, s, "ShapeList.shape[%u]", i);
+        niffi_at_set(&at, &niffi_t_shape, s, NULL, "ShapeList.shape", i);
         niffi_check_field(c, NIFF_E_SHAPE_TYPE, &at, NIFFI_F(niff_shape, shape_type), NIFF_NONE,
                           "0x%x sets SHAPE_TYPE_AA (0x1) and SHAPE_TYPE_RA (0x2), which exclude "
                           "each other",
@@ -63,7 +63,7 @@ static void objs_shapes_mats(niffi_check *c)
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
         if (m->tex_num <= 2) continue;
-        niffi_at_set(&at, &niffi_t_mat, m, "MatList.mat[%u]", i);
+        niffi_at_set(&at, &niffi_t_mat, m, NULL, "MatList.mat", i);
         niffi_check_field(c, NIFF_E_MAT_TEX_NUM, &at, NIFFI_F(niff_mat, tex_num), NIFF_NONE,
                           "%u; a Mat has 0, 1 or 2 textures", m->tex_num);
     }
@@ -77,7 +77,7 @@ static void joints(niffi_check *c)
         int next = j->joint_index != NIFF_NONE, eff = j->effector_index != NIFF_NONE;
         if (next != eff) continue;
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_joint, j, "JointList.joint[%u]", i);
+        niffi_at_set(&at, &niffi_t_joint, j, NULL, "JointList.joint", i);
         if (next)
             niffi_check_field(c, NIFF_E_JOINT_LINK, &at, NIFFI_F(niff_joint, joint_index),
                               NIFF_NONE,
@@ -118,7 +118,7 @@ static void anim_constraints(niffi_check *c)
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_anim_group, g, "AnimList.anim_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
         for (int k = 0; k < 7; k++) {
             uint32_t kind = *(const uint32_t *)((const uint8_t *)g + cs[k].kind_member);
             uint32_t ext = *(const uint32_t *)((const uint8_t *)g + cs[k].ext_member);

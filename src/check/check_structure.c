@@ -74,19 +74,19 @@ static void this_index(niffi_check *c, const niffi_at *at, size_t member, const 
 }
 
 /* One element array of a list: ARR elements of struct ST, schema type T. */
-#define THIS_LIST(lst, arr, num, ST, T, field, lname)                       \
-    for (uint32_t i_ = 0; i_ < f->lst.num; i_++) {                          \
-        niffi_at at_;                                                       \
-        niffi_at_set(&at_, &T, &f->lst.arr[i_], lname "." #arr "[%u]", i_); \
-        this_index(c, &at_, NIFFI_F(ST, field), f->lst.arr[i_].field, i_);  \
+#define THIS_LIST(lst, arr, num, ST, T, field, lname)                      \
+    for (uint32_t i_ = 0; i_ < f->lst.num; i_++) {                         \
+        niffi_at at_;                                                      \
+        niffi_at_set(&at_, &T, &f->lst.arr[i_], NULL, lname "." #arr, i_); \
+        this_index(c, &at_, NIFFI_F(ST, field), f->lst.arr[i_].field, i_); \
     }
 
 /* Sub-elements of one element (path prefix `parent`). */
-#define THIS_SUB(parent_at, e, arr, num, ST, T, field)                                    \
-    for (uint32_t j_ = 0; j_ < (e)->num; j_++) {                                          \
-        niffi_at sat_;                                                                    \
-        niffi_at_set(&sat_, &T, &(e)->arr[j_], "%s." #arr "[%u]", (parent_at)->path, j_); \
-        this_index(c, &sat_, NIFFI_F(ST, field), (e)->arr[j_].field, j_);                 \
+#define THIS_SUB(parent_at, e, arr, num, ST, T, field)                    \
+    for (uint32_t j_ = 0; j_ < (e)->num; j_++) {                          \
+        niffi_at sat_;                                                    \
+        niffi_at_set(&sat_, &T, &(e)->arr[j_], (parent_at), #arr, j_);    \
+        this_index(c, &sat_, NIFFI_F(ST, field), (e)->arr[j_].field, j_); \
     }
 
 static void check_this_niff1(niffi_check *c)
@@ -97,7 +97,7 @@ static void check_this_niff1(niffi_check *c)
     for (uint32_t i = 0; i < f->light_list.light_num; i++) {
         const niff_light *l = &f->light_list.light[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_light, l, "LightList.light[%u]", i);
+        niffi_at_set(&at, &niffi_t_light, l, NULL, "LightList.light", i);
         this_index(c, &at, NIFFI_F(niff_light, this_light_index), l->this_light_index, i);
         /* both DirLight forms have this_dir_light_index as their 2nd word */
         THIS_SUB(&at, l, dir_light, dir_light_num, niff_dir_light, niffi_t_dir_light,
@@ -111,7 +111,7 @@ static void check_this_niff1(niffi_check *c)
     for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
         const niff_tri_group *g = &f->tri_list.tri_group[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_tri_group, g, "TriList.tri_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_tri_group, g, NULL, "TriList.tri_group", i);
         this_index(c, &at, NIFFI_F(niff_tri_group, this_tri_group_index), g->this_tri_group_index,
                    i);
         THIS_SUB(&at, g, tri, tri_num, niff_tri, niffi_t_tri, this_tri_index);
@@ -134,7 +134,7 @@ static void check_this_niff1(niffi_check *c)
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_anim_group, g, "AnimList.anim_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
         this_index(c, &at, NIFFI_F(niff_anim_group, this_anim_group_index),
                    g->this_anim_group_index, i);
         /* every Anim form has this_anim_index as its 2nd word */
@@ -155,7 +155,7 @@ static void check_this_niff2(niffi_check *c)
     for (uint32_t i = 0; i < f->envelope_list.envelope_num; i++) {
         const niff_envelope *e = &f->envelope_list.envelope[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_envelope, e, "EnvelopeList.envelope[%u]", i);
+        niffi_at_set(&at, &niffi_t_envelope, e, NULL, "EnvelopeList.envelope", i);
         this_index(c, &at, NIFFI_F(niff_envelope, this_envelope_index), e->this_envelope_index, i);
         THIS_SUB(&at, e, full_weighted_part, full_weighted_part_num, niff_full_weighted_part,
                  niffi_t_full_weighted_part, this_full_weighted_part_index);
@@ -169,7 +169,7 @@ static void check_this_niff2(niffi_check *c)
     for (uint32_t i = 0; i < f->cluster_list.cluster_shape_num; i++) {
         const niff_cluster_shape *s = &f->cluster_list.cluster_shape[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_cluster_shape, s, "ClusterList.cluster_shape[%u]", i);
+        niffi_at_set(&at, &niffi_t_cluster_shape, s, NULL, "ClusterList.cluster_shape", i);
         this_index(c, &at, NIFFI_F(niff_cluster_shape, this_cluster_shape_index),
                    s->this_cluster_shape_index, i);
         THIS_SUB(&at, s, cluster, cluster_num, niff_cluster, niffi_t_cluster, this_cluster_index);

@@ -24,7 +24,7 @@ static void ranges(niffi_check *c)
     for (uint32_t i = 0; i < l->weight_group_num; i++) {
         const niff_weight_group *g = &l->weight_group[i];
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_weight_group, g, "WeightList.weight_group[%u]", i);
+        niffi_at_set(&at, &niffi_t_weight_group, g, NULL, "WeightList.weight_group", i);
         for (uint32_t k = 0; k < g->weight_num; k++)
             if (!isfinite(g->weight[k]))
                 niffi_check_field(c, NIFF_E_WEIGHT_NOT_FINITE, &at,
@@ -48,7 +48,7 @@ static void sums(niffi_check *c, uint32_t e, uint32_t p, const niff_weighted_par
     if (n == NIFF_NONE) return;
     const niff_weight_group *first = &l->weight_group[w->weight_group_index[0]];
     niffi_at at;
-    niffi_at_set(&at, &niffi_t_weight_group, first, "WeightList.weight_group[%u]",
+    niffi_at_set(&at, &niffi_t_weight_group, first, NULL, "WeightList.weight_group",
                  w->weight_group_index[0]);
     for (uint32_t v = 0; v < n; v++) {
         double sum = 0;
