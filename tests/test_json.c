@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "../cli/json.c"
+#include "f32_search.h"
 #include "test.h"
 
 static float from_bits(uint32_t u)
@@ -94,6 +95,39 @@ static void test_sweep(void)
     CHECK(n > 60000);
 }
 
+/* The same text as the printf search it replaced (f32_search.h), text for
+ * text: every 65521st bit pattern of both signs, and around every power of
+ * two (the bottom of each binade, where the interval is lopsided) and the
+ * subnormals' first patterns. bench_f32 --check covers every float. */
+static int search_bad;
+
+static void against_search(uint32_t b)
+{
+    char got[JSON_F32_MAX], want[JSON_F32_MAX];
+    float v = from_bits(b);
+    if ((b & 0x7f800000u) == 0x7f800000u || search_bad > 10) return; /* inf, NaN */
+    if (strcmp(json_format_f32(got, v), f32_search(want, v)) != 0) {
+        TEST_FAIL_("%08x: %s, the search gives %s", (unsigned)b, got, want);
+        search_bad++;
+    }
+}
+
+static void test_against_search(void)
+{
+    for (uint64_t u = 0; u < 0xff800000u; u += 65521) against_search((uint32_t)u);
+    for (uint32_t sign = 0; sign < 2; sign++)
+        for (uint32_t e = 0; e < 255; e++)
+            for (uint32_t m = 0; m < 3; m++) {
+                against_search(sign << 31 | e << 23 | m);
+                against_search(sign << 31 | e << 23 | (0x7fffffu - m));
+            }
+    for (uint32_t b = 0; b < 4096; b++) {
+        against_search(b);
+        against_search(b | 0x80000000u);
+    }
+    CHECK_EQ_INT(search_bad, 0);
+}
+
 static void test_writer(void)
 {
     FILE *fp = tmpfile();
@@ -119,6 +153,7 @@ int main(void)
 {
     RUN(test_edges);
     RUN(test_sweep);
+    RUN(test_against_search);
     RUN(test_writer);
     return test_summary();
 }
