@@ -36,7 +36,8 @@ static void vtx_at(n64 *s, niffi_at *at, uint32_t g, uint32_t j)
     uint32_t base = 0;
     if (!niffi_field_offset(s->f, &niffi_t_vtx_group, vg, offsetof(niff_vtx_group, vtx), j, &base))
         base = vg->offset;
-    niffi_at_set_record(at, base, "VtxList.vtx_group[%u].vtx[%u]", g, j);
+    niffi_at_set_record(at, base, NULL, "VtxList.vtx_group", g);
+    niffi_path_push(&at->path, "vtx", j);
 }
 
 /* The s16 value niff2nvf stores for v (it multiplies by -scale; the runtime's
@@ -425,7 +426,7 @@ static void textures(n64 *s)
         unsigned bits = niffi_n64_texel_bits(t->tex_type);
         int ci = form == NIFFI_TEX_FORM_CI;
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_tex, t, "TexList.tex[%u]", i);
+        niffi_at_set(&at, &niffi_t_tex, t, NULL, "TexList.tex", i);
         /* what the images take in RDRAM, each TexImg of the Tex once */
         for (uint32_t k = 0; k < d->tex_tile_img_num && d->tex_tile_img_index; k++) {
             uint32_t img = d->tex_tile_img_index[k], seen = 0;
@@ -533,7 +534,7 @@ static void scene(n64 *s)
         if (l->dir_light_num != 0 || l->ambient_r != 0 || l->ambient_g != 0 || l->ambient_b != 0)
             continue;
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_light, l, "LightList.light[%u]", i);
+        niffi_at_set(&at, &niffi_t_light, l, NULL, "LightList.light", i);
         niffi_check_field(s->c, NIFF_E_N64_DARK_LIGHT, &at, NIFFI_F(niff_light, ambient_r),
                           NIFF_NONE,
                           "ambient 0, 0, 0 and no DirLight: niff2nvf drops this light (what it "
