@@ -508,7 +508,7 @@ static void ci_images(n64 *s)
         fitting_size(e->ci_img_width, e->ci_img_height, type, NIFFI_N64_TMEM_PALETTE_BYTES, &fw,
                      &fh);
         niffi_at at;
-        niffi_at_set(&at, &niffi_t_ci_img, e, "CiImgList.ci_img[%u]", i);
+        niffi_at_set(&at, &niffi_t_ci_img, e, NULL, "CiImgList.ci_img", i);
         niffi_check_field(s->c, NIFF_E_N64_TMEM, &at, NIFFI_F(niff_ci_img, ci_img_width), NIFF_NONE,
                           "%ux%u texels at %u bits need %llu bytes of TMEM, more than %u (the "
                           "palette takes half); %ux%u fits",
