@@ -39,16 +39,22 @@ static const cli_command commands[] = {
 
 #define COMMAND_NUM (sizeof commands / sizeof commands[0])
 
-/* `niff --version`'s second line: the optional parts built in, yes or no each. */
+/* `niff --version`'s second line: the optional parts built in, yes or no each. Assimp is
+ * niff-import's (niff runs it as a child for niff import); meshoptimizer the CLI's. */
 static void print_features(FILE *out)
 {
-#ifdef NIFF_HAVE_ASSIMP
+#if defined(NIFF_HAVE_ASSIMP) || defined(NIFF_IMPORT_HELPER)
     const char *assimp = "yes";
 #else
     const char *assimp = "no";
 #endif
-    fprintf(out, "features: png %s, assimp %s\n", niff_features() & NIFF_FEATURE_PNG ? "yes" : "no",
-            assimp);
+#ifdef NIFF_HAVE_MESHOPT
+    const char *meshopt = "yes";
+#else
+    const char *meshopt = "no";
+#endif
+    fprintf(out, "features: png %s, assimp %s, meshoptimizer %s\n",
+            niff_features() & NIFF_FEATURE_PNG ? "yes" : "no", assimp, meshopt);
 }
 
 int cli_is_help(const char *arg)

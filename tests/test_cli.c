@@ -548,6 +548,8 @@ static void test_help_and_version(void)
     snprintf(want, sizeof want, "\nfeatures: png %s, assimp ",
              niff_features() & NIFF_FEATURE_PNG ? "yes" : "no");
     CHECK(contains(&r.out, want));
+    snprintf(want, sizeof want, ", meshoptimizer ");
+    CHECK(contains(&r.out, want));
     run_free(&r);
 }
 
