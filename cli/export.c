@@ -16,7 +16,8 @@
 #define EXPORT_USAGE                                                                \
     "FILE -o OUT.glb|OUT.gltf|- [--format glb|gltf] [--fps F] [--lod N] [--json]\n" \
     "       [--no-animation] [--no-images] [--no-ik] [--no-constraints]\n"          \
-    "       [--morph-angle=axis-dot|interior] [--morph-interp=linear|nearest]"
+    "       [--morph-angle=axis-dot|interior] [--morph-interp=linear|nearest]\n"    \
+    "       [--max-samples N]"
 
 static const char export_help[] =
     "Writes FILE as glTF 2.0: nodes (Obj, ChainRoot, Joint, Effector), meshes,\n"
@@ -35,7 +36,15 @@ static const char export_help[] =
     "  --no-animation      the rest pose (frame 0) only\n"
     "  --no-images         no textures\n"
     "  --no-ik, --no-constraints    as niff pose\n"
-    "  --morph-angle=A, --morph-interp=I    as niff pose\n";
+    "  --morph-angle=A, --morph-interp=I    as niff pose\n"
+    "  --max-samples N     node samples (nodes x frames) the animation may take\n"
+    "                      before every k-th frame only is sampled, with a note\n"
+    "                      (default 2^20, about 10 MB of keys)\n";
+
+/* --max-samples' default: a quarter of the library's, so that one absurd key
+ * frame (0x7fffffff) makes a file of about 10 MB, not 40 (docs/decisions.md,
+ * "Frame ranges far beyond the keys"). */
+#define EXPORT_DEFAULT_MAX_SAMPLES ((uint32_t)1 << 20)
 
 typedef struct export_args {
     const char *file, *out;
@@ -109,8 +118,10 @@ static int parse_args(int argc, char **argv, export_args *a)
             is_flag = 1;
         }
         if (is_flag) continue;
-        static const char *const valued[] = {"-o",    "--output",      "--format",       "--fps",
-                                             "--lod", "--morph-angle", "--morph-interp", NULL};
+        static const char *const valued[] = {
+            "-o",    "--output",      "--format",       "--fps",
+            "--lod", "--morph-angle", "--morph-interp", "--max-samples",
+            NULL};
         int known = 0;
         for (int k = 0; valued[k]; k++) known |= strcmp(name, valued[k]) == 0;
         if (!known) return usage("unknown option '%s'", arg);
@@ -141,6 +152,13 @@ static int parse_args(int argc, char **argv, export_args *a)
             if (end == val || *end || errno || val[0] == '-' || n > 0xffffffffUL)
                 return usage("--lod: '%s' is not a number", val);
             a->opts.lod = (uint32_t)n;
+        } else if (strcmp(name, "--max-samples") == 0) {
+            char *end;
+            errno = 0;
+            unsigned long n = strtoul(val, &end, 10);
+            if (end == val || *end || errno || val[0] == '-' || n < 2 || n > 0xffffffffUL)
+                return usage("--max-samples: '%s' is not a number from 2 to 2^32-1", val);
+            a->opts.max_samples = (uint32_t)n;
         } else if (strcmp(name, "--morph-angle") == 0) {
             if (strcmp(val, "axis-dot") == 0)
                 a->opts.eval.morph_angle = NIFF_MORPH_ANGLE_AXIS_DOT;
@@ -256,6 +274,7 @@ int cli_export(int argc, char **argv)
     export_args a;
     niff_error err;
     memset(&a, 0, sizeof a);
+    a.opts.max_samples = EXPORT_DEFAULT_MAX_SAMPLES;
     memset(&err, 0, sizeof err);
     int rc = parse_args(argc, argv, &a);
     if (rc != CLI_OK) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;

@@ -4,6 +4,7 @@
  * unreadable (missing, a directory) and damaged input. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define NIFF_EXAMPLES_NO_MAIN
@@ -339,6 +340,66 @@ static void test_env_animal(void)
     run_free(&r);
 }
 
+/* env_animal.niff (68 KB) with the frame of its first KEY Anim set to
+ * 0x7fffffff (issue 20, section 4): check warns (W0607, before: nothing);
+ * export keeps to --max-samples (default 2^18 node samples: a 3 MB GLB,
+ * before 41-55 MB) and says how it sampled. */
+static void test_far_key_frame(void)
+{
+    NEED_CLI();
+    const char *src = NIFF_SHARED_DIR "/real/env_animal.niff";
+    if (access(src, R_OK) != 0) SKIP_SHARED("../shared/real/env_animal.niff is absent");
+    niff_error err;
+    niff_file *g = niff_read_file(src, NULL, &err);
+    CHECK(g != NULL);
+    if (!g) return;
+    uint32_t gi = 0, ai = 0, found = 0;
+    for (gi = 0; gi < g->anim_list.anim_group_num && !found; gi++)
+        for (ai = 0; ai < g->anim_list.anim_group[gi].anim_num && !found; ai++)
+            found = g->anim_list.anim_group[gi].anim[ai].anim_tag == NIFF_TAG_ANIM_KEY;
+    CHECK(found);
+    gi--, ai--;
+    const niff_anim *an = &g->anim_list.anim_group[gi].anim[ai];
+    uint32_t off = offset_of(g, &niffi_t_anim_key, an, offsetof(niff_anim, key));
+    char path[512], want[1024], glb[512];
+    test_buf b = slurp(src);
+    tmp_path(path, sizeof path, "far_key.niff");
+    FILE *fp = fopen(path, "wb");
+    CHECK(fp && b.data && fwrite(b.data, 1, b.size, fp) == b.size);
+    if (fp) fclose(fp);
+    free(b.data);
+    poke(path, off, 0x7fffffff);
+
+    run_result r = run_cli(ARGS("check", path));
+    CHECK_EQ_INT(r.status, 0); /* a warning */
+    snprintf(want, sizeof want,
+             "%s:0x%06x: warning W0607 AnimList.anim_group[%u].anim[%u].key: frame 2147483647 is "
+             "2147483588 frames after the group's key before it, frame 59",
+             path, (unsigned)off, (unsigned)gi, (unsigned)ai);
+    CHECK(r.out.data && strstr(r.out.data, want));
+    if (!(r.out.data && strstr(r.out.data, want))) fprintf(stderr, "  got: %s\n", r.out.data);
+    run_free(&r);
+
+    tmp_path(glb, sizeof glb, "far_key.glb");
+    r = run_cli(ARGS("export", path, "-o", glb));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.err.data && strstr(r.err.data, "sampled every"));
+    run_free(&r);
+    struct stat st;
+    CHECK(stat(glb, &st) == 0 && st.st_size > 5000000 && st.st_size < 12000000);
+    if (stat(glb, &st) == 0) fprintf(stderr, "  far key: GLB of %ld bytes\n", (long)st.st_size);
+    r = run_cli(ARGS("export", path, "-o", glb, "--max-samples", "65536"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.err.data &&
+          strstr(r.err.data, "13 nodes over 1000001 frames: sampled every 256 frames"));
+    run_free(&r);
+    CHECK(stat(glb, &st) == 0 && st.st_size < 1000000);
+    r = run_cli(ARGS("export", path, "-o", glb, "--max-samples", "1"));
+    CHECK_EQ_INT(r.status, 2);
+    run_free(&r);
+    niff_free(g);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_test_check_cli") != 0) return 1;
@@ -350,6 +411,7 @@ int main(void)
     RUN(test_max_issues);
     RUN(test_usage);
     RUN(test_env_animal);
+    RUN(test_far_key_frame);
     remove_tmpdir();
     return test_summary();
 }

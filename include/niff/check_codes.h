@@ -103,6 +103,8 @@
     X(SHAPE_TYPE, 603, WARNING, "shape_type has both SHAPE_TYPE_AA and SHAPE_TYPE_RA (R28)")       \
     X(MAT_TEX_NUM, 604, ERROR, "Mat tex_num larger than 2")                                        \
     X(JOINT_LINK, 605, ERROR, "Joint must link exactly one of the next Joint and the Effector")    \
-    X(ANIM_CONSTRAINT, 606, WARNING, "constraint node set without its channel bit, or the reverse")
+    X(ANIM_CONSTRAINT, 606, WARNING,                                                               \
+      "constraint node set without its channel bit, or the reverse")                               \
+    X(KEY_FRAME_FAR, 607, WARNING, "key frame far beyond the AnimGroup's other keys")
 
 #endif

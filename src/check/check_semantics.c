@@ -3,9 +3,11 @@
  * either the next Joint or the Effector (§4.8), and AnimGroup constraint
  * nodes present exactly for the constraint bits that are set (§3.14). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check/check_internal.h"
+#include "util/alloc.h"
 
 static void name_chars(niffi_check *c, const niffi_type *t, const void *elem, size_t member,
                        const char *s, const char *path)
@@ -136,8 +138,53 @@ static void anim_constraints(niffi_check *c)
     }
 }
 
+typedef struct key_frame {
+    uint32_t frame, anim;
+} key_frame;
+
+static int by_frame(const void *a, const void *b)
+{
+    const key_frame *x = a, *y = b;
+    return x->frame < y->frame ? -1 : x->frame > y->frame ? 1 : x->anim < y->anim ? -1 : 1;
+}
+
+/* W0607: a KEY Anim far beyond the AnimGroup's other keys (one frame set to
+ * 0x7fffffff made a 68 KB file a 300 MB glTF, every frame sampled). */
+static void key_frames(niffi_check *c)
+{
+    if (!niffi_check_wants(c, NIFF_E_KEY_FRAME_FAR)) return;
+    const niff_file *f = c->f;
+    for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
+        const niff_anim_group *g = &f->anim_list.anim_group[i];
+        key_frame *k = niffi_malloc(c->alloc, (size_t)(g->anim_num ? g->anim_num : 1) * sizeof *k);
+        if (!k) {
+            c->oom = 1;
+            return;
+        }
+        uint32_t n = 0;
+        for (uint32_t a = 0; a < g->anim_num; a++)
+            if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY) k[n++] = (key_frame){g->anim[a].key, a};
+        qsort(k, n, sizeof *k, by_frame);
+        for (uint32_t j = 0; j < n; j++) {
+            uint32_t prev = j ? k[j - 1].frame : 0;
+            if (k[j].frame - prev <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
+            niffi_at at;
+            niffi_at_set(&at, &niffi_t_anim_key, &g->anim[k[j].anim],
+                         "AnimList.anim_group[%u].anim[%u]", i, k[j].anim);
+            niffi_check_field(c, NIFF_E_KEY_FRAME_FAR, &at, NIFFI_F(niff_anim, key), NIFF_NONE,
+                              "frame %u is %u frames after %s %u (at 30 frames a second %.3g "
+                              "hours more); every frame up to it is played and sampled",
+                              k[j].frame, k[j].frame - prev,
+                              j ? "the group's key before it, frame" : "frame", prev,
+                              (double)(k[j].frame - prev) / 30.0 / 3600.0);
+        }
+        niffi_free(c->alloc, k);
+    }
+}
+
 void niffi_check_semantics(niffi_check *c)
 {
+    key_frames(c);
     names(c);
     objs_shapes_mats(c);
     if (!c->niff2) return;
