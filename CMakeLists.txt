@@ -378,7 +378,8 @@ if(NIFF_BUILD_TESTS)
                 target_compile_definitions(test_import_models PRIVATE NIFF_HAVE_SPNG=1)
             endif()
             target_compile_definitions(test_import_models PRIVATE
-                NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>" NIFF_EMULATOR="${NIFF_EMULATOR}")
+                NIFF_CLI_PATH="$<TARGET_FILE:niff_cli>" NIFF_EMULATOR="${NIFF_EMULATOR}"
+                NIFF_SHARED_DIR="${NIFF_SHARED_DIR}")
             add_dependencies(test_import_models niff_cli)
             add_test(NAME test_import_models COMMAND test_import_models)
             set_tests_properties(test_import_models PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

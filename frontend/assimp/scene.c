@@ -181,9 +181,13 @@ static int convert_mesh(niff_assimp_scene *s, const struct aiMesh *am, mesh_data
     }
     if (am->mTextureCoords[1]) note(s, "mesh %s: UV sets after the first left out", m->name);
     if (am->mColors[1]) note(s, "mesh %s: colour sets after the first left out", m->name);
+    /* what is kept of blend shapes: the base mesh (weights 0), rigid or skinned
+     * (docs/decisions.md, "Morph targets on import") */
     if (am->mNumAnimMeshes)
-        note(s, "mesh %s: %u morph targets left out (NIFF has no blend shapes)", m->name,
-             am->mNumAnimMeshes);
+        note(s,
+             "mesh %s: %u morph targets and their animated weights left out: the base shape "
+             "(all weights 0) is kept%s",
+             m->name, am->mNumAnimMeshes, am->mNumBones ? ", with its skin" : "");
     uint32_t *tri = keep(a, (size_t)am->mNumFaces * 3, sizeof *tri), t = 0, other = 0;
     if (!tri) return 0;
     for (unsigned f = 0; f < am->mNumFaces; f++) {

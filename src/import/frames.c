@@ -143,6 +143,14 @@ int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double
         return niffi_import_fail(im, NIFF_E_INVALID_ARGUMENT, message, "%s",
                                  "opts.seconds_per_frame");
     }
+    /* NIFF key frames are whole numbers: a clip whose last key falls between
+     * two frames plays on to the next one (docs/decisions.md, "Clip ends") */
+    double slack = 1e-4 + 1e-6 * last, whole = ceil(last - slack);
+    if (w.num && whole - last > slack)
+        niffi_import_note(im,
+                          "the clip ends at %.9g s (frame %.9g), between whole frames: NIFF keys "
+                          "are on whole frames, so it ends at frame %.0f (%.9g s), %.3g s later",
+                          w.last / tps, last, whole, whole * spf, (whole - last) * spf);
     r->seconds_per_frame = spf;
     double rate = floor(1.0 / spf + 0.5);
     r->frame_rate = (uint32_t)rate; /* at most 10^6 */

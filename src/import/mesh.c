@@ -156,7 +156,16 @@ static int rigid_node(niffi_import *im, uint32_t node)
     int has_color = 0, has_st = 0, ok = 0;
     if (!gather(im, node, &a, (uint32_t)vtx_num, (uint32_t)tri_num, &has_color, &has_st)) goto done;
     uint32_t obj = im->node[im->node[node].rigid_node].obj;
-    uint32_t name = f->obj_list.obj[obj].obj_name_index;
+    /* the Shape and its groups take the mesh's name where the node holds one
+     * named mesh (glTF's "Cylinder", not its unnamed node's "nodes[1]"), the
+     * node's otherwise; each Part has its mesh's name either way */
+    uint32_t name = f->obj_list.obj[obj].obj_name_index, rigid_num = 0, only = NIFF_NONE;
+    for (uint32_t m = 0; m < s->mesh_num; m++)
+        if (is_rigid(&s->mesh[m], node)) rigid_num++, only = m;
+    if (rigid_num == 1 && s->mesh[only].name && s->mesh[only].name[0]) {
+        name = niffi_import_name(im, s->mesh[only].name, "mesh", only);
+        if (name == NIFF_NONE) goto done;
+    }
     niff_groups g;
     g.vtx_group_index = niff_add_vtx_group(f, name, a.vtx, (uint32_t)vtx_num, im->err);
     g.vtx_nv_group_index = niff_add_vtx_nv_group(f, a.nv, (uint32_t)vtx_num, im->err);

@@ -1083,6 +1083,49 @@ static void test_stdin_format(void)
     run_free(&rr);
 }
 
+/* Issue 20, section 3: a glTF mesh's name names its Shape (BoxTextured's
+ * "Mesh", before its unnamed node's "nodes[1]"); a clip whose last key falls
+ * between frames says so (huesitos.fbx, 1.56 s = frame 46.8); blend shapes
+ * say what is kept (AnimatedMorphCube). */
+static void test_names_clip_end_morph_note(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    NEED_MODEL(MODELS "/FBX/huesitos.fbx");
+    char out[512];
+    tmp_path(out, sizeof out, "names.niff");
+    run_result rr =
+        run_cli(ARGS("import", MODELS "/glTF2/BoxTextured-glTF/BoxTextured.gltf", "-o", out));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    rr = run_cli(ARGS("info", out));
+    CHECK(rr.out.data &&
+          strstr(rr.out.data, "obj[2] \"nodes[1]\": shape[0] \"Mesh\" (TriGroup 0)"));
+    CHECK(rr.out.data && strstr(rr.out.data, "tex[0] \"CesiumLogoFlat.png\""));
+    run_free(&rr);
+
+    static const char clip[] =
+        "huesitos.fbx: note: the clip ends at 1.56 s (frame 46.8), between whole frames: NIFF "
+        "keys are on whole frames, so it ends at frame 47 (1.56666667 s), 0.00667 s later\n";
+    rr = run_cli(ARGS("import", MODELS "/FBX/huesitos.fbx", "-o", out));
+    CHECK_EQ_INT(rr.status, 0);
+    CHECK(rr.err.data && strstr(rr.err.data, clip));
+    run_free(&rr);
+    /* at its own key rate every key is on a whole frame: no note */
+    rr = run_cli(ARGS("import", MODELS "/FBX/huesitos.fbx", "-o", out, "--fps", "source"));
+    CHECK(rr.err.data && !strstr(rr.err.data, "the clip ends at"));
+    run_free(&rr);
+
+    const char *cube = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
+    if (access(cube, R_OK) != 0) SKIP_SHARED("../shared/models/AnimatedMorphCube.glb is absent");
+    rr = run_cli(ARGS("import", cube, "-o", out, "--json"));
+    CHECK_EQ_INT(rr.status, 0);
+    CHECK(rr.out.data && strstr(rr.out.data, "\"mesh Cube: 2 morph targets and their animated "
+                                             "weights left out: the base shape (all weights 0) "
+                                             "is kept\""));
+    run_free(&rr);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_import_models") != 0) return 1;
@@ -1100,6 +1143,7 @@ int main(void)
     RUN(test_assimp_isolated);
     RUN(test_niff_without_libassimp);
     RUN(test_stdin_format);
+    RUN(test_names_clip_end_morph_note);
     remove_tmpdir();
     return test_summary();
 }
