@@ -19,6 +19,7 @@
     X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")       \
     X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")       \
     X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
+    X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")         \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);
@@ -160,16 +161,29 @@ static void print_help(FILE *out)
     fprintf(out, "usage: niff COMMAND [ARGS]   (niff help COMMAND for its arguments)\n"
                  "       niff help | --help | --version\n\n"
                  "Read, inspect and write Nintendo 64 NIFF 1.0/2.0 files.\n\ncommands:\n");
-    for (size_t i = 0; i < COMMAND_NUM; i++)
-        fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].help);
+    for (size_t i = 0; i < COMMAND_NUM; i++) {
+        char name[16];
+        snprintf(name, sizeof name, "%s", commands[i].name);
+        for (char *p = name; *p; p++)
+            if (*p == '_') *p = '-';
+        fprintf(out, "  %-10s %s\n", name, commands[i].help);
+    }
     fprintf(out, "\nA FILE may be - for standard input, an output - for standard output.\n"
                  "exit codes: 0 ok, 1 invalid input or I/O error, 2 usage error\n");
+}
+
+/* A command's name as typed: '_' in the table is '-' (to_nvf is to-nvf). */
+static int same_command(const char *typed, const char *name)
+{
+    for (; *typed && *name; typed++, name++)
+        if (*typed != (*name == '_' ? '-' : *name)) return 0;
+    return *typed == *name;
 }
 
 static const cli_command *find_command(const char *name)
 {
     for (size_t i = 0; i < COMMAND_NUM; i++)
-        if (strcmp(name, commands[i].name) == 0) return &commands[i];
+        if (same_command(name, commands[i].name)) return &commands[i];
     return NULL;
 }
 

@@ -4,7 +4,8 @@
  * E<number> (errors) or W<number> (warnings); docs/codes.md lists them all.
  * Ranges: 01xx reading / container structure, 02xx resources and I/O,
  * 03xx structure rules of the checker, 04xx references, 05xx envelope
- * semantics, 06xx other semantic rules, 07xx importing (niff/import.h). */
+ * semantics, 06xx other semantic rules, 07xx importing (niff/import.h), 09xx the
+ * NVF writer (niff/nvf.h). */
 #ifndef NIFF_CODES_H
 #define NIFF_CODES_H
 
@@ -41,6 +42,17 @@
     X(IMPORT_SCENE, 702, ERROR, "scene description is inconsistent")                     \
     X(IMPORT_GEOMETRY, 703, ERROR, "mesh geometry cannot be imported")                   \
     X(IMPORT_WEIGHTS, 704, ERROR, "a skinned vertex has no usable weight")               \
+    /* NVF writer (niff/nvf.h): what NVF or the writer cannot express */                 \
+    X(NVF_RANGE, 901, ERROR, "coordinate outside the NVF s16 range at this scale")       \
+    X(NVF_ENVELOPE, 902, ERROR, "the NVF writer cannot express this envelope")           \
+    X(NVF_IK, 903, ERROR, "the NVF writer cannot express this IK chain")                 \
+    X(NVF_SHAPE_ANIM, 904, ERROR, "NVF writer: TriGroup shape animation")                \
+    X(NVF_BILLBOARD, 905, ERROR, "NVF has no billboard node")                            \
+    X(NVF_ROTATION, 906, ERROR, "NVF writer: this rotation channel")                     \
+    X(NVF_CONSTRAINT, 907, ERROR, "the NVF writer cannot express this constraint")       \
+    X(NVF_TEXTURE, 908, ERROR, "a texture does not fit TMEM as NVF stores it")           \
+    X(NVF_EXTERNAL, 909, ERROR, "NVF holds no external references")                      \
+    X(NVF_LIMIT, 910, ERROR, "the scene exceeds the range of an NVF field")              \
     /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */        \
     NIFF_CHECK_CODES(X)                                                                  \
     /* 08xx: what the N64 target refuses (check --target n64, docs/n64.md) */            \

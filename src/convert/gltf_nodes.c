@@ -25,7 +25,8 @@ static uint32_t max_u32(uint32_t a, uint32_t b)
 #define CHANNEL_LAST(arr, num) \
     for (uint32_t k_ = 0; (arr) && k_ < (num); k_++) last = max_u32(last, (arr)[k_].key)
 
-static uint32_t last_frame(const niff_file *f)
+/* The last frame any AnimGroup or TriGroup shape animation keys (0: none). */
+uint32_t niffi_view_last_frame(const niff_file *f)
 {
     uint32_t last = 0;
     for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
@@ -193,7 +194,8 @@ int gltf_sample(gltf_ctx *c)
 {
     const niff_file *f = c->f;
     uint32_t nodes = c->node_num, cams = f->cam_list.cam_num;
-    uint32_t last = (c->opts.flags & NIFF_GLTF_NO_ANIMATION) ? 0 : last_frame(f), step = 1;
+    uint32_t last = (c->opts.flags & NIFF_GLTF_NO_ANIMATION) ? 0 : niffi_view_last_frame(f),
+             step = 1;
     size_t per = (size_t)nodes + cams + 1;
     niff_gltf_report *r = &c->result->report;
     int need_view = 0;

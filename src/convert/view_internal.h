@@ -112,4 +112,8 @@ const niff_vtx_color_group *niffi_vtx_color_group(const niff_file *f, uint32_t g
 const niff_tri_color_group *niffi_tri_color_group(const niff_file *f, uint32_t g);
 const niff_st_group *niffi_st_group(const niff_file *f, uint32_t g);
 
+/* The last frame an AnimGroup or a TriGroup's shape animation keys (0: none);
+ * the glTF animation and the NVF writer cover frames 0 to it. */
+uint32_t niffi_view_last_frame(const niff_file *f);
+
 #endif

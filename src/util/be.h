@@ -19,6 +19,12 @@ static inline void niffi_put_be32(uint8_t *p, uint32_t v)
     p[3] = (uint8_t)v;
 }
 
+static inline void niffi_put_be16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v >> 8);
+    p[1] = (uint8_t)v;
+}
+
 static inline float niffi_bits_f32(uint32_t bits)
 {
     float f;

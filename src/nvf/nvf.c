@@ -1,0 +1,558 @@
+/* NIFF to NVF (include/niff/nvf.h, docs/nvf.md): the node graph. Every NIFF
+ * node becomes a transform chain XLAT -> rotations (the last applied first,
+ * ROTZ -> ROTY -> ROTX for XYZ) -> CSCL (classical scale, when used) -> SCAL
+ * (unique scale), whose last node holds the node's children, its shapes and
+ * its XFMI tap. Animation is the evaluator's local transform sampled at every
+ * NIFF frame, written as linear functions (FNCL) fed to the chains through
+ * ANMF nodes, which FLOT " time" / " index" drive. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "convert/view_internal.h"
+#include "nvf/nvf_internal.h"
+#include "util/alloc.h"
+#include "util/error.h"
+
+void nvf_fail(nvf_cv *c, niff_code code, const char *path, const char *fmt, ...)
+{
+    if (c->failed) return;
+    c->failed = 1;
+    char msg[NIFF_MESSAGE_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    niffi_error_set(c->err, code, 0, 0, path, "%s", msg);
+}
+
+void nvf_note(nvf_cv *c, const char *fmt, ...)
+{
+    niff_nvf_result *r = c->res;
+    char msg[sizeof r->note[0]];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    for (uint32_t i = 0; i < r->note_num; i++)
+        if (strcmp(r->note[i], msg) == 0) return;
+    r->note_count++;
+    if (r->note_num < NIFF_NVF_NOTE_MAX) memcpy(r->note[r->note_num++], msg, sizeof msg);
+}
+
+/* ---- what the writer cannot express -------------------------------------- */
+
+#define CONSTRAINT_BITS                                                                      \
+    (NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT | NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT |   \
+     NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT | NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT | \
+     NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT | NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT |   \
+     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT)
+
+static void refuse_unsupported(nvf_cv *c)
+{
+    const niff_file *f = c->f;
+    const niff_scene *sc = &f->scene_list;
+    char path[96];
+    if (sc->external_obj_num || sc->external_env_num || sc->external_cam_num ||
+        sc->external_light_num) {
+        nvf_fail(c, NIFF_E_NVF_EXTERNAL, "SceneList", "the scene names external nodes");
+        return;
+    }
+    for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
+        const niff_obj *o = &f->obj_list.obj[i];
+        snprintf(path, sizeof path, "ObjList.obj[%u]", (unsigned)i);
+        if (o->external_obj_num || o->external_obj_lod_num) {
+            nvf_fail(c, NIFF_E_NVF_EXTERNAL, path, "Obj %u links external Objs", (unsigned)i);
+            return;
+        }
+        int billboard = o->obj_type == 2u;
+        if (o->obj_anim_link < f->anim_list.anim_group_num) {
+            const niff_anim_group *ag = &f->anim_list.anim_group[o->obj_anim_link];
+            if (ag->anim_type == 4u) billboard = 1;
+        }
+        if (billboard) {
+            nvf_fail(c, NIFF_E_NVF_BILLBOARD, path,
+                     "Obj %u is a billboard, which NVF's node types cannot turn", (unsigned)i);
+            return;
+        }
+    }
+    if (f->chain_root_list.chain_root_num) {
+        nvf_fail(c, NIFF_E_NVF_IK, "ChainRootList.chain_root[0]",
+                 "IK chains (SK22) are not written yet");
+        return;
+    }
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
+        const niff_anim_group *ag = &f->anim_list.anim_group[g];
+        if (ag->use_animation_channel & CONSTRAINT_BITS) {
+            snprintf(path, sizeof path, "AnimList.anim_group[%u].use_animation_channel",
+                     (unsigned)g);
+            nvf_fail(c, NIFF_E_NVF_CONSTRAINT, path,
+                     "constraints (ORIC/POSC/DIRC/DRUC) are not written yet");
+            return;
+        }
+    }
+    for (uint32_t i = 0; i < c->view->mesh_num; i++) {
+        const niff_view_mesh *m = &c->view->mesh[i];
+        snprintf(path, sizeof path, "ShapeList.shape[%u]", (unsigned)m->shape);
+        if (m->geometry_kind != NIFF_TAG_TRI_GROUP) {
+            nvf_fail(c, NIFF_E_NVF_ENVELOPE, path,
+                     "Shape %u is an %s: envelopes (ENVG/EVVN) are not written yet",
+                     (unsigned)m->shape,
+                     m->geometry_kind == NIFF_TAG_ENVELOPE ? "Envelope" : "ClusterShape");
+            return;
+        }
+        if (m->key_num) {
+            nvf_fail(c, NIFF_E_NVF_SHAPE_ANIM, path,
+                     "Shape %u's TriGroup is shape-animated: AGEO/VTXI are not written yet",
+                     (unsigned)m->shape);
+            return;
+        }
+    }
+}
+
+/* ---- sampling -------------------------------------------------------------- */
+
+static int sample(nvf_cv *c)
+{
+    uint32_t last = niffi_view_last_frame(c->f);
+    c->frame_num = last + 1;
+    c->res->first_frame = 0;
+    c->res->last_frame = last;
+    size_t n = (size_t)c->frame_num * c->node_num;
+    c->sample = niffi_calloc(c->al, n ? n : 1, sizeof *c->sample);
+    if (!c->sample) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory (%u frames x %u nodes)",
+                 (unsigned)c->frame_num, (unsigned)c->node_num);
+        return -1;
+    }
+    for (uint32_t fr = 0; fr < c->frame_num; fr++) {
+        niff_pose_set_time(c->pose, (float)fr);
+        memcpy(&c->sample[(size_t)fr * c->node_num], c->pose->local,
+               c->node_num * sizeof *c->sample);
+    }
+    niff_pose_set_time(c->pose, 0.0f);
+    niff_pose_update(c->pose);
+    for (uint32_t fr = 0; fr < c->frame_num; fr++)
+        for (uint32_t n2 = 0; n2 < c->node_num; n2++) {
+            const niff_local_transform *l = &c->sample[(size_t)fr * c->node_num + n2];
+            for (int r = 0; r < 3; r++)
+                for (int k = 0; k < 3; k++)
+                    if (fabsf(l->rotate_matrix[r][k] - (r == k ? 1.0f : 0.0f)) > 1e-6f) {
+                        nvf_fail(c, NIFF_E_NVF_ROTATION, NULL,
+                                 "node %s: RotateAxis / OrientationXY rotation is not written "
+                                 "yet",
+                                 niff_node_name(c->f, n2));
+                        return -1;
+                    }
+        }
+    return 0;
+}
+
+/* The time-per-frame rule (docs/nvf.md, "Time"): AnimGroups that all say
+ * frame_rate 1 keep their frames (animal.nvf's keys are env_animal's frames);
+ * any other rate is niff2nvf's 30 -> 60 doubling. */
+static float time_per_frame(const niff_file *f)
+{
+    int any = 0;
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
+        const niff_anim_group *ag = &f->anim_list.anim_group[g];
+        if (ag->anim_num <= 1 && !(ag->use_animation_channel & 0xffu)) continue;
+        any = 1;
+        if (ag->frame_rate != 1u) return 2.0f;
+    }
+    return any ? 1.0f : 2.0f;
+}
+
+/* ---- transform chains -------------------------------------------------------- */
+
+typedef enum { CH_TRANSLATE, CH_ROT_X, CH_ROT_Y, CH_ROT_Z, CH_SCALE, CH_UNIQUE } channel;
+
+static void channel_value(const niff_local_transform *l, channel ch, float *v, float scale)
+{
+    switch (ch) {
+    case CH_TRANSLATE:
+        for (int k = 0; k < 3; k++) v[k] = l->translate[k] * scale;
+        break;
+    case CH_ROT_X: v[0] = l->rotate[0]; break;
+    case CH_ROT_Y: v[0] = l->rotate[1]; break;
+    case CH_ROT_Z: v[0] = l->rotate[2]; break;
+    case CH_SCALE: memcpy(v, l->scale, 3 * sizeof *v); break;
+    case CH_UNIQUE: memcpy(v, l->unique_scale, 3 * sizeof *v); break;
+    }
+}
+
+static uint32_t channel_width(channel ch)
+{
+    return ch == CH_ROT_X || ch == CH_ROT_Y || ch == CH_ROT_Z ? 1u : 3u;
+}
+
+static int channel_animated(nvf_cv *c, uint32_t node, channel ch)
+{
+    float v0[3], v[3];
+    uint32_t w = channel_width(ch);
+    channel_value(&c->sample[node], ch, v0, c->o.scale);
+    for (uint32_t fr = 1; fr < c->frame_num; fr++) {
+        channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
+        for (uint32_t k = 0; k < w; k++)
+            if (v[k] != v0[k]) return 1;
+    }
+    return 0;
+}
+
+/* ANMF + FNCL for channel `ch` of `node`, feeding field 0 of `target`. */
+static void animate(nvf_cv *c, uint32_t node, channel ch, uint32_t target, const char *tname)
+{
+    uint32_t w = channel_width(ch);
+    float v[3];
+    uint32_t fn = nvfo_begin(&c->out, "FNCL", "");
+    nvfo_u8(&c->out, w);
+    nvfo_u8(&c->out, 0);
+    nvfo_f32(&c->out, 0.0f);
+    nvfo_u32(&c->out, c->frame_num);
+    for (uint32_t fr = 0; fr < c->frame_num; fr++) {
+        channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
+        nvfo_f32(&c->out, (float)fr * c->res->time_per_frame);
+        nvfo_f32s(&c->out, v, w);
+    }
+    nvfo_end(&c->out);
+    char name[220];
+    snprintf(name, sizeof name, "%s.0.ANMF", tname);
+    channel_value(&c->sample[node], ch, v, c->o.scale);
+    uint32_t an = nvfo_begin(&c->out, "ANMF", name);
+    nvfo_u32(&c->out, 0);
+    nvfo_f32(&c->out, 0.0f);
+    nvfo_u32(&c->out, w);
+    nvfo_f32s(&c->out, v, w);
+    for (uint32_t k = 0; k < w; k++) nvfo_f32(&c->out, 0.0f);
+    nvfo_nodes(&c->out, &fn, 1);
+    nvfo_end(&c->out);
+    nvfo_root(&c->out, an);
+    nvfo_ref_add(&c->out, 0, (uint16_t)w, target, 0, 0, an, 2, 0);
+    nvfo_ref_add(&c->out, 1, 1, an, 0, 0, c->flot_index, 0, 0);
+    nvfo_ref_add(&c->out, 0, 1, an, 1, 0, c->flot_time, 0, 0);
+}
+
+/* One transform node of channel `ch` holding `kids`; returns its index. */
+static uint32_t step(nvf_cv *c, uint32_t node, channel ch, const char *base, const nvfo_u32s *kids)
+{
+    static const char *const type[] = {"XLAT", "ROTX", "ROTY", "ROTZ", "CSCL", "SCAL"};
+    char name[200];
+    snprintf(name, sizeof name, "%s_Animation.%s", base, type[ch]);
+    float v[3];
+    channel_value(&c->sample[node], ch, v, c->o.scale);
+    uint32_t n = nvfo_begin(&c->out, type[ch], name);
+    nvfo_f32s(&c->out, v, channel_width(ch));
+    nvfo_nodes(&c->out, kids->v, kids->n);
+    nvfo_end(&c->out);
+    if (channel_animated(c, node, ch)) animate(c, node, ch, n, name);
+    return n;
+}
+
+static int needs_classical(nvf_cv *c, uint32_t node)
+{
+    const float *s = c->sample[node].scale;
+    return s[0] != 1.0f || s[1] != 1.0f || s[2] != 1.0f || channel_animated(c, node, CH_SCALE);
+}
+
+/* The chain of NIFF node `node` and everything under it; returns its top. */
+static uint32_t emit_node(nvf_cv *c, uint32_t node, int depth)
+{
+    nvfo_u32s kids = {NULL, 0, 0};
+    uint32_t top = NIFF_NONE;
+    if (depth > 256) {
+        nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "the node hierarchy is deeper than 256");
+        return NIFF_NONE;
+    }
+    for (uint32_t ch = 0; ch < c->node_num && !c->failed; ch++)
+        if (c->pose->parent[ch] == node) {
+            uint32_t k = emit_node(c, ch, depth + 1);
+            if (k != NIFF_NONE) nvfo_u32s_push(&c->out, &kids, k);
+        }
+    for (uint32_t i = 0; i < c->view->mesh_num && !c->failed; i++)
+        if (c->view->mesh[i].obj == node) nvf_mesh_shapes(c, &c->view->mesh[i], &kids);
+    if (c->failed) goto done;
+    const char *base = niff_node_name(c->f, node);
+    char fallback[32];
+    if (!*base) {
+        snprintf(fallback, sizeof fallback, "%s%u", niff_node_kind_name(c->f, node),
+                 (unsigned)node);
+        base = fallback;
+    }
+    if (c->tap[node] == 0) { /* wanted: write it */
+        char name[200];
+        snprintf(name, sizeof name, "%s.XFMI", base);
+        c->tap[node] = nvfo_begin(&c->out, "XFMI", name);
+        nvfo_end(&c->out);
+        nvfo_u32s_push(&c->out, &kids, c->tap[node]);
+    }
+    uint32_t n = step(c, node, CH_UNIQUE, base, &kids);
+    if (needs_classical(c, node)) {
+        kids.n = 0;
+        nvfo_u32s_push(&c->out, &kids, n);
+        n = step(c, node, CH_SCALE, base, &kids);
+    }
+    /* rotations: the one applied last is the outermost */
+    uint32_t order = c->sample[node].anim_rot_mtx_order;
+    uint32_t axis[3] = {(order >> 16) & 0xffu, (order >> 8) & 0xffu, order & 0xffu};
+    int valid = 1;
+    for (int k = 0; k < 3; k++)
+        if (axis[k] < 1 || axis[k] > 3) valid = 0;
+    if (!valid || axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2]) {
+        axis[0] = 1;
+        axis[1] = 2;
+        axis[2] = 3;
+    }
+    for (int k = 0; k < 3; k++) {
+        kids.n = 0;
+        nvfo_u32s_push(&c->out, &kids, n);
+        n = step(c, node, (channel)(CH_ROT_X + (axis[k] - 1)), base, &kids);
+    }
+    kids.n = 0;
+    nvfo_u32s_push(&c->out, &kids, n);
+    top = step(c, node, CH_TRANSLATE, base, &kids);
+done:
+    nvfo_u32s_free(&c->out, &kids);
+    return c->failed ? NIFF_NONE : top;
+}
+
+/* ---- scene chunks -------------------------------------------------------------- */
+
+static void lights(nvf_cv *c)
+{
+    const niff_light_list *ll = &c->f->light_list;
+    for (uint32_t l = 0; l < ll->light_num; l++) {
+        const niff_light *li = &ll->light[l];
+        int lit = li->ambient_r != 0 || li->ambient_g != 0 || li->ambient_b != 0;
+        for (uint32_t d = 0; d < li->dir_light_num; d++) {
+            const niff_dir_light *dl = &li->dir_light[d];
+            if (dl->dir_color_r != 0 || dl->dir_color_g != 0 || dl->dir_color_b != 0) lit = 1;
+        }
+        if (!lit) {
+            nvf_note(c, "Light %u has no colour: left out, as niff2nvf does", (unsigned)l);
+            continue;
+        }
+        const char *ln = niff_view_name(c->f, li->light_name_index);
+        char name[200];
+        nvfo_u32s kids = {NULL, 0, 0};
+        for (uint32_t d = 0; d < li->dir_light_num; d++) {
+            const niff_dir_light *dl = &li->dir_light[d];
+            float col[3] = {dl->dir_color_r, dl->dir_color_g, dl->dir_color_b};
+            if (dl->dir_light_tag == 0x000f0101u) {
+                snprintf(name, sizeof name, "%s.LGTD", ln ? ln : "");
+                float v[3] = {dl->dir_x, dl->dir_y, dl->dir_z};
+                float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                if (len > 1e-12f)
+                    for (int k = 0; k < 3; k++) v[k] /= len;
+                nvfo_u32s_push(&c->out, &kids, nvfo_begin(&c->out, "LGTD", name));
+                nvfo_f32s(&c->out, v, 3);
+                nvfo_f32s(&c->out, col, 3);
+            } else {
+                snprintf(name, sizeof name, "%s.LGTP", ln ? ln : "");
+                float p[3] = {dl->pos_x * c->o.scale, dl->pos_y * c->o.scale,
+                              dl->pos_z * c->o.scale};
+                nvfo_u32s_push(&c->out, &kids, nvfo_begin(&c->out, "LGTP", name));
+                nvfo_f32s(&c->out, p, 3);
+                nvfo_f32s(&c->out, col, 3);
+                nvfo_f32(&c->out, 1.0f);
+                nvfo_f32(&c->out, dl->dir_a1 / c->o.scale);
+                nvfo_f32(&c->out, dl->dir_a2 / (c->o.scale * c->o.scale));
+            }
+            nvfo_end(&c->out);
+        }
+        snprintf(name, sizeof name, "%s.LTST", ln ? ln : "");
+        float amb[3] = {li->ambient_r, li->ambient_g, li->ambient_b};
+        c->ltst[l] = nvfo_begin(&c->out, "LTST", name);
+        nvfo_f32s(&c->out, amb, 3);
+        nvfo_nodes(&c->out, kids.v, kids.n);
+        nvfo_end(&c->out);
+        nvfo_root(&c->out, c->ltst[l]);
+        nvfo_u32s_free(&c->out, &kids);
+    }
+}
+
+static void rgba(uint32_t packed, float out[4])
+{
+    for (int k = 0; k < 4; k++) out[k] = (float)((packed >> (24 - 8 * k)) & 0xffu);
+}
+
+static void environment(nvf_cv *c)
+{
+    if (c->f->env_list.env_num == 0) return;
+    const niff_env *e = &c->f->env_list.env[0];
+    float col[4];
+    if (e->fill_color != NIFF_NONE) {
+        rgba(e->fill_color, col);
+        nvfo_root(&c->out, nvfo_begin(&c->out, "BGCL", "Background.BGCL"));
+        nvfo_f32s(&c->out, col, 4);
+        nvfo_u16(&c->out, 0xfffcu);
+        nvfo_end(&c->out);
+    }
+    if (e->fog != 0 && e->fog != NIFF_NONE) {
+        if (c->o.flags & NIFF_NVF_FOG_OFF) {
+            nvf_note(c, "fog left out (--fog-off)");
+        } else {
+            rgba(e->fog_color, col);
+            nvfo_root(&c->out, nvfo_begin(&c->out, "DFOG", "Fog.DFOG"));
+            nvfo_f32(&c->out, (float)e->fog_near);
+            nvfo_f32(&c->out, (float)e->fog_far);
+            nvfo_f32s(&c->out, col, 4);
+            nvfo_end(&c->out);
+        }
+    }
+    if (c->f->env_list.env_num > 1)
+        nvf_note(c, "Env 1 to %u left out (NVF has one background)",
+                 (unsigned)(c->f->env_list.env_num - 1));
+}
+
+static uint32_t flot(nvf_cv *c, const char *name)
+{
+    uint32_t n = nvfo_begin(&c->out, "FLOT", name);
+    nvfo_u32(&c->out, 1);
+    nvfo_f32(&c->out, 0.0f);
+    nvfo_end(&c->out);
+    nvfo_root(&c->out, n);
+    return n;
+}
+
+/* ---- the whole -------------------------------------------------------------------- */
+
+static int options(const niff_nvf_opts *in, niff_nvf_opts *o, niff_error *err)
+{
+    *o = in ? *in : (niff_nvf_opts){0};
+    if (o->scale == 0.0f) o->scale = NIFF_NVF_DEFAULT_SCALE;
+    if (o->vtx_cache == 0) o->vtx_cache = NIFF_NVF_DEFAULT_VTXCACHE;
+    if (o->vtx_load == 0)
+        o->vtx_load =
+            o->vtx_cache < NIFF_NVF_DEFAULT_VTXLOAD ? o->vtx_cache : NIFF_NVF_DEFAULT_VTXLOAD;
+    if (!(o->scale > 0.0f && o->scale < 1e6f)) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, NULL, "scale %g is not positive",
+                        (double)o->scale);
+        return -1;
+    }
+    if (o->vtx_cache < 3 || o->vtx_cache > 80 || o->vtx_load > o->vtx_cache) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, NULL,
+                        "vertex cache %u / load %u: the cache holds 3 to 80 vertices and a load "
+                        "at most the cache",
+                        (unsigned)o->vtx_cache, (unsigned)o->vtx_load);
+        return -1;
+    }
+    return 0;
+}
+
+int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_result *result,
+                   niff_error *err)
+{
+    niffi_error_clear(err);
+    if (!f || !result) {
+        niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, NULL, "no file or no result");
+        return -1;
+    }
+    memset(result, 0, sizeof *result);
+    nvf_cv cv, *c = &cv;
+    memset(c, 0, sizeof *c);
+    if (options(opts, &c->o, err)) return -1;
+    result->allocator_ = niffi_allocator_of(&c->o.allocator);
+    c->al = &result->allocator_;
+    c->f = f;
+    c->res = result;
+    c->err = err;
+    c->out.al = c->al;
+    c->out.nodes.alloc = c->al;
+    c->out.sym.alloc = c->al;
+    c->out.result = result;
+    result->scale = c->o.scale;
+    result->time_per_frame = time_per_frame(f);
+
+    niff_error e2;
+    niff_pose_opts po = {0, result->allocator_};
+    niff_view_opts vo;
+    memset(&vo, 0, sizeof vo);
+    vo.allocator = result->allocator_;
+    niffi_bytes file = {c->al, NULL, 0, 0, 0, 0};
+    c->pose = niff_pose_create(f, &po, &e2);
+    if (!c->pose) {
+        if (err) *err = e2;
+        c->failed = 1;
+        goto done;
+    }
+    c->view = niff_view_create(f, &vo, &e2);
+    if (!c->view) {
+        if (err) *err = e2;
+        c->failed = 1;
+        goto done;
+    }
+    c->node_num = c->pose->node_num;
+    refuse_unsupported(c);
+    if (c->failed || sample(c)) goto done;
+    c->tap = niffi_calloc(c->al, c->node_num + 1, sizeof *c->tap);
+    c->mtrl = niffi_calloc(c->al, c->view->material_num + 1, sizeof *c->mtrl);
+    c->txtr = niffi_calloc(c->al, c->view->texture_num + 1, sizeof *c->txtr);
+    c->ltst = niffi_calloc(c->al, f->light_list.light_num + 1, sizeof *c->ltst);
+    if (!c->tap || !c->mtrl || !c->txtr || !c->ltst) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        goto done;
+    }
+    /* tap[id]: 0 = wanted, NIFF_NONE = not wanted, else the XFMI (node 0 is a FLOT) */
+    for (uint32_t i = 0; i < c->node_num; i++) c->tap[i] = NIFF_NONE;
+    for (uint32_t i = 0; i < c->view->material_num; i++) c->mtrl[i] = NIFF_NONE;
+    for (uint32_t i = 0; i < c->view->texture_num; i++) c->txtr[i] = NIFF_NONE;
+    for (uint32_t i = 0; i < f->light_list.light_num; i++) c->ltst[i] = NIFF_NONE;
+
+    c->flot_index = flot(c, " index");
+    c->flot_time = flot(c, " time");
+    lights(c);
+    environment(c);
+    for (uint32_t n = 0; n < c->node_num && !c->failed; n++)
+        if (c->pose->parent[n] == NIFF_NONE) {
+            uint32_t top = emit_node(c, n, 0);
+            if (top != NIFF_NONE) nvfo_root(&c->out, top);
+        }
+    if (c->failed) goto done;
+    if (c->f->cam_list.cam_num) nvf_note(c, "cameras left out (PCAM is not written yet)");
+    if (c->view->hidden_shape_num)
+        nvf_note(c,
+                 "%u Shapes under LOD levels other than the nearest left out (LODD is not "
+                 "written yet)",
+                 (unsigned)c->view->hidden_shape_num);
+    if (c->view->dropped_tri_num)
+        nvf_note(c, "%u triangles that name missing data left out",
+                 (unsigned)c->view->dropped_tri_num);
+    if (c->frame_num > 1)
+        nvf_note(c, "animation sampled at every NIFF frame (linear keys between frames)");
+    if (nvfo_assemble(&c->out, c->tap, c->node_num, &file)) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        goto done;
+    }
+    result->node_num = c->out.node_num;
+    result->root_num = c->out.roots.n;
+    result->ref_num = c->out.ref_num;
+    result->data = niffi_bytes_take(&file, &result->size);
+done:
+    niffi_bytes_free(&file);
+    nvfo_free(&c->out);
+    niffi_free(c->al, c->sample);
+    niffi_free(c->al, c->tap);
+    niffi_free(c->al, c->mtrl);
+    niffi_free(c->al, c->txtr);
+    niffi_free(c->al, c->ltst);
+    if (c->view) niff_view_free(c->view);
+    if (c->pose) niff_pose_free(c->pose);
+    if (c->failed || !result->data) {
+        niff_allocator keep = result->allocator_;
+        niff_nvf_result_free(result);
+        memset(result, 0, sizeof *result);
+        result->allocator_ = keep;
+        if (!c->failed) niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, NULL, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+void niff_nvf_result_free(niff_nvf_result *result)
+{
+    if (!result) return;
+    niffi_free(&result->allocator_, result->data);
+    result->data = NULL;
+    result->size = 0;
+}

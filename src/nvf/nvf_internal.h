@@ -1,0 +1,73 @@
+/* Internals of the NVF writer (include/niff/nvf.h, docs/nvf.md): nvf.c runs
+ * the conversion and writes the node graph, geom.c the drawable chunks
+ * (GEOM, MTRL, SHAP, TXTR, TXIM), out.c the container. */
+#ifndef NIFFI_NVF_INTERNAL_H
+#define NIFFI_NVF_INTERNAL_H
+
+#include <stdint.h>
+
+#include "niff/eval.h"
+#include "niff/nvf.h"
+#include "niff/view.h"
+#include "nvf/out.h"
+
+/* NVF's fixed numbers (spec/nvf-format.md §2; docs/nvf.md). */
+#define NVF_SEGMENT_VTX       5u
+#define NVF_SEGMENT_IMAGE     6u
+#define NVF_SHAP_GROUP        4u
+#define NVF_SHAP_CULL_FRONT   0x01u
+#define NVF_SHAP_CULL_BACK    0x02u
+#define NVF_SHAP_ZBUFFER      0x04u
+#define NVF_SHAP_VTX_ALPHA    0x08u
+#define NVF_SHAP_VTX_COLOR    0x10u
+#define NVF_RM_OPA_SURF       0x2078u /* AA_EN Z_CMP Z_UPD IM_RD ALPHA_CVG_SEL */
+#define NVF_RM_XLU_SURF       0x49d8u /* AA_EN Z_CMP IM_RD CLR_ON_CVG CVG_DST_WRAP ZMODE_XLU FORCE_BL */
+#define NVF_CC_COMBINED       0u
+#define NVF_CC_TEX0           1u
+#define NVF_CC_PRIM           3u
+#define NVF_CC_SHADE          4u
+#define NVF_CC_ONE            6u /* alpha 1.0 */
+#define NVF_CC_COLOR_ZERO     31u
+#define NVF_CC_ALPHA_ZERO     7u
+#define NVF_TMEM_BYTES        4096u
+#define NVF_TEX_FMT_RGBA16    5u
+#define NVF_TEX_FILTER_BILERP 1u
+#define NVF_TEX_CLAMP         2u
+#define NVF_TEX_MIRROR        1u
+
+/* The writer's state. */
+typedef struct nvf_cv {
+    const niff_file *f;
+    niff_nvf_opts o;
+    const niff_allocator *al;
+    niff_nvf_result *res;
+    niff_error *err;
+    int failed;
+    nvfo out;
+    niff_pose *pose;
+    niff_view *view;
+    uint32_t node_num;            /* NIFF nodes (niff/eval.h ids) */
+    uint32_t frame_num;           /* frames 0 .. frame_num-1 are sampled */
+    niff_local_transform *sample; /* frame_num * node_num */
+    uint32_t flot_time, flot_index;
+    uint32_t *tap;  /* per node id: its XFMI, NIFF_NONE */
+    uint32_t *mtrl; /* per view material: its MTRL, NIFF_NONE until written */
+    uint32_t *txtr; /* per view texture */
+    uint32_t *ltst; /* per Light: its LTST, NIFF_NONE */
+} nvf_cv;
+
+void nvf_fail(nvf_cv *c, niff_code code, const char *path, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+void nvf_note(nvf_cv *c, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* The SHAPs of view mesh `m` (one per primitive), appended to kids. */
+void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids);
+
+#endif

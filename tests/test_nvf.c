@@ -1,0 +1,291 @@
+/* niff to-nvf judged by Nintendo's own N64 runtime (docs/nvf.md): every file
+ * of ../shared/real, the examples and imported models is converted; each one
+ * the writer handles must decode exactly (nvfdec.py --check), load in the
+ * runtime (nvfrun: mhcModuleLoad -> 0) and draw, at frames 0, mid and last,
+ * the triangles niff's own pose gives (x scale): every drawn corner within 1
+ * NVF unit of niff's and back, median at most 0.6. Files it cannot convert
+ * yet must fail with the E09xx code pinned here. The runtime and the decoder
+ * live in ../shared/nvf and need qemu-mips and python3: without them (or
+ * under an emulated test run) those checks skip, the conversion checks
+ * still run. */
+#define _POSIX_C_SOURCE 200809L /* popen, mkdtemp */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <niff/eval.h>
+#include <niff/niff.h>
+#include <niff/nvf.h>
+#include <niff/view.h>
+
+#include "test.h"
+#include "util/be.h"
+
+#define NVF_DIR NIFF_SHARED_DIR "/nvf"
+
+static char tmpdir[256];
+
+static int have_tools(void)
+{
+    static int have = -1;
+    if (have < 0) {
+        have = NIFF_EMULATOR[0] == '\0' && access(NVF_DIR "/nvfrun", R_OK) == 0 &&
+               system("command -v qemu-mips >/dev/null 2>&1 && command -v python3 >/dev/null "
+                      "2>&1") == 0;
+    }
+    return have;
+}
+
+static niff_file *read_path(const char *path)
+{
+    niff_error err;
+    return niff_read_file(path, NULL, &err);
+}
+
+static int write_bytes(const char *path, const void *data, size_t size)
+{
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return -1;
+    size_t n = fwrite(data, 1, size, fp);
+    return fclose(fp) == 0 && n == size ? 0 : -1;
+}
+
+/* ---- the runtime's triangles ---------------------------------------------- */
+
+typedef struct pts {
+    float *v; /* 3 per corner */
+    size_t n, cap;
+} pts;
+
+static void pts_add(pts *p, const float *xyz)
+{
+    if (p->n == p->cap) {
+        p->cap = p->cap ? p->cap * 2 : 1024;
+        p->v = realloc(p->v, p->cap * 3 * sizeof *p->v);
+        if (!p->v) abort();
+    }
+    memcpy(&p->v[3 * p->n++], xyz, 3 * sizeof *p->v);
+}
+
+#define MAX_TIMES 3
+
+/* Runs nvfrun at `times`; fills drawn[k] with the corners of every triangle
+ * drawn at time k. Returns the load result (0 accepted), -100 when it did
+ * not run. */
+static int nvfrun(const char *nvf, const float *times, int time_num, pts *drawn)
+{
+    char cmd[1024];
+    int at = snprintf(cmd, sizeof cmd, "qemu-mips %s/nvfrun %s", NVF_DIR, nvf);
+    for (int k = 0; k < time_num; k++)
+        at += snprintf(cmd + at, sizeof cmd - (size_t)at, " %g", (double)times[k]);
+    FILE *p = popen(cmd, "r");
+    if (!p) return -100;
+    char line[1024];
+    int load = -100, block = -1;
+    while (fgets(line, sizeof line, p)) {
+        int v;
+        float t;
+        if (sscanf(line, "mhcModuleLoad -> %d", &v) == 1) load = v;
+        if (sscanf(line, "# time %f eval -> %d", &t, &v) == 2) block++;
+        if (line[0] == 'T' && line[1] == ' ' && block >= 0 && block < time_num) {
+            float c[9];
+            int obj;
+            if (sscanf(line, "T %d %f %f %f %f %f %f %f %f %f", &obj, &c[0], &c[1], &c[2], &c[3],
+                       &c[4], &c[5], &c[6], &c[7], &c[8]) == 10)
+                for (int k = 0; k < 3; k++) pts_add(&drawn[block], &c[3 * k]);
+        }
+    }
+    if (pclose(p) != 0 && load == 0) load = -101; /* crashed after loading */
+    return load;
+}
+
+static int nvfdec_clean(const char *nvf)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "python3 %s/nvfdec.py %s --check", NVF_DIR, nvf);
+    FILE *p = popen(cmd, "r");
+    if (!p) return 0;
+    char line[512];
+    int clean = 0;
+    while (fgets(line, sizeof line, p)) {
+        unsigned a, b;
+        if (sscanf(line, "# %u chunks, %u nodes, 0 not decoded exactly", &a, &b) == 2) clean = 1;
+    }
+    pclose(p);
+    return clean;
+}
+
+/* niff's own pose of every triangle at `frame`, x scale. */
+static void niff_corners(const niff_file *f, float frame, float scale, pts *out)
+{
+    niff_error err;
+    niff_pose *pose = niff_pose_create(f, NULL, &err);
+    niff_view *v = niff_view_create(f, NULL, &err);
+    if (!pose || !v) abort();
+    niff_pose_set_time(pose, frame);
+    niff_pose_update(pose);
+    niff_view_pose(v, pose->world, frame);
+    for (uint32_t m = 0; m < v->mesh_num; m++) {
+        const niff_view_mesh *me = &v->mesh[m];
+        for (uint32_t p = 0; p < me->prim_num; p++)
+            for (uint32_t i = 0; i < 3 * me->prim[p].tri_num; i++) {
+                const float *q = &me->posed_position[3 * (size_t)me->prim[p].index[i]];
+                float s[3] = {q[0] * scale, q[1] * scale, q[2] * scale};
+                pts_add(out, s);
+            }
+    }
+    niff_view_free(v);
+    niff_pose_free(pose);
+}
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Nearest-neighbour distances of a's corners to b's: max and median. */
+static void nearest(const pts *a, const pts *b, float *max, float *median)
+{
+    float *d = malloc((a->n + 1) * sizeof *d);
+    if (!d) abort();
+    *max = 0;
+    for (size_t i = 0; i < a->n; i++) {
+        float best = INFINITY;
+        for (size_t j = 0; j < b->n; j++) {
+            float dx = a->v[3 * i] - b->v[3 * j], dy = a->v[3 * i + 1] - b->v[3 * j + 1],
+                  dz = a->v[3 * i + 2] - b->v[3 * j + 2];
+            float e = dx * dx + dy * dy + dz * dz;
+            if (e < best) best = e;
+        }
+        d[i] = sqrtf(best);
+        if (d[i] > *max) *max = d[i];
+    }
+    qsort(d, a->n, sizeof *d, cmp_float);
+    *median = a->n ? d[a->n / 2] : 0;
+    free(d);
+}
+
+/* ---- the files ----------------------------------------------------------- */
+
+typedef struct case_file {
+    const char *path;  /* relative to ../shared or the source tree */
+    int shared;        /* 1: under ../shared */
+    niff_code expect;  /* NIFF_E_OK: converts and must pass the judge */
+    float max_allowed; /* corner distance bound (1 static / rigid) */
+} case_file;
+
+static const case_file cases[] = {
+    {"real/LMS-lod.niff", 1, NIFF_E_OK, 1.0f},
+    {"real/bathroom.niff", 1, NIFF_E_NVF_TEXTURE, 1.0f},
+    {"real/cube.niff", 1, NIFF_E_OK, 1.0f},
+    {"real/env_animal.niff", 1, NIFF_E_NVF_IK, 1.0f},
+    {"real/kirikobu.niff", 1, NIFF_E_NVF_IK, 1.0f},
+    {"real/pump.nif", 1, NIFF_E_OK, 1.0f},
+    {"real/xy_bgm.niff", 1, NIFF_E_OK, 1.0f},
+    {"real/yellow-cube.niff", 1, NIFF_E_OK, 1.0f},
+    {"examples/arm.niff", 0, NIFF_E_NVF_ENVELOPE, 1.0f},
+    {"examples/cube_niff1.niff", 0, NIFF_E_OK, 1.0f},
+};
+#define CASE_NUM (sizeof cases / sizeof cases[0])
+
+static void judge_file(const char *label, const niff_file *f, const case_file *cf)
+{
+    niff_nvf_result r;
+    niff_error err;
+    int rc = niff_nvf_write(f, NULL, &r, &err);
+    if (cf->expect != NIFF_E_OK) {
+        char code[8];
+        if (rc == 0 || err.code != cf->expect)
+            TEST_FAIL_("%s: expected E%04d, got %s", label, (int)cf->expect,
+                       rc == 0 ? "a file" : niff_code_name(err.code, code));
+        else
+            printf("to-nvf %-26s not converted: %s %s\n", label, niff_code_name(err.code, code),
+                   err.message);
+        if (rc == 0) niff_nvf_result_free(&r);
+        return;
+    }
+    if (rc != 0) {
+        TEST_FAIL_("%s: %s", label, err.message);
+        return;
+    }
+    /* the container: FORM size, NVFB, NHDR first */
+    CHECK(r.size > 20);
+    CHECK_MEM(r.data, "FORM", 4);
+    CHECK_EQ_U32(niffi_be32(r.data + 4), (uint32_t)r.size - 8);
+    CHECK_MEM(r.data + 8, "NVFBNHDR", 8);
+    CHECK_EQ_U32(niffi_be32(r.data + 20), r.node_num);
+    if (!have_tools()) {
+        niff_nvf_result_free(&r);
+        return;
+    }
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s.nvf", tmpdir, strrchr(label, '/') + 1);
+    CHECK_EQ_INT(write_bytes(path, r.data, r.size), 0);
+    CHECK(nvfdec_clean(path));
+    float frames[MAX_TIMES] = {0, (float)(r.last_frame / 2), (float)r.last_frame};
+    float times[MAX_TIMES];
+    int tn = r.last_frame ? 3 : 1;
+    for (int k = 0; k < tn; k++) times[k] = frames[k] * r.time_per_frame;
+    pts drawn[MAX_TIMES];
+    memset(drawn, 0, sizeof drawn);
+    int load = nvfrun(path, times, tn, drawn);
+    CHECK_EQ_INT(load, 0);
+    float worst = 0, worst_median = 0;
+    for (int k = 0; k < tn && load == 0; k++) {
+        pts ref = {NULL, 0, 0};
+        niff_corners(f, frames[k], r.scale, &ref);
+        CHECK_EQ_U64(drawn[k].n, ref.n);
+        float m1, d1, m2, d2;
+        nearest(&drawn[k], &ref, &m1, &d1);
+        nearest(&ref, &drawn[k], &m2, &d2);
+        float mx = m1 > m2 ? m1 : m2, md = d1 > d2 ? d1 : d2;
+        if (mx > cf->max_allowed || md > 0.6f)
+            TEST_FAIL_("%s frame %g: corners %g apart at most (allowed %g), median %g", label,
+                       (double)frames[k], (double)mx, (double)cf->max_allowed, (double)md);
+        if (mx > worst) worst = mx;
+        if (md > worst_median) worst_median = md;
+        free(ref.v);
+    }
+    printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d frames: "
+           "max %.3f, median %.3f NVF units\n",
+           label, (unsigned)r.size, (unsigned)r.node_num, tn, (double)worst, (double)worst_median);
+    for (int k = 0; k < MAX_TIMES; k++) free(drawn[k].v);
+    unlink(path);
+    niff_nvf_result_free(&r);
+}
+
+static void test_files(void)
+{
+    for (size_t i = 0; i < CASE_NUM; i++) {
+        char path[600];
+        snprintf(path, sizeof path, "%s/%s", cases[i].shared ? NIFF_SHARED_DIR : NIFF_SOURCE_DIR,
+                 cases[i].path);
+        if (access(path, R_OK) != 0) {
+            if (cases[i].shared) SKIP_SHARED("a file of ../shared/real is absent");
+            TEST_FAIL_("%s is missing", path);
+            continue;
+        }
+        niff_file *f = read_path(path);
+        CHECK(f != NULL);
+        if (!f) continue;
+        judge_file(cases[i].path, f, &cases[i]);
+        niff_free(f);
+    }
+    if (!have_tools())
+        SKIP("qemu-mips, python3 or ../shared/nvf absent: the runtime's judge skipped");
+}
+
+int main(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "test_nvf_XXXXXX");
+    if (!mkdtemp(tmpdir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    RUN(test_files);
+    rmdir(tmpdir);
+    return test_summary();
+}
