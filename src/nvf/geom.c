@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "nvf/nvf_internal.h"
+#include "rules/n64.h"
 #include "util/alloc.h"
 
 typedef struct vtx14 {
@@ -30,7 +31,7 @@ static int8_t snorm8(float v)
 static int to_s16(nvf_cv *c, float v, int32_t *out)
 {
     float x = roundf(v * c->o.scale);
-    if (!(x >= -32768.0f && x <= 32767.0f)) {
+    if (!(x >= (float)NIFFI_N64_S16_MIN && x <= (float)NIFFI_N64_S16_MAX)) {
         nvf_fail(c, NIFF_E_NVF_RANGE, NULL,
                  "coordinate %g is %g NVF units at scale %g, outside -32768..32767 (a smaller "
                  "--scale fits it)",
@@ -73,12 +74,12 @@ static uint32_t texture(nvf_cv *c, uint32_t t)
     uint32_t w = pow2_at_least(im->width), h = pow2_at_least(im->height);
     char path[64];
     snprintf(path, sizeof path, "TexList.tex[%u]", (unsigned)vt->tex);
-    if ((size_t)w * h * 2 > NVF_TMEM_BYTES) {
+    if ((size_t)w * h * 2 > NIFFI_N64_TMEM_BYTES) {
         nvf_fail(c, NIFF_E_NVF_TEXTURE, path,
                  "texture %ux%u is %ux%u RGBA16 in TMEM, %u bytes, more than its %u "
                  "(splitting textures is not written yet)",
                  (unsigned)im->width, (unsigned)im->height, (unsigned)w, (unsigned)h,
-                 (unsigned)(w * h * 2), (unsigned)NVF_TMEM_BYTES);
+                 (unsigned)(w * h * 2), (unsigned)NIFFI_N64_TMEM_BYTES);
         return NIFF_NONE;
     }
     if (w != im->width || h != im->height)
@@ -305,9 +306,10 @@ static int make_vtx(nvf_cv *c, const niff_view_mesh *m, const niff_view_material
     return 0;
 }
 
-/* GEOM of primitive `pi` of mesh `m`: the triangles in order, in batches whose
- * vertices fit the cache; each batch's vertices are loaded in pieces of at
- * most vtx_load, the last piece's group draws the batch. */
+/* GEOM of primitive `pi` of mesh `m`: the triangles in order, cut into the
+ * batches of the N64 vertex-buffer rule (rules/n64.h); each batch's vertices
+ * are loaded in pieces of at most vtx_load, and the last piece's group draws
+ * the batch. */
 static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const char *name)
 {
     const niff_view_primitive *pr = &m->prim[pi];
@@ -315,49 +317,35 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
     uint32_t tw = 0, th = 0;
     if (vm->texture != NIFF_NONE && c->txtr[vm->texture] != NIFF_NONE)
         texture_size(c, vm->texture, &tw, &th);
-    uint32_t cache = c->o.vtx_cache, load = c->o.vtx_load;
+    uint32_t load = c->o.vtx_load;
+    size_t tn = pr->tri_num;
     uint32_t *slot = niffi_calloc(c->al, m->vtx_num ? m->vtx_num : 1, sizeof *slot);
-    uint32_t *batch = niffi_calloc(c->al, cache, sizeof *batch);
-    uint32_t *order = niffi_calloc(c->al, (size_t)pr->tri_num * 3 + 1, sizeof *order);
-    uint32_t *tri_batch = niffi_calloc(c->al, (size_t)pr->tri_num + 1, sizeof *tri_batch);
-    uint8_t *tri_slot = niffi_calloc(c->al, (size_t)pr->tri_num * 3 + 1, 1);
-    uint32_t *batch_start = niffi_calloc(c->al, (size_t)pr->tri_num + 2, sizeof *batch_start);
+    uint32_t *order = niffi_calloc(c->al, tn * 3 + 1, sizeof *order);
+    niffi_n64_batch *batch = niffi_calloc(c->al, tn + 1, sizeof *batch);
+    uint8_t *tri_slot = niffi_calloc(c->al, tn * 3 + 1, 1);
     uint32_t result = NIFF_NONE;
-    if (!slot || !batch || !order || !tri_batch || !tri_slot || !batch_start) {
+    niffi_n64_loads loads;
+    if (!slot || !order || !batch || !tri_slot) {
         nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
         goto done;
     }
-    for (uint32_t i = 0; i < m->vtx_num; i++) slot[i] = NIFF_NONE;
-    /* batches: order[] lists each batch's vertices (mesh indices), batch_start[b] where it starts
-     */
-    uint32_t vn = 0, bn = 0, in_batch = 0;
-    batch_start[0] = 0;
-    for (uint32_t t = 0; t < pr->tri_num; t++) {
-        const uint32_t *ix = &pr->index[3 * (size_t)t];
-        uint32_t fresh = 0;
-        for (int k = 0; k < 3; k++)
-            if (slot[ix[k]] == NIFF_NONE && (k < 1 || ix[k] != ix[0]) && (k < 2 || ix[k] != ix[1]))
-                fresh++;
-        if (in_batch + fresh > cache) {
-            for (uint32_t s = 0; s < in_batch; s++) slot[batch[s]] = NIFF_NONE;
-            in_batch = 0;
-            batch_start[++bn] = vn;
-        }
-        for (int k = 0; k < 3; k++) {
-            if (slot[ix[k]] == NIFF_NONE) {
-                slot[ix[k]] = in_batch;
-                batch[in_batch++] = ix[k];
-                order[vn++] = ix[k];
-            }
-            tri_slot[3 * t + (uint32_t)k] = (uint8_t)slot[ix[k]];
-        }
-        tri_batch[t] = bn;
-    }
-    if (pr->tri_num) batch_start[++bn] = vn;
-    if (vn > 0xffffu) {
-        nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "a GEOM of %u vertices: vertex groups address 65535",
-                 (unsigned)vn);
+    if (niffi_n64_batches(pr->index, tn, c->o.vtx_cache, batch, order, &loads)) {
+        nvf_fail(c, NIFF_E_INVALID_ARGUMENT, NULL, "vertex cache %u", (unsigned)c->o.vtx_cache);
         goto done;
+    }
+    uint32_t vn = (uint32_t)loads.vertices;
+    if (loads.vertices > 0xffffu) {
+        nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "a GEOM of %u vertices: vertex groups address 65535",
+                 (unsigned)loads.vertices);
+        goto done;
+    }
+    /* each corner's cache slot: its vertex's place in its batch's load */
+    for (uint32_t b = 0, first = 0; b < loads.batches; first += batch[b++].vtx_num) {
+        for (uint32_t k = 0; k < batch[b].vtx_num; k++) slot[order[first + k]] = k;
+        for (uint32_t t = batch[b].first_tri; t < batch[b].first_tri + batch[b].tri_num; t++)
+            for (int k = 0; k < 3; k++)
+                tri_slot[3 * (size_t)t + (size_t)k] =
+                    (uint8_t)slot[pr->index[3 * (size_t)t + (size_t)k]];
     }
     result = nvfo_begin(&c->out, "GEOM", name);
     nvfo_u32(&c->out, NVF_SEGMENT_VTX);
@@ -373,14 +361,11 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
         nvfo_s16(&c->out, v.t);
     }
     uint32_t groups = 0;
-    for (uint32_t b = 0; b < bn; b++)
-        groups += (batch_start[b + 1] - batch_start[b] + load - 1) / load;
+    for (uint32_t b = 0; b < loads.batches; b++)
+        groups += niffi_n64_vtx_commands(batch[b].vtx_num, load);
     nvfo_u32(&c->out, groups);
-    uint32_t t0 = 0;
-    for (uint32_t b = 0; b < bn; b++) {
-        uint32_t first = batch_start[b], count = batch_start[b + 1] - first;
-        uint32_t t1 = t0;
-        while (t1 < pr->tri_num && tri_batch[t1] == b) t1++;
+    for (uint32_t b = 0, first = 0; b < loads.batches; first += batch[b++].vtx_num) {
+        uint32_t count = batch[b].vtx_num;
         for (uint32_t done_n = 0; done_n < count; done_n += load) {
             uint32_t piece = count - done_n < load ? count - done_n : load;
             int last = done_n + piece == count;
@@ -389,19 +374,18 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
             nvfo_u8(&c->out, piece);
             for (int k = 0; k < 4; k++) nvfo_u8(&c->out, 0); /* no modifications */
             nvfo_u8(&c->out, 0);                             /* no prim colour */
-            nvfo_u32(&c->out, last ? t1 - t0 : 0);
-            if (last) nvfo_raw(&c->out, tri_slot + 3 * (size_t)t0, 3 * (size_t)(t1 - t0));
+            nvfo_u32(&c->out, last ? batch[b].tri_num : 0);
+            if (last)
+                nvfo_raw(&c->out, tri_slot + 3 * (size_t)batch[b].first_tri,
+                         3 * (size_t)batch[b].tri_num);
         }
-        t0 = t1;
     }
     nvfo_end(&c->out);
 done:
     niffi_free(c->al, slot);
-    niffi_free(c->al, batch);
     niffi_free(c->al, order);
-    niffi_free(c->al, tri_batch);
+    niffi_free(c->al, batch);
     niffi_free(c->al, tri_slot);
-    niffi_free(c->al, batch_start);
     return c->failed ? NIFF_NONE : result;
 }
 

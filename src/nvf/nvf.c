@@ -12,8 +12,13 @@
 
 #include "convert/view_internal.h"
 #include "nvf/nvf_internal.h"
+#include "rules/n64.h"
 #include "util/alloc.h"
 #include "util/error.h"
+
+_Static_assert(NIFF_NVF_DEFAULT_VTXCACHE == NIFFI_N64_VTX_CACHE_DEFAULT &&
+                   NIFF_NVF_DEFAULT_VTXLOAD == NIFFI_N64_VTX_LOAD_DEFAULT,
+               "niff/nvf.h's defaults are rules/n64.h's");
 
 void nvf_fail(nvf_cv *c, niff_code code, const char *path, const char *fmt, ...)
 {
@@ -430,7 +435,7 @@ static int options(const niff_nvf_opts *in, niff_nvf_opts *o, niff_error *err)
                         (double)o->scale);
         return -1;
     }
-    if (o->vtx_cache < 3 || o->vtx_cache > 80 || o->vtx_load > o->vtx_cache) {
+    if (o->vtx_cache < NIFFI_N64_VTX_CACHE_MIN || o->vtx_cache > 80 || o->vtx_load > o->vtx_cache) {
         niffi_error_set(err, NIFF_E_INVALID_ARGUMENT, 0, 0, NULL,
                         "vertex cache %u / load %u: the cache holds 3 to 80 vertices and a load "
                         "at most the cache",

@@ -29,7 +29,6 @@
 #define NVF_CC_ONE            6u /* alpha 1.0 */
 #define NVF_CC_COLOR_ZERO     31u
 #define NVF_CC_ALPHA_ZERO     7u
-#define NVF_TMEM_BYTES        4096u
 #define NVF_TEX_FMT_RGBA16    5u
 #define NVF_TEX_FILTER_BILERP 1u
 #define NVF_TEX_CLAMP         2u
