@@ -191,7 +191,7 @@ static const case_file cases[] = {
 };
 #define CASE_NUM (sizeof cases / sizeof cases[0])
 
-static void judge_file(const char *label, const niff_file *f, const case_file *cf)
+static void judge_file(const char *label, const niff_file *f, const case_file *cf, int judge)
 {
     niff_nvf_result r;
     niff_error err;
@@ -201,7 +201,7 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
         if (rc == 0 || err.code != cf->expect)
             TEST_FAIL_("%s: expected E%04d, got %s", label, (int)cf->expect,
                        rc == 0 ? "a file" : niff_code_name(err.code, code));
-        else
+        else if (!judge)
             printf("to-nvf %-26s not converted: %s %s\n", label, niff_code_name(err.code, code),
                    err.message);
         if (rc == 0) niff_nvf_result_free(&r);
@@ -217,7 +217,7 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     CHECK_EQ_U32(niffi_be32(r.data + 4), (uint32_t)r.size - 8);
     CHECK_MEM(r.data + 8, "NVFBNHDR", 8);
     CHECK_EQ_U32(niffi_be32(r.data + 20), r.node_num);
-    if (!have_tools()) {
+    if (!judge) {
         niff_nvf_result_free(&r);
         return;
     }
@@ -257,7 +257,7 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     niff_nvf_result_free(&r);
 }
 
-static void test_files(void)
+static void run_cases(int judge)
 {
     for (size_t i = 0; i < CASE_NUM; i++) {
         char path[600];
@@ -271,11 +271,22 @@ static void test_files(void)
         niff_file *f = read_path(path);
         CHECK(f != NULL);
         if (!f) continue;
-        judge_file(cases[i].path, f, &cases[i]);
+        judge_file(cases[i].path, f, &cases[i], judge);
         niff_free(f);
     }
-    if (!have_tools())
-        SKIP("qemu-mips, python3 or ../shared/nvf absent: the runtime's judge skipped");
+}
+
+/* Every file converts, or fails with its pinned code (runs everywhere). */
+static void test_convert(void)
+{
+    run_cases(0);
+}
+
+/* What converts, judged by the runtime. */
+static void test_runtime(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    run_cases(1);
 }
 
 int main(void)
@@ -285,7 +296,8 @@ int main(void)
         perror("mkdtemp");
         return 1;
     }
-    RUN(test_files);
+    RUN(test_convert);
+    RUN(test_runtime);
     rmdir(tmpdir);
     return test_summary();
 }
