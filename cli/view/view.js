@@ -220,7 +220,7 @@
     const clip = gltf.animations[0] || null;
     if (clip) mixer.clipAction(clip).play();
     view.duration_s = clip ? clip.duration : 0;
-    let time = 0, playing = false;
+    let time = 0, playing = false, dirty = true; // dirty: draw at the next animation frame
     mixer.setTime(0);
     gltf.scene.updateMatrixWorld(true);
 
@@ -301,6 +301,7 @@
       }
       scene.background = shading === 'silhouette' ? new THREE.Color(0x000000) : background;
       legend();
+      dirty = true;
     }
     function legend() {
       const box = $('legend');
@@ -375,6 +376,7 @@
       scrub.value = String(view.frame);
       $('frame').textContent = 'frame ' + view.frame + ' / ' + view.frame_last;
       mixer.setTime(time);
+      dirty = true;
     }
     function setPlaying(on) {
       playing = on && !!clip;
@@ -392,6 +394,7 @@
       const w = Math.max(1, Math.floor(r.width)), h = Math.max(1, Math.floor(r.height));
       renderer.setSize(w, h, false);
       if (!fixedCamera) { camera.aspect = w / h; camera.updateProjectionMatrix(); }
+      draw();
     }
     new ResizeObserver(resize).observe($('stage'));
     resize();
@@ -400,7 +403,9 @@
       const gl = renderer.getContext();
       if (gl.isContextLost()) view.errors.push('the WebGL context was lost');
     }
+    // Drawn when something changed (SwiftShader and laptops need not draw 60 still frames a second).
     let last = performance.now();
+    controls.addEventListener('change', () => { dirty = true; });
     function tick(now) {
       const dt = (now - last) / 1000;
       last = now;
@@ -408,9 +413,12 @@
         time = (time + dt) % (view.duration_s + view.seconds_per_frame);
         if (time > view.duration_s) time = 0;
         showTime();
+        dirty = true;
       }
-      if (!fixedCamera) controls.update();
-      draw();
+      if (dirty) {
+        dirty = false;
+        draw();
+      }
       requestAnimationFrame(tick);
     }
 
