@@ -168,9 +168,9 @@ static void key_frames(niffi_check *c)
         for (uint32_t j = 0; j < n; j++) {
             uint32_t prev = j ? k[j - 1].frame : 0;
             if (k[j].frame - prev <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
-            niffi_at at;
-            niffi_at_set(&at, &niffi_t_anim_key, &g->anim[k[j].anim],
-                         "AnimList.anim_group[%u].anim[%u]", i, k[j].anim);
+            niffi_at group, at;
+            niffi_at_set(&group, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
+            niffi_at_set(&at, &niffi_t_anim_key, &g->anim[k[j].anim], &group, "anim", k[j].anim);
             niffi_check_field(c, NIFF_E_KEY_FRAME_FAR, &at, NIFFI_F(niff_anim, key), NIFF_NONE,
                               "frame %u is %u frames after %s %u (at 30 frames a second %.3g "
                               "hours more); every frame up to it is played and sampled",
