@@ -223,6 +223,7 @@ void cli_export_json(FILE *out, const char *file, const char *output, uint32_t f
     json_u32(&w, "skins", r->skin_num);
     json_u32(&w, "joints", r->joint_num);
     json_u32(&w, "morph_targets", r->morph_target_num);
+    json_u32(&w, "baked_meshes", r->baked_mesh_num);
     json_u32(&w, "cameras", r->camera_num);
     json_u32(&w, "lights", r->light_num);
     json_u32(&w, "animation_channels", r->animation_channel_num);

@@ -237,22 +237,21 @@ static void test_arm(void)
     check_file(NIFF_SOURCE_DIR "/examples/arm.niff", 0);
 }
 
-/* The arm with its elbow bending from 0 to 150 degrees over 10 frames (KEY
- * Anims): the MorphPart's weights move through its tables. */
-static void test_arm_bending(void)
+/* Writes the arm with its elbow bending from 0 to 150 degrees over 10 frames
+ * (KEY Anims) to path; shift moves the WeightedPart's first vertex in its
+ * second node's copy by that much along X. 0 on success. */
+static int write_arm_bending(const char *path, float shift)
 {
     niff_error err;
-    char path[512];
-    NEED_CLI();
     niff_file *f = niff_read_file(NIFF_SOURCE_DIR "/examples/arm.niff", NULL, &err);
     CHECK(f != NULL);
-    if (!f) return;
+    if (!f) return -1;
     niff_anim_group *g = &f->anim_list.anim_group[1]; /* the elbow's */
     niff_anim *a = niffi_alloc(f, 2 * sizeof *a);
     CHECK(a != NULL);
     if (!a) {
         niff_free(f);
-        return;
+        return -1;
     }
     for (int k = 0; k < 2; k++) {
         a[k] = g->anim[0];
@@ -266,13 +265,69 @@ static void test_arm_bending(void)
     g->anim = a;
     g->anim_num = 2;
     g->anim_type = 3; /* KEY */
-    tmp_path(path, sizeof path, "arm_bending.niff");
+    if (shift != 0) {
+        const niff_weighted_part *wp = &f->envelope_list.envelope[0].weighted_part[0];
+        f->vtx_list.vtx_group[wp->weight_vtx_group_index[1]].vtx[0].x_coordinate += shift;
+    }
     niff_write_opts wo;
     memset(&wo, 0, sizeof wo);
     wo.flags = NIFF_WRITE_NO_CHECK;
-    CHECK_EQ_INT(niff_write_file(f, path, &wo, &err), 0);
+    int rc = niff_write_file(f, path, &wo, &err);
+    CHECK_EQ_INT(rc, 0);
     niff_free(f);
-    check_file(path, 0);
+    return rc;
+}
+
+/* The arm with its elbow bending from 0 to 150 degrees over 10 frames (KEY
+ * Anims): the MorphPart's weights move through its tables. */
+static void test_arm_bending(void)
+{
+    char path[512];
+    NEED_CLI();
+    tmp_path(path, sizeof path, "arm_bending.niff");
+    if (write_arm_bending(path, 0) == 0) check_file(path, 0);
+}
+
+/* The bending arm with one WeightedPart copy moved 0.5 along X: no bind
+ * pose puts its copies together, so no glTF skin reproduces the envelope
+ * (before issue 20 the export skinned it anyway, silently up to 0.106 off,
+ * 2.5 % of the model size).
+ * It is exported as the mesh niff pose deforms, one morph target a frame
+ * (baked_meshes 1, a note), and every frame matches niff pose within 1e-4
+ * of the model size. */
+static void test_arm_baked(void)
+{
+    char path[512];
+    niff_error err;
+    NEED_CLI();
+    tmp_path(path, sizeof path, "arm_unskinnable.niff");
+    if (write_arm_bending(path, 0.5f) != 0) return;
+    niff_file *f = niff_read_file(path, NULL, &err);
+    CHECK(f != NULL);
+    niff_gltf *g = f ? niff_gltf_export(f, NULL, &err) : NULL;
+    CHECK(g != NULL);
+    if (g) {
+        int found = 0;
+        CHECK_EQ_U32(g->report.baked_mesh_num, 1);
+        CHECK_EQ_U32(g->report.skin_num, 0);
+        CHECK_EQ_U32(g->report.morph_target_num, 10);
+        for (uint32_t i = 0; i < g->report.note_num; i++)
+            found |= strstr(g->report.note[i], "no glTF skin reproduces its envelope") != NULL &&
+                     strstr(g->report.note[i], "one morph target a frame") != NULL;
+        CHECK(found);
+        for (uint32_t i = 0; i < g->report.note_num; i++)
+            CHECK(strstr(g->report.note[i], "zero-length normals") == NULL);
+    }
+    niff_gltf_free(g);
+    niff_free(f);
+    check_frames(path, 0, -1, 1, 1e-4);
+    char out[512];
+    tmp_path(out, sizeof out, "arm_unskinnable.glb");
+    run_result r = run_cli(ARGS("export", path, "-o", out, "--json"));
+    CHECK_EQ_INT(r.status, 0);
+    CHECK(r.out.data && strstr(r.out.data, "\"baked_meshes\":1"));
+    CHECK(r.out.data && strstr(r.out.data, "no glTF skin reproduces its envelope"));
+    run_free(&r);
 }
 
 /* The NIFF 1.0 cube moved by KEY Anims that hold (STATIC interpolation):
@@ -456,6 +511,7 @@ int main(void)
     RUN(test_kirikobu);
     RUN(test_arm);
     RUN(test_arm_bending);
+    RUN(test_arm_baked);
     RUN(test_step_keys);
     RUN(test_shape_animation);
     RUN(test_rigid_files);

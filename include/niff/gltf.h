@@ -88,6 +88,10 @@ typedef struct niff_gltf_report {
     /* what was written */
     uint32_t node_num, mesh_num, primitive_num, material_num, texture_num, image_num;
     uint32_t skin_num, joint_num, morph_target_num, camera_num, light_num;
+    /* Envelopes no glTF skin reproduces (their WeightedPart copies stay
+     * apart in the bind pose): written as the mesh niff pose deforms, one
+     * morph target a frame, with a note */
+    uint32_t baked_mesh_num;
     uint32_t animation_channel_num, vertex_num, triangle_num;
     /* time: frames first .. last, sampled every frame_step frames */
     uint32_t frame_first, frame_last, frame_step, frame_num;

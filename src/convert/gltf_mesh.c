@@ -25,6 +25,10 @@
  * the rest on the weight sink (docs/decisions.md "Weights that do not sum to
  * 100 %"); float rounding stays below it. */
 #define SHORT_SUM 1e-6
+/* An envelope whose copies stay further apart than this times the model
+ * size in the bind pose is baked (docs/decisions.md): a skin would leave
+ * its vertices about that far from niff pose. */
+#define BAKE_MISFIT 1e-5
 
 typedef struct mesh_arrays {
     float *pos, *nrm, *col, *uv;
@@ -330,6 +334,86 @@ static int shape_targets(gltf_ctx *c, const niff_view_mesh *m, mesh_arrays *a, u
     return 0;
 }
 
+/* ------------------------------------------------------------ baked meshes */
+
+/* Where no skin can reproduce an envelope: the largest distance of a
+ * WeightedPart copy B_j·v_j of m from its vertex's bind-space position
+ * (the weighted mean), which a skin puts every copy at. */
+static double skin_misfit(const gltf_ctx *c, const niff_view_mesh *m)
+{
+    double worst = 0;
+    for (uint32_t v = 0; v < m->vtx_num; v++) {
+        const niff_view_part *p = &m->part[m->vtx_part[v]];
+        if (p->kind != NIFF_TAG_WEIGHTED_PART || p->node_num < 2) continue;
+        uint32_t x = m->vtx_index[v];
+        double total = weight_total(p, x), mean[3] = {0, 0, 0};
+        float q[3];
+        if (!(total > 0)) continue;
+        for (uint32_t j = 0; j < p->node_num; j++) {
+            float w = p->weight[(size_t)j * p->vtx_num + x];
+            if (!(w > 0) || !isfinite(w)) continue;
+            gltf_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
+            for (int i = 0; i < 3; i++) mean[i] += w / total * q[i];
+        }
+        for (uint32_t j = 0; j < p->node_num; j++) {
+            float w = p->weight[(size_t)j * p->vtx_num + x];
+            if (!(w > 0) || !isfinite(w)) continue;
+            gltf_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
+            double d = 0;
+            for (int i = 0; i < 3; i++) d += (q[i] - mean[i]) * (q[i] - mean[i]);
+            if (sqrt(d) > worst) worst = sqrt(d);
+        }
+    }
+    return worst;
+}
+
+/* The mesh as niff pose deforms it, in world space: frame 0's positions,
+ * and one morph target per further frame (that frame minus frame 0),
+ * one-hot at its frame. Normals are frame 0's. */
+static int baked_targets(gltf_ctx *c, uint32_t mi, mesh_arrays *a)
+{
+    const niff_view_mesh *m = &c->view->mesh[mi];
+    size_t n3 = 3 * (size_t)m->vtx_num;
+    niff_pose *p = c->pose;
+    if (c->frame_num > 1 && add_targets(c, a, c->frame_num - 1, m->vtx_num, 0) != 0) return -1;
+    for (uint32_t k = 0; k < c->frame_num; k++) {
+        niff_pose_set_time(p, c->frame[k]);
+        niff_pose_update(p);
+        niff_view_pose(c->view, p->world, c->frame[k]);
+        if (k == 0) {
+            memcpy(a->pos, m->posed_position, n3 * sizeof(float));
+            if (a->nrm && m->posed_normal) memcpy(a->nrm, m->posed_normal, n3 * sizeof(float));
+            for (uint32_t v = 0; a->nrm && v < m->vtx_num; v++) {
+                /* no evaluated normal: the gathering's, by the part's first node */
+                float *no = &a->nrm[3 * (size_t)v];
+                if (m->posed_normal && no[0] * no[0] + no[1] * no[1] + no[2] * no[2] > 0) continue;
+                gltf_normal(&p->world[m->part[m->vtx_part[v]].node[0]], &m->normal[3 * (size_t)v],
+                            no);
+            }
+        } else {
+            for (size_t i = 0; i < n3; i++)
+                a->target_pos[k - 1][i] = m->posed_position[i] - a->pos[i];
+        }
+    }
+    niff_pose_set_time(p, 0);
+    niff_pose_update(p);
+    niff_view_pose(c->view, p->world, 0);
+    return 0;
+}
+
+/* The weights of baked_targets' targets on the mesh's node. */
+static int baked_weights(gltf_ctx *c, mesh_arrays *a, uint32_t node)
+{
+    if (c->frame_num < 2) return 0;
+    gltf_weights_channel *w = add_weights(c, node, a->target_num, c->frame_num);
+    if (!w) return -1;
+    for (uint32_t k = 0; k < c->frame_num; k++) {
+        w->frame[k] = c->frame[k];
+        if (k >= 1) w->weight[(size_t)k * a->target_num + k - 1] = 1;
+    }
+    return 0;
+}
+
 /* ------------------------------------------------------------ one mesh */
 
 /* A mesh's name (and its skinned node's): the Shape's name, or shape:N. */
@@ -575,6 +659,31 @@ int gltf_meshes(gltf_ctx *c)
             arrays_free(c, &a);
             goto done;
         }
+        double misfit = skinned && m->geometry_kind == NIFF_TAG_ENVELOPE ? skin_misfit(c, m) : 0;
+        int baked = misfit > BAKE_MISFIT * c->result->report.model_size;
+        size_t limit = c->opts.max_alloc ? c->opts.max_alloc : NIFF_DEFAULT_MAX_ALLOC;
+        if (baked && (double)c->frame_num * n * 3 * sizeof(float) > (double)limit / 4) {
+            char name[96];
+            mesh_name(c, m, name, sizeof name);
+            gltf_note(c,
+                      "%s: no glTF skin reproduces its envelope (WeightedPart copies %.3g apart "
+                      "in the bind pose, %.3g of the model size), and %u frames of %u vertices "
+                      "are too many to bake: skinned, up to about that far from niff pose",
+                      name, misfit, misfit / c->result->report.model_size, (unsigned)c->frame_num,
+                      (unsigned)n);
+            baked = 0;
+        }
+        if (baked) {
+            char name[96];
+            mesh_name(c, m, name, sizeof name);
+            gltf_note(c,
+                      "%s: no glTF skin reproduces its envelope (WeightedPart copies %.3g apart "
+                      "in the bind pose, %.3g of the model size): exported as the deformed "
+                      "mesh, one morph target a frame",
+                      name, misfit, misfit / c->result->report.model_size);
+            c->result->report.baked_mesh_num++;
+            skinned = 0;
+        }
         if (skinned) {
             skin = write_skin(c, m, joint_of, joint_node, &joint_num, &sink);
             a.joints = niffi_malloc(GA(c), (size_t)n * MAX_INFLUENCES * sizeof *a.joints);
@@ -587,6 +696,11 @@ int gltf_meshes(gltf_ctx *c)
             if (roots_differ(c, joint_node, joint_num)) c->wrap = 1;
             for (uint32_t x = 0; x < n; x++) bind_vertex(c, m, x, joint_of, sink, &a, &clipped);
             for (uint32_t k = 0; k < joint_num; k++) joint_of[joint_node[k]] = NIFF_NONE;
+        } else if (baked) {
+            if (baked_targets(c, mi, &a) != 0) {
+                arrays_free(c, &a);
+                goto done;
+            }
         } else {
             const float *base = m->key_num ? m->key[0].position : m->position;
             const float *nbase = m->key_num && m->key[0].normal ? m->key[0].normal : m->normal;
@@ -601,7 +715,21 @@ int gltf_meshes(gltf_ctx *c)
         }
 
         uint32_t node;
-        if (skinned) {
+        if (baked) {
+            char name[96];
+            mesh_name(c, m, name, sizeof name);
+            gltf_extra_node *e = gltf_add_extra(c, name);
+            if (!e) {
+                arrays_free(c, &a);
+                goto done;
+            }
+            e->mesh = c->mesh_num;
+            node = c->node_num + c->extra_num - 1;
+            if (baked_weights(c, &a, node) != 0) {
+                arrays_free(c, &a);
+                goto done;
+            }
+        } else if (skinned) {
             char name[96];
             mesh_name(c, m, name, sizeof name);
             gltf_extra_node *e = gltf_add_extra(c, name);
