@@ -5,6 +5,13 @@
 
 #include "util/alloc.h"
 
+#ifndef NIFFI_PNG_LEVEL
+#define NIFFI_PNG_LEVEL 1
+#endif
+#ifndef NIFFI_PNG_FILTERS
+#define NIFFI_PNG_FILTERS SPNG_FILTER_CHOICE_UP
+#endif
+
 int niffi_png_available(void)
 {
     return 1;
@@ -76,7 +83,12 @@ int niffi_png_encode(const uint8_t *rgba, uint32_t w, uint32_t h, niffi_bytes *o
         ihdr.bit_depth = 8;
         ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;
         size_t len = (size_t)w * h * 4;
+        /* zlib level 1 and the Up filter alone: about 5x faster than libspng's
+         * defaults (level 6, every filter tried per row) for about 29 %
+         * more bytes (docs/decisions.md, "PNG encoder settings") */
         if (spng_set_png_stream(ctx, png_write, out) == 0 && spng_set_ihdr(ctx, &ihdr) == 0 &&
+            spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, NIFFI_PNG_LEVEL) == 0 &&
+            spng_set_option(ctx, SPNG_FILTER_CHOICE, NIFFI_PNG_FILTERS) == 0 &&
             spng_encode_image(ctx, rgba, len, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) == 0)
             rc = 0;
         spng_ctx_free(ctx);
