@@ -332,6 +332,23 @@ if(NIFF_BUILD_TESTS)
             set_tests_properties(${name} PROPERTIES LABELS quick)
         endif()
     endforeach()
+    # test_alloc_promise counts the C library's allocator calls through GNU ld's --wrap
+    # (gcc or clang on Linux); elsewhere it only skips.
+    if(TARGET test_alloc_promise AND CMAKE_SYSTEM_NAME STREQUAL "Linux"
+       AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+        include(CheckCSourceCompiles)
+        set(CMAKE_REQUIRED_LINK_OPTIONS "-Wl,--wrap=malloc")
+        check_c_source_compiles("#include <stdlib.h>
+void *__real_malloc(size_t n);
+void *__wrap_malloc(size_t n) { return __real_malloc(n); }
+int main(void) { void *p = malloc(1); free(p); return 0; }" NIFF_HAVE_LD_WRAP)
+        unset(CMAKE_REQUIRED_LINK_OPTIONS)
+        if(NIFF_HAVE_LD_WRAP)
+            target_compile_definitions(test_alloc_promise PRIVATE NIFF_ALLOC_WRAP=1)
+            target_link_options(test_alloc_promise PRIVATE
+                "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free")
+        endif()
+    endif()
     # The independent glTF evaluator (tests/gltf_eval.h) reads JSON with cJSON, not with
     # niff's code; without libcjson (e.g. the MIPS cross build) its test only skips.
     find_path(NIFF_CJSON_INCLUDE_DIR cjson/cJSON.h)

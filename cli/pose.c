@@ -534,7 +534,7 @@ int cli_pose(int argc, char **argv)
                 name, bind->spread.max, bind->spread.rms, bind->spread.max_relative,
                 bind->spread.rms_relative, bind->spread.model_size);
     }
-    if (niff_copy_spread_measure(f, world, &spread, &err) != 0) {
+    if (niff_copy_spread_measure(f, world, NULL, &spread, &err) != 0) {
         cli_print_diagnostic(stderr, name, &err);
         goto done;
     }

@@ -156,14 +156,14 @@ static void test_spread_arm(void)
     CHECK(f != NULL);
     if (!f) return;
     niff_pose *p = niff_pose_create(f, NULL, &err);
-    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, NULL, &sp, &err), 0);
     CHECK_EQ_U64(sp.pair_num, 8);
     CHECK_NEAR(sp.max, 0, 1e-6);
     CHECK_NEAR(sp.model_size, sqrt(18.0), 1e-6);
     const float r[3] = {0, 0, RAD(90)};
     niff_pose_set_rotate(p, niff_node_find(f, "elbow"), r);
     niff_pose_update(p);
-    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, NULL, &sp, &err), 0);
     CHECK_NEAR(sp.max, 1, 1e-6);
     CHECK_NEAR(sp.rms, sqrt(0.75), 1e-6);
     CHECK_EQ_U64(sp.weighted_pair_num, 8); /* 75/25 and 25/75 weights */
@@ -171,7 +171,7 @@ static void test_spread_arm(void)
     CHECK_NEAR(sp.model_size, sqrt(13.5), 1e-6);
     CHECK_NEAR(sp.max_relative, 1 / sqrt(13.5), 1e-6);
     CHECK_NEAR(sp.rms_relative, sqrt(0.75) / sqrt(13.5), 1e-6);
-    CHECK_EQ_INT(niff_copy_spread_measure(NULL, p->world, &sp, &err), -1);
+    CHECK_EQ_INT(niff_copy_spread_measure(NULL, p->world, NULL, &sp, &err), -1);
     CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
     niff_pose_free(p);
     niff_free(f);

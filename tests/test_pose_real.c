@@ -275,7 +275,7 @@ static void test_kirikobu_reaches_its_bind_pose(void)
     uint32_t j0 = niff_node_id(f, NIFF_TAG_JOINT_LIST, 0),
              eff = niff_node_id(f, NIFF_TAG_EFFECTOR_LIST, 0);
     uint32_t root = niff_node_id(f, NIFF_TAG_CHAIN_ROOT_LIST, 0);
-    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, NULL, &sp, &err), 0);
     printf("kirikobu frame 0: copies max %.4g rms %.4g (%.3g of the model size %.4g)\n", sp.max,
            sp.rms, sp.max_relative, sp.model_size);
     CHECK(sp.max > 0.5);
@@ -284,7 +284,7 @@ static void test_kirikobu_reaches_its_bind_pose(void)
     CHECK_EQ_INT(niff_pose_set_ik_goal(p, eff, goal), 1);
     CHECK_EQ_INT(niff_pose_set_ik_up(p, root, up), 1);
     niff_pose_update(p);
-    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, &sp, &err), 0);
+    CHECK_EQ_INT(niff_copy_spread_measure(f, p->world, NULL, &sp, &err), 0);
     printf("kirikobu at the bind pose's goal (%.9g, %.9g, %.9g) and up point (%.9g, %.9g, %.9g): "
            "copies max %.3g rms %.3g (%.3g / %.3g of the model size %.4g)\n",
            goal[0], goal[1], goal[2], up[0], up[1], up[2], sp.max, sp.rms, sp.max_relative,

@@ -235,11 +235,17 @@ typedef struct niff_copy_spread {
     double max_relative, rms_relative;
 } niff_copy_spread;
 
+typedef struct niff_copy_spread_opts {
+    niff_allocator allocator; /* zero: the C library; the working memory of the measure */
+} niff_copy_spread_opts;
+
 /* The spread of the WeightedPart copies of every envelope of f under the
- * world matrices `world` (niff_node_num(f) of them, e.g. pose->world).
- * Returns 0, or -1 with *err set (err may be NULL): an envelope that does not
- * compile (niff_envelope_compile's errors), out of memory. */
-int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_copy_spread *out,
+ * world matrices `world` (niff_node_num(f) of them, e.g. pose->world); opts
+ * may be NULL (defaults). Returns 0, or -1 with *err set (err may be NULL):
+ * an envelope that does not compile (niff_envelope_compile's errors), out of
+ * memory. */
+int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world,
+                             const niff_copy_spread_opts *opts, niff_copy_spread *out,
                              niff_error *err);
 
 /* Where a node's bind-pose matrix came from (niff_bind_pose.source). */

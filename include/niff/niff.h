@@ -51,7 +51,11 @@ unsigned niff_features(void);
  * fails cleanly with NIFF_E_OUT_OF_MEMORY. Sizes are never 0. Memory is freed
  * with the allocator of the options it was allocated under: a model with the
  * niff_read_opts it was read with, a check result with its niff_check_opts,
- * a pose or compiled envelope with its own options. */
+ * a pose or compiled envelope with its own options. An options struct nested
+ * in another (e.g. niff_view_opts.eval, niff_gltf_opts.eval) whose allocator
+ * is not set (any function NULL) takes the outer struct's allocator; one that
+ * is set is kept. With a custom allocator no libniff function allocates from
+ * the C library (tests/test_alloc_promise.c). */
 typedef struct niff_allocator {
     void *(*alloc_fn)(void *user, size_t size);
     void *(*realloc_fn)(void *user, void *ptr, size_t size);

@@ -372,7 +372,8 @@ niff_view *niff_view_create(const niff_file *f, const niff_view_opts *opts, niff
     s->internal_ = niffi_calloc(VA(s), 1, sizeof *s->internal_);
     if (!s->internal_) return fail(s, err);
     if (opts) s->internal_->opts = *opts;
-    s->internal_->opts.eval.allocator = s->allocator_;
+    s->internal_->opts.eval.allocator =
+        niffi_allocator_nested(&s->internal_->opts.eval.allocator, &s->allocator_);
     s->internal_->arena = niffi_arena_new(
         s->internal_->opts.max_alloc ? s->internal_->opts.max_alloc : NIFF_DEFAULT_MAX_ALLOC,
         VA(s));

@@ -77,7 +77,10 @@ static void *alloc_n(niffi_arena *a, size_t n, size_t size)
 
 static int gather_envelope(copy_set *s, const niff_file *f, uint32_t e, niff_error *err)
 {
-    niff_compiled_envelope *ce = niff_envelope_compile(f, e, NULL, err);
+    niff_eval_opts eo;
+    memset(&eo, 0, sizeof eo);
+    eo.allocator = niffi_allocator_of(s->alloc); /* the caller's, as everything here */
+    niff_compiled_envelope *ce = niff_envelope_compile(f, e, &eo, err);
     const niff_envelope *env = &f->envelope_list.envelope[e];
     if (!ce) return -1;
     for (uint32_t k = 0; k < ce->part_num; k++) {
@@ -239,7 +242,8 @@ static void spread_of(const copy_set *s, const niff_mat34 *world, uint32_t node_
             if (node_count[n]) node_rms[n] = sqrt(node_rms[n] / (double)node_count[n]);
 }
 
-int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_copy_spread *out,
+int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world,
+                             const niff_copy_spread_opts *opts, niff_copy_spread *out,
                              niff_error *err)
 {
     copy_set s;
@@ -248,7 +252,7 @@ int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world, niff_c
         set_error(err, NIFF_E_INVALID_ARGUMENT, "no file, matrices or result");
         return -1;
     }
-    if (gather(&s, f, NULL, err) != 0) {
+    if (gather(&s, f, opts ? &opts->allocator : NULL, err) != 0) {
         niffi_arena_free(s.arena);
         return -1;
     }

@@ -50,3 +50,8 @@ niff_allocator niffi_allocator_of(const niff_allocator *a)
     if (a) out = *a;
     return out;
 }
+
+niff_allocator niffi_allocator_nested(const niff_allocator *nested, const niff_allocator *outer)
+{
+    return niffi_allocator_of(custom(nested) ? nested : outer);
+}

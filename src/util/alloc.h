@@ -19,4 +19,8 @@ void niffi_free(const niff_allocator *a, void *ptr);
 /* The allocator to keep (a copy of *a, or all-zero for NULL). */
 niff_allocator niffi_allocator_of(const niff_allocator *a);
 
+/* The allocator of a nested options struct: its own when it is set (all
+ * three functions), else the outer one's (include/niff/niff.h). */
+niff_allocator niffi_allocator_nested(const niff_allocator *nested, const niff_allocator *outer);
+
 #endif
