@@ -65,6 +65,10 @@ endif()
 # public niff_* API, and niff_internal, a static archive of the same objects for
 # the programs of this tree that call internal niffi_* functions (tests,
 # benchmarks, fuzz replay). Where libniff is static, the two are one.
+# The renderer gives the same pixels on every machine: no multiply-add is fused
+# (src/render/render_internal.h).
+file(GLOB NIFF_RENDER_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/render/*.c")
+set_source_files_properties(${NIFF_RENDER_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(niff_objects OBJECT ${NIFF_SOURCES} ${NIFF_PRIVATE_HEADERS} ${NIFF_PUBLIC_HEADERS})
 target_include_directories(niff_objects
     PUBLIC "${PROJECT_SOURCE_DIR}/include"

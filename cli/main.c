@@ -18,6 +18,7 @@
     X(pose, "the scene posed at a time: OBJ, or node matrices and envelopes as JSON") \
     X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")       \
     X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")       \
+    X(render, "a PNG picture of the posed scene, or a contact sheet of its frames")   \
     X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
     X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")         \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")

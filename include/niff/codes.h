@@ -5,7 +5,7 @@
  * Ranges: 01xx reading / container structure, 02xx resources and I/O,
  * 03xx structure rules of the checker, 04xx references, 05xx envelope
  * semantics, 06xx other semantic rules, 07xx importing (niff/import.h), 09xx the
- * NVF writer (niff/nvf.h). */
+ * NVF writer (niff/nvf.h), 11xx rendering (niff/render.h). */
 #ifndef NIFF_CODES_H
 #define NIFF_CODES_H
 
@@ -53,6 +53,10 @@
     X(NVF_TEXTURE, 908, ERROR, "a texture does not fit TMEM as NVF stores it")           \
     X(NVF_EXTERNAL, 909, ERROR, "NVF holds no external references")                      \
     X(NVF_LIMIT, 910, ERROR, "the scene exceeds the range of an NVF field")              \
+    /* rendering: what a picture cannot be made with */                                  \
+    X(RENDER_CAMERA, 1101, ERROR, "the Cam asked for does not exist")                    \
+    X(RENDER_OPTION, 1102, ERROR, "a render option the file or the limits cannot meet")  \
+    X(RENDER_NO_PNG, 1103, ERROR, "this build writes no PNG (built without libspng)")    \
     /* 03xx-06xx: rules of the checker (src/check*.c), listed in docs/codes.md */        \
     NIFF_CHECK_CODES(X)                                                                  \
     /* 08xx: what the N64 target refuses (check --target n64, docs/n64.md) */            \

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "convert/camera.h"
 #include "convert/gltf_internal.h"
 
 /* Frames past this are not sampled (a hostile key of 4e9 would ask for it). */
@@ -61,79 +62,26 @@ uint32_t niffi_view_last_frame(const niff_file *f)
 
 /* ------------------------------------------------------------ cameras' transforms */
 
-static void sub3(const float a[3], const float b[3], float out[3])
-{
-    for (int i = 0; i < 3; i++) out[i] = a[i] - b[i];
-}
-
-static int unit3(float v[3])
-{
-    float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (!(len > 1e-12f) || !isfinite(len)) return 0;
-    for (int i = 0; i < 3; i++) v[i] /= len;
-    return 1;
-}
-
-static void cross3(const float a[3], const float b[3], float out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void world_pos(const niff_mat34 *w, float p[3])
-{
-    for (int i = 0; i < 3; i++) p[i] = w->m[i][3];
-}
-
-/* A glTF camera looks along its -Z with +Y up. The camera sits at the eye
- * Obj and looks at the look-at Obj; its up is the up Obj's position read as
- * a direction (creators 2 and 3: the up Obj at (0, 1, 0)) or as the eye plus
- * the direction (creator 5), whichever is nearer perpendicular to the view,
- * as niff_pose reads it for billboards facing the camera (docs/eval.md).
- * Without a look-at Obj it takes the eye Obj's orientation. */
+/* A glTF camera looks along its -Z with +Y up: the Cam placed as
+ * niffi_cam_frame places it (convert/camera.c); without a look-at Obj it
+ * takes the eye Obj's orientation, decomposed. */
 static void camera_trs(const gltf_ctx *c, const niff_cam *cam, const niff_mat34 *world,
                        gltf_trs *out)
 {
-    uint32_t n = c->f->obj_list.obj_num;
-    float eye[3], at[3], up[3] = {0, 1, 0}, z[3], x[3], y[3];
+    float eye[3], x[3], y[3], z[3];
+    int kind = niffi_cam_frame(c->f, cam, world, eye, x, y, z);
     memset(out, 0, sizeof *out);
     out->r[3] = 1;
     out->s[0] = out->s[1] = out->s[2] = 1;
-    if (cam->cam_eye_obj >= n) return;
-    world_pos(&world[cam->cam_eye_obj], eye);
+    if (kind == NIFFI_CAM_NO_EYE) return;
     memcpy(out->t, eye, sizeof eye);
-    if (cam->cam_lookat_obj >= n) {
+    if (cam->cam_lookat_obj >= c->f->obj_list.obj_num) {
         gltf_trs t;
         gltf_decompose(&world[cam->cam_eye_obj], &t);
         memcpy(out->r, t.r, sizeof t.r);
-        return;
+    } else if (kind == NIFFI_CAM_LOOK_AT) {
+        gltf_quat_from_basis(x, y, z, out->r);
     }
-    world_pos(&world[cam->cam_lookat_obj], at);
-    sub3(eye, at, z); /* -forward */
-    if (!unit3(z)) return;
-    if (cam->cam_up_obj < n) {
-        float u[3], rel[3];
-        world_pos(&world[cam->cam_up_obj], u);
-        sub3(u, eye, rel);
-        double cu =
-            fabs((double)u[0] * z[0] + (double)u[1] * z[1] + (double)u[2] * z[2]) /
-            (sqrt((double)u[0] * u[0] + (double)u[1] * u[1] + (double)u[2] * u[2]) + 1e-300);
-        double cr =
-            fabs((double)rel[0] * z[0] + (double)rel[1] * z[1] + (double)rel[2] * z[2]) /
-            (sqrt((double)rel[0] * rel[0] + (double)rel[1] * rel[1] + (double)rel[2] * rel[2]) +
-             1e-300);
-        memcpy(up, cr < cu ? rel : u, sizeof up);
-    }
-    cross3(up, z, x);
-    if (!unit3(x)) {
-        float alt[3] = {0, 1, 0};
-        if (fabsf(z[1]) > 0.9f) alt[1] = 0, alt[2] = 1;
-        cross3(alt, z, x);
-        if (!unit3(x)) return;
-    }
-    cross3(z, x, y);
-    gltf_quat_from_basis(x, y, z, out->r);
 }
 
 /* ------------------------------------------------------------ sampling */
@@ -391,38 +339,28 @@ int gltf_cameras(gltf_ctx *c)
         const char *nm = niff_view_name(f, cam->cam_name_index);
         char name[96];
         snprintf(name, sizeof name, "%s", nm && nm[0] ? nm : "camera");
-        float znear = cam->cam_near_clip, zfar = cam->cam_far_clip;
-        if (!(znear > 0) || !isfinite(znear))
-            znear = zfar > 0 && isfinite(zfar) ? zfar * 1e-4f : 0.01f;
+        niffi_cam_lens lens;
+        niffi_cam_lens_of(cam, &lens);
         niffi_json_object(j, NULL);
         niffi_json_string(j, "name", name);
-        if (cam->cam_type == 1) {
-            float xm = fabsf(cam->cam_right_clip - cam->cam_left_clip) / 2;
-            float ym = fabsf(cam->cam_top_clip - cam->cam_bottom_clip) / 2;
-            if (!(xm > 0) || !isfinite(xm)) xm = 1;
-            if (!(ym > 0) || !isfinite(ym)) ym = 1;
-            if (!(zfar > znear) || !isfinite(zfar)) zfar = znear + 1;
+        if (lens.ortho) {
             niffi_json_string(j, "type", "orthographic");
             niffi_json_object(j, "orthographic");
-            niffi_json_f32(j, "xmag", xm);
-            niffi_json_f32(j, "ymag", ym);
-            niffi_json_f32(j, "zfar", zfar);
-            niffi_json_f32(j, "znear", znear);
+            niffi_json_f32(j, "xmag", lens.xmag);
+            niffi_json_f32(j, "ymag", lens.ymag);
+            niffi_json_f32(j, "zfar", lens.zfar);
+            niffi_json_f32(j, "znear", lens.znear);
             niffi_json_end(j);
         } else {
-            float yfov = cam->cam_fovy * 3.14159265358979f / 180.0f;
-            if (!(yfov > 0) || !(yfov < 3.1f)) {
+            if (lens.yfov_default)
                 gltf_note(c, "Cam %u: cam_fovy %g is not a field of view: 45 degrees used",
                           (unsigned)i, (double)cam->cam_fovy);
-                yfov = 0.785398163f;
-            }
             niffi_json_string(j, "type", "perspective");
             niffi_json_object(j, "perspective");
-            if (cam->cam_aspect > 0 && isfinite(cam->cam_aspect))
-                niffi_json_f32(j, "aspectRatio", cam->cam_aspect);
-            niffi_json_f32(j, "yfov", yfov);
-            if (zfar > znear && isfinite(zfar)) niffi_json_f32(j, "zfar", zfar);
-            niffi_json_f32(j, "znear", znear);
+            if (lens.aspect > 0) niffi_json_f32(j, "aspectRatio", lens.aspect);
+            niffi_json_f32(j, "yfov", lens.yfov);
+            if (lens.zfar > 0) niffi_json_f32(j, "zfar", lens.zfar);
+            niffi_json_f32(j, "znear", lens.znear);
             niffi_json_end(j);
         }
         niffi_json_end(j);
@@ -444,6 +382,21 @@ int gltf_cameras(gltf_ctx *c)
             }
     }
     return niffi_bytes_ok(&c->b_cameras) ? 0 : -1;
+}
+
+static int unit3(float v[3])
+{
+    float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len > 1e-12f) || !isfinite(len)) return 0;
+    for (int i = 0; i < 3; i++) v[i] /= len;
+    return 1;
+}
+
+static void cross3(const float a[3], const float b[3], float out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* A rotation whose +Z is d (a directional light shines along its -Z). */
