@@ -431,34 +431,41 @@ static uint32_t fnv(const uint8_t *p, size_t n)
     return h;
 }
 
-/* Every example and real file draws something, and the same bytes on every
- * machine: the checksums of 160x120 pictures at frame 0 and frame 7 (the
- * MIPS run of this test compares them with x86-64's). */
-static void test_files(void)
+/* The checksum of the 160x120 picture of f at `frame`; 0 when not drawn. */
+static uint32_t picture_hash(const niff_file *f, float frame, uint64_t *pixels, uint32_t *mode)
 {
-    static const uint32_t example_hash[2][2] = {{0xe26ea7ca, 0xe26ea7ca}, {0xfe307612, 0xfe307612}};
-    static const uint32_t real_hash[REAL_NUM][2] = {
-        {0xacb963cd, 0xacb963cd}, {0x1d1c0405, 0xd448a80e}, {0x76fafcc0, 0x76fafcc0},
-        {0x9b9c0bd5, 0x61929383}, {0xd647b61e, 0x4b5ede67}, {0x0337f4fd, 0x68eada06},
-        {0xea333531, 0xea333531}, {0x1a13798b, 0x1a13798b}};
-    niff_error err;
-    niff_file *ex[2] = {make_arm(&err), make_cube_niff1(&err)};
     niff_render_opts o;
     memset(&o, 0, sizeof o);
     o.width = 160;
     o.height = 120;
+    o.time = frame;
+    niff_render *r = draw(f, &o);
+    if (!r) return 0;
+    uint32_t h = fnv(r->rgba, (size_t)r->width * r->height * 4);
+    if (pixels) *pixels = r->pixels_drawn;
+    if (mode) *mode = r->camera_mode;
+    niff_render_free(r);
+    return h;
+}
+
+/* Every example and real file draws something. The examples' pictures are
+ * pinned by checksum; the real files' checksums are printed by
+ * `test_render --checksums`, which .ci/run compares between the native
+ * and the big-endian MIPS build (pinned here, they would change with every
+ * improvement of the pose). */
+static void test_files(void)
+{
+    static const uint32_t example_hash[2][2] = {{0xe26ea7ca, 0xe26ea7ca}, {0xfe307612, 0xfe307612}};
+    niff_error err;
+    niff_file *ex[2] = {make_arm(&err), make_cube_niff1(&err)};
     for (int i = 0; i < 2; i++)
         for (int k = 0; k < 2; k++) {
-            o.time = k ? 7.0f : 0.0f;
-            niff_render *r = draw(ex[i], &o);
-            if (!r) continue;
-            CHECK(r->pixels_drawn > 0);
-            uint32_t h = fnv(r->rgba, (size_t)r->width * r->height * 4);
-            printf("example %d frame %d: 0x%08x\n", i, k ? 7 : 0, (unsigned)h);
+            uint64_t pixels = 0;
+            uint32_t h = picture_hash(ex[i], k ? 7.0f : 0.0f, &pixels, NULL);
+            CHECK(pixels > 0);
             if (h != example_hash[i][k])
-                TEST_FAIL_("example %d frame %d: hash 0x%08x, want 0x%08x", i, k, (unsigned)h,
-                           (unsigned)example_hash[i][k]);
-            niff_render_free(r);
+                TEST_FAIL_("example %d frame %d: checksum 0x%08x, want 0x%08x", i, k ? 7 : 0,
+                           (unsigned)h, (unsigned)example_hash[i][k]);
         }
     niff_free(ex[0]);
     niff_free(ex[1]);
@@ -466,25 +473,45 @@ static void test_files(void)
         niff_file *f = read_real(real_files[i]);
         if (!f) SKIP_SHARED("a file of ../shared/real is absent");
         for (int k = 0; k < 2; k++) {
-            o.time = k ? 7.0f : 0.0f;
-            niff_render *r = draw(f, &o);
-            if (!r) continue;
-            if (r->pixels_drawn == 0) TEST_FAIL_("%s: nothing drawn", real_files[i]);
+            uint64_t pixels = 0;
+            uint32_t mode = 0;
+            picture_hash(f, k ? 7.0f : 0.0f, &pixels, &mode);
+            if (pixels == 0) TEST_FAIL_("%s: nothing drawn", real_files[i]);
             /* no Cam with an eye Obj, and a Cam that sees only the plane's back */
             if (strcmp(real_files[i], "xy_bgm.niff") == 0 ||
                 strcmp(real_files[i], "yellow-cube.niff") == 0)
-                CHECK_EQ_U32(r->camera_mode, NIFF_RENDER_CAMERA_AUTO);
+                CHECK_EQ_U32(mode, NIFF_RENDER_CAMERA_AUTO);
             else
-                CHECK_EQ_U32(r->camera_mode, NIFF_RENDER_CAMERA_CAM);
-            uint32_t h = fnv(r->rgba, (size_t)r->width * r->height * 4);
-            printf("%s frame %d: 0x%08x\n", real_files[i], k ? 7 : 0, (unsigned)h);
-            if (h != real_hash[i][k])
-                TEST_FAIL_("%s frame %d: hash 0x%08x, want 0x%08x", real_files[i], k, (unsigned)h,
-                           (unsigned)real_hash[i][k]);
-            niff_render_free(r);
+                CHECK_EQ_U32(mode, NIFF_RENDER_CAMERA_CAM);
         }
         niff_free(f);
     }
+}
+
+/* test_render --checksums: one line per picture, for .ci/run to compare. */
+static int print_checksums(void)
+{
+    static const float frames[3] = {0, 7, 20};
+    niff_error err;
+    niff_file *ex[2] = {make_arm(&err), make_cube_niff1(&err)};
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 3; k++)
+            printf("example %d frame %g: 0x%08x\n", i, (double)frames[k],
+                   (unsigned)picture_hash(ex[i], frames[k], NULL, NULL));
+        niff_free(ex[i]);
+    }
+    for (size_t i = 0; i < REAL_NUM; i++) {
+        niff_file *f = read_real(real_files[i]);
+        if (!f) {
+            printf("%s: absent\n", real_files[i]);
+            continue;
+        }
+        for (int k = 0; k < 3; k++)
+            printf("%s frame %g: 0x%08x\n", real_files[i], (double)frames[k],
+                   (unsigned)picture_hash(f, frames[k], NULL, NULL));
+        niff_free(f);
+    }
+    return test_failed_ ? 1 : 0;
 }
 
 /* ------------------------------------------------------------ the CLI */
@@ -619,8 +646,9 @@ static void test_cli_files(void)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--checksums") == 0) return print_checksums();
     if (make_tmpdir("niff_test_render") != 0) return 1;
     RUN(test_flat_triangle);
     RUN(test_default_light);
