@@ -46,6 +46,12 @@ int cli_parse(int argc, char **argv, const cli_spec *spec, int *flag_set, const 
 int cli_parse_n(int argc, char **argv, const cli_spec *spec, int *flag_set, const char **operand,
                 int *operand_num);
 
+/* For commands of the form "IN -o OUT [flags]" (build, upgrade, optimize):
+ * takes "-o OUT" / "-o=OUT" / "--output OUT" out of argv (in place: *argc
+ * shrinks) into *out, so that cli_parse sees the rest. Returns CLI_OK, or
+ * CLI_USAGE after printing the problem (no value, given twice, or missing). */
+int cli_take_output(int *argc, char **argv, const cli_spec *spec, const char **out);
+
 /* Prints "niff CMD: <message>" and "usage: niff CMD <usage>" to stderr and
  * returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)

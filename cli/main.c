@@ -21,6 +21,7 @@
     X(render, "a PNG picture of the posed scene, or a contact sheet of its frames")   \
     X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
     X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")         \
+    X(build, "a NIFF file from the JSON of niff dump --json (edit, then build)")      \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

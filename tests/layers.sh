@@ -20,7 +20,7 @@ declare -A rank=([util]=0 [format]=1 [rules]=2 [check]=3 [build]=3 [eval]=3 [con
 # public headers that declare one room's calls (niff.h, model.h, codes.h are everyone's)
 declare -A public=([check.h]=check [build.h]=build [eval.h]=eval [view.h]=convert
     [gltf.h]=convert [wavefront.h]=convert [import.h]=import [n64.h]=import [visit.h]=format
-    [nvf.h]=nvf [render.h]=render)
+    [nvf.h]=nvf [render.h]=render [json.h]=api)
 bad=0
 complain() {
     echo "layers: $*" >&2

@@ -53,6 +53,10 @@
     X(NVF_TEXTURE, 908, ERROR, "a texture does not fit TMEM as NVF stores it")           \
     X(NVF_EXTERNAL, 909, ERROR, "NVF holds no external references")                      \
     X(NVF_LIMIT, 910, ERROR, "the scene exceeds the range of an NVF field")              \
+    /* 10xx: niff build (JSON in), upgrade, optimize */                                  \
+    X(JSON_SYNTAX, 1001, ERROR, "the text is not JSON")                                  \
+    X(JSON_VALUE, 1002, ERROR, "a JSON value is not what its field holds")               \
+    X(JSON_MEMBER, 1003, ERROR, "a JSON member is missing or unknown")                   \
     /* rendering: what a picture cannot be made with */                                  \
     X(RENDER_CAMERA, 1101, ERROR, "the Cam asked for does not exist")                    \
     X(RENDER_OPTION, 1102, ERROR, "a render option the file or the limits cannot meet")  \
