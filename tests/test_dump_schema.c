@@ -358,7 +358,8 @@ static void test_dumps_valid(void)
 {
     NEED_CLI();
     if (have_validator() != 0) {
-        if (test_in_ci()) TEST_FAIL_("python3-jsonschema is missing (.ci/run stage 1 installs it)");
+        if (test_require_shared())
+            TEST_FAIL_("python3-jsonschema is missing (.ci/run stage 1 installs it)");
         SKIP("no python3 with jsonschema");
     }
     static char json[40][600];
@@ -401,7 +402,8 @@ static void test_invalid_dumps_fail(void)
 {
     NEED_CLI();
     if (have_validator() != 0) {
-        if (test_in_ci()) TEST_FAIL_("python3-jsonschema is missing (.ci/run stage 1 installs it)");
+        if (test_require_shared())
+            TEST_FAIL_("python3-jsonschema is missing (.ci/run stage 1 installs it)");
         SKIP("no python3 with jsonschema");
     }
     char json[600];

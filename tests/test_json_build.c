@@ -92,7 +92,7 @@ static void test_round_trip_real(void)
     if (n < 8) SKIP_SHARED("../shared/real is absent");
     for (int i = 0; i < n; i++) {
         char path[600];
-        snprintf(path, sizeof path, "%s/%s", REAL_DIR, names[i]);
+        snprintf(path, sizeof path, "%s/%.255s", REAL_DIR, names[i]);
         round_trip(path, names[i]);
     }
 }
