@@ -307,7 +307,8 @@ if(NIFF_BUILD_CLI)
 endif()
 
 # ---------------------------------------------------------------- examples
-# make_examples OUTDIR writes arm.niff and cube_niff1.niff (examples/README.md) with the builder.
+# make_examples OUTDIR writes arm.niff, arm_bend.niff and cube_niff1.niff (examples/README.md)
+# with the builder.
 add_executable(make_examples "${PROJECT_SOURCE_DIR}/examples/make_examples.c")
 target_link_libraries(make_examples PRIVATE niff)
 

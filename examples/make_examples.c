@@ -1,5 +1,5 @@
-/* make_examples OUTDIR: writes OUTDIR/arm.niff and OUTDIR/cube_niff1.niff
- * with the builder (include/niff/build.h). The geometry, every group index
+/* make_examples OUTDIR: writes OUTDIR/arm.niff, OUTDIR/arm_bend.niff and
+ * OUTDIR/cube_niff1.niff with the builder (include/niff/build.h). The geometry, every group index
  * and the exact numbers are described in examples/README.md; tests build the
  * same models in memory by including this file with NIFF_EXAMPLES_NO_MAIN.
  * The output is deterministic: the same bytes on every run and host. */
@@ -381,6 +381,46 @@ niff_file *make_arm(niff_error *err)
     return make_arm_opts(NULL, err);
 }
 
+/* ---- the bending arm -----------------------------------------------------------
+ * The arm above with NIFF 2.0 channel keys (LINEAR, frames 0-30 at 30 fps):
+ * the elbow's rotate_z goes 0 -> pi/2 -> 0 (keys 0, 15, 30), so the
+ * MorphPart blends its tables 0-4 and back; the shoulder's rotate_y goes
+ * 0 -> ARM_BEND_SHOULDER -> 0 at the same keys, a small turn of the whole arm
+ * about the vertical. */
+
+#define ARM_BEND_FRAME_NUM 30
+#define ARM_BEND_ELBOW     1.57079637f /* the float nearest pi / 2 */
+#define ARM_BEND_SHOULDER  0.25f       /* radians, about 14.3 degrees */
+
+static void arm_add_bend_keys(ex_ctx *c, uint32_t obj, uint32_t channel, float peak)
+{
+    static const uint32_t frame[3] = {0, ARM_BEND_FRAME_NUM / 2, ARM_BEND_FRAME_NUM};
+    if (c->failed) return;
+    uint32_t group = c->f->obj_list.obj[obj].obj_anim_link;
+    for (int i = 0; i < 3; i++) {
+        niff_rotate_key k = {NIFF2_INTERPOLATION_TYPE_LINEAR, frame[i], i == 1 ? peak : 0.0f, 0.0f};
+        EX(c, niff_add_rotate_key(c->f, group, channel, &k, c->err));
+    }
+}
+
+/* The bending arm, its memory from opts->allocator (opts NULL: the C library). */
+niff_file *make_arm_bend_opts(const niff_build_opts *opts, niff_error *err);
+niff_file *make_arm_bend_opts(const niff_build_opts *opts, niff_error *err)
+{
+    ex_ctx c = {.f = make_arm_opts(opts, err), .err = err};
+    if (!c.f) return NULL;
+    /* Obj 0 is the shoulder, Obj 1 the elbow (make_arm_opts) */
+    arm_add_bend_keys(&c, 1, NIFF2_ANIM_CHANNEL_ROTATE_Z, ARM_BEND_ELBOW);
+    arm_add_bend_keys(&c, 0, NIFF2_ANIM_CHANNEL_ROTATE_Y, ARM_BEND_SHOULDER);
+    return ex_finish(&c);
+}
+
+niff_file *make_arm_bend(niff_error *err);
+niff_file *make_arm_bend(niff_error *err)
+{
+    return make_arm_bend_opts(NULL, err);
+}
+
 /* ---- the NIFF 1.0 cube --------------------------------------------------------
  * Corner i of the unit cube is (±0.5, ±0.5, ±0.5) with bit 0 of i for +x,
  * bit 1 for +y, bit 2 for +z. Each face is two triangles. */
@@ -492,10 +532,12 @@ int main(int argc, char **argv)
 {
     if (argc != 2 || argv[1][0] == '-') {
         fprintf(stderr, "usage: make_examples OUTDIR\n"
-                        "writes OUTDIR/arm.niff and OUTDIR/cube_niff1.niff\n");
+                        "writes OUTDIR/arm.niff, OUTDIR/arm_bend.niff and "
+                        "OUTDIR/cube_niff1.niff\n");
         return 2;
     }
     if (write_example(argv[1], "arm.niff", make_arm) ||
+        write_example(argv[1], "arm_bend.niff", make_arm_bend) ||
         write_example(argv[1], "cube_niff1.niff", make_cube_niff1))
         return 1;
     return 0;

@@ -944,15 +944,16 @@ static void test_checker_accepts(void)
     check_clean(niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_1_0), &err), "empty NIFF 1.0");
     check_clean(niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err), "empty NIFF 2.0");
     check_clean(make_arm(&err), "arm");
+    check_clean(make_arm_bend(&err), "arm_bend");
     check_clean(make_cube_niff1(&err), "cube");
 }
 
 /* The committed examples/ files are what make_examples writes today. */
 static void test_committed_examples(void)
 {
-    static const char *const files[2] = {"arm.niff", "cube_niff1.niff"};
-    niff_file *(*const make[2])(niff_error *) = {make_arm, make_cube_niff1};
-    for (int i = 0; i < 2; i++) {
+    static const char *const files[3] = {"arm.niff", "arm_bend.niff", "cube_niff1.niff"};
+    niff_file *(*const make[3])(niff_error *) = {make_arm, make_arm_bend, make_cube_niff1};
+    for (int i = 0; i < 3; i++) {
         char path[1024];
         niff_error err;
         snprintf(path, sizeof path, "%s/examples/%s", NIFF_SOURCE_DIR, files[i]);

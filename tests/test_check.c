@@ -258,9 +258,9 @@ static void test_examples_clean(void)
 
 static void test_example_files_clean(void)
 {
-    static const char *const names[] = {"arm.niff", "cube_niff1.niff"};
+    static const char *const names[] = {"arm.niff", "arm_bend.niff", "cube_niff1.niff"};
     int found = 0;
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < 3; i++) {
         char path[1024];
         snprintf(path, sizeof path, "%s/examples/%s", NIFF_SOURCE_DIR, names[i]);
         size_t size = 0;

@@ -171,6 +171,39 @@ static void test_arm_skin(void)
     niff_free(f);
 }
 
+/* arm_bend: the arm of arm.niff with the elbow bending over frames 0-30
+ * (examples/README.md): the export has the same skin and morph targets and
+ * an animation of 31 samples at 30 fps, which arm.niff's has not. */
+static void test_arm_bend_animates(void)
+{
+    niff_error err;
+    niff_file *f = read_example("arm_bend.niff");
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_gltf *g = niff_gltf_export(f, NULL, &err);
+    CHECK(g != NULL);
+    if (!g) {
+        niff_free(f);
+        return;
+    }
+    const uint8_t *bin;
+    uint32_t bin_size;
+    char *json = glb_json(g, &bin, &bin_size);
+    CHECK(json != NULL);
+    if (json) CHECK(strstr(json, "\"animations\":[{") != NULL);
+    CHECK_EQ_U32(g->report.skin_num, 1);
+    CHECK_EQ_U32(g->report.joint_num, 2);
+    CHECK_EQ_U32(g->report.morph_target_num, 8);
+    CHECK_EQ_U32(g->report.frame_first, 0);
+    CHECK_EQ_U32(g->report.frame_last, 30);
+    CHECK_EQ_U32(g->report.frame_num, 31);
+    CHECK(g->report.animation_channel_num > 0);
+    CHECK_NEAR(g->report.seconds_per_frame, 1.0f / 30, 1e-7);
+    free(json);
+    niff_gltf_free(g);
+    niff_free(f);
+}
+
 /* kirikobu: the bind pose fits to 1e-5, a vertex at 97.4 % is reported. */
 static void test_kirikobu_report(void)
 {
@@ -269,6 +302,8 @@ static void test_same_bytes_everywhere(void)
         {NIFF_SOURCE_DIR "/examples/cube_niff1.niff", 0, 0x9cdf0ecccaeb1ab8ull,
          0xc4fa4f85a1cd1ea6ull},
         {NIFF_SOURCE_DIR "/examples/arm.niff", 0, 0x76b2ed787c82f6edull, 0x8821fdd4cc618d73ull},
+        {NIFF_SOURCE_DIR "/examples/arm_bend.niff", 0, 0xd77d217f03720534ull,
+         0xda30378fa273d844ull},
     };
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         niff_error err;
@@ -502,6 +537,7 @@ int main(void)
     if (make_tmpdir("test_gltf") != 0) return 1;
     RUN(test_cube_glb);
     RUN(test_arm_skin);
+    RUN(test_arm_bend_animates);
     RUN(test_unread_indices);
     RUN(test_kirikobu_report);
     RUN(test_options);

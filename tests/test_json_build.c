@@ -101,6 +101,7 @@ static void test_round_trip_examples(void)
 {
     NEED_CLI();
     round_trip(NIFF_SOURCE_DIR "/examples/arm.niff", "arm.niff");
+    round_trip(NIFF_SOURCE_DIR "/examples/arm_bend.niff", "arm_bend.niff");
     round_trip(NIFF_SOURCE_DIR "/examples/cube_niff1.niff", "cube_niff1.niff");
 }
 

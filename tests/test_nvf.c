@@ -187,6 +187,7 @@ static const case_file cases[] = {
     {"real/xy_bgm.niff", 1, NIFF_E_OK, 1.0f},
     {"real/yellow-cube.niff", 1, NIFF_E_OK, 1.0f},
     {"examples/arm.niff", 0, NIFF_E_NVF_ENVELOPE, 1.0f},
+    {"examples/arm_bend.niff", 0, NIFF_E_NVF_ENVELOPE, 1.0f},
     {"examples/cube_niff1.niff", 0, NIFF_E_OK, 1.0f},
 };
 #define CASE_NUM (sizeof cases / sizeof cases[0])

@@ -455,10 +455,11 @@ static uint32_t picture_hash(const niff_file *f, float frame, uint64_t *pixels, 
  * improvement of the pose). */
 static void test_files(void)
 {
-    static const uint32_t example_hash[2][2] = {{0xe26ea7ca, 0xe26ea7ca}, {0xfe307612, 0xfe307612}};
+    static const uint32_t example_hash[3][2] = {
+        {0xe26ea7ca, 0xe26ea7ca}, {0xe26ea7ca, 0x8cd7ce44}, {0xfe307612, 0xfe307612}};
     niff_error err;
-    niff_file *ex[2] = {make_arm(&err), make_cube_niff1(&err)};
-    for (int i = 0; i < 2; i++)
+    niff_file *ex[3] = {make_arm(&err), make_arm_bend(&err), make_cube_niff1(&err)};
+    for (int i = 0; i < 3; i++)
         for (int k = 0; k < 2; k++) {
             uint64_t pixels = 0;
             uint32_t h = picture_hash(ex[i], k ? 7.0f : 0.0f, &pixels, NULL);
@@ -467,8 +468,7 @@ static void test_files(void)
                 TEST_FAIL_("example %d frame %d: checksum 0x%08x, want 0x%08x", i, k ? 7 : 0,
                            (unsigned)h, (unsigned)example_hash[i][k]);
         }
-    niff_free(ex[0]);
-    niff_free(ex[1]);
+    for (int i = 0; i < 3; i++) niff_free(ex[i]);
     for (size_t i = 0; i < REAL_NUM; i++) {
         niff_file *f = read_real(real_files[i]);
         if (!f) SKIP_SHARED("a file of ../shared/real is absent");
@@ -493,8 +493,8 @@ static int print_checksums(void)
 {
     static const float frames[3] = {0, 7, 20};
     niff_error err;
-    niff_file *ex[2] = {make_arm(&err), make_cube_niff1(&err)};
-    for (int i = 0; i < 2; i++) {
+    niff_file *ex[3] = {make_arm(&err), make_arm_bend(&err), make_cube_niff1(&err)};
+    for (int i = 0; i < 3; i++) {
         for (int k = 0; k < 3; k++)
             printf("example %d frame %g: 0x%08x\n", i, (double)frames[k],
                    (unsigned)picture_hash(ex[i], frames[k], NULL, NULL));
