@@ -33,6 +33,10 @@ set(CMAKE_C_EXTENSIONS OFF)
 
 # Directory-wide, so tests, benchmarks and fuzz programs are held to the same bar as the library.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# 64-bit file offsets and inode numbers on 32-bit hosts too (the MIPS build): without them,
+# readdir fails with EOVERFLOW under qemu-user on filesystems with 64-bit directory cookies,
+# and a test that lists ../shared/real finds nothing. The public API has no off_t.
+add_compile_definitions(_FILE_OFFSET_BITS=64)
 if(NIFF_WERROR)
     add_compile_options(-Werror)
 endif()
