@@ -313,27 +313,43 @@ static void test_schema_current(void)
 
 /* ---- a real validator over real dumps ----------------------------------------------- */
 
-/* 0 when python3 with jsonschema is there. */
+/* The python3 that has jsonschema: the one on PATH, or Debian's own (python3-jsonschema
+ * installs for /usr/bin/python3, which a pyenv or venv on PATH hides). */
+static const char *python = "python3";
+
+/* 0 when a python3 with jsonschema is there (and `python` names it). */
 static int have_validator(void)
 {
-    return system("python3 -c 'import jsonschema' >/dev/null 2>&1");
+    static const char *const candidates[] = {"python3", "/usr/bin/python3"};
+    for (size_t i = 0; i < sizeof candidates / sizeof candidates[0]; i++) {
+        char cmd[128];
+        snprintf(cmd, sizeof cmd, "%s -c 'import jsonschema' >/dev/null 2>&1", candidates[i]);
+        if (system(cmd) == 0) {
+            python = candidates[i];
+            return 0;
+        }
+    }
+    return -1;
 }
 
 /* Validates each JSON file against the schema; returns the validator's exit
  * status (0: all valid), its report in tmpdir/validate.txt. */
 static int validate(const char *const *files, int n)
 {
-    char cmd[16384] = "python3 -c 'import json, sys, jsonschema\n"
-                      "s = json.load(open(sys.argv[1]))\n"
-                      "jsonschema.Draft202012Validator.check_schema(s)\n"
-                      "v = jsonschema.Draft202012Validator(s)\n"
-                      "bad = 0\n"
-                      "for p in sys.argv[2:]:\n"
-                      "    errors = list(v.iter_errors(json.load(open(p))))\n"
-                      "    if errors:\n"
-                      "        e = jsonschema.exceptions.best_match(errors)\n"
-                      "        print(p, list(e.absolute_path)[:8], e.message[:200]); bad = 1\n"
-                      "sys.exit(bad)'";
+    char cmd[16384];
+    snprintf(cmd, sizeof cmd,
+             "%s -c 'import json, sys, jsonschema\n"
+             "s = json.load(open(sys.argv[1]))\n"
+             "jsonschema.Draft202012Validator.check_schema(s)\n"
+             "v = jsonschema.Draft202012Validator(s)\n"
+             "bad = 0\n"
+             "for p in sys.argv[2:]:\n"
+             "    errors = list(v.iter_errors(json.load(open(p))))\n"
+             "    if errors:\n"
+             "        e = jsonschema.exceptions.best_match(errors)\n"
+             "        print(p, list(e.absolute_path)[:8], e.message[:200]); bad = 1\n"
+             "sys.exit(bad)'",
+             python);
     append_quoted(cmd, sizeof cmd, SCHEMA_PATH);
     for (int i = 0; i < n; i++) append_quoted(cmd, sizeof cmd, files[i]);
     char out[600];
