@@ -195,7 +195,7 @@ int cli_check_json(FILE *out, const char *name, const void *data, size_t size)
     int rc = check_data(data, size, CHECK_DEFAULT_MAX_ISSUES, &opts, &fr);
     if (rc == 0) print_json(out, name, &fr); /* what check --json prints for the file */
     free(fr.shown);
-    niff_check_result_free(&fr.r);
+    niff_diag_list_free(&fr.r);
     return rc == 0 ? CLI_OK : CLI_INVALID;
 }
 
@@ -235,7 +235,7 @@ int cli_check(int argc, char **argv)
             if (fr.r.error_num > 0 || (strict && fr.r.warning_num > 0)) failed = 1;
         }
         free(fr.shown);
-        niff_check_result_free(&fr.r);
+        niff_diag_list_free(&fr.r);
         niff_n64_budget_free(&fr.budget);
     }
     free(path);

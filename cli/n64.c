@@ -369,5 +369,5 @@ void cli_n64_import_free(cli_n64_import *n)
 {
     niff_n64_budget_free(&n->before);
     niff_n64_budget_free(&n->after);
-    niff_check_result_free(&n->check);
+    niff_diag_list_free(&n->check);
 }

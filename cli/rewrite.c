@@ -47,7 +47,7 @@ static void warn_findings(const char *in, const niff_file *f)
         fprintf(stderr,
                 "niff rewrite: %s: the checker finds %u error%s (%u not shown); written as read\n",
                 in, r.error_num, r.error_num == 1 ? "" : "s", r.error_num - shown);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
 }
 
 /* niff_write_file, or for "-" the same bytes to standard output. 0 on success,

@@ -55,20 +55,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const niff_error *d = &r.diag[0];
         if (d->code != err.code || d->offset != err.offset || strcmp(d->path, err.path) != 0)
             abort();
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         return 0;
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
 
     niff_check_result m;
     rc = niff_check(f, NULL, &m);
     check_result(&m, rc);
-    niff_check_result_free(&m);
+    niff_diag_list_free(&m);
     niff_check_opts quiet = {.flags = NIFF_CHECK_NO_WARNINGS};
     rc = niff_check(f, &quiet, &m);
     check_result(&m, rc);
     if (m.warning_num) abort();
-    niff_check_result_free(&m);
+    niff_diag_list_free(&m);
     niff_free(f);
     return 0;
 }

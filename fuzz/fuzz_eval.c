@@ -86,7 +86,7 @@ static uint32_t check_errors(const uint8_t *data, size_t size, int *done, uint32
         niff_check_result r;
         int rc = niff_check_memory(data, size, &co, &r);
         *errors = rc < 0 ? UINT32_MAX : r.error_num; /* out of memory: no verdict */
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         *done = 1;
     }
     return *errors;

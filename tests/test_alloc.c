@@ -177,7 +177,7 @@ static outcome check_outcome(int rc, niff_check_result *res)
         r.digest = mix_u32(diag_digest(res), (uint32_t)rc);
     }
     if (!sorted(res)) r.code = NIFF_E_MODEL;
-    niff_check_result_free(res);
+    niff_diag_list_free(res);
     return r;
 }
 

@@ -175,12 +175,12 @@ static void promise_file(const char *path)
         niff_check_result res;
         arm();
         int rc = niff_check(ref, &o, &res);
-        niff_check_result_free(&res);
+        niff_diag_list_free(&res);
         DISARM("niff_check");
         CHECK(rc >= 0);
         arm();
         rc = niff_check_memory(data, size, &o, &res);
-        niff_check_result_free(&res);
+        niff_diag_list_free(&res);
         DISARM("niff_check_memory");
         CHECK(rc >= 0);
     }

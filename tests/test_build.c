@@ -934,7 +934,7 @@ static void check_clean(niff_file *f, const char *what)
         niff_check_format(&r.diag[0], line, sizeof line);
         TEST_FAIL_("%s: %u errors, %u warnings, first: %s", what, r.error_num, r.warning_num, line);
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 

@@ -201,7 +201,7 @@ static void expect_bytes(const bytes *b, const niff_check_result *base, const wa
     niff_check_result r;
     niff_check_memory(b->data, b->size, NULL, &r);
     expect(&r, base, w, n);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     if (!refuse) return;
     niff_error err;
     niff_file *m = niff_read_memory(b->data, b->size, NULL, &err);
@@ -217,7 +217,7 @@ static void expect_model(const niff_file *f, const niff_check_result *base, cons
     niff_check_result r;
     niff_check(f, NULL, &r);
     expect(&r, base, w, n);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     if (refuse) expect_refused(f, &w[0]);
 }
 
@@ -246,12 +246,12 @@ static void test_examples_clean(void)
     CHECK_EQ_INT(niff_check(a, NULL, &r), 0);
     CHECK_EQ_U32(r.error_num, 0);
     if (r.error_num) print_diags(&r);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     CHECK_EQ_INT(niff_check(c, NULL, &r), 0);
     CHECK_EQ_U32(r.error_num, 0);
     CHECK_EQ_U32(r.warning_num, 0);
     if (r.diag_num) print_diags(&r);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(a);
     niff_free(c);
 }
@@ -271,7 +271,7 @@ static void test_example_files_clean(void)
         CHECK_EQ_INT(niff_check_memory(data, size, NULL, &r), 0);
         CHECK_EQ_U32(r.error_num, 0);
         if (r.error_num) print_diags(&r);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         free(data);
     }
     if (!found) SKIP("examples/*.niff not generated");
@@ -601,7 +601,7 @@ static void test_ref_weight_group(void)
                  b.g->weight_list.weight_group_num);
         CHECK_STR(line, want_line);
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     bytes_free(&b);
 }
 
@@ -806,7 +806,7 @@ static void test_color_index_unused(void)
                 strcmp(r.diag[i].message, "8 outside ColorList.vtx_color_group[0] (8 colours); no "
                                           "Mat of its triangles reads it") == 0;
     CHECK(said);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     /* the Mat's second cycle multiplies in the vertex colour */
     uint32_t cc = OFF(b.g, niffi_t_mat, m, niff_mat, mat_color_type1, 0);
     patch(&b, cc, NIFF_MAT_CC_NIFF_PRIM, NIFF_MAT_CC_NIFF_PRIM | NIFF_MAT_CC_NIFF_VTX);
@@ -895,7 +895,7 @@ static void test_local_light_unused(void)
     niff_check_result r;
     niff_check(f, NULL, &r);
     CHECK_EQ_U32(r.error_num, 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     f->mat_list.mat[0].local_light_index = 1;
     b = to_bytes(f);
     at = OFF(b.g, niffi_t_mat, &b.g->mat_list.mat[0], niff_mat, local_light_index, 0);
@@ -986,7 +986,7 @@ static void test_blend2niff_style(void)
     CHECK_EQ_U32(n454, 1);
     CHECK_EQ_U32(n455, 1);
     if (r.error_num) print_diags(&r);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     CHECK(niff_write_memory(f, NULL, NULL, 0, &err) > 0);
     niff_free(f);
 }
@@ -1018,7 +1018,7 @@ static void test_st_index_unused(void)
                        "textured") == 0;
     CHECK(said);
     if (!said) print_diags(&r);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     /* a TEX bit in any word of either cycle makes it read */
     static const struct {
         size_t member;
@@ -1449,7 +1449,7 @@ static void test_weight_sum(void)
     niff_check_result r;
     CHECK_EQ_INT(niff_check_memory(b.data, b.size, &o, &r), 0);
     for (uint32_t i = 0; i < r.diag_num; i++) CHECK(r.diag[i].code != NIFF_E_WEIGHT_SUM);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     bytes_free(&b);
 }
 
@@ -1480,7 +1480,7 @@ static void test_unreferenced_group(void)
     want w[] = {{NIFF_E_UNREFERENCED_GROUP, b.g->vtx_list.vtx_group[g].offset, path}};
     expect(&r, &base_arm, w, 1);
     CHECK_EQ_U32(r.warning_num, base_arm.warning_num + 1);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     bytes_free(&b);
     niff_free(f);
 }
@@ -1505,7 +1505,7 @@ static void test_unreferenced_node(void)
     niff_check(f, NULL, &r);
     expect(&r, &base_arm, w, 2);
     CHECK_EQ_U32(r.warning_num, base_arm.warning_num + 2);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     bytes_free(&b);
     niff_free(f);
 }
@@ -1632,15 +1632,15 @@ static void test_sorted_and_formatted(void)
     niff_check_memory(b.data, b.size, &quiet, &q);
     CHECK_EQ_U32(q.warning_num, 0);
     CHECK_EQ_U32(q.error_num, 2);
-    niff_check_result_free(&q);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&q);
+    niff_diag_list_free(&r);
     /* NULL / empty input is a diagnostic, not a crash */
     CHECK_EQ_INT(niff_check(NULL, NULL, &r), 1);
     CHECK_EQ_INT(r.diag[0].code, NIFF_E_INVALID_ARGUMENT);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     CHECK_EQ_INT(niff_check_memory("", 0, NULL, &r), 1);
     CHECK_EQ_INT(r.diag[0].code, NIFF_E_TRUNCATED);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     bytes_free(&b);
 }
 
@@ -1765,7 +1765,7 @@ int main(void)
     RUN(test_sorted_and_formatted);
     RUN(test_codes_documented);
 
-    niff_check_result_free(&base_arm);
-    niff_check_result_free(&base_cube);
+    niff_diag_list_free(&base_arm);
+    niff_diag_list_free(&base_cube);
     return test_summary();
 }

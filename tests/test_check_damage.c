@@ -40,7 +40,7 @@ static void check_one(const uint8_t *data, size_t size, int deep)
     int rc = niff_check_memory(data, size, NULL, &r);
     result_invariants(&r, rc);
     if (!deep) {
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         return;
     }
     niff_error err;
@@ -61,10 +61,10 @@ static void check_one(const uint8_t *data, size_t size, int deep)
             CHECK(n > 0);
         }
         CHECK(niff_write_memory(f, NULL, NULL, 0, &err) > 0);
-        niff_check_result_free(&m);
+        niff_diag_list_free(&m);
         niff_free(f);
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
 }
 
 static void sweep(const char *what, niff_file *(*make)(niff_error *), uint32_t deep_every)
@@ -124,7 +124,7 @@ static void test_truncated(void)
         int rc = niff_check_memory(data, n, NULL, &r);
         result_invariants(&r, rc);
         CHECK_EQ_INT(rc, 1);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
     }
     free(data);
 }

@@ -108,7 +108,7 @@ static niff_code damaged(subject *s, const uint8_t *d, size_t n, const char *wha
                            "not the reader's error %d at %u",
                            s->name, what, at, rc, r.diag_num, (int)err.code, err.offset);
         }
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         return err.code;
     }
     /* A model: it writes, reads back and checks. niff_check does the first
@@ -123,7 +123,7 @@ static niff_code damaged(subject *s, const uint8_t *d, size_t n, const char *wha
             TEST_FAIL_("%s, %s at 0x%zx: read, but does not write and read back: %s: %s", s->name,
                        what, at, r.diag[i].path, r.diag[i].message);
     s->failed_checks += rc == 1;
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
     return NIFF_E_OK;
 }

@@ -482,7 +482,7 @@ static void export_same(niff_file *f, niff_file *broken, int same_bytes)
     CHECK_EQ_INT(niff_check(broken, NULL, &r), 0);
     CHECK_EQ_U32(r.error_num, 0);
     CHECK(r.warning_num > 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_gltf *a = niff_gltf_export(f, NULL, &err), *b = niff_gltf_export(broken, NULL, &err);
     CHECK(a != NULL && b != NULL);
     if (a && b) {

@@ -167,7 +167,7 @@ static uint32_t check_errors(const niff_file *f)
         fprintf(stderr, "  %s\n", line);
     }
     uint32_t n = r.error_num + r.warning_num;
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     return n;
 }
 

@@ -273,7 +273,7 @@ static void test_edit_rename_and_weight(void)
         niff_check_result cr;
         niff_check(f, NULL, &cr);
         CHECK_EQ_U32(cr.error_num, 0);
-        niff_check_result_free(&cr);
+        niff_diag_list_free(&cr);
         CHECK_STR(f->name_list.name[3].name, "stump_of_the_tree");
         CHECK(f->weight_list.weight_group[0].weight[1] == 50.0f);
         niff_free(f);
@@ -369,7 +369,7 @@ static void test_edit_delete_vertex(void)
         niff_check_result cr;
         niff_check(f, NULL, &cr);
         CHECK_EQ_U32(cr.error_num, 0);
-        niff_check_result_free(&cr);
+        niff_diag_list_free(&cr);
         CHECK_EQ_U32(f->vtx_list.vtx_group[g].vtx_num, vtx_before - 1);
         CHECK_EQ_U32(f->tri_list.tri_group[0].tri_num, tri_before - removed);
         for (uint32_t i = 0; i < f->tri_list.tri_group[0].tri_num; i++)
@@ -433,7 +433,7 @@ static void test_keep_derived(void)
         niff_check(f, NULL, &cr);
         const niff_error *e = niff_check_first_error(&cr);
         CHECK(e && e->code == NIFF_E_THIS_INDEX);
-        niff_check_result_free(&cr);
+        niff_diag_list_free(&cr);
         niff_free(f);
     }
     /* without --keep-derived: recomputed, and the bytes are the example's */

@@ -262,7 +262,7 @@ static void test_clean_quad(void)
     niff_check_result r = check_n64(f, 0, 0);
     CHECK_EQ_U32(r.error_num, 0);
     CHECK_EQ_U32(r.warning_num, 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_n64_budget b;
     CHECK_EQ_INT(niff_n64_budget_of(f, NULL, NULL, &b, NULL), 0);
     CHECK_NEAR(b.scale, 20, 0);
@@ -309,10 +309,10 @@ static void test_s16_range(void)
                               "this group are; scales 1 to 16.3835 fit the model above its "
                               "detail 1");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     r = check_n64(f, 10, 0);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_S16_RANGE), 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 
@@ -332,11 +332,11 @@ static void test_merge(void)
                               "(vtx[0] and vtx[3], 0.01 apart, both become s16 (0, 0, "
                               "0)); a larger scale keeps them apart");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     r = check_n64(f, 200, 0);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_MERGE), 0);
     CHECK_EQ_U32(r.warning_num, 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 
@@ -359,12 +359,12 @@ static void test_textures(void)
     } else {
         TEST_FAIL_("no W0803");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     /* 1% of RDRAM is 41943 bytes: 32768 + Vtx and display list fit, so W0809 only at 1% of a
        256x128 */
     r = check_n64(f, 0, 1);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_RDRAM), 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 
     q.w = 256;
@@ -376,7 +376,7 @@ static void test_textures(void)
         CHECK_STR(d->message, "65632 bytes (Vtx 64, display lists 32, textures 65536) are more "
                               "than 1% of the N64's 4 MB RDRAM, which also holds code, frame "
                               "buffers and the z-buffer");
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 
     /* wrapped 30x30: W0804 on tex_wrap_s; clamped in S only: on tex_wrap_t */
@@ -387,7 +387,7 @@ static void test_textures(void)
     CHECK_EQ_U32(r.warning_num, 1);
     d = find(&r, NIFF_E_N64_TEX_POW2);
     if (d) CHECK_STR(d->path, "TexList.tex[0].tex_wrap_s");
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
     q.wrap_s = NIFF_TEX_CLAMP_S;
     q.wrap_t = NIFF_TEX_MIRROR_T;
@@ -396,7 +396,7 @@ static void test_textures(void)
     d = find(&r, NIFF_E_N64_TEX_POW2);
     if (d) CHECK_STR(d->path, "TexList.tex[0].tex_wrap_t");
     CHECK(d != NULL);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 
     /* YUV: the one error */
@@ -408,7 +408,7 @@ static void test_textures(void)
     r = check_n64(f, 0, 0);
     CHECK_EQ_U32(r.error_num, 1);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_YUV), 1);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 
     /* CI4 with 16 colours is fine, with 17 W0806 */
@@ -417,7 +417,7 @@ static void test_textures(void)
     f = quad(&q);
     r = check_n64(f, 0, 0);
     CHECK_EQ_U32(r.warning_num, 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
     q.colours = 17;
     f = quad(&q);
@@ -430,7 +430,7 @@ static void test_textures(void)
                               "with -noreduct)");
     else
         TEST_FAIL_("no W0806");
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 
@@ -445,7 +445,7 @@ static void test_external(void)
     }
     niff_check_result r = check_n64(f, 0, 0);
     CHECK_EQ_U32(r.error_num + r.warning_num, 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_external_name_list *l = &f->external_name_list;
     /* from the model's arena, which niff_free releases */
     l->external_name = niffi_alloc(f, sizeof *l->external_name);
@@ -456,7 +456,7 @@ static void test_external(void)
     CHECK_EQ_U32(count(&r, NIFF_E_N64_EXTERNAL), 1);
     const niff_error *d = find(&r, NIFF_E_N64_EXTERNAL);
     if (d) CHECK_STR(d->path, "ExternalNameList");
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 
@@ -489,7 +489,7 @@ static void test_ci_img(void)
         CHECK_STR(d->message, "128x64 texels at 8 bits need 8192 bytes of TMEM, more than 2048 "
                               "(the palette takes half); 32x64 fits");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_n64_budget b;
     CHECK_EQ_INT(niff_n64_budget_of(f, NULL, NULL, &b, NULL), 0);
     CHECK_EQ_U64(b.texture_bytes, 8192);
@@ -521,11 +521,11 @@ static void test_dark_light(void)
         CHECK_STR(d->message, "ambient 0, 0, 0 and no DirLight: niff2nvf drops this light (what "
                               "it lit would be black)");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     l->light[0].ambient_g = 0.2f;
     r = check_n64(f, 0, 0);
     CHECK_EQ_U32(count(&r, NIFF_E_N64_DARK_LIGHT), 0);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_free(f);
 }
 
@@ -567,7 +567,7 @@ static void test_real_files(void)
         }
         if (strcmp(got, real_n64[k].warn) != 0)
             TEST_FAIL_("%s: got \"%s\", want \"%s\"", real_n64[k].name, got, real_n64[k].warn);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         /* fitted, each checks with no error and no N64 diagnostic */
         niff_error err;
         niff_file *f = niff_read_file(path, NULL, &err);
@@ -582,7 +582,7 @@ static void test_real_files(void)
         for (uint32_t i = 0; i < r.diag_num; i++)
             n64 += r.diag[i].code >= 800 && r.diag[i].code < 900;
         if (n64) TEST_FAIL_("%s fitted: %u N64 diagnostics", real_n64[k].name, n64);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         niff_free(f);
     }
 }
@@ -660,7 +660,7 @@ static void test_fit_keeps_pose(void)
     niff_check_result cr = check_n64(b, 0, 0);
     CHECK_EQ_U32(cr.error_num, 0);
     CHECK_EQ_U32(cr.warning_num, 0);
-    niff_check_result_free(&cr);
+    niff_diag_list_free(&cr);
 
     niff_pose *pa, *pb;
     niff_compiled_envelope *ea, *eb;
@@ -752,7 +752,7 @@ static void test_fit_textures(void)
         niff_check_result cr = check_n64(f, 0, 0);
         CHECK_EQ_U32(cr.error_num, 0);
         CHECK_EQ_U32(cr.warning_num, 0);
-        niff_check_result_free(&cr);
+        niff_diag_list_free(&cr);
         niff_free(f);
     }
 }

@@ -153,11 +153,11 @@ static void test_library(void)
         niff_check_result r;
         CHECK_EQ_INT(niff_check_memory(b.data, b.size, NULL, &r), 0);
         expect_pinned(rf->name, &r, rf);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         /* the model as read checks the same: niff_check serialises it first */
         CHECK_EQ_INT(niff_check(f, NULL, &r), 0);
         expect_pinned(rf->name, &r, rf);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
 
         /* default options: the read model is written back as it was */
         size_t n = niff_write_memory(f, NULL, NULL, 0, &err);

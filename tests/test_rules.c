@@ -95,7 +95,7 @@ static void expect_agree(const niff_file *f, niff_code code, const char *path, s
     CHECK_EQ_INT(err.has_offset, 1);
     CHECK_EQ_U32(err.offset, want);
     niff_envelope_free(env);
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     both_free(&b);
 }
 
@@ -142,7 +142,7 @@ static void test_all_none_vtx_nv_groups(void)
         niff_check_result r;
         niff_check_memory(b.data, b.size, NULL, &r);
         CHECK_EQ_U32(r.error_num, 0);
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         niff_error err;
         niff_compiled_envelope *env = niff_envelope_compile(b.g, 0, NULL, &err);
         CHECK(env != NULL);
@@ -227,7 +227,7 @@ static void test_table_num(void)
     const niff_error *d = find(&r, NIFF_E_TABLE_NUM);
     CHECK(d != NULL);
     if (d) CHECK_STR(d->path, "EnvelopeList.envelope[0].morph_part[0].table_num");
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
     CHECK(ce == NULL);
     CHECK_EQ_INT(err.code, NIFF_E_TABLE_NUM);

@@ -4,7 +4,7 @@
  *   niff_check(file, NULL, &r);
  *   for (uint32_t i = 0; i < r.diag_num; i++)
  *       printf("0x%06x %s\n", r.diag[i].offset, r.diag[i].message);
- *   niff_check_result_free(&r);
+ *   niff_diag_list_free(&r);
  *
  * The checker serialises the model, reads the bytes back and runs its rules
  * on what it read, so every diagnostic carries the byte offset of the field
@@ -70,7 +70,7 @@ typedef niff_diag_list niff_check_result;
 /* Check a model (read or built). Returns 0 when there is no error (warnings
  * allowed), 1 when there are errors, -1 when the checker itself ran out of
  * memory (out then holds one NIFF_E_OUT_OF_MEMORY diagnostic if it could be
- * stored). Always fills *out; free it with niff_check_result_free(). */
+ * stored). Always fills *out; free it with niff_diag_list_free(). */
 int niff_check(const niff_file *file, const niff_check_opts *opts, niff_check_result *out);
 
 /* Check the bytes of a file. A read failure becomes the (only) diagnostic,
@@ -86,9 +86,6 @@ const niff_error *niff_check_first_error(const niff_check_result *r);
  * newline: "0x00b684: error E0412 PATH: MESSAGE". Returns what snprintf
  * returns. */
 int niff_check_format(const niff_error *d, char *buf, size_t size);
-
-/* = niff_diag_list_free. */
-void niff_check_result_free(niff_check_result *r);
 
 /* ---- N64 budget figures ------------------------------------------------------------
  * What a model costs on the N64 at the options' scale and vertex buffer, as

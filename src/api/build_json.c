@@ -59,7 +59,7 @@ static int check_built(const uint8_t *buf, size_t size, const niff_json_opts *o,
         else if (!e)
             niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory while checking");
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     return rc == 0 ? 0 : -1;
 }
 

@@ -65,13 +65,13 @@ static int write_checked(const niff_file *f, const niff_write_opts *opts, uint8_
             *err = *e;
         else if (!e)
             niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory while checking");
-        niff_check_result_free(&r);
+        niff_diag_list_free(&r);
         niffi_free(alloc, *out);
         *out = NULL;
         *out_size = 0;
         return -1;
     }
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
     return 0;
 }
 

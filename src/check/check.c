@@ -229,7 +229,7 @@ int niff_check(const niff_file *file, const niff_check_opts *opts, niff_check_re
         niffi_free(c.alloc, buf);
     }
     int rc = finish(&c);
-    if (out == &dummy) niff_check_result_free(&dummy);
+    if (out == &dummy) niff_diag_list_free(&dummy);
     return rc;
 }
 
@@ -242,7 +242,7 @@ int niff_check_memory(const void *data, size_t size, const niff_check_opts *opts
     init(&c, opts, out);
     check_bytes(&c, data, size);
     int rc = finish(&c);
-    if (out == &dummy) niff_check_result_free(&dummy);
+    if (out == &dummy) niff_diag_list_free(&dummy);
     return rc;
 }
 
@@ -271,9 +271,4 @@ int niff_check_format(const niff_error *d, char *buf, size_t size)
     return snprintf(buf, size, "%s%s %s %s: %s", off,
                     d->severity == NIFF_SEVERITY_WARNING ? "warning" : "error",
                     niff_code_name(d->code, code), d->path[0] ? d->path : "(file)", d->message);
-}
-
-void niff_check_result_free(niff_check_result *r)
-{
-    niff_diag_list_free(r);
 }

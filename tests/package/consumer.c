@@ -92,7 +92,7 @@ int main(int argc, char **argv)
     niff_check_result r;
     niff_check(f, NULL, &r);
     unsigned problems = r.error_num + r.warning_num;
-    niff_check_result_free(&r);
+    niff_diag_list_free(&r);
 
     /* The forearm's first vertex is (3, 0.5, 0) in the world, (1, 0.5, 0) from
      * the elbow at (2, 0, 0); a quarter turn about the elbow's Z takes it to
