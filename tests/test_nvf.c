@@ -55,18 +55,27 @@ static int write_bytes(const char *path, const void *data, size_t size)
 /* ---- the runtime's triangles ---------------------------------------------- */
 
 typedef struct pts {
-    float *v; /* 3 per corner */
+    float *v;         /* 3 per corner */
+    uint8_t *blended; /* per corner: a WeightedPart or MorphPart vertex */
     size_t n, cap;
 } pts;
 
-static void pts_add(pts *p, const float *xyz)
+static void pts_add(pts *p, const float *xyz, int blended)
 {
     if (p->n == p->cap) {
         p->cap = p->cap ? p->cap * 2 : 1024;
         p->v = realloc(p->v, p->cap * 3 * sizeof *p->v);
-        if (!p->v) abort();
+        p->blended = realloc(p->blended, p->cap);
+        if (!p->v || !p->blended) abort();
     }
+    p->blended[p->n] = (uint8_t)blended;
     memcpy(&p->v[3 * p->n++], xyz, 3 * sizeof *p->v);
+}
+
+static void pts_free(pts *p)
+{
+    free(p->v);
+    free(p->blended);
 }
 
 #define MAX_TIMES 3
@@ -94,7 +103,7 @@ static int nvfrun(const char *nvf, const float *times, int time_num, pts *drawn)
             int obj;
             if (sscanf(line, "T %d %f %f %f %f %f %f %f %f %f", &obj, &c[0], &c[1], &c[2], &c[3],
                        &c[4], &c[5], &c[6], &c[7], &c[8]) == 10)
-                for (int k = 0; k < 3; k++) pts_add(&drawn[block], &c[3 * k]);
+                for (int k = 0; k < 3; k++) pts_add(&drawn[block], &c[3 * k], 0);
         }
     }
     if (pclose(p) != 0 && load == 0) load = -101; /* crashed after loading */
@@ -131,9 +140,11 @@ static void niff_corners(const niff_file *f, float frame, float scale, pts *out)
         const niff_view_mesh *me = &v->mesh[m];
         for (uint32_t p = 0; p < me->prim_num; p++)
             for (uint32_t i = 0; i < 3 * me->prim[p].tri_num; i++) {
-                const float *q = &me->posed_position[3 * (size_t)me->prim[p].index[i]];
+                uint32_t vi = me->prim[p].index[i];
+                const float *q = &me->posed_position[3 * (size_t)vi];
                 float s[3] = {q[0] * scale, q[1] * scale, q[2] * scale};
-                pts_add(out, s);
+                uint32_t kind = me->part_num ? me->part[me->vtx_part[vi]].kind : 0;
+                pts_add(out, s, kind == NIFF_TAG_WEIGHTED_PART || kind == NIFF_TAG_MORPH_PART);
             }
     }
     niff_view_free(v);
@@ -146,22 +157,35 @@ static int cmp_float(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-/* Nearest-neighbour distances of a's corners to b's: max and median. */
-static void nearest(const pts *a, const pts *b, float *max, float *median)
+#define BOUND_RIGID   1.0f /* static and rigid corners, NVF units */
+#define BOUND_BLENDED 3.0f /* WeightedPart / MorphPart corners */
+#define BOUND_MEDIAN  0.6f
+
+/* Nearest-neighbour distances of a's corners to b's: the median, and the
+ * worst of the corners the bound of `bound_of` (a or b, whichever knows
+ * which corners are blended: the nearest one's kind for b) puts at 1 and 3. */
+static void nearest(const pts *a, const pts *b, int kinds_in_a, float *rigid_max,
+                    float *blended_max, float *median)
 {
     float *d = malloc((a->n + 1) * sizeof *d);
     if (!d) abort();
-    *max = 0;
+    *rigid_max = *blended_max = 0;
     for (size_t i = 0; i < a->n; i++) {
         float best = INFINITY;
+        size_t at = 0;
         for (size_t j = 0; j < b->n; j++) {
             float dx = a->v[3 * i] - b->v[3 * j], dy = a->v[3 * i + 1] - b->v[3 * j + 1],
                   dz = a->v[3 * i + 2] - b->v[3 * j + 2];
             float e = dx * dx + dy * dy + dz * dz;
-            if (e < best) best = e;
+            if (e < best) {
+                best = e;
+                at = j;
+            }
         }
         d[i] = sqrtf(best);
-        if (d[i] > *max) *max = d[i];
+        int blended = kinds_in_a ? a->blended[i] : b->n ? b->blended[at] : 0;
+        float *mx = blended ? blended_max : rigid_max;
+        if (d[i] > *mx) *mx = d[i];
     }
     qsort(d, a->n, sizeof *d, cmp_float);
     *median = a->n ? d[a->n / 2] : 0;
@@ -171,24 +195,18 @@ static void nearest(const pts *a, const pts *b, float *max, float *median)
 /* ---- the files ----------------------------------------------------------- */
 
 typedef struct case_file {
-    const char *path;  /* relative to ../shared or the source tree */
-    int shared;        /* 1: under ../shared */
-    niff_code expect;  /* NIFF_E_OK: converts and must pass the judge */
-    float max_allowed; /* corner distance bound (1 static / rigid) */
+    const char *path; /* relative to ../shared or the source tree */
+    int shared;       /* 1: under ../shared */
+    niff_code expect; /* NIFF_E_OK: converts and must pass the judge */
 } case_file;
 
 static const case_file cases[] = {
-    {"real/LMS-lod.niff", 1, NIFF_E_OK, 1.0f},
-    {"real/bathroom.niff", 1, NIFF_E_NVF_TEXTURE, 1.0f},
-    {"real/cube.niff", 1, NIFF_E_OK, 1.0f},
-    {"real/env_animal.niff", 1, NIFF_E_NVF_IK, 1.0f},
-    {"real/kirikobu.niff", 1, NIFF_E_NVF_IK, 1.0f},
-    {"real/pump.nif", 1, NIFF_E_OK, 1.0f},
-    {"real/xy_bgm.niff", 1, NIFF_E_OK, 1.0f},
-    {"real/yellow-cube.niff", 1, NIFF_E_OK, 1.0f},
-    {"examples/arm.niff", 0, NIFF_E_NVF_ENVELOPE, 1.0f},
-    {"examples/arm_bend.niff", 0, NIFF_E_NVF_ENVELOPE, 1.0f},
-    {"examples/cube_niff1.niff", 0, NIFF_E_OK, 1.0f},
+    {"real/LMS-lod.niff", 1, NIFF_E_OK},        {"real/bathroom.niff", 1, NIFF_E_NVF_TEXTURE},
+    {"real/cube.niff", 1, NIFF_E_OK},           {"real/env_animal.niff", 1, NIFF_E_NVF_IK},
+    {"real/kirikobu.niff", 1, NIFF_E_NVF_IK},   {"real/pump.nif", 1, NIFF_E_OK},
+    {"real/xy_bgm.niff", 1, NIFF_E_OK},         {"real/yellow-cube.niff", 1, NIFF_E_OK},
+    {"examples/arm.niff", 0, NIFF_E_OK},        {"examples/arm_bend.niff", 0, NIFF_E_OK},
+    {"examples/cube_niff1.niff", 0, NIFF_E_OK},
 };
 #define CASE_NUM (sizeof cases / sizeof cases[0])
 
@@ -234,26 +252,30 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     memset(drawn, 0, sizeof drawn);
     int load = nvfrun(path, times, tn, drawn);
     CHECK_EQ_INT(load, 0);
-    float worst = 0, worst_median = 0;
+    float worst = 0, worst_blended = 0, worst_median = 0;
     for (int k = 0; k < tn && load == 0; k++) {
-        pts ref = {NULL, 0, 0};
+        pts ref = {NULL, NULL, 0, 0};
         niff_corners(f, frames[k], r.scale, &ref);
         CHECK_EQ_U64(drawn[k].n, ref.n);
-        float m1, d1, m2, d2;
-        nearest(&drawn[k], &ref, &m1, &d1);
-        nearest(&ref, &drawn[k], &m2, &d2);
-        float mx = m1 > m2 ? m1 : m2, md = d1 > d2 ? d1 : d2;
-        if (mx > cf->max_allowed || md > 0.6f)
-            TEST_FAIL_("%s frame %g: corners %g apart at most (allowed %g), median %g", label,
-                       (double)frames[k], (double)mx, (double)cf->max_allowed, (double)md);
-        if (mx > worst) worst = mx;
+        float r1, b1, d1, r2, b2, d2;
+        nearest(&drawn[k], &ref, 0, &r1, &b1, &d1);
+        nearest(&ref, &drawn[k], 1, &r2, &b2, &d2);
+        float rmax = r1 > r2 ? r1 : r2, bmax = b1 > b2 ? b1 : b2, md = d1 > d2 ? d1 : d2;
+        if (rmax > BOUND_RIGID || bmax > BOUND_BLENDED || md > BOUND_MEDIAN)
+            TEST_FAIL_("%s frame %g: rigid corners %g apart at most (allowed %g), blended %g "
+                       "(allowed %g), median %g (allowed %g)",
+                       label, (double)frames[k], (double)rmax, (double)BOUND_RIGID, (double)bmax,
+                       (double)BOUND_BLENDED, (double)md, (double)BOUND_MEDIAN);
+        if (rmax > worst) worst = rmax;
+        if (bmax > worst_blended) worst_blended = bmax;
         if (md > worst_median) worst_median = md;
-        free(ref.v);
+        pts_free(&ref);
     }
     printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d frames: "
-           "max %.3f, median %.3f NVF units\n",
-           label, (unsigned)r.size, (unsigned)r.node_num, tn, (double)worst, (double)worst_median);
-    for (int k = 0; k < MAX_TIMES; k++) free(drawn[k].v);
+           "max %.3f rigid, %.3f blended, median %.3f NVF units\n",
+           label, (unsigned)r.size, (unsigned)r.node_num, tn, (double)worst, (double)worst_blended,
+           (double)worst_median);
+    for (int k = 0; k < MAX_TIMES; k++) pts_free(&drawn[k]);
     unlink(path);
     niff_nvf_result_free(&r);
 }

@@ -9,12 +9,6 @@
 #include "rules/n64.h"
 #include "util/alloc.h"
 
-typedef struct vtx14 {
-    int32_t x, y, z;
-    uint8_t cn[4];
-    int32_t s, t;
-} vtx14;
-
 static uint8_t unit8(float v)
 {
     float x = v * 255.0f + 0.5f;
@@ -151,7 +145,7 @@ static uint32_t texture(nvf_cv *c, uint32_t t)
     return tx;
 }
 
-static void texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h)
+void nvf_texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h)
 {
     const niff_view_image *im = &c->view->image[c->view->texture[t].image];
     *w = pow2_at_least(im->width);
@@ -276,15 +270,14 @@ static uint32_t material(nvf_cv *c, uint32_t vm_index)
 
 /* ---- geometry ------------------------------------------------------------ */
 
-static int make_vtx(nvf_cv *c, const niff_view_mesh *m, const niff_view_material *vm, uint32_t i,
-                    uint32_t tw, uint32_t th, vtx14 *v)
+int nvf_vtx14(nvf_cv *c, const niff_view_mesh *m, const niff_view_material *vm, uint32_t i,
+              const float *pos, const float *nrm, uint32_t tw, uint32_t th, nvf_vtx *v)
 {
-    const float *p = &m->position[3 * (size_t)i];
-    if (to_s16(c, p[0], &v->x) || to_s16(c, p[1], &v->y) || to_s16(c, p[2], &v->z)) return -1;
+    if (to_s16(c, pos[0], &v->x) || to_s16(c, pos[1], &v->y) || to_s16(c, pos[2], &v->z)) return -1;
     float alpha = m->color ? m->color[4 * (size_t)i + 3] : 1.0f;
     if (vm->lit) {
         float n[3] = {0, 0, 1};
-        if (m->normal) memcpy(n, &m->normal[3 * (size_t)i], sizeof n);
+        if (nrm) memcpy(n, nrm, sizeof n);
         float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         if (len > 1e-12f)
             for (int k = 0; k < 3; k++) n[k] /= len;
@@ -293,17 +286,40 @@ static int make_vtx(nvf_cv *c, const niff_view_mesh *m, const niff_view_material
         for (int k = 0; k < 3; k++) v->cn[k] = m->color ? unit8(m->color[4 * (size_t)i + k]) : 255;
     }
     v->cn[3] = unit8(alpha);
-    v->s = v->t = 0;
+    nvf_vtx_st(m, i, tw, th, &v->s, &v->t);
+    return 0;
+}
+
+void nvf_vtx_st(const niff_view_mesh *m, uint32_t i, uint32_t tw, uint32_t th, int32_t *os,
+                int32_t *ot)
+{
+    *os = *ot = 0;
     if (tw && m->st) {
         /* texel centres: s 0 -> 0.5, s 1 -> w - 0.5; S10.5 at the tile's 0x8000 scale (x2) */
         float s = m->st[2 * (size_t)i], t = 1.0f - m->st[2 * (size_t)i + 1];
         float fs = (s * (float)(tw - 1) + 0.5f) * 64.0f, ft = (t * (float)(th - 1) + 0.5f) * 64.0f;
         fs = fs < -32768.0f ? -32768.0f : fs > 32767.0f ? 32767.0f : fs;
         ft = ft < -32768.0f ? -32768.0f : ft > 32767.0f ? 32767.0f : ft;
-        v->s = (int32_t)roundf(fs);
-        v->t = (int32_t)roundf(ft);
+        *os = (int32_t)roundf(fs);
+        *ot = (int32_t)roundf(ft);
     }
-    return 0;
+}
+
+static int make_vtx(nvf_cv *c, const niff_view_mesh *m, const niff_view_material *vm, uint32_t i,
+                    uint32_t tw, uint32_t th, nvf_vtx *v)
+{
+    return nvf_vtx14(c, m, vm, i, &m->position[3 * (size_t)i],
+                     m->normal ? &m->normal[3 * (size_t)i] : NULL, tw, th, v);
+}
+
+void nvf_put_vtx(nvf_cv *c, const nvf_vtx *v)
+{
+    nvfo_s16(&c->out, v->x);
+    nvfo_s16(&c->out, v->y);
+    nvfo_s16(&c->out, v->z);
+    nvfo_raw(&c->out, v->cn, 4);
+    nvfo_s16(&c->out, v->s);
+    nvfo_s16(&c->out, v->t);
 }
 
 /* GEOM of primitive `pi` of mesh `m`: the triangles in order, cut into the
@@ -316,7 +332,7 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
     const niff_view_material *vm = &c->view->material[pr->material];
     uint32_t tw = 0, th = 0;
     if (vm->texture != NIFF_NONE && c->txtr[vm->texture] != NIFF_NONE)
-        texture_size(c, vm->texture, &tw, &th);
+        nvf_texture_size(c, vm->texture, &tw, &th);
     uint32_t load = c->o.vtx_load;
     size_t tn = pr->tri_num;
     uint32_t *slot = niffi_calloc(c->al, m->vtx_num ? m->vtx_num : 1, sizeof *slot);
@@ -351,14 +367,9 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
     nvfo_u32(&c->out, NVF_SEGMENT_VTX);
     nvfo_u32(&c->out, vn);
     for (uint32_t i = 0; i < vn; i++) {
-        vtx14 v;
+        nvf_vtx v;
         if (make_vtx(c, m, vm, order[i], tw, th, &v)) goto done;
-        nvfo_s16(&c->out, v.x);
-        nvfo_s16(&c->out, v.y);
-        nvfo_s16(&c->out, v.z);
-        nvfo_raw(&c->out, v.cn, 4);
-        nvfo_s16(&c->out, v.s);
-        nvfo_s16(&c->out, v.t);
+        nvf_put_vtx(c, &v);
     }
     uint32_t groups = 0;
     for (uint32_t b = 0; b < loads.batches; b++)
@@ -424,7 +435,8 @@ void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids)
     const char *oname = niff_node_name(c->f, m->obj);
     const char *sname = niff_view_name(c->f, m->name_index);
     char gname[200], sh[200];
-    snprintf(gname, sizeof gname, "%s.GEOM", sname && *sname ? sname : oname);
+    const char *base = sname && *sname ? sname : oname;
+    snprintf(gname, sizeof gname, "%s.GEOM", base);
     snprintf(sh, sizeof sh, "%s.SHAP", oname);
     for (uint32_t p = 0; p < m->prim_num && !c->failed; p++) {
         if (m->prim[p].tri_num == 0) continue;
@@ -433,7 +445,8 @@ void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids)
         if (c->failed) return;
         const niff_view_material *vm = &c->view->material[vmi];
         uint32_t tx = vm->texture == NIFF_NONE ? NIFF_NONE : c->txtr[vm->texture];
-        uint32_t g = geometry(c, m, p, gname);
+        uint32_t g = m->geometry_kind == NIFF_TAG_TRI_GROUP ? geometry(c, m, p, gname)
+                                                            : nvf_envelope(c, m, p, base);
         if (c->failed) return;
         uint32_t s = c->out.node_num;
         shap(c, sh, vm, g, mt, tx);

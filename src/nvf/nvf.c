@@ -100,12 +100,15 @@ static void refuse_unsupported(nvf_cv *c)
     for (uint32_t i = 0; i < c->view->mesh_num; i++) {
         const niff_view_mesh *m = &c->view->mesh[i];
         snprintf(path, sizeof path, "ShapeList.shape[%u]", (unsigned)m->shape);
-        if (m->geometry_kind != NIFF_TAG_TRI_GROUP) {
-            nvf_fail(c, NIFF_E_NVF_ENVELOPE, path,
-                     "Shape %u is an %s: envelopes (ENVG/EVVN) are not written yet",
-                     (unsigned)m->shape,
-                     m->geometry_kind == NIFF_TAG_ENVELOPE ? "Envelope" : "ClusterShape");
-            return;
+        for (uint32_t pi = 0; pi < m->part_num; pi++) {
+            const niff_view_part *p = &m->part[pi];
+            if (p->kind == NIFF_TAG_TRI_GROUP) continue;
+            if (p->kind == NIFF_TAG_CLUSTER && p->node_num != 1) {
+                nvf_fail(c, NIFF_E_NVF_ENVELOPE, path,
+                         "Shape %u: a Cluster bound to %u nodes (the runtime binds one)",
+                         (unsigned)m->shape, (unsigned)p->node_num);
+                return;
+            }
         }
         if (m->key_num) {
             nvf_fail(c, NIFF_E_NVF_SHAPE_ANIM, path,
@@ -503,6 +506,14 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     for (uint32_t i = 0; i < c->view->material_num; i++) c->mtrl[i] = NIFF_NONE;
     for (uint32_t i = 0; i < c->view->texture_num; i++) c->txtr[i] = NIFF_NONE;
     for (uint32_t i = 0; i < f->light_list.light_num; i++) c->ltst[i] = NIFF_NONE;
+    /* every node an envelope binds to publishes its matrix through an XFMI */
+    for (uint32_t i = 0; i < c->view->mesh_num; i++) {
+        const niff_view_mesh *m = &c->view->mesh[i];
+        for (uint32_t pi = 0; pi < m->part_num; pi++)
+            if (m->part[pi].kind != NIFF_TAG_TRI_GROUP)
+                for (uint32_t j = 0; j < m->part[pi].node_num; j++)
+                    if (m->part[pi].node[j] < c->node_num) c->tap[m->part[pi].node[j]] = 0;
+    }
 
     c->flot_index = flot(c, " index");
     c->flot_time = flot(c, " time");

@@ -66,6 +66,27 @@ void nvf_note(nvf_cv *c, const char *fmt, ...)
 #endif
     ;
 
+/* A Vtx as NVF stores it (14 bytes): s16 coordinates, normal or RGBA, S/T. */
+typedef struct nvf_vtx {
+    int32_t x, y, z;
+    uint8_t cn[4];
+    int32_t s, t;
+} nvf_vtx;
+
+/* Vertex i of mesh m as a Vtx at NIFF position pos (normal nrm, NULL for
+ * none), S/T for a tw x th texture (0: none). -1 (failed) when out of range. */
+int nvf_vtx14(nvf_cv *c, const niff_view_mesh *m, const niff_view_material *vm, uint32_t i,
+              const float *pos, const float *nrm, uint32_t tw, uint32_t th, nvf_vtx *v);
+void nvf_vtx_st(const niff_view_mesh *m, uint32_t i, uint32_t tw, uint32_t th, int32_t *s,
+                int32_t *t);
+void nvf_put_vtx(nvf_cv *c, const nvf_vtx *v);
+/* The TMEM size of view texture t (written already). */
+void nvf_texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h);
+
+/* The ENVG (and its EVVN / EVVC) of primitive `pi` of envelope mesh m,
+ * named base.ENVG; NIFF_NONE when failed. */
+uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const char *base);
+
 /* The SHAPs of view mesh `m` (one per primitive), appended to kids. */
 void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids);
 
