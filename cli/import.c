@@ -29,7 +29,8 @@ static const char import_help[] =
     "Reads a model with Assimp (glTF, FBX, Collada, DirectX .x, MD5, OBJ, ... any\n"
     "format it reads) and writes it as NIFF 2.0: the node tree as Objs, meshes\n"
     "without bones as TriGroups, each skin as an Envelope of FullWeightedParts and\n"
-    "WeightedParts, materials and PNG/JPEG textures, one animation as channels.\n"
+    "WeightedParts, morph targets of meshes without bones as TriGroup shape\n"
+    "keys, materials and PNG/JPEG textures, one animation as channels.\n"
     "OUT is written atomically; on any error nothing is written.\n"
     "\n"
     "  -o OUT.niff         the file to write (\"-\": standard output)\n"
@@ -41,7 +42,8 @@ static const char import_help[] =
     "  --no-animation      import none (the rest pose still becomes channels\n"
     "                      where it differs from the bind pose)\n"
     "  --fps F             NIFF frames per source second (default 30, what the N64\n"
-    "                      and niff export play; give F to niff export --fps too)\n"
+    "                      plays); the AnimGroups' frame_rate says F, which niff\n"
+    "                      export then plays (no --fps needed there)\n"
     "  --fps source        one frame per source key: the source's own key rate,\n"
     "                      where its keys are evenly spaced (else exit 1, E0206)\n"
     "  --json              print what was made as JSON on standard output\n"
@@ -222,6 +224,11 @@ static void print_json(const import_args *a, const niff_import_report *r,
     json_u32(&w, "pruned", r->pruned_weight_num);
     json_u32(&w, "renormalised_vertices", r->renormalised_vtx_num);
     json_end_object(&w);
+    json_begin_object(&w, "morph_targets");
+    json_u32(&w, "source", r->morph_target_num);
+    json_u32(&w, "left_out", r->morph_target_dropped_num);
+    json_u32(&w, "shape_keys", r->shape_key_num);
+    json_end_object(&w);
     if (r->seconds_per_frame > 0) {
         json_begin_object(&w, "animation");
         json_u32(&w, "index", a->opts.animation);
@@ -263,6 +270,10 @@ static void print_notes(const char *name, const import_args *a, const niff_impor
                 "frame_rate %u), %u keys, fit error %.3g\n",
                 name, (unsigned)a->opts.animation, r->seconds_per_frame, 1.0 / r->seconds_per_frame,
                 (unsigned)r->frame_rate, (unsigned)r->anim_key_num, r->anim_fit_error);
+    if (r->morph_target_num)
+        fprintf(stderr, "%s: %u morph targets (%u left out): %u TriGroup shape keys\n", name,
+                (unsigned)r->morph_target_num, (unsigned)r->morph_target_dropped_num,
+                (unsigned)r->shape_key_num);
     for (uint32_t i = 0; i < s->note_num && i < NIFF_ASSIMP_NOTE_MAX; i++)
         fprintf(stderr, "%s: note: %s\n", name, s->note[i]);
     for (uint32_t i = 0; i < r->note_num && i < NIFF_IMPORT_NOTE_MAX; i++)

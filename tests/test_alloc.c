@@ -512,7 +512,7 @@ static void test_textured_quad(void)
     niff_import_node node = {"board", NIFF_NONE, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
     niff_import_image img = {"checker", 2, 2, rgba};
     niff_import_material mat = {"paint", {1, 1, 1, 1}, {0, 0, 0, 1}, {0, 0, 0, 1}, 0, 0, 0};
-    niff_import_mesh mesh = {"quad", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL};
+    niff_import_mesh mesh = {"quad", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL, 0, NULL};
     niff_import_scene scene = {0};
     scene.node_num = 1, scene.node = &node;
     scene.mesh_num = 1, scene.mesh = &mesh;

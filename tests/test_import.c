@@ -299,8 +299,8 @@ static void make_arm(arm *a)
     a->bone[1] = (niff_import_bone){"lower", 2, {0}, nl, a->bv[1], a->bw[1]};
     translation(a->bone[0].offset, 0, 0, 0);
     translation(a->bone[1].offset, -2, 0, 0);
-    a->mesh = (niff_import_mesh){"skin", 0,    NIFF_NONE, 10,          a->position, NULL,
-                                 NULL,   NULL, 8,         a->triangle, 2,           a->bone};
+    a->mesh = (niff_import_mesh){"skin", 0, NIFF_NONE,   10, a->position, NULL, NULL,
+                                 NULL,   8, a->triangle, 2,  a->bone,     0,    NULL};
     a->scene.node_num = 3;
     a->scene.node = a->node;
     a->scene.mesh_num = 1;
@@ -316,7 +316,7 @@ static void animate_arm(arm *a)
     a->pos[0] = (niff_import_vec_key){0, {2, 0, 0}};
     a->scl[0] = (niff_import_vec_key){0, {1, 1, 1}};
     a->channel = (niff_import_channel){2, 1, 3, 1, a->pos, a->rot, a->scl};
-    a->anim = (niff_import_animation){"bend", 30, 20, 1, &a->channel};
+    a->anim = (niff_import_animation){"bend", 30, 20, 1, &a->channel, 0, NULL};
     a->scene.animation_num = 1;
     a->scene.animation = &a->anim;
 }
@@ -866,7 +866,7 @@ static void test_rigid_textured(void)
     niff_import_image img = {"checker", 2, 2, rgba};
     niff_import_material mat = {
         "paint", {0.5f, 0.25f, 1, 0.75f}, {0.1f, 0.1f, 0.1f, 1}, {0, 0, 0, 1}, 0, 1, 0};
-    niff_import_mesh mesh = {"", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL};
+    niff_import_mesh mesh = {"", 0, 0, 4, pos, NULL, NULL, st, 2, tri, 0, NULL, 0, NULL};
     niff_import_scene s = {0};
     s.node_num = 1, s.node = &node;
     s.mesh_num = 1, s.mesh = &mesh;
@@ -1104,6 +1104,109 @@ static void test_builder_additions(void)
     niff_free(f);
 }
 
+/* Morph targets of a rigid mesh become TriGroup KEY shape animation
+ * (docs/import.md, "Shape animation"): a key at each weight key's frame,
+ * two around one between frames (tick 20.5), the whole node's vertices at
+ * the source's weights there; the normals too, as a target moves them. A
+ * skinned mesh keeps the shape at its targets' default weights, noted. */
+static void test_shape_keys(void)
+{
+    niff_import_node node = {"flag", NIFF_NONE, {0}};
+    translation(node.transform, 0, 0, 0);
+    float pos[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    float nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    float up2[12] = {0, 0, 0, 1, 0, 0, 1, 1, 1, 0, 1, 0};  /* vertex 2 up by 1 */
+    float up3[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 2};  /* vertex 3 up by 2 */
+    float tilt[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 0}; /* vertex 3's normal to +X */
+    uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
+    niff_import_morph_target tg[2] = {{"lift", up2, NULL, 0}, {"raise", up3, tilt, 0}};
+    niff_import_mesh mesh = {"cloth", 0, NIFF_NONE, 4, pos,  nrm, NULL,
+                             NULL,    2, tri,       0, NULL, 2,   tg};
+    uint32_t both[2] = {0, 1};
+    float w0[2] = {0, 0}, w1[2] = {1, 0}, w2[2] = {0.5f, 1}, w3[2] = {0, 0};
+    niff_import_weight_key keys[4] = {
+        {0, 2, both, w0}, {15, 2, both, w1}, {20.5, 2, both, w2}, {30, 2, both, w3}};
+    niff_import_morph_channel mc = {0, 4, keys};
+    niff_import_animation an = {"wave", 30, 30, 0, NULL, 1, &mc};
+    niff_import_scene s = {0};
+    s.node_num = 1, s.node = &node;
+    s.mesh_num = 1, s.mesh = &mesh;
+    s.animation_num = 1, s.animation = &an;
+    niff_import_report r;
+    niff_file *f = import_ok(&s, NULL, &r);
+    if (!f) return;
+    const niff_tri_group *g = &f->tri_list.tri_group[0];
+    CHECK_EQ_U32(g->tri_anim_type, NIFF_TRI_ANIM_VTX_KEY | NIFF_TRI_ANIM_VTX_NV_KEY);
+    CHECK_EQ_U32(g->tri_anim_frame_num, 30);
+    CHECK_EQ_U32(g->vtx.anim_key_num, 5);
+    static const uint32_t frames[5] = {0, 15, 20, 21, 30};
+    for (uint32_t k = 0; k < 5 && g->vtx.anim_key_num == 5; k++) {
+        CHECK_EQ_U32(g->vtx.anim_key[k], frames[k]);
+        CHECK_EQ_U32(g->vtx_nv.anim_key[k], frames[k]);
+    }
+    CHECK_EQ_U32(r.morph_target_num, 2);
+    CHECK_EQ_U32(r.morph_target_dropped_num, 0);
+    CHECK_EQ_U32(r.shape_key_num, 5);
+    if (g->vtx.anim_key_num == 5) {
+        /* key 0 is the TriGroup's own (static) groups */
+        CHECK_EQ_U32(g->vtx.group_index[0], 0);
+        const niff_vtx *k1 = f->vtx_list.vtx_group[g->vtx.group_index[1]].vtx;
+        const niff_vtx *k2 = f->vtx_list.vtx_group[g->vtx.group_index[2]].vtx;
+        const niff_vtx *k3 = f->vtx_list.vtx_group[g->vtx.group_index[3]].vtx;
+        CHECK_VTX(k1[2], 1, 1, 1);
+        CHECK_VTX(k1[3], 0, 1, 0);
+        double u = 5 / 5.5, v = 5.5 / 5.5; /* frame 20: 5 of 5.5 ticks to key 2; frame 21 past it */
+        CHECK_VTX(k2[2], 1, 1, 1 - 0.5 * u);
+        CHECK_VTX(k2[3], 0, 1, 2 * u);
+        CHECK_VTX(k3[2], 1, 1, 0.5 * (1 - 0.5 / 9.5) * v);
+        CHECK_VTX(k3[3], 0, 1, 2 * (1 - 0.5 / 9.5));
+        const niff_vector *n1 = &f->vector_list.vtx_nv_group[g->vtx_nv.group_index[2]].vtx_nv[3];
+        double nz = 1 - u, nx = u, l = sqrt(nx * nx + nz * nz);
+        CHECK_NEAR(n1->x_vector, nx / l, 1e-6);
+        CHECK_NEAR(n1->z_vector, nz / l, 1e-6);
+    }
+    CHECK_EQ_U32(check_errors(f), 0);
+    check_rewrite(f);
+    niff_free(f);
+    niff_import_opts none = {0};
+    alloc_sweep(&s, none, 10);
+
+    /* --no-animation: the default weights (here 0.5 of "lift"), static */
+    tg[0].weight = 0.5f;
+    niff_import_opts still = {0};
+    still.flags = NIFF_IMPORT_NO_ANIMATION;
+    f = import_ok(&s, &still, &r);
+    if (f) {
+        CHECK_EQ_U32(f->tri_list.tri_group[0].tri_anim_type, 0);
+        CHECK_VTX(f->vtx_list.vtx_group[0].vtx[2], 1, 1, 0.5);
+        CHECK(has_note(&r, "node flag: its meshes' morph targets have no animated weights here"));
+        niff_free(f);
+    }
+
+    /* a skin keeps its shape at the default weights (vertex 0 up by 0.5 of 2) */
+    arm a;
+    make_arm(&a);
+    float moved[30];
+    memcpy(moved, a.position, sizeof moved);
+    moved[1] += 2;
+    niff_import_morph_target st = {"bulge", moved, NULL, 0.25f};
+    a.mesh.target_num = 1, a.mesh.target = &st;
+    f = import_ok(&a.scene, NULL, &r);
+    if (f) {
+        const niff_envelope *e = &f->envelope_list.envelope[0];
+        const niff_vtx *v0 =
+            f->vtx_list.vtx_group[e->full_weighted_part[0].full_weighted_vtx_group_index].vtx;
+        CHECK_VTX(v0[0], 0, 0, 0);
+        CHECK_EQ_U32(r.morph_target_num, 1);
+        CHECK_EQ_U32(r.morph_target_dropped_num, 1);
+        CHECK(has_note(&r, "mesh skin: skinned, so its 1 morph targets and their animated weights "
+                           "are left out (an Envelope has no shape animation): its shape at the "
+                           "targets' default weights is kept, with its skin"));
+        niff_free(f);
+    }
+    alloc_sweep(&a.scene, none, 10);
+}
+
 static void test_allocation_failures(void)
 {
     arm a;
@@ -1147,6 +1250,7 @@ int main(void)
     RUN(test_rest_differs_from_bind);
     RUN(test_scales);
     RUN(test_morph);
+    RUN(test_shape_keys);
     RUN(test_builder_additions);
     RUN(test_allocation_failures);
 #ifndef NIFF_TEST_HAVE_ASSIMP

@@ -130,6 +130,58 @@ typedef struct mesh_data {
     niff_import_mesh m;
 } mesh_data;
 
+/* Blend shapes: Assimp's anim meshes hold absolute positions and normals
+ * (its glTF reader adds the targets' offsets to the base), the description's
+ * form; niff_import makes shape keys of them (docs/import.md). */
+static int convert_targets(niff_assimp_scene *s, const struct aiMesh *am, niff_import_mesh *m)
+{
+    niffi_assimp *a = s->internal_;
+    niff_import_morph_target *t = keep(a, am->mNumAnimMeshes, sizeof *t);
+    if (!t) return 0;
+    uint32_t n = 0;
+    for (unsigned k = 0; k < am->mNumAnimMeshes; k++) {
+        const struct aiAnimMesh *x = am->mAnimMeshes[k];
+        if (!x || x->mNumVertices != am->mNumVertices) {
+            note(s, "mesh %s: morph target %u has another vertex count: left out", m->name, k);
+            continue;
+        }
+        niff_import_morph_target *y = &t[n];
+        y->name = x->mName.data;
+        y->weight = x->mWeight;
+        y->position = m->position;
+        if (x->mVertices) {
+            float *p = keep(a, (size_t)am->mNumVertices * 3, sizeof *p);
+            if (!p) return 0;
+            for (unsigned v = 0; v < am->mNumVertices; v++) {
+                p[v * 3] = x->mVertices[v].x;
+                p[v * 3 + 1] = x->mVertices[v].y;
+                p[v * 3 + 2] = x->mVertices[v].z;
+            }
+            y->position = p;
+        }
+        if (x->mNormals && am->mNormals) {
+            float *q = keep(a, (size_t)am->mNumVertices * 3, sizeof *q);
+            if (!q) return 0;
+            for (unsigned v = 0; v < am->mNumVertices; v++) {
+                q[v * 3] = x->mNormals[v].x;
+                q[v * 3 + 1] = x->mNormals[v].y;
+                q[v * 3 + 2] = x->mNormals[v].z;
+            }
+            y->normal = q;
+        }
+        /* a target's index must stay its index among the anim meshes: the
+         * weight keys name it so */
+        if (n != k) {
+            note(s, "mesh %s: morph targets after target %u left out", m->name, n);
+            break;
+        }
+        n++;
+    }
+    m->target_num = n;
+    m->target = t;
+    return 1;
+}
+
 static int convert_mesh(niff_assimp_scene *s, const struct aiMesh *am, mesh_data *d)
 {
     niffi_assimp *a = s->internal_;
@@ -181,13 +233,7 @@ static int convert_mesh(niff_assimp_scene *s, const struct aiMesh *am, mesh_data
     }
     if (am->mTextureCoords[1]) note(s, "mesh %s: UV sets after the first left out", m->name);
     if (am->mColors[1]) note(s, "mesh %s: colour sets after the first left out", m->name);
-    /* what is kept of blend shapes: the base mesh (weights 0), rigid or skinned
-     * (docs/decisions.md, "Morph targets on import") */
-    if (am->mNumAnimMeshes)
-        note(s,
-             "mesh %s: %u morph targets and their animated weights left out: the base shape "
-             "(all weights 0) is kept%s",
-             m->name, am->mNumAnimMeshes, am->mNumBones ? ", with its skin" : "");
+    if (am->mNumAnimMeshes && !convert_targets(s, am, m)) return 0;
     uint32_t *tri = keep(a, (size_t)am->mNumFaces * 3, sizeof *tri), t = 0, other = 0;
     if (!tri) return 0;
     for (unsigned f = 0; f < am->mNumFaces; f++) {
@@ -461,6 +507,43 @@ static int list_materials(niff_assimp_scene *s)
 
 /* ---- animations ----------------------------------------------------------------- */
 
+/* Morph weight channels: Assimp names the node (glTF animates a node's
+ * weights), whose meshes' anim meshes the keys' values index. */
+static int convert_morph_channels(niff_assimp_scene *s, const struct aiAnimation *an,
+                                  niff_import_animation *x, uint32_t *unknown)
+{
+    niffi_assimp *a = s->internal_;
+    niff_import_morph_channel *ch = keep(a, an->mNumMorphMeshChannels, sizeof *ch);
+    if (!ch) return 0;
+    for (unsigned c = 0; c < an->mNumMorphMeshChannels; c++) {
+        const struct aiMeshMorphAnim *ma = an->mMorphMeshChannels[c];
+        uint32_t node = node_named(a, ma->mName.data);
+        if (node == NIFF_NONE) {
+            (*unknown)++;
+            continue;
+        }
+        niff_import_weight_key *k = keep(a, ma->mNumKeys, sizeof *k);
+        if (!k) return 0;
+        for (unsigned i = 0; i < ma->mNumKeys; i++) {
+            const struct aiMeshMorphKey *mk = &ma->mKeys[i];
+            uint32_t *t = keep(a, mk->mNumValuesAndWeights, sizeof *t);
+            float *w = keep(a, mk->mNumValuesAndWeights, sizeof *w);
+            if (!t || !w) return 0;
+            for (unsigned j = 0; j < mk->mNumValuesAndWeights; j++) {
+                t[j] = mk->mValues[j];
+                w[j] = (float)mk->mWeights[j];
+            }
+            k[i] = (niff_import_weight_key){mk->mTime, mk->mNumValuesAndWeights, t, w};
+        }
+        niff_import_morph_channel *y = &ch[x->morph_channel_num++];
+        y->node = node;
+        y->key_num = ma->mNumKeys;
+        y->key = k;
+    }
+    x->morph_channel = ch;
+    return 1;
+}
+
 static int list_animations(niff_assimp_scene *s)
 {
     niffi_assimp *a = s->internal_;
@@ -507,9 +590,11 @@ static int list_animations(niff_assimp_scene *s)
             y->scale = sc, y->scale_num = na->mNumScalingKeys;
         }
         x->channel = ch;
+        if (!convert_morph_channels(s, an, x, &unknown)) return 0;
         if (unknown) note(s, "animation %u: %u channels name no node: left out", i, unknown);
-        if (an->mNumMeshChannels || an->mNumMorphMeshChannels)
-            note(s, "animation %u: mesh and morph channels left out", i);
+        if (an->mNumMeshChannels)
+            note(s, "animation %u: %u mesh channels (whole-mesh swaps) left out", i,
+                 an->mNumMeshChannels);
     }
     return 1;
 }

@@ -202,6 +202,18 @@ uint32_t niff_add_part(niff_file *f, uint32_t name_index, uint32_t shape, uint32
 uint32_t niff_add_tri_group(niff_file *f, uint32_t name_index, const niff_groups *groups,
                             niff_error *err);
 
+/* Give TriGroup `tri_group` (static so far) KEY shape animation (spec
+ * §3.9): key k, at frame frame[k], shows VtxGroup vtx_group_index[k] and,
+ * unless vtx_nv_group_index is NULL, VtxNvGroup vtx_nv_group_index[k]. The
+ * frames ascend strictly; every group has the length of the TriGroup's own
+ * (static) one, which the Tris keep indexing. tri_anim_frame_num becomes the
+ * last key's frame. Readers blend linearly between keys (docs/decisions.md,
+ * "Shape animation blends linearly between keys"). Returns 0, or -1 with
+ * *err set. */
+int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t *frame,
+                                uint32_t key_num, const uint32_t *vtx_group_index,
+                                const uint32_t *vtx_nv_group_index, niff_error *err);
+
 /* Append a Tri to TriGroup `tri_group`. Copied from `tri`: tri_nv_index,
  * tri_color_index and the vtx/st/vtx_nv/vtx_color indices of the three
  * corners; this_tri_index is set, sizes and extension blocks are 0. Vertex

@@ -70,6 +70,17 @@ typedef struct niff_import_bone {
     const float *weight;    /* weight_num weights, 1 = 100 % */
 } niff_import_bone;
 
+/* A morph target (blend shape) of a mesh: every vertex's position, and
+ * optionally normal, in the target (absolute, not relative to the base).
+ * The mesh at weights w is base + sum_t w_t * (target_t - base), normals
+ * alike (glTF's and Assimp's relative morphing). */
+typedef struct niff_import_morph_target {
+    const char *name;
+    const float *position; /* 3 per vertex */
+    const float *normal;   /* 3 per vertex, or NULL: the target does not move the normals */
+    float weight;          /* its weight where no animation gives one */
+} niff_import_morph_target;
+
 typedef struct niff_import_mesh {
     const char *name;
     uint32_t node;         /* the node that holds the mesh */
@@ -83,6 +94,8 @@ typedef struct niff_import_mesh {
     const uint32_t *triangle; /* 3 vertex indices per triangle, counter-clockwise front */
     uint32_t bone_num;        /* 0: a rigid mesh of its node */
     const niff_import_bone *bone;
+    uint32_t target_num; /* morph targets (docs/import.md, "Shape animation") */
+    const niff_import_morph_target *target;
 } niff_import_mesh;
 
 /* RGBA8888 pixels, row 0 at the bottom (as NIFF TexImgData, spec §3.13). */
@@ -121,12 +134,32 @@ typedef struct niff_import_channel {
     const niff_import_vec_key *scale;
 } niff_import_channel;
 
+/* Morph weights at one time: target[i] of the meshes has weight[i]; a
+ * target the key does not name has weight 0 there. */
+typedef struct niff_import_weight_key {
+    double time; /* in ticks */
+    uint32_t value_num;
+    const uint32_t *target;
+    const float *weight;
+} niff_import_weight_key;
+
+/* The morph weights of every mesh of one node that has targets (glTF
+ * animates a node's weights): linear between keys, and before the first and
+ * after the last key that key's weights. Keys are in time order. */
+typedef struct niff_import_morph_channel {
+    uint32_t node;
+    uint32_t key_num;
+    const niff_import_weight_key *key;
+} niff_import_morph_channel;
+
 typedef struct niff_import_animation {
     const char *name;
     double ticks_per_second; /* 0: unknown (docs/import.md) */
     double duration;         /* in ticks */
     uint32_t channel_num;
     const niff_import_channel *channel;
+    uint32_t morph_channel_num;
+    const niff_import_morph_channel *morph_channel;
 } niff_import_animation;
 
 typedef struct niff_import_scene {
@@ -200,17 +233,20 @@ typedef struct niff_import_report {
     uint32_t envelope_vtx_num;          /* vertices in envelope parts (each counted once) */
     uint32_t envelope_tri_num, tri_num; /* EnvelopeTris, Tris */
     uint32_t mat_num, tex_num;
-    uint32_t weight_num;            /* non-zero source weights */
-    uint32_t pruned_weight_num;     /* below min_weight or beyond max_nodes */
-    uint32_t renormalised_vtx_num;  /* vertices whose kept weights were rescaled */
-    uint32_t bind_channel_node_num; /* Objs whose rest pose differs from the bind pose */
-    uint32_t animated_node_num;     /* Objs with animation channels */
-    uint32_t anim_key_num;          /* channel keys written */
-    double seconds_per_frame;       /* source seconds per NIFF frame used (0: no animation) */
-    uint32_t frame_rate;            /* the AnimGroups' frame_rate: 1 / seconds_per_frame rounded */
-    double anim_fit_error;          /* largest channel fit error, in model-size units */
-    double model_size;              /* bounding-box diagonal of the meshes at rest */
-    uint32_t note_num;              /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */
+    uint32_t weight_num;               /* non-zero source weights */
+    uint32_t pruned_weight_num;        /* below min_weight or beyond max_nodes */
+    uint32_t renormalised_vtx_num;     /* vertices whose kept weights were rescaled */
+    uint32_t bind_channel_node_num;    /* Objs whose rest pose differs from the bind pose */
+    uint32_t animated_node_num;        /* Objs with animation channels */
+    uint32_t anim_key_num;             /* channel keys written */
+    uint32_t shape_key_num;            /* TriGroup shape keys written (morph targets) */
+    uint32_t morph_target_num;         /* morph targets of the meshes, kept or not */
+    uint32_t morph_target_dropped_num; /* of those, left out (a skinned mesh's) */
+    double seconds_per_frame;          /* source seconds per NIFF frame used (0: no animation) */
+    uint32_t frame_rate;   /* the AnimGroups' frame_rate: 1 / seconds_per_frame rounded */
+    double anim_fit_error; /* largest channel fit error, in model-size units */
+    double model_size;     /* bounding-box diagonal of the meshes at rest */
+    uint32_t note_num;     /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */
     char note[NIFF_IMPORT_NOTE_MAX][NIFF_IMPORT_NOTE_LEN];
 } niff_import_report;
 

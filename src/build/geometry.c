@@ -287,6 +287,80 @@ uint32_t niff_add_tri_group(niff_file *f, uint32_t name_index, const niff_groups
     return l->tri_group_num++;
 }
 
+/* One reference area in the KEY form: the frames and their groups. */
+static int set_key_area(niff_file *f, niff_tri_ref_area *area, const uint32_t *frame,
+                        const uint32_t *group_index, uint32_t key_num, niff_error *err)
+{
+    uint32_t *k = niffi_alloc(f, (size_t)key_num * sizeof *k);
+    uint32_t *g = niffi_alloc(f, (size_t)key_num * sizeof *g);
+    if (!k || !g) {
+        niffi_build_fail_alloc(f, err, "TriList.tri_group");
+        return 0;
+    }
+    memcpy(k, frame, (size_t)key_num * sizeof *k);
+    memcpy(g, group_index, (size_t)key_num * sizeof *g);
+    area->anim_key_num = key_num;
+    area->anim_key = k;
+    area->group_index = g;
+    return 1;
+}
+
+int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t *frame,
+                                uint32_t key_num, const uint32_t *vtx_group_index,
+                                const uint32_t *vtx_nv_group_index, niff_error *err)
+{
+    if (!niffi_build_model_ok(f, 0, err)) return -1;
+    if (!in_range(tri_group, f->tri_list.tri_group_num)) {
+        niffi_build_fail_arg(err, "no such TriGroup", "TriList.tri_group[%u]", tri_group);
+        return -1;
+    }
+    niff_tri_group *g = &f->tri_list.tri_group[tri_group];
+    if (g->tri_anim_type != 0) {
+        niffi_build_fail_arg(err, "the TriGroup is animated already",
+                             "TriList.tri_group[%u].tri_anim_type", tri_group);
+        return -1;
+    }
+    if (key_num == 0 || !frame || !vtx_group_index) {
+        niffi_build_fail_arg(err, "no keys", "TriList.tri_group[%u].vtx_anim_key_num", tri_group);
+        return -1;
+    }
+    uint32_t vtx_num = niffi_build_vtx_num_of(f, g->vtx.group_index[0]);
+    uint32_t nv_group = g->vtx_nv.group_index[0];
+    uint32_t nv_num = nv_group == NIFF_NONE ? 0 : f->vector_list.vtx_nv_group[nv_group].vtx_nv_num;
+    for (uint32_t k = 0; k < key_num; k++) {
+        if (k > 0 && !(frame[k] > frame[k - 1])) {
+            niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT, "key frames must ascend",
+                             "TriList.tri_group[%u].vtx_anim_key[%u]", tri_group, k);
+            return -1;
+        }
+        uint32_t v = vtx_group_index[k];
+        if (!in_range(v, f->vtx_list.vtx_group_num) ||
+            f->vtx_list.vtx_group[v].vtx_num != vtx_num) {
+            niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT,
+                             "not a VtxGroup of the TriGroup's vertex count",
+                             "TriList.tri_group[%u].vtx_group_index[%u]", tri_group, k);
+            return -1;
+        }
+        if (!vtx_nv_group_index) continue;
+        uint32_t n = vtx_nv_group_index[k];
+        if (!in_range(n, f->vector_list.vtx_nv_group_num) ||
+            f->vector_list.vtx_nv_group[n].vtx_nv_num != nv_num) {
+            niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT,
+                             "not a VtxNvGroup of the TriGroup's normal count",
+                             "TriList.tri_group[%u].vtx_nv_group_index[%u]", tri_group, k);
+            return -1;
+        }
+    }
+    if (!set_key_area(f, &g->vtx, frame, vtx_group_index, key_num, err)) return -1;
+    g->tri_anim_type = NIFF_TRI_ANIM_VTX_KEY;
+    if (vtx_nv_group_index) {
+        if (!set_key_area(f, &g->vtx_nv, frame, vtx_nv_group_index, key_num, err)) return -1;
+        g->tri_anim_type |= NIFF_TRI_ANIM_VTX_NV_KEY;
+    }
+    g->tri_anim_frame_num = frame[key_num - 1];
+    return 0;
+}
+
 uint32_t niff_add_tri(niff_file *f, uint32_t tri_group, const niff_tri *tri, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 0, err)) return NIFF_NONE;

@@ -41,16 +41,9 @@
 
 /* ---- the source -------------------------------------------------------------- */
 
-static const niff_import_animation *chosen(const niffi_import *im)
-{
-    const niff_import_scene *s = im->scene;
-    if ((im->opts.flags & NIFF_IMPORT_NO_ANIMATION) || s->animation_num == 0) return NULL;
-    return &s->animation[im->opts.animation];
-}
-
 static const niff_import_channel *channel_of(const niffi_import *im, uint32_t node)
 {
-    const niff_import_animation *a = chosen(im);
+    const niff_import_animation *a = im->anim;
     if (!a || node >= im->scene->node_num) return NULL;
     for (uint32_t c = 0; c < a->channel_num; c++)
         if (a->channel[c].node == node) return &a->channel[c];
@@ -294,14 +287,6 @@ typedef struct breaks {
     uint32_t num;
 } breaks;
 
-static int add_break(breaks *b, double f)
-{
-    uint32_t v = f <= 0.0 ? 0u : f >= 4294967294.0 ? 4294967294u : (uint32_t)f;
-    if (b->num && b->f[b->num - 1] >= v) return b->f[b->num - 1] == v;
-    b->f[b->num++] = v;
-    return 1;
-}
-
 static int make_breaks(const node_src *s, const double *times, size_t stride, uint32_t n, breaks *b)
 {
     b->num = 0;
@@ -309,16 +294,7 @@ static int make_breaks(const node_src *s, const double *times, size_t stride, ui
     b->f = niffi_malloc(s->alloc, ((size_t)n * 2 + 1) * sizeof *b->f);
     b->smooth = niffi_malloc(s->alloc, ((size_t)n * 2 + 1) * sizeof *b->smooth);
     if (!b->f || !b->smooth) return 0;
-    for (uint32_t i = 0; i < n; i++) {
-        double f = *(const double *)((const char *)times + stride * i) * s->frames_per_tick;
-        double r = floor(f + 0.5);
-        if (fabs(f - r) <= NIFFI_IMPORT_FRAME_EPS) {
-            add_break(b, r);
-        } else {
-            add_break(b, floor(f));
-            add_break(b, floor(f) + 1.0);
-        }
-    }
+    b->num = niffi_import_key_frames(times, stride, n, s->frames_per_tick, b->f);
     for (uint32_t i = 0; i + 1 < b->num; i++) b->smooth[i] = 1;
     uint32_t i = 0; /* keys and breaks both ascend: one walk */
     for (uint32_t k = 0; k < n && b->num > 1; k++) {
@@ -606,10 +582,14 @@ static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick
     return ok;
 }
 
-int niffi_import_animation(niffi_import *im)
+int niffi_import_timing(niffi_import *im)
 {
-    const niff_import_animation *a = chosen(im);
-    double frames_per_tick = 1.0;
+    const niff_import_scene *s = im->scene;
+    im->frames_per_tick = 1.0;
+    im->anim = NULL;
+    if (!(im->opts.flags & NIFF_IMPORT_NO_ANIMATION) && s->animation_num > 0)
+        im->anim = &s->animation[im->opts.animation];
+    const niff_import_animation *a = im->anim;
     if (a) {
         if (a->ticks_per_second <= 0.0)
             niffi_import_note(im, "animation has no ticks per second: 25 assumed");
@@ -624,21 +604,32 @@ int niffi_import_animation(niffi_import *im)
                 off_unit = fmax(off_unit, fabs(l - 1.0));
             }
         }
+        for (uint32_t c = 0; c < a->morph_channel_num; c++)
+            for (uint32_t d = 0; d < c; d++)
+                if (a->morph_channel[d].node == a->morph_channel[c].node) {
+                    seen++;
+                    break;
+                }
         if (off_unit > 1e-5)
             niffi_import_note(im, "rotation keys up to %.2g off unit length: normalised", off_unit);
         if (seen)
             niffi_import_note(im, "%u animation channels repeat a node: the first is used", seen);
     }
-    if (a && !niffi_import_frames(im, a, &frames_per_tick)) return 0;
-    if (im->scene->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
+    if (a && !niffi_import_frames(im, a, &im->frames_per_tick)) return 0;
+    if (s->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
         niffi_import_note(im, "the scene has %u animations: only animation %u is imported",
-                          im->scene->animation_num, im->opts.animation);
+                          s->animation_num, im->opts.animation);
     if (!a) im->report->frame_rate = NIFF_IMPORT_FRAME_RATE;
+    return 1;
+}
+
+int niffi_import_animation(niffi_import *im)
+{
     for (uint32_t i = 0; i < im->node_num; i++)
-        if (!node_channels(im, i, frames_per_tick)) return 0;
+        if (!node_channels(im, i, im->frames_per_tick)) return 0;
     for (uint32_t g = 0; g < im->f->anim_list.anim_group_num; g++)
         im->f->anim_list.anim_group[g].frame_rate = im->report->frame_rate;
-    if (a && im->report->anim_fit_error > 1e-5)
+    if (im->anim && im->report->anim_fit_error > 1e-5)
         niffi_import_note(im,
                           "between whole frames (of %.6g s) the pose is within %.2g (radians, or "
                           "of the model size) of the source (keys between frames, or fast turns)",

@@ -31,6 +31,10 @@ static void walk(key_walk *w, const double *time, size_t stride, uint32_t n)
 static void walk_all(const niff_import_animation *a, key_walk *w)
 {
     w->step = INFINITY, w->first = w->last = 0.0, w->num = 0;
+    for (uint32_t c = 0; c < a->morph_channel_num; c++) {
+        const niff_import_morph_channel *ch = &a->morph_channel[c];
+        walk(w, ch->key_num ? &ch->key[0].time : NULL, sizeof *ch->key, ch->key_num);
+    }
     for (uint32_t c = 0; c < a->channel_num; c++) {
         const niff_import_channel *ch = &a->channel[c];
         walk(w, ch->position_num ? &ch->position[0].time : NULL, sizeof *ch->position,
@@ -59,6 +63,21 @@ static int on_grid(const double *time, size_t stride, uint32_t n, double step, u
  * with *err naming the first that does not. */
 static int all_on_grid(niffi_import *im, uint32_t ai, const niff_import_animation *a, double step)
 {
+    for (uint32_t c = 0; c < a->morph_channel_num; c++) {
+        const niff_import_morph_channel *ch = &a->morph_channel[c];
+        uint32_t bad = 0;
+        if (!on_grid(ch->key_num ? &ch->key[0].time : NULL, sizeof *ch->key, ch->key_num, step,
+                     &bad)) {
+            char message[200];
+            snprintf(message, sizeof message,
+                     "the source's keys are not evenly spaced (this key is not a whole number of "
+                     "%.9g-tick spacings from 0), so there is no source rate: give "
+                     "seconds_per_frame (--fps F)",
+                     step);
+            return niffi_import_fail(im, NIFF_E_INVALID_ARGUMENT, message,
+                                     "animation[%u].morph_channel[%u].key[%u]", ai, c, bad);
+        }
+    }
     for (uint32_t c = 0; c < a->channel_num; c++) {
         const niff_import_channel *ch = &a->channel[c];
         uint32_t bad = 0;
@@ -155,4 +174,29 @@ int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double
     double rate = floor(1.0 / spf + 0.5);
     r->frame_rate = (uint32_t)rate; /* at most 10^6 */
     return 1;
+}
+
+static int add_frame(uint32_t *out, uint32_t *num, double f)
+{
+    uint32_t v = f <= 0.0 ? 0u : f >= 4294967294.0 ? 4294967294u : (uint32_t)f;
+    if (*num && out[*num - 1] >= v) return out[*num - 1] == v;
+    out[(*num)++] = v;
+    return 1;
+}
+
+uint32_t niffi_import_key_frames(const double *time, size_t stride, uint32_t n,
+                                 double frames_per_tick, uint32_t *out)
+{
+    uint32_t num = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        double f = *(const double *)((const char *)time + stride * i) * frames_per_tick;
+        double r = floor(f + 0.5);
+        if (fabs(f - r) <= NIFFI_IMPORT_FRAME_EPS) {
+            add_frame(out, &num, r);
+        } else {
+            add_frame(out, &num, floor(f));
+            add_frame(out, &num, floor(f) + 1.0);
+        }
+    }
+    return num;
 }

@@ -125,11 +125,14 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
         im.f = niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &bo, im.err);
         ok = im.f != NULL;
     }
+    if (ok) ok = niffi_import_timing(&im);
+    if (ok) ok = niffi_import_bake_skinned_targets(&im);
     if (ok) ok = niffi_import_nodes(&im);
     if (ok) ok = niffi_import_materials(&im);
     if (ok) ok = niffi_import_rigid_meshes(&im);
     if (ok) ok = niffi_import_skins(&im);
     if (ok) ok = niffi_import_animation(&im);
+    niffi_import_free_baked(&im, scene);
     free_work(&im);
     if (!ok) {
         niff_free(im.f);

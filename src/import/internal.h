@@ -3,7 +3,8 @@
  * validate.c checks the description, nodes.c makes the Obj hierarchy and
  * the bind pose, mesh.c the TriGroups, skin.c (with skin_group.c and
  * skin_parts.c, skin.h) the Envelopes, morph.c the MorphParts, material.c
- * the Mats and Texs, anim.c the channels, frames.c the frame they count. */
+ * the Mats and Texs, anim.c the channels, frames.c the frame they count,
+ * shape.c the TriGroups' shape animation from morph targets. */
 #ifndef NIFF_IMPORT_INTERNAL_H
 #define NIFF_IMPORT_INTERNAL_H
 
@@ -42,6 +43,10 @@ typedef struct niffi_import {
     uint32_t *mat_of;    /* material -> Mat index */
     uint32_t *tex_of;    /* image -> TexImg index (NIFF_NONE until used) */
     double size;         /* model size: diagonal of the bind-pose bounding box */
+    const niff_import_animation *anim; /* the animation imported, or NULL (niffi_import_timing) */
+    double frames_per_tick;            /* NIFF frames per tick of anim (1 without one) */
+    niff_import_mesh *baked_mesh;      /* the meshes, skinned targets baked (shape.c), or NULL */
+    niff_import_scene baked_scene;     /* the scene with baked_mesh */
 } niffi_import;
 
 /* Sets *im->err (path printf-style) and returns 0. */
@@ -108,6 +113,40 @@ void niffi_import_morph_rel(const niffi_import_hinge *h, double theta, double re
  * when there is no source rate or the last key lies beyond
  * NIFF_IMPORT_MAX_FRAME. */
 int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double *frames_per_tick);
+
+/* anim.c: chooses the animation (im->anim) and its frame
+ * (im->frames_per_tick, niffi_import_frames), with the notes about it. */
+int niffi_import_timing(niffi_import *im);
+
+/* A mesh of node `node` that goes into its TriGroup (mesh.c). */
+static inline int niffi_import_is_rigid(const niff_import_mesh *m, uint32_t node)
+{
+    return m->node == node && m->bone_num == 0 && m->triangle_num > 0;
+}
+
+/* frames.c: the whole frames that carry keys at `time` (n times in ticks,
+ * `stride` bytes apart, ascending): a key on a whole frame (within
+ * NIFFI_IMPORT_FRAME_EPS) gives that frame, one between two frames both;
+ * ascending, each once, clamped to 0 .. 2^32 - 2. out has room for 2n.
+ * Returns the number written. */
+uint32_t niffi_import_key_frames(const double *time, size_t stride, uint32_t n,
+                                 double frames_per_tick, uint32_t *out);
+
+/* shape.c: morph targets (docs/import.md, "Shape animation").
+ * niffi_import_bake_skinned_targets gives skinned meshes with targets
+ * their shape at the targets' default weights (in a copy of the scene's
+ * meshes, freed by niffi_import_free_baked). niffi_import_rigid_shape is
+ * node `node`'s rigid meshes at NIFF frame `frame`, in mesh.c's vertex
+ * order (positions, unit normals); niffi_import_shape_frame the frame of
+ * its TriGroup's key 0 (0 without animated weights), which the static
+ * groups hold; niffi_import_shape_keys gives TriGroup `tri_group` the KEY
+ * shape animation of the node's targets and im->anim's weights. */
+int niffi_import_bake_skinned_targets(niffi_import *im);
+void niffi_import_free_baked(niffi_import *im, const niff_import_scene *source);
+int niffi_import_rigid_shape(niffi_import *im, uint32_t node, double frame, niff_vtx *vtx,
+                             niff_vector *nv);
+double niffi_import_shape_frame(const niffi_import *im, uint32_t node);
+int niffi_import_shape_keys(niffi_import *im, uint32_t node, uint32_t tri_group);
 
 int niffi_import_validate(niffi_import *im);
 int niffi_import_nodes(niffi_import *im);

@@ -58,11 +58,6 @@ double *niffi_import_smooth_normals(const niff_import_mesh *m, const niff_alloca
     return n;
 }
 
-static int is_rigid(const niff_import_mesh *m, uint32_t node)
-{
-    return m->node == node && m->bone_num == 0 && m->triangle_num > 0;
-}
-
 typedef struct rigid_arrays {
     const niff_allocator *alloc;
     niff_vtx *vtx;
@@ -92,19 +87,15 @@ static int gather(niffi_import *im, uint32_t node, rigid_arrays *a, uint32_t vtx
     a->st = niffi_malloc(&im->opts.allocator, (size_t)vtx_num * sizeof *a->st);
     if (!a->vtx || !a->nv || !a->tri_nv || !a->color || !a->st)
         return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+    /* positions and normals: the shape at the TriGroup's first shape key
+     * (the base, or the targets' default weights, without one) */
+    if (!niffi_import_rigid_shape(im, node, niffi_import_shape_frame(im, node), a->vtx, a->nv))
+        return 0;
     uint32_t v0 = 0, t0 = 0;
     for (uint32_t m = 0; m < s->mesh_num; m++) {
         const niff_import_mesh *mesh = &s->mesh[m];
-        if (!is_rigid(mesh, node)) continue;
-        double *smooth = niffi_import_smooth_normals(mesh, &im->opts.allocator);
-        if (!mesh->normal && !smooth)
-            return niffi_import_fail(im, NIFF_E_OUT_OF_MEMORY, "out of memory", "%s", "import");
+        if (!niffi_import_is_rigid(mesh, node)) continue;
         for (uint32_t v = 0; v < mesh->vertex_num; v++) {
-            const float *p = &mesh->position[(size_t)v * 3];
-            double n[3];
-            niffi_import_vertex_normal(mesh, smooth, v, n);
-            a->vtx[v0 + v] = (niff_vtx){p[0], p[1], p[2]};
-            a->nv[v0 + v] = (niff_vector){(float)n[0], (float)n[1], (float)n[2]};
             if (mesh->color) {
                 const float *c = &mesh->color[(size_t)v * 4];
                 a->color[v0 + v] = (niff_color){c[0], c[1], c[2], c[3]};
@@ -119,7 +110,6 @@ static int gather(niffi_import *im, uint32_t node, rigid_arrays *a, uint32_t vtx
                 a->st[v0 + v] = (niff_st){0, 0};
             }
         }
-        niffi_free(&im->opts.allocator, smooth);
         for (uint32_t t = 0; t < mesh->triangle_num; t++) {
             double n[3];
             niffi_import_face_normal(mesh, t, n);
@@ -142,7 +132,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
     niff_file *f = im->f;
     uint64_t vtx_num = 0, tri_num = 0;
     for (uint32_t m = 0; m < s->mesh_num; m++)
-        if (is_rigid(&s->mesh[m], node))
+        if (niffi_import_is_rigid(&s->mesh[m], node))
             vtx_num += s->mesh[m].vertex_num, tri_num += s->mesh[m].triangle_num;
     if (vtx_num == 0) return 1;
     char b[48];
@@ -161,7 +151,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
      * node's otherwise; each Part has its mesh's name either way */
     uint32_t name = f->obj_list.obj[obj].obj_name_index, rigid_num = 0, only = NIFF_NONE;
     for (uint32_t m = 0; m < s->mesh_num; m++)
-        if (is_rigid(&s->mesh[m], node)) rigid_num++, only = m;
+        if (niffi_import_is_rigid(&s->mesh[m], node)) rigid_num++, only = m;
     if (rigid_num == 1 && s->mesh[only].name && s->mesh[only].name[0]) {
         name = niffi_import_name(im, s->mesh[only].name, "mesh", only);
         if (name == NIFF_NONE) goto done;
@@ -182,7 +172,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
     if (tg == NIFF_NONE) goto done;
     uint32_t first_mesh = NIFF_NONE;
     for (uint32_t m = 0; m < s->mesh_num && first_mesh == NIFF_NONE; m++)
-        if (is_rigid(&s->mesh[m], node)) first_mesh = m;
+        if (niffi_import_is_rigid(&s->mesh[m], node)) first_mesh = m;
     uint32_t shape = niff_add_shape(f, name, obj, NIFF_TAG_TRI_GROUP, tg,
                                     s->mesh[first_mesh].material == NIFF_NONE
                                         ? NIFF_NONE
@@ -192,7 +182,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
     uint32_t v0 = 0, t0 = 0;
     for (uint32_t m = 0; m < s->mesh_num; m++) {
         const niff_import_mesh *mesh = &s->mesh[m];
-        if (!is_rigid(mesh, node)) continue;
+        if (!niffi_import_is_rigid(mesh, node)) continue;
         uint32_t *tri_index =
             niffi_malloc(&im->opts.allocator, (size_t)mesh->triangle_num * sizeof *tri_index);
         if (!tri_index) {
@@ -230,6 +220,7 @@ static int rigid_node(niffi_import *im, uint32_t node)
         v0 += mesh->vertex_num;
         t0 += mesh->triangle_num;
     }
+    if (!niffi_import_shape_keys(im, node, tg)) goto done;
     im->report->tri_num += (uint32_t)tri_num;
     ok = 1;
 done:

@@ -111,6 +111,20 @@ static int check_mesh(niffi_import *im, uint32_t m)
                                 "mesh[%u](%s).triangle[%u][%d]", m, ml, t, c);
     for (uint32_t k = 0; k < mesh->bone_num; k++)
         if (!check_bone(im, m, k)) return 0;
+    if (mesh->target_num && !mesh->target)
+        return SCENE("target is NULL", "mesh[%u](%s).target", m, ml);
+    for (uint32_t t = 0; t < mesh->target_num; t++) {
+        const niff_import_morph_target *x = &mesh->target[t];
+        char what[48];
+        if (!x->position)
+            return GEOMETRY("position is NULL", "mesh[%u](%s).target[%u].position", m, ml, t);
+        if (!isfinite(x->weight))
+            return SCENE("weight is not finite", "mesh[%u](%s).target[%u].weight", m, ml, t);
+        snprintf(what, sizeof what, "target[%u].position", t);
+        if (!check_attribute(im, m, x->position, 3, what)) return 0;
+        snprintf(what, sizeof what, "target[%u].normal", t);
+        if (!check_attribute(im, m, x->normal, 3, what)) return 0;
+    }
     return 1;
 }
 
@@ -179,6 +193,31 @@ static int check_animation(niffi_import *im, uint32_t a)
             if (i > 0 && k->time < ch->rotation[i - 1].time)
                 return SCENE("keys go back in time", "animation[%u].channel[%u].rotation[%u]", a, c,
                              i);
+        }
+    }
+    if (an->morph_channel_num && !an->morph_channel)
+        return SCENE("morph_channel is NULL", "animation[%u]", a);
+    for (uint32_t c = 0; c < an->morph_channel_num; c++) {
+        const niff_import_morph_channel *ch = &an->morph_channel[c];
+        if (ch->node >= im->scene->node_num)
+            return SCENE("channel names no node of the scene",
+                         "animation[%u].morph_channel[%u].node", a, c);
+        if (ch->key_num && !ch->key)
+            return SCENE("keys are NULL", "animation[%u].morph_channel[%u].key", a, c);
+        for (uint32_t i = 0; i < ch->key_num; i++) {
+            const niff_import_weight_key *k = &ch->key[i];
+            if (!isfinite(k->time))
+                return SCENE("key is not finite", "animation[%u].morph_channel[%u].key[%u]", a, c,
+                             i);
+            if (i > 0 && k->time < ch->key[i - 1].time)
+                return SCENE("keys go back in time", "animation[%u].morph_channel[%u].key[%u]", a,
+                             c, i);
+            if (k->value_num && (!k->target || !k->weight))
+                return SCENE("values are NULL", "animation[%u].morph_channel[%u].key[%u]", a, c, i);
+            for (uint32_t j = 0; j < k->value_num; j++)
+                if (!isfinite(k->weight[j]))
+                    return SCENE("weight is not finite",
+                                 "animation[%u].morph_channel[%u].key[%u].weight[%u]", a, c, i, j);
         }
     }
     return 1;

@@ -663,13 +663,47 @@ static void test_morph_option(void)
     cJSON_Delete(j);
 }
 
+/* Vertex v of rigid mesh m (shown by node `holder`) with its blend shapes
+ * at `ticks`: base + sum w_t (target_t - base), the weights of the morph
+ * channel that names the node, linear between its keys, held at its ends
+ * (glTF's relative morphing, as Assimp gives it: targets absolute). */
+static void morphed(const ref *r, const struct aiMesh *m, uint32_t holder, unsigned v, double ticks,
+                    struct aiVector3D *o)
+{
+    *o = m->mVertices[v];
+    for (unsigned c = 0; r->anim && m->mNumAnimMeshes && c < r->anim->mNumMorphMeshChannels; c++) {
+        const struct aiMeshMorphAnim *ch = r->anim->mMorphMeshChannels[c];
+        if (strcmp(ch->mName.data, r->node[holder]->mName.data) != 0 || !ch->mNumKeys) continue;
+        unsigned i = 0;
+        while (i + 1 < ch->mNumKeys && ch->mKeys[i + 1].mTime <= ticks) i++;
+        const struct aiMeshMorphKey *a = &ch->mKeys[i],
+                                    *b = &ch->mKeys[i + 1 < ch->mNumKeys ? i + 1 : i];
+        double u = b != a && ticks > a->mTime ? (ticks - a->mTime) / (b->mTime - a->mTime) : 0;
+        double p[3] = {o->x, o->y, o->z};
+        for (unsigned t = 0; t < m->mNumAnimMeshes; t++) {
+            double wa = 0, wb = 0;
+            for (unsigned j = 0; j < a->mNumValuesAndWeights; j++)
+                if (a->mValues[j] == t) wa += a->mWeights[j];
+            for (unsigned j = 0; j < b->mNumValuesAndWeights; j++)
+                if (b->mValues[j] == t) wb += b->mWeights[j];
+            double w = wa + u * (wb - wa);
+            const struct aiVector3D *x = &m->mAnimMeshes[t]->mVertices[v], *y = &m->mVertices[v];
+            p[0] += w * ((double)x->x - y->x), p[1] += w * ((double)x->y - y->y),
+                p[2] += w * ((double)x->z - y->z);
+        }
+        o->x = (float)p[0], o->y = (float)p[1], o->z = (float)p[2];
+        break;
+    }
+}
+
 /* Triangle corners of every triangle mesh of a scene at `frame` (1/30 s), in
  * node order: skinned meshes skinned (raw weights: glTF's are normalised
- * already), the others by their node. */
+ * already), the others by their node, with their blend shapes. */
 static double *corners(ref *r, double frame, size_t *n)
 {
     double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
-    ref_pose(r, frame * r->seconds_per_frame * tps);
+    double ticks = frame * r->seconds_per_frame * tps;
+    ref_pose(r, ticks);
     size_t cap = 0, k = 0;
     for (uint32_t i = 0; i < r->node_num; i++)
         for (unsigned j = 0; j < r->node[i]->mNumMeshes; j++)
@@ -684,10 +718,13 @@ static double *corners(ref *r, double frame, size_t *n)
                 for (int c = 0; c < 3; c++, k += 3) {
                     unsigned v = m->mFaces[f].mIndices[c];
                     double raw[3];
-                    if (m->mNumBones)
+                    struct aiVector3D mv;
+                    if (m->mNumBones) {
                         ref_skin(r, m, i, v, raw, &p[k]);
-                    else
-                        point(r->world[i], &m->mVertices[v], &p[k]);
+                    } else {
+                        morphed(r, m, i, v, ticks, &mv);
+                        point(r->world[i], &mv, &p[k]);
+                    }
                 }
             }
         }
@@ -1085,8 +1122,7 @@ static void test_stdin_format(void)
 
 /* Issue 20, section 3: a glTF mesh's name names its Shape (BoxTextured's
  * "Mesh", before its unnamed node's "nodes[1]"); a clip whose last key falls
- * between frames says so (huesitos.fbx, 1.56 s = frame 46.8); blend shapes
- * say what is kept (AnimatedMorphCube). */
+ * between frames says so (huesitos.fbx, 1.56 s = frame 46.8). */
 static void test_names_clip_end_morph_note(void)
 {
     NEED_CLI();
@@ -1115,15 +1151,123 @@ static void test_names_clip_end_morph_note(void)
     rr = run_cli(ARGS("import", MODELS "/FBX/huesitos.fbx", "-o", out, "--fps", "source"));
     CHECK(rr.err.data && !strstr(rr.err.data, "the clip ends at"));
     run_free(&rr);
+}
 
+/* The triangle corners of a Wavefront OBJ (niff pose -o), in face order. */
+static double *obj_corners(const char *path, size_t *n)
+{
+    test_buf b = slurp(path);
+    size_t vn = 0, vcap = 1024, cn = 0, ccap = 1024;
+    double *v = malloc(vcap * 3 * sizeof *v), *c = malloc(ccap * 3 * sizeof *c);
+    for (char *line = b.data; line && *line;) {
+        char *end = strchr(line, '\n');
+        if (end) *end = '\0';
+        double x, y, z;
+        if (sscanf(line, "v %lf %lf %lf", &x, &y, &z) == 3) {
+            if (vn == vcap) v = realloc(v, (vcap *= 2) * 3 * sizeof *v);
+            v[3 * vn] = x, v[3 * vn + 1] = y, v[3 * vn + 2] = z, vn++;
+        } else if (line[0] == 'f' && line[1] == ' ') {
+            for (char *t = strtok(line + 2, " "); t; t = strtok(NULL, " ")) {
+                long i = strtol(t, NULL, 10);
+                if (cn == ccap) c = realloc(c, (ccap *= 2) * 3 * sizeof *c);
+                for (int k = 0; k < 3; k++)
+                    c[3 * cn + k] = i >= 1 && (size_t)i <= vn ? v[3 * (i - 1) + k] : NAN;
+                cn++;
+            }
+        }
+        line = end ? end + 1 : NULL;
+    }
+    free(b.data);
+    free(v);
+    *n = cn;
+    return c;
+}
+
+/* The largest distance between triangles of a and b (each the nearest of
+ * b's corner orders: a writer may start a triangle at another corner). */
+static double triangle_distance(const double *a, const double *b, size_t corners_num)
+{
+    static const int order[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1},
+                                    {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+    double worst = 0;
+    for (size_t t = 0; t + 3 <= corners_num; t += 3) {
+        double best = INFINITY;
+        for (int o = 0; o < 6; o++) {
+            double d = 0;
+            for (int c = 0; c < 3; c++)
+                d = fmax(d, dist(&a[3 * (t + c)], &b[3 * (t + order[o][c])]));
+            best = fmin(best, d);
+        }
+        worst = fmax(worst, best);
+    }
+    return worst;
+}
+
+/* Issue 20, section 3: AnimatedMorphCube's two blend shapes and their
+ * animated weights become TriGroup KEY shape animation (before: left out,
+ * the cube's base shape at every time, up to 0.5 of the model size off).
+ * niff pose is the source's morphed cube at whole frames and between them
+ * (its keys are on whole frames, and both blend linearly); niff export
+ * brings the keys back as morph targets with weights that pose the same. */
+static void test_morph_targets(void)
+{
+    NEED_CLI();
     const char *cube = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
     if (access(cube, R_OK) != 0) SKIP_SHARED("../shared/models/AnimatedMorphCube.glb is absent");
-    rr = run_cli(ARGS("import", cube, "-o", out, "--json"));
-    CHECK_EQ_INT(rr.status, 0);
-    CHECK(rr.out.data && strstr(rr.out.data, "\"mesh Cube: 2 morph targets and their animated "
-                                             "weights left out: the base shape (all weights 0) "
-                                             "is kept\""));
+    char out[512], glb[512], obj[512];
+    tmp_path(out, sizeof out, "morph.niff");
+    tmp_path(glb, sizeof glb, "morph.glb");
+    tmp_path(obj, sizeof obj, "morph.obj");
+    cJSON *rep = run_json(ARGS("import", cube, "-o", out, "--json"));
+    if (!rep) return;
+    const cJSON *mt = get(rep, "morph_targets", NULL);
+    CHECK_EQ_INT((int)num(mt, "source"), 2);
+    CHECK_EQ_INT((int)num(mt, "left_out"), 0);
+    CHECK_EQ_INT((int)num(mt, "shape_keys"), 127); /* 0 .. 4.2 s at 30 a second */
+    CHECK_EQ_INT(cJSON_GetArraySize(get(rep, "notes", NULL)), 0);
+    double size = num(rep, "model_size");
+    cJSON_Delete(rep);
+    run_result rr = run_cli(ARGS("check", out));
+    CHECK(rr.status == 0 && rr.err.data && strstr(rr.err.data, ": 0 errors, 0 warnings"));
     run_free(&rr);
+    rr = run_cli(ARGS("export", out, "-o", glb));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+
+    ref src, back;
+    CHECK(ref_open(&src, cube));
+    CHECK(ref_open(&back, glb));
+    CHECK(back.ai && back.ai->mNumMeshes == 1 && back.ai->mMeshes[0]->mNumAnimMeshes == 126);
+    static const double frames[] = {0, 17, 40, 40.5, 63.25, 100, 126, 140};
+    double worst_pose = 0, worst_back = 0, moved = 0;
+    for (size_t k = 0; src.ai && back.ai && k < sizeof frames / sizeof frames[0]; k++) {
+        char t[32];
+        snprintf(t, sizeof t, "%g", frames[k]);
+        rr = run_cli(ARGS("pose", out, "--time", t, "-o", obj));
+        CHECK_EQ_INT(rr.status, 0);
+        run_free(&rr);
+        size_t na, nb, nc, n0;
+        double *a = corners(&src, frames[k], &na), *b = obj_corners(obj, &nb);
+        double *c = corners(&back, frames[k], &nc), *base = corners(&src, 0, &n0);
+        CHECK_EQ_U64(na, 36);
+        CHECK_EQ_U64(nb, na);
+        CHECK_EQ_U64(nc, na);
+        if (na == 36 && nb == na && nc == na) {
+            double dp = triangle_distance(a, b, na) / size, db = triangle_distance(a, c, na) / size;
+            double dm = triangle_distance(a, base, na) / size;
+            printf("  AnimatedMorphCube frame %6.2f: niff pose %.3g, export %.3g, from the base "
+                   "shape %.3g (of the model size %.5g)\n",
+                   frames[k], dp, db, dm, size);
+            worst_pose = fmax(worst_pose, dp), worst_back = fmax(worst_back, db);
+            moved = fmax(moved, dm);
+        }
+        free(a), free(b), free(c), free(base);
+    }
+    CHECK(worst_pose <= 1e-6);
+    CHECK(worst_back <= 1e-6);
+    CHECK(moved >= 0.25); /* the shapes do move the cube */
+    ref_close(&src);
+    ref_close(&back);
 }
 
 int main(void)
@@ -1144,6 +1288,7 @@ int main(void)
     RUN(test_niff_without_libassimp);
     RUN(test_stdin_format);
     RUN(test_names_clip_end_morph_note);
+    RUN(test_morph_targets);
     remove_tmpdir();
     return test_summary();
 }
