@@ -1,9 +1,12 @@
 /* niff: the command-line tool. main() dispatches on the first argument
  * through the command table; shared helpers for the commands live here too. */
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+
+#include <niff/eval.h>
 
 #ifndef NIFF_VERSION_STRING
 #define NIFF_VERSION_STRING "unknown"
@@ -231,6 +234,8 @@ static int run(int argc, char **argv)
 int main(int argc, char **argv)
 {
     cli_guard_signals();
+    /* The envelope kernels' level (docs/cli.md): the tool's variable, not the library's. */
+    niff_simd_select(niff_simd_parse(getenv("NIFF_SIMD")));
 #ifdef NIFF_IMPORT_CHILD
     /* niff-import: the command niff import runs as a child (cli/import_run.c) */
     (void)run;

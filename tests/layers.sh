@@ -32,6 +32,11 @@ for dir in "$src"/src/*/; do
     [[ -n ${rank[$room]:-} ]] || complain "src/$room/ is a room without a layer (add it to tests/layers.sh)"
 done
 
+# the library reads no environment variable (issue 23): the tool and the tests pass settings in
+while IFS= read -r hit; do
+    complain "${hit#"$src"/}: the library reads no environment variable (take it as an option)"
+done < <(grep -rnE '\b(secure_)?getenv\s*\(|\benviron\b' "$src/src" --include='*.c' --include='*.h' || true)
+
 # includes
 while IFS=: read -r file line text; do
     room=${file#"$src"/src/}

@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "niff/eval.h"
+
 static int test_passed_, test_failed_, test_cur_failed_;
 static const char *test_cur_name_;
 
@@ -61,8 +63,19 @@ static const char *test_cur_name_;
         if (memcmp((a), (b), (n)) != 0) TEST_FAIL_("%s and %s differ", #a, #b); \
     } while (0)
 
+/* NIFF_SIMD ("portable", "sse2", ...: .ci/run stage 4) picks the envelope
+ * kernels of every compile that does not choose; the library reads no
+ * environment, so the tests pass it on, before their first test. */
+static inline void test_simd_from_env_(void)
+{
+    static int done;
+    if (!done) niff_simd_select(niff_simd_parse(getenv("NIFF_SIMD")));
+    done = 1;
+}
+
 #define RUN(fn)                                \
     do {                                       \
+        test_simd_from_env_();                 \
         test_cur_name_ = #fn;                  \
         test_cur_failed_ = 0;                  \
         fn();                                  \

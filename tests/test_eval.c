@@ -1119,7 +1119,24 @@ static void test_simd_choice(void)
     o.simd = 77;
     ce = niff_envelope_compile(f, 0, &o, &err);
     CHECK(ce && ce->simd >= NIFF_SIMD_PORTABLE && ce->simd <= NIFF_SIMD_AVX512);
+    uint32_t best = ce ? ce->simd : 0;
     niff_envelope_free(ce);
+    /* niff_simd_select: what a compile that does not choose gets (NIFF_SIMD's way in) */
+    o.simd = NIFF_SIMD_AUTO;
+    niff_simd_select(NIFF_SIMD_PORTABLE);
+    ce = niff_envelope_compile(f, 0, &o, &err);
+    CHECK(ce && ce->simd == NIFF_SIMD_PORTABLE);
+    niff_envelope_free(ce);
+    o.simd = NIFF_SIMD_AVX512; /* a compile that chooses is not overruled */
+    ce = niff_envelope_compile(f, 0, &o, &err);
+    CHECK(ce && ce->simd == best);
+    niff_envelope_free(ce);
+    o.simd = NIFF_SIMD_AUTO;
+    niff_simd_select(NIFF_SIMD_AUTO);
+    ce = niff_envelope_compile(f, 0, &o, &err);
+    CHECK(ce && ce->simd == best);
+    niff_envelope_free(ce);
+    niff_simd_select(niff_simd_parse(getenv("NIFF_SIMD"))); /* as test.h left it */
     niff_free(f);
 }
 

@@ -228,13 +228,19 @@ static void test_levels(void)
         if (niffi_skin_level_available(l)) CHECK_EQ_U32(k->level, l);
         CHECK(k->rigid && k->morph && k->blend && k->pernode);
     }
-    /* out of range: the best there is; 0: the environment's choice */
+    /* out of range: the best there is; 0: niff_simd_select's choice */
     CHECK_EQ_U32(niffi_skin_kernels_get(99)->level, levels[level_num - 1]->level);
-    setenv("NIFF_SIMD", "portable", 1);
+    CHECK_EQ_INT(niff_simd_parse("portable"), NIFF_SIMD_PORTABLE);
+    CHECK_EQ_INT(niff_simd_parse("avx512"), NIFF_SIMD_AVX512);
+    CHECK_EQ_INT(niff_simd_parse("no such level"), NIFF_SIMD_AUTO);
+    CHECK_EQ_INT(niff_simd_parse(NULL), NIFF_SIMD_AUTO);
+    niff_simd_select(NIFF_SIMD_PORTABLE);
     CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, NIFFI_SIMD_PORTABLE);
-    setenv("NIFF_SIMD", "no such level", 1);
+    CHECK_EQ_U32(niffi_skin_kernels_get(NIFFI_SIMD_AVX512)->level, levels[level_num - 1]->level);
+    niff_simd_select((niff_simd)99);
     CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, levels[level_num - 1]->level);
-    unsetenv("NIFF_SIMD");
+    niff_simd_select(NIFF_SIMD_PORTABLE);
+    niff_simd_select(NIFF_SIMD_AUTO);
     CHECK_EQ_U32(niffi_skin_kernels_get(0)->level, levels[level_num - 1]->level);
 #if defined(NIFFI_SKIN_X86) && defined(__x86_64__)
     CHECK(niffi_skin_level_available(NIFFI_SIMD_SSE2)); /* the x86-64 baseline */

@@ -336,14 +336,24 @@ typedef enum niff_morph_interp {
  * AVX-512F, picked by cpuid when the envelope is compiled); other CPUs run
  * the portable C kernels. All levels agree to 1e-6 relative. */
 typedef enum niff_simd {
-    /* The NIFF_SIMD environment variable's level ("portable", "sse2",
-     * "avx2", "avx512") if it names one, else the best this CPU runs. */
+    /* The level niff_simd_select chose, else the best this CPU runs. */
     NIFF_SIMD_AUTO = 0,
     NIFF_SIMD_PORTABLE = 1, /* plain C, as the compiler vectorises it */
     NIFF_SIMD_SSE2 = 2,
     NIFF_SIMD_AVX2 = 3, /* AVX2 and FMA */
     NIFF_SIMD_AVX512 = 4
 } niff_simd;
+
+/* The level every later compile that asks for NIFF_SIMD_AUTO gets (a level
+ * this build or CPU lacks gives the best one below it); NIFF_SIMD_AUTO, or
+ * anything not a level, goes back to the best this CPU runs. Process-wide:
+ * call it before other threads compile. The library reads no environment
+ * variable; the niff tool and the tests pass their NIFF_SIMD through this. */
+void niff_simd_select(niff_simd level);
+
+/* The level a name gives: "portable", "sse2", "avx2", "avx512"; anything
+ * else (or NULL) gives NIFF_SIMD_AUTO. */
+niff_simd niff_simd_parse(const char *name);
 
 enum {
     /* Evaluate every WeightedPart from its per-node copies as stored, also

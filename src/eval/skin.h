@@ -121,8 +121,7 @@ typedef struct niffi_skin_kernels {
 
 /* The kernels of `level` if this build has them and this CPU runs them,
  * else of the best level below it (portable at least). level 0 means the
- * NIFF_SIMD environment variable's level ("portable", "sse2", "avx2",
- * "avx512"; anything else or unset: the best). Never NULL. */
+ * level niff_simd_select chose (none chosen: the best). Never NULL. */
 const niffi_skin_kernels *niffi_skin_kernels_get(uint32_t level);
 
 /* 1 if `level`'s kernels are in this build and this CPU runs them. */
