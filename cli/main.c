@@ -25,6 +25,7 @@
     X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
     X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")         \
     X(build, "a NIFF file from the JSON of niff dump --json (edit, then build)")      \
+    X(upgrade, "a NIFF 1.0 file as NIFF 2.0 (niff1to2); 2.0 files are copied")        \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

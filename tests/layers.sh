@@ -2,7 +2,7 @@
 # The rooms of src/ are layers, and a room may use only the rooms below it, never one beside
 # or above it (style.md: the writer does not call the checker; a thin layer above both does):
 #
-#   util < format < rules < check, build, eval < convert, import < api, nvf, render
+#   util < format < rules < check, build, eval < convert, import, edit < api, nvf, render
 #
 # Checked twice: every #include of a room's private header or of a public header that belongs
 # to one room (niff/check.h is the checker's, niff/eval.h the evaluator's, ...), and, given an
@@ -16,11 +16,12 @@ set -euo pipefail
 src=${1:?usage: $0 SRC_DIR [NM OBJECT...]}
 shift
 declare -A rank=([util]=0 [format]=1 [rules]=2 [check]=3 [build]=3 [eval]=3 [convert]=4
-    [import]=4 [api]=5 [nvf]=5 [render]=5)
+    [import]=4 [edit]=4 [api]=5 [nvf]=5 [render]=5)
 # public headers that declare one room's calls (niff.h, model.h, codes.h are everyone's)
 declare -A public=([check.h]=check [build.h]=build [eval.h]=eval [view.h]=convert
     [gltf.h]=convert [wavefront.h]=convert [import.h]=import [n64.h]=import [visit.h]=format
-    [nvf.h]=nvf [render.h]=render [json.h]=api)
+    [nvf.h]=nvf [render.h]=render [json.h]=api
+    [upgrade.h]=edit)
 bad=0
 complain() {
     echo "layers: $*" >&2

@@ -57,6 +57,7 @@
     X(JSON_SYNTAX, 1001, ERROR, "the text is not JSON")                                  \
     X(JSON_VALUE, 1002, ERROR, "a JSON value is not what its field holds")               \
     X(JSON_MEMBER, 1003, ERROR, "a JSON member is missing or unknown")                   \
+    X(UPGRADE_INPUT, 1010, ERROR, "the model cannot be upgraded to NIFF 2.0")            \
     /* rendering: what a picture cannot be made with */                                  \
     X(RENDER_CAMERA, 1101, ERROR, "the Cam asked for does not exist")                    \
     X(RENDER_OPTION, 1102, ERROR, "a render option the file or the limits cannot meet")  \
