@@ -138,7 +138,7 @@ typedef struct scene {
     uint32_t *node;            /* parts · k node ids */
     float *tab_pos, *tab_nrm;  /* morph: MORPH_TAB · n triples */
     niff_mat34 world[NODES];
-    niffi_mat34 m[NODES], nm[NODES];
+    niff_mat34 m[NODES], nm[NODES];
     niff_file *f;
     niff_compiled_envelope *env;
     float *out, *ref_out[6];
@@ -362,7 +362,7 @@ static void run_ref(void *p)
             niffi_skin_rigid_ref(&s->m[j], &s->nm[j], c, s->pos + 3 * b, s->nrm + 3 * b, o);
         } else {
             const float *pos[MAX_K], *nrm[MAX_K], *w[MAX_K];
-            niffi_mat34 m[MAX_K], nm[MAX_K];
+            niff_mat34 m[MAX_K], nm[MAX_K];
             for (uint32_t a = 0; a < k; a++) {
                 uint32_t j = s->node[q * k + a];
                 pos[a] = s->pos + 3 * b, nrm[a] = s->nrm + 3 * b, w[a] = s->wn[a] + b;

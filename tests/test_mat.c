@@ -14,7 +14,7 @@ static void check_vec_(const char *what, int line, const float got[3], float x, 
 }
 #define CHECK_VEC(got, x, y, z, eps) check_vec_(#got, __LINE__, got, x, y, z, eps)
 
-static void check_mat_(const char *what, int line, const niffi_mat34 *a, const niffi_mat34 *b,
+static void check_mat_(const char *what, int line, const niff_mat34 *a, const niff_mat34 *b,
                        double eps)
 {
     int r, c;
@@ -28,16 +28,16 @@ static void check_mat_(const char *what, int line, const niffi_mat34 *a, const n
 }
 #define CHECK_MAT(a, b, eps) check_mat_(#a " vs " #b, __LINE__, a, b, eps)
 
-static niffi_mat34 mat(float a00, float a01, float a02, float a03, float a10, float a11, float a12,
-                       float a13, float a20, float a21, float a22, float a23)
+static niff_mat34 mat(float a00, float a01, float a02, float a03, float a10, float a11, float a12,
+                      float a13, float a20, float a21, float a22, float a23)
 {
-    niffi_mat34 m = {{{a00, a01, a02, a03}, {a10, a11, a12, a13}, {a20, a21, a22, a23}}};
+    niff_mat34 m = {{{a00, a01, a02, a03}, {a10, a11, a12, a13}, {a20, a21, a22, a23}}};
     return m;
 }
 
 static void test_identity_and_mul(void)
 {
-    niffi_mat34 i, a, b, ab, want;
+    niff_mat34 i, a, b, ab, want;
     float p[3] = {1, 2, 3}, o[3];
     niffi_mat34_identity(&i);
     want = mat(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0);
@@ -65,7 +65,7 @@ static void test_identity_and_mul(void)
 
 static void test_point_dir(void)
 {
-    niffi_mat34 a = mat(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12);
+    niff_mat34 a = mat(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12);
     float v[3] = {1, -1, 2}, o[3];
     niffi_mat34_point(&a, v, o);
     CHECK_VEC(o, 9, 21, 33, 0);
@@ -75,7 +75,7 @@ static void test_point_dir(void)
 
 static void test_rotations(void)
 {
-    niffi_mat34 r;
+    niff_mat34 r;
     float x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1}, o[3];
     niffi_mat34_rot_z(&r, DEG(90));
     niffi_mat34_point(&r, x, o);
@@ -118,7 +118,7 @@ static void test_rot_order_known(void)
     CHECK_EQ_U32(NIFFI_ROT_ORDER_XYZ, 0x00010203u);
     CHECK_EQ_U32(NIFFI_ROT_ORDER_ZYX, 0x00030201u);
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        niffi_mat34 m;
+        niff_mat34 m;
         CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, cases[k].order), 1);
         niffi_mat34_point(&m, p, o);
         if (!(fabs(o[0] - cases[k].x) <= 1e-5 && fabs(o[1] - cases[k].y) <= 1e-5 &&
@@ -142,13 +142,13 @@ static void test_rot_order_products(void)
         {NIFFI_ROT_ORDER_ZXY, 2, 0, 1}, {NIFFI_ROT_ORDER_ZYX, 2, 1, 0},
     };
     float t[3] = {0, 0, 0}, r[3] = {0.3f, -0.7f, 1.1f}, s[3] = {1, 1, 1};
-    niffi_mat34 axis[3];
+    niff_mat34 axis[3];
     size_t k;
     niffi_mat34_rot_x(&axis[0], r[0]);
     niffi_mat34_rot_y(&axis[1], r[1]);
     niffi_mat34_rot_z(&axis[2], r[2]);
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        niffi_mat34 m, want;
+        niff_mat34 m, want;
         niffi_mat34_mul(&want, &axis[cases[k].mid], &axis[cases[k].first]);
         niffi_mat34_mul(&want, &axis[cases[k].last], &want);
         CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, cases[k].order), 1);
@@ -160,7 +160,7 @@ static void test_from_trs(void)
 {
     float t[3] = {10, 20, 30}, r[3] = {0, 0, DEG(90)}, s[3] = {2, 3, 4};
     float p[3] = {1, 1, 1}, o[3];
-    niffi_mat34 m, ts, rs, ss, want;
+    niff_mat34 m, ts, rs, ss, want;
     CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, NIFFI_ROT_ORDER_XYZ), 1);
     niffi_mat34_point(&m, p, o); /* S: (2,3,4); Rz 90: (-3,2,4); T: (7,22,34) */
     CHECK_VEC(o, 7, 22, 34, 1e-5);
@@ -188,7 +188,7 @@ static void test_from_trs_bad_order(void)
     static const uint32_t bad[] = {0,           0x00010201u, 0x00010103u, 0x01010203u, 0x00040102u,
                                    0x00000203u, 0x00010200u, 0xffffffffu, 0x10010203u};
     float t[3] = {0, 0, 0}, r[3] = {0, 0, 0}, s[3] = {1, 1, 1};
-    niffi_mat34 m = mat(7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7), keep = m;
+    niff_mat34 m = mat(7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7), keep = m;
     size_t k;
     for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, bad[k]), 0);
@@ -198,8 +198,8 @@ static void test_from_trs_bad_order(void)
 
 /* p = a product of m and its inverse: identity, 3x3 part to 2e-5, the
  * translation to a tolerance scaled by the translations' magnitude. */
-static void check_inverse_product(const niffi_mat34 *p, const niffi_mat34 *m,
-                                  const niffi_mat34 *inv, int line)
+static void check_inverse_product(const niff_mat34 *p, const niff_mat34 *m, const niff_mat34 *inv,
+                                  int line)
 {
     double mag = 1.0;
     int r, c;
@@ -224,7 +224,7 @@ static void test_inverse(void)
         {100, -200, 50, -2.0f, 1.0f, 0.5f, 0.01f, 0.02f, 0.05f},
         {0, 0, 0, 0.7f, 0.7f, -0.7f, -1, 1, 2},
     };
-    niffi_mat34 m, inv, p, keep;
+    niff_mat34 m, inv, p, keep;
     size_t k;
     for (k = 0; k < sizeof trs / sizeof trs[0]; k++) {
         CHECK(niffi_mat34_from_trs(&m, trs[k], trs[k] + 3, trs[k] + 6, NIFFI_ROT_ORDER_ZXY));
@@ -262,7 +262,7 @@ static void test_inverse(void)
 
 static void test_normal_matrix(void)
 {
-    niffi_mat34 m, n, want;
+    niff_mat34 m, n, want;
     float t[3] = {5, 6, 7}, r[3] = {0.3f, 1.2f, -0.8f}, s[3] = {3, 0.5f, 2};
     float tan_[3] = {1, 2, -1}, nrm[3] = {1, 1, 3}, a[3], b[3]; /* tan_ · nrm = 0 */
     /* diagonal scale: inverse, translation dropped */
@@ -310,7 +310,7 @@ static void test_angle(void)
 
 static void test_to_mat44(void)
 {
-    niffi_mat34 m = mat(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12);
+    niff_mat34 m = mat(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12);
     float o[16];
     static const float want[16] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 0, 0, 0, 1};
     niffi_mat34_to_mat44(&m, o);

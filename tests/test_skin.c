@@ -420,7 +420,7 @@ static void test_rigid_vs_ref(void)
 static void weighted_vs_ref(const plain *p, const niffi_skin_mat *mat, uint32_t attrs, int blend,
                             double nrm_eps)
 {
-    niffi_mat34 m[16], nm[16];
+    niff_mat34 m[16], nm[16];
     uint32_t slot[16];
     outs want;
     float *d = blend ? pack_blend(p, attrs) : pack_pernode(p, attrs);
@@ -527,7 +527,7 @@ static void test_weighted_known(void)
     }
     /* and the reference agrees on the same analytic case */
     {
-        niffi_mat34 mm[2] = {m[0].m, m[1].m}, nn[2] = {m[0].n, m[1].n};
+        niff_mat34 mm[2] = {m[0].m, m[1].m}, nn[2] = {m[0].n, m[1].n};
         outs o;
         outs_init(&o, N);
         niffi_skin_weighted_ref(2, N, (const float *const *)p.pos, (const float *const *)p.nrm,
@@ -616,7 +616,7 @@ static void pose_mats(niffi_skin_mat *mat, uint32_t nodes)
     rnd_mat(&base);
     for (uint32_t j = 0; j < nodes; j++) {
         float t[3], r[3], s[3];
-        niffi_mat34 d;
+        niff_mat34 d;
         for (int k = 0; k < 3; k++) {
             t[k] = rnd(-0.5f, 0.5f);
             r[k] = rnd(-0.5f, 0.5f);
@@ -659,7 +659,7 @@ static void weighted_random_case(uint32_t nodes, uint32_t n, uint32_t attrs, int
         for (int r = 0; r < 3; r++) wp[r] = rnd(-2, 2);
         rnd_unit(wn);
         for (uint32_t j = 0; j < nodes; j++) {
-            niffi_mat34 inv;
+            niff_mat34 inv;
             float *v = p.pos[j] + 3 * i, *q = p.nrm[j] + 3 * i, l;
             CHECK(niffi_mat34_inverse(&inv, &mat[j].m));
             niffi_mat34_point(&inv, wp, v);

@@ -1,28 +1,9 @@
 /* Cams placed and their lenses (convert/camera.h). */
 #include "convert/camera.h"
+#include "util/vec3.h"
 
 #include <math.h>
 #include <string.h>
-
-static void sub3(const float a[3], const float b[3], float out[3])
-{
-    for (int i = 0; i < 3; i++) out[i] = a[i] - b[i];
-}
-
-static int unit3(float v[3])
-{
-    float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (!(len > 1e-12f) || !isfinite(len)) return 0;
-    for (int i = 0; i < 3; i++) v[i] /= len;
-    return 1;
-}
-
-static void cross3(const float a[3], const float b[3], float out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 static void world_pos(const niff_mat34 *w, float p[3])
 {
@@ -44,10 +25,10 @@ static int orientation(const niff_mat34 *w, float x[3], float y[3], float z[3])
         y[i] = w->m[i][1];
         z[i] = w->m[i][2];
     }
-    if (!unit3(z)) return 0;
-    cross3(y, z, x);
-    if (!unit3(x)) return 0;
-    cross3(z, x, y);
+    if (!niffi_unit3f(z, 1e-12f)) return 0;
+    niffi_cross3f(y, z, x);
+    if (!niffi_unit3f(x, 1e-12f)) return 0;
+    niffi_cross3f(z, x, y);
     return 1;
 }
 
@@ -71,15 +52,15 @@ int niffi_cam_frame(const niff_file *f, const niff_cam *cam, const niff_mat34 *w
         return NIFFI_CAM_EYE_ONLY;
     }
     world_pos(&world[cam->cam_lookat_obj], at);
-    sub3(eye, at, z); /* -forward */
-    if (!unit3(z)) {
+    niffi_sub3f(eye, at, z); /* -forward */
+    if (!niffi_unit3f(z, 1e-12f)) {
         world_axes(x, y, z);
         return NIFFI_CAM_EYE_ONLY;
     }
     if (cam->cam_up_obj < n) {
         float u[3], rel[3];
         world_pos(&world[cam->cam_up_obj], u);
-        sub3(u, eye, rel);
+        niffi_sub3f(u, eye, rel);
         double cu =
             fabs((double)u[0] * z[0] + (double)u[1] * z[1] + (double)u[2] * z[2]) /
             (sqrt((double)u[0] * u[0] + (double)u[1] * u[1] + (double)u[2] * u[2]) + 1e-300);
@@ -89,17 +70,17 @@ int niffi_cam_frame(const niff_file *f, const niff_cam *cam, const niff_mat34 *w
              1e-300);
         memcpy(up, cr < cu ? rel : u, sizeof up);
     }
-    cross3(up, z, x);
-    if (!unit3(x)) {
+    niffi_cross3f(up, z, x);
+    if (!niffi_unit3f(x, 1e-12f)) {
         float alt[3] = {0, 1, 0};
         if (fabsf(z[1]) > 0.9f) alt[1] = 0, alt[2] = 1;
-        cross3(alt, z, x);
-        if (!unit3(x)) {
+        niffi_cross3f(alt, z, x);
+        if (!niffi_unit3f(x, 1e-12f)) {
             world_axes(x, y, z);
             return NIFFI_CAM_EYE_ONLY;
         }
     }
-    cross3(z, x, y);
+    niffi_cross3f(z, x, y);
     return NIFFI_CAM_LOOK_AT;
 }
 

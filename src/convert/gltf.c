@@ -11,6 +11,7 @@
 #include "convert/png.h"
 #include "eval/mat.h"
 #include "util/error.h"
+#include "util/vec3.h"
 
 #ifndef NIFF_VERSION_STRING
 #define NIFF_VERSION_STRING "unknown"
@@ -35,46 +36,12 @@ void gltf_note(gltf_ctx *c, const char *fmt, ...)
 
 /* ------------------------------------------------------------ matrices */
 
-static void load(niffi_mat34 *d, const niff_mat34 *s)
-{
-    memcpy(d->m, s->m, sizeof d->m);
-}
-
-int gltf_inverse(const niff_mat34 *m, niff_mat34 *out)
-{
-    niffi_mat34 a, b;
-    load(&a, m);
-    if (!niffi_mat34_inverse(&b, &a)) return 0;
-    memcpy(out->m, b.m, sizeof out->m);
-    return 1;
-}
-
-void gltf_mul(const niff_mat34 *a, const niff_mat34 *b, niff_mat34 *out)
-{
-    niffi_mat34 x, y, z;
-    load(&x, a);
-    load(&y, b);
-    niffi_mat34_mul(&z, &x, &y);
-    memcpy(out->m, z.m, sizeof out->m);
-}
-
-void gltf_point(const niff_mat34 *m, const float p[3], float out[3])
-{
-    niffi_mat34 x;
-    load(&x, m);
-    niffi_mat34_point(&x, p, out);
-}
-
 void gltf_normal(const niff_mat34 *m, const float n[3], float out[3])
 {
-    niffi_mat34 x, nm;
-    float len;
-    load(&x, m);
-    niffi_mat34_normal(&nm, &x);
+    niff_mat34 nm;
+    niffi_mat34_normal(&nm, m);
     niffi_mat34_dir(&nm, n, out);
-    len = sqrtf(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
-    if (len > 0 && isfinite(len))
-        for (int i = 0; i < 3; i++) out[i] /= len;
+    niffi_unit3f(out, 0.0f);
 }
 
 void gltf_quat_from_basis(const float x[3], const float y[3], const float z[3], float q[4])

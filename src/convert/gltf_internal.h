@@ -10,6 +10,7 @@
 
 #include "convert/bytes.h"
 #include "convert/json_out.h"
+#include "eval/mat.h"
 #include "niff/gltf.h"
 #include "niff/view.h"
 #include "util/alloc.h"
@@ -122,9 +123,6 @@ int gltf_material_textured(const gltf_ctx *c, uint32_t gl_material);
 void gltf_node_name(const gltf_ctx *c, uint32_t node, char *buf, size_t size);
 gltf_extra_node *gltf_add_extra(gltf_ctx *c, const char *name);
 /* Matrix helpers (column-vector 3x4). */
-int gltf_inverse(const niff_mat34 *m, niff_mat34 *out);
-void gltf_mul(const niff_mat34 *a, const niff_mat34 *b, niff_mat34 *out);
-void gltf_point(const niff_mat34 *m, const float p[3], float out[3]);
 void gltf_normal(const niff_mat34 *m, const float n[3], float out[3]); /* unit */
 /* Decomposes m into TRS; returns the largest difference between m's 3x3
  * part and the TRS's (0 for a TRS matrix). */

@@ -127,7 +127,7 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
     memset(wo, 0, MAX_INFLUENCES * sizeof *wo);
 
     if (p->kind != NIFF_TAG_WEIGHTED_PART || p->node_num < 2) {
-        gltf_point(&c->bind[p->node[0]], &m->position[3 * (size_t)v], po);
+        niffi_mat34_point(&c->bind[p->node[0]], &m->position[3 * (size_t)v], po);
         if (no) gltf_normal(&c->bind[p->node[0]], &m->normal[3 * (size_t)v], no);
         jo[0] = joint_of[p->node[0]];
         wo[0] = 1;
@@ -141,7 +141,7 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
         if (!(w > 0) || !isfinite(w)) continue;
         double wn = w / total;
         float q[3], qn[3];
-        gltf_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
+        niffi_mat34_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
         for (int i = 0; i < 3; i++) acc[i] += wn * q[i];
         if (no && nv != NIFF_NONE && p->normal[j]) {
             gltf_normal(&c->bind[p->node[j]], &p->normal[j][3 * (size_t)nv], qn);
@@ -154,7 +154,7 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
         }
     }
     if (total <= 0) { /* no weight at all: the first node holds it */
-        gltf_point(&c->bind[p->node[0]], &p->position[0][3 * (size_t)x], po);
+        niffi_mat34_point(&c->bind[p->node[0]], &p->position[0][3 * (size_t)x], po);
         if (no) gltf_normal(&c->bind[p->node[0]], &m->normal[3 * (size_t)v], no);
         jo[0] = joint_of[p->node[0]];
         wo[0] = 1;
@@ -277,12 +277,12 @@ static int morph_targets(gltf_ctx *c, uint32_t mi, mesh_arrays *a, uint32_t node
             if (m->vtx_part[v] != p) continue;
             uint32_t x = m->vtx_index[v], nv = m->vtx_nv[v];
             float p0[3], n0[3] = {0, 0, 0};
-            gltf_point(b, &part->table_position[0][3 * (size_t)x], p0);
+            niffi_mat34_point(b, &part->table_position[0][3 * (size_t)x], p0);
             if (a->nrm && nv != NIFF_NONE && part->table_normal[0])
                 gltf_normal(b, &part->table_normal[0][3 * (size_t)nv], n0);
             for (uint32_t t = 1; t < part->table_num; t++) {
                 float pt[3], nt[3];
-                gltf_point(b, &part->table_position[t][3 * (size_t)x], pt);
+                niffi_mat34_point(b, &part->table_position[t][3 * (size_t)x], pt);
                 for (int i = 0; i < 3; i++)
                     a->target_pos[base + t - 1][3 * (size_t)v + i] = pt[i] - p0[i];
                 if (a->nrm && nv != NIFF_NONE && part->table_normal[t]) {
@@ -352,13 +352,13 @@ static double skin_misfit(const gltf_ctx *c, const niff_view_mesh *m)
         for (uint32_t j = 0; j < p->node_num; j++) {
             float w = p->weight[(size_t)j * p->vtx_num + x];
             if (!(w > 0) || !isfinite(w)) continue;
-            gltf_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
+            niffi_mat34_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
             for (int i = 0; i < 3; i++) mean[i] += w / total * q[i];
         }
         for (uint32_t j = 0; j < p->node_num; j++) {
             float w = p->weight[(size_t)j * p->vtx_num + x];
             if (!(w > 0) || !isfinite(w)) continue;
-            gltf_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
+            niffi_mat34_point(&c->bind[p->node[j]], &p->position[j][3 * (size_t)x], q);
             double d = 0;
             for (int i = 0; i < 3; i++) d += (q[i] - mean[i]) * (q[i] - mean[i]);
             if (sqrt(d) > worst) worst = sqrt(d);
@@ -595,7 +595,7 @@ static uint32_t write_skin(gltf_ctx *c, const niff_view_mesh *m, uint32_t *joint
         float *o = &ibm[16 * (size_t)k];
         if (k >= niff_joints) { /* the sink: every vertex to the origin */
             memset(&inv, 0, sizeof inv);
-        } else if (!gltf_inverse(&c->bind[joint_node[k]], &inv)) {
+        } else if (!niffi_mat34_inverse(&inv, &c->bind[joint_node[k]])) {
             char name[96];
             gltf_node_name(c, joint_node[k], name, sizeof name);
             gltf_note(c, "joint %s: its bind matrix is singular: bound with the identity", name);

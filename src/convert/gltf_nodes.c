@@ -12,6 +12,7 @@
 
 #include "convert/camera.h"
 #include "convert/gltf_internal.h"
+#include "util/vec3.h"
 
 /* Frames past this are not sampled (a hostile key of 4e9 would ask for it). */
 #define GLTF_FRAME_LIMIT 1000000u
@@ -113,11 +114,11 @@ static int find_non_trs(gltf_ctx *c)
             uint32_t parent = pose->parent[id];
             niff_mat34 inv, rel;
             if (parent == NIFF_NONE || flag[id]) continue;
-            if (!gltf_inverse(&pose->world[parent], &inv)) {
+            if (!niffi_mat34_inverse(&inv, &pose->world[parent])) {
                 flag[id] = 2; /* a singular parent */
                 continue;
             }
-            gltf_mul(&inv, &pose->world[id], &rel);
+            niffi_mat34_mul(&rel, &inv, &pose->world[id]);
             if (!is_trs(&rel)) flag[id] = 1;
         }
     }
@@ -199,8 +200,8 @@ int gltf_sample(gltf_ctx *c)
         for (uint32_t id = 0; id < nodes; id++) {
             uint32_t parent = c->gl_parent[id];
             niff_mat34 rel = pose->world[id], inv;
-            if (parent != NIFF_NONE && gltf_inverse(&pose->world[parent], &inv))
-                gltf_mul(&inv, &pose->world[id], &rel);
+            if (parent != NIFF_NONE && niffi_mat34_inverse(&inv, &pose->world[parent]))
+                niffi_mat34_mul(&rel, &inv, &pose->world[id]);
             float res = gltf_decompose(&rel, &c->trs[(size_t)k * nodes + id]);
             if (res > r->non_trs_max) r->non_trs_max = res;
             if (k > 0) { /* the shorter way round for LINEAR interpolation */
@@ -384,34 +385,19 @@ int gltf_cameras(gltf_ctx *c)
     return niffi_bytes_ok(&c->b_cameras) ? 0 : -1;
 }
 
-static int unit3(float v[3])
-{
-    float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (!(len > 1e-12f) || !isfinite(len)) return 0;
-    for (int i = 0; i < 3; i++) v[i] /= len;
-    return 1;
-}
-
-static void cross3(const float a[3], const float b[3], float out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* A rotation whose +Z is d (a directional light shines along its -Z). */
 static void rotation_to(const float d[3], float q[4])
 {
     float z[3] = {d[0], d[1], d[2]}, x[3], y[3], up[3] = {0, 1, 0};
-    if (!unit3(z)) {
+    if (!niffi_unit3f(z, 1e-12f)) {
         q[0] = q[1] = q[2] = 0;
         q[3] = 1;
         return;
     }
     if (fabsf(z[1]) > 0.99f) up[1] = 0, up[2] = 1;
-    cross3(up, z, x);
-    unit3(x);
-    cross3(z, x, y);
+    niffi_cross3f(up, z, x);
+    niffi_unit3f(x, 1e-12f);
+    niffi_cross3f(z, x, y);
     gltf_quat_from_basis(x, y, z, q);
 }
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "convert/view_internal.h"
+#include "eval/mat.h"
 #include "util/error.h"
 
 /* ------------------------------------------------------------ small helpers */
@@ -443,12 +444,6 @@ void niff_view_free(niff_view *s)
 
 /* ------------------------------------------------------------ posing */
 
-static void xform_point(const niff_mat34 *m, const float p[3], float out[3])
-{
-    for (int r = 0; r < 3; r++)
-        out[r] = m->m[r][0] * p[0] + m->m[r][1] * p[1] + m->m[r][2] * p[2] + m->m[r][3];
-}
-
 /* The normal matrix (cofactors of the 3x3 part: the inverse-transpose times
  * the determinant, which the renormalisation removes; a mirror flips the
  * sign back). */
@@ -545,7 +540,7 @@ void niff_view_pose(niff_view *s, const niff_mat34 *node_world, float frame)
             float p[3], n[3] = {0, 0, 0}, nm[3][3];
             const niff_mat34 *w = &node_world[part->node[0]];
             shape_at(m, v, frame, p, n);
-            xform_point(w, p, po);
+            niffi_mat34_point(w, p, po);
             if (no) {
                 normal_matrix(w, nm);
                 for (int r = 0; r < 3; r++)

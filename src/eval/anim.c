@@ -8,6 +8,7 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "util/vec3.h"
 
 /* NIFF 1.0 KEY interpolation (spec §3.14). */
 #define INTERPOLATION_STATIC  0u
@@ -298,13 +299,6 @@ static void normalise3(double v[3])
         for (int k = 0; k < 3; k++) v[k] /= l;
 }
 
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    o[0] = a[1] * b[2] - a[2] * b[1];
-    o[1] = a[2] * b[0] - a[0] * b[2];
-    o[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* Rotation by angle (radians) about an axis; identity for a zero axis. */
 static void axis_angle_matrix(const float v[4], float m[3][3])
 {
@@ -336,7 +330,7 @@ static void orientation_matrix(const float v[6], float m[3][3])
     d = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     for (int k = 0; k < 3; k++) y[k] -= d * x[k];
     normalise3(y);
-    cross3(x, y, z);
+    niffi_cross3(x, y, z);
     for (int r = 0; r < 3; r++) {
         m[r][0] = (float)x[r];
         m[r][1] = (float)y[r];

@@ -94,7 +94,7 @@ static size_t gather(const float *a0, const float *aj, const float *w, uint32_t 
 /* Whether m (as evaluation will use it, in float) takes every src point to
  * its dst within COPY_TOL of mag; directions (no translation) unless
  * `points`. */
-static int maps_within(const niffi_mat34 *m, const double *src, const double *dst, size_t cnt,
+static int maps_within(const niff_mat34 *m, const double *src, const double *dst, size_t cnt,
                        int points, double mag)
 {
     for (size_t i = 0; i < cnt; i++) {
@@ -114,7 +114,7 @@ static int maps_within(const niffi_mat34 *m, const double *src, const double *ds
  * points that span no volume (a flat part, which leaves an affine map
  * undetermined), the rigid one (src/eval/fit.h). */
 static int fit_positions(const double *src, const double *dst, size_t cnt, double mag,
-                         niffi_mat34 *out)
+                         niff_mat34 *out)
 {
     niffi_aff a;
     niffi_mat34_identity(out);
@@ -129,10 +129,10 @@ static int fit_positions(const double *src, const double *dst, size_t cnt, doubl
  * normal matrix, times the one factor that keeps the copies' lengths
  * (least squares). That is exact for a rotation and uniform scale, and for
  * normals that all point one way; anything else fails the tolerance. */
-static int fit_normals(const niffi_mat34 *t, const double *src, const double *dst, size_t cnt,
-                       double mag, niffi_mat34 *out)
+static int fit_normals(const niff_mat34 *t, const double *src, const double *dst, size_t cnt,
+                       double mag, niff_mat34 *out)
 {
-    niffi_mat34 nt;
+    niff_mat34 nt;
     double num = 0.0, den = 0.0, k;
     niffi_mat34_identity(out);
     if (cnt == 0) return 1;

@@ -2,7 +2,7 @@
  * solver behind them (internal).
  *
  * A fit finds the transform M (3x4, row-major for column vectors: a point
- * maps to M·(p, 1), as niffi_mat34) minimising
+ * maps to M·(p, 1), as niff_mat34) minimising
  *
  *     sum_i w_i · |M·src_i − dst_i|²
  *

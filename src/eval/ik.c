@@ -11,27 +11,9 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "util/vec3.h"
 
 #define EPS 1e-6
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    memcpy(o, t, sizeof t);
-}
-
-static int unit3(const double v[3], double out[3])
-{
-    double l = sqrt(dot3(v, v));
-    if (!(l > EPS) || !isfinite(l)) return 0;
-    for (int k = 0; k < 3; k++) out[k] = v[k] / l;
-    return 1;
-}
 
 /* The solver's result, relative to Joint0's origin. */
 typedef struct ik_out {
@@ -46,15 +28,15 @@ typedef struct ik_out {
 static int two_bone(const double e[3], const double w[3], const double dir[3], double l0, double l1,
                     int flip, ik_out *o)
 {
-    double ee = dot3(e, e), len = sqrt(ee), u[3], wxe[3], y[3], t[3], a, h;
+    double ee = niffi_dot3(e, e), len = sqrt(ee), u[3], wxe[3], y[3], t[3], a, h;
     if (ee > 1e-6)
         for (int k = 0; k < 3; k++) u[k] = e[k] / len;
     else
         memcpy(u, dir, sizeof u);
-    cross3(w, u, wxe);
-    if (!unit3(wxe, y)) return 0;
-    cross3(u, wxe, t);
-    if (!unit3(t, o->z)) return 0;
+    niffi_cross3(w, u, wxe);
+    if (!niffi_unit3(wxe, y, EPS)) return 0;
+    niffi_cross3(u, wxe, t);
+    if (!niffi_unit3(t, o->z, EPS)) return 0;
     if (ee > 1e-6) {
         double d = l0 * l0 - l1 * l1;
         double h2 = (2.0 * (l0 * l0 + l1 * l1) - ee - d * d / ee) / 4.0;
@@ -68,12 +50,12 @@ static int two_bone(const double e[3], const double w[3], const double dir[3], d
     }
     if (flip) h = -h;
     for (int k = 0; k < 3; k++) o->knee[k] = a * u[k] + h * y[k];
-    if (!unit3(o->knee, o->x0)) memcpy(o->x0, u, sizeof o->x0);
+    if (!niffi_unit3(o->knee, o->x0, EPS)) memcpy(o->x0, u, sizeof o->x0);
     for (int k = 0; k < 3; k++) t[k] = e[k] - o->knee[k];
-    if (!unit3(t, o->x1)) memcpy(o->x1, o->x0, sizeof o->x1);
+    if (!niffi_unit3(t, o->x1, EPS)) memcpy(o->x1, o->x0, sizeof o->x1);
     for (int k = 0; k < 3; k++) o->end[k] = o->knee[k] + l1 * o->x1[k];
     for (int k = 0; k < 3; k++) t[k] = o->end[k] - e[k];
-    o->reached = sqrt(dot3(t, t)) <= 1e-5 * (fabs(l0) + fabs(l1) + 1.0);
+    o->reached = sqrt(niffi_dot3(t, t)) <= 1e-5 * (fabs(l0) + fabs(l1) + 1.0);
     return 1;
 }
 
@@ -81,8 +63,8 @@ static int two_bone(const double e[3], const double w[3], const double dir[3], d
 static void any_perpendicular(const double u[3], double out[3])
 {
     double e[3] = {fabs(u[0]) < 0.9 ? 1.0 : 0.0, fabs(u[0]) < 0.9 ? 0.0 : 1.0, 0.0}, c[3];
-    cross3(u, e, c);
-    unit3(c, out);
+    niffi_cross3(u, e, c);
+    niffi_unit3(c, out, EPS);
 }
 
 int niff_ik_two_bone(const float e[3], const float w[3], float l0, float l1, int flip,
@@ -92,7 +74,7 @@ int niff_ik_two_bone(const float e[3], const float w[3], float l0, float l1, int
     ik_out o;
     int ok;
     memset(out, 0, sizeof *out);
-    if (unit3(ed, u)) memcpy(dir, u, sizeof dir);
+    if (niffi_unit3(ed, u, EPS)) memcpy(dir, u, sizeof dir);
     ok = two_bone(ed, wd, dir, l0, l1, flip, &o);
     if (!ok) {
         /* w along e: no plane; any plane through e will do */
@@ -101,8 +83,8 @@ int niff_ik_two_bone(const float e[3], const float w[3], float l0, float l1, int
     }
     if (!ok) return 0;
     double y0[3], y1[3];
-    cross3(o.z, o.x0, y0);
-    cross3(o.z, o.x1, y1);
+    niffi_cross3(o.z, o.x0, y0);
+    niffi_cross3(o.z, o.x1, y1);
     for (int r = 0; r < 3; r++) {
         out->knee[r] = (float)o.knee[r];
         out->end[r] = (float)o.end[r];
@@ -154,18 +136,18 @@ static void plane_vector(const niff_pose *p, const niffi_chain *c, const double 
     if (c->has_up || up != NIFF_NONE) {
         /* UpVector: the plane through the root, the goal and the up point */
         for (int k = 0; k < 3; k++) v[k] = (c->has_up ? c->up[k] : in->xf[up].p[k]) - root->p[k];
-        cross3(e, v, c2);
-        cross3(c2, e, c1);
+        niffi_cross3(e, v, c2);
+        niffi_cross3(c2, e, c1);
     } else {
         if (pref != NIFF_NONE) /* PreferredAxis: the normal towards the target */
             for (int k = 0; k < 3; k++) v[k] = in->xf[pref].p[k] - root->p[k];
         else /* none: the ChainRoot's Z axis */
             for (int k = 0; k < 3; k++) v[k] = root->r.m[k][2];
-        cross3(v, e, c1);
-        cross3(e, c1, c2);
+        niffi_cross3(v, e, c1);
+        niffi_cross3(e, c1, c2);
     }
     if (ay == 0.0 && az == 0.0 && j0->resplane_axis_x == 0.0f) az = 1.0; /* unset: (0, 0, 1) */
-    double l1 = sqrt(dot3(c1, c1)), l2 = sqrt(dot3(c2, c2));
+    double l1 = sqrt(niffi_dot3(c1, c1)), l2 = sqrt(niffi_dot3(c2, c2));
     double f = l2 > 0.0 ? az * l1 / l2 : 0.0;
     for (int k = 0; k < 3; k++) w[k] = ay * c1[k] + f * c2[k];
 }
@@ -187,7 +169,7 @@ void niffi_chain_solve(niff_pose *p, const niffi_chain *c)
         for (int k = 0; k < 3; k++) goal[k] = p->local[c->effector].translate[k];
     for (int k = 0; k < 3; k++) e[k] = goal[k] - root->p[k];
     for (int k = 0; k < 3; k++) dir[k] = root->r.m[k][0];
-    if (!unit3(e, y)) memcpy(y, dir, sizeof y);
+    if (!niffi_unit3(e, y, EPS)) memcpy(y, dir, sizeof y);
     l0 = niffi_bone_length(p, c->joint0);
     l1 = niffi_bone_length(p, c->joint1);
     plane_vector(p, c, e, w);
@@ -203,7 +185,7 @@ void niffi_chain_solve(niff_pose *p, const niffi_chain *c)
     }
     /* Joint0 at the root, X towards the knee; σ0 = js0 ⊙ stretch ⊙ σroot */
     memcpy(x0->p, root->p, sizeof x0->p);
-    cross3(o.z, o.x0, y);
+    niffi_cross3(o.z, o.x0, y);
     for (int r = 0; r < 3; r++)
         x0->r.m[r][0] = o.x0[r], x0->r.m[r][1] = y[r], x0->r.m[r][2] = o.z[r];
     x0->a = x0->r;
@@ -212,7 +194,7 @@ void niffi_chain_solve(niff_pose *p, const niffi_chain *c)
     x0->s[0] *= niffi_joint_stretch(p, c);
     /* Joint1 at the knee, X along the second bone; σ1 = js1 ⊙ σ0 */
     for (int k = 0; k < 3; k++) x1->p[k] = root->p[k] + o.knee[k];
-    cross3(o.z, o.x1, y);
+    niffi_cross3(o.z, o.x1, y);
     for (int r = 0; r < 3; r++)
         x1->r.m[r][0] = o.x1[r], x1->r.m[r][1] = y[r], x1->r.m[r][2] = o.z[r];
     x1->a = x1->r;

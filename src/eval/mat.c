@@ -5,16 +5,16 @@
 
 #include <math.h>
 
-void niffi_mat34_identity(niffi_mat34 *out)
+void niffi_mat34_identity(niff_mat34 *out)
 {
     int r, c;
     for (r = 0; r < 3; r++)
         for (c = 0; c < 4; c++) out->m[r][c] = (r == c) ? 1.0f : 0.0f;
 }
 
-void niffi_mat34_mul(niffi_mat34 *out, const niffi_mat34 *a, const niffi_mat34 *b)
+void niffi_mat34_mul(niff_mat34 *out, const niff_mat34 *a, const niff_mat34 *b)
 {
-    niffi_mat34 t; /* out may alias a or b */
+    niff_mat34 t; /* out may alias a or b */
     int r, c;
     for (r = 0; r < 3; r++) {
         for (c = 0; c < 4; c++) {
@@ -26,14 +26,14 @@ void niffi_mat34_mul(niffi_mat34 *out, const niffi_mat34 *a, const niffi_mat34 *
     *out = t;
 }
 
-void niffi_mat34_point(const niffi_mat34 *m, const float p[3], float out[3])
+void niffi_mat34_point(const niff_mat34 *m, const float p[3], float out[3])
 {
     float x = p[0], y = p[1], z = p[2];
     int r;
     for (r = 0; r < 3; r++) out[r] = m->m[r][0] * x + m->m[r][1] * y + m->m[r][2] * z + m->m[r][3];
 }
 
-void niffi_mat34_dir(const niffi_mat34 *m, const float d[3], float out[3])
+void niffi_mat34_dir(const niff_mat34 *m, const float d[3], float out[3])
 {
     float x = d[0], y = d[1], z = d[2];
     int r;
@@ -43,7 +43,7 @@ void niffi_mat34_dir(const niffi_mat34 *m, const float d[3], float out[3])
 /* Cofactor matrix of the 3x3 part, in double, and its determinant.
  * cof[r][c] = (-1)^(r+c) · minor(r, c), so inverse = transpose(cof) / det and
  * the inverse-transpose = cof / det. */
-static double cofactors(const niffi_mat34 *m, double cof[3][3])
+static double cofactors(const niff_mat34 *m, double cof[3][3])
 {
     double a[3][3];
     int r, c;
@@ -63,7 +63,7 @@ static double cofactors(const niffi_mat34 *m, double cof[3][3])
 
 /* Scale-free singularity test: |det| against the Hadamard bound
  * |row0|·|row1|·|row2|, which |det| reaches for orthogonal rows. */
-static int is_singular(const niffi_mat34 *m, double det)
+static int is_singular(const niff_mat34 *m, double det)
 {
     double bound = 1.0;
     int r;
@@ -74,10 +74,10 @@ static int is_singular(const niffi_mat34 *m, double det)
     return !(fabs(det) > 1e-6 * bound) || !isfinite(det);
 }
 
-int niffi_mat34_inverse(niffi_mat34 *out, const niffi_mat34 *m)
+int niffi_mat34_inverse(niff_mat34 *out, const niff_mat34 *m)
 {
     double cof[3][3], inv[3][3], t[3];
-    niffi_mat34 res;
+    niff_mat34 res;
     double det = cofactors(m, cof);
     int r, c;
     if (is_singular(m, det)) return 0;
@@ -96,13 +96,13 @@ int niffi_mat34_inverse(niffi_mat34 *out, const niffi_mat34 *m)
     return 1;
 }
 
-int niffi_mat34_normal(niffi_mat34 *out, const niffi_mat34 *m)
+int niffi_mat34_normal(niff_mat34 *out, const niff_mat34 *m)
 {
     double cof[3][3];
     double det = cofactors(m, cof);
     int ok = !is_singular(m, det);
     double scale = ok ? 1.0 / det : 1.0;
-    niffi_mat34 res;
+    niff_mat34 res;
     int r, c;
     for (r = 0; r < 3; r++) {
         for (c = 0; c < 3; c++) res.m[r][c] = (float)(cof[r][c] * scale);
@@ -121,7 +121,7 @@ int niffi_mat34_normal(niffi_mat34 *out, const niffi_mat34 *m)
 }
 
 /* Rotation about axis 0 (X), 1 (Y) or 2 (Z). */
-static void rot_axis(niffi_mat34 *out, int axis, float radians)
+static void rot_axis(niff_mat34 *out, int axis, float radians)
 {
     float c = (float)cos((double)radians), s = (float)sin((double)radians);
     int i = (axis + 1) % 3, j = (axis + 2) % 3; /* the plane turned: i towards j */
@@ -132,24 +132,24 @@ static void rot_axis(niffi_mat34 *out, int axis, float radians)
     out->m[j][j] = c;
 }
 
-void niffi_mat34_rot_x(niffi_mat34 *out, float radians)
+void niffi_mat34_rot_x(niff_mat34 *out, float radians)
 {
     rot_axis(out, 0, radians);
 }
-void niffi_mat34_rot_y(niffi_mat34 *out, float radians)
+void niffi_mat34_rot_y(niff_mat34 *out, float radians)
 {
     rot_axis(out, 1, radians);
 }
-void niffi_mat34_rot_z(niffi_mat34 *out, float radians)
+void niffi_mat34_rot_z(niff_mat34 *out, float radians)
 {
     rot_axis(out, 2, radians);
 }
 
-int niffi_mat34_from_trs(niffi_mat34 *out, const float t[3], const float r_radians[3],
+int niffi_mat34_from_trs(niff_mat34 *out, const float t[3], const float r_radians[3],
                          const float s[3], uint32_t rot_order)
 {
     int axis[3] = {-1, -1, -1}, k, r, c;
-    niffi_mat34 rot, step;
+    niff_mat34 rot, step;
     if (rot_order >> 24 != 0) return 0;
     /* The byte of axis a (bits 23..16 for X, 15..8 for Y, 7..0 for Z) is the
      * rank, 1..3, at which that axis is applied. This is the reading under
@@ -186,7 +186,7 @@ float niffi_vec3_angle_deg(const float a[3], const float b[3])
     return (float)(acos(d) * (180.0 / 3.14159265358979323846));
 }
 
-void niffi_mat34_to_mat44(const niffi_mat34 *m, float out[16])
+void niffi_mat34_to_mat44(const niff_mat34 *m, float out[16])
 {
     int r, c;
     for (r = 0; r < 3; r++)

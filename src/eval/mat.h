@@ -13,9 +13,7 @@
 
 #include <stdint.h>
 
-typedef struct niffi_mat34 {
-    float m[3][4];
-} niffi_mat34;
+#include "niff/eval.h" /* niff_mat34: the one 3x4 matrix type, public and internal */
 
 /* anim_rot_mtx_order values (spec §3.14, ANIM_ROT_ORDER_*); the name lists
  * the axes in the order they are applied, so XYZ means X first, then Y, then
@@ -29,41 +27,41 @@ typedef struct niffi_mat34 {
 #define NIFFI_ROT_ORDER_ZXY 0x00020301u
 #define NIFFI_ROT_ORDER_ZYX 0x00030201u
 
-void niffi_mat34_identity(niffi_mat34 *out);
+void niffi_mat34_identity(niff_mat34 *out);
 
 /* out = a · b (b applied first). */
-void niffi_mat34_mul(niffi_mat34 *out, const niffi_mat34 *a, const niffi_mat34 *b);
+void niffi_mat34_mul(niff_mat34 *out, const niff_mat34 *a, const niff_mat34 *b);
 
 /* out = M · (p, 1): rotation/scale and translation. */
-void niffi_mat34_point(const niffi_mat34 *m, const float p[3], float out[3]);
+void niffi_mat34_point(const niff_mat34 *m, const float p[3], float out[3]);
 
 /* out = M3x3 · d: no translation. */
-void niffi_mat34_dir(const niffi_mat34 *m, const float d[3], float out[3]);
+void niffi_mat34_dir(const niff_mat34 *m, const float d[3], float out[3]);
 
 /* General affine inverse. Returns 1 on success. Returns 0, leaving *out
  * unchanged, when m is singular: |det| <= 1e-6 · |row0|·|row1|·|row2| of the
  * 3x3 part (a scale-free test: det over its Hadamard bound), or when the
  * inverse would not be finite. Computed in double, rounded once to float. */
-int niffi_mat34_inverse(niffi_mat34 *out, const niffi_mat34 *m);
+int niffi_mat34_inverse(niff_mat34 *out, const niff_mat34 *m);
 
 /* Normal matrix: the inverse-transpose of the 3x3 part, with zero
  * translation. Returns 1. For a singular 3x3 part (same test as
  * niffi_mat34_inverse) it writes the cofactor matrix instead (the
  * inverse-transpose times det, which is fine for normals that are
  * renormalised afterwards) and returns 0. *out is always written. */
-int niffi_mat34_normal(niffi_mat34 *out, const niffi_mat34 *m);
+int niffi_mat34_normal(niff_mat34 *out, const niff_mat34 *m);
 
 /* Rotations by an angle in radians about the X, Y or Z axis. */
-void niffi_mat34_rot_x(niffi_mat34 *out, float radians);
-void niffi_mat34_rot_y(niffi_mat34 *out, float radians);
-void niffi_mat34_rot_z(niffi_mat34 *out, float radians);
+void niffi_mat34_rot_x(niff_mat34 *out, float radians);
+void niffi_mat34_rot_y(niff_mat34 *out, float radians);
+void niffi_mat34_rot_z(niff_mat34 *out, float radians);
 
 /* Local transform of an Anim (spec §3.14): M = T · R · S, scale applied
  * first, then the rotation R built from r_radians (about the local X, Y, Z
  * axes) in the order rot_order names, then the translation. Returns 1, or 0
  * without writing *out when rot_order is not one of NIFFI_ROT_ORDER_*
  * (the caller reports it). */
-int niffi_mat34_from_trs(niffi_mat34 *out, const float t[3], const float r_radians[3],
+int niffi_mat34_from_trs(niff_mat34 *out, const float t[3], const float r_radians[3],
                          const float s[3], uint32_t rot_order);
 
 /* Angle between two direction vectors in degrees, in [0, 180]:
@@ -74,6 +72,6 @@ float niffi_vec3_angle_deg(const float a[3], const float b[3]);
 /* 4x4 row-major export (column-vector convention, last row 0 0 0 1), e.g. for
  * a public API or a renderer. For OpenGL-style column-major arrays read it as
  * the transpose. */
-void niffi_mat34_to_mat44(const niffi_mat34 *m, float out[16]);
+void niffi_mat34_to_mat44(const niff_mat34 *m, float out[16]);
 
 #endif

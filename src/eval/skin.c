@@ -55,7 +55,7 @@ typedef struct mat12 {
     float e[12];
 } mat12;
 
-static inline mat12 local(const niffi_mat34 *m)
+static inline mat12 local(const niff_mat34 *m)
 {
     mat12 l;
     memcpy(l.e, m->m, sizeof l.e);
@@ -273,7 +273,7 @@ const niffi_skin_kernels niffi_skin_portable = {NIFFI_SIMD_PORTABLE, "portable",
 /* The plain formulas, one vertex at a time: o = m·(v, w) (w = 1 for a
  * point, 0 for a direction), as mat.h's niffi_mat34_point / _dir. Static
  * so that the compiler keeps o in registers. */
-static inline void ref_xform(const niffi_mat34 *m, const float *v, float w, float o[3])
+static inline void ref_xform(const niff_mat34 *m, const float *v, float w, float o[3])
 {
     for (int r = 0; r < 3; r++)
         o[r] = m->m[r][0] * v[0] + m->m[r][1] * v[1] + m->m[r][2] * v[2] + m->m[r][3] * w;
@@ -295,7 +295,7 @@ static inline void ref_store(float *const out[6], int base, uint32_t i, const fl
     out[base + 2][i] = v[2];
 }
 
-void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *pos,
+void niffi_skin_rigid_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n, const float *pos,
                           const float *nrm, float *const out[6])
 {
     for (uint32_t i = 0; i < n; i++) {
@@ -314,7 +314,7 @@ void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t 
 
 void niffi_skin_weighted_ref(uint32_t node_num, uint32_t n, const float *const *pos,
                              const float *const *nrm, const float *const *weight,
-                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
+                             const niff_mat34 *node_m, const niff_mat34 *node_nm,
                              float *const out[6])
 {
     for (uint32_t i = 0; i < n; i++) {
@@ -338,7 +338,7 @@ void niffi_skin_weighted_ref(uint32_t node_num, uint32_t n, const float *const *
     }
 }
 
-void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, float frac,
+void niffi_skin_morph_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n, float frac,
                           const float *pos_a, const float *nrm_a, const float *pos_b,
                           const float *nrm_b, float *const out[6])
 {

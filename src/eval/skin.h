@@ -68,7 +68,7 @@ static inline uint32_t niffi_skin_geom_arrays(uint32_t attrs)
 /* A node's matrices for one evaluation: m for positions, n = its normal
  * matrix (translation 0). */
 typedef struct niffi_skin_mat {
-    niffi_mat34 m, n;
+    niff_mat34 m, n;
 } niffi_skin_mat;
 
 /* One kernel call.
@@ -142,7 +142,7 @@ extern const niffi_skin_kernels niffi_skin_sse2, niffi_skin_avx2, niffi_skin_avx
  * inputs (or outputs) skip the normals. Outputs are SoA, n entries. */
 
 /* FullWeightedPart: o = m · p, on = normalise(nm · n). */
-void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, const float *pos,
+void niffi_skin_rigid_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n, const float *pos,
                           const float *nrm, float *const out[6]);
 
 /* WeightedPart (§4.3): vertex i is stored once per node j, in node j's local
@@ -153,12 +153,12 @@ void niffi_skin_rigid_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t 
  * (real files have ~97.4 %) is pulled towards the origin accordingly. */
 void niffi_skin_weighted_ref(uint32_t node_num, uint32_t n, const float *const *pos,
                              const float *const *nrm, const float *const *weight,
-                             const niffi_mat34 *node_m, const niffi_mat34 *node_nm,
+                             const niff_mat34 *node_m, const niff_mat34 *node_nm,
                              float *const out[6]);
 
 /* MorphPart: o = m · ((1 − frac) · a + frac · b), normals blended the same
  * way, then nm, then renormalised. */
-void niffi_skin_morph_ref(const niffi_mat34 *m, const niffi_mat34 *nm, uint32_t n, float frac,
+void niffi_skin_morph_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n, float frac,
                           const float *pos_a, const float *nrm_a, const float *pos_b,
                           const float *nrm_b, float *const out[6]);
 

@@ -36,7 +36,7 @@
     }
 
 /* The 12 entries of a 3x4 matrix broadcast: a[4r + c] = m[r][c]. */
-SK_AI void SK(bcast)(const niffi_mat34 *m, sk_v a[12])
+SK_AI void SK(bcast)(const niff_mat34 *m, sk_v a[12])
 {
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 4; c++) a[4 * r + c] = sk_set1(m->m[r][c]);
@@ -54,13 +54,13 @@ SK_AI sk_v SK(rowd)(const sk_v *a, int r, sk_v x, sk_v y, sk_v z)
 }
 
 /* The same with the entries read from a matrix in memory. */
-SK_AI sk_v SK(mrowp)(const niffi_mat34 *m, int r, sk_v x, sk_v y, sk_v z)
+SK_AI sk_v SK(mrowp)(const niff_mat34 *m, int r, sk_v x, sk_v y, sk_v z)
 {
     return sk_fmadd(
         sk_set1(m->m[r][0]), x,
         sk_fmadd(sk_set1(m->m[r][1]), y, sk_fmadd(sk_set1(m->m[r][2]), z, sk_set1(m->m[r][3]))));
 }
-SK_AI sk_v SK(mrowd)(const niffi_mat34 *m, int r, sk_v x, sk_v y, sk_v z)
+SK_AI sk_v SK(mrowd)(const niff_mat34 *m, int r, sk_v x, sk_v y, sk_v z)
 {
     return sk_fmadd(sk_set1(m->m[r][0]), x,
                     sk_fmadd(sk_set1(m->m[r][1]), y, sk_mul(sk_set1(m->m[r][2]), z)));
@@ -224,7 +224,7 @@ SK_AI void SK(pernode_body)(const niffi_skin_job *jb, const int pos, const int n
                 if (pos) {
                     sk_v x = sk_load(d), y = sk_load(d + SKC), z = sk_load(d + 2 * SKC);
                     sk_v w = sk_load(d + 3 * SKC);
-                    const niffi_mat34 *m = &mj->m;
+                    const niff_mat34 *m = &mj->m;
                     px = sk_add(px, sk_fmadd(sk_set1(m->m[0][3]), w, SK(mrowd)(m, 0, x, y, z)));
                     py = sk_add(py, sk_fmadd(sk_set1(m->m[1][3]), w, SK(mrowd)(m, 1, x, y, z)));
                     pz = sk_add(pz, sk_fmadd(sk_set1(m->m[2][3]), w, SK(mrowd)(m, 2, x, y, z)));

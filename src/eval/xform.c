@@ -14,28 +14,9 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "util/vec3.h"
 
 #define EPS 1e-6 /* the runtime's: shorter vectors have no direction */
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    memcpy(o, t, sizeof t);
-}
-
-/* v / |v| into out; 0 (out untouched) when |v| <= EPS. */
-static int unit3(const double v[3], double out[3])
-{
-    double l = sqrt(dot3(v, v));
-    if (!(l > EPS) || !isfinite(l)) return 0;
-    for (int k = 0; k < 3; k++) out[k] = v[k] / l;
-    return 1;
-}
 
 static void column(const niffi_m3 *m, int c, double out[3])
 {
@@ -115,7 +96,7 @@ static void column_lengths(const niffi_m3 *a, double len[3])
     for (int c = 0; c < 3; c++) {
         double v[3];
         column(a, c, v);
-        len[c] = sqrt(dot3(v, v));
+        len[c] = sqrt(niffi_dot3(v, v));
     }
 }
 
@@ -136,9 +117,9 @@ static void set_frame_keep_scale(niffi_xf *st, const double x[3], const double y
 static int frame_x_y(const double x[3], const double yhint[3], double y[3], double z[3])
 {
     double c[3];
-    cross3(x, yhint, c);
-    if (!unit3(c, z)) return 0;
-    cross3(z, x, y);
+    niffi_cross3(x, yhint, c);
+    if (!niffi_unit3(c, z, EPS)) return 0;
+    niffi_cross3(z, x, y);
     return 1;
 }
 
@@ -146,9 +127,9 @@ static int frame_x_y(const double x[3], const double yhint[3], double y[3], doub
 static int frame_x_z(const double x[3], const double zhint[3], double y[3], double z[3])
 {
     double c[3];
-    cross3(zhint, x, c);
-    if (!unit3(c, y)) return 0;
-    cross3(x, y, z);
+    niffi_cross3(zhint, x, c);
+    if (!niffi_unit3(c, y, EPS)) return 0;
+    niffi_cross3(x, y, z);
     return 1;
 }
 
@@ -167,7 +148,7 @@ static void aim(const niff_pose *p, niffi_xf *x, const uint32_t *t, unsigned ski
     column(&x->r, 0, xa);
     if (dir != NIFF_NONE) {
         for (int k = 0; k < 3; k++) v[k] = xf[dir].p[k] - x->p[k];
-        if (!unit3(v, xa)) return;
+        if (!niffi_unit3(v, xa, EPS)) return;
     }
     if (up != NIFF_NONE) {
         for (int k = 0; k < 3; k++) v[k] = xf[up].p[k] - x->p[k];
@@ -218,8 +199,9 @@ static void camera_up(const niffi_xf *xf, const uint32_t *look, double up[3])
     memcpy(up, u, 3 * sizeof *up);
     if (look[NIFFI_LOOK_CAM_AT] == NIFF_NONE) return;
     for (int k = 0; k < 3; k++) view[k] = xf[look[NIFFI_LOOK_CAM_AT]].p[k] - eye[k];
-    cu = fabs(dot3(u, view)) / (sqrt(dot3(u, u) * dot3(view, view)) + 1e-300);
-    cr = fabs(dot3(rel, view)) / (sqrt(dot3(rel, rel) * dot3(view, view)) + 1e-300);
+    cu = fabs(niffi_dot3(u, view)) / (sqrt(niffi_dot3(u, u) * niffi_dot3(view, view)) + 1e-300);
+    cr = fabs(niffi_dot3(rel, view)) /
+         (sqrt(niffi_dot3(rel, rel) * niffi_dot3(view, view)) + 1e-300);
     if (cr < cu) memcpy(up, rel, sizeof rel);
 }
 
@@ -230,7 +212,7 @@ void niffi_xf_billboard(const niff_pose *p, uint32_t n, niffi_xf *x)
     double v[3], xa[3], ya[3], za[3], up[3] = {0, 1, 0};
     if (!in->billboard[n] || (p->flags & NIFF_POSE_NO_BILLBOARDS)) return;
     for (int k = 0; k < 3; k++) v[k] = in->xf[look[NIFFI_LOOK_AT]].p[k] - x->p[k];
-    if (!unit3(v, za)) return;
+    if (!niffi_unit3(v, za, EPS)) return;
     if (look[NIFFI_LOOK_UP] != NIFF_NONE) {
         if (in->billboard[n] == NIFFI_BILLBOARD_CAMERA)
             camera_up(in->xf, look, up);
@@ -238,13 +220,13 @@ void niffi_xf_billboard(const niff_pose *p, uint32_t n, niffi_xf *x)
             for (int k = 0; k < 3; k++) up[k] = in->xf[look[NIFFI_LOOK_UP]].p[k] - x->p[k];
     }
     /* +Z towards the target, +Y as close to up as can be: X = up × Z */
-    cross3(up, za, v);
-    if (!unit3(v, xa)) {
+    niffi_cross3(up, za, v);
+    if (!niffi_unit3(v, xa, EPS)) {
         column(&x->r, 1, up); /* up along the view: keep the current Y instead */
-        cross3(up, za, v);
-        if (!unit3(v, xa)) return;
+        niffi_cross3(up, za, v);
+        if (!niffi_unit3(v, xa, EPS)) return;
     }
-    cross3(za, xa, ya);
+    niffi_cross3(za, xa, ya);
     set_frame_keep_scale(x, xa, ya, za);
 }
 

@@ -18,21 +18,10 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "util/vec3.h"
 
 #define AXIS_EPS  1e-3 /* radians: axes this close are one; this far from 90° is perpendicular */
 #define ANGLE_EPS 1e-4 /* radians: a smaller rotation has no axis */
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    o[0] = a[1] * b[2] - a[2] * b[1];
-    o[1] = a[2] * b[0] - a[0] * b[2];
-    o[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* Axis (unit) and angle (0..π) of a rotation. */
 static double axis_angle(const double r[9], double axis[3])
@@ -150,26 +139,26 @@ int niffi_import_morph_hinge(const niffi_import *im, uint32_t a, uint32_t b, nif
             have_axis = 1;
             continue;
         }
-        cross3(axis, h->axis, c);
-        if (sqrt(dot3(c, c)) > AXIS_EPS)
+        niffi_cross3(axis, h->axis, c);
+        if (sqrt(niffi_dot3(c, c)) > AXIS_EPS)
             return snprintf(why, 160, "the joint turns about more than one axis"), 0;
     }
     if (!have_axis) return snprintf(why, 160, "the joint never turns away from its bind pose"), 0;
     double x0[3] = {1, 0, 0}, x1[3], len;
     for (int r = 0; r < 3; r++) x1[r] = h->rel_bind[r * 4];
-    len = sqrt(dot3(x1, x1));
+    len = sqrt(niffi_dot3(x1, x1));
     for (int r = 0; r < 3; r++) x1[r] /= len;
-    if (fabs(dot3(h->axis, x0)) > AXIS_EPS || fabs(dot3(h->axis, x1)) > AXIS_EPS)
+    if (fabs(niffi_dot3(h->axis, x0)) > AXIS_EPS || fabs(niffi_dot3(h->axis, x1)) > AXIS_EPS)
         return snprintf(why, 160, "the joint's axis is not perpendicular to both X axes"), 0;
     double c[3];
-    cross3(x0, x1, c);
-    h->psi_bind = atan2(dot3(h->axis, c), dot3(x0, x1));
+    niffi_cross3(x0, x1, c);
+    h->psi_bind = atan2(niffi_dot3(h->axis, c), niffi_dot3(x0, x1));
     int pos = 0, neg = 0;
     for (uint32_t i = 0; i < pose_num(&p); i++) {
         double d[9], axis[3];
         pose_delta(&p, i, d);
         double angle = axis_angle(d, axis);
-        double phi = dot3(axis, h->axis) < 0 ? -angle : angle;
+        double phi = niffi_dot3(axis, h->axis) < 0 ? -angle : angle;
         double psi = remainder(h->psi_bind + phi, 2.0 * 3.14159265358979323846);
         if (psi > 1e-6) pos = 1;
         if (psi < -1e-6) neg = 1;

@@ -11,6 +11,7 @@
 #include "render/render_internal.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/vec3.h"
 
 #define RA(r) (&(r)->allocator_)
 
@@ -57,19 +58,6 @@ typedef struct render_ctx {
     float view_proj[16];
 } render_ctx;
 
-static float dot3(const float a[3], const float b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static int unit3(float v[3])
-{
-    float len = sqrtf(dot3(v, v));
-    if (!(len > 0) || !isfinite(len)) return 0;
-    for (int k = 0; k < 3; k++) v[k] /= len;
-    return 1;
-}
-
 /* Lambert: the ambient plus each DirLight's colour times max(0, n . l),
  * over Lights [first, first + count); positional lights shine from their
  * position without attenuation. */
@@ -90,8 +78,8 @@ static void light_file(const render_ctx *c, uint32_t first, uint32_t count, cons
                 dir[1] = d->pos_y - p[1];
                 dir[2] = d->pos_z - p[2];
             }
-            if (!unit3(dir)) continue;
-            float s = dot3(n, dir);
+            if (!niffi_unit3f(dir, 0.0f)) continue;
+            float s = niffi_dot3f(n, dir);
             if (!(s > 0)) continue;
             out[0] += s * d->dir_color_r;
             out[1] += s * d->dir_color_g;
@@ -102,7 +90,7 @@ static void light_file(const render_ctx *c, uint32_t first, uint32_t count, cons
 
 static void light_default(const render_ctx *c, const float n[3], float out[3])
 {
-    float s = dot3(n, c->default_dir);
+    float s = niffi_dot3f(n, c->default_dir);
     float v = DEFAULT_AMBIENT + (s > 0 ? s * DEFAULT_DIFFUSE : 0);
     out[0] = out[1] = out[2] = v;
 }
@@ -221,14 +209,14 @@ static int draw_tri(const render_ctx *c, niffi_target *t, const niff_view_mesh *
         memcpy(to_eye, c->cam->z, sizeof to_eye);
     else
         for (int k = 0; k < 3; k++) to_eye[k] = c->cam->eye[k] - p[0][k];
-    int front = dot3(face, to_eye) > 0;
+    int front = niffi_dot3f(face, to_eye) > 0;
     if (!sm->double_sided && front == (sm->cull_front != 0)) return 0;
-    int have_face = unit3(face);
+    int have_face = niffi_unit3f(face, 0.0f);
     niffi_rvertex v[3];
     for (int k = 0; k < 3; k++) {
         float n[3] = {0, 0, 0};
         if (m->posed_normal) memcpy(n, &m->posed_normal[3 * (size_t)idx[k]], sizeof n);
-        if (!m->posed_normal || dot3(n, n) == 0) {
+        if (!m->posed_normal || niffi_dot3f(n, n) == 0) {
             if (have_face) memcpy(n, face, sizeof n);
         }
         if (!front)
@@ -310,7 +298,7 @@ static void draw_with(render_ctx *c, niffi_target *t, const niffi_camera *cam)
     for (int k = 0; k < 3; k++)
         c->default_dir[k] = default_dir_cam[0] * cam->x[k] + default_dir_cam[1] * cam->y[k] +
                             default_dir_cam[2] * cam->z[k];
-    unit3(c->default_dir);
+    niffi_unit3f(c->default_dir, 0.0f);
     mat_mul(cam->projection, cam->view, c->view_proj);
     for (size_t i = 0; i < pixels; i++) {
         memcpy(&t->rgba[4 * i], c->o->background, 4);
