@@ -21,7 +21,7 @@
 
 #define IMPORT_USAGE                                                                   \
     "MODEL -o OUT.niff [--min-weight PERCENT] [--max-nodes N] [--morph[=TABLE_NUM]]\n" \
-    "       [--animation N | --no-animation] [--fps F | --fps source] [--json]\n"      \
+    "       [--animation N|all | --no-animation] [--fps F | --fps source] [--json]\n"  \
     "       [--format EXT] [--time-limit SECONDS]\n"                                   \
     "       [--target n64[:scale=S,cache=N] [--scale K] [--texture-format F]]"
 
@@ -30,7 +30,7 @@ static const char import_help[] =
     "format it reads) and writes it as NIFF 2.0: the node tree as Objs, meshes\n"
     "without bones as TriGroups, each skin as an Envelope of FullWeightedParts and\n"
     "WeightedParts, morph targets of meshes without bones as TriGroup shape\n"
-    "keys, materials and PNG/JPEG textures, one animation as channels.\n"
+    "keys, materials and PNG/JPEG textures, the animation as channels.\n"
     "OUT is written atomically; on any error nothing is written.\n"
     "\n"
     "  -o OUT.niff         the file to write (\"-\": standard output)\n"
@@ -39,6 +39,9 @@ static const char import_help[] =
     "  --morph[=T]         also bake MorphParts for two-node hinge blends, with T\n"
     "                      tables: 9, 17 (default), 33 or 65\n"
     "  --animation N       import animation N (default 0, the first)\n"
+    "  --animation all     import every animation (at most 256), one clip after\n"
+    "                      another on the timeline, a frame apart; the report lists\n"
+    "                      each clip's frames\n"
     "  --no-animation      import none (the rest pose still becomes channels\n"
     "                      where it differs from the bind pose)\n"
     "  --fps F             NIFF frames per source second (default 30, what the N64\n"
@@ -143,9 +146,12 @@ static int parse_args(int argc, char **argv, import_args *a)
                 return usage("--morph: '%s' is not 9, 17, 33 or 65", arg + 8);
             a->opts.morph_table_num = (uint32_t)x;
         } else if ((v = value_of(argc, argv, &i, "--animation", &missing)) != NULL) {
-            if (!parse_number(v, 0, 4294967295.0, &x) || x != floor(x))
-                return usage("--animation: '%s' is not an animation number", v);
-            a->opts.animation = (uint32_t)x;
+            if (strcmp(v, "all") == 0)
+                a->opts.animation = NIFF_IMPORT_ALL_ANIMATIONS;
+            else if (!parse_number(v, 0, 4294967294.0, &x) || x != floor(x))
+                return usage("--animation: '%s' is neither an animation number nor 'all'", v);
+            else
+                a->opts.animation = (uint32_t)x;
         } else if ((v = value_of(argc, argv, &i, "--fps", &missing)) != NULL) {
             if (strcmp(v, "source") == 0) {
                 a->opts.flags |= NIFF_IMPORT_SOURCE_RATE;
@@ -231,8 +237,13 @@ static void print_json(const import_args *a, const niff_import_report *r,
     json_end_object(&w);
     if (r->seconds_per_frame > 0) {
         json_begin_object(&w, "animation");
-        json_u32(&w, "index", a->opts.animation);
-        json_string(&w, "name", s->scene.animation[a->opts.animation].name);
+        if (a->opts.animation == NIFF_IMPORT_ALL_ANIMATIONS) {
+            json_string(&w, "index", "all");
+            json_string(&w, "name", "");
+        } else {
+            json_u32(&w, "index", a->opts.animation);
+            json_string(&w, "name", s->scene.animation[a->opts.animation].name);
+        }
         json_u32(&w, "frame_rate", r->frame_rate);
         json_f32(&w, "seconds_per_frame", (float)r->seconds_per_frame);
         json_u32(&w, "animated_objs", r->animated_node_num);
@@ -243,6 +254,16 @@ static void print_json(const import_args *a, const niff_import_report *r,
         json_null(&w, "animation");
     }
     json_f32(&w, "seconds_per_frame", (float)r->seconds_per_frame);
+    json_begin_array(&w, "clips");
+    for (uint32_t i = 0; i < r->clip_num && i < NIFF_IMPORT_MAX_CLIPS; i++) {
+        json_begin_object(&w, NULL);
+        json_u32(&w, "animation", r->clip[i].animation);
+        json_string(&w, "name", r->clip[i].name);
+        json_u32(&w, "first_frame", r->clip[i].first_frame);
+        json_u32(&w, "last_frame", r->clip[i].last_frame);
+        json_end_object(&w);
+    }
+    json_end_array(&w);
     json_u32(&w, "rest_pose_objs", r->bind_channel_node_num);
     json_f32(&w, "model_size", (float)r->model_size);
     json_begin_array(&w, "notes");
@@ -264,12 +285,20 @@ static void print_json(const import_args *a, const niff_import_report *r,
 static void print_notes(const char *name, const import_args *a, const niff_import_report *r,
                         const niff_assimp_scene *s)
 {
+    char which[32];
+    if (a->opts.animation == NIFF_IMPORT_ALL_ANIMATIONS)
+        snprintf(which, sizeof which, "animations (all %u)", (unsigned)r->clip_num);
+    else
+        snprintf(which, sizeof which, "animation %u", (unsigned)a->opts.animation);
     if (r->seconds_per_frame > 0)
         fprintf(stderr,
-                "%s: animation %u: frames of %.9g s (seconds_per_frame; %.9g a second, "
+                "%s: %s: frames of %.9g s (seconds_per_frame; %.9g a second, "
                 "frame_rate %u), %u keys, fit error %.3g\n",
-                name, (unsigned)a->opts.animation, r->seconds_per_frame, 1.0 / r->seconds_per_frame,
+                name, which, r->seconds_per_frame, 1.0 / r->seconds_per_frame,
                 (unsigned)r->frame_rate, (unsigned)r->anim_key_num, r->anim_fit_error);
+    for (uint32_t i = 0; a->opts.animation == NIFF_IMPORT_ALL_ANIMATIONS && i < r->clip_num; i++)
+        fprintf(stderr, "%s: clip %u (%s): frames %u-%u\n", name, (unsigned)r->clip[i].animation,
+                r->clip[i].name, (unsigned)r->clip[i].first_frame, (unsigned)r->clip[i].last_frame);
     if (r->morph_target_num)
         fprintf(stderr, "%s: %u morph targets (%u left out): %u TriGroup shape keys\n", name,
                 (unsigned)r->morph_target_num, (unsigned)r->morph_target_dropped_num,

@@ -1104,6 +1104,41 @@ static void test_builder_additions(void)
     niff_free(f);
 }
 
+/* W0607 covers TriGroup KEY areas (the export samples every frame up to
+ * the last shape key): the last vertex key moved 70000 frames on, in the
+ * bytes, is a warning at its word. */
+static void far_shape_key(const niff_file *f)
+{
+    niff_error err;
+    size_t n = niff_write_memory(f, NULL, NULL, 0, &err);
+    uint8_t *b = malloc(n ? n : 1);
+    CHECK(n > 0 && b && niff_write_memory(f, NULL, b, n, &err) == n);
+    niff_file *g = b ? niff_read_memory(b, n, NULL, &err) : NULL;
+    CHECK(g != NULL);
+    if (g) {
+        niff_tri_ref_area *a = &g->tri_list.tri_group[0].vtx;
+        a->anim_key[a->anim_key_num - 1] = 70030;
+        niff_check_result r;
+        niff_check(g, NULL, &r);
+        int seen = 0;
+        for (uint32_t i = 0; i < r.diag_num; i++) {
+            if (r.diag[i].code != NIFF_E_KEY_FRAME_FAR) continue;
+            seen++;
+            CHECK_STR(r.diag[i].path, "TriList.tri_group[0].vtx_anim_key[4]");
+            CHECK_STR(r.diag[i].message, "frame 70030 is 70009 frames after the area's key "
+                                         "before it, frame 21 (at 30 frames a second 0.648 hours "
+                                         "more); every frame up to it is played and sampled");
+            /* the word: the area starts with the key count, then the keys */
+            uint32_t at = r.diag[i].offset;
+            CHECK(at + 4 <= n && b[at] == 0 && b[at + 1] == 0 && b[at + 2] == 0 && b[at + 3] == 30);
+        }
+        CHECK_EQ_INT(seen, 1);
+        niff_diag_list_free(&r);
+        niff_free(g);
+    }
+    free(b);
+}
+
 /* Morph targets of a rigid mesh become TriGroup KEY shape animation
  * (docs/import.md, "Shape animation"): a key at each weight key's frame,
  * two around one between frames (tick 20.5), the whole node's vertices at
@@ -1167,6 +1202,7 @@ static void test_shape_keys(void)
     }
     CHECK_EQ_U32(check_errors(f), 0);
     check_rewrite(f);
+    far_shape_key(f);
     niff_free(f);
     niff_import_opts none = {0};
     alloc_sweep(&s, none, 10);
@@ -1205,6 +1241,71 @@ static void test_shape_keys(void)
         niff_free(f);
     }
     alloc_sweep(&a.scene, none, 10);
+}
+
+/* --animation all: the arm's bend (ticks 0-20 at 30 a second: frames 0-20)
+ * twice is clips 0-20 and 21-41, the second's keys 21 frames later; more
+ * than NIFF_IMPORT_MAX_CLIPS animations is E0206 naming opts.animation. */
+static void test_all_clips(void)
+{
+    static arm a;
+    make_arm(&a);
+    animate_arm(&a);
+    niff_import_animation two[2] = {a.anim, a.anim};
+    two[1].name = "again";
+    a.scene.animation_num = 2;
+    a.scene.animation = two;
+    niff_import_opts o = {0};
+    o.animation = NIFF_IMPORT_ALL_ANIMATIONS;
+    niff_import_report r;
+    niff_file *f = import_ok(&a.scene, &o, &r);
+    if (!f) return;
+    CHECK_EQ_U32(r.clip_num, 2);
+    CHECK_STR(r.clip[0].name, "bend");
+    CHECK_EQ_U32(r.clip[0].first_frame, 0);
+    CHECK_EQ_U32(r.clip[0].last_frame, 20);
+    CHECK_STR(r.clip[1].name, "again");
+    CHECK_EQ_U32(r.clip[1].animation, 1);
+    CHECK_EQ_U32(r.clip[1].first_frame, 21);
+    CHECK_EQ_U32(r.clip[1].last_frame, 41);
+    CHECK_STR(name_of(f, f->scene_list.scene_name_index), "clips:bend=0-20,again=21-41");
+    /* lower's RotateZ: every key of clip 0 again in clip 1, 21 frames later
+     * (clip 0's last key is doubled: its slope changes into the blend) */
+    const niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[3].obj_anim_link];
+    const niff_rotate_key *z = g->rotate_z;
+    uint32_t n = g->rotate_z_num, half = 0, found = 0;
+    for (uint32_t k = 0; k < n; k++)
+        if (z[k].key <= 20) half = k + 1;
+    CHECK(half >= 3 && n > half);
+    for (uint32_t k = 0; k < half; k++)
+        for (uint32_t j = half; j < n; j++)
+            if (z[j].key == z[k].key + 21 && fabsf(z[j].rotate_angle - z[k].rotate_angle) < 1e-6f) {
+                found++;
+                break;
+            }
+    CHECK_EQ_U32(found, half);
+    CHECK_EQ_U32(z[n - 1].key, 41);
+    CHECK_EQ_U32(check_errors(f), 0);
+    niff_free(f);
+    niff_import_opts one = {0};
+    f = import_ok(&a.scene, &one, &r);
+    CHECK_EQ_U32(r.clip_num, 1);
+    CHECK_EQ_U32(r.clip[0].last_frame, 20);
+    niff_free(f);
+
+    static niff_import_animation many[NIFF_IMPORT_MAX_CLIPS + 1];
+    for (uint32_t i = 0; i <= NIFF_IMPORT_MAX_CLIPS; i++) many[i] = a.anim;
+    a.scene.animation_num = NIFF_IMPORT_MAX_CLIPS + 1;
+    a.scene.animation = many;
+    niff_error err;
+    CHECK(niff_import(&a.scene, &o, &r, &err) == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_INVALID_ARGUMENT);
+    CHECK_STR(err.path, "opts.animation");
+    CHECK_STR(err.message, "the scene has 257 animations: --animation all takes at most 256 "
+                           "(NIFF_IMPORT_MAX_CLIPS); import one (--animation N)");
+    a.scene.animation_num = 2;
+    a.scene.animation = two;
+    alloc_sweep(&a.scene, o, 20);
 }
 
 static void test_allocation_failures(void)
@@ -1251,6 +1352,7 @@ int main(void)
     RUN(test_scales);
     RUN(test_morph);
     RUN(test_shape_keys);
+    RUN(test_all_clips);
     RUN(test_builder_additions);
     RUN(test_allocation_failures);
 #ifndef NIFF_TEST_HAVE_ASSIMP

@@ -204,6 +204,11 @@ enum {
  * exact float time (niff_pose_set_time takes a float frame). */
 #define NIFF_IMPORT_MAX_FRAME 16777216u /* 2^24 */
 
+/* opts.animation: every animation, one clip after another on the timeline
+ * (docs/import.md, "Several clips"), at most NIFF_IMPORT_MAX_CLIPS of them. */
+#define NIFF_IMPORT_ALL_ANIMATIONS 0xffffffffu
+#define NIFF_IMPORT_MAX_CLIPS      256u
+
 #define NIFF_IMPORT_DEFAULT_MIN_WEIGHT 1.0f /* percent */
 #define NIFF_IMPORT_DEFAULT_MAX_NODES  4u
 #define NIFF_IMPORT_MAX_NODES_LIMIT    16u
@@ -213,7 +218,8 @@ typedef struct niff_import_opts {
     float min_weight;         /* percent; weights below it are pruned. 0: 1 % */
     uint32_t max_nodes;       /* influences kept per vertex, 1..16. 0: 4 */
     uint32_t morph_table_num; /* 0: no MorphParts; else 9, 17, 33 or 65 */
-    uint32_t animation;       /* which animation to import (default the first) */
+    uint32_t animation;       /* which animation to import (default the first), or
+                                 NIFF_IMPORT_ALL_ANIMATIONS */
     double seconds_per_frame; /* source seconds per NIFF frame, at least
                                  NIFF_IMPORT_MIN_SECONDS_PER_FRAME; 0: 1/30 s */
     niff_allocator allocator; /* the importer's working memory and the model it returns (which
@@ -223,6 +229,14 @@ typedef struct niff_import_opts {
 
 #define NIFF_IMPORT_NOTE_MAX 32
 #define NIFF_IMPORT_NOTE_LEN 200
+
+/* One imported animation on the NIFF timeline: frames first_frame ..
+ * last_frame (its source time 0 at first_frame). */
+typedef struct niff_import_clip {
+    char name[48]; /* the animation's name, cut to 47 bytes */
+    uint32_t animation;
+    uint32_t first_frame, last_frame;
+} niff_import_clip;
 
 /* What niff_import made and what it changed or left out. */
 typedef struct niff_import_report {
@@ -246,7 +260,9 @@ typedef struct niff_import_report {
     uint32_t frame_rate;   /* the AnimGroups' frame_rate: 1 / seconds_per_frame rounded */
     double anim_fit_error; /* largest channel fit error, in model-size units */
     double model_size;     /* bounding-box diagonal of the meshes at rest */
-    uint32_t note_num;     /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */
+    uint32_t clip_num;     /* animations imported (0 or 1, or all of them) */
+    niff_import_clip clip[NIFF_IMPORT_MAX_CLIPS];
+    uint32_t note_num; /* notes made (at most NIFF_IMPORT_NOTE_MAX kept) */
     char note[NIFF_IMPORT_NOTE_MAX][NIFF_IMPORT_NOTE_LEN];
 } niff_import_report;
 

@@ -182,9 +182,46 @@ static void key_frames(niffi_check *c)
     }
 }
 
+/* W0607 for the KEY areas of TriGroups too: the export samples every frame
+ * up to the last shape key as well. Keys in frame order; the first counts
+ * from frame 0. */
+static void tri_key_frames(niffi_check *c)
+{
+    if (!niffi_check_wants(c, NIFF_E_KEY_FRAME_FAR)) return;
+    const niff_file *f = c->f;
+    for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
+        const niff_tri_group *g = &f->tri_list.tri_group[i];
+        for (const niffi_field *fd = niffi_t_tri_group.fields; fd->kind != NIFFI_END; fd++) {
+            if (fd->kind != NIFFI_REFAREA || niffi_ref_area_form(g, fd->arg) != NIFFI_AREA_KEY)
+                continue;
+            const niff_tri_ref_area *a = niffi_member(g, fd->member);
+            uint32_t prev = 0;
+            for (uint32_t k = 0; a->anim_key && k < a->anim_key_num; k++) {
+                uint32_t frame = a->anim_key[k];
+                if (frame > prev && frame - prev > NIFF_CHECK_FAR_KEY_FRAMES) {
+                    char path[96];
+                    uint32_t base = 0;
+                    int has = niffi_field_offset(f, &niffi_t_tri_group, g, fd->member, 0, &base);
+                    snprintf(path, sizeof path, "TriList.tri_group[%u].%s_anim_key[%u]", i,
+                             fd->name, k);
+                    niffi_check_add(c, NIFF_E_KEY_FRAME_FAR, has, base + 4 + 4 * k, path,
+                                    "frame %u is %u frames after %s %u (at 30 frames a second "
+                                    "%.3g hours more); every frame up to it is played and "
+                                    "sampled",
+                                    frame, frame - prev,
+                                    k ? "the area's key before it, frame" : "frame", prev,
+                                    (double)(frame - prev) / 30.0 / 3600.0);
+                }
+                if (frame > prev) prev = frame;
+            }
+        }
+    }
+}
+
 void niffi_check_semantics(niffi_check *c)
 {
     key_frames(c);
+    tri_key_frames(c);
     names(c);
     objs_shapes_mats(c);
     if (!c->niff2) return;

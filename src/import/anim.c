@@ -29,6 +29,7 @@
  * the key is written twice at the same frame, once with each slope (the
  * builder's "break"). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -507,17 +508,22 @@ static int add_vector(niffi_import *im, uint32_t group, const node_src *s,
     return ok;
 }
 
-/* The rest transform as the source's T, R (quaternion), S. */
-static void rest_of(const niffi_import_node *n, node_src *s)
+void niffi_import_rest_trs(const double m[16], double t[3], double q[4], double s[3])
 {
     niffi_trs x;
     double r[9];
     x.order = NIFF_ANIM_ROT_ORDER_XYZ;
-    niffi_m4_to_trs(n->rest_local, NULL, &x);
-    memcpy(s->rest_t, x.t, sizeof s->rest_t);
-    memcpy(s->rest_s, x.s, sizeof s->rest_s);
+    niffi_m4_to_trs(m, NULL, &x);
+    memcpy(t, x.t, sizeof x.t);
+    memcpy(s, x.s, sizeof x.s);
     niffi_rot_from_euler(r, x.e, x.order);
-    niffi_rot_to_quat(r, s->rest_q);
+    niffi_rot_to_quat(r, q);
+}
+
+/* The rest transform as the source's T, R (quaternion), S. */
+static void rest_of(const niffi_import_node *n, node_src *s)
+{
+    niffi_import_rest_trs(n->rest_local, s->rest_t, s->rest_q, s->rest_s);
 }
 
 static int node_channels(niffi_import *im, uint32_t node, double frames_per_tick)
@@ -587,8 +593,17 @@ int niffi_import_timing(niffi_import *im)
     const niff_import_scene *s = im->scene;
     im->frames_per_tick = 1.0;
     im->anim = NULL;
+    int all = im->opts.animation == NIFF_IMPORT_ALL_ANIMATIONS;
     if (!(im->opts.flags & NIFF_IMPORT_NO_ANIMATION) && s->animation_num > 0)
-        im->anim = &s->animation[im->opts.animation];
+        im->anim = all ? NULL : &s->animation[im->opts.animation];
+    if (all && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION) && s->animation_num > 0) {
+        for (uint32_t i = 0; i < s->animation_num; i++)
+            if (s->animation[i].ticks_per_second <= 0.0) {
+                niffi_import_note(im, "animation %u has no ticks per second: 25 assumed", i);
+                break;
+            }
+        return niffi_import_clips(im);
+    }
     const niff_import_animation *a = im->anim;
     if (a) {
         if (a->ticks_per_second <= 0.0)
@@ -615,7 +630,14 @@ int niffi_import_timing(niffi_import *im)
         if (seen)
             niffi_import_note(im, "%u animation channels repeat a node: the first is used", seen);
     }
-    if (a && !niffi_import_frames(im, a, &im->frames_per_tick)) return 0;
+    if (a && !niffi_import_frames(im, im->opts.animation, a, &im->frames_per_tick)) return 0;
+    if (a) {
+        niff_import_clip *c = &im->report->clip[im->report->clip_num++];
+        snprintf(c->name, sizeof c->name, "%s", a->name ? a->name : "");
+        c->animation = im->opts.animation;
+        c->first_frame = 0;
+        c->last_frame = niffi_import_clip_end(niffi_import_last_tick(a) * im->frames_per_tick);
+    }
     if (s->animation_num > 1 && !(im->opts.flags & NIFF_IMPORT_NO_ANIMATION))
         niffi_import_note(im, "the scene has %u animations: only animation %u is imported",
                           s->animation_num, im->opts.animation);

@@ -120,10 +120,17 @@ static double source_step(niffi_import *im, uint32_t ai, const niff_import_anima
     return all_on_grid(im, ai, a, far / n) ? far / n : -1.0;
 }
 
-int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double *frames_per_tick)
+double niffi_import_last_tick(const niff_import_animation *a)
+{
+    key_walk w;
+    walk_all(a, &w);
+    return w.num ? w.last : 0.0;
+}
+
+int niffi_import_frames(niffi_import *im, uint32_t ai, const niff_import_animation *a,
+                        double *frames_per_tick)
 {
     niff_import_report *r = im->report;
-    uint32_t ai = im->opts.animation;
     double tps = a->ticks_per_second > 0.0 ? a->ticks_per_second : 25.0;
     double spf = im->opts.seconds_per_frame;
     if (spf == 0.0) spf = NIFF_IMPORT_SECONDS_PER_FRAME;
@@ -164,12 +171,16 @@ int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double
     }
     /* NIFF key frames are whole numbers: a clip whose last key falls between
      * two frames plays on to the next one (docs/decisions.md, "Clip ends") */
-    double slack = 1e-4 + 1e-6 * last, whole = ceil(last - slack);
+    double slack = 1e-4 + 1e-6 * last, whole = niffi_import_clip_end(last);
+    char which[32] = "";
+    if (im->opts.animation == NIFF_IMPORT_ALL_ANIMATIONS)
+        snprintf(which, sizeof which, "animation %u: ", ai);
     if (w.num && whole - last > slack)
         niffi_import_note(im,
-                          "the clip ends at %.9g s (frame %.9g), between whole frames: NIFF keys "
-                          "are on whole frames, so it ends at frame %.0f (%.9g s), %.3g s later",
-                          w.last / tps, last, whole, whole * spf, (whole - last) * spf);
+                          "%sthe clip ends at %.9g s (frame %.9g), between whole frames: NIFF "
+                          "keys are on whole frames, so it ends at frame %.0f (%.9g s), %.3g s "
+                          "later",
+                          which, w.last / tps, last, whole, whole * spf, (whole - last) * spf);
     r->seconds_per_frame = spf;
     double rate = floor(1.0 / spf + 0.5);
     r->frame_rate = (uint32_t)rate; /* at most 10^6 */
@@ -199,4 +210,10 @@ uint32_t niffi_import_key_frames(const double *time, size_t stride, uint32_t n,
         }
     }
     return num;
+}
+
+uint32_t niffi_import_clip_end(double frame)
+{
+    double whole = ceil(frame - (1e-4 + 1e-6 * frame));
+    return whole <= 0.0 ? 0u : whole >= 4294967294.0 ? 4294967294u : (uint32_t)whole;
 }

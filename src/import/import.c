@@ -112,6 +112,7 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
                                  "opts.morph_table_num"),
                NULL;
     if (scene->animation_num > 0 && im.opts.animation >= scene->animation_num &&
+        im.opts.animation != NIFF_IMPORT_ALL_ANIMATIONS &&
         !(im.opts.flags & NIFF_IMPORT_NO_ANIMATION))
         return niffi_import_fail(&im, NIFF_E_INVALID_ARGUMENT, "no such animation", "%s",
                                  "opts.animation"),
@@ -133,6 +134,7 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
     if (ok) ok = niffi_import_skins(&im);
     if (ok) ok = niffi_import_animation(&im);
     niffi_import_free_baked(&im, scene);
+    niffi_import_free_clips(&im);
     free_work(&im);
     if (!ok) {
         niff_free(im.f);

@@ -47,6 +47,8 @@ typedef struct niffi_import {
     double frames_per_tick;            /* NIFF frames per tick of anim (1 without one) */
     niff_import_mesh *baked_mesh;      /* the meshes, skinned targets baked (shape.c), or NULL */
     niff_import_scene baked_scene;     /* the scene with baked_mesh */
+    niff_import_animation clips;       /* --animation all: the merged clips (clips.c) */
+    void *clip_block[8];               /* clips.c's memory */
 } niffi_import;
 
 /* Sets *im->err (path printf-style) and returns 0. */
@@ -112,7 +114,21 @@ void niffi_import_morph_rel(const niffi_import_hinge *h, double theta, double re
  * report's seconds_per_frame and frame_rate. 0 with *im->err set (E0206)
  * when there is no source rate or the last key lies beyond
  * NIFF_IMPORT_MAX_FRAME. */
-int niffi_import_frames(niffi_import *im, const niff_import_animation *a, double *frames_per_tick);
+int niffi_import_frames(niffi_import *im, uint32_t ai, const niff_import_animation *a,
+                        double *frames_per_tick);
+/* The latest key of `a` in ticks (0 without keys). */
+double niffi_import_last_tick(const niff_import_animation *a);
+
+/* anim.c: the T, R (unit quaternion w, x, y, z), S of a rest transform. */
+void niffi_import_rest_trs(const double m[16], double t[3], double q[4], double s[3]);
+
+/* clips.c: --animation all (docs/import.md, "Several clips"): every
+ * animation one after another, merged into one (im->anim, frames_per_tick
+ * 1), the clips listed in the report. niffi_import_clip_end is the whole
+ * frame a clip whose last key is at `frame` ends on (frames.c's rounding). */
+int niffi_import_clips(niffi_import *im);
+uint32_t niffi_import_clip_end(double frame);
+void niffi_import_free_clips(niffi_import *im);
 
 /* anim.c: chooses the animation (im->anim) and its frame
  * (im->frames_per_tick, niffi_import_frames), with the notes about it. */

@@ -83,10 +83,8 @@ static void pose_delta(const poses *p, uint32_t i, double delta[9])
 
 static const niff_import_channel *channel_of(const niffi_import *im, uint32_t node)
 {
-    const niff_import_scene *s = im->scene;
-    if ((im->opts.flags & NIFF_IMPORT_NO_ANIMATION) || s->animation_num == 0 || node >= s->node_num)
-        return NULL;
-    const niff_import_animation *a = &s->animation[im->opts.animation];
+    const niff_import_animation *a = im->anim;
+    if (!a || node >= im->scene->node_num) return NULL;
     for (uint32_t c = 0; c < a->channel_num; c++)
         if (a->channel[c].node == node) return &a->channel[c];
     return NULL;

@@ -44,6 +44,7 @@ typedef struct ref {
     uint32_t *parent, node_num;
     double (*world)[16];
     double seconds_per_frame; /* of the NIFF frames compared: 1/30 s unless --fps */
+    double frame_offset;      /* NIFF frame of the animation's time 0 (--animation all) */
 } ref;
 
 static void from_ai(const struct aiMatrix4x4 *m, double o[16])
@@ -271,7 +272,7 @@ static void compare(const ref *r, const niff_file *f, const char *out, double fr
     *residual = *pruning = INFINITY;
     if (!pose) return;
     double tps = r->anim && r->anim->mTicksPerSecond > 0 ? r->anim->mTicksPerSecond : 25.0;
-    ref_pose((ref *)r, frame * r->seconds_per_frame * tps);
+    ref_pose((ref *)r, (frame - r->frame_offset) * r->seconds_per_frame * tps);
     const cJSON *envs = cJSON_GetObjectItemCaseSensitive(pose, "envelopes");
     const cJSON *nodes = cJSON_GetObjectItemCaseSensitive(pose, "nodes");
     uint32_t env = 0, tg = 0;
@@ -1209,11 +1210,8 @@ static double triangle_distance(const double *a, const double *b, size_t corners
  * niff pose is the source's morphed cube at whole frames and between them
  * (its keys are on whole frames, and both blend linearly); niff export
  * brings the keys back as morph targets with weights that pose the same. */
-static void test_morph_targets(void)
+static void morph_model(const char *cube)
 {
-    NEED_CLI();
-    const char *cube = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
-    if (access(cube, R_OK) != 0) SKIP_SHARED("../shared/models/AnimatedMorphCube.glb is absent");
     char out[512], glb[512], obj[512];
     tmp_path(out, sizeof out, "morph.niff");
     tmp_path(glb, sizeof glb, "morph.glb");
@@ -1255,9 +1253,9 @@ static void test_morph_targets(void)
         if (na == 36 && nb == na && nc == na) {
             double dp = triangle_distance(a, b, na) / size, db = triangle_distance(a, c, na) / size;
             double dm = triangle_distance(a, base, na) / size;
-            printf("  AnimatedMorphCube frame %6.2f: niff pose %.3g, export %.3g, from the base "
-                   "shape %.3g (of the model size %.5g)\n",
-                   frames[k], dp, db, dm, size);
+            printf("  %s frame %6.2f: niff pose %.3g, export %.3g, from the base shape %.3g "
+                   "(of the model size %.5g)\n",
+                   strrchr(cube, '/') + 1, frames[k], dp, db, dm, size);
             worst_pose = fmax(worst_pose, dp), worst_back = fmax(worst_back, db);
             moved = fmax(moved, dm);
         }
@@ -1268,6 +1266,77 @@ static void test_morph_targets(void)
     CHECK(moved >= 0.25); /* the shapes do move the cube */
     ref_close(&src);
     ref_close(&back);
+}
+
+static void test_morph_targets(void)
+{
+    NEED_CLI();
+    /* the same model as .gltf + .bin in assimp-testmodels, and the shared .glb */
+    NEED_MODEL(MODELS "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+    morph_model(MODELS "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+    const char *cube = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
+    if (access(cube, R_OK) != 0) SKIP_SHARED("../shared/models/AnimatedMorphCube.glb is absent");
+    morph_model(cube);
+}
+
+/* Issue 20, section 3: --animation all puts Testwuson.X's three clips one
+ * after another, a frame apart, and lists them; at whole frames inside
+ * each clip niff pose is the source's skin at the clip's own time. */
+static void test_all_animations(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/Testwuson.X");
+    char out[512];
+    tmp_path(out, sizeof out, "all.niff");
+    cJSON *rep = run_json(
+        ARGS("import", MODELS "/X/Testwuson.X", "-o", out, "--animation", "all", "--json"));
+    if (!rep) return;
+    static const char *const names[3] = {"Wuson_Run", "Wuson_Walk", "Wuson_Bind"};
+    static const uint32_t first[3] = {0, 30, 139}, last[3] = {29, 138, 139};
+    const cJSON *clips = get(rep, "clips", NULL);
+    CHECK_EQ_INT(cJSON_GetArraySize(clips), 3);
+    CHECK_STR(cJSON_GetStringValue(get(rep, "animation", "index")), "all");
+    for (int i = 0; i < 3 && cJSON_GetArraySize(clips) == 3; i++) {
+        const cJSON *c = cJSON_GetArrayItem(clips, i);
+        CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(c, "name")), names[i]);
+        CHECK_EQ_U32((uint32_t)num(c, "animation"), (uint32_t)i);
+        CHECK_EQ_U32((uint32_t)num(c, "first_frame"), first[i]);
+        CHECK_EQ_U32((uint32_t)num(c, "last_frame"), last[i]);
+    }
+    double size = num(rep, "model_size");
+    cJSON_Delete(rep);
+    run_result rr = run_cli(ARGS("check", out));
+    CHECK(rr.status == 0 && rr.err.data && strstr(rr.err.data, ": 0 errors, 0 warnings"));
+    run_free(&rr);
+    /* the text report lists the clips too */
+    rr = run_cli(ARGS("import", MODELS "/X/Testwuson.X", "-o", out, "--animation", "all"));
+    CHECK(rr.err.data && strstr(rr.err.data, "Testwuson.X: clip 1 (Wuson_Walk): frames 30-138\n"));
+    run_free(&rr);
+    niff_error err;
+    niff_file *f = niff_read_file(out, NULL, &err);
+    ref r;
+    CHECK(f != NULL);
+    CHECK(ref_open(&r, MODELS "/X/Testwuson.X"));
+    static const double at[][2] = {{0, 0}, {0, 14}, {0, 29}, {1, 30}, {1, 85}, {1, 138}, {2, 139}};
+    for (size_t k = 0; f && r.ai && k < sizeof at / sizeof at[0]; k++) {
+        int clip = (int)at[k][0];
+        r.anim = r.ai->mAnimations[clip];
+        r.frame_offset = first[clip];
+        double res, pru;
+        compare(&r, f, out, at[k][1], &res, &pru);
+        printf("  --animation all: clip %d (%s) at frame %3.0f (its own %3.0f): residual %.3g of "
+               "the model size\n",
+               clip, names[clip], at[k][1], at[k][1] - first[clip], res / size);
+        CHECK(res <= 1e-6 * size);
+    }
+    ref_close(&r);
+    niff_free(f);
+    /* not a number, not "all": a usage error */
+    rr = run_cli(ARGS("import", MODELS "/X/Testwuson.X", "-o", out, "--animation", "every"));
+    CHECK_EQ_INT(rr.status, 2);
+    CHECK(rr.err.data && strstr(rr.err.data, "--animation: 'every' is neither an animation "
+                                             "number nor 'all'"));
+    run_free(&rr);
 }
 
 int main(void)
@@ -1289,6 +1358,7 @@ int main(void)
     RUN(test_stdin_format);
     RUN(test_names_clip_end_morph_note);
     RUN(test_morph_targets);
+    RUN(test_all_animations);
     remove_tmpdir();
     return test_summary();
 }
