@@ -5,20 +5,30 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <niff/raw.h>
 #include <niff/visit.h>
 
 #include "cli.h"
+#include "dump_raw.h"
 #include "json.h"
 
-static const char *const dump_flags[] = {"--json", NULL};
+static const char *const dump_flags[] = {"--json", "--raw", NULL};
 static const cli_spec dump_spec = {
-    "FILE... [--json]",
+    "FILE... [--json] [--raw]",
     "Prints every field of each FILE in file order with the spec's field names:\n"
     "as indented 'name = value' lines, or with --json as one JSON object per file\n"
     "and line that mirrors the structure (docs/cli.md describes both). Several\n"
     "files: in text each under a '==> FILE <==' line; a file that cannot be read\n"
     "is reported (with --json also as {\"_file\",\"_error\"}) and the others are\n"
-    "still dumped, with exit code 1.\n",
+    "still dumped, with exit code 1. A file that is damaged: what read before\n"
+    "the fault, then the damaged structure's words up to the fault, then the\n"
+    "error (exit code 1).\n\n"
+    "  --json  one JSON object per file and line\n"
+    "  --raw   every 4-byte word in hex with its offset, split into the FileHeader,\n"
+    "          the lists it names and their elements, header words named; for\n"
+    "          files that do not read (needs only the FileHeader's first 16\n"
+    "          bytes and its size); notes say where sizes disagree or run past\n"
+    "          the end of the data. With --json: {\"_file\",\"size\",\"parts\"}\n",
     dump_flags, 1};
 
 #define DUMP_MAX_DEPTH 32
@@ -269,7 +279,10 @@ static int json_value_cb(void *user, const char *name, uint32_t index, niff_valu
     return 0;
 }
 
-static int dump_json(const char *name, const niff_file *f)
+/* The JSON object of a file: its structures, and for a damaged file the
+ * words of the damaged structure read before the fault and the error. */
+static int dump_json(const char *name, const niff_file *f, const void *data, size_t size,
+                     const niff_read_extent *x, const niff_error *err)
 {
     json_dump d;
     memset(&d, 0, sizeof d);
@@ -282,7 +295,13 @@ static int dump_json(const char *name, const niff_file *f)
                       json_value_cb};
     json_begin_object(&d.w, NULL);
     json_string(&d.w, "_file", name);
-    int rc = niff_visit(f, &v);
+    int rc = f ? niff_visit(f, &v) : 0;
+    if (!rc && err) {
+        if (x->read > x->complete) cli_dump_raw_range(data, size, x->complete, x->read, &d.w);
+        json_begin_object(&d.w, "_error");
+        json_diagnostic(&d.w, err);
+        json_end_object(&d.w);
+    }
     json_end_object(&d.w);
     json_finish(&d.w);
     free(d.nf);
@@ -303,35 +322,86 @@ static void dump_json_error(const char *name, const niff_error *err)
     json_finish(&w);
 }
 
-static int dump_one(const char *path, int json, int several, int first)
+static int dump_raw_one(const char *path, int json, int several, int first)
 {
     const char *name = cli_input_name(path);
     niff_error err;
-    fflush(stdout); /* a diagnostic on stderr comes after what is already out */
-    niff_file *f = cli_read_err(path, &err);
-    if (!f) {
+    size_t size = 0;
+    fflush(stdout);
+    void *data = cli_load(path, &size, &err);
+    if (!data) {
+        cli_print_diagnostic(stderr, name, &err);
         if (json) dump_json_error(name, &err);
         return CLI_INVALID;
     }
     if (!json && several) printf("%s==> %s <==\n", first ? "" : "\n", name);
-    int rc = json ? dump_json(name, f) : dump_text(f);
+    int rc = cli_dump_raw(name, data, size, json);
+    free(data);
+    return rc;
+}
+
+/* A damaged file in text: the words of the damaged structure that the
+ * reader took before the fault (the error follows on stderr). */
+static void dump_text_damaged(const void *data, size_t size, const niff_read_extent *x)
+{
+    if (x->read <= x->complete) return;
+    printf("-- damaged: the words from 0x%06x up to the fault (niff dump --raw shows them "
+           "all) --\n",
+           (unsigned)x->complete);
+    cli_dump_raw_range(data, size, x->complete, x->read, NULL);
+}
+
+static int dump_one(const char *path, int json, int several, int first)
+{
+    const char *name = cli_input_name(path);
+    niff_error err;
+    size_t size = 0;
+    fflush(stdout); /* a diagnostic on stderr comes after what is already out */
+    void *data = cli_load(path, &size, &err);
+    if (!data) {
+        cli_print_diagnostic(stderr, name, &err);
+        if (json) dump_json_error(name, &err);
+        return CLI_INVALID;
+    }
+    niff_read_extent x;
+    niff_file *f = niff_read_prefix(data, size, NULL, &x, &err);
+    /* out of memory, a limit: nothing of the file to show */
+    int damaged = err.code != NIFF_E_OK;
+    int nothing = damaged && (err.code == NIFF_E_OUT_OF_MEMORY || err.code == NIFF_E_LIMIT_ALLOC ||
+                              err.code == NIFF_E_LIMIT_FILE_SIZE || err.code == NIFF_E_NOT_NIFF);
+    int rc = 0;
+    if (nothing) {
+        if (json) dump_json_error(name, &err);
+    } else {
+        if (!json && several) printf("%s==> %s <==\n", first ? "" : "\n", name);
+        if (json)
+            rc = dump_json(name, f, data, size, &x, damaged ? &err : NULL);
+        else {
+            rc = f ? dump_text(f) : 0;
+            if (!rc && damaged) dump_text_damaged(data, size, &x);
+        }
+    }
     niff_free(f);
+    free(data);
+    fflush(stdout);
+    if (damaged) cli_print_diagnostic(stderr, name, &err);
     if (rc) fprintf(stderr, "niff dump: %s: structure nests too deeply or out of memory\n", name);
-    return rc ? CLI_INVALID : CLI_OK;
+    return rc || damaged ? CLI_INVALID : CLI_OK;
 }
 
 int cli_dump(int argc, char **argv)
 {
-    int json, n;
+    int flag[2], n;
     const char **path = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *path);
     if (!path) {
         cli_report("niff dump", NIFF_E_OUT_OF_MEMORY, "out of memory");
         return CLI_INVALID;
     }
-    int rc = cli_parse_n(argc, argv, &dump_spec, &json, path, &n);
+    int rc = cli_parse_n(argc, argv, &dump_spec, flag, path, &n);
     if (rc == CLI_OK) {
         for (int i = 0; i < n; i++)
-            if (dump_one(path[i], json, n > 1, i == 0) != CLI_OK) rc = CLI_INVALID;
+            if ((flag[1] ? dump_raw_one : dump_one)(path[i], flag[0], n > 1, i == 0) != CLI_OK)
+                rc = CLI_INVALID;
         if (fflush(stdout) != 0) rc = CLI_INVALID;
     } else if (rc == CLI_HELP_SHOWN) {
         rc = CLI_OK;

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "format/schema.h"
+#include "niff/raw.h"
 #include "util/arena.h"
 #include "util/be.h"
 #include "util/error.h"
@@ -35,6 +36,10 @@ typedef struct rd {
     int niff2;
     int failed;
     niffi_path path;
+    /* for niff_read_prefix: the FileHeader read whole; the list being read */
+    int header_read;
+    size_t list_start;
+    int list_id;
 } rd;
 
 /* The bound of the cursor, saved while a structure narrows it. */
@@ -639,6 +644,8 @@ static int read_lists(rd *r)
     int seen[NIFF_LIST_COUNT] = {0};
     while (!r->failed && r->pos < r->end) {
         niffi_path_reset(&r->path);
+        r->list_start = r->pos;
+        r->list_id = -1;
         if (!need(r, 4)) return 0;
         uint32_t tag = niffi_be32(r->data + r->pos);
         niff_list_id id;
@@ -653,6 +660,7 @@ static int read_lists(rd *r)
                            "%s is a NIFF 2.0 list, but the version is 0x%08x", d->name,
                            f->file_header.version);
         seen[id] = 1;
+        r->list_id = (int)id;
         if (!read_struct(r, d->type, (uint8_t *)f + d->model_member)) return 0;
         f->list_order[f->list_order_num++] = id;
     }
@@ -721,6 +729,8 @@ static int read_file_header(rd *r)
     }
     r->niff2 = niff == NIFF_VERSION_2_0;
     if (!read_struct(r, &niffi_t_file_header, h)) return 0;
+    r->header_read = 1;
+    r->list_start = h->file_header_num_byte;
     niffi_path_reset(&r->path);
     niffi_path_push(&r->path, "FileHeader", NIFFI_PATH_NO_INDEX);
     niffi_path_push(&r->path, "file_size", NIFFI_PATH_NO_INDEX);
@@ -733,9 +743,12 @@ static int read_file_header(rd *r)
     return 1;
 }
 
-niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts *opts,
-                            niff_error *err)
+/* The model of `data`; with `extent` (niff_read_prefix), what read whole
+ * before a fault after the FileHeader, and how far the reading went. */
+static niff_file *read_model(const void *data, size_t size, const niff_read_opts *opts,
+                             niff_error *err, niff_read_extent *extent)
 {
+    if (extent) extent->complete = extent->read = 0;
     niffi_error_clear(err);
     niff_read_opts o;
     resolve_opts(opts, &o);
@@ -770,11 +783,40 @@ niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts 
     r.f = f;
     r.err = err;
     r.max_count = o.max_count;
+    r.list_id = -1;
     if (!read_file_header(&r) || !read_lists(&r)) {
+        if (extent) {
+            size_t got =
+                err->has_offset && err->offset + (size_t)4 > r.pos ? err->offset + 4 : r.pos;
+            extent->read = (uint32_t)(got < size ? got : size);
+            extent->complete = r.header_read ? (uint32_t)r.list_start : 0;
+        }
+        if (extent && r.header_read && err->code != NIFF_E_OUT_OF_MEMORY) {
+            /* the list that failed is left out, as if never read */
+            if (r.list_id >= 0)
+                memset((uint8_t *)f + niffi_lists[r.list_id].model_member, 0,
+                       niffi_lists[r.list_id].type->struct_size);
+            return f;
+        }
         niff_free(f);
         return NULL;
     }
+    if (extent) extent->complete = extent->read = (uint32_t)size;
     return f;
+}
+
+niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts *opts,
+                            niff_error *err)
+{
+    return read_model(data, size, opts, err, NULL);
+}
+
+niff_file *niff_read_prefix(const void *data, size_t size, const niff_read_opts *opts,
+                            niff_read_extent *extent, niff_error *err)
+{
+    niff_read_extent own_extent;
+    niff_error own;
+    return read_model(data, size, opts, err ? err : &own, extent ? extent : &own_extent);
 }
 
 void niff_free(niff_file *file)
