@@ -472,7 +472,13 @@ static void test_truncated(void)
         run_result r = i < 2 ? run_cli(ARGS(commands[i], cut)) : run_cli(ARGS("rewrite", cut, out));
         CHECK_EQ_INT(r.status, 1);
         CHECK_STR(r.err.data, want);
-        CHECK_EQ_U64(r.out.size, 0);
+        /* dump shows what read before the fault: here the FileHeader (file_size is the fault) */
+        if (i == 1)
+            CHECK(r.out.data &&
+                  strncmp(r.out.data, "FileHeader (FileHeader) @0x000000\n", 34) == 0 &&
+                  !strstr(r.out.data, "SceneList"));
+        else
+            CHECK_EQ_U64(r.out.size, 0);
         run_free(&r);
     }
     CHECK(access(out, F_OK) != 0); /* nothing written */
