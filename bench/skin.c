@@ -25,7 +25,13 @@
  * Usage: bench_skin [min_seconds [case [vertices]]]
  *   min_seconds  time per measurement, default 0.2
  *   case         only the cases whose name contains this; "all": every case
- *   vertices     default 100000 */
+ *   vertices     default 100000
+ *        bench_skin --race [seconds [vertices]]
+ *   the kernels against the memory bound (issue 22): rigid, weighted 2 and
+ *   weighted 4 (parts of 256, one copy) against memcpy of the same bytes,
+ *   alternated call by call in one process (medians of each), and the
+ *   vector FP operations a vertex costs against the core's measured peak
+ *   (the roofline of docs/bench.md). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime, pthreads */
 #include <math.h>
 #include <pthread.h>
@@ -40,6 +46,11 @@
 
 #include "eval/mat.h"
 #include "eval/skin.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define RACE_X86 1
+#endif
 
 #define MIN_RUNS  51
 #define MAX_RUNS  20001
@@ -536,10 +547,135 @@ static void bench(const bench_case *bc, uint32_t n, uint32_t P, pool *pl)
     scene_free(&s);
 }
 
+/* ----------------------------------------------------------------- race */
+
+/* Vector FP operations per vertex of the AVX-512 / AVX2 kernels
+ * (src/eval/skin_x86.h), multiply-adds, multiplies, adds and the
+ * normalisation alike: rigid 9 (position) + 9 (normal) + 13 (normalise:
+ * 3 for the squared length, rsqrt14, 5 for its Newton step and the mask,
+ * 3 multiplies); one-copy weighted 24 a node (12 position, 12 normal:
+ * the matrix row and the weight) + 13. */
+static double ops_per_vtx(uint32_t k)
+{
+    return k == 1 ? 31.0 : 24.0 * k + 13.0;
+}
+
+#if RACE_X86
+/* 12 independent multiply-add chains in registers (more than latency x
+ * pipes): the core's peak, in lane operations a second. */
+#define PEAK_CHAINS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11)
+#define PEAK_BODY(V, SET1, FMADD, ADD, STORE, LANES)                                  \
+    V m = SET1(0.999999f), c = SET1(1e-7f);                                           \
+    PEAK_CHAINS(PEAK_DECL)                                                            \
+    double t0 = now();                                                                \
+    for (long n = 0; n < iters; n++) {                                                \
+        PEAK_CHAINS(PEAK_STEP)                                                        \
+        __asm__ volatile("" ::: "memory");                                            \
+    }                                                                                 \
+    double t = now() - t0;                                                            \
+    float out[LANES];                                                                 \
+    STORE(out, ADD(ADD(ADD(ADD(a0, a1), ADD(a2, a3)), ADD(ADD(a4, a5), ADD(a6, a7))), \
+                   ADD(ADD(a8, a9), ADD(a10, a11))));                                 \
+    if (out[0] == 12345.0f) printf(" ");                                              \
+    return 12.0 * LANES * (double)iters / t;
+#define PEAK_DECL(i) V a##i = SET1((float)(i));
+#define PEAK_STEP(i) a##i = FMADD(a##i, m, c);
+__attribute__((target("avx512f"))) static double fma_peak_512(long iters)
+{
+#define V     __m512
+#define SET1  _mm512_set1_ps
+#define FMADD _mm512_fmadd_ps
+    PEAK_BODY(__m512, _mm512_set1_ps, _mm512_fmadd_ps, _mm512_add_ps, _mm512_storeu_ps, 16)
+#undef V
+#undef SET1
+#undef FMADD
+}
+__attribute__((target("avx2,fma"))) static double fma_peak_256(long iters)
+{
+#define V     __m256
+#define SET1  _mm256_set1_ps
+#define FMADD _mm256_fmadd_ps
+    PEAK_BODY(__m256, _mm256_set1_ps, _mm256_fmadd_ps, _mm256_add_ps, _mm256_storeu_ps, 8)
+#undef V
+#undef SET1
+#undef FMADD
+}
+#endif
+
+/* Lane operations a second at the kernels' level, median of 31 runs; 0
+ * when there is no x86 vector level to measure. */
+static double fma_peak(uint32_t simd)
+{
+    double t[31];
+#if RACE_X86
+    for (int r = 0; r < 31; r++)
+        t[r] = simd == NIFF_SIMD_AVX512 ? fma_peak_512(200000)
+               : simd == NIFF_SIMD_AVX2 ? fma_peak_256(200000)
+                                        : 0.0;
+#else
+    (void)simd;
+    for (int r = 0; r < 31; r++) t[r] = 0.0;
+#endif
+    qsort(t, 31, sizeof t[0], cmp_double);
+    return t[15];
+}
+
+static int race(double seconds, uint32_t n)
+{
+    static const bench_case *const rc[] = {&cases[0], &cases[1], &cases[3]};
+    double peak = 0.0;
+    printf("bench_skin --race: %u vertices in parts of 256, %u nodes, positions + normals; "
+           "niff and memcpy of the same bytes alternated, medians\n",
+           (unsigned)n, NODES);
+    printf("| k | B/v | level | niff Mvert/s | memcpy Mvert/s | niff/memcpy | ops/vertex | "
+           "peak Gops/s | compute bound Mvert/s | niff/bound |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (size_t c = 0; c < sizeof rc / sizeof rc[0]; c++) {
+        scene s;
+        copy_ctx cc;
+        double bpv = bytes_per_vtx(rc[c]), tn[401], tm[401], start;
+        int runs = 0;
+        scene_build(&s, rc[c], n, 256);
+        scene_compile(&s, 0);
+        if (c == 0) peak = fma_peak(s.env->simd);
+        cc.bytes = (size_t)(bpv * n / 2.0);
+        cc.src = xmalloc(cc.bytes);
+        cc.dst = xmalloc(cc.bytes);
+        memset(cc.src, 1, cc.bytes);
+        memset(cc.dst, 2, cc.bytes);
+        run_eval(&s);
+        run_copy(&cc);
+        start = now();
+        while (runs < 401 && (runs < 51 || now() - start < seconds)) {
+            double t0 = now();
+            run_eval(&s);
+            double t1 = now();
+            run_copy(&cc);
+            tn[runs] = t1 - t0;
+            tm[runs++] = now() - t1;
+        }
+        qsort(tn, (size_t)runs, sizeof tn[0], cmp_double);
+        qsort(tm, (size_t)runs, sizeof tm[0], cmp_double);
+        double vn = mvs(n, tn[runs / 2]), vm = mvs(n, tm[runs / 2]);
+        double bound = peak / ops_per_vtx(rc[c]->k) * 1e-6;
+        printf("| %u | %.0f | %s | %.0f | %.0f | %.2f | %.0f | %.0f | %.0f | %.2f |\n",
+               (unsigned)rc[c]->k, bpv, niffi_skin_kernels_get(s.env->simd)->name, vn, vm, vn / vm,
+               ops_per_vtx(rc[c]->k), peak * 1e-9, bound, bound > 0 ? vn / bound : 0.0);
+        fflush(stdout);
+        free(cc.src);
+        free(cc.dst);
+        scene_free(&s);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     uint32_t n = 100000, sizes[2] = {256, 0};
     pool pl;
+    if (argc > 1 && strcmp(argv[1], "--race") == 0)
+        return race(argc > 2 ? atof(argv[2]) : 1.0,
+                    argc > 3 ? (uint32_t)strtoul(argv[3], NULL, 10) : 100000u);
     if (argc > 1) min_seconds = atof(argv[1]);
     if (argc > 2 && strcmp(argv[2], "all") != 0) only = argv[2];
     if (argc > 3) n = (uint32_t)strtoul(argv[3], NULL, 10);
