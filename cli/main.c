@@ -6,6 +6,7 @@
 
 #include "cli.h"
 
+#include <niff/check.h>
 #include <niff/eval.h>
 
 #ifndef NIFF_VERSION_STRING
@@ -138,15 +139,9 @@ int cli_usage_error_in(const char *cmd, const char *usage, const char *file, con
 
 void cli_print_diagnostic(FILE *out, const char *file, const niff_error *err)
 {
-    char code[8];
-    const char *severity = err->severity == NIFF_SEVERITY_WARNING ? "warning" : "error";
-    if (err->has_offset)
-        fprintf(out, "%s:0x%06x: ", file, (unsigned)err->offset);
-    else
-        fprintf(out, "%s: ", file);
-    fprintf(out, "%s %s", severity, niff_code_name(err->code, code));
-    if (err->path[0]) fprintf(out, " %s", err->path);
-    fprintf(out, ": %s\n", err->message);
+    char line[NIFF_PATH_MAX + NIFF_MESSAGE_MAX + 64];
+    niff_check_format(err, line, sizeof line);
+    fprintf(out, "%s:%s%s\n", file, err->has_offset ? "" : " ", line);
 }
 
 void cli_report(const char *file, niff_code code, const char *fmt, ...)

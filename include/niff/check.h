@@ -83,8 +83,9 @@ int niff_check_memory(const void *data, size_t size, const niff_check_opts *opts
 const niff_error *niff_check_first_error(const niff_check_result *r);
 
 /* One diagnostic as a compiler-style line, without the file name prefix and
- * newline: "0x00b684: error E0412 PATH: MESSAGE". Returns what snprintf
- * returns. */
+ * newline: "0x00b684: error E0412 PATH: MESSAGE" (no "0x...: " without an
+ * offset, no " PATH" without a path). The niff tool prints every diagnostic
+ * this way, after "FILE:". Returns what snprintf returns. */
 int niff_check_format(const niff_error *d, char *buf, size_t size);
 
 /* ---- N64 budget figures ------------------------------------------------------------

@@ -267,8 +267,8 @@ const niff_error *niff_check_first_error(const niff_check_result *r)
 int niff_check_format(const niff_error *d, char *buf, size_t size)
 {
     char code[8], off[16] = "";
-    if (d->has_offset) snprintf(off, sizeof off, "0x%06x: ", d->offset);
-    return snprintf(buf, size, "%s%s %s %s: %s", off,
+    if (d->has_offset) snprintf(off, sizeof off, "0x%06x: ", (unsigned)d->offset);
+    return snprintf(buf, size, "%s%s %s%s%s: %s", off,
                     d->severity == NIFF_SEVERITY_WARNING ? "warning" : "error",
-                    niff_code_name(d->code, code), d->path[0] ? d->path : "(file)", d->message);
+                    niff_code_name(d->code, code), d->path[0] ? " " : "", d->path, d->message);
 }
