@@ -174,7 +174,7 @@ static int read_words(rd *r, uint32_t **out, uint32_t n)
     if (!n) return 1;
     uint32_t *a = alloc_filled(r, n, 4);
     if (!a) return 0;
-    for (uint32_t i = 0; i < n; i++) a[i] = niffi_be32(r->data + r->pos + 4 * (size_t)i);
+    niffi_be32_words(a, r->data + r->pos, n);
     r->pos += 4 * (size_t)n;
     *out = a;
     return 1;
@@ -552,10 +552,7 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
             /* the struct is the record's words in order: decode in one pass
              * (the count check above made sure they are all there) */
             size_t words = (size_t)n * (rb / 4);
-            for (size_t i = 0; i < words; i++) {
-                uint32_t word = niffi_be32(r->data + r->pos + 4 * i);
-                memcpy(arr + 4 * i, &word, 4);
-            }
+            niffi_be32_words(arr, r->data + r->pos, words);
             r->pos += 4 * words;
             return 1;
         }

@@ -3,6 +3,7 @@
 #ifndef NIFFI_BE_H
 #define NIFFI_BE_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -10,6 +11,10 @@ static inline uint32_t niffi_be32(const uint8_t *p)
 {
     return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | (uint32_t)p[3];
 }
+
+/* n big-endian words from `src` into `dst`, in host order (any alignment;
+ * the two must not overlap): the reader's arrays, at memory speed (be.c). */
+void niffi_be32_words(void *dst, const uint8_t *src, size_t n);
 
 static inline void niffi_put_be32(uint8_t *p, uint32_t v)
 {
