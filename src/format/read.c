@@ -597,6 +597,47 @@ static int read_field(rd *r, const niffi_type *t, const niffi_field *f, void *el
     return 1;
 }
 
+/* The fast path of read_struct: a one-word field that is there and right,
+ * or an empty extension block, read without touching the path (1). Else 0,
+ * and read_field reads it, or says what is wrong, from the same position. */
+static int read_plain(rd *r, const niffi_field **pf, void *elem, sctx *c)
+{
+    const niffi_field *f = *pf;
+    if (f->kind == NIFFI_NEB) {
+        if (c->neb != 0 || f[1].kind != NIFFI_NEB_END) return 0;
+        *(niff_blob *)member(elem, f[1].member) = (niff_blob){0};
+        *pf = f + 1;
+        return 1;
+    }
+    if (f->kind == NIFFI_UEB) {
+        if (c->ueb != 0) return 0;
+        *(niff_blob *)member(elem, f->member) = (niff_blob){0};
+        return 1;
+    }
+    if (r->end - r->pos < 4) return 0;
+    uint32_t v = niffi_be32(r->data + r->pos);
+    switch (f->kind) {
+    case NIFFI_TAG:
+        if (v != f->arg) return 0;
+        break;
+    case NIFFI_VTAG:
+    case NIFFI_U32:
+    case NIFFI_F32:
+    case NIFFI_HSIZE: memcpy(member(elem, f->member), &v, 4); break;
+    case NIFFI_NEBSIZE:
+        *(uint32_t *)member(elem, f->member) = v;
+        c->neb = v, c->neb_at = r->pos;
+        break;
+    case NIFFI_UEBSIZE:
+        *(uint32_t *)member(elem, f->member) = v;
+        c->ueb = v, c->ueb_at = r->pos;
+        break;
+    default: return 0;
+    }
+    r->pos += 4;
+    return 1;
+}
+
 static int read_struct(rd *r, const niffi_type *t, void *elem)
 {
     sctx c;
@@ -605,6 +646,7 @@ static int read_struct(rd *r, const niffi_type *t, void *elem)
     if (t->offset_member != NIFFI_NO_MEMBER)
         *(uint32_t *)member(elem, t->offset_member) = (uint32_t)r->pos;
     for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++) {
+        if (read_plain(r, &f, elem, &c)) continue;
         if (f->kind == NIFFI_NEB) {
             if (!read_neb(r, t, &f, elem, &c)) return 0;
             continue;
