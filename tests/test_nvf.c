@@ -202,8 +202,8 @@ typedef struct case_file {
 
 static const case_file cases[] = {
     {"real/LMS-lod.niff", 1, NIFF_E_OK},        {"real/bathroom.niff", 1, NIFF_E_NVF_TEXTURE},
-    {"real/cube.niff", 1, NIFF_E_OK},           {"real/env_animal.niff", 1, NIFF_E_NVF_IK},
-    {"real/kirikobu.niff", 1, NIFF_E_NVF_IK},   {"real/pump.nif", 1, NIFF_E_OK},
+    {"real/cube.niff", 1, NIFF_E_OK},           {"real/env_animal.niff", 1, NIFF_E_OK},
+    {"real/kirikobu.niff", 1, NIFF_E_OK},       {"real/pump.nif", 1, NIFF_E_OK},
     {"real/xy_bgm.niff", 1, NIFF_E_OK},         {"real/yellow-cube.niff", 1, NIFF_E_OK},
     {"examples/arm.niff", 0, NIFF_E_OK},        {"examples/arm_bend.niff", 0, NIFF_E_OK},
     {"examples/cube_niff1.niff", 0, NIFF_E_OK},

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "eval/mat.h"
 #include "nvf/nvf_internal.h"
 #include "rules/n64.h"
 #include "util/alloc.h"
@@ -24,6 +25,14 @@ enum { EV_RIGID = 0, EV_MORPH = 1, EV_COMBINE = 2, EV_KINDS = 3 };
 
 #define EV_SET_MAX 16u /* joints one combine group blends */
 
+/* The joint at the world origin. The runtime computes a combine vertex
+ * relative to its group's first joint's position p0, as
+ * p0 + sum_j floor(R_j c_j + w_j (round(p_j) - p0)) (tested with nvfrun on
+ * hand-made files), which is niff's sum_j w_j M_j v_j only when the weights
+ * sum to 1. Every combine group lists this joint first, with zero
+ * coordinates and weights, so that p0 is the origin. */
+#define EV_ORIGIN 0xfffffffeu
+
 typedef struct ev_group {
     uint32_t kind;
     uint32_t index;           /* among the groups of its kind */
@@ -31,6 +40,7 @@ typedef struct ev_group {
     uint32_t joint;           /* rigid: local joint */
     uint32_t set_num;         /* combine: the part's copies with a weight */
     uint32_t set[EV_SET_MAX]; /* copy indices into the part's nodes */
+    int origin;               /* combine: list the origin joint first */
     nvfo_u32s vtx;            /* mesh vertices in load order (repeats across batches) */
 } ev_group;
 
@@ -120,6 +130,7 @@ static int classify(ev *e, uint32_t v)
     memset(&key, 0, sizeof key);
     key.part = m->vtx_part[v];
     ev_vtx *x = &e->vi[v];
+    int unit_sum = 1;
     if (p->kind == NIFF_TAG_MORPH_PART) {
         key.kind = EV_MORPH;
         local_joint(e, p->node[0]);
@@ -142,7 +153,12 @@ static int classify(ev *e, uint32_t v)
             combine_normal(e, v, j, x->nrm);
         } else {
             key.kind = EV_COMBINE;
-            for (uint32_t s = 0; s < key.set_num; s++) local_joint(e, p->node[key.set[s]]);
+            float sum = 0.0f;
+            for (uint32_t s = 0; s < key.set_num; s++) {
+                local_joint(e, p->node[key.set[s]]);
+                sum += p->weight[(size_t)key.set[s] * p->vtx_num + k];
+            }
+            if (fabsf(sum - 1.0f) > 1e-6f) unit_sum = 0;
         }
     } else {
         key.kind = EV_RIGID;
@@ -155,7 +171,13 @@ static int classify(ev *e, uint32_t v)
     }
     if (e->c->failed) return -1;
     x->group = find_group(e, &key);
-    return x->group == NIFF_NONE ? -1 : 0;
+    if (x->group == NIFF_NONE) return -1;
+    (void)unit_sum;
+    if (key.kind == EV_COMBINE && !e->group[x->group].origin) {
+        e->group[x->group].origin = 1;
+        local_joint(e, EV_ORIGIN);
+    }
+    return e->c->failed ? -1 : 0;
 }
 
 /* ---- per-vertex values ------------------------------------------------------ */
@@ -325,17 +347,89 @@ fail:
     return -1;
 }
 
+/* The stored coordinates of a combine group: joint set member s, coordinate
+ * i at val[3 * (s * ncoord + i)], integers. Each joint's term comes out of
+ * the runtime as floor(R_j c_j + w_j round(p_j)) (above); the writer picks
+ * each c_j for the joints' matrices at frame 0 so that the term is the
+ * nearest to its exact value, with the error of the terms before it carried
+ * over, so that the joints' roundings do not pile up. */
+static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *val)
+{
+    const niff_view_part *p = &e->m->part[g->part];
+    niff_mat34 inv[EV_SET_MAX];
+    float scale = e->c->o.scale;
+    for (uint32_t s = 0; s < g->set_num; s++) {
+        const niff_mat34 *m = &e->c->pose->world[p->node[g->set[s]]];
+        niffi_mat34 a, b;
+        memcpy(&a, m, sizeof a);
+        if (!niffi_mat34_inverse(&b, &a)) memset(&b, 0, sizeof b);
+        memcpy(&inv[s], &b, sizeof inv[s]);
+    }
+    for (uint32_t i = 0; i < x->coord.n; i++) {
+        uint32_t k = x->coord.v[i];
+        float carry[3] = {0, 0, 0}; /* world error so far, NVF units */
+        for (uint32_t s = 0; s < g->set_num; s++) {
+            uint32_t j = g->set[s];
+            const niff_mat34 *m = &e->c->pose->world[p->node[j]];
+            float w = p->weight[(size_t)j * p->vtx_num + k], exact[3], pw[3], want[3];
+            const float *q = &p->position[j][3 * (size_t)k];
+            float *out = &val[3 * ((size_t)s * x->coord.n + i)];
+            for (int a = 0; a < 3; a++) {
+                exact[a] = q[a] * scale * w;
+                float pj = m->m[a][3] * scale;
+                pw[a] = w * roundf(pj);
+                /* the term should be exact + w p_j - carry; it is floor(R c + pw) */
+                want[a] = w * pj - carry[a] - pw[a] + 0.5f;
+            }
+            for (int a = 0; a < 3; a++) {
+                float t = exact[a] + inv[s].m[a][0] * want[0] + inv[s].m[a][1] * want[1] +
+                          inv[s].m[a][2] * want[2];
+                if (!range_ok(e->c, t)) return -1;
+                out[a] = roundf(t);
+            }
+            for (int a = 0; a < 3; a++) {
+                float rc = m->m[a][0] * out[0] + m->m[a][1] * out[1] + m->m[a][2] * out[2];
+                float ex = m->m[a][0] * exact[0] + m->m[a][1] * exact[1] + m->m[a][2] * exact[2] +
+                           w * m->m[a][3] * scale;
+                carry[a] += floorf(rc + pw[a]) - ex;
+            }
+        }
+    }
+    return 0;
+}
+
 static int put_combine(ev *e, const ev_group *g, int lit)
 {
     const niff_view_part *p = &e->m->part[g->part];
     ev_index x;
     memset(&x, 0, sizeof x);
+    float *val = NULL;
     if (index_group(e, g, &x)) goto fail;
+    val = niffi_calloc(e->c->al, 3 * (size_t)g->set_num * x.coord.n + 1, sizeof *val);
+    if (!val) {
+        nvf_fail(e->c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        goto fail;
+    }
+    if (combine_coords(e, g, &x, val)) goto fail;
     nvfo *o = &e->c->out;
     nvfo_u16(o, g->vtx.n);
     nvfo_u16(o, x.coord.n);
     if (lit) nvfo_u16(o, x.norm.n);
-    nvfo_u16(o, g->set_num);
+    nvfo_u16(o, g->set_num + (g->origin ? 1u : 0u));
+    if (g->origin) {
+        nvfo_u16(o, local_joint(e, EV_ORIGIN));
+        nvfo_u16(o, x.coord.n);
+        if (lit) nvfo_u16(o, x.norm.n);
+        for (uint32_t i = 0; i < x.coord.n; i++) {
+            nvfo_u16(o, i);
+            for (int a = 0; a < 4; a++) nvfo_f32(o, 0.0f);
+        }
+        if (lit)
+            for (uint32_t i = 0; i < x.norm.n; i++) {
+                nvfo_u16(o, i);
+                for (int a = 0; a < 3; a++) nvfo_f32(o, 0.0f);
+            }
+    }
     for (uint32_t s = 0; s < g->set_num; s++) {
         uint32_t j = g->set[s];
         nvfo_u16(o, local_joint(e, p->node[j]));
@@ -343,15 +437,10 @@ static int put_combine(ev *e, const ev_group *g, int lit)
         if (lit) nvfo_u16(o, x.norm.n);
         for (uint32_t i = 0; i < x.coord.n; i++) {
             uint32_t k = x.coord.v[i];
-            float w = p->weight[(size_t)j * p->vtx_num + k];
-            const float *q = &p->position[j][3 * (size_t)k];
             nvfo_u16(o, i);
-            for (int a = 0; a < 3; a++) {
-                float v = q[a] * e->c->o.scale * w;
-                if (!range_ok(e->c, v)) goto fail;
-                nvfo_f32(o, runtime_float(v));
-            }
-            nvfo_f32(o, w);
+            for (int a = 0; a < 3; a++)
+                nvfo_f32(o, runtime_float(val[3 * ((size_t)s * x.coord.n + i) + (size_t)a]));
+            nvfo_f32(o, p->weight[(size_t)j * p->vtx_num + k]);
         }
         if (lit)
             for (uint32_t i = 0; i < x.norm.n; i++) {
@@ -363,9 +452,11 @@ static int put_combine(ev *e, const ev_group *g, int lit)
             }
     }
     put_group_vertices(e, g, &x, lit);
+    niffi_free(e->c->al, val);
     index_free(e, &x);
     return 0;
 fail:
+    niffi_free(e->c->al, val);
     index_free(e, &x);
     return -1;
 }
@@ -550,9 +641,26 @@ static void order_joints(ev *e)
                     local_joint(e, used[k]);
                     break;
                 }
+    for (uint32_t k = 0; k < n; k++)
+        if (used[k] == EV_ORIGIN) local_joint(e, EV_ORIGIN);
     for (uint32_t g = 0; g < e->group_num; g++)
         if (e->group[g].kind == EV_RIGID)
             e->group[g].joint = local_joint(e, used[e->group[g].joint]);
+}
+
+/* The XFMI at the world origin (a root XLAT 0 0 0 holding it), once. */
+static uint32_t origin_tap(nvf_cv *c)
+{
+    if (c->origin_tap != NIFF_NONE) return c->origin_tap;
+    c->origin_tap = nvfo_begin(&c->out, "XFMI", "envelope_origin.XFMI");
+    nvfo_end(&c->out);
+    uint32_t x = nvfo_begin(&c->out, "XLAT", "envelope_origin.XLAT");
+    float zero[3] = {0, 0, 0};
+    nvfo_f32s(&c->out, zero, 3);
+    nvfo_nodes(&c->out, &c->origin_tap, 1);
+    nvfo_end(&c->out);
+    nvfo_root(&c->out, x);
+    return c->origin_tap;
 }
 
 static uint32_t write_evv(ev *e, const niff_view_primitive *pr, const char *base)
@@ -629,6 +737,8 @@ uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const cha
         nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "an envelope of more than 65535 groups");
         goto done;
     }
+    for (uint32_t j = 0; j < e.joint_num; j++)
+        if (e.joint[j] == EV_ORIGIN) origin_tap(c);
     uint32_t evv = write_evv(&e, pr, base);
     if (evv == NIFF_NONE) goto done;
     char name[220];
@@ -643,7 +753,7 @@ uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const cha
     nvfo_end(&c->out);
     /* the joint matrices: orientation, scaled orientation, position, scale from each XFMI */
     for (uint32_t j = 0; j < e.joint_num; j++) {
-        uint32_t tap = NVFO_TAP_BIT | e.joint[j];
+        uint32_t tap = e.joint[j] == EV_ORIGIN ? c->origin_tap : NVFO_TAP_BIT | e.joint[j];
         nvfo_ref_add(&c->out, 0, 9, envg, 0, (uint16_t)(9 * j), tap, 3, 0);
         nvfo_ref_add(&c->out, 0, 9, envg, 1, (uint16_t)(9 * j), tap, 4, 0);
         nvfo_ref_add(&c->out, 0, 3, envg, 2, (uint16_t)(3 * j), tap, 2, 0);

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "convert/view_internal.h"
+#include "eval/pose_internal.h"
 #include "nvf/nvf_internal.h"
 #include "rules/n64.h"
 #include "util/alloc.h"
@@ -48,11 +49,7 @@ void nvf_note(nvf_cv *c, const char *fmt, ...)
 
 /* ---- what the writer cannot express -------------------------------------- */
 
-#define CONSTRAINT_BITS                                                                      \
-    (NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT | NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT |   \
-     NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT | NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT | \
-     NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT | NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT |   \
-     NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT)
+static const niffi_chain *chain_at_root(nvf_cv *c, uint32_t node);
 
 static void refuse_unsupported(nvf_cv *c)
 {
@@ -82,21 +79,33 @@ static void refuse_unsupported(nvf_cv *c)
             return;
         }
     }
-    if (f->chain_root_list.chain_root_num) {
-        nvf_fail(c, NIFF_E_NVF_IK, "ChainRootList.chain_root[0]",
-                 "IK chains (SK22) are not written yet");
-        return;
-    }
-    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
-        const niff_anim_group *ag = &f->anim_list.anim_group[g];
-        if (ag->use_animation_channel & CONSTRAINT_BITS) {
-            snprintf(path, sizeof path, "AnimList.anim_group[%u].use_animation_channel",
-                     (unsigned)g);
-            nvf_fail(c, NIFF_E_NVF_CONSTRAINT, path,
-                     "constraints (ORIC/POSC/DIRC/DRUC) are not written yet");
+    for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++)
+        if (!chain_at_root(c, f->obj_list.obj_num + i)) {
+            snprintf(path, sizeof path, "ChainRootList.chain_root[%u]", (unsigned)i);
+            nvf_fail(c, NIFF_E_NVF_IK, path,
+                     "IK chain %u is not ChainRoot -> Joint -> Joint -> Effector, the two-bone "
+                     "chain SK22 solves",
+                     (unsigned)i);
             return;
         }
-    }
+    /* constraints: an UpVector on a chain's Joint0 (SKU2) and a position
+     * target of its Effector (the goal) are written; the others not yet */
+    const struct niffi_pose *in = c->pose->internal_;
+    for (uint32_t n = 0; n < c->node_num; n++)
+        for (int k = 0; k < NIFFI_C_NUM; k++) {
+            if (in->target[n][k] == NIFF_NONE) continue;
+            uint32_t ci = in->chain_of[n];
+            const niffi_chain *ch = ci == NIFF_NONE ? NULL : &in->chain[ci];
+            if (ch && ((k == NIFFI_C_UPVECTOR && n == ch->joint0) ||
+                       (k == NIFFI_C_POSITION && n == ch->effector)))
+                continue;
+            snprintf(path, sizeof path, "AnimList.anim_group[%u].use_animation_channel",
+                     (unsigned)niffi_node_anim(f, n));
+            nvf_fail(c, NIFF_E_NVF_CONSTRAINT, path,
+                     "node %s: constraints (ORIC/POSC/DIRC/DRUC) are not written yet",
+                     niff_node_name(f, n));
+            return;
+        }
     for (uint32_t i = 0; i < c->view->mesh_num; i++) {
         const niff_view_mesh *m = &c->view->mesh[i];
         snprintf(path, sizeof path, "ShapeList.shape[%u]", (unsigned)m->shape);
@@ -263,42 +272,33 @@ static int needs_classical(nvf_cv *c, uint32_t node)
     return s[0] != 1.0f || s[1] != 1.0f || s[2] != 1.0f || channel_animated(c, node, CH_SCALE);
 }
 
-/* The chain of NIFF node `node` and everything under it; returns its top. */
-static uint32_t emit_node(nvf_cv *c, uint32_t node, int depth)
+static const char *node_base(nvf_cv *c, uint32_t node, char *fallback, size_t size)
 {
-    nvfo_u32s kids = {NULL, 0, 0};
-    uint32_t top = NIFF_NONE;
-    if (depth > 256) {
-        nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "the node hierarchy is deeper than 256");
-        return NIFF_NONE;
-    }
-    for (uint32_t ch = 0; ch < c->node_num && !c->failed; ch++)
-        if (c->pose->parent[ch] == node) {
-            uint32_t k = emit_node(c, ch, depth + 1);
-            if (k != NIFF_NONE) nvfo_u32s_push(&c->out, &kids, k);
-        }
-    for (uint32_t i = 0; i < c->view->mesh_num && !c->failed; i++)
-        if (c->view->mesh[i].obj == node) nvf_mesh_shapes(c, &c->view->mesh[i], &kids);
-    if (c->failed) goto done;
     const char *base = niff_node_name(c->f, node);
+    if (*base) return base;
+    snprintf(fallback, size, "%s%u", niff_node_kind_name(c->f, node), (unsigned)node);
+    return fallback;
+}
+
+/* Node `node`'s own steps holding `kids` (which it empties): (XLAT when
+ * `translate`) -> rotations -> (CSCL) -> SCAL; `scale` 0 leaves out a SCAL
+ * and CSCL that stay 1. Returns the top. */
+static uint32_t steps(nvf_cv *c, uint32_t node, nvfo_u32s *kids, int translate, int scale)
+{
     char fallback[32];
-    if (!*base) {
-        snprintf(fallback, sizeof fallback, "%s%u", niff_node_kind_name(c->f, node),
-                 (unsigned)node);
-        base = fallback;
+    const char *base = node_base(c, node, fallback, sizeof fallback);
+    uint32_t n = NIFF_NONE;
+    const float *us = c->sample[node].unique_scale;
+    if (scale || us[0] != 1.0f || us[1] != 1.0f || us[2] != 1.0f ||
+        channel_animated(c, node, CH_UNIQUE)) {
+        n = step(c, node, CH_UNIQUE, base, kids);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
     }
-    if (c->tap[node] == 0) { /* wanted: write it */
-        char name[200];
-        snprintf(name, sizeof name, "%s.XFMI", base);
-        c->tap[node] = nvfo_begin(&c->out, "XFMI", name);
-        nvfo_end(&c->out);
-        nvfo_u32s_push(&c->out, &kids, c->tap[node]);
-    }
-    uint32_t n = step(c, node, CH_UNIQUE, base, &kids);
     if (needs_classical(c, node)) {
-        kids.n = 0;
-        nvfo_u32s_push(&c->out, &kids, n);
-        n = step(c, node, CH_SCALE, base, &kids);
+        n = step(c, node, CH_SCALE, base, kids);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
     }
     /* rotations: the one applied last is the outermost */
     uint32_t order = c->sample[node].anim_rot_mtx_order;
@@ -312,14 +312,222 @@ static uint32_t emit_node(nvf_cv *c, uint32_t node, int depth)
         axis[2] = 3;
     }
     for (int k = 0; k < 3; k++) {
-        kids.n = 0;
-        nvfo_u32s_push(&c->out, &kids, n);
-        n = step(c, node, (channel)(CH_ROT_X + (axis[k] - 1)), base, &kids);
+        n = step(c, node, (channel)(CH_ROT_X + (axis[k] - 1)), base, kids);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
     }
-    kids.n = 0;
-    nvfo_u32s_push(&c->out, &kids, n);
-    top = step(c, node, CH_TRANSLATE, base, &kids);
+    if (translate) {
+        n = step(c, node, CH_TRANSLATE, base, kids);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
+    }
+    return n;
+}
+
+/* The solved two-bone chain whose ChainRoot is `node`, or NULL. */
+static const niffi_chain *chain_at_root(nvf_cv *c, uint32_t node)
+{
+    const niff_file *f = c->f;
+    uint32_t first = f->obj_list.obj_num;
+    if (node < first || node >= first + f->chain_root_list.chain_root_num) return NULL;
+    const niffi_chain *ch = &c->pose->internal_->chain[node - first];
+    return ch->joint0 == NIFF_NONE ? NULL : ch;
+}
+
+static uint32_t emit_node(nvf_cv *c, uint32_t node, int depth);
+
+/* The chains of node's children (but `skip`), its shapes and its tap,
+ * appended to kids. */
+static void contents(nvf_cv *c, uint32_t node, uint32_t skip, int depth, nvfo_u32s *kids)
+{
+    for (uint32_t ch = 0; ch < c->node_num && !c->failed; ch++)
+        if (c->pose->parent[ch] == node && ch != skip) {
+            uint32_t k = emit_node(c, ch, depth + 1);
+            if (k != NIFF_NONE) nvfo_u32s_push(&c->out, kids, k);
+        }
+    for (uint32_t i = 0; i < c->view->mesh_num && !c->failed; i++)
+        if (c->view->mesh[i].obj == node) nvf_mesh_shapes(c, &c->view->mesh[i], kids);
+    if (c->failed) return;
+    if (c->tap[node] == 0) { /* wanted: write it */
+        char fallback[32], name[200];
+        snprintf(name, sizeof name, "%s.XFMI", node_base(c, node, fallback, sizeof fallback));
+        c->tap[node] = nvfo_begin(&c->out, "XFMI", name);
+        nvfo_end(&c->out);
+        nvfo_u32s_push(&c->out, kids, c->tap[node]);
+    }
+}
+
+/* A joint's scale as the solver takes it (field 1 / 2 of SK22) at frame fr:
+ * its unique and classical scales, and for Joint0 the stretch of the bone
+ * to its declared length (niff pose's rule, docs/eval.md). */
+static void joint_scale(nvf_cv *c, const niffi_chain *ch, uint32_t joint, uint32_t fr, float v[3])
+{
+    const niff_local_transform *l = &c->sample[(size_t)fr * c->node_num + joint];
+    for (int k = 0; k < 3; k++) v[k] = l->unique_scale[k] * l->scale[k];
+    if (joint == ch->joint0) {
+        const float *t = c->sample[(size_t)fr * c->node_num + ch->joint1].translate;
+        double len = sqrt((double)t[0] * t[0] + (double)t[1] * t[1] + (double)t[2] * t[2]);
+        double jl =
+            c->f->joint_list
+                .joint[joint - c->f->obj_list.obj_num - c->f->chain_root_list.chain_root_num]
+                .joint_length;
+        if (len > 1e-12 && jl > 0.0) v[0] *= (float)(jl / len);
+    }
+}
+
+/* ANMF + FNCL feeding `width` floats of field `field` of `target` from
+ * per-frame values vals[fr * width ..]. */
+static void animate_values(nvf_cv *c, const float *vals, uint32_t width, uint32_t target,
+                           uint16_t field, const char *name)
+{
+    uint32_t fn = nvfo_begin(&c->out, "FNCL", "");
+    nvfo_u8(&c->out, width);
+    nvfo_u8(&c->out, 0);
+    nvfo_f32(&c->out, 0.0f);
+    nvfo_u32(&c->out, c->frame_num);
+    for (uint32_t fr = 0; fr < c->frame_num; fr++) {
+        nvfo_f32(&c->out, (float)fr * c->res->time_per_frame);
+        nvfo_f32s(&c->out, vals + (size_t)fr * width, width);
+    }
+    nvfo_end(&c->out);
+    uint32_t an = nvfo_begin(&c->out, "ANMF", name);
+    nvfo_u32(&c->out, 0);
+    nvfo_f32(&c->out, 0.0f);
+    nvfo_u32(&c->out, width);
+    nvfo_f32s(&c->out, vals, width);
+    for (uint32_t k = 0; k < width; k++) nvfo_f32(&c->out, 0.0f);
+    nvfo_nodes(&c->out, &fn, 1);
+    nvfo_end(&c->out);
+    nvfo_root(&c->out, an);
+    nvfo_ref_add(&c->out, 0, (uint16_t)width, target, field, 0, an, 2, 0);
+    nvfo_ref_add(&c->out, 1, 1, an, 0, 0, c->flot_index, 0, 0);
+    nvfo_ref_add(&c->out, 0, 1, an, 1, 0, c->flot_time, 0, 0);
+}
+
+/* SK22 (SKU2 with an UpVector on Joint0) for chain ch, as animal.nvf has
+ * it: under the ChainRoot; children1 / children2 hold what hangs from the
+ * two Joints (and their taps), children_e the Effector's rotations and what
+ * hangs from it. The goal is a root chain XLAT -> SCAL -> XFMI of the
+ * Effector's translation (world space), or the Effector's position
+ * target's tap. */
+static uint32_t skeleton(nvf_cv *c, const niffi_chain *ch, int depth)
+{
+    nvfo_u32s k1 = {NULL, 0, 0}, k2 = {NULL, 0, 0}, ke = {NULL, 0, 0}, goal = {NULL, 0, 0};
+    const struct niffi_pose *in = c->pose->internal_;
+    uint32_t up = in->target[ch->joint0][NIFFI_C_UPVECTOR];
+    uint32_t pos = in->target[ch->effector][NIFFI_C_POSITION];
+    uint32_t sk = NIFF_NONE, e_top = NIFF_NONE, goal_tap = NIFF_NONE;
+    float *js = NULL;
+    contents(c, ch->joint0, ch->joint1, depth, &k1);
+    contents(c, ch->joint1, ch->effector, depth, &k2);
+    contents(c, ch->effector, NIFF_NONE, depth, &ke);
+    if (c->failed) goto done;
+    e_top = steps(c, ch->effector, &ke, 0, 0);
+    if (pos == NIFF_NONE) {
+        char name[200], fallback[32];
+        snprintf(name, sizeof name, "%s", "");
+        goal_tap = nvfo_begin(&c->out, "XFMI", name);
+        nvfo_end(&c->out);
+        nvfo_u32s_push(&c->out, &goal, goal_tap);
+        char base[200];
+        snprintf(base, sizeof base, "%s", node_base(c, ch->effector, fallback, sizeof fallback));
+        uint32_t n = step(c, ch->effector, CH_UNIQUE, base, &goal);
+        goal.n = 0;
+        nvfo_u32s_push(&c->out, &goal, n);
+        n = step(c, ch->effector, CH_TRANSLATE, base, &goal);
+        nvfo_root(&c->out, n);
+    }
+    const niff_file *f = c->f;
+    const niff_joint *j0 =
+        &f->joint_list.joint[ch->joint0 - f->obj_list.obj_num - f->chain_root_list.chain_root_num];
+    const niff_joint *j1 =
+        &f->joint_list.joint[ch->joint1 - f->obj_list.obj_num - f->chain_root_list.chain_root_num];
+    float axis[3] = {j0->resplane_axis_x, j0->resplane_axis_y, j0->resplane_axis_z};
+    if (axis[0] == 0.0f && axis[1] == 0.0f && axis[2] == 0.0f) axis[2] = 1.0f; /* unset */
+    js = niffi_calloc(c->al, 8 * (size_t)c->frame_num, sizeof *js);
+    if (!js) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        goto done;
+    }
+    /* js: the two joint scales, then the bone lengths, per frame. The
+     * runtime makes bone i joint_scale_i.x times bone_length_i long (tested
+     * with nvfrun); niff's bones are the declared lengths (docs/eval.md), so
+     * the writer divides by the scale. */
+    float *bl = js + 6 * (size_t)c->frame_num;
+    int moves[3] = {0, 0, 0};
+    for (uint32_t fr = 0; fr < c->frame_num; fr++) {
+        joint_scale(c, ch, ch->joint0, fr, &js[3 * (size_t)fr]);
+        joint_scale(c, ch, ch->joint1, fr, &js[3 * ((size_t)c->frame_num + fr)]);
+        for (int j = 0; j < 2; j++) {
+            float sx = js[3 * ((size_t)j * c->frame_num + fr)];
+            float len = (j ? j1 : j0)->joint_length * c->o.scale;
+            bl[2 * (size_t)fr + (size_t)j] = sx != 0.0f ? len / sx : len;
+            if (bl[2 * (size_t)fr + (size_t)j] != bl[j]) moves[2] = 1;
+            for (int k = 0; k < 3; k++)
+                if (js[3 * ((size_t)j * c->frame_num + fr) + (size_t)k] !=
+                    js[3 * (size_t)j * c->frame_num + (size_t)k])
+                    moves[j] = 1;
+        }
+    }
+    char fallback[32], name[220];
+    snprintf(name, sizeof name, "%s.%s", node_base(c, ch->root, fallback, sizeof fallback),
+             up != NIFF_NONE ? "SKU2" : "SK22");
+    sk = nvfo_begin(&c->out, up != NIFF_NONE ? "SKU2" : "SK22", name);
+    if (up != NIFF_NONE) {
+        float zero[3] = {0, 0, 0};
+        nvfo_f32s(&c->out, zero, 3); /* resplane_pos, from the up node's tap */
+    }
+    nvfo_u32(&c->out, (uint32_t)ch->flip);
+    nvfo_f32s(&c->out, bl, 2);
+    nvfo_f32s(&c->out, &js[0], 3);
+    nvfo_f32s(&c->out, &js[3 * (size_t)c->frame_num], 3);
+    float zero[3] = {0, 0, 0};
+    nvfo_f32s(&c->out, zero, 3); /* the effector: from the goal */
+    nvfo_f32s(&c->out, axis, 3);
+    nvfo_nodes(&c->out, k1.v, k1.n);
+    nvfo_nodes(&c->out, k2.v, k2.n);
+    nvfo_nodes(&c->out, &e_top, 1);
+    nvfo_end(&c->out);
+    if (up != NIFF_NONE) {
+        nvfo_ref_add(&c->out, 0, 3, sk, 5, 0, NVFO_TAP_BIT | up, 2, 0);
+    }
+    nvfo_ref_add(&c->out, 0, 3, sk, 3, 0, pos == NIFF_NONE ? goal_tap : NVFO_TAP_BIT | pos, 2, 0);
+    for (int j = 0; j < 3; j++)
+        if (moves[j]) {
+            char full[240];
+            snprintf(full, sizeof full, "%s.%s.%d.ANMF", node_base(c, ch->root, fallback, 32),
+                     up != NIFF_NONE ? "SKU2" : "SK22", (j + 1) % 3);
+            if (j < 2)
+                animate_values(c, &js[3 * (size_t)j * c->frame_num], 3, sk, (uint16_t)(1 + j),
+                               full);
+            else
+                animate_values(c, bl, 2, sk, 0, full);
+        }
 done:
+    niffi_free(c->al, js);
+    nvfo_u32s_free(&c->out, &k1);
+    nvfo_u32s_free(&c->out, &k2);
+    nvfo_u32s_free(&c->out, &ke);
+    nvfo_u32s_free(&c->out, &goal);
+    return c->failed ? NIFF_NONE : sk;
+}
+
+/* The chain of NIFF node `node` and everything under it; returns its top. */
+static uint32_t emit_node(nvf_cv *c, uint32_t node, int depth)
+{
+    nvfo_u32s kids = {NULL, 0, 0};
+    uint32_t top = NIFF_NONE;
+    if (depth > 256) {
+        nvf_fail(c, NIFF_E_NVF_LIMIT, NULL, "the node hierarchy is deeper than 256");
+        return NIFF_NONE;
+    }
+    const niffi_chain *ch = chain_at_root(c, node);
+    contents(c, node, ch ? ch->joint0 : NIFF_NONE, depth, &kids);
+    if (ch && !c->failed) {
+        uint32_t sk = skeleton(c, ch, depth + 1);
+        if (sk != NIFF_NONE) nvfo_u32s_push(&c->out, &kids, sk);
+    }
+    if (!c->failed) top = steps(c, node, &kids, 1, 1);
     nvfo_u32s_free(&c->out, &kids);
     return c->failed ? NIFF_NONE : top;
 }
@@ -506,6 +714,15 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     for (uint32_t i = 0; i < c->view->material_num; i++) c->mtrl[i] = NIFF_NONE;
     for (uint32_t i = 0; i < c->view->texture_num; i++) c->txtr[i] = NIFF_NONE;
     for (uint32_t i = 0; i < f->light_list.light_num; i++) c->ltst[i] = NIFF_NONE;
+    /* the chains' plane and goal targets publish their positions through an XFMI */
+    for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++) {
+        const niffi_chain *ch = chain_at_root(c, f->obj_list.obj_num + i);
+        const struct niffi_pose *in = c->pose->internal_;
+        uint32_t up = ch ? in->target[ch->joint0][NIFFI_C_UPVECTOR] : NIFF_NONE;
+        uint32_t pos = ch ? in->target[ch->effector][NIFFI_C_POSITION] : NIFF_NONE;
+        if (up < c->node_num) c->tap[up] = 0;
+        if (pos < c->node_num) c->tap[pos] = 0;
+    }
     /* every node an envelope binds to publishes its matrix through an XFMI */
     for (uint32_t i = 0; i < c->view->mesh_num; i++) {
         const niff_view_mesh *m = &c->view->mesh[i];
@@ -515,6 +732,7 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
                     if (m->part[pi].node[j] < c->node_num) c->tap[m->part[pi].node[j]] = 0;
     }
 
+    c->origin_tap = NIFF_NONE;
     c->flot_index = flot(c, " index");
     c->flot_time = flot(c, " time");
     lights(c);

@@ -49,10 +49,11 @@ typedef struct nvf_cv {
     uint32_t frame_num;           /* frames 0 .. frame_num-1 are sampled */
     niff_local_transform *sample; /* frame_num * node_num */
     uint32_t flot_time, flot_index;
-    uint32_t *tap;  /* per node id: its XFMI, NIFF_NONE */
-    uint32_t *mtrl; /* per view material: its MTRL, NIFF_NONE until written */
-    uint32_t *txtr; /* per view texture */
-    uint32_t *ltst; /* per Light: its LTST, NIFF_NONE */
+    uint32_t *tap;       /* per node id: its XFMI, NIFF_NONE */
+    uint32_t *mtrl;      /* per view material: its MTRL, NIFF_NONE until written */
+    uint32_t *txtr;      /* per view texture */
+    uint32_t *ltst;      /* per Light: its LTST, NIFF_NONE */
+    uint32_t origin_tap; /* an XFMI at the world origin (envelope.c), NIFF_NONE until needed */
 } nvf_cv;
 
 void nvf_fail(nvf_cv *c, niff_code code, const char *path, const char *fmt, ...)

@@ -182,7 +182,7 @@ int nvfo_assemble(nvfo *o, const uint32_t *tap, uint32_t tap_num, niffi_bytes *f
         uint32_t source = r->source;
         if (source & NVFO_TAP_BIT) {
             uint32_t id = source & ~NVFO_TAP_BIT;
-            if (id >= tap_num || tap[id] == NIFF_NONE) return -1;
+            if (id >= tap_num || tap[id] == NIFF_NONE || tap[id] == 0) return -1;
             source = tap[id];
         }
         put16(file, r->type);
