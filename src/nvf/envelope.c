@@ -360,10 +360,7 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
     float scale = e->c->o.scale;
     for (uint32_t s = 0; s < g->set_num; s++) {
         const niff_mat34 *m = &e->c->pose->world[p->node[g->set[s]]];
-        niffi_mat34 a, b;
-        memcpy(&a, m, sizeof a);
-        if (!niffi_mat34_inverse(&b, &a)) memset(&b, 0, sizeof b);
-        memcpy(&inv[s], &b, sizeof inv[s]);
+        if (!niffi_mat34_inverse(&inv[s], m)) memset(&inv[s], 0, sizeof inv[s]);
     }
     for (uint32_t i = 0; i < x->coord.n; i++) {
         uint32_t k = x->coord.v[i];
