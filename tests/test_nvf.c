@@ -201,7 +201,7 @@ typedef struct case_file {
 } case_file;
 
 static const case_file cases[] = {
-    {"real/LMS-lod.niff", 1, NIFF_E_OK},        {"real/bathroom.niff", 1, NIFF_E_NVF_TEXTURE},
+    {"real/LMS-lod.niff", 1, NIFF_E_OK},        {"real/bathroom.niff", 1, NIFF_E_OK},
     {"real/cube.niff", 1, NIFF_E_OK},           {"real/env_animal.niff", 1, NIFF_E_OK},
     {"real/kirikobu.niff", 1, NIFF_E_OK},       {"real/pump.nif", 1, NIFF_E_OK},
     {"real/xy_bgm.niff", 1, NIFF_E_OK},         {"real/yellow-cube.niff", 1, NIFF_E_OK},
@@ -312,6 +312,168 @@ static void test_runtime(void)
     run_cases(1);
 }
 
+/* ---- env_animal.niff against animal.nvf ----------------------------------- */
+
+typedef struct chunk_name {
+    char type[5];
+    char name[100];
+} chunk_name;
+
+static int cmp_chunk(const void *x, const void *y)
+{
+    const chunk_name *a = x, *b = y;
+    int c = strcmp(a->type, b->type);
+    return c ? c : strcmp(a->name, b->name);
+}
+
+static uint8_t *read_bytes(const char *path, size_t *size)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    uint8_t *d = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (n == cap) {
+            cap = cap ? 2 * cap : 65536;
+            uint8_t *p = realloc(d, cap);
+            if (!p) abort();
+            d = p;
+        }
+        size_t got = fread(d + n, 1, cap - n, fp);
+        n += got;
+        if (got == 0) break;
+    }
+    fclose(fp);
+    *size = n;
+    return d;
+}
+
+/* Every node chunk's type and name (from NHDR's symbol table), sorted. */
+static size_t node_chunks(const uint8_t *d, size_t n, chunk_name *out, size_t max)
+{
+    const uint8_t *sym = NULL;
+    size_t sym_n = 0, k = 0;
+    for (size_t at = 12; at + 8 <= n && k < max;) {
+        size_t size = niffi_be32(d + at + 4);
+        const uint8_t *body = d + at + 8;
+        if (at + 8 + size > n) break;
+        if (memcmp(d + at, "NHDR", 4) == 0) {
+            size_t roots = niffi_be32(body + 4);
+            sym_n = niffi_be32(body + 8 + 4 * roots);
+            sym = body + 12 + 4 * roots;
+        } else if (memcmp(d + at, "REFR", 4) != 0 && memcmp(d + at, "XTRN", 4) != 0 && sym) {
+            size_t name = niffi_be32(body);
+            memcpy(out[k].type, d + at, 4);
+            out[k].type[4] = '\0';
+            snprintf(out[k].name, sizeof out[k].name, "%.*s",
+                     (int)(name < sym_n ? sym_n - name : 0),
+                     name < sym_n ? (const char *)sym + name : "");
+            k++;
+        }
+        at += 8 + size;
+    }
+    qsort(out, k, sizeof *out, cmp_chunk);
+    return k;
+}
+
+#define ANIMAL_COMMON 75
+#define ANIMAL_ONLY                          \
+    "ANMF chn2.SK22.1.ANMF\n"                \
+    "ANMF jump_null_Animation.XLAT.0.ANMF\n" \
+    "FNCC \n"                                \
+    "FNCH \n"                                \
+    "FNCH \n"                                \
+    "ORIC foot_null1_Animation.ORIC\n"       \
+    "ROTX jump_null_Animation.ROTX\n"        \
+    "ROTY jump_null_Animation.ROTY\n"        \
+    "ROTZ jump_null_Animation.ROTZ\n"        \
+    "SCAL Root_0_Animation.SCAL\n"           \
+    "SCAL jump_null_Animation.SCAL\n"        \
+    "XLAT Root_0_Animation.XLAT\n"           \
+    "XLAT jump_null_Animation.XLAT\n"
+#define OURS_ONLY                             \
+    "ANMF body_Animation.XLAT.0.ANMF\n"       \
+    "ANMF foot_null1_Animation.ROTX.0.ANMF\n" \
+    "ANMF foot_null1_Animation.ROTZ.0.ANMF\n" \
+    "BGCL Background.BGCL\n"                  \
+    "FNCL \n"                                 \
+    "FNCL \n"                                 \
+    "FNCL \n"                                 \
+    "FNCL \n"                                 \
+    "ROTX Camera_int_Animation.ROTX\n"        \
+    "ROTX Camera_pos_Animation.ROTX\n"        \
+    "ROTX Camera_up_Animation.ROTX\n"         \
+    "ROTX NIFF_Scene_Root_Animation.ROTX\n"   \
+    "ROTX foot_null1_Animation.ROTX\n"        \
+    "ROTY Camera_int_Animation.ROTY\n"        \
+    "ROTY Camera_pos_Animation.ROTY\n"        \
+    "ROTY Camera_up_Animation.ROTY\n"         \
+    "ROTY NIFF_Scene_Root_Animation.ROTY\n"   \
+    "ROTY foot_null1_Animation.ROTY\n"        \
+    "ROTZ Camera_int_Animation.ROTZ\n"        \
+    "ROTZ Camera_pos_Animation.ROTZ\n"        \
+    "ROTZ Camera_up_Animation.ROTZ\n"         \
+    "ROTZ NIFF_Scene_Root_Animation.ROTZ\n"   \
+    "ROTZ foot_null1_Animation.ROTZ\n"        \
+    "SCAL Camera_int_Animation.SCAL\n"        \
+    "SCAL Camera_pos_Animation.SCAL\n"        \
+    "SCAL Camera_up_Animation.SCAL\n"         \
+    "SCAL NIFF_Scene_Root_Animation.SCAL\n"   \
+    "SCAL eff2_Animation.SCAL\n"              \
+    "XFMI envelope_origin.XFMI\n"             \
+    "XLAT Camera_int_Animation.XLAT\n"        \
+    "XLAT Camera_pos_Animation.XLAT\n"        \
+    "XLAT Camera_up_Animation.XLAT\n"         \
+    "XLAT NIFF_Scene_Root_Animation.XLAT\n"   \
+    "XLAT envelope_origin.XLAT\n"
+
+/* The chunk kinds env_animal.niff's NVF has and animal.nvf (niff2nvf's, from a
+ * variant of it) has not, and the other way, as "TYPE name" lines: docs/nvf.md
+ * explains each difference. */
+static void test_animal(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    size_t an = 0;
+    uint8_t *animal = read_bytes(NVF_DIR "/animal.nvf", &an);
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/env_animal.niff");
+    if (!animal || !f) {
+        free(animal);
+        niff_free(f);
+        SKIP_SHARED("animal.nvf or real/env_animal.niff is absent");
+    }
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    static chunk_name a[512], b[512];
+    size_t na = node_chunks(animal, an, a, 512), nb = node_chunks(r.data, r.size, b, 512);
+    char only_a[4096] = "", only_b[4096] = "";
+    size_t common = 0, i = 0, j = 0;
+    while (i < na || j < nb) {
+        int c = i == na ? 1 : j == nb ? -1 : cmp_chunk(&a[i], &b[j]);
+        if (c == 0) {
+            common++, i++, j++;
+        } else if (c < 0) {
+            snprintf(only_a + strlen(only_a), sizeof only_a - strlen(only_a), "%s %s\n", a[i].type,
+                     a[i].name);
+            i++;
+        } else {
+            snprintf(only_b + strlen(only_b), sizeof only_b - strlen(only_b), "%s %s\n", b[j].type,
+                     b[j].name);
+            j++;
+        }
+    }
+    printf("animal.nvf: %u node chunks, env_animal's NVF %u, %u alike\nonly in animal.nvf:\n%s"
+           "only in env_animal's NVF:\n%s",
+           (unsigned)na, (unsigned)nb, (unsigned)common, only_a, only_b);
+    CHECK_EQ_U64(na, 88);
+    CHECK_EQ_U64(common, ANIMAL_COMMON);
+    CHECK_STR(only_a, ANIMAL_ONLY);
+    CHECK_STR(only_b, OURS_ONLY);
+    niff_nvf_result_free(&r);
+    niff_free(f);
+    free(animal);
+}
+
 int main(void)
 {
     snprintf(tmpdir, sizeof tmpdir, "test_nvf_XXXXXX");
@@ -321,6 +483,7 @@ int main(void)
     }
     RUN(test_convert);
     RUN(test_runtime);
+    RUN(test_animal);
     rmdir(tmpdir);
     return test_summary();
 }

@@ -24,7 +24,7 @@ static int8_t snorm8(float v)
 /* s16 of a coordinate in NVF units, rounded to the nearest (docs/nvf.md). */
 static int to_s16(nvf_cv *c, float v, int32_t *out)
 {
-    float x = roundf(v * c->o.scale);
+    float x = roundf(v * c->o.scale * c->vtx_mul);
     if (!(x >= (float)NIFFI_N64_S16_MIN && x <= (float)NIFFI_N64_S16_MAX)) {
         nvf_fail(c, NIFF_E_NVF_RANGE, NULL,
                  "coordinate %g is %g NVF units at scale %g, outside -32768..32767 (a smaller "
@@ -57,6 +57,23 @@ static uint16_t rgba5551(const uint8_t *p)
     return (uint16_t)((p[0] >> 3) << 11 | (p[1] >> 3) << 6 | (p[2] >> 3) << 1 | (p[3] >= 128));
 }
 
+/* The TMEM size of an image: the powers of two at least its size, halved
+ * (the larger side first) until RGBA16 fits TMEM; *reduced says whether it
+ * had to be. */
+static void tmem_size(const niff_view_image *im, uint32_t *w, uint32_t *h, int *reduced)
+{
+    *w = pow2_at_least(im->width);
+    *h = pow2_at_least(im->height);
+    *reduced = 0;
+    while ((size_t)*w * *h * 2 > NIFFI_N64_TMEM_BYTES) {
+        if (*w >= *h)
+            *w /= 2;
+        else
+            *h /= 2;
+        *reduced = 1;
+    }
+}
+
 /* The TXTR (and its TXIM) of view texture `t`, or NIFF_NONE. */
 static uint32_t texture(nvf_cv *c, uint32_t t)
 {
@@ -65,18 +82,16 @@ static uint32_t texture(nvf_cv *c, uint32_t t)
     const niff_view_texture *vt = &c->view->texture[t];
     if (vt->image == NIFF_NONE) return NIFF_NONE;
     const niff_view_image *im = &c->view->image[vt->image];
-    uint32_t w = pow2_at_least(im->width), h = pow2_at_least(im->height);
-    char path[64];
-    snprintf(path, sizeof path, "TexList.tex[%u]", (unsigned)vt->tex);
-    if ((size_t)w * h * 2 > NIFFI_N64_TMEM_BYTES) {
-        nvf_fail(c, NIFF_E_NVF_TEXTURE, path,
-                 "texture %ux%u is %ux%u RGBA16 in TMEM, %u bytes, more than its %u "
-                 "(splitting textures is not written yet)",
-                 (unsigned)im->width, (unsigned)im->height, (unsigned)w, (unsigned)h,
-                 (unsigned)(w * h * 2), (unsigned)NIFFI_N64_TMEM_BYTES);
-        return NIFF_NONE;
-    }
-    if (w != im->width || h != im->height)
+    uint32_t w, h;
+    int reduced;
+    tmem_size(im, &w, &h, &reduced);
+    if (reduced)
+        nvf_note(c,
+                 "Tex %u: image %ux%u reduced to %ux%u to fit TMEM's %u bytes as RGBA16 (niff "
+                 "check --target n64 reports it; a smaller image keeps it sharp)",
+                 (unsigned)vt->tex, (unsigned)im->width, (unsigned)im->height, (unsigned)w,
+                 (unsigned)h, (unsigned)NIFFI_N64_TMEM_BYTES);
+    else if (w != im->width || h != im->height)
         nvf_note(c, "Tex %u: image %ux%u resampled to %ux%u (TMEM tiles are powers of two)",
                  (unsigned)vt->tex, (unsigned)im->width, (unsigned)im->height, (unsigned)w,
                  (unsigned)h);
@@ -147,9 +162,8 @@ static uint32_t texture(nvf_cv *c, uint32_t t)
 
 void nvf_texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h)
 {
-    const niff_view_image *im = &c->view->image[c->view->texture[t].image];
-    *w = pow2_at_least(im->width);
-    *h = pow2_at_least(im->height);
+    int reduced;
+    tmem_size(&c->view->image[c->view->texture[t].image], w, h, &reduced);
 }
 
 /* ---- materials ----------------------------------------------------------- */
@@ -430,6 +444,21 @@ static void shap(nvf_cv *c, const char *name, const niff_view_material *vm, uint
     nvfo_end(&c->out);
 }
 
+/* A TriGroup whose node scales it up (bathroom's water, 12 times) would
+ * show its s16 rounding as many times larger: its GEOM stores the
+ * coordinates times a power of two K no smaller than the node's largest
+ * scale over the frames (as far as s16 allows), under a SCAL of 1 / K. */
+static float precision(nvf_cv *c, const niff_view_mesh *m)
+{
+    float most = c->max_scale[m->obj], k = 1.0f, extent = 0.0f;
+    if (m->geometry_kind != NIFF_TAG_TRI_GROUP || !(most > 1.0001f)) return 1.0f;
+    while (k < most && k < 1024.0f) k *= 2.0f;
+    for (size_t i = 0; i < 3 * (size_t)m->vtx_num; i++)
+        if (fabsf(m->position[i]) > extent) extent = fabsf(m->position[i]);
+    while (k > 1.0f && extent * c->o.scale * k > (float)NIFFI_N64_S16_MAX) k /= 2.0f;
+    return k;
+}
+
 void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids)
 {
     const char *oname = niff_node_name(c->f, m->obj);
@@ -438,18 +467,35 @@ void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids)
     const char *base = sname && *sname ? sname : oname;
     snprintf(gname, sizeof gname, "%s.GEOM", base);
     snprintf(sh, sizeof sh, "%s.SHAP", oname);
+    nvfo_u32s mine = {NULL, 0, 0};
+    c->vtx_mul = precision(c, m);
     for (uint32_t p = 0; p < m->prim_num && !c->failed; p++) {
         if (m->prim[p].tri_num == 0) continue;
         uint32_t vmi = m->prim[p].material;
         uint32_t mt = material(c, vmi);
-        if (c->failed) return;
+        if (c->failed) break;
         const niff_view_material *vm = &c->view->material[vmi];
         uint32_t tx = vm->texture == NIFF_NONE ? NIFF_NONE : c->txtr[vm->texture];
         uint32_t g = m->geometry_kind == NIFF_TAG_TRI_GROUP ? geometry(c, m, p, gname)
                                                             : nvf_envelope(c, m, p, base);
-        if (c->failed) return;
+        if (c->failed) break;
         uint32_t s = c->out.node_num;
         shap(c, sh, vm, g, mt, tx);
-        nvfo_u32s_push(&c->out, kids, s);
+        nvfo_u32s_push(&c->out, &mine, s);
     }
+    if (!c->failed && c->vtx_mul != 1.0f) {
+        char name[220];
+        float inv[3] = {1.0f / c->vtx_mul, 1.0f / c->vtx_mul, 1.0f / c->vtx_mul};
+        snprintf(name, sizeof name, "%s.SCAL", base);
+        uint32_t n = nvfo_begin(&c->out, "SCAL", name);
+        nvfo_f32s(&c->out, inv, 3);
+        nvfo_nodes(&c->out, mine.v, mine.n);
+        nvfo_end(&c->out);
+        nvfo_u32s_push(&c->out, kids, n);
+    } else {
+        for (uint32_t i = 0; i < mine.n && !c->failed; i++)
+            nvfo_u32s_push(&c->out, kids, mine.v[i]);
+    }
+    c->vtx_mul = 1.0f;
+    nvfo_u32s_free(&c->out, &mine);
 }

@@ -143,10 +143,23 @@ static int sample(nvf_cv *c)
                  (unsigned)c->frame_num, (unsigned)c->node_num);
         return -1;
     }
+    c->max_scale = niffi_calloc(c->al, c->node_num + 1, sizeof *c->max_scale);
+    if (!c->max_scale) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        return -1;
+    }
     for (uint32_t fr = 0; fr < c->frame_num; fr++) {
         niff_pose_set_time(c->pose, (float)fr);
         memcpy(&c->sample[(size_t)fr * c->node_num], c->pose->local,
                c->node_num * sizeof *c->sample);
+        niff_pose_update(c->pose);
+        for (uint32_t n2 = 0; n2 < c->node_num; n2++)
+            for (int k = 0; k < 3; k++) {
+                const niff_mat34 *w = &c->pose->world[n2];
+                float len = sqrtf(w->m[0][k] * w->m[0][k] + w->m[1][k] * w->m[1][k] +
+                                  w->m[2][k] * w->m[2][k]);
+                if (len > c->max_scale[n2]) c->max_scale[n2] = len;
+            }
     }
     niff_pose_set_time(c->pose, 0.0f);
     niff_pose_update(c->pose);
@@ -733,6 +746,7 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     }
 
     c->origin_tap = NIFF_NONE;
+    c->vtx_mul = 1.0f;
     c->flot_index = flot(c, " index");
     c->flot_time = flot(c, " time");
     lights(c);
@@ -766,6 +780,7 @@ done:
     niffi_bytes_free(&file);
     nvfo_free(&c->out);
     niffi_free(c->al, c->sample);
+    niffi_free(c->al, c->max_scale);
     niffi_free(c->al, c->tap);
     niffi_free(c->al, c->mtrl);
     niffi_free(c->al, c->txtr);

@@ -53,6 +53,8 @@ typedef struct nvf_cv {
     uint32_t *mtrl;      /* per view material: its MTRL, NIFF_NONE until written */
     uint32_t *txtr;      /* per view texture */
     uint32_t *ltst;      /* per Light: its LTST, NIFF_NONE */
+    float *max_scale;    /* per node: its world matrix's largest axis over the frames */
+    float vtx_mul;       /* GEOM coordinates are stored times this (geom.c) */
     uint32_t origin_tap; /* an XFMI at the world origin (envelope.c), NIFF_NONE until needed */
 } nvf_cv;
 
