@@ -299,10 +299,65 @@ static void run_cases(int judge)
     }
 }
 
+/* niff import outputs of Debian's assimp-testmodels: static, textured,
+ * skinned and animated. They need the CLI built with Assimp and the models;
+ * without either they are left out (a line says so). */
+#define MODELS "/usr/share/assimp/models"
+
+static const struct {
+    const char *model;
+    int judged; /* 0: converted and checked, not judged (docs/nvf.md, "The judge") */
+} imported[] = {
+    {"X/test_cube_text.x", 1},
+    {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1},
+    {"glTF2/simple_skin/simple_skin.gltf", 0},
+    {"X/anim_test.x", 0},
+};
+
+static void run_imported(int judge)
+{
+    if (NIFF_CLI_PATH[0] == '\0' || NIFF_EMULATOR[0] != '\0' || access(MODELS, R_OK) != 0) {
+        printf("to-nvf: imported models left out (no CLI, an emulated run or no "
+               "assimp-testmodels)\n");
+        return;
+    }
+    for (size_t i = 0; i < sizeof imported / sizeof imported[0]; i++) {
+        char out[600], cmd[1400];
+        snprintf(out, sizeof out, "%s/imported%u.niff", tmpdir, (unsigned)i);
+        snprintf(cmd, sizeof cmd, "%s import '%s/%s' -o '%s' >'%s.err' 2>&1", NIFF_CLI_PATH, MODELS,
+                 imported[i].model, out, out);
+        int rc = system(cmd);
+        snprintf(cmd, sizeof cmd, "grep -q 'without Assimp' '%s.err'", out);
+        int no_assimp = rc != 0 && system(cmd) == 0;
+        snprintf(cmd, sizeof cmd, "%s.err", out);
+        unlink(cmd);
+        if (rc != 0) {
+            /* the CLI says so when it was built without Assimp */
+            if (no_assimp) {
+                printf("to-nvf: imported models left out (niff built without Assimp)\n");
+                return;
+            }
+            TEST_FAIL_("niff import %s failed", imported[i].model);
+            continue;
+        }
+        niff_file *f = read_path(out);
+        CHECK(f != NULL);
+        if (f) {
+            char label[200];
+            snprintf(label, sizeof label, "import/%s", strrchr(imported[i].model, '/') + 1);
+            case_file cf = {label, 0, NIFF_E_OK};
+            judge_file(label, f, &cf, judge && imported[i].judged);
+            niff_free(f);
+        }
+        unlink(out);
+    }
+}
+
 /* Every file converts, or fails with its pinned code (runs everywhere). */
 static void test_convert(void)
 {
     run_cases(0);
+    run_imported(0);
 }
 
 /* What converts, judged by the runtime. */
@@ -310,6 +365,7 @@ static void test_runtime(void)
 {
     if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
     run_cases(1);
+    run_imported(1);
 }
 
 /* ---- env_animal.niff against animal.nvf ----------------------------------- */
