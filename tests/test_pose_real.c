@@ -18,6 +18,9 @@
  * frames is pinned in tests/golden/kirikobu_world.txt (written by this
  * program with --write-golden kirikobu after that fix).
  *
+ * Both: an update that computes only the nodes whose inputs changed gives
+ * what a full one gives, bit for bit, over a walk through the clip.
+ *
  * A missing ../shared file fails with NIFF_REQUIRE_REAL=1 and skips elsewhere
  * (SKIP_SHARED). */
 #define _POSIX_C_SOURCE 200809L
@@ -428,6 +431,55 @@ static void test_kirikobu_poses_pinned(void)
     niff_free(f);
 }
 
+/* niff_pose_update computes only the nodes whose inputs changed (pose.c):
+ * a pose walked through a clip forwards, backwards, over the same frame
+ * twice, with an override set and cleared, gives at every step the world
+ * matrices bit for bit of a pose that computes every node (its flags
+ * changed by a bit no rule reads, which makes the update a full one). */
+static void check_incremental(const niff_file *f)
+{
+    niff_error err;
+    static const float frames[] = {0, 1, 2, 2, 2.5f, 3.25f, 40, 39, 12.5f, 12.5f, 58, 59, 0, 7};
+    const float turn[3] = {0.3f, -0.2f, 0.1f};
+    int differ = 0;
+    niff_pose *a = niff_pose_create(f, NULL, &err);
+    CHECK(a != NULL);
+    for (size_t i = 0; a && i < sizeof frames / sizeof frames[0]; i++) {
+        niff_pose *b = niff_pose_create(f, NULL, &err);
+        CHECK(b != NULL);
+        if (!b) break;
+        if (i == 5 || i == 6) { /* an override on the first Obj with a parent, then cleared */
+            for (uint32_t n = 0; n < a->node_num; n++)
+                if (a->parent[n] != NIFF_NONE) {
+                    niff_pose_set_rotate(a, n, turn);
+                    niff_pose_set_rotate(b, n, turn);
+                    break;
+                }
+        }
+        if (i == 7) niff_pose_clear_overrides(a);
+        niff_pose_set_time(a, frames[i]);
+        niff_pose_update(a);
+        b->flags |= 1u << 31;
+        niff_pose_set_time(b, frames[i]);
+        niff_pose_update(b);
+        differ += memcmp(a->world, b->world, a->node_num * sizeof a->world[0]) != 0;
+        niff_pose_free(b);
+    }
+    CHECK_EQ_INT(differ, 0);
+    niff_pose_free(a);
+}
+
+static void test_incremental_updates(void)
+{
+    niff_file *f;
+    READ_REAL(f, ANIMAL);
+    check_incremental(f);
+    niff_free(f);
+    READ_REAL(f, KIRIKOBU);
+    check_incremental(f);
+    niff_free(f);
+}
+
 int main(int argc, char **argv)
 {
     /* --write-golden animal|kirikobu OUT */
@@ -442,6 +494,7 @@ int main(int argc, char **argv)
     RUN(test_kirikobu_reaches_its_bind_pose);
     RUN(test_kirikobu_knee_every_frame);
     RUN(test_kirikobu_poses_pinned);
+    RUN(test_incremental_updates);
     remove_tmpdir();
     return test_summary();
 }

@@ -184,7 +184,10 @@ void niff_pose_clear_overrides(niff_pose *pose);
 
 /* Computes pose->world from pose->local: every node after its parent and
  * its targets, its own steps, then billboard, constraints and the two-bone
- * chains (docs/eval.md). No allocation. */
+ * chains (docs/eval.md). No allocation. A node whose local transform and
+ * overrides are what the last update read and whose parent and targets did
+ * not move is not computed again: its world matrix stays as that update
+ * wrote it (the same result, bit for bit). */
 void niff_pose_update(niff_pose *pose);
 
 void niff_pose_free(niff_pose *pose);

@@ -374,6 +374,16 @@ void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o)
 #undef IN_ORDER
 }
 
+int niffi_group_is_fixed(const niff_anim_group *g)
+{
+    /* one key: sample_anims and sample_channel give key 0 at any frame */
+    int fixed = g->anim_num <= 1;
+#define ONE_KEY(slot, keys, num) fixed = fixed && (num) <= 1;
+    GROUP_KEYS(g, ONE_KEY)
+#undef ONE_KEY
+    return fixed;
+}
+
 /* The local transform of AnimGroup g at `frame` (docs/eval.md). The NIFF
  * 1.0 Anim scale is a unique scale in the runtime (inherited per local
  * axis), so it goes to unique_scale, as the UniqueScale channel does. */

@@ -81,13 +81,39 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
     POSE_ALLOC(in->chain, chains);
     POSE_ALLOC(in->chain_of, n);
     POSE_ALLOC(in->key_order, f->anim_list.anim_group_num);
-    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++)
-        niffi_key_order_of(&f->anim_list.anim_group[g], &in->key_order[g]);
+    POSE_ALLOC(in->fixed, f->anim_list.anim_group_num);
+    POSE_ALLOC(in->is_fixed, f->anim_list.anim_group_num);
+    POSE_ALLOC(in->rot, n);
+    POSE_ALLOC(in->rot_valid, n);
+    POSE_ALLOC(in->seen_local, n);
+    POSE_ALLOC(in->seen_mask, n);
+    POSE_ALLOC(in->moved, n);
+    POSE_ALLOC(in->always, n);
+    POSE_ALLOC(in->dep, n);
+    POSE_ALLOC(in->dep_num, n);
+    memset(in->rot_valid, 0, n ? n : 1);
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
+        const niff_anim_group *ag = &f->anim_list.anim_group[g];
+        niffi_key_order_of(ag, &in->key_order[g]);
+        in->is_fixed[g] = (unsigned char)niffi_group_is_fixed(ag);
+        if (in->is_fixed[g]) niffi_sample_group(ag, &in->key_order[g], 0.0f, &in->fixed[g]);
+    }
     for (uint32_t id = 0; id < n; id++) {
         in->anim[id] = niffi_node_anim(f, id);
         if (in->anim[id] >= f->anim_list.anim_group_num) in->anim[id] = NIFF_NONE;
     }
     if (!niffi_pose_link(p) || in->oom) goto oom;
+    for (uint32_t id = 0; id < n; id++) {
+        uint32_t index;
+        /* the solver reads more than a chain node's own links */
+        in->always[id] =
+            niffi_split_id(f, id, &index) != NIFFI_KIND_OBJ || in->chain_of[id] != NIFF_NONE;
+        in->dep_num[id] = 0;
+        for (int d = 0; d < NIFFI_DEP_NUM; d++) {
+            uint32_t t = niffi_pose_dep(p, id, d);
+            if (t != NIFF_NONE) in->dep[id][in->dep_num[id]++] = t;
+        }
+    }
     niff_pose_set_time(p, 0.0f);
     niff_pose_update(p);
     return p;
@@ -119,6 +145,8 @@ void niff_pose_set_time(niff_pose *p, float frame)
         uint32_t mask = p->override_mask[id], g = p->internal_->anim[id];
         if (g == NIFF_NONE)
             niffi_local_identity(&l);
+        else if (p->internal_->is_fixed[g])
+            l = p->internal_->fixed[g]; /* what sampling gives at any frame */
         else
             niffi_sample_group(&f->anim_list.anim_group[g], &p->internal_->key_order[g], frame, &l);
         if (mask & NIFF_POSE_OVERRIDE_TRANSLATE)
@@ -225,6 +253,24 @@ static uint32_t effector_joint(const niff_pose *p, uint32_t n)
     return niffi_split_id(p->file, parent, &i) == NIFFI_KIND_JOINT ? parent : NIFF_NONE;
 }
 
+/* niffi_local_rotation of node n's local l, recomputed only when what it
+ * depends on changed since the last time. */
+static const niffi_m3 *local_rotation(niff_pose *p, uint32_t n, const niff_local_transform *l)
+{
+    struct niffi_pose *in = p->internal_;
+    niffi_rot_memo *m = &in->rot[n];
+    if (!in->rot_valid[n] || m->order != l->anim_rot_mtx_order ||
+        memcmp(m->rotate, l->rotate, sizeof m->rotate) != 0 ||
+        memcmp(m->rotate_matrix, l->rotate_matrix, sizeof m->rotate_matrix) != 0) {
+        niffi_local_rotation(l, &m->rot);
+        memcpy(m->rotate, l->rotate, sizeof m->rotate);
+        memcpy(m->rotate_matrix, l->rotate_matrix, sizeof m->rotate_matrix);
+        m->order = l->anim_rot_mtx_order;
+        in->rot_valid[n] = 1;
+    }
+    return &m->rot;
+}
+
 /* Node n's state from its parent's and its own steps. */
 static void update_node(niff_pose *p, uint32_t n)
 {
@@ -239,7 +285,7 @@ static void update_node(niff_pose *p, uint32_t n)
     if (solved && n != c->effector) return;                /* the solver placed the Joints */
     if (solved) {
         /* the Effector at the chain's end: its own rotations and scales */
-        niffi_xf_apply_local(x, l, 0);
+        niffi_xf_apply_local(x, l, local_rotation(p, n, l), 0);
         skip = 1u << NIFFI_C_POSITION;
     } else if ((joint = effector_joint(p, n)) != NIFF_NONE) {
         /* an Effector always sits at the end of its Joint's bone: its
@@ -247,14 +293,14 @@ static void update_node(niff_pose *p, uint32_t n)
         double len = niffi_bone_length(p, joint);
         *x = in->xf[joint];
         for (int k = 0; k < 3; k++) x->p[k] += len * in->xf[joint].r.m[k][0];
-        niffi_xf_apply_local(x, l, 0);
+        niffi_xf_apply_local(x, l, local_rotation(p, n, l), 0);
         skip = 1u << NIFFI_C_POSITION;
     } else {
         if (parent != NIFF_NONE)
             *x = in->xf[parent];
         else
             niffi_xf_identity(x);
-        niffi_xf_apply_local(x, l, 1);
+        niffi_xf_apply_local(x, l, local_rotation(p, n, l), 1);
         if (c && n == c->joint0) {
             /* a chain run forward: the bone stretch, and the UpVector /
              * PreferredAxis targets name a plane, not an orientation */
@@ -266,9 +312,42 @@ static void update_node(niff_pose *p, uint32_t n)
     niffi_xf_constrain(p, n, x, skip);
 }
 
+/* Whether node n must be computed again: the first update or other flags,
+ * a node of an IK chain (the solver reads more than the node's own links),
+ * its local or overrides changed since the last update, or the state of a
+ * node it depends on changed in this one. Otherwise every input is what it
+ * was, and so is the result. */
+static int must_update(const niff_pose *p, uint32_t n, int all)
+{
+    const struct niffi_pose *in = p->internal_;
+    if (all || in->always[n] || p->override_mask[n] != in->seen_mask[n] ||
+        memcmp(&p->local[n], &in->seen_local[n], sizeof p->local[n]) != 0)
+        return 1;
+    for (uint32_t d = 0; d < in->dep_num[n]; d++)
+        if (in->moved[in->dep[n][d]]) return 1;
+    return 0;
+}
+
 void niff_pose_update(niff_pose *p)
 {
     struct niffi_pose *in = p->internal_;
-    for (uint32_t k = 0; k < p->node_num; k++) update_node(p, in->order[k]);
-    for (uint32_t n = 0; n < p->node_num; n++) niffi_xf_world(&in->xf[n], &p->world[n]);
+    int all = !in->updated || in->seen_flags != p->flags;
+    for (uint32_t k = 0; k < p->node_num; k++) {
+        uint32_t n = in->order[k];
+        niffi_xf before;
+        if (!must_update(p, n, all)) {
+            in->moved[n] = 0;
+            continue;
+        }
+        before = in->xf[n];
+        update_node(p, n);
+        /* the solver writes the states of a whole chain: count them moved */
+        in->moved[n] = (unsigned char)(all || in->chain_of[n] != NIFF_NONE ||
+                                       memcmp(&before, &in->xf[n], sizeof before) != 0);
+        in->seen_local[n] = p->local[n];
+        in->seen_mask[n] = p->override_mask[n];
+        if (in->moved[n]) niffi_xf_world(&in->xf[n], &p->world[n]);
+    }
+    in->updated = 1;
+    in->seen_flags = p->flags;
 }

@@ -102,6 +102,15 @@ typedef struct niffi_key_order {
     uint32_t sorted[NIFFI_KEYS_NUM];
 } niffi_key_order;
 
+/* A node's local rotation as last computed, and what it was computed from:
+ * an unchanged rotation is not recomputed (pose.c). */
+typedef struct niffi_rot_memo {
+    float rotate[3];
+    float rotate_matrix[3][3];
+    uint32_t order;
+    niffi_m3 rot;
+} niffi_rot_memo;
+
 struct niffi_pose {
     niffi_arena *arena;
     niff_allocator allocator;          /* of the options: frees the pose itself */
@@ -116,6 +125,22 @@ struct niffi_pose {
     unsigned char *billboard;          /* NIFFI_BILLBOARD_* */
     niffi_chain *chain;                /* chain_root_num */
     uint32_t *chain_of;                /* per node: the chain it is Joint0/Joint1/Effector of */
+    /* Work saved between calls (pose.c); every result is what the full
+     * computation gives, bit for bit: */
+    niff_local_transform *fixed; /* per AnimGroup: its local when no key list has two keys */
+    unsigned char *is_fixed;     /* per AnimGroup: 1 when `fixed` applies */
+    niffi_rot_memo *rot;         /* per node */
+    unsigned char *rot_valid;    /* per node: rot holds a computed rotation */
+    /* the last update: the locals and overrides it read, the nodes whose
+     * state it changed, its flags; updated 0 before the first */
+    niff_local_transform *seen_local;
+    uint32_t *seen_mask;
+    unsigned char *moved;
+    unsigned char *always;          /* per node: computed at every update (IK nodes) */
+    uint32_t (*dep)[NIFFI_DEP_NUM]; /* per node: its dependencies (niffi_pose_dep), */
+    unsigned char *dep_num;         /* dep_num[n] of them */
+    uint32_t seen_flags;
+    int updated;
 };
 
 /* ---- nodes.c */
@@ -137,6 +162,9 @@ void niffi_local_identity(niff_local_transform *l);
 void niffi_sample_group(const niff_anim_group *g, const niffi_key_order *o, float frame,
                         niff_local_transform *l);
 void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o);
+/* 1 when no key list of g has more than one key: its local transform is
+ * the same at every frame. */
+int niffi_group_is_fixed(const niff_anim_group *g);
 
 /* The group's billboard Anim (BILLBOARD_OBJ type or tag), or NULL. */
 const niff_anim *niffi_billboard_anim(const niff_anim_group *g);
@@ -152,9 +180,10 @@ void niffi_xf_identity(niffi_xf *x);
 /* The rotation of l, rotate_matrix · R(rotate, order), column form. */
 void niffi_local_rotation(const niff_local_transform *l, niffi_m3 *out);
 /* The node's own steps on the state inherited from its parent: Translate,
- * the rotations, classical then unique scale (with_translate 0: all but
- * the translation). */
-void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, int with_translate);
+ * the rotations (rot: niffi_local_rotation of l), classical then unique
+ * scale (with_translate 0: all but the translation). */
+void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, const niffi_m3 *rot,
+                          int with_translate);
 /* Constraints of node n on its state x (position first, then orientation,
  * direction / up vector / preferred axis, then the scales); targets'
  * states are final. skip: 1u << NIFFI_C_* of constraints that mean

@@ -73,18 +73,17 @@ void niffi_local_rotation(const niff_local_transform *l, niffi_m3 *out)
     mul33(out, &rm, &e);
 }
 
-void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, int with_translate)
+void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, const niffi_m3 *rot,
+                          int with_translate)
 {
-    niffi_m3 rot;
     if (with_translate) {
         double t[3];
         for (int k = 0; k < 3; k++) t[k] = x->s[k] * l->translate[k];
         for (int r = 0; r < 3; r++)
             x->p[r] += x->a.m[r][0] * t[0] + x->a.m[r][1] * t[1] + x->a.m[r][2] * t[2];
     }
-    niffi_local_rotation(l, &rot);
-    mul33(&x->r, &x->r, &rot);
-    mul33(&x->a, &x->a, &rot);
+    mul33(&x->r, &x->r, rot);
+    mul33(&x->a, &x->a, rot);
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) x->a.m[r][c] *= l->scale[c];
     for (int k = 0; k < 3; k++) x->s[k] *= l->unique_scale[k];
