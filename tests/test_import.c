@@ -1219,6 +1219,33 @@ static void test_shape_keys(void)
         niff_free(f);
     }
 
+    /* --animation all: "wave" (frames 0-30), then "still" (no keys: frame 31), which sets
+     * no weights: the default weights (0.5 of "lift") there */
+    niff_import_animation clips[2] = {an, {"still", 30, 0, 0, NULL, 0, NULL}};
+    s.animation_num = 2, s.animation = clips;
+    niff_import_opts all = {0};
+    all.animation = NIFF_IMPORT_ALL_ANIMATIONS;
+    f = import_ok(&s, &all, &r);
+    if (f) {
+        const niff_tri_group *h = &f->tri_list.tri_group[0];
+        static const uint32_t at[6] = {0, 15, 20, 21, 30, 31};
+        CHECK_EQ_U32(h->vtx.anim_key_num, 6);
+        for (uint32_t k = 0; k < 6 && h->vtx.anim_key_num == 6; k++)
+            CHECK_EQ_U32(h->vtx.anim_key[k], at[k]);
+        if (h->vtx.anim_key_num == 6) {
+            CHECK_VTX(f->vtx_list.vtx_group[h->vtx.group_index[1]].vtx[2], 1, 1, 1);
+            CHECK_VTX(f->vtx_list.vtx_group[h->vtx.group_index[5]].vtx[2], 1, 1, 0.5);
+        }
+        CHECK_EQ_U32(r.clip_num, 2);
+        CHECK_EQ_U32(r.clip[1].first_frame, 31);
+        CHECK_EQ_U32(r.clip[1].last_frame, 31);
+        CHECK_STR(name_of(f, f->scene_list.scene_name_index), "clips:wave=0-30,still=31-31");
+        CHECK_EQ_U32(check_errors(f), 0);
+        niff_free(f);
+    }
+    alloc_sweep(&s, all, 10);
+    s.animation_num = 1, s.animation = &an;
+
     /* a skin keeps its shape at the default weights (vertex 0 up by 0.5 of 2) */
     arm a;
     make_arm(&a);

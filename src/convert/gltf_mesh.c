@@ -313,10 +313,198 @@ static int morph_targets(gltf_ctx *c, uint32_t mi, mesh_arrays *a, uint32_t node
     return 0;
 }
 
-/* TriGroup shape keys: targets relative to key 0, one-hot at each key. */
+/* Shape keys this many values (keys x vertex components) at most are looked
+ * at for a smaller basis (shape_basis); more keep one target per key. */
+#define SHAPE_BASIS_MAX_VALUES ((size_t)1 << 22)
+/* ... and a basis of more than this many keys is not looked for. */
+#define SHAPE_BASIS_MAX_TARGETS 16u
+/* A key's weight on a basis key is 0 .. this. */
+#define SHAPE_BASIS_MAX_WEIGHT 4.0
+/* How far the normals of a key may come out from the basis's (unit normals). */
+#define SHAPE_BASIS_NORMAL_TOL 1e-3
+
+/* Key k's offset from key 0 (positions, then normals when `normals`), as
+ * the float a morph target holds; exact: in double, the offset to reach. */
+static double shape_delta(const niff_view_mesh *m, uint32_t k, size_t i, int normals)
+{
+    size_t n3 = 3 * (size_t)m->vtx_num;
+    if (i < n3) return m->key[k].position[i] - m->key[0].position[i];
+    if (!normals || !m->key[k].normal) return 0.0;
+    return m->key[k].normal[i - n3] - m->key[0].normal[i - n3];
+}
+
+static double exact_delta(const niff_view_mesh *m, uint32_t k, size_t i, int normals)
+{
+    size_t n3 = 3 * (size_t)m->vtx_num;
+    if (i < n3) return (double)m->key[k].position[i] - m->key[0].position[i];
+    if (!normals || !m->key[k].normal) return 0.0;
+    return (double)m->key[k].normal[i - n3] - m->key[0].normal[i - n3];
+}
+
+/* The fewest keys whose offsets from key 0 give every other key's, as
+ * morph targets (docs/decisions.md, "Shape keys back as fewer morph
+ * targets"): pivoted Gram-Schmidt over the offsets, the key with the largest
+ * remainder next, until every remainder is below 1e-6 of the mesh's size
+ * (or of a unit normal); then each key's weights by least squares, checked.
+ * Writes the chosen keys (ascending) to basis and key k's weights to
+ * w[(k - 1) * r ...]; returns r, or 0 when no smaller basis reproduces the
+ * keys (one target per key then). */
+static uint32_t shape_basis(gltf_ctx *c, const niff_view_mesh *m, int normals, uint32_t *basis,
+                            double *w)
+{
+    uint32_t kn = m->key_num - 1;
+    /* the basis and the weights from the positions; the normals then have
+     * to follow within SHAPE_BASIS_NORMAL_TOL (renormalised key normals are
+     * not linear in the weights) */
+    size_t len = 3 * (size_t)m->vtx_num, all = len * (normals ? 2 : 1);
+    if (kn < 2 || (size_t)kn * len > SHAPE_BASIS_MAX_VALUES) return 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t v = 0; v < m->vtx_num; v++)
+        for (int i = 0; i < 3; i++) {
+            lo[i] = fmin(lo[i], m->key[0].position[3 * (size_t)v + i]);
+            hi[i] = fmax(hi[i], m->key[0].position[3 * (size_t)v + i]);
+        }
+    double size = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    double eps_p = 1e-6 * (size > 0 && isfinite(size) ? size : 1.0),
+           eps_n = SHAPE_BASIS_NORMAL_TOL / 2;
+    size_t n3 = 3 * (size_t)m->vtx_num;
+    double *res = niffi_malloc(GA(c), (size_t)kn * len * sizeof *res);
+    double *q = niffi_malloc(GA(c), len * sizeof *q);
+    unsigned char *used = niffi_calloc(GA(c), kn, 1);
+    uint32_t r = 0;
+    int ok = res && q && used;
+    for (uint32_t k = 0; ok && k < kn; k++)
+        for (size_t i = 0; i < len; i++) res[(size_t)k * len + i] = shape_delta(m, k + 1, i, 0);
+    while (ok && r < kn && r <= SHAPE_BASIS_MAX_TARGETS) {
+        uint32_t best = kn;
+        double best_norm = 0, worst = 0;
+        for (uint32_t k = 0; k < kn; k++) {
+            const double *x = &res[(size_t)k * len];
+            double n2 = 0, big = 0;
+            for (size_t i = 0; i < len; i++) {
+                n2 += x[i] * x[i];
+                big = fmax(big, fabs(x[i]) / eps_p);
+            }
+            worst = fmax(worst, big);
+            if (!used[k] && n2 > best_norm) best_norm = n2, best = k;
+        }
+        if (worst <= 1.0 || best == kn) break;
+        used[best] = 1;
+        basis[r++] = best + 1;
+        double l = sqrt(best_norm);
+        for (size_t i = 0; i < len; i++) q[i] = res[(size_t)best * len + i] / l;
+        for (uint32_t k = 0; k < kn; k++) {
+            double *x = &res[(size_t)k * len], d = 0;
+            for (size_t i = 0; i < len; i++) d += q[i] * x[i];
+            for (size_t i = 0; i < len; i++) x[i] -= d * q[i];
+        }
+    }
+    niffi_free(GA(c), res);
+    niffi_free(GA(c), q);
+    niffi_free(GA(c), used);
+    if (!ok || r == 0 || r >= kn || r > SHAPE_BASIS_MAX_TARGETS) return 0;
+    for (uint32_t i = 1; i < r; i++) /* targets in key order */
+        for (uint32_t j = i; j > 0 && basis[j - 1] > basis[j]; j--) {
+            uint32_t t = basis[j];
+            basis[j] = basis[j - 1], basis[j - 1] = t;
+        }
+    /* weights: the normal equations G w = b over the chosen offsets (G once) */
+    size_t rc = (size_t)r + 1;
+    double *gram = niffi_malloc(GA(c), (size_t)r * r * sizeof *gram);
+    double *g = niffi_malloc(GA(c), (size_t)r * rc * sizeof *g);
+    int fit = gram && g;
+    for (uint32_t a = 0; fit && a < r; a++)
+        for (uint32_t b = 0; b < r; b++) {
+            double d = 0;
+            for (size_t i = 0; i < len; i++)
+                d += shape_delta(m, basis[a], i, 0) * shape_delta(m, basis[b], i, 0);
+            gram[(size_t)a * r + b] = d;
+        }
+    for (uint32_t k = 1; fit && k <= kn; k++) {
+        for (uint32_t a = 0; a < r; a++) {
+            double d = 0;
+            for (size_t i = 0; i < len; i++)
+                d += shape_delta(m, basis[a], i, 0) * shape_delta(m, k, i, 0);
+            memcpy(&g[(size_t)a * rc], &gram[(size_t)a * r], r * sizeof *g);
+            g[(size_t)a * rc + r] = d;
+        }
+        for (uint32_t col = 0; fit && col < r; col++) { /* elimination, partial pivoting */
+            uint32_t piv = col;
+            for (uint32_t a = col + 1; a < r; a++)
+                if (fabs(g[(size_t)a * rc + col]) > fabs(g[(size_t)piv * rc + col])) piv = a;
+            if (!(fabs(g[(size_t)piv * rc + col]) > 0)) fit = 0;
+            for (uint32_t b = 0; fit && b <= r; b++) {
+                double t = g[(size_t)col * rc + b];
+                g[(size_t)col * rc + b] = g[(size_t)piv * rc + b];
+                g[(size_t)piv * rc + b] = t;
+            }
+            for (uint32_t a = col + 1; fit && a < r; a++) {
+                double f = g[(size_t)a * rc + col] / g[(size_t)col * rc + col];
+                for (uint32_t b = col; b <= r; b++)
+                    g[(size_t)a * rc + b] -= f * g[(size_t)col * rc + b];
+            }
+        }
+        double *wk = &w[(size_t)(k - 1) * r];
+        for (uint32_t a = r; fit && a-- > 0;) {
+            double x = g[(size_t)a * rc + r];
+            for (uint32_t b = a + 1; b < r; b++) x -= g[(size_t)a * rc + b] * wk[b];
+            wk[a] = x / g[(size_t)a * rc + a];
+        }
+        /* the float weights and targets must give the key back; weights are
+         * blend shapes' (not below 0: Assimp drops negative ones; not far
+         * beyond 1, which would only amplify the targets' rounding) */
+        for (uint32_t a = 0; fit && a < r; a++)
+            if (!(wk[a] >= -1e-6 && wk[a] <= SHAPE_BASIS_MAX_WEIGHT)) fit = 0;
+        for (size_t i = 0; fit && i < all; i++) {
+            double x = 0;
+            for (uint32_t a = 0; a < r; a++)
+                x += (double)(float)wk[a] * shape_delta(m, basis[a], i, normals);
+            if (!(fabs(x - exact_delta(m, k, i, normals)) <= 2 * (i < n3 ? eps_p : eps_n))) fit = 0;
+        }
+    }
+    niffi_free(GA(c), gram);
+    niffi_free(GA(c), g);
+    return fit ? r : 0;
+}
+
+/* TriGroup shape keys: targets relative to key 0, the fewest keys that
+ * give all the others (shape_basis), else one target per key, one-hot. */
 static int shape_targets(gltf_ctx *c, const niff_view_mesh *m, mesh_arrays *a, uint32_t node)
 {
     if (m->key_num < 2) return 0;
+    int nrm = a->nrm && m->key[0].normal;
+    uint32_t *basis = niffi_malloc(GA(c), m->key_num * sizeof *basis);
+    double *bw =
+        niffi_malloc(GA(c), (size_t)m->key_num * (SHAPE_BASIS_MAX_TARGETS + 1) * sizeof *bw);
+    if (!basis || !bw) {
+        niffi_free(GA(c), basis);
+        niffi_free(GA(c), bw);
+        return -1;
+    }
+    uint32_t r = shape_basis(c, m, nrm, basis, bw);
+    if (r > 0) {
+        uint32_t base = a->target_num;
+        int ok = add_targets(c, a, r, m->vtx_num, nrm) == 0;
+        for (uint32_t t = 0; ok && t < r; t++)
+            for (size_t i = 0; i < 3 * (size_t)m->vtx_num; i++) {
+                a->target_pos[base + t][i] = m->key[basis[t]].position[i] - m->key[0].position[i];
+                if (nrm && m->key[basis[t]].normal)
+                    a->target_nrm[base + t][i] = m->key[basis[t]].normal[i] - m->key[0].normal[i];
+            }
+        gltf_weights_channel *w = ok ? add_weights(c, node, a->target_num, m->key_num) : NULL;
+        for (uint32_t k = 0; w && k < m->key_num; k++) {
+            w->frame[k] = m->key[k].frame;
+            for (uint32_t t = 0; k >= 1 && t < r; t++)
+                w->weight[(size_t)k * a->target_num + base + t] =
+                    (float)bw[(size_t)(k - 1) * r + t];
+        }
+        niffi_free(GA(c), basis);
+        niffi_free(GA(c), bw);
+        return w ? 0 : -1;
+    }
+    niffi_free(GA(c), basis);
+    niffi_free(GA(c), bw);
     int normals = a->nrm && m->key[0].normal;
     if (add_targets(c, a, m->key_num - 1, m->vtx_num, normals) != 0) return -1;
     for (uint32_t k = 1; k < m->key_num; k++)

@@ -1210,7 +1210,78 @@ static double triangle_distance(const double *a, const double *b, size_t corners
  * niff pose is the source's morphed cube at whole frames and between them
  * (its keys are on whole frames, and both blend linearly); niff export
  * brings the keys back as morph targets with weights that pose the same. */
-static void morph_model(const char *cube)
+/* The weights of target t of the first morph channel of `a` at `ticks`. */
+static double weight_at(const struct aiAnimation *a, unsigned t, double ticks)
+{
+    const struct aiMeshMorphAnim *ch = a->mMorphMeshChannels[0];
+    unsigned i = 0;
+    while (i + 1 < ch->mNumKeys && ch->mKeys[i + 1].mTime <= ticks) i++;
+    const struct aiMeshMorphKey *k0 = &ch->mKeys[i],
+                                *k1 = &ch->mKeys[i + 1 < ch->mNumKeys ? i + 1 : i];
+    double u = k1 != k0 && ticks > k0->mTime ? (ticks - k0->mTime) / (k1->mTime - k0->mTime) : 0;
+    double w0 = 0, w1 = 0;
+    for (unsigned j = 0; j < k0->mNumValuesAndWeights; j++)
+        if (k0->mValues[j] == t) w0 += k0->mWeights[j];
+    for (unsigned j = 0; j < k1->mNumValuesAndWeights; j++)
+        if (k1->mValues[j] == t) w1 += k1->mWeights[j];
+    return w0 + u * (w1 - w0);
+}
+
+/* The export's two morph targets are the source's (the keys where one
+ * weight is 1 and the other 0), and its weights the source's at every key:
+ * each exported target's offsets at each vertex (found by its base position
+ * and normal) and each weight within 1e-6, under one pairing of the
+ * targets. */
+static void same_targets(const ref *src, const ref *back)
+{
+    const struct aiMesh *a = src->ai->mMeshes[0], *b = back->ai->mMeshes[0];
+    double wdiff[2] = {0, 0}, pdiff[2] = {0, 0}, scale = 0;
+    for (unsigned v = 0; v < a->mNumVertices; v++)
+        scale = fmax(scale,
+                     fabs(a->mVertices[v].x) + fabs(a->mVertices[v].y) + fabs(a->mVertices[v].z));
+    const struct aiMeshMorphAnim *ch = back->anim ? back->anim->mMorphMeshChannels[0] : NULL;
+    CHECK(ch != NULL && src->anim && src->anim->mNumMorphMeshChannels == 1);
+    if (!ch || !src->anim) return;
+    double stps = src->anim->mTicksPerSecond, btps = back->anim->mTicksPerSecond;
+    for (int pair = 0; pair < 2; pair++) { /* pair 0: target t is t; pair 1: swapped */
+        for (unsigned k = 0; k < ch->mNumKeys; k++)
+            for (unsigned t = 0; t < 2; t++) {
+                double got = 0;
+                for (unsigned j = 0; j < ch->mKeys[k].mNumValuesAndWeights; j++)
+                    if (ch->mKeys[k].mValues[j] == t) got += ch->mKeys[k].mWeights[j];
+                double want =
+                    weight_at(src->anim, pair ? 1 - t : t, ch->mKeys[k].mTime / btps * stps);
+                wdiff[pair] = fmax(wdiff[pair], fabs(got - want));
+            }
+        for (unsigned v = 0; v < b->mNumVertices; v++) {
+            unsigned s = 0; /* the source vertex with this base position and normal */
+            double best = INFINITY;
+            for (unsigned u = 0; u < a->mNumVertices; u++) {
+                double d = fabs(a->mVertices[u].x - b->mVertices[v].x) +
+                           fabs(a->mVertices[u].y - b->mVertices[v].y) +
+                           fabs(a->mVertices[u].z - b->mVertices[v].z) +
+                           fabs(a->mNormals[u].x - b->mNormals[v].x) +
+                           fabs(a->mNormals[u].y - b->mNormals[v].y) +
+                           fabs(a->mNormals[u].z - b->mNormals[v].z);
+                if (d < best) best = d, s = u;
+            }
+            for (unsigned t = 0; t < 2; t++) {
+                const struct aiVector3D *x = &b->mAnimMeshes[t]->mVertices[v];
+                const struct aiVector3D *y = &a->mAnimMeshes[pair ? 1 - t : t]->mVertices[s];
+                pdiff[pair] =
+                    fmax(pdiff[pair], fabs(x->x - y->x) + fabs(x->y - y->y) + fabs(x->z - y->z));
+            }
+        }
+    }
+    int p = wdiff[1] < wdiff[0];
+    printf("  round trip morph targets: weights within %.3g, target positions within %.3g of the "
+           "mesh's extent (targets paired %s)\n",
+           wdiff[p], pdiff[p] / scale, p ? "swapped" : "in order");
+    CHECK(wdiff[p] <= 1e-6);
+    CHECK(pdiff[p] <= 1e-6 * scale);
+}
+
+static void morph_model(const char *cube, unsigned want_targets)
 {
     char out[512], glb[512], obj[512];
     tmp_path(out, sizeof out, "morph.niff");
@@ -1235,7 +1306,10 @@ static void morph_model(const char *cube)
     ref src, back;
     CHECK(ref_open(&src, cube));
     CHECK(ref_open(&back, glb));
-    CHECK(back.ai && back.ai->mNumMeshes == 1 && back.ai->mMeshes[0]->mNumAnimMeshes == 126);
+    CHECK(back.ai && back.ai->mNumMeshes == 1 &&
+          back.ai->mMeshes[0]->mNumAnimMeshes == want_targets);
+    if (src.ai && back.ai && back.ai->mNumMeshes == 1 && back.ai->mMeshes[0]->mNumAnimMeshes == 2)
+        same_targets(&src, &back);
     static const double frames[] = {0, 17, 40, 40.5, 63.25, 100, 126, 140};
     double worst_pose = 0, worst_back = 0, moved = 0;
     for (size_t k = 0; src.ai && back.ai && k < sizeof frames / sizeof frames[0]; k++) {
@@ -1273,10 +1347,13 @@ static void test_morph_targets(void)
     NEED_CLI();
     /* the same model as .gltf + .bin in assimp-testmodels, and the shared .glb */
     NEED_MODEL(MODELS "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
-    morph_model(MODELS "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+    /* its targets move the normals too: renormalised, the key normals are not
+     * linear in the weights, so the export keeps one target per key */
+    morph_model(MODELS "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf",
+                126);
     const char *cube = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
     if (access(cube, R_OK) != 0) SKIP_SHARED("../shared/models/AnimatedMorphCube.glb is absent");
-    morph_model(cube);
+    morph_model(cube, 2); /* the source's two targets, found among the keys */
 }
 
 /* Issue 20, section 3: --animation all puts Testwuson.X's three clips one
