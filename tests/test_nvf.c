@@ -368,6 +368,73 @@ static void test_runtime(void)
     run_imported(1);
 }
 
+/* ---- constraints --------------------------------------------------------- */
+
+/* bathroom.niff with constraints added to four of its Objs (no real file
+ * has ORIC / POSC / DIRC / DRUC): each must draw as niff pose has it. */
+static void constrain(niff_file *f, const char *obj, uint32_t bit, const char *target)
+{
+    uint32_t o = niff_node_find(f, obj), t = niff_node_find(f, target);
+    CHECK(o < f->obj_list.obj_num && t < f->obj_list.obj_num);
+    if (o >= f->obj_list.obj_num || t >= f->obj_list.obj_num) return;
+    niff_anim_group *g = &f->anim_list.anim_group[f->obj_list.obj[o].obj_anim_link];
+    g->use_animation_channel |= bit;
+    if (bit == NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT) {
+        g->kind_of_orientation_constraint_node = NIFF_TAG_OBJ_LIST;
+        g->orientation_constraint_node = t;
+    } else if (bit == NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT) {
+        g->kind_of_position_constraint_node = NIFF_TAG_OBJ_LIST;
+        g->position_constraint_node = t;
+    } else if (bit == NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT) {
+        g->kind_of_direction_constraint_node = NIFF_TAG_OBJ_LIST;
+        g->direction_constraint_node = t;
+    } else {
+        g->kind_of_upvector_constraint_node = NIFF_TAG_OBJ_LIST;
+        g->upvector_constraint_node = t;
+    }
+}
+
+static void test_constraints(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/bathroom.niff");
+    if (!f) SKIP_SHARED("real/bathroom.niff is absent");
+    constrain(f, "towel1", NIFF2_ANIM_CHANNEL_ORIENTATION_CONSTRAINT, "head1");
+    constrain(f, "kasa", NIFF2_ANIM_CHANNEL_POSITION_CONSTRAINT, "R_wing");
+    constrain(f, "rope", NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT, "water");
+    constrain(f, "tate1", NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT, "head1");
+    constrain(f, "tate1", NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT, "L_wing");
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    static const char *const kinds[] = {"ORIC", "POSC", "DIRC", "DRUC"};
+    for (int k = 0; k < 4; k++) {
+        uint32_t n = 0;
+        for (uint32_t i = 0; i < r.chunk_type_num; i++)
+            if (strcmp(r.chunk[i].type, kinds[k]) == 0) n = r.chunk[i].count;
+        CHECK_EQ_U32(n, 1);
+    }
+    niff_nvf_result_free(&r);
+    /* the constraints move what they constrain: towel1 turns with head1 */
+    niff_pose *p = niff_pose_create(f, NULL, &err);
+    CHECK(p != NULL);
+    if (p) {
+        uint32_t towel = niff_node_find(f, "towel1"), head = niff_node_find(f, "head1");
+        niff_pose_set_time(p, 29);
+        niff_pose_update(p);
+        float dot = 0, len = 0;
+        for (int k = 0; k < 3; k++) {
+            dot += p->world[towel].m[k][1] * p->world[head].m[k][1];
+            len += p->world[head].m[k][1] * p->world[head].m[k][1];
+        }
+        CHECK(fabsf(dot - len) < 1e-3f * (len > 1 ? len : 1)); /* the same Y axis direction */
+        niff_pose_free(p);
+    }
+    case_file cf = {"constrained/bathroom.niff", 0, NIFF_E_OK};
+    judge_file(cf.path, f, &cf, 1);
+    niff_free(f);
+}
+
 /* ---- env_animal.niff against animal.nvf ----------------------------------- */
 
 typedef struct chunk_name {
@@ -540,6 +607,7 @@ int main(void)
     RUN(test_convert);
     RUN(test_runtime);
     RUN(test_animal);
+    RUN(test_constraints);
     rmdir(tmpdir);
     return test_summary();
 }

@@ -99,10 +99,18 @@ static void refuse_unsupported(nvf_cv *c)
             if (ch && ((k == NIFFI_C_UPVECTOR && n == ch->joint0) ||
                        (k == NIFFI_C_POSITION && n == ch->effector)))
                 continue;
+            /* on other nodes: ORIC, POSC, DIRC and DRUC (an UpVector with a direction) */
+            int joint = ch && (n == ch->joint0 || n == ch->joint1);
+            if (!joint && !(ch && n == ch->effector) &&
+                (k == NIFFI_C_ORIENTATION || k == NIFFI_C_POSITION || k == NIFFI_C_DIRECTION ||
+                 (k == NIFFI_C_UPVECTOR && in->target[n][NIFFI_C_DIRECTION] != NIFF_NONE)))
+                continue;
             snprintf(path, sizeof path, "AnimList.anim_group[%u].use_animation_channel",
                      (unsigned)niffi_node_anim(f, n));
             nvf_fail(c, NIFF_E_NVF_CONSTRAINT, path,
-                     "node %s: constraints (ORIC/POSC/DIRC/DRUC) are not written yet",
+                     "node %s: this constraint has no NVF node the writer uses (scale "
+                     "constraints, a PreferredAxis, an UpVector without a direction, a "
+                     "constraint on an IK Joint)",
                      niff_node_name(f, n));
             return;
         }
@@ -313,23 +321,67 @@ static uint32_t steps(nvf_cv *c, uint32_t node, nvfo_u32s *kids, int translate, 
         kids->n = 0;
         nvfo_u32s_push(&c->out, kids, n);
     }
-    /* rotations: the one applied last is the outermost */
-    uint32_t order = c->sample[node].anim_rot_mtx_order;
-    uint32_t axis[3] = {(order >> 16) & 0xffu, (order >> 8) & 0xffu, order & 0xffu};
-    int valid = 1;
-    for (int k = 0; k < 3; k++)
-        if (axis[k] < 1 || axis[k] > 3) valid = 0;
-    if (!valid || axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2]) {
-        axis[0] = 1;
-        axis[1] = 2;
-        axis[2] = 3;
-    }
-    for (int k = 0; k < 3; k++) {
-        n = step(c, node, (channel)(CH_ROT_X + (axis[k] - 1)), base, kids);
+    const struct niffi_pose *in = c->pose->internal_;
+    uint32_t ori = in->target[node][NIFFI_C_ORIENTATION];
+    uint32_t dir = in->target[node][NIFFI_C_DIRECTION];
+    uint32_t upv = in->target[node][NIFFI_C_UPVECTOR];
+    uint32_t pos = translate ? in->target[node][NIFFI_C_POSITION] : NIFF_NONE;
+    char name[220];
+    if (dir != NIFF_NONE) {
+        /* DIRC (DRUC with an UpVector): X at the target, after the node's rotations */
+        int up = upv != NIFF_NONE;
+        snprintf(name, sizeof name, "%s_Animation.%s", base, up ? "DRUC" : "DIRC");
+        float zero[6] = {0, 0, 0, 0, 0, 0};
+        n = nvfo_begin(&c->out, up ? "DRUC" : "DIRC", name);
+        nvfo_f32s(&c->out, zero, up ? 6u : 3u);
+        nvfo_nodes(&c->out, kids->v, kids->n);
+        nvfo_end(&c->out);
+        nvfo_ref_add(&c->out, 0, 3, n, 0, 0, NVFO_TAP_BIT | dir, 2, 0);
+        if (up) nvfo_ref_add(&c->out, 0, 3, n, 1, 0, NVFO_TAP_BIT | upv, 2, 0);
         kids->n = 0;
         nvfo_u32s_push(&c->out, kids, n);
     }
-    if (translate) {
+    if (ori != NIFF_NONE) {
+        /* ORIC: the target's world orientation replaces the node's rotations */
+        snprintf(name, sizeof name, "%s_Animation.ORIC", base);
+        float zero[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        n = nvfo_begin(&c->out, "ORIC", name);
+        nvfo_f32s(&c->out, zero, 9);
+        nvfo_nodes(&c->out, kids->v, kids->n);
+        nvfo_end(&c->out);
+        nvfo_ref_add(&c->out, 0, 9, n, 0, 0, NVFO_TAP_BIT | ori, 3, 0);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
+    } else {
+        /* rotations: the one applied last is the outermost */
+        uint32_t order = c->sample[node].anim_rot_mtx_order;
+        uint32_t axis[3] = {(order >> 16) & 0xffu, (order >> 8) & 0xffu, order & 0xffu};
+        int valid = 1;
+        for (int k = 0; k < 3; k++)
+            if (axis[k] < 1 || axis[k] > 3) valid = 0;
+        if (!valid || axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2]) {
+            axis[0] = 1;
+            axis[1] = 2;
+            axis[2] = 3;
+        }
+        for (int k = 0; k < 3; k++) {
+            n = step(c, node, (channel)(CH_ROT_X + (axis[k] - 1)), base, kids);
+            kids->n = 0;
+            nvfo_u32s_push(&c->out, kids, n);
+        }
+    }
+    if (pos != NIFF_NONE) {
+        /* POSC: the target's world position replaces the node's translation */
+        snprintf(name, sizeof name, "%s_Animation.POSC", base);
+        float zero[3] = {0, 0, 0};
+        n = nvfo_begin(&c->out, "POSC", name);
+        nvfo_f32s(&c->out, zero, 3);
+        nvfo_nodes(&c->out, kids->v, kids->n);
+        nvfo_end(&c->out);
+        nvfo_ref_add(&c->out, 0, 3, n, 0, 0, NVFO_TAP_BIT | pos, 2, 0);
+        kids->n = 0;
+        nvfo_u32s_push(&c->out, kids, n);
+    } else if (translate) {
         n = step(c, node, CH_TRANSLATE, base, kids);
         kids->n = 0;
         nvfo_u32s_push(&c->out, kids, n);
@@ -727,6 +779,12 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     for (uint32_t i = 0; i < c->view->material_num; i++) c->mtrl[i] = NIFF_NONE;
     for (uint32_t i = 0; i < c->view->texture_num; i++) c->txtr[i] = NIFF_NONE;
     for (uint32_t i = 0; i < f->light_list.light_num; i++) c->ltst[i] = NIFF_NONE;
+    /* constraint targets publish their transforms through an XFMI */
+    for (uint32_t n = 0; n < c->node_num; n++)
+        for (int k = 0; k < NIFFI_C_NUM; k++) {
+            uint32_t t = c->pose->internal_->target[n][k];
+            if (t < c->node_num) c->tap[t] = 0;
+        }
     /* the chains' plane and goal targets publish their positions through an XFMI */
     for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++) {
         const niffi_chain *ch = chain_at_root(c, f->obj_list.obj_num + i);
