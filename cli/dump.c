@@ -286,7 +286,7 @@ static int dump_json(const char *name, const niff_file *f, const void *data, siz
 {
     json_dump d;
     memset(&d, 0, sizeof d);
-    json_init(&d.w, stdout);
+    json_init_buffered(&d.w, stdout);
     niff_visitor v = {&d,
                       json_begin_struct_cb,
                       json_end_struct_cb,

@@ -10,6 +10,48 @@ void json_init(json_writer *w, FILE *out)
     w->out = out;
     w->depth = 0;
     w->has_item[0] = 0;
+    w->buffered = 0;
+    w->len = 0;
+}
+
+void json_init_buffered(json_writer *w, FILE *out)
+{
+    json_init(w, out);
+    w->buffered = 1;
+}
+
+static void flush(json_writer *w)
+{
+    if (w->len) fwrite(w->buf, 1, w->len, w->out);
+    w->len = 0;
+}
+
+/* n bytes of the document. */
+static void emit(json_writer *w, const void *p, size_t n)
+{
+    if (!w->buffered) {
+        fwrite(p, 1, n, w->out);
+        return;
+    }
+    if (n > sizeof w->buf - w->len) {
+        flush(w);
+        if (n > sizeof w->buf) {
+            fwrite(p, 1, n, w->out);
+            return;
+        }
+    }
+    memcpy(w->buf + w->len, p, n);
+    w->len += n;
+}
+
+static void emit_char(json_writer *w, char c)
+{
+    if (!w->buffered) {
+        fputc(c, w->out);
+        return;
+    }
+    if (w->len == sizeof w->buf) flush(w);
+    w->buf[w->len++] = c;
 }
 
 /* 1 for the bytes a JSON string holds as they are. */
@@ -29,16 +71,17 @@ static const unsigned char json_plain[256] = {
 static size_t escape_into(char *buf, size_t cap, const char *s)
 {
     static const char hex[] = "0123456789abcdef";
-    size_t n = 0, len = strlen(s);
-    if (len + 2 > cap) return 0;
     const unsigned char *p = (const unsigned char *)s;
-    while (n < len && json_plain[p[n]]) n++;
-    if (n == len) { /* nothing to escape: most keys and names */
+    size_t n = 0;
+    while (json_plain[p[n]]) n++; /* stops at the NUL, which is not plain */
+    if (!p[n]) {                  /* nothing to escape: most keys and names */
+        if (n + 2 > cap) return 0;
         buf[0] = '"';
-        memcpy(buf + 1, s, len);
-        buf[len + 1] = '"';
-        return len + 2;
+        memcpy(buf + 1, s, n);
+        buf[n + 1] = '"';
+        return n + 2;
     }
+    if (strlen(s) + 2 > cap) return 0;
     n = 0;
     buf[n++] = '"';
     for (; *p; p++) {
@@ -90,14 +133,27 @@ void json_write_escaped(FILE *out, const char *s)
     fputc('"', out);
 }
 
+/* json_write_escaped into the document. */
+static void write_escaped(json_writer *w, const char *s)
+{
+    char buf[256];
+    size_t n = escape_into(buf, sizeof buf, s);
+    if (n) {
+        emit(w, buf, n);
+        return;
+    }
+    flush(w);
+    json_write_escaped(w->out, s);
+}
+
 /* The separator and key that precede every item. */
 static void item(json_writer *w, const char *key)
 {
-    if (w->has_item[w->depth]) fputc(',', w->out);
+    if (w->has_item[w->depth]) emit_char(w, ',');
     w->has_item[w->depth] = 1;
     if (key) {
-        json_write_escaped(w->out, key);
-        fputc(':', w->out);
+        write_escaped(w, key);
+        emit_char(w, ':');
     }
 }
 
@@ -112,7 +168,7 @@ static void item_value(json_writer *w, const char *key, const char *val, size_t 
         size_t k = escape_into(buf + n, sizeof buf - n - vlen - 1, key);
         if (!k) { /* a long key */
             item(w, key);
-            fwrite(val, 1, vlen, w->out);
+            emit(w, val, vlen);
             return;
         }
         n += k;
@@ -120,7 +176,7 @@ static void item_value(json_writer *w, const char *key, const char *val, size_t 
     }
     w->has_item[w->depth] = 1;
     memcpy(buf + n, val, vlen);
-    fwrite(buf, 1, n + vlen, w->out);
+    emit(w, buf, n + vlen);
 }
 
 static void open_container(json_writer *w, const char *key, int bracket)
@@ -133,8 +189,9 @@ static void open_container(json_writer *w, const char *key, int bracket)
 
 static void close_container(json_writer *w, int bracket)
 {
-    fputc(bracket, w->out);
+    emit_char(w, (char)bracket);
     if (w->depth > 0) w->depth--;
+    if (w->depth == 0) flush(w);
 }
 
 void json_begin_object(json_writer *w, const char *key)
@@ -466,7 +523,7 @@ void json_diagnostic(json_writer *w, const niff_error *e)
 void json_string(json_writer *w, const char *key, const char *s)
 {
     item(w, key);
-    json_write_escaped(w->out, s);
+    write_escaped(w, s);
 }
 
 void json_hex(json_writer *w, const char *key, const void *data, size_t size)
@@ -475,20 +532,21 @@ void json_hex(json_writer *w, const char *key, const void *data, size_t size)
     item(w, key);
     static const char hex[] = "0123456789abcdef";
     char buf[512];
-    fputc('"', w->out);
+    emit_char(w, '"');
     for (size_t i = 0; i < size;) {
         size_t n = 0;
         for (; i < size && n < sizeof buf; i++) {
             buf[n++] = hex[p[i] >> 4];
             buf[n++] = hex[p[i] & 15];
         }
-        fwrite(buf, 1, n, w->out);
+        emit(w, buf, n);
     }
-    fputc('"', w->out);
+    emit_char(w, '"');
 }
 
 void json_finish(json_writer *w)
 {
-    fputc('\n', w->out);
+    emit_char(w, '\n');
+    flush(w);
     fflush(w->out);
 }

@@ -21,14 +21,25 @@
 
 #define JSON_MAX_DEPTH 64
 
+#define JSON_BUFFER 16384
+
 typedef struct json_writer {
     FILE *out;
     int depth;
     /* per open container: has it got an item yet (then the next needs a comma) */
     unsigned char has_item[JSON_MAX_DEPTH];
+    /* json_init_buffered: the text not yet written to `out` */
+    int buffered;
+    size_t len;
+    char buf[JSON_BUFFER];
 } json_writer;
 
 void json_init(json_writer *w, FILE *out);
+/* The same, but the text is collected here and written in large pieces: at
+ * the end of the document (the close of its outermost container) and at
+ * json_finish. Only for a caller that writes nothing else to `out` while
+ * the document is open. */
+void json_init_buffered(json_writer *w, FILE *out);
 
 /* `key` is the member name inside an object, NULL inside an array or for
  * the document itself. */
