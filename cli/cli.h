@@ -52,6 +52,13 @@ int cli_parse_n(int argc, char **argv, const cli_spec *spec, int *flag_set, cons
  * CLI_USAGE after printing the problem (no value, given twice, or missing). */
 int cli_take_output(int *argc, char **argv, const cli_spec *spec, const char **out);
 
+/* Writes model f to the output `out` (cli_write) as niff_write_memory makes
+ * it, checked first unless no_check: a checker error refuses it with the
+ * error printed and a hint naming `cmd` ("upgrade"), nothing written.
+ * Returns CLI_OK with *written the bytes, or CLI_INVALID (reported). */
+int cli_write_model(const char *cmd, const char *name, const niff_file *f, const char *out,
+                    int no_check, size_t *written);
+
 /* Prints "niff CMD: <message>" and "usage: niff CMD <usage>" to stderr and
  * returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)

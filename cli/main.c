@@ -14,19 +14,20 @@
 #endif
 
 /* X(name, one-line help): cli_<name>() in cli/<name>.c (help: here). One line per command. */
-#define CLI_COMMANDS(X)                                                               \
-    X(info, "what files hold: counts, envelopes, textures, node tree, animation")     \
-    X(dump, "every field of files, as text or JSON")                                  \
-    X(rewrite, "read a file and write it again (atomically, byte for byte)")          \
-    X(check, "check files against the NIFF rules (compiler-style diagnostics)")       \
-    X(pose, "the scene posed at a time: OBJ, or node matrices and envelopes as JSON") \
-    X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")       \
-    X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")       \
-    X(render, "a PNG picture of the posed scene, or a contact sheet of its frames")   \
-    X(view, "one HTML page that shows the file in a browser (three.js, offline)")     \
-    X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")         \
-    X(build, "a NIFF file from the JSON of niff dump --json (edit, then build)")      \
-    X(upgrade, "a NIFF 1.0 file as NIFF 2.0 (niff1to2); 2.0 files are copied")        \
+#define CLI_COMMANDS(X)                                                                  \
+    X(info, "what files hold: counts, envelopes, textures, node tree, animation")        \
+    X(dump, "every field of files, as text or JSON")                                     \
+    X(rewrite, "read a file and write it again (atomically, byte for byte)")             \
+    X(check, "check files against the NIFF rules (compiler-style diagnostics)")          \
+    X(pose, "the scene posed at a time: OBJ, or node matrices and envelopes as JSON")    \
+    X(export, "the file as glTF 2.0 (.glb or .gltf): meshes, skins, animation")          \
+    X(import, "a rigged model read by Assimp (glTF, FBX, .x, ...) as NIFF 2.0")          \
+    X(render, "a PNG picture of the posed scene, or a contact sheet of its frames")      \
+    X(view, "one HTML page that shows the file in a browser (three.js, offline)")        \
+    X(to_nvf, "the file as NVF, the format Nintendo's N64 NVF runtime loads")            \
+    X(build, "a NIFF file from the JSON of niff dump --json (edit, then build)")         \
+    X(upgrade, "a NIFF 1.0 file as NIFF 2.0 (niff1to2); 2.0 files are copied")           \
+    X(optimize, "a smaller file that shows the same: merged entries, ordered triangles") \
     X(help, "the commands, or one command's arguments (niff help COMMAND)")
 
 #define CLI_DECLARE_(name, help) int cli_##name(int argc, char **argv);

@@ -88,23 +88,9 @@ int cli_upgrade(int argc, char **argv)
         rc = cli_write(out, data, size);
         if (rc == CLI_OK && want_json) report_json(name, out, &r, size, size);
     } else {
-        niff_write_opts wo = {.flags = no_check ? NIFF_WRITE_NO_CHECK : NIFF_WRITE_CHECK};
-        size_t n = niff_write_memory(f, &wo, NULL, 0, &err);
-        void *bytes = n ? malloc(n) : NULL;
-        if (n && !bytes) {
-            cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
-        } else if (n && niff_write_memory(f, &wo, bytes, n, &err) == n) {
-            rc = cli_write(out, bytes, n);
-            if (rc == CLI_OK && want_json) report_json(name, out, &r, size, n);
-        } else {
-            cli_print_diagnostic(stderr, name, &err);
-            if (err.code >= NIFF_E_WRITE_REFUSED && err.code < NIFF_E_IMPORT_SOURCE)
-                fprintf(stderr,
-                        "niff upgrade: %s: the upgraded file has checker errors; nothing "
-                        "written (niff upgrade --no-check writes it)\n",
-                        name);
-        }
-        free(bytes);
+        size_t n;
+        rc = cli_write_model("upgrade", name, f, out, no_check, &n);
+        if (rc == CLI_OK && want_json) report_json(name, out, &r, size, n);
     }
     niff_free(f);
     free(data);

@@ -21,7 +21,7 @@ declare -A rank=([util]=0 [format]=1 [rules]=2 [check]=3 [build]=3 [eval]=3 [con
 declare -A public=([check.h]=check [build.h]=build [eval.h]=eval [view.h]=convert
     [gltf.h]=convert [wavefront.h]=convert [import.h]=import [n64.h]=import [visit.h]=format
     [nvf.h]=nvf [render.h]=render [json.h]=api
-    [upgrade.h]=edit)
+    [upgrade.h]=edit [optimize.h]=edit)
 bad=0
 complain() {
     echo "layers: $*" >&2

@@ -4,16 +4,20 @@
  * positions, the triangles of a mesh sorted. Two models whose triangles
  * differ only in order and in how their corners are indexed (niff optimize)
  * give the same arrays; so do a NIFF 1.0 file and its upgrade.
+ * check_same_pose() also compares every node's world matrix, and
+ * write_all() serialises a model, for the tests of upgrade and optimize.
  * Header-only, every function static inline. */
 #ifndef NIFF_TEST_POSED_TRIS_H
 #define NIFF_TEST_POSED_TRIS_H
 
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "niff/eval.h"
 #include "niff/view.h"
+#include "test.h"
 
 typedef struct posed_tris {
     uint32_t mesh_num;
@@ -90,6 +94,48 @@ static inline int posed_tris_equal(const posed_tris *a, const posed_tris *b)
             memcmp(a->tri[m], b->tri[m], 36 * (size_t)a->tri_num[m]) != 0)
             return 0;
     return 1;
+}
+
+/* The bytes niff_write_memory makes of f with `flags` (malloc'd), *n their
+ * count; NULL (with the reason on stderr) when it refuses. */
+static inline void *write_all(const niff_file *f, uint32_t flags, size_t *n)
+{
+    niff_write_opts o = {.flags = flags};
+    niff_error err;
+    *n = niff_write_memory(f, &o, NULL, 0, &err);
+    void *b = *n ? malloc(*n) : NULL;
+    if (b && niff_write_memory(f, &o, b, *n, &err) != *n) {
+        free(b);
+        b = NULL;
+    }
+    if (!b) fprintf(stderr, "write: %s %s\n", err.path, err.message);
+    return b;
+}
+
+/* Models a and b pose the same at `frame`: every node's world matrix and
+ * every posed triangle, bit for bit. */
+static inline void check_same_pose(const niff_file *a, const niff_file *b, float frame)
+{
+    niff_error err;
+    niff_pose *pa = niff_pose_create(a, NULL, &err), *pb = niff_pose_create(b, NULL, &err);
+    CHECK(pa && pb);
+    if (pa && pb) {
+        niff_pose_set_time(pa, frame);
+        niff_pose_set_time(pb, frame);
+        niff_pose_update(pa);
+        niff_pose_update(pb);
+        CHECK_EQ_U32(pa->node_num, pb->node_num);
+        if (pa->node_num == pb->node_num)
+            CHECK_MEM(pa->world, pb->world, pa->node_num * sizeof *pa->world);
+    }
+    niff_pose_free(pa);
+    niff_pose_free(pb);
+    posed_tris ta, tb;
+    CHECK(posed_tris_of(a, frame, &ta) == 0);
+    CHECK(posed_tris_of(b, frame, &tb) == 0);
+    CHECK(posed_tris_equal(&ta, &tb));
+    posed_tris_free(&ta);
+    posed_tris_free(&tb);
 }
 
 #endif

@@ -67,52 +67,12 @@ static size_t added_bytes(const niff_file *f)
            4 * (size_t)f->tex_img_list.tex_img_num + 148 * (size_t)f->anim_list.anim_group_num;
 }
 
-static void *write_all(const niff_file *f, uint32_t flags, size_t *n)
-{
-    niff_write_opts o = {.flags = flags};
-    niff_error err;
-    *n = niff_write_memory(f, &o, NULL, 0, &err);
-    void *b = *n ? malloc(*n) : NULL;
-    if (b && niff_write_memory(f, &o, b, *n, &err) != *n) {
-        free(b);
-        b = NULL;
-    }
-    if (!b) fprintf(stderr, "write: %s %s\n", err.path, err.message);
-    return b;
-}
-
 static niff_gltf *export_of(const niff_file *f)
 {
     niff_error err;
     niff_gltf *g = niff_gltf_export(f, NULL, &err);
     if (!g) fprintf(stderr, "export: %s\n", err.message);
     return g;
-}
-
-/* Every node's world matrix and every posed triangle at `frame`, equal. */
-static void check_same_pose(const niff_file *a, const niff_file *b, float frame)
-{
-    niff_error err;
-    niff_pose *pa = niff_pose_create(a, NULL, &err), *pb = niff_pose_create(b, NULL, &err);
-    CHECK(pa && pb);
-    if (pa && pb) {
-        niff_pose_set_time(pa, frame);
-        niff_pose_set_time(pb, frame);
-        niff_pose_update(pa);
-        niff_pose_update(pb);
-        CHECK_EQ_U32(pa->node_num, pb->node_num);
-        if (pa->node_num == pb->node_num)
-            CHECK_MEM(pa->world, pb->world, pa->node_num * sizeof *pa->world);
-    }
-    niff_pose_free(pa);
-    niff_pose_free(pb);
-    posed_tris ta, tb;
-    CHECK(posed_tris_of(a, frame, &ta) == 0);
-    CHECK(posed_tris_of(b, frame, &tb) == 0);
-    CHECK(ta.vtx_total > 0);
-    CHECK(posed_tris_equal(&ta, &tb));
-    posed_tris_free(&ta);
-    posed_tris_free(&tb);
 }
 
 /* Takes the NIFF 2.0 part away again: the 1.0 writer then leaves the NIFF

@@ -11,9 +11,4 @@
 int niffi_n64_fit_textures(niff_file *f, const niff_n64_fit_opts *o, niff_n64_fit_report *r,
                            niff_error *err);
 
-/* The built-in triangle order for a cache-entry buffer (n64_fit.c);
- * 0, or -1 out of memory. */
-int niffi_n64_greedy_order(const niff_allocator *a, const uint32_t *tri, uint32_t tri_num,
-                           uint32_t vtx_num, uint32_t cache, uint32_t *order);
-
 #endif

@@ -13,6 +13,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "niff/niff.h"
+
 /* ---- coordinates ------------------------------------------------------------------ */
 
 /* A position is stored as a signed 16-bit integer after multiplying by the
@@ -106,6 +108,33 @@ typedef struct niffi_n64_loads {
  * nothing is written). No allocation. */
 int niffi_n64_batches(const uint32_t *tri, size_t tri_num, uint32_t cache, niffi_n64_batch *batch,
                       uint32_t *vtx, niffi_n64_loads *out);
+
+/* ---- triangle orders for the vertex buffer ----------------------------------------- */
+
+/* Orders tri_num triangles (3 vertex ids each, ids 0 .. vtx_num - 1 at
+ * `position`, 3 floats each) for a `cache`-entry buffer: order[k] = the
+ * triangle drawn k-th. 0, or -1 to keep the order. The same type as
+ * niff_n64_order_fn (niff/n64.h) and niff_optimize_opts.order. */
+typedef int (*niffi_n64_order_fn)(void *user, const uint32_t *tri, uint32_t tri_num,
+                                  const float *position, uint32_t vtx_num, uint32_t cache,
+                                  uint32_t *order);
+
+/* The built-in order: batches grown one triangle at a time, each time the
+ * unused triangle that shares vertices with the batch and needs the fewest
+ * new ones (the lowest index on a tie), a new batch from the first unused
+ * triangle when none fits. 0, or -1 out of memory. */
+int niffi_n64_greedy_order(const niff_allocator *a, const uint32_t *tri, uint32_t tri_num,
+                           uint32_t vtx_num, uint32_t cache, uint32_t *order);
+
+/* The order with the fewest vertex loads (niffi_n64_batches) of: the order
+ * as it is, the built-in one and fn's (NULL: none; an answer that is no
+ * permutation is ignored), the earlier on a tie, into order; *before and
+ * *after the loads of the order as it is and of the one chosen. 0, or -1
+ * out of memory. */
+int niffi_n64_best_order(const niff_allocator *a, const uint32_t *id, uint32_t tri_num,
+                         const float *position, uint32_t vtx_num, uint32_t cache,
+                         niffi_n64_order_fn fn, void *user, uint32_t *order, uint64_t *before,
+                         uint64_t *after);
 
 /* gsSPVertex commands for a batch of vtx_num vertices when one command loads
  * at most vtx_load (0: NIFFI_N64_VTX_LOAD_DEFAULT). */
