@@ -157,6 +157,8 @@ static void expect(const niff_check_result *r, const niff_check_result *base, co
             wanted |= d->code == w[k].code && strcmp(d->path, w[k].path) == 0;
         if (wanted || in_baseline(base, d)) continue;
         if (d->code == NIFF_E_UNREFERENCED_GROUP || d->code == NIFF_E_UNREFERENCED_NODE) continue;
+        /* after a reading error, how far check read on (tests/test_damage_lists.c) */
+        if (d->code == NIFF_E_READ_ON) continue;
         char line[700];
         niff_check_format(d, line, sizeof line);
         TEST_FAIL_("unexpected %s", line);

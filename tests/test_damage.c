@@ -11,7 +11,8 @@
  *
  * What is asserted beyond "no crash":
  *  - a failed read has a code, a message and an offset inside the data, and
- *    niff_check_memory reports exactly that error as its only diagnostic;
+ *    niff_check_memory reports that error and, where the FileHeader gives the
+ *    list sizes, what it found reading on (W1004 once), else that error alone;
  *  - a truncated file fails with the exact code and offset the layout
  *    gives: inside the FileHeader, at its size word or the word cut off; after
  *    it, at file_size (E0108). With file_size patched to the new length it
@@ -77,7 +78,7 @@ typedef struct subject {
     uint32_t header_size;              /* file_header_num_byte */
     size_t bound[NIFF_LIST_COUNT + 2]; /* end of the FileHeader, list starts, end of data */
     int bound_num;
-    long reads, cuts, words, failures, failed_checks;
+    long reads, cuts, words, failures, failed_checks, read_on;
 } subject;
 
 /* ---- one damaged input ---------------------------------------------------------- */
@@ -99,15 +100,23 @@ static niff_code damaged(subject *s, const uint8_t *d, size_t n, const char *wha
                            s->name, what, at, (int)err.code, err.offset, err.has_offset,
                            err.message);
         }
+        /* check reports the reader's error, then reads on past it (W1004) where the
+         * FileHeader gives the list sizes; a file it cannot read on in has that one error */
         niff_check_result r;
         int rc = niff_check_memory(d, n, NULL, &r);
-        if (rc != 1 || r.diag_num != 1 || r.error_num != 1 || r.diag[0].code != err.code ||
-            r.diag[0].offset != err.offset) {
+        int found = 0, read_on = 0;
+        for (uint32_t i = 0; i < r.diag_num; i++) {
+            found |= r.diag[i].code == err.code && r.diag[i].offset == err.offset;
+            read_on += r.diag[i].code == NIFF_E_READ_ON;
+        }
+        int alone = r.diag_num == 1 && r.error_num == 1;
+        if (rc != 1 || !found || read_on > 1 || (!read_on && !alone)) {
             if (s->failures++ < 5)
                 TEST_FAIL_("%s, %s at 0x%zx: niff_check_memory rc %d with %u diagnostics, "
-                           "not the reader's error %d at %u",
+                           "not the reader's error %d at %u (and W1004 once, or nothing else)",
                            s->name, what, at, rc, r.diag_num, (int)err.code, err.offset);
         }
+        s->read_on += read_on;
         niff_diag_list_free(&r);
         return err.code;
     }

@@ -57,6 +57,7 @@
     X(JSON_SYNTAX, 1001, ERROR, "the text is not JSON")                                   \
     X(JSON_VALUE, 1002, ERROR, "a JSON value is not what its field holds")                \
     X(JSON_MEMBER, 1003, ERROR, "a JSON member is missing or unknown")                    \
+    X(READ_ON, 1004, WARNING, "check read on past a damaged structure")                   \
     X(UPGRADE_INPUT, 1010, ERROR, "the model cannot be upgraded to NIFF 2.0")             \
     X(OPTIMIZE_INPUT, 1011, ERROR, "an index niff optimize would follow is out of range") \
     /* rendering: what a picture cannot be made with */                                   \

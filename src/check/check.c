@@ -11,6 +11,7 @@
 
 #include "check/check_internal.h"
 #include "check/serialised.h"
+#include "format/raw.h"
 #include "format/write.h"
 #include "util/alloc.h"
 #include "util/diag.h"
@@ -191,6 +192,44 @@ static void run_rules(niffi_check *c, const niff_file *f)
     if (c->target == NIFF_TARGET_N64) niffi_check_n64(c, &c->n64);
 }
 
+/* A file the reader rejected with `first`, a reading error (01xx): every
+ * other list is read on its own, from where the FileHeader's sizes put it
+ * (niffi_read_salvage), and its errors reported; when every list reads, the
+ * rules run on them. W1004 says how far it got (docs/decisions.md). */
+static void read_on(niffi_check *c, const niff_read_opts *ro, const void *data, size_t size,
+                    const niff_error *first)
+{
+    niffi_salvage *s = niffi_malloc(c->alloc, sizeof *s);
+    if (!s) {
+        c->oom = 1;
+        return;
+    }
+    niff_file *g = niffi_read_salvage(data, size, ro, first, s);
+    if (g) {
+        for (int i = 0; i < s->fault_num; i++) niffi_check_add_error(c, &s->fault[i]);
+        if (s->damaged_num == 0 && !s->incomplete) {
+            c->data = data;
+            c->size = size;
+            run_rules(c, g);
+            niffi_check_add(c, NIFF_E_READ_ON, 0, 0, "",
+                            "read on past the fault: all %d lists read, and every rule was run "
+                            "on them",
+                            s->lists);
+        } else if (!s->incomplete) {
+            char names[NIFF_MESSAGE_MAX / 2] = "";
+            for (int i = 0; i < s->damaged_num; i++)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", i ? ", " : "",
+                         niff_list_name(s->damaged[i]));
+            niffi_check_add(c, NIFF_E_READ_ON, 0, 0, "",
+                            "read on past the fault: %d of %d lists read, %d damaged (%s); the "
+                            "rules over the model were not run",
+                            s->lists - s->damaged_num, s->lists, s->damaged_num, names);
+        }
+        niff_free(g);
+    }
+    niffi_free(c->alloc, s);
+}
+
 /* Read `data`; a failure becomes the diagnostic. */
 static void check_bytes(niffi_check *c, const void *data, size_t size)
 {
@@ -200,6 +239,11 @@ static void check_bytes(niffi_check *c, const void *data, size_t size)
     niff_file *g = niff_read_memory(data, size, &ro, &err);
     if (!g) {
         niffi_check_add_error(c, &err);
+        /* damage: a reading error, or a count so large that it passes the limit */
+        int damage = (err.code > NIFF_E_OK && err.code < NIFF_E_LIMIT_FILE_SIZE &&
+                      err.code != NIFF_E_NOT_NIFF) ||
+                     err.code == NIFF_E_LIMIT_COUNT;
+        if (damage && !c->serialised) read_on(c, &ro, data, size, &err);
         return;
     }
     c->data = data;

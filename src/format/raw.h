@@ -46,4 +46,23 @@ typedef struct niffi_split {
 /* 0, or -1 with *err set (the FileHeader gives no list sizes). */
 int niffi_split_lists(const uint8_t *data, size_t size, niffi_split *s, niff_error *err);
 
+/* What reading on past a damaged list found (niffi_read_salvage). */
+typedef struct niffi_salvage {
+    const niff_error *first; /* the reader's error: its list is not read again */
+    int lists;               /* lists in the split */
+    int damaged_num;         /* ... that did not read */
+    niff_list_id damaged[NIFF_LIST_COUNT + 1];
+    int fault_num; /* the errors of the lists read again */
+    niff_error fault[NIFF_LIST_COUNT + 1];
+    int incomplete; /* out of memory or a limit: it stopped */
+} niffi_salvage;
+
+/* For a file the reader rejected with `first`: the model of the FileHeader
+ * (as far as it reads) and of every list of the split (niffi_split_lists)
+ * that reads on its own, in file order; the list `first` is in and every
+ * list that fails are absent, and their errors are in out->fault. NULL when
+ * the FileHeader does not give the list sizes or its version is unknown. */
+niff_file *niffi_read_salvage(const void *data, size_t size, const niff_read_opts *opts,
+                              const niff_error *first, niffi_salvage *out);
+
 #endif

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "format/raw.h"
 #include "format/schema.h"
 #include "niff/raw.h"
 #include "util/arena.h"
@@ -37,7 +38,7 @@ typedef struct rd {
     int failed;
     niffi_path path;
     /* for niff_read_prefix: the FileHeader read whole; the list being read */
-    int header_read;
+    int header_read, version_ok;
     size_t list_start;
     int list_id;
 } rd;
@@ -677,32 +678,38 @@ static int find_list(uint32_t tag, niff_list_id *id)
     return 0;
 }
 
-static int read_lists(rd *r)
+/* The list at r->pos, into the model; `seen` marks the lists read. */
+static int read_list_at(rd *r, int *seen)
 {
     niff_file *f = r->f;
+    niffi_path_reset(&r->path);
+    r->list_start = r->pos;
+    r->list_id = -1;
+    if (!need(r, 4)) return 0;
+    uint32_t tag = niffi_be32(r->data + r->pos);
+    niff_list_id id;
+    if (!find_list(tag, &id))
+        return fail_at(r, NIFF_E_UNKNOWN_LIST, r->pos, "0x%08x is not a list tag", tag);
+    const niffi_list_desc *d = &niffi_lists[id];
+    niffi_path_push(&r->path, d->name, NIFFI_PATH_NO_INDEX);
+    if (seen[id])
+        return fail_at(r, NIFF_E_DUPLICATE_LIST, r->pos, "%s appears a second time", d->name);
+    if (id >= NIFF_LIST_FIRST_NIFF2 && !r->niff2)
+        return fail_at(r, NIFF_E_NIFF2_LIST_IN_NIFF1, r->pos,
+                       "%s is a NIFF 2.0 list, but the version is 0x%08x", d->name,
+                       f->file_header.version);
+    seen[id] = 1;
+    r->list_id = (int)id;
+    if (!read_struct(r, d->type, (uint8_t *)f + d->model_member)) return 0;
+    f->list_order[f->list_order_num++] = id;
+    return 1;
+}
+
+static int read_lists(rd *r)
+{
     int seen[NIFF_LIST_COUNT] = {0};
-    while (!r->failed && r->pos < r->end) {
-        niffi_path_reset(&r->path);
-        r->list_start = r->pos;
-        r->list_id = -1;
-        if (!need(r, 4)) return 0;
-        uint32_t tag = niffi_be32(r->data + r->pos);
-        niff_list_id id;
-        if (!find_list(tag, &id))
-            return fail_at(r, NIFF_E_UNKNOWN_LIST, r->pos, "0x%08x is not a list tag", tag);
-        const niffi_list_desc *d = &niffi_lists[id];
-        niffi_path_push(&r->path, d->name, NIFFI_PATH_NO_INDEX);
-        if (seen[id])
-            return fail_at(r, NIFF_E_DUPLICATE_LIST, r->pos, "%s appears a second time", d->name);
-        if (id >= NIFF_LIST_FIRST_NIFF2 && !r->niff2)
-            return fail_at(r, NIFF_E_NIFF2_LIST_IN_NIFF1, r->pos,
-                           "%s is a NIFF 2.0 list, but the version is 0x%08x", d->name,
-                           f->file_header.version);
-        seen[id] = 1;
-        r->list_id = (int)id;
-        if (!read_struct(r, d->type, (uint8_t *)f + d->model_member)) return 0;
-        f->list_order[f->list_order_num++] = id;
-    }
+    while (!r->failed && r->pos < r->end)
+        if (!read_list_at(r, seen)) return 0;
     return !r->failed;
 }
 
@@ -767,6 +774,7 @@ static int read_file_header(rd *r)
                        "0x%08x: NIFF version 0x%04x, expected 0x0100 or 0x0200", version, niff);
     }
     r->niff2 = niff == NIFF_VERSION_2_0;
+    r->version_ok = 1;
     if (!read_struct(r, &niffi_t_file_header, h)) return 0;
     r->header_read = 1;
     r->list_start = h->file_header_num_byte;
@@ -784,8 +792,10 @@ static int read_file_header(rd *r)
 
 /* The model of `data`; with `extent` (niff_read_prefix), what read whole
  * before a fault after the FileHeader, and how far the reading went. */
+static void read_on(rd *r, const niffi_split *sp, const niff_error *first, niffi_salvage *out);
+
 static niff_file *read_model(const void *data, size_t size, const niff_read_opts *opts,
-                             niff_error *err, niff_read_extent *extent)
+                             niff_error *err, niff_read_extent *extent, niffi_salvage *salvage)
 {
     if (extent) extent->complete = extent->read = 0;
     niffi_error_clear(err);
@@ -823,6 +833,20 @@ static niff_file *read_model(const void *data, size_t size, const niff_read_opts
     r.err = err;
     r.max_count = o.max_count;
     r.list_id = -1;
+    if (salvage) {
+        niffi_split sp;
+        niff_error e;
+        if (!read_file_header(&r) && !r.version_ok) {
+            niff_free(f);
+            return NULL;
+        }
+        if (niffi_split_lists(data, size, &sp, &e) != 0) {
+            niff_free(f);
+            return NULL;
+        }
+        read_on(&r, &sp, salvage->first, salvage);
+        return f;
+    }
     if (!read_file_header(&r) || !read_lists(&r)) {
         if (extent) {
             size_t got =
@@ -847,7 +871,7 @@ static niff_file *read_model(const void *data, size_t size, const niff_read_opts
 niff_file *niff_read_memory(const void *data, size_t size, const niff_read_opts *opts,
                             niff_error *err)
 {
-    return read_model(data, size, opts, err, NULL);
+    return read_model(data, size, opts, err, NULL, NULL);
 }
 
 niff_file *niff_read_prefix(const void *data, size_t size, const niff_read_opts *opts,
@@ -855,10 +879,61 @@ niff_file *niff_read_prefix(const void *data, size_t size, const niff_read_opts 
 {
     niff_read_extent own_extent;
     niff_error own;
-    return read_model(data, size, opts, err ? err : &own, extent ? extent : &own_extent);
+    return read_model(data, size, opts, err ? err : &own, extent ? extent : &own_extent, NULL);
 }
 
 void niff_free(niff_file *file)
 {
     if (file) niffi_arena_free(file->arena_);
+}
+
+/* ---- reading on past a damaged list (niff check) ----------------------------- */
+
+static int in_part(const niffi_part *p, const niff_error *e)
+{
+    return e && e->has_offset && e->offset >= p->start && e->offset - p->start < p->size;
+}
+
+/* Every list of the split but the one the first fault is in, each from its
+ * own start with the whole data as its bound, as read_lists would. */
+static void read_on(rd *r, const niffi_split *sp, const niff_error *first, niffi_salvage *out)
+{
+    int seen[NIFF_LIST_COUNT] = {0};
+    for (int i = 0; i < sp->part_num; i++) {
+        const niffi_part *p = &sp->part[i];
+        if (p->kind != NIFFI_PART_LIST) continue;
+        out->lists++;
+        if (in_part(p, first)) {
+            out->damaged[out->damaged_num++] = p->list;
+            continue;
+        }
+        niff_error *e = &out->fault[out->fault_num];
+        niffi_error_clear(e);
+        r->err = e;
+        r->failed = 0;
+        r->pos = p->start;
+        r->end = r->size;
+        r->end_code = NIFF_E_TRUNCATED;
+        r->end_size_name = NULL;
+        r->end_depth = 0;
+        if (read_list_at(r, seen)) continue;
+        if (r->list_id >= 0)
+            memset((uint8_t *)r->f + niffi_lists[r->list_id].model_member, 0,
+                   niffi_lists[r->list_id].type->struct_size);
+        out->damaged[out->damaged_num++] = r->list_id >= 0 ? (niff_list_id)r->list_id : p->list;
+        out->fault_num++;
+        if (e->code == NIFF_E_OUT_OF_MEMORY || e->code == NIFF_E_LIMIT_ALLOC) {
+            out->incomplete = 1;
+            return;
+        }
+    }
+}
+
+niff_file *niffi_read_salvage(const void *data, size_t size, const niff_read_opts *opts,
+                              const niff_error *first, niffi_salvage *out)
+{
+    memset(out, 0, sizeof *out);
+    out->first = first;
+    niff_error e; /* what reading the FileHeader again finds: `first` already says it */
+    return read_model(data, size, opts, &e, NULL, out);
 }
