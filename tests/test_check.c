@@ -1611,6 +1611,42 @@ static void test_anim_constraint(void)
     bytes_free(&b);
 }
 
+/* W0607 covers the NIFF 2.0 channel keys (issue 20, section 4): arm_bend's
+ * last shoulder key (RotateY, frame 30) set to 0x7fffffff in the bytes is a
+ * warning at that key's word (before: nothing), counted from the group's key
+ * before it (frame 15). */
+static void test_far_channel_key(void)
+{
+    niff_error err;
+    niff_file *f = make_arm_bend(&err);
+    if (!f) TEST_FAIL_("make_arm_bend: %s: %s", err.path, err.message);
+    bytes b = fresh(f);
+    if (!b.g) return;
+    const niff_anim_group *g = &b.g->anim_list.anim_group[0];
+    CHECK_EQ_U32(g->rotate_y_num, 3);
+    uint32_t at = OFF(b.g, niffi_t_anim_group, g, niff_anim_group, rotate_y, 2) +
+                  (uint32_t)offsetof(niff_rotate_key, key);
+    patch(&b, at, 30, 0x7fffffff);
+    niff_check_result base;
+    niff_check(b.g, NULL, &base); /* the unpatched model */
+    expect_bytes(&b, &base, WANT1(KEY_FRAME_FAR, at, "AnimList.anim_group[0].rotate_y[2].key"), 0);
+    niff_check_result r;
+    niff_check_memory(b.data, b.size, NULL, &r);
+    int seen = 0;
+    for (uint32_t i = 0; i < r.diag_num; i++) {
+        if (r.diag[i].code != NIFF_E_KEY_FRAME_FAR) continue;
+        seen++;
+        CHECK_EQ_U32(r.diag[i].offset, at);
+        CHECK_STR(r.diag[i].message, "frame 2147483647 is 2147483632 frames after the group's key "
+                                     "before it, frame 15 (at 30 frames a second 1.99e+04 hours "
+                                     "more); every frame up to it is played and sampled");
+    }
+    CHECK_EQ_INT(seen, 1);
+    niff_diag_list_free(&r);
+    niff_diag_list_free(&base);
+    bytes_free(&b);
+}
+
 /* ---- plumbing ------------------------------------------------------------------------ */
 
 static void test_sorted_and_formatted(void)
@@ -1764,6 +1800,7 @@ int main(void)
     RUN(test_mat_tex_num);
     RUN(test_joint_link);
     RUN(test_anim_constraint);
+    RUN(test_far_channel_key);
     RUN(test_sorted_and_formatted);
     RUN(test_codes_documented);
 

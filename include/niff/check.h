@@ -27,8 +27,9 @@ extern "C" {
 
 /* Default tolerance of the per-vertex weight sum, in percent points. */
 #define NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE 0.5f
-/* W0607: a KEY Anim whose frame is more than this many frames after the
- * AnimGroup's next lower key frame (or frame 0): over 36 minutes at 30
+/* W0607: a KEY Anim or NIFF 2.0 channel key whose frame is more than this
+ * many frames after the AnimGroup's next lower key frame of either kind (or
+ * frame 0; a TriGroup KEY area's key likewise in its area): over 36 minutes at 30
  * frames a second, where a player or exporter samples every frame between. */
 #define NIFF_CHECK_FAR_KEY_FRAMES 65536u
 

@@ -138,40 +138,79 @@ static void anim_constraints(niffi_check *c)
     }
 }
 
+/* One key of an AnimGroup: a KEY Anim (src 0) or a key of a NIFF 2.0
+ * channel (src: 1 + the index of its key list in the schema's fields). */
 typedef struct key_frame {
-    uint32_t frame, anim;
+    uint32_t frame, src, index;
 } key_frame;
 
 static int by_frame(const void *a, const void *b)
 {
     const key_frame *x = a, *y = b;
-    return x->frame < y->frame ? -1 : x->frame > y->frame ? 1 : x->anim < y->anim ? -1 : 1;
+    if (x->frame != y->frame) return x->frame < y->frame ? -1 : 1;
+    if (x->src != y->src) return x->src < y->src ? -1 : 1;
+    return x->index < y->index ? -1 : x->index > y->index ? 1 : 0;
 }
 
-/* W0607: a KEY Anim far beyond the AnimGroup's other keys (one frame set to
- * 0x7fffffff made a 68 KB file a 300 MB glTF, every frame sampled). */
+/* The member of a channel key record's frame word ("key"), or NIFFI_NO_MEMBER. */
+static uint16_t record_key_member(const niffi_type *t)
+{
+    for (const niffi_field *fd = t->fields; fd->kind != NIFFI_END; fd++)
+        if (strcmp(fd->name, "key") == 0) return fd->member;
+    return NIFFI_NO_MEMBER;
+}
+
+/* W0607: a key far beyond the AnimGroup's other keys (one frame set to
+ * 0x7fffffff made a 68 KB file a 300 MB glTF, every frame sampled). The
+ * group's keys are its KEY Anims and the keys of its NIFF 2.0 channel key
+ * lists (the schema's RECS fields), all in frame order. */
 static void key_frames(niffi_check *c)
 {
     if (!niffi_check_wants(c, NIFF_E_KEY_FRAME_FAR)) return;
     const niff_file *f = c->f;
+    const niffi_field *fields = niffi_t_anim_group.fields;
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
-        key_frame *k = niffi_malloc(c->alloc, (size_t)(g->anim_num ? g->anim_num : 1) * sizeof *k);
+        size_t total = g->anim_num;
+        for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++)
+            if (fd->kind == NIFFI_RECS) total += niffi_field_count(fd, g);
+        key_frame *k = niffi_malloc(c->alloc, (total ? total : 1) * sizeof *k);
         if (!k) {
             c->oom = 1;
             return;
         }
-        uint32_t n = 0;
+        size_t n = 0;
         for (uint32_t a = 0; a < g->anim_num; a++)
-            if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY) k[n++] = (key_frame){g->anim[a].key, a};
+            if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY)
+                k[n++] = (key_frame){g->anim[a].key, 0, a};
+        for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++) {
+            if (fd->kind != NIFFI_RECS) continue;
+            const uint8_t *arr = *(const uint8_t *const *)niffi_member(g, fd->member);
+            uint16_t km = record_key_member(fd->type);
+            uint32_t cnt = niffi_field_count(fd, g);
+            for (uint32_t j = 0; arr && km != NIFFI_NO_MEMBER && j < cnt; j++) {
+                uint32_t frame = niffi_get_u32(arr + (size_t)j * fd->type->struct_size, km);
+                k[n++] = (key_frame){frame, (uint32_t)(fd - fields) + 1, j};
+            }
+        }
         qsort(k, n, sizeof *k, by_frame);
-        for (uint32_t j = 0; j < n; j++) {
+        for (size_t j = 0; j < n; j++) {
             uint32_t prev = j ? k[j - 1].frame : 0;
             if (k[j].frame - prev <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
             niffi_at group, at;
             niffi_at_set(&group, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
-            niffi_at_set(&at, &niffi_t_anim_key, &g->anim[k[j].anim], &group, "anim", k[j].anim);
-            niffi_check_field(c, NIFF_E_KEY_FRAME_FAR, &at, NIFFI_F(niff_anim, key), NIFF_NONE,
+            size_t member = offsetof(niff_anim, key);
+            if (k[j].src == 0) {
+                niffi_at_set(&at, &niffi_t_anim_key, &g->anim[k[j].index], &group, "anim",
+                             k[j].index);
+            } else {
+                const niffi_field *fd = &fields[k[j].src - 1];
+                uint32_t base = 0;
+                niffi_field_offset(f, &niffi_t_anim_group, g, fd->member, k[j].index, &base);
+                niffi_at_set_record(&at, base, &group, fd->name, k[j].index);
+                member = record_key_member(fd->type);
+            }
+            niffi_check_field(c, NIFF_E_KEY_FRAME_FAR, &at, member, "key", NIFF_NONE,
                               "frame %u is %u frames after %s %u (at 30 frames a second %.3g "
                               "hours more); every frame up to it is played and sampled",
                               k[j].frame, k[j].frame - prev,
