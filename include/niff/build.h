@@ -58,9 +58,6 @@ extern "C" {
 #define NIFF_OBJ_RENDER_PRI_OPA_SURF     0x00d00000u
 #define NIFF_SHAPE_TYPE_ZB               0x4u
 #define NIFF_SHAPE_TYPE_CULL_BACK        0x10u
-#define NIFF_USE_SHAPE_MAT               0x80000000u
-#define NIFF_MAT_SHADE_LIGHT_GLOBAL      0x2u
-#define NIFF_MAT_SHADE_SMOOTH            0x10u
 #define NIFF2_1ST_JOINT                  0x0u
 #define NIFF2_2ND_JOINT                  0x1u
 #define NIFF2_JOINT_DOWN                 0x10000u

@@ -128,6 +128,20 @@ extern "C" {
 #define NIFF_TRI_ANIM_ST_FULL        0x100000u
 #define NIFF_TRI_ANIM_ST_KEY         0x200000u
 
+/* Special index values. A link into ObjList (SceneHeader scene_obj_link_index,
+ * Obj obj_child_link) with the top bit set names Switch (value & 0x7fffffff)
+ * instead (§3.15); Part mat_index NIFF_USE_SHAPE_MAT takes the Shape's Mat
+ * (§3.10). */
+#define NIFF_LINK_SWITCH_BIT 0x80000000u
+#define NIFF_USE_SHAPE_MAT   0x80000000u
+
+/* Mat mat_shade_type (§3.11): the lighting in its low two bits. */
+#define NIFF_MAT_SHADE_LIGHT_MASK   0x3u
+#define NIFF_MAT_SHADE_LIGHT_OFF    0x0u
+#define NIFF_MAT_SHADE_LIGHT_LOCAL  0x1u
+#define NIFF_MAT_SHADE_LIGHT_GLOBAL 0x2u
+#define NIFF_MAT_SHADE_SMOOTH       0x10u
+
 /* Mat mat_type (§3.13): how mat_color_type0/1 and mat_alpha_type0/1 are read. */
 #define NIFF_MAT_TYPE_NIFF 0x00000000u
 #define NIFF_MAT_TYPE_N64  0x01010101u

@@ -14,20 +14,6 @@
 
 /* ---- groups ----------------------------------------------------------------------- */
 
-static const char *group_path(niff_code code)
-{
-    switch (code) {
-    case NIFF_E_REF_VTX_GROUP: return "VtxList.vtx_group";
-    case NIFF_E_REF_VTX_NV_GROUP: return "VectorList.vtx_nv_group";
-    case NIFF_E_REF_TRI_NV_GROUP: return "VectorList.tri_nv_group";
-    case NIFF_E_REF_VTX_COLOR_GROUP: return "ColorList.vtx_color_group";
-    case NIFF_E_REF_TRI_COLOR_GROUP: return "ColorList.tri_color_group";
-    case NIFF_E_REF_ST_GROUP: return "StList.st_group";
-    case NIFF_E_REF_WEIGHT_GROUP: return "WeightList.weight_group";
-    default: return "?";
-    }
-}
-
 void niffi_glen_init(niffi_glen *g, niff_code code)
 {
     g->code = code;
@@ -40,7 +26,7 @@ void niffi_glen_init(niffi_glen *g, niff_code code)
 void niffi_glen_add(const niff_file *f, niffi_glen *g, uint32_t i)
 {
     if (i == NIFF_NONE || g->state == NIFFI_GLEN_BAD) return;
-    if (i >= niffi_check_target_count(f, g->code)) {
+    if (i >= niffi_target_count(f, g->code)) {
         g->state = NIFFI_GLEN_BAD; /* reported by the reference rules */
         return;
     }
@@ -86,10 +72,11 @@ void niffi_check_in_group(niffi_check *c, niff_code code, const niffi_at *at, si
     const char *why = code == NIFF_E_COLOR_INDEX_UNUSED ? "; no Mat of its triangles reads it"
                       : code == NIFF_E_ST_INDEX_UNUSED  ? "; no Mat of its triangles is textured"
                                                         : "";
+    const niffi_target *t = niffi_target_of(g->code);
     if (g->n == 1)
-        niffi_check_field(c, code, at, member, name, index, "%s outside %s[%u] (%u %s)%s",
-                          niffi_check_value(value, b), group_path(g->code), g->group, lim,
-                          niffi_group_unit(g->code), why);
+        niffi_check_field(c, code, at, member, name, index, "%s outside %s.%s[%u] (%u %s)%s",
+                          niffi_check_value(value, b), t ? t->list_name : "?",
+                          t ? t->array_name : "?", g->group, lim, niffi_group_unit(g->code), why);
     else
         niffi_check_field(c, code, at, member, name, index,
                           "%s outside the %u %ss of %s (the %s has %u %s)%s",
@@ -333,23 +320,14 @@ static void cluster_groups(const niff_file *f, const niff_cluster *k, cluster_gl
     niffi_glen_add(f, &g->st, k->cluster_st_group_index);
 }
 
+/* A Cluster's name, node and groups are links (check_links.c); its
+ * external names beside the node are checked here. */
 static void cluster(niffi_check *c, const niffi_at *at, const niff_cluster *k)
 {
-    static const uint32_t kinds[] = {NIFF_TAG_OBJ_LIST, NIFF_NONE};
-    niffi_check_ref(c, at, NIFFI_F(niff_cluster, cluster_name_index), NIFF_NONE,
-                    k->cluster_name_index, NIFF_E_REF_NAME, 1);
     niffi_node n =
         NIFFI_NODE(niff_cluster, k, kind_of_transform_node, transform_node_index,
                    external_transform_obj_file_name_index, external_transform_obj_name_index);
-    niffi_check_node(c, at, &n, kinds, 2);
-#define G(m, code) niffi_check_ref(c, at, NIFFI_F(niff_cluster, m), NIFF_NONE, k->m, code, 1)
-    G(cluster_vtx_group_index, NIFF_E_REF_VTX_GROUP);
-    G(cluster_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP);
-    G(cluster_tri_nv_group_index, NIFF_E_REF_TRI_NV_GROUP);
-    G(cluster_vtx_color_group_index, NIFF_E_REF_VTX_COLOR_GROUP);
-    G(cluster_tri_color_group_index, NIFF_E_REF_TRI_COLOR_GROUP);
-    G(cluster_st_group_index, NIFF_E_REF_ST_GROUP);
-#undef G
+    niffi_check_node_ext(c, at, &n, NIFFI_K_OBJ | NIFFI_K_EXTERNAL);
 }
 
 static void cluster_tri(niffi_check *c, const niffi_at *at, const niff_cluster_shape *s,
@@ -409,8 +387,6 @@ static void cluster_shapes(niffi_check *c)
         const niff_cluster_shape *s = &f->cluster_list.cluster_shape[i];
         niffi_at at, ka;
         niffi_at_set(&at, &niffi_t_cluster_shape, s, NULL, "ClusterList.cluster_shape", i);
-        niffi_check_ref(c, &at, NIFFI_F(niff_cluster_shape, cluster_shape_name_index), NIFF_NONE,
-                        s->cluster_shape_name_index, NIFF_E_REF_NAME, 1);
         cluster_glen *cg =
             s->cluster_num ? niffi_calloc(c->alloc, s->cluster_num, sizeof *cg) : NULL;
         if (s->cluster_num && !cg) {

@@ -84,9 +84,8 @@ void niffi_check_add_error(niffi_check *c, const niff_error *e);
 
 /* ---- references (check_refs.c) ---- */
 
-/* Number of elements a REF_* code's target list has (0 for codes whose
- * count depends on context). */
-uint32_t niffi_check_target_count(const niff_file *f, niff_code code);
+/* The lists a REF_* code names, kind words and their lists: rules/rules.h
+ * (niffi_target_count, niffi_kind_name, niffi_kind_ref). */
 
 /* Check that `value` indexes the target of `code` (a NIFF_E_REF_* code):
  * out of range -> `code`; 0xffffffff -> NONE_NOT_ALLOWED unless none_ok.
@@ -103,11 +102,6 @@ int niffi_check_ref_n(niffi_check *c, const niffi_at *at, size_t member, const c
 /* Printable value: decimal, or hex for 0xffffffff and other large words. */
 const char *niffi_check_value(uint32_t v, char buf[16]);
 
-/* Which tag a kind_of_* value names, for messages ("TAG_JOINT_LIST"). */
-const char *niffi_check_tag_name(uint32_t tag);
-/* REF_* code of the node list a kind tag names (TAG_OBJ_LIST -> REF_OBJ);
- * NIFF_E_OK for other values. */
-niff_code niffi_check_node_code(uint32_t kind);
 /* kind must be one of allowed[0..n-1] (NIFF_NONE may be among them);
  * otherwise KIND. Returns 1 when allowed. */
 int niffi_check_kind(niffi_check *c, const niffi_at *at, size_t member, const char *name,
@@ -139,7 +133,9 @@ int niffi_check_ext(niffi_check *c, const niffi_at *at, const niffi_ext *e, int 
                     const char *why);
 
 /* A node named by kind + index, or external (kind and index 0xffffffff,
- * then the ExternalNameList pair). */
+ * then the ExternalNameList pair): its kind and index are links; the
+ * external pair beside them is checked by niffi_check_node_ext, given the
+ * NIFFI_K_* kinds the node allows. */
 typedef struct niffi_node {
     size_t kind_member;
     const char *kind_field;
@@ -154,8 +150,7 @@ typedef struct niffi_node {
     {                                                                                   \
         NIFFI_F(ST, km), (e)->km, NIFFI_F(ST, im), (e)->im, 1, NIFFI_EXT(ST, e, fm, nm) \
     }
-void niffi_check_node(niffi_check *c, const niffi_at *at, const niffi_node *n,
-                      const uint32_t *allowed, uint32_t allowed_num);
+void niffi_check_node_ext(niffi_check *c, const niffi_at *at, const niffi_node *n, uint32_t kinds);
 
 /* ---- group lengths (check_geometry.c) ---- */
 
@@ -206,9 +201,10 @@ niff_code niffi_index_code(unsigned reads, unsigned data, niff_code error);
 
 /* ---- rule passes, one per file ---- */
 void niffi_check_n64(niffi_check *c, const niff_n64_opts *o); /* check_n64.c: the N64 target */
-void niffi_check_structure(niffi_check *c); /* check_structure.c: lists, this_*_index */
-void niffi_check_sizes(niffi_check *c);     /* check_sizes.c: canonical-rewrite diff */
-void niffi_check_refs(niffi_check *c);      /* check_links.c: links between lists */
+void niffi_check_structure(niffi_check *c);  /* check_structure.c: lists, this_*_index */
+void niffi_check_this_index(niffi_check *c); /* check_links.c: every this_*_index */
+void niffi_check_sizes(niffi_check *c);      /* check_sizes.c: canonical-rewrite diff */
+void niffi_check_refs(niffi_check *c);       /* check_links.c: links between lists */
 void niffi_check_geometry(
     niffi_check *c); /* check_geometry.c: TriGroups, Shapes, Parts, Clusters */
 void niffi_check_hierarchy(niffi_check *c); /* check_hierarchy.c: Obj parent/child graph */

@@ -13,58 +13,142 @@
 #include "format/layout.h"
 #include "util/alloc.h"
 
-#define USE_SHAPE_MAT         0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
-#define MAT_SHADE_LIGHT_MASK  0x3u /* mat_shade_type: LIGHT_OFF 0, LIGHT_LOCAL 1, LIGHT_GLOBAL 2 */
-#define MAT_SHADE_LIGHT_LOCAL 0x1u
+/* ---- the schema's links, walked ---------------------------------------------- */
 
-/* ---- helpers for the lists below -------------------------------------------- */
+/* Every element of every list (and every sub-element) is visited with its
+ * schema type; each U32 / ARR_U32 field with link facts is checked by
+ * them (niffi_link_resolve), unless a rule below (NIFFI_LINK_RULE) or the
+ * external-reference pairs (NIFFI_LINK_EXTERNAL) take it. */
 
-/* Every *_name_index passes none_ok = 1: real files of creators 3 and 5 write
- * 0xffffffff for an unnamed element (R25), and nothing downstream needs a name. */
+enum { WALK_THIS, WALK_LINKS };
 
-#define REF(at, ST, m, v, code, none_ok) \
-    niffi_check_ref(c, at, NIFFI_F(ST, m), NIFF_NONE, v, code, none_ok)
-#define REF_ARR(at, ST, e, m, num, code, none_ok) \
-    for (uint32_t k_ = 0; k_ < (e)->num; k_++)    \
-    niffi_check_ref(c, at, NIFFI_F(ST, m), k_, (e)->m[k_], code, none_ok)
+static void this_index(niffi_check *c, const niffi_at *at, const niffi_field *fl, uint32_t value,
+                       uint32_t pos)
+{
+    char b[16];
+    if (value != pos)
+        niffi_check_field(c, NIFF_E_THIS_INDEX, at, fl->member, fl->name, NIFF_NONE,
+                          "%s, but the element is at position %u", niffi_check_value(value, b),
+                          pos);
+}
+
+/* Entry k (NIFF_NONE: the scalar) of link field fl. */
+static void link_entry(niffi_check *c, const niffi_at *at, const niffi_field *fl, const void *elem,
+                       uint32_t k)
+{
+    char b[16];
+    niffi_link_at l;
+    niffi_link_state st = niffi_link_resolve(c->f, fl, elem, k == NIFF_NONE ? 0 : k, &l);
+    if (fl->link & NIFFI_LINK_KIND) {
+        uint32_t tags[NIFFI_K_NUM], n = niffi_kind_tags(fl->kinds, tags);
+        niffi_check_kind(c, at, fl->member, fl->name, k, l.value, tags, n);
+        return;
+    }
+    switch (st) {
+    case NIFFI_LINK_SWITCH_RANGE:
+        niffi_check_field(c, NIFF_E_REF_SWITCH, at, fl->member, fl->name, k,
+                          "0x%08x names Switch %u, out of range (SwitchList has %u Switches)",
+                          l.value, l.index, l.count);
+        return;
+    case NIFFI_LINK_EXT_NODE_BAD: {
+        const niffi_field *kf = niffi_field_of(at->type, fl->kind_member);
+        niffi_check_field(c, NIFF_E_EXTERNAL, at, fl->member, fl->name, k,
+                          "%s, but %s is 0xffffffff (external): must be 0xffffffff",
+                          niffi_check_value(l.value, b), kf ? kf->name : "its kind");
+        return;
+    }
+    case NIFFI_LINK_NONE_BAD:
+    case NIFFI_LINK_RANGE:
+        niffi_check_ref(c, at, fl->member, fl->name, k, l.value, l.ref,
+                        !!(fl->link & NIFFI_LINK_NONE_OK));
+        return;
+    default: return; /* in range, absent, a Switch, the Shape's Mat, a bad kind (reported) */
+    }
+}
+static void walk_elem(niffi_check *c, const niffi_at *at, const void *elem, uint32_t pos, int mode);
+
+/* The sub-elements of array field fl of elem (or of a list). */
+static void walk_array(niffi_check *c, const niffi_at *parent, const niffi_field *fl,
+                       const void *elem, int mode)
+{
+    uint32_t n = niffi_field_count(fl, elem);
+    const uint8_t *base = *(const uint8_t *const *)niffi_member(elem, fl->member);
+    size_t size = niffi_item_size(fl);
+    for (uint32_t j = 0; j < n && base; j++) {
+        const void *item = base + (size_t)j * size;
+        const niffi_type *t = niffi_elem_type(fl, item);
+        if (!t) continue;
+        niffi_at at;
+        niffi_at_set(&at, t, item, parent, fl->name, j);
+        walk_elem(c, &at, item, j, mode);
+    }
+}
+
+static void walk_elem(niffi_check *c, const niffi_at *at, const void *elem, uint32_t pos, int mode)
+{
+    for (const niffi_field *fl = at->type->fields; fl->kind != NIFFI_END; fl++) {
+        if (fl->kind == NIFFI_NEB && !c->niff2) return;
+        if (fl->kind == NIFFI_ELEMS || fl->kind == NIFFI_VARIANT) {
+            walk_array(c, at, fl, elem, mode);
+            continue;
+        }
+        if ((!fl->link && !fl->ref) || (fl->kind != NIFFI_U32 && fl->kind != NIFFI_ARR_U32))
+            continue;
+        if (mode == WALK_THIS) {
+            if (fl->link & NIFFI_LINK_THIS)
+                this_index(c, at, fl, niffi_get_u32(elem, fl->member), pos);
+            continue;
+        }
+        if (fl->link & (NIFFI_LINK_THIS | NIFFI_LINK_RULE | NIFFI_LINK_EXTERNAL)) continue;
+        if (fl->kind == NIFFI_U32) {
+            link_entry(c, at, fl, elem, NIFF_NONE);
+            continue;
+        }
+        uint32_t n = niffi_field_count(fl, elem);
+        if (!*(const uint32_t *const *)niffi_member(elem, fl->member)) continue;
+        for (uint32_t k = 0; k < n; k++) link_entry(c, at, fl, elem, k);
+    }
+}
+
+/* Every list of the file (NIFF 1.0: the first 19), its elements in order. */
+static void walk(niffi_check *c, int mode)
+{
+    int lists = c->niff2 ? NIFF_LIST_COUNT : NIFF_LIST_FIRST_NIFF2;
+    for (int id = 0; id < lists; id++) {
+        const niffi_list_desc *d = &niffi_lists[id];
+        const void *list = (const uint8_t *)c->f + d->model_member;
+        niffi_at at;
+        niffi_at_set(&at, d->type, list, NULL, d->name, NIFFI_PATH_NO_INDEX);
+        if (id == NIFF_LIST_SCENE) {
+            walk_elem(c, &at, list, 0, mode); /* the SceneHeader is the list */
+            continue;
+        }
+        for (const niffi_field *fl = d->type->fields; fl->kind != NIFFI_END; fl++)
+            if (fl->kind == NIFFI_ELEMS || fl->kind == NIFFI_VARIANT)
+                walk_array(c, &at, fl, list, mode);
+    }
+}
+
+void niffi_check_this_index(niffi_check *c)
+{
+    walk(c, WALK_THIS);
+}
+
+/* ---- external references and rules, per list --------------------------------- */
+
+/* A pair of ExternalNameList arrays: each entry an external reference. */
 #define EXT_ARR(at, ST, e, fm, nm, num)                       \
     for (uint32_t k_ = 0; k_ < (e)->num; k_++) {              \
         niffi_ext x_ = NIFFI_EXT_AT(ST, e, fm, nm, k_);       \
         niffi_check_ext(c, at, &x_, 1, "listed as external"); \
     }
 
-/* A link that may name a Switch instead: 0x80000000 | N (spec §3.15). */
-static void ref_or_switch(niffi_check *c, const niffi_at *at, size_t member, const char *name,
-                          uint32_t index, uint32_t v, niff_code code, int none_ok)
-{
-    if (v != NIFF_NONE && (v & 0x80000000u)) {
-        uint32_t s = v & 0x7fffffffu, n = c->f->switch_list.switch_num;
-        if (s >= n)
-            niffi_check_field(c, NIFF_E_REF_SWITCH, at, member, name, index,
-                              "0x%08x names Switch %u, out of range (SwitchList has %u Switches)",
-                              v, s, n);
-        return;
-    }
-    niffi_check_ref(c, at, member, name, index, v, code, none_ok);
-}
-
-/* ---- per list ---------------------------------------------------------------- */
-
 static void scene(niffi_check *c)
 {
     const niff_scene *s = &c->f->scene_list;
     niffi_at at;
-    niffi_at_set(&at, &niffi_t_scene, s, NULL, "SceneList", NIFFI_PATH_NO_INDEX);
-    REF(&at, niff_scene, scene_name_index, s->scene_name_index, NIFF_E_REF_NAME, 1);
-    for (uint32_t k = 0; k < s->scene_obj_link_num; k++)
-        ref_or_switch(c, &at, NIFFI_F(niff_scene, scene_obj_link_index), k,
-                      s->scene_obj_link_index[k], NIFF_E_REF_OBJ, 0);
-    REF_ARR(&at, niff_scene, s, scene_env_link_index, scene_env_link_num, NIFF_E_REF_ENV, 0);
-    REF_ARR(&at, niff_scene, s, scene_cam_link_index, scene_cam_link_num, NIFF_E_REF_CAM, 0);
-    REF_ARR(&at, niff_scene, s, scene_light_link_index, scene_light_link_num, NIFF_E_REF_LIGHT, 0);
     if (!c->niff2) return;
-    REF_ARR(&at, niff_scene, s, scene_chain_root_link_index, scene_chain_root_link_num,
-            NIFF_E_REF_CHAIN_ROOT, 0);
+    niffi_at_set(&at, &niffi_t_scene, s, NULL, "SceneList", NIFFI_PATH_NO_INDEX);
     EXT_ARR(&at, niff_scene, s, external_obj_file_name_index, external_obj_name_index,
             external_obj_num);
     EXT_ARR(&at, niff_scene, s, external_env_file_name_index, external_env_name_index,
@@ -75,69 +159,45 @@ static void scene(niffi_check *c)
             external_light_num);
 }
 
-static void env_cam_light(niffi_check *c)
+static void cams(niffi_check *c)
 {
     const niff_file *f = c->f;
     niffi_at at;
-    for (uint32_t i = 0; i < f->env_list.env_num; i++) {
-        const niff_env *e = &f->env_list.env[i];
-        niffi_at_set(&at, &niffi_t_env, e, NULL, "EnvList.env", i);
-        REF(&at, niff_env, env_name_index, e->env_name_index, NIFF_E_REF_NAME, 1);
-    }
+    if (!c->niff2) return;
     for (uint32_t i = 0; i < f->cam_list.cam_num; i++) {
         const niff_cam *m = &f->cam_list.cam[i];
         niffi_at_set(&at, &niffi_t_cam, m, NULL, "CamList.cam", i);
-        REF(&at, niff_cam, cam_name_index, m->cam_name_index, NIFF_E_REF_NAME, 1);
         /* each of the three Objs is internal, external (§3.3) or absent: files
          * written by NIFFAPI leave all three 0xffffffff with no external name (R27) */
         struct {
             uint32_t obj;
-            size_t member;
             const char *name;
             niffi_ext ext;
         } o[3] = {
-            {m->cam_lookat_obj, NIFFI_F(niff_cam, cam_lookat_obj),
+            {m->cam_lookat_obj, "cam_lookat_obj",
              NIFFI_EXT(niff_cam, m, external_lookat_obj_file_name_index,
                        external_lookat_obj_name_index)},
-            {m->cam_eye_obj, NIFFI_F(niff_cam, cam_eye_obj),
+            {m->cam_eye_obj, "cam_eye_obj",
              NIFFI_EXT(niff_cam, m, external_eye_obj_file_name_index, external_eye_obj_name_index)},
-            {m->cam_up_obj, NIFFI_F(niff_cam, cam_up_obj),
+            {m->cam_up_obj, "cam_up_obj",
              NIFFI_EXT(niff_cam, m, external_up_obj_file_name_index, external_up_obj_name_index)},
         };
         for (int k = 0; k < 3; k++) {
             char why[48];
             snprintf(why, sizeof why, "%s is given", o[k].name);
-            niffi_check_ref(c, &at, o[k].member, o[k].name, NIFF_NONE, o[k].obj, NIFF_E_REF_OBJ, 1);
-            if (c->niff2) niffi_check_ext(c, &at, &o[k].ext, o[k].obj != NIFF_NONE ? 0 : -1, why);
+            niffi_check_ext(c, &at, &o[k].ext, o[k].obj != NIFF_NONE ? 0 : -1, why);
         }
-    }
-    for (uint32_t i = 0; i < f->light_list.light_num; i++) {
-        const niff_light *l = &f->light_list.light[i];
-        niffi_at_set(&at, &niffi_t_light, l, NULL, "LightList.light", i);
-        REF(&at, niff_light, light_name_index, l->light_name_index, NIFF_E_REF_NAME, 1);
     }
 }
 
 static void objs(niffi_check *c)
 {
     const niff_file *f = c->f;
+    if (!c->niff2) return;
     for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
         const niff_obj *o = &f->obj_list.obj[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_obj, o, NULL, "ObjList.obj", i);
-        REF(&at, niff_obj, obj_name_index, o->obj_name_index, NIFF_E_REF_NAME, 1);
-        REF(&at, niff_obj, obj_parent_link, o->obj_parent_link, NIFF_E_REF_OBJ, 1);
-        REF(&at, niff_obj, obj_shape_link, o->obj_shape_link, NIFF_E_REF_SHAPE, 1);
-        REF(&at, niff_obj, obj_mat_link, o->obj_mat_link, NIFF_E_REF_MAT, 1);
-        REF(&at, niff_obj, obj_anim_link, o->obj_anim_link, NIFF_E_REF_ANIM_GROUP, 1);
-        REF(&at, niff_obj, obj_coll_link, o->obj_coll_link, NIFF_E_REF_COLL_GROUP, 1);
-        REF_ARR(&at, niff_obj, o, obj_lod_link, obj_lod_num, NIFF_E_REF_OBJ, 0);
-        for (uint32_t k = 0; k < o->obj_child_num; k++)
-            ref_or_switch(c, &at, NIFFI_F(niff_obj, obj_child_link), k, o->obj_child_link[k],
-                          NIFF_E_REF_OBJ, 0);
-        if (!c->niff2) continue;
-        REF_ARR(&at, niff_obj, o, obj_chain_root_link, obj_chain_root_link_num,
-                NIFF_E_REF_CHAIN_ROOT, 0);
         EXT_ARR(&at, niff_obj, o, external_obj_lod_file_name_index, external_obj_lod_name_index,
                 external_obj_lod_num);
         EXT_ARR(&at, niff_obj, o, external_obj_file_name_index, external_obj_name_index,
@@ -155,8 +215,9 @@ static void local_light(niffi_check *c, const niffi_at *at, const niff_mat *m)
     uint32_t v = m->local_light_index, n = c->f->light_list.light_num;
     char b[16];
     if (v == NIFF_NONE || v < n ||
-        ((m->mat_shade_type & MAT_SHADE_LIGHT_MASK) == MAT_SHADE_LIGHT_LOCAL && n > 0)) {
-        REF(at, niff_mat, local_light_index, v, NIFF_E_REF_LIGHT, 1);
+        ((m->mat_shade_type & NIFF_MAT_SHADE_LIGHT_MASK) == NIFF_MAT_SHADE_LIGHT_LOCAL && n > 0)) {
+        niffi_check_ref(c, at, NIFFI_F(niff_mat, local_light_index), NIFF_NONE, v, NIFF_E_REF_LIGHT,
+                        1);
         return;
     }
     if (n == 0)
@@ -177,11 +238,8 @@ static void shapes_mats(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->shape_list.shape_num; i++) {
         const niff_shape *s = &f->shape_list.shape[i];
+        if (!c->niff2) break;
         niffi_at_set(&at, &niffi_t_shape, s, NULL, "ShapeList.shape", i);
-        REF(&at, niff_shape, shape_name_index, s->shape_name_index, NIFF_E_REF_NAME, 1);
-        REF(&at, niff_shape, shape_mat_link, s->shape_mat_link, NIFF_E_REF_MAT, 1);
-        REF_ARR(&at, niff_shape, s, shape_part_link, shape_part_num, NIFF_E_REF_PART, 0);
-        if (!c->niff2) continue;
         niffi_ext x =
             NIFFI_EXT(niff_shape, s, external_mat_file_name_index, external_mat_name_index);
         niffi_check_ext(c, &at, &x, s->shape_mat_link != NIFF_NONE ? 0 : -1,
@@ -190,9 +248,7 @@ static void shapes_mats(niffi_check *c)
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
         niffi_at_set(&at, &niffi_t_mat, m, NULL, "MatList.mat", i);
-        REF(&at, niff_mat, mat_name_index, m->mat_name_index, NIFF_E_REF_NAME, 1);
         local_light(c, &at, m);
-        REF_ARR(&at, niff_mat, m, tex_index, tex_num, NIFF_E_REF_TEX, 0);
         if (!c->niff2) continue;
         niffi_ext x = NIFFI_EXT(niff_mat, m, external_local_light_file_name_index,
                                 external_local_light_name_index);
@@ -236,7 +292,6 @@ static void texs(niffi_check *c)
         const niff_tex *t = &f->tex_list.tex[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_tex, t, NULL, "TexList.tex", i);
-        REF(&at, niff_tex, tex_name_index, t->tex_name_index, NIFF_E_REF_NAME, 1);
         const niff_tex_data_area *a = &t->tex_data_area;
         uint32_t n = f->tex_img_list.tex_img_num;
         for (uint32_t k = 0; k < a->tex_tile_img_num && a->tex_tile_img_index; k++) {
@@ -260,10 +315,6 @@ static void texs(niffi_check *c)
                                 niffi_check_value(v, b), n);
         }
         if (!c->niff2) continue;
-        uint32_t pn = niffi_tex_palette_count(t);
-        for (uint32_t k = 0; k < pn && t->color_palette_index; k++)
-            niffi_check_ref(c, &at, NIFFI_F(niff_tex, color_palette_index), k,
-                            t->color_palette_index[k], NIFF_E_REF_COLOR_PALETTE, 0);
         EXT_ARR(&at, niff_tex, t, external_tex_img_file_name_index, external_tex_img_name_index,
                 external_tex_img_num);
         /* an external image need not have an external palette */
@@ -279,8 +330,6 @@ static void texs(niffi_check *c)
 /* The seven constraint nodes of a NIFF 2.0 AnimGroup (§3.14). */
 static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim_group *g)
 {
-    static const uint32_t kinds[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_CHAIN_ROOT_LIST,
-                                     NIFF_TAG_JOINT_LIST, NIFF_TAG_EFFECTOR_LIST, NIFF_NONE};
 #define CN(cn)                                                                                 \
     {                                                                                          \
         NIFFI_F(niff_anim_group, kind_of_##cn##_constraint_node),                              \
@@ -302,7 +351,8 @@ static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim
 #undef CN
     char b[16];
     for (int k = 0; k < 7; k++) {
-        if (!niffi_check_kind(c, at, cs[k].km, cs[k].kn, NIFF_NONE, cs[k].kind, kinds, 5)) continue;
+        /* the kind word itself is checked by its link facts */
+        if (!(niffi_kind_bit(cs[k].kind) & (NIFFI_K_NODES | NIFFI_K_EXTERNAL))) continue;
         int is_ext = cs[k].ext.file != NIFF_NONE || cs[k].ext.name != NIFF_NONE;
         if (cs[k].kind == NIFF_NONE) {
             /* no constraint node, or an external one */
@@ -313,10 +363,10 @@ static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim
             niffi_check_ext(c, at, &cs[k].ext, -1, "");
         } else {
             niffi_check_ref(c, at, cs[k].nm, cs[k].nn, NIFF_NONE, cs[k].node,
-                            niffi_check_node_code(cs[k].kind), 0);
+                            niffi_kind_ref(cs[k].kind), 0);
             if (is_ext) {
                 char why[96];
-                snprintf(why, sizeof why, "%s is %s", cs[k].kn, niffi_check_tag_name(cs[k].kind));
+                snprintf(why, sizeof why, "%s is %s", cs[k].kn, niffi_kind_name(cs[k].kind));
                 niffi_check_ext(c, at, &cs[k].ext, 0, why);
             }
         }
@@ -326,184 +376,36 @@ static void anim_constraints(niffi_check *c, const niffi_at *at, const niff_anim
 static void anims(niffi_check *c)
 {
     const niff_file *f = c->f;
+    if (!c->niff2) return;
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
         niffi_at at;
         niffi_at_set(&at, &niffi_t_anim_group, g, NULL, "AnimList.anim_group", i);
-        REF(&at, niff_anim_group, anim_name_index, g->anim_name_index, NIFF_E_REF_NAME, 1);
-        for (uint32_t k = 0; k < g->anim_num; k++) {
-            const niff_anim *a = &g->anim[k];
-            if (a->anim_tag != NIFF_TAG_ANIM_BILLBOARD_OBJ) continue;
-            niffi_at aat;
-            niffi_at_set(&aat, &niffi_t_anim_billboard, a, &at, "anim", k);
-            REF(&aat, niff_anim, lookat_obj_index, a->lookat_obj_index, NIFF_E_REF_OBJ, 0);
-            REF(&aat, niff_anim, upper_obj_index, a->upper_obj_index, NIFF_E_REF_OBJ, 0);
-        }
-        if (c->niff2) anim_constraints(c, &at, g);
-    }
-}
-
-static void names_of_niff2(niffi_check *c)
-{
-    const niff_file *f = c->f;
-    niffi_at at;
-    for (uint32_t i = 0; i < f->ci_img_list.ci_img_num; i++) {
-        const niff_ci_img *e = &f->ci_img_list.ci_img[i];
-        niffi_at_set(&at, &niffi_t_ci_img, e, NULL, "CiImgList.ci_img", i);
-        REF(&at, niff_ci_img, ci_img_name_index, e->ci_img_name_index, NIFF_E_REF_NAME, 1);
-    }
-    for (uint32_t i = 0; i < f->color_palette_list.color_palette_num; i++) {
-        const niff_color_palette *e = &f->color_palette_list.color_palette[i];
-        niffi_at_set(&at, &niffi_t_color_palette, e, NULL, "ColorPaletteList.color_palette", i);
-        REF(&at, niff_color_palette, color_palette_name_index, e->color_palette_name_index,
-            NIFF_E_REF_NAME, 1);
-    }
-    for (uint32_t i = 0; i < f->weight_list.weight_group_num; i++) {
-        const niff_weight_group *e = &f->weight_list.weight_group[i];
-        niffi_at_set(&at, &niffi_t_weight_group, e, NULL, "WeightList.weight_group", i);
-        REF(&at, niff_weight_group, weight_group_name_index, e->weight_group_name_index,
-            NIFF_E_REF_NAME, 1);
-    }
-}
-
-static void geometry_names(niffi_check *c)
-{
-    const niff_file *f = c->f;
-    niffi_at at;
-    for (uint32_t i = 0; i < f->vtx_list.vtx_group_num; i++) {
-        const niff_vtx_group *g = &f->vtx_list.vtx_group[i];
-        niffi_at_set(&at, &niffi_t_vtx_group, g, NULL, "VtxList.vtx_group", i);
-        REF(&at, niff_vtx_group, vtx_group_name_index, g->vtx_group_name_index, NIFF_E_REF_NAME, 1);
-    }
-    for (uint32_t i = 0; i < f->tri_list.tri_group_num; i++) {
-        const niff_tri_group *g = &f->tri_list.tri_group[i];
-        niffi_at_set(&at, &niffi_t_tri_group, g, NULL, "TriList.tri_group", i);
-        REF(&at, niff_tri_group, tri_group_name_index, g->tri_group_name_index, NIFF_E_REF_NAME, 1);
-    }
-    for (uint32_t i = 0; i < f->part_list.part_num; i++) {
-        const niff_part *p = &f->part_list.part[i];
-        niffi_at_set(&at, &niffi_t_part, p, NULL, "PartList.part", i);
-        REF(&at, niff_part, part_name_index, p->part_name_index, NIFF_E_REF_NAME, 1);
-        if (p->mat_index != USE_SHAPE_MAT)
-            REF(&at, niff_part, mat_index, p->mat_index, NIFF_E_REF_MAT, 0);
+        anim_constraints(c, &at, g);
     }
 }
 
 /* ---- IK (§4.8) ------------------------------------------------------------------ */
 
-#define IK_COMMON(at, ST, e)                                                      \
-    do {                                                                          \
-        REF_ARR(at, ST, e, obj_index, obj_num, NIFF_E_REF_OBJ, 0);                \
-        EXT_ARR(at, ST, e, external_obj_file_name_index, external_obj_name_index, \
-                external_obj_num);                                                \
-        REF(at, ST, anim_index, (e)->anim_index, NIFF_E_REF_ANIM_GROUP, 1);       \
-    } while (0)
+#define IK_EXT(ST, list, arr, lname)                                                \
+    for (uint32_t i_ = 0; i_ < f->list.arr##_num; i_++) {                           \
+        const ST *e_ = &f->list.arr[i_];                                            \
+        niffi_at_set(&at, &niffi_t_##arr, e_, NULL, lname, i_);                     \
+        EXT_ARR(&at, ST, e_, external_obj_file_name_index, external_obj_name_index, \
+                external_obj_num);                                                  \
+    }
 
 static void ik(niffi_check *c)
 {
     const niff_file *f = c->f;
     niffi_at at;
-    for (uint32_t i = 0; i < f->chain_root_list.chain_root_num; i++) {
-        const niff_chain_root *r = &f->chain_root_list.chain_root[i];
-        niffi_at_set(&at, &niffi_t_chain_root, r, NULL, "ChainRootList.chain_root", i);
-        REF(&at, niff_chain_root, chain_root_name_index, r->chain_root_name_index, NIFF_E_REF_NAME,
-            1);
-        IK_COMMON(&at, niff_chain_root, r);
-        REF(&at, niff_chain_root, joint_index, r->joint_index, NIFF_E_REF_JOINT, 1);
-    }
-    for (uint32_t i = 0; i < f->joint_list.joint_num; i++) {
-        const niff_joint *j = &f->joint_list.joint[i];
-        niffi_at_set(&at, &niffi_t_joint, j, NULL, "JointList.joint", i);
-        REF(&at, niff_joint, joint_name_index, j->joint_name_index, NIFF_E_REF_NAME, 1);
-        IK_COMMON(&at, niff_joint, j);
-        REF(&at, niff_joint, joint_index, j->joint_index, NIFF_E_REF_JOINT, 1);
-        REF(&at, niff_joint, effector_index, j->effector_index, NIFF_E_REF_EFFECTOR, 1);
-    }
-    for (uint32_t i = 0; i < f->effector_list.effector_num; i++) {
-        const niff_effector *e = &f->effector_list.effector[i];
-        niffi_at_set(&at, &niffi_t_effector, e, NULL, "EffectorList.effector", i);
-        REF(&at, niff_effector, effector_name_index, e->effector_name_index, NIFF_E_REF_NAME, 1);
-        IK_COMMON(&at, niff_effector, e);
-    }
+    IK_EXT(niff_chain_root, chain_root_list, chain_root, "ChainRootList.chain_root");
+    IK_EXT(niff_joint, joint_list, joint, "JointList.joint");
+    IK_EXT(niff_effector, effector_list, effector, "EffectorList.effector");
 }
+#undef IK_EXT
 
-/* ---- Envelope parts: names, nodes, groups (§4.1-§4.4) ---------------------------- */
-
-static const uint32_t node_kinds_any[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_CHAIN_ROOT_LIST,
-                                          NIFF_TAG_JOINT_LIST, NIFF_TAG_EFFECTOR_LIST, NIFF_NONE};
-static const uint32_t node_kinds_morph[] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_JOINT_LIST, NIFF_NONE};
-
-#define GROUP_REF(at, ST, e, m, code) REF(at, ST, m, (e)->m, code, 1)
-
-static void full_weighted_part(niffi_check *c, const niffi_at *at, const niff_full_weighted_part *p)
-{
-    REF(at, niff_full_weighted_part, full_weighted_part_name_index,
-        p->full_weighted_part_name_index, NIFF_E_REF_NAME, 1);
-    niffi_node n = NIFFI_NODE(niff_full_weighted_part, p, kind_of_transform_node_full,
-                              transform_node_index_full, external_transform_obj_file_name_index,
-                              external_transform_obj_name_index);
-    niffi_check_node(c, at, &n, node_kinds_any, 5);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_vtx_group_index, NIFF_E_REF_VTX_GROUP);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_vtx_nv_group_index,
-              NIFF_E_REF_VTX_NV_GROUP);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_tri_nv_group_index,
-              NIFF_E_REF_TRI_NV_GROUP);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_vtx_color_group_index,
-              NIFF_E_REF_VTX_COLOR_GROUP);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_tri_color_group_index,
-              NIFF_E_REF_TRI_COLOR_GROUP);
-    GROUP_REF(at, niff_full_weighted_part, p, full_weighted_st_group_index, NIFF_E_REF_ST_GROUP);
-}
-
-static void weighted_part(niffi_check *c, const niffi_at *at, const niff_weighted_part *p)
-{
-    REF(at, niff_weighted_part, weighted_part_name_index, p->weighted_part_name_index,
-        NIFF_E_REF_NAME, 1);
-    GROUP_REF(at, niff_weighted_part, p, weight_st_group_index, NIFF_E_REF_ST_GROUP);
-    /* internal slots name a node by kind + index; external ones have none */
-    for (uint32_t k = 0; k < p->affected_node_num; k++) {
-        uint32_t kind = p->kind_of_affected_node[k];
-        if (niffi_check_kind(c, at, NIFFI_F(niff_weighted_part, kind_of_affected_node), k, kind,
-                             node_kinds_any, 4))
-            niffi_check_ref(c, at, NIFFI_F(niff_weighted_part, affected_node_index), k,
-                            p->affected_node_index[k], niffi_check_node_code(kind), 0);
-    }
-    EXT_ARR(at, niff_weighted_part, p, external_affected_obj_file_name_index,
-            external_affected_obj_name_index, external_affected_obj_num);
-    uint32_t slots = p->affected_node_num + p->external_affected_obj_num;
-    for (uint32_t k = 0; k < slots; k++) {
-#define SLOT(m, code, none_ok) \
-    niffi_check_ref(c, at, NIFFI_F(niff_weighted_part, m), k, p->m[k], code, none_ok)
-        SLOT(weight_group_index, NIFF_E_REF_WEIGHT_GROUP, 0);
-        SLOT(weight_vtx_group_index, NIFF_E_REF_VTX_GROUP, 1);
-        SLOT(weight_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP, 1);
-        SLOT(weight_tri_nv_group_index, NIFF_E_REF_TRI_NV_GROUP, 1);
-        SLOT(weight_vtx_color_group_index, NIFF_E_REF_VTX_COLOR_GROUP, 1);
-        SLOT(weight_tri_color_group_index, NIFF_E_REF_TRI_COLOR_GROUP, 1);
-#undef SLOT
-    }
-}
-
-static void morph_part(niffi_check *c, const niffi_at *at, const niff_morph_part *p)
-{
-    REF(at, niff_morph_part, morph_part_name_index, p->morph_part_name_index, NIFF_E_REF_NAME, 1);
-    niffi_node n0 = NIFFI_NODE(niff_morph_part, p, kind_of_node0, node_index0,
-                               external_obj0_file_name_index, external_obj0_name_index);
-    niffi_node n1 = NIFFI_NODE(niff_morph_part, p, kind_of_node1, node_index1,
-                               external_obj1_file_name_index, external_obj1_name_index);
-    niffi_check_node(c, at, &n0, node_kinds_morph, 3);
-    niffi_check_node(c, at, &n1, node_kinds_morph, 3);
-    GROUP_REF(at, niff_morph_part, p, morph_st_group_index, NIFF_E_REF_ST_GROUP);
-    for (uint32_t t = 0; t < p->table_num; t++) {
-#define ENTRY(m, code) niffi_check_ref(c, at, NIFFI_F(niff_morph_part, m), t, p->m[t], code, 1)
-        ENTRY(morph_vtx_group_index, NIFF_E_REF_VTX_GROUP);
-        ENTRY(morph_vtx_nv_group_index, NIFF_E_REF_VTX_NV_GROUP);
-        ENTRY(morph_tri_nv_group_index, NIFF_E_REF_TRI_NV_GROUP);
-        ENTRY(morph_vtx_color_group_index, NIFF_E_REF_VTX_COLOR_GROUP);
-        ENTRY(morph_tri_color_group_index, NIFF_E_REF_TRI_COLOR_GROUP);
-#undef ENTRY
-    }
-}
+/* ---- Envelope parts: external nodes (§4.1-§4.4) ---------------------------------- */
 
 static void envelopes(niffi_check *c)
 {
@@ -512,35 +414,43 @@ static void envelopes(niffi_check *c)
         const niff_envelope *e = &f->envelope_list.envelope[i];
         niffi_at at, pat;
         niffi_at_set(&at, &niffi_t_envelope, e, NULL, "EnvelopeList.envelope", i);
-        REF(&at, niff_envelope, envelope_name_index, e->envelope_name_index, NIFF_E_REF_NAME, 1);
         for (uint32_t k = 0; k < e->full_weighted_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_full_weighted_part, &e->full_weighted_part[k], &at,
-                         "full_weighted_part", k);
-            full_weighted_part(c, &pat, &e->full_weighted_part[k]);
+            const niff_full_weighted_part *p = &e->full_weighted_part[k];
+            niffi_at_set(&pat, &niffi_t_full_weighted_part, p, &at, "full_weighted_part", k);
+            niffi_node n = NIFFI_NODE(
+                niff_full_weighted_part, p, kind_of_transform_node_full, transform_node_index_full,
+                external_transform_obj_file_name_index, external_transform_obj_name_index);
+            niffi_check_node_ext(c, &pat, &n, NIFFI_K_NODES | NIFFI_K_EXTERNAL);
         }
         for (uint32_t k = 0; k < e->weighted_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_weighted_part, &e->weighted_part[k], &at, "weighted_part",
-                         k);
-            weighted_part(c, &pat, &e->weighted_part[k]);
+            const niff_weighted_part *p = &e->weighted_part[k];
+            niffi_at_set(&pat, &niffi_t_weighted_part, p, &at, "weighted_part", k);
+            EXT_ARR(&pat, niff_weighted_part, p, external_affected_obj_file_name_index,
+                    external_affected_obj_name_index, external_affected_obj_num);
         }
         for (uint32_t k = 0; k < e->morph_part_num; k++) {
-            niffi_at_set(&pat, &niffi_t_morph_part, &e->morph_part[k], &at, "morph_part", k);
-            morph_part(c, &pat, &e->morph_part[k]);
+            const niff_morph_part *p = &e->morph_part[k];
+            niffi_at_set(&pat, &niffi_t_morph_part, p, &at, "morph_part", k);
+            niffi_node n0 = NIFFI_NODE(niff_morph_part, p, kind_of_node0, node_index0,
+                                       external_obj0_file_name_index, external_obj0_name_index);
+            niffi_node n1 = NIFFI_NODE(niff_morph_part, p, kind_of_node1, node_index1,
+                                       external_obj1_file_name_index, external_obj1_name_index);
+            niffi_check_node_ext(c, &pat, &n0, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL);
+            niffi_check_node_ext(c, &pat, &n1, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL);
         }
     }
 }
 
 void niffi_check_refs(niffi_check *c)
 {
+    walk(c, WALK_LINKS);
     scene(c);
-    env_cam_light(c);
+    cams(c);
     objs(c);
     shapes_mats(c);
     texs(c);
     anims(c);
-    geometry_names(c);
     if (!c->niff2) return;
-    names_of_niff2(c);
     ik(c);
     envelopes(c);
 }

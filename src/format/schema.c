@@ -63,6 +63,31 @@
 #define NAME(n, x, pad) {.kind = NIFFI_NAME, .name = n, .member = M(x), .count = M(pad), .count2 = NO}
 #define END {.kind = NIFFI_END, .name = NULL, .member = NO, .count = NO, .count2 = NO}
 
+/* Links (schema.h): LINK / ALINK an index into the list of REF_<r>, with
+ * NIFFI_LINK_* flags fl; NAMEREF a NameList index (0xffffffff: unnamed,
+ * R25); EXTREF an ExternalNameList index of an external reference; KINDF
+ * a kind_of_* word of kinds ks; BYKIND an index into the list its kind_of_*
+ * word k names; THIS a this_*_index. */
+#define LINK_IN(st, x, r, fl) {.kind = NIFFI_U32, .name = #x, .member = M_IN(st, x), .count = NO, .count2 = NO, .ref = NIFF_E_REF_##r, .link = (fl)}
+#define LINK(x, r, fl) LINK_IN(ST, x, r, fl)
+#define ALINK(x, c, r, fl) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .ref = NIFF_E_REF_##r, .link = (fl)}
+#define ALINK_2(x, c, c2, r, fl) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = M(c2), .ref = NIFF_E_REF_##r, .link = (fl)}
+#define ALINK_FN(x, fn, r, fl) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .count_fn = fn, .ref = NIFF_E_REF_##r, .link = (fl)}
+#define NAMEREF_IN(st, x) LINK_IN(st, x, NAME, NIFFI_LINK_NONE_OK)
+#define NAMEREF(x) NAMEREF_IN(ST, x)
+#define EXTREF(x) LINK(x, EXTERNAL_NAME, NIFFI_LINK_EXTERNAL)
+#define AEXTREF(x, c) ALINK(x, c, EXTERNAL_NAME, NIFFI_LINK_EXTERNAL)
+#define AEXTREF_2(x, c, c2) ALINK_2(x, c, c2, EXTERNAL_NAME, NIFFI_LINK_EXTERNAL)
+#define KINDF(x, ks, fl) {.kind = NIFFI_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .link = NIFFI_LINK_KIND | (fl), .kinds = (ks)}
+#define AKINDF(x, c, ks, fl) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .link = NIFFI_LINK_KIND | (fl), .kinds = (ks)}
+#define BYKIND(x, k, ks, fl) {.kind = NIFFI_U32, .name = #x, .member = M(x), .count = NO, .count2 = NO, .link = NIFFI_LINK_BY_KIND | (fl), .kinds = (ks), .kind_member = M(k)}
+#define ABYKIND(x, c, k, ks, fl) {.kind = NIFFI_ARR_U32, .name = #x, .member = M(x), .count = M(c), .count2 = NO, .link = NIFFI_LINK_BY_KIND | (fl), .kinds = (ks), .kind_member = M(k)}
+#define THIS_IN(st, x) {.kind = NIFFI_U32, .name = #x, .member = M_IN(st, x), .count = NO, .count2 = NO, .link = NIFFI_LINK_THIS}
+#define THIS(x) THIS_IN(ST, x)
+#define N NIFFI_LINK_NONE_OK
+#define RULE NIFFI_LINK_RULE
+#define NODES_EXT (NIFFI_K_NODES | NIFFI_K_EXTERNAL)
+
 #define ELEMENT_IN(st, var, spec_name, fields_)                                      \
     const niffi_type var = {spec_name, sizeof(st), M_IN(st, offset), NIFF_E_ELEMENT_SIZE, fields_}
 #define ELEMENT(var, spec_name, fields_) ELEMENT_IN(ST, var, spec_name, fields_)
@@ -95,26 +120,26 @@ const niffi_type niffi_t_file_header = {"FileHeader", sizeof(ST), NO, NIFF_E_ELE
 #define ST niff_scene
 static const niffi_field scene_fields[] = {
     TAG("scene_header_tag", NIFF_TAG_SCENE_HEADER), HSIZE(scene_header_size, 44), SIZE(scene_size),
-    U32(scene_cfg), U32(scene_name_index), U32(scene_obj_link_num), U32(scene_env_link_num),
+    U32(scene_cfg), NAMEREF(scene_name_index), U32(scene_obj_link_num), U32(scene_env_link_num),
     U32(scene_cam_link_num), U32(scene_light_link_num), NEBSIZE, UEBSIZE,
-    AU32(scene_obj_link_index, scene_obj_link_num), AU32(scene_env_link_index, scene_env_link_num),
-    AU32(scene_cam_link_index, scene_cam_link_num),
-    AU32(scene_light_link_index, scene_light_link_num),
+    ALINK(scene_obj_link_index, scene_obj_link_num, OBJ, NIFFI_LINK_SWITCH), ALINK(scene_env_link_index, scene_env_link_num, ENV, 0),
+    ALINK(scene_cam_link_index, scene_cam_link_num, CAM, 0),
+    ALINK(scene_light_link_index, scene_light_link_num, LIGHT, 0),
     NEB, U32(scene_chain_root_link_num), U32(external_obj_num), U32(external_env_num),
     U32(external_cam_num), U32(external_light_num),
-    AU32(scene_chain_root_link_index, scene_chain_root_link_num),
-    AU32(external_obj_file_name_index, external_obj_num), AU32(external_obj_name_index, external_obj_num),
-    AU32(external_env_file_name_index, external_env_num), AU32(external_env_name_index, external_env_num),
-    AU32(external_cam_file_name_index, external_cam_num), AU32(external_cam_name_index, external_cam_num),
-    AU32(external_light_file_name_index, external_light_num),
-    AU32(external_light_name_index, external_light_num), NEB_END, UEB, END};
+    ALINK(scene_chain_root_link_index, scene_chain_root_link_num, CHAIN_ROOT, 0),
+    AEXTREF(external_obj_file_name_index, external_obj_num), AEXTREF(external_obj_name_index, external_obj_num),
+    AEXTREF(external_env_file_name_index, external_env_num), AEXTREF(external_env_name_index, external_env_num),
+    AEXTREF(external_cam_file_name_index, external_cam_num), AEXTREF(external_cam_name_index, external_cam_num),
+    AEXTREF(external_light_file_name_index, external_light_num),
+    AEXTREF(external_light_name_index, external_light_num), NEB_END, UEB, END};
 const niffi_type niffi_t_scene = {"SceneList", sizeof(ST), M(offset), NIFF_E_LIST_SIZE, scene_fields};
 #undef ST
 
 /* ---- Env, Cam, Light (§3.2-§3.4) ---------------------------------------- */
 #define ST niff_env
 static const niffi_field env_fields[] = {
-    TAG("env_tag", NIFF_TAG_ENV), U32(this_env_index), SIZE(env_size), U32(env_name_index),
+    TAG("env_tag", NIFF_TAG_ENV), THIS(this_env_index), SIZE(env_size), NAMEREF(env_name_index),
     U32(fog), U32(fog_color), U32(fog_near), U32(fog_far), U32(fill_color), U32(fill_depth),
     U32(bg_sprite_img), U32(bg_sprite_depth), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_env, "Env", env_fields);
@@ -122,23 +147,23 @@ ELEMENT(niffi_t_env, "Env", env_fields);
 
 #define ST niff_cam
 static const niffi_field cam_fields[] = {
-    TAG("cam_tag", NIFF_TAG_CAM), U32(this_cam_index), SIZE(cam_size), U32(cam_name_index),
+    TAG("cam_tag", NIFF_TAG_CAM), THIS(this_cam_index), SIZE(cam_size), NAMEREF(cam_name_index),
     U32(cam_type), F32(cam_near_clip), F32(cam_far_clip), F32(cam_right_clip),
     F32(cam_left_clip), F32(cam_top_clip), F32(cam_bottom_clip), F32(cam_fovy),
-    F32(cam_aspect), F32(cam_scale), U32(cam_lookat_obj), U32(cam_eye_obj), U32(cam_up_obj),
+    F32(cam_aspect), F32(cam_scale), LINK(cam_lookat_obj, OBJ, N), LINK(cam_eye_obj, OBJ, N), LINK(cam_up_obj, OBJ, N),
     NEBSIZE, UEBSIZE,
-    NEB, U32(external_lookat_obj_file_name_index), U32(external_lookat_obj_name_index),
-    U32(external_eye_obj_file_name_index), U32(external_eye_obj_name_index),
-    U32(external_up_obj_file_name_index), U32(external_up_obj_name_index), NEB_END, UEB, END};
+    NEB, EXTREF(external_lookat_obj_file_name_index), EXTREF(external_lookat_obj_name_index),
+    EXTREF(external_eye_obj_file_name_index), EXTREF(external_eye_obj_name_index),
+    EXTREF(external_up_obj_file_name_index), EXTREF(external_up_obj_name_index), NEB_END, UEB, END};
 ELEMENT(niffi_t_cam, "Cam", cam_fields);
 #undef ST
 
 #define ST niff_dir_light
 static const niffi_field dir_light_direction_fields[] = {
-    VTAG(dir_light_tag), U32(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
+    VTAG(dir_light_tag), THIS(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
     F32(dir_color_g), F32(dir_color_b), F32(dir_x), F32(dir_y), F32(dir_z), END};
 static const niffi_field dir_light_position_fields[] = {
-    VTAG(dir_light_tag), U32(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
+    VTAG(dir_light_tag), THIS(this_dir_light_index), SIZE(dir_light_size), F32(dir_color_r),
     F32(dir_color_g), F32(dir_color_b), F32(pos_x), F32(pos_y), F32(pos_z), F32(dir_a1),
     F32(dir_a2), END};
 ELEMENT(niffi_t_dir_light, "DirLight", dir_light_direction_fields);
@@ -151,8 +176,8 @@ static const niffi_variant dir_light_variants[] = {
 
 #define ST niff_light
 static const niffi_field light_fields[] = {
-    TAG("light_tag", NIFF_TAG_LIGHT), U32(this_light_index), HSIZE(light_header_size, 48),
-    SIZE(light_size), U32(light_name_index), U32(light_type), F32(ambient_r), F32(ambient_g),
+    TAG("light_tag", NIFF_TAG_LIGHT), THIS(this_light_index), HSIZE(light_header_size, 48),
+    SIZE(light_size), NAMEREF(light_name_index), U32(light_type), F32(ambient_r), F32(ambient_g),
     F32(ambient_b), U32(dir_light_num), NEBSIZE, UEBSIZE,
     VARIANT(dir_light, dir_light_num, dir_light_variants), NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_light, "Light", light_fields);
@@ -161,32 +186,32 @@ ELEMENT(niffi_t_light, "Light", light_fields);
 /* ---- Obj, Shape (§3.5, §3.6) ------------------------------------------- */
 #define ST niff_obj
 static const niffi_field obj_fields[] = {
-    TAG("obj_tag", NIFF_TAG_OBJ), U32(this_obj_index), SIZE(obj_size), U32(obj_name_index),
+    TAG("obj_tag", NIFF_TAG_OBJ), THIS(this_obj_index), SIZE(obj_size), NAMEREF(obj_name_index),
     U32(obj_state), U32(obj_type), U32(obj_group), U32(obj_pri), U32(obj_render_cycle_type),
     U32(obj_render_pri), U32(obj_render_type0), U32(obj_render_type1), U32(have_link_billboard),
-    U32(obj_lod_num), U32(obj_child_num), U32(obj_parent_link), U32(obj_shape_link),
-    U32(obj_mat_link), U32(obj_anim_link), U32(obj_coll_link), NEBSIZE, UEBSIZE,
-    AF32(obj_lod_dist, obj_lod_num), AU32(obj_lod_link, obj_lod_num),
-    AU32(obj_child_link, obj_child_num),
+    U32(obj_lod_num), U32(obj_child_num), LINK(obj_parent_link, OBJ, N), LINK(obj_shape_link, SHAPE, N),
+    LINK(obj_mat_link, MAT, N), LINK(obj_anim_link, ANIM_GROUP, N), LINK(obj_coll_link, COLL_GROUP, N), NEBSIZE, UEBSIZE,
+    AF32(obj_lod_dist, obj_lod_num), ALINK(obj_lod_link, obj_lod_num, OBJ, 0),
+    ALINK(obj_child_link, obj_child_num, OBJ, NIFFI_LINK_SWITCH),
     NEB, U32(obj_render_cycle_type_for_fog), U32(obj_render_pri_for_fog),
     U32(obj_render_type0_for_fog), U32(obj_render_type1_for_fog), U32(obj_chain_root_link_num),
     U32(external_obj_lod_num), U32(external_obj_num),
-    AU32(obj_chain_root_link, obj_chain_root_link_num),
+    ALINK(obj_chain_root_link, obj_chain_root_link_num, CHAIN_ROOT, 0),
     AF32(external_obj_lod_dist, external_obj_lod_num),
-    AU32(external_obj_lod_file_name_index, external_obj_lod_num),
-    AU32(external_obj_lod_name_index, external_obj_lod_num),
-    AU32(external_obj_file_name_index, external_obj_num),
-    AU32(external_obj_name_index, external_obj_num), NEB_END, UEB, END};
+    AEXTREF(external_obj_lod_file_name_index, external_obj_lod_num),
+    AEXTREF(external_obj_lod_name_index, external_obj_lod_num),
+    AEXTREF(external_obj_file_name_index, external_obj_num),
+    AEXTREF(external_obj_name_index, external_obj_num), NEB_END, UEB, END};
 ELEMENT(niffi_t_obj, "Obj", obj_fields);
 #undef ST
 
 #define ST niff_shape
 static const niffi_field shape_fields[] = {
-    TAG("shape_tag", NIFF_TAG_SHAPE), U32(this_shape_index), SIZE(shape_size),
-    U32(shape_name_index), U32(shape_type), U32(shape_tri_link), U32(shape_mat_link),
-    U32(shape_part_num), NEBSIZE, UEBSIZE, AU32(shape_part_link, shape_part_num),
-    NEB, U32(kind_of_node_for_geometry), U32(external_mat_file_name_index),
-    U32(external_mat_name_index), NEB_END, UEB, END};
+    TAG("shape_tag", NIFF_TAG_SHAPE), THIS(this_shape_index), SIZE(shape_size),
+    NAMEREF(shape_name_index), U32(shape_type), BYKIND(shape_tri_link, kind_of_node_for_geometry, NIFFI_K_GEOMETRY, RULE), LINK(shape_mat_link, MAT, N),
+    U32(shape_part_num), NEBSIZE, UEBSIZE, ALINK(shape_part_link, shape_part_num, PART, 0),
+    NEB, KINDF(kind_of_node_for_geometry, NIFFI_K_GEOMETRY, RULE), EXTREF(external_mat_file_name_index),
+    EXTREF(external_mat_name_index), NEB_END, UEB, END};
 ELEMENT(niffi_t_shape, "Shape", shape_fields);
 #undef ST
 
@@ -211,8 +236,8 @@ static RECORD(st_rec, "St", st_fields);
 
 #define ST niff_vtx_group
 static const niffi_field vtx_group_fields[] = {
-    TAG("vtx_group_tag", NIFF_TAG_VTX_GROUP), U32(this_vtx_group_index),
-    HSIZE(vtx_group_header_size, 24), SIZE(vtx_group_size), U32(vtx_group_name_index),
+    TAG("vtx_group_tag", NIFF_TAG_VTX_GROUP), THIS(this_vtx_group_index),
+    HSIZE(vtx_group_header_size, 24), SIZE(vtx_group_size), NAMEREF(vtx_group_name_index),
     U32(vtx_num), RECS(vtx, vtx_num, vtx_rec), END};
 ELEMENT(niffi_t_vtx_group, "VtxGroup", vtx_group_fields);
 #undef ST
@@ -220,7 +245,7 @@ ELEMENT(niffi_t_vtx_group, "VtxGroup", vtx_group_fields);
 /* The five colour, normal and St groups share one shape: tag, index, header
  * size (20), size, count, items; no name, no extension blocks. */
 #define GROUP(var, spec, st, tagname, tag, idx, hsz, sz, num, items, rec)                        \
-    static const niffi_field var##_fields[] = {TAG(tagname, tag), U32_IN(st, idx), HSIZE_IN(st, hsz, 20), \
+    static const niffi_field var##_fields[] = {TAG(tagname, tag), THIS_IN(st, idx), HSIZE_IN(st, hsz, 20), \
                                                SIZE_IN(st, sz), U32_IN(st, num),                  \
                                                RECS_IN(st, items, num, rec), END};                \
     ELEMENT_IN(st, niffi_t_##var, spec, var##_fields)
@@ -244,7 +269,7 @@ GROUP(st_group, "StGroup", niff_st_group, "st_group_tag", NIFF_TAG_ST_GROUP, thi
 /* ---- TriList (§3.9) ------------------------------------------------------ */
 #define ST niff_tri
 static const niffi_field tri_fields[] = {
-    TAG("tri_tag", NIFF_TAG_TRI), U32(this_tri_index), SIZE(tri_size), U32(tri_nv_index),
+    TAG("tri_tag", NIFF_TAG_TRI), THIS(this_tri_index), SIZE(tri_size), U32(tri_nv_index),
     U32(tri_color_index), U32(vtx_index0), U32(st_index0), U32(vtx_nv_index0),
     U32(vtx_color_index0), U32(vtx_index1), U32(st_index1), U32(vtx_nv_index1),
     U32(vtx_color_index1), U32(vtx_index2), U32(st_index2), U32(vtx_nv_index2),
@@ -254,8 +279,8 @@ ELEMENT(niffi_t_tri, "Tri", tri_fields);
 
 #define ST niff_tri_group
 static const niffi_field tri_group_fields[] = {
-    TAG("tri_group_tag", NIFF_TAG_TRI_GROUP), U32(this_tri_group_index),
-    HSIZE(tri_group_header_size, 32), SIZE(tri_group_size), U32(tri_group_name_index),
+    TAG("tri_group_tag", NIFF_TAG_TRI_GROUP), THIS(this_tri_group_index),
+    HSIZE(tri_group_header_size, 32), SIZE(tri_group_size), NAMEREF(tri_group_name_index),
     U32(tri_anim_type), U32(tri_anim_frame_num), U32(tri_num),
     REFAREA(vtx, NIFF_TRI_ANIM_VTX_FULL), REFAREA(tri_color, NIFF_TRI_ANIM_TRI_COLOR_FULL),
     REFAREA(vtx_color, NIFF_TRI_ANIM_VTX_COLOR_FULL), REFAREA(tri_nv, NIFF_TRI_ANIM_TRI_NV_FULL),
@@ -267,9 +292,9 @@ ELEMENT(niffi_t_tri_group, "TriGroup", tri_group_fields);
 /* ---- Part, Mat (§3.10, §3.11) ------------------------------------------ */
 #define ST niff_part
 static const niffi_field part_fields[] = {
-    TAG("part_tag", NIFF_TAG_PART), U32(this_part_index), SIZE(part_size), U32(part_name_index),
-    U32(mat_index), U32(tri_group_index), U32(part_tri_num), NEBSIZE, UEBSIZE,
-    AU32(tri_index, part_tri_num), NEB, NEB_END, UEB, END};
+    TAG("part_tag", NIFF_TAG_PART), THIS(this_part_index), SIZE(part_size), NAMEREF(part_name_index),
+    LINK(mat_index, MAT, NIFFI_LINK_SHAPE_MAT), LINK(tri_group_index, TRI_GROUP, N | RULE), U32(part_tri_num), NEBSIZE, UEBSIZE,
+    ALINK(tri_index, part_tri_num, GEOMETRY_TRI, RULE), NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_part, "Part", part_fields);
 #undef ST
 
@@ -282,22 +307,22 @@ static RECORD(prim_color_anim_rec, "PrimColorAnim", prim_color_anim_fields);
 
 #define ST niff_mat
 static const niffi_field mat_fields[] = {
-    TAG("mat_tag", NIFF_TAG_MAT), U32(this_mat_index), SIZE(mat_size), U32(mat_name_index),
+    TAG("mat_tag", NIFF_TAG_MAT), THIS(this_mat_index), SIZE(mat_size), NAMEREF(mat_name_index),
     U32(mat_type), U32(mat_shade_type), U32(mat_color_type0), U32(mat_color_type1),
     U32(mat_alpha_type0), U32(mat_alpha_type1), F32(prim_red), F32(prim_green), F32(prim_blue),
     F32(prim_alpha), U32(user_flag0), U32(user_flag1), U32(user_flag2), U32(user_flag3),
-    U32(user_flag4), U32(user_flag5), U32(user_flag6), U32(user_flag7), U32(local_light_index),
-    U32(tex_num), NEBSIZE, UEBSIZE, AU32(tex_index, tex_num),
+    U32(user_flag4), U32(user_flag5), U32(user_flag6), U32(user_flag7), LINK(local_light_index, LIGHT, N | RULE),
+    U32(tex_num), NEBSIZE, UEBSIZE, ALINK(tex_index, tex_num, TEX, 0),
     NEB, F32(ambient_red), F32(ambient_green), F32(ambient_blue), F32(ambient_alpha),
     F32(emission_red), F32(emission_green), F32(emission_blue), F32(emission_alpha),
     F32(diffuse_red), F32(diffuse_green), F32(diffuse_blue), F32(diffuse_alpha),
     U32(mat_type_for_fog), U32(mat_color_type0_for_fog), U32(mat_color_type1_for_fog),
     U32(mat_alpha_type0_for_fog), U32(mat_alpha_type1_for_fog), F32(prim_red_for_fog),
     F32(prim_green_for_fog), F32(prim_blue_for_fog), F32(prim_alpha_for_fog),
-    U32(external_local_light_file_name_index), U32(external_local_light_name_index),
+    EXTREF(external_local_light_file_name_index), EXTREF(external_local_light_name_index),
     U32(external_tex_num), U32(prim_color_anim_num), U32(prim_color_anim_num_for_fog),
-    AU32(external_tex_file_name_index, external_tex_num),
-    AU32(external_tex_name_index, external_tex_num),
+    AEXTREF(external_tex_file_name_index, external_tex_num),
+    AEXTREF(external_tex_name_index, external_tex_num),
     RECS(prim_color_anim, prim_color_anim_num, prim_color_anim_rec),
     RECS(prim_color_anim_for_fog, prim_color_anim_num_for_fog, prim_color_anim_rec),
     NEB_END, UEB, END};
@@ -312,23 +337,23 @@ static uint32_t tex_palette_count(const void *elem)
 
 #define ST niff_tex
 static const niffi_field tex_fields[] = {
-    TAG("tex_tag", NIFF_TAG_TEX), U32(this_tex_index), HSIZE(tex_header_size, 52), SIZE(tex_size),
-    U32(tex_name_index), U32(tex_type), U32(tex_wrap_s), U32(tex_wrap_t), U32(tex_anim),
+    TAG("tex_tag", NIFF_TAG_TEX), THIS(this_tex_index), HSIZE(tex_header_size, 52), SIZE(tex_size),
+    NAMEREF(tex_name_index), U32(tex_type), U32(tex_wrap_s), U32(tex_wrap_t), U32(tex_anim),
     U32(tex_data_area_size), U32(tex_anim_frame_rate), NEBSIZE, UEBSIZE,
     TEXAREA(tex_data_area, tex_data_area_size),
     NEB, U32(tex_filter), U32(use_perspective_correction), U32(mipmap_level),
     U32(use_color_palette), U32(external_tex_img_num),
-    AU32_FN(color_palette_index, tex_palette_count), AU32_FN(tlut_palette_number, tex_palette_count),
-    AU32(external_tex_img_file_name_index, external_tex_img_num),
-    AU32(external_tex_img_name_index, external_tex_img_num),
-    AU32(external_color_palette_file_name_index, external_tex_img_num),
-    AU32(external_color_palette_name_index, external_tex_img_num), NEB_END, UEB, END};
+    ALINK_FN(color_palette_index, tex_palette_count, COLOR_PALETTE, 0), AU32_FN(tlut_palette_number, tex_palette_count),
+    AEXTREF(external_tex_img_file_name_index, external_tex_img_num),
+    AEXTREF(external_tex_img_name_index, external_tex_img_num),
+    AEXTREF(external_color_palette_file_name_index, external_tex_img_num),
+    AEXTREF(external_color_palette_name_index, external_tex_img_num), NEB_END, UEB, END};
 ELEMENT(niffi_t_tex, "Tex", tex_fields);
 #undef ST
 
 #define ST niff_tex_img
 static const niffi_field tex_img_fields[] = {
-    TAG("tex_img_tag", NIFF_TAG_TEX_IMG), U32(this_tex_img_index), HSIZE(tex_img_header_size, 24),
+    TAG("tex_img_tag", NIFF_TAG_TEX_IMG), THIS(this_tex_img_index), HSIZE(tex_img_header_size, 24),
     SIZE(tex_img_size), NEBSIZE, UEBSIZE, REST_BYTES(tex_img_data),
     NEB, U32(mipmap_max_level), AU32(mipmap_img_offset, mipmap_max_level), NEB_END, UEB, END};
 ELEMENT(niffi_t_tex_img, "TexImg", tex_img_fields);
@@ -340,14 +365,14 @@ ELEMENT(niffi_t_tex_img, "TexImg", tex_img_fields);
     F32(translate_x), F32(translate_y), F32(translate_z), F32(rotate_axis_x),             \
         F32(rotate_axis_y), F32(rotate_axis_z), F32(rotate_expand_flag), F32(scale_x),    \
         F32(scale_y), F32(scale_z)
-static const niffi_field anim_static_fields[] = {VTAG(anim_tag), U32(this_anim_index),
+static const niffi_field anim_static_fields[] = {VTAG(anim_tag), THIS(this_anim_index),
                                                  SIZE(anim_size), ANIM_TRS, END};
-static const niffi_field anim_key_fields[] = {VTAG(anim_tag), U32(this_anim_index), SIZE(anim_size),
+static const niffi_field anim_key_fields[] = {VTAG(anim_tag), THIS(this_anim_index), SIZE(anim_size),
                                               U32(key), U32(next_key), U32(interpolation_type),
                                               ANIM_TRS, END};
-static const niffi_field anim_billboard_fields[] = {VTAG(anim_tag), U32(this_anim_index),
-                                                    SIZE(anim_size), U32(lookat_obj_index),
-                                                    U32(upper_obj_index), END};
+static const niffi_field anim_billboard_fields[] = {VTAG(anim_tag), THIS(this_anim_index),
+                                                    SIZE(anim_size), LINK(lookat_obj_index, OBJ, 0),
+                                                    LINK(upper_obj_index, OBJ, 0), END};
 #undef ANIM_TRS
 ELEMENT(niffi_t_anim_static, "Anim", anim_static_fields);
 ELEMENT(niffi_t_anim_key, "Anim", anim_key_fields);
@@ -394,34 +419,34 @@ static RECORD(scale_key_rec, "Scale", scale_key_fields);
 
 #define ST niff_anim_group
 static const niffi_field anim_group_fields[] = {
-    TAG("anim_group_tag", NIFF_TAG_ANIM_GROUP), U32(this_anim_group_index),
-    HSIZE(anim_group_header_size, 48), SIZE(anim_group_size), U32(anim_name_index),
+    TAG("anim_group_tag", NIFF_TAG_ANIM_GROUP), THIS(this_anim_group_index),
+    HSIZE(anim_group_header_size, 48), SIZE(anim_group_size), NAMEREF(anim_name_index),
     U32(anim_type), U32(frame_rate), U32(anim_num), U32(anim_loop), U32(anim_rot_mtx_order),
     NEBSIZE, UEBSIZE, VARIANT(anim, anim_num, anim_variants),
     NEB, U32(use_animation_channel), U32(rotate_axis_num), U32(rotate_x_num), U32(rotate_y_num),
     U32(rotate_z_num), U32(orientation_xy_num), U32(translation_num), U32(unique_scale_num),
     U32(classical_scale_num),
-    U32(kind_of_orientation_constraint_node), U32(orientation_constraint_node),
-    U32(kind_of_direction_constraint_node), U32(direction_constraint_node),
-    U32(kind_of_upvector_constraint_node), U32(upvector_constraint_node),
-    U32(kind_of_preferred_axis_constraint_node), U32(preferred_axis_constraint_node),
-    U32(kind_of_position_constraint_node), U32(position_constraint_node),
-    U32(kind_of_unique_scale_constraint_node), U32(unique_scale_constraint_node),
-    U32(kind_of_classical_scale_constraint_node), U32(classical_scale_constraint_node),
-    U32(external_orientation_constraint_file_name_index),
-    U32(external_orientation_constraint_obj_name_index),
-    U32(external_direction_constraint_file_name_index),
-    U32(external_direction_constraint_obj_name_index),
-    U32(external_upvector_constraint_file_name_index),
-    U32(external_upvector_constraint_obj_name_index),
-    U32(external_preferred_axis_constraint_file_name_index),
-    U32(external_preferred_axis_constraint_obj_name_index),
-    U32(external_position_constraint_file_name_index),
-    U32(external_position_constraint_obj_name_index),
-    U32(external_unique_scale_constraint_file_name_index),
-    U32(external_unique_scale_constraint_obj_name_index),
-    U32(external_classical_scale_constraint_file_name_index),
-    U32(external_classical_scale_constraint_obj_name_index),
+    KINDF(kind_of_orientation_constraint_node, NODES_EXT, 0), BYKIND(orientation_constraint_node, kind_of_orientation_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_direction_constraint_node, NODES_EXT, 0), BYKIND(direction_constraint_node, kind_of_direction_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_upvector_constraint_node, NODES_EXT, 0), BYKIND(upvector_constraint_node, kind_of_upvector_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_preferred_axis_constraint_node, NODES_EXT, 0), BYKIND(preferred_axis_constraint_node, kind_of_preferred_axis_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_position_constraint_node, NODES_EXT, 0), BYKIND(position_constraint_node, kind_of_position_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_unique_scale_constraint_node, NODES_EXT, 0), BYKIND(unique_scale_constraint_node, kind_of_unique_scale_constraint_node, NODES_EXT, RULE),
+    KINDF(kind_of_classical_scale_constraint_node, NODES_EXT, 0), BYKIND(classical_scale_constraint_node, kind_of_classical_scale_constraint_node, NODES_EXT, RULE),
+    EXTREF(external_orientation_constraint_file_name_index),
+    EXTREF(external_orientation_constraint_obj_name_index),
+    EXTREF(external_direction_constraint_file_name_index),
+    EXTREF(external_direction_constraint_obj_name_index),
+    EXTREF(external_upvector_constraint_file_name_index),
+    EXTREF(external_upvector_constraint_obj_name_index),
+    EXTREF(external_preferred_axis_constraint_file_name_index),
+    EXTREF(external_preferred_axis_constraint_obj_name_index),
+    EXTREF(external_position_constraint_file_name_index),
+    EXTREF(external_position_constraint_obj_name_index),
+    EXTREF(external_unique_scale_constraint_file_name_index),
+    EXTREF(external_unique_scale_constraint_obj_name_index),
+    EXTREF(external_classical_scale_constraint_file_name_index),
+    EXTREF(external_classical_scale_constraint_obj_name_index),
     RECS(rotate_axis, rotate_axis_num, rotate_axis_key_rec),
     RECS(rotate_x, rotate_x_num, rotate_key_rec), RECS(rotate_y, rotate_y_num, rotate_key_rec),
     RECS(rotate_z, rotate_z_num, rotate_key_rec),
@@ -435,7 +460,7 @@ ELEMENT(niffi_t_anim_group, "AnimGroup", anim_group_fields);
 /* ---- Switch, Name, ExternalName (§3.15, §3.16) ------------------------- */
 #define ST niff_switch
 static const niffi_field switch_fields[] = {
-    TAG("switch_tag", NIFF_TAG_SWITCH), U32(this_switch_index), SIZE(switch_size),
+    TAG("switch_tag", NIFF_TAG_SWITCH), THIS(this_switch_index), SIZE(switch_size),
     U32(link_list_type), U32(default_link_index), U32(case_node_num), U32(switch_condition),
     NEBSIZE, UEBSIZE, AU32(case_val, case_node_num), AU32(case_dest_index, case_node_num),
     NEB, NEB_END, UEB, END};
@@ -443,7 +468,7 @@ ELEMENT(niffi_t_switch, "Switch", switch_fields);
 #undef ST
 
 #define ST niff_name
-static const niffi_field name_fields[] = {TAG("name_tag", NIFF_TAG_NAME), U32(this_name_index),
+static const niffi_field name_fields[] = {TAG("name_tag", NIFF_TAG_NAME), THIS(this_name_index),
                                           HSIZE(name_header_size, 16), SIZE(name_size),
                                           NAME("node_name", name, name_pad), END};
 ELEMENT(niffi_t_name, "Name", name_fields);
@@ -451,7 +476,7 @@ ELEMENT(niffi_t_name, "Name", name_fields);
 
 #define ST niff_external_name
 static const niffi_field external_name_fields[] = {
-    TAG("external_name_tag", NIFF_TAG_EXTERNAL_NAME), U32(this_external_name_index),
+    TAG("external_name_tag", NIFF_TAG_EXTERNAL_NAME), THIS(this_external_name_index),
     HSIZE(external_name_header_size, 16), SIZE(external_name_size),
     NAME("external_node_name", external_name, external_name_pad), END};
 ELEMENT(niffi_t_external_name, "ExternalName", external_name_fields);
@@ -460,8 +485,8 @@ ELEMENT(niffi_t_external_name, "ExternalName", external_name_fields);
 /* ---- CiImg, ColorPalette (§4.9) ---------------------------------------- */
 #define ST niff_ci_img
 static const niffi_field ci_img_fields[] = {
-    TAG("ci_img_tag", NIFF_TAG_CI_IMG), U32(this_ci_img_index), SIZE(ci_img_size),
-    U32(ci_img_name_index), U32(ci_img_width), U32(ci_img_height), U32(ci_img_pixel_depth),
+    TAG("ci_img_tag", NIFF_TAG_CI_IMG), THIS(this_ci_img_index), SIZE(ci_img_size),
+    NAMEREF(ci_img_name_index), U32(ci_img_width), U32(ci_img_height), U32(ci_img_pixel_depth),
     INLINE_U32(reserved, 12), NEBSIZE, UEBSIZE,
     REST_WORDS(pixel_index_array, pixel_index_array_num), NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_ci_img, "CiImg", ci_img_fields);
@@ -469,8 +494,8 @@ ELEMENT(niffi_t_ci_img, "CiImg", ci_img_fields);
 
 #define ST niff_color_palette
 static const niffi_field color_palette_fields[] = {
-    TAG("color_palette_tag", NIFF_TAG_COLOR_PALETTE), U32(this_color_palette_index),
-    SIZE(color_palette_size), U32(color_palette_name_index), U32(color_num), U32(color_type),
+    TAG("color_palette_tag", NIFF_TAG_COLOR_PALETTE), THIS(this_color_palette_index),
+    SIZE(color_palette_size), NAMEREF(color_palette_name_index), U32(color_num), U32(color_type),
     INLINE_U32(reserved, 13), NEBSIZE, UEBSIZE, REST_WORDS(color_array, color_array_num),
     NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_color_palette, "ColorPalette", color_palette_fields);
@@ -480,58 +505,59 @@ ELEMENT(niffi_t_color_palette, "ColorPalette", color_palette_fields);
 #define ST niff_full_weighted_part
 static const niffi_field full_weighted_part_fields[] = {
     TAG("full_weighted_part_tag", NIFF_TAG_FULL_WEIGHTED_PART),
-    U32(this_full_weighted_part_index), SIZE(full_weighted_part_size),
-    U32(full_weighted_part_name_index), U32(kind_of_transform_node_full),
-    U32(transform_node_index_full), U32(external_transform_obj_file_name_index),
-    U32(external_transform_obj_name_index), U32(full_weighted_vtx_group_index),
-    U32(full_weighted_vtx_nv_group_index), U32(full_weighted_tri_nv_group_index),
-    U32(full_weighted_vtx_color_group_index), U32(full_weighted_tri_color_group_index),
-    U32(full_weighted_st_group_index), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
+    THIS(this_full_weighted_part_index), SIZE(full_weighted_part_size),
+    NAMEREF(full_weighted_part_name_index), KINDF(kind_of_transform_node_full, NODES_EXT, 0),
+    BYKIND(transform_node_index_full, kind_of_transform_node_full, NODES_EXT, 0), EXTREF(external_transform_obj_file_name_index),
+    EXTREF(external_transform_obj_name_index), LINK(full_weighted_vtx_group_index, VTX_GROUP, N),
+    LINK(full_weighted_vtx_nv_group_index, VTX_NV_GROUP, N), LINK(full_weighted_tri_nv_group_index, TRI_NV_GROUP, N),
+    LINK(full_weighted_vtx_color_group_index, VTX_COLOR_GROUP, N), LINK(full_weighted_tri_color_group_index, TRI_COLOR_GROUP, N),
+    LINK(full_weighted_st_group_index, ST_GROUP, N), NEBSIZE, UEBSIZE, NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_full_weighted_part, "FullWeightedPart", full_weighted_part_fields);
 #undef ST
 
 #define ST niff_weighted_part
 static const niffi_field weighted_part_fields[] = {
-    TAG("weighted_part_tag", NIFF_TAG_WEIGHTED_PART), U32(this_weighted_part_index),
-    SIZE(weighted_part_size), U32(weighted_part_name_index), U32(affected_node_num),
-    U32(weight_st_group_index), U32(external_affected_obj_num), NEBSIZE, UEBSIZE,
-    AU32(kind_of_affected_node, affected_node_num), AU32(affected_node_index, affected_node_num),
-    AU32(external_affected_obj_file_name_index, external_affected_obj_num),
-    AU32(external_affected_obj_name_index, external_affected_obj_num),
-    AU32_2(weight_group_index, affected_node_num, external_affected_obj_num),
-    AU32_2(weight_vtx_group_index, affected_node_num, external_affected_obj_num),
-    AU32_2(weight_vtx_nv_group_index, affected_node_num, external_affected_obj_num),
-    AU32_2(weight_tri_nv_group_index, affected_node_num, external_affected_obj_num),
-    AU32_2(weight_vtx_color_group_index, affected_node_num, external_affected_obj_num),
-    AU32_2(weight_tri_color_group_index, affected_node_num, external_affected_obj_num),
+    TAG("weighted_part_tag", NIFF_TAG_WEIGHTED_PART), THIS(this_weighted_part_index),
+    SIZE(weighted_part_size), NAMEREF(weighted_part_name_index), U32(affected_node_num),
+    LINK(weight_st_group_index, ST_GROUP, N), U32(external_affected_obj_num), NEBSIZE, UEBSIZE,
+    AKINDF(kind_of_affected_node, affected_node_num, NIFFI_K_NODES, 0),
+    ABYKIND(affected_node_index, affected_node_num, kind_of_affected_node, NIFFI_K_NODES, 0),
+    AEXTREF(external_affected_obj_file_name_index, external_affected_obj_num),
+    AEXTREF(external_affected_obj_name_index, external_affected_obj_num),
+    ALINK_2(weight_group_index, affected_node_num, external_affected_obj_num, WEIGHT_GROUP, 0),
+    ALINK_2(weight_vtx_group_index, affected_node_num, external_affected_obj_num, VTX_GROUP, N),
+    ALINK_2(weight_vtx_nv_group_index, affected_node_num, external_affected_obj_num, VTX_NV_GROUP, N),
+    ALINK_2(weight_tri_nv_group_index, affected_node_num, external_affected_obj_num, TRI_NV_GROUP, N),
+    ALINK_2(weight_vtx_color_group_index, affected_node_num, external_affected_obj_num, VTX_COLOR_GROUP, N),
+    ALINK_2(weight_tri_color_group_index, affected_node_num, external_affected_obj_num, TRI_COLOR_GROUP, N),
     NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_weighted_part, "WeightedPart", weighted_part_fields);
 #undef ST
 
 #define ST niff_morph_part
 static const niffi_field morph_part_fields[] = {
-    TAG("morph_part_tag", NIFF_TAG_MORPH_PART), U32(this_morph_part_index), SIZE(morph_part_size),
-    U32(morph_part_name_index), U32(kind_of_node0), U32(node_index0),
-    U32(external_obj0_file_name_index), U32(external_obj0_name_index), U32(kind_of_node1),
-    U32(node_index1), U32(external_obj1_file_name_index), U32(external_obj1_name_index),
-    U32(morph_st_group_index), U32(table_num), NEBSIZE, UEBSIZE,
-    AU32(morph_vtx_group_index, table_num), AU32(morph_vtx_nv_group_index, table_num),
-    AU32(morph_tri_nv_group_index, table_num), AU32(morph_vtx_color_group_index, table_num),
-    AU32(morph_tri_color_group_index, table_num), NEB, NEB_END, UEB, END};
+    TAG("morph_part_tag", NIFF_TAG_MORPH_PART), THIS(this_morph_part_index), SIZE(morph_part_size),
+    NAMEREF(morph_part_name_index), KINDF(kind_of_node0, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL, 0), BYKIND(node_index0, kind_of_node0, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL, 0),
+    EXTREF(external_obj0_file_name_index), EXTREF(external_obj0_name_index), KINDF(kind_of_node1, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL, 0),
+    BYKIND(node_index1, kind_of_node1, NIFFI_K_OBJ | NIFFI_K_JOINT | NIFFI_K_EXTERNAL, 0), EXTREF(external_obj1_file_name_index), EXTREF(external_obj1_name_index),
+    LINK(morph_st_group_index, ST_GROUP, N), U32(table_num), NEBSIZE, UEBSIZE,
+    ALINK(morph_vtx_group_index, table_num, VTX_GROUP, N), ALINK(morph_vtx_nv_group_index, table_num, VTX_NV_GROUP, N),
+    ALINK(morph_tri_nv_group_index, table_num, TRI_NV_GROUP, N), ALINK(morph_vtx_color_group_index, table_num, VTX_COLOR_GROUP, N),
+    ALINK(morph_tri_color_group_index, table_num, TRI_COLOR_GROUP, N), NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_morph_part, "MorphPart", morph_part_fields);
 #undef ST
 
 #define ST niff_envelope_vtx
 static const niffi_field envelope_vtx_fields[] = {
-    U32(kind_of_envelope_part), U32(envelope_part_index), U32(vtx_index), U32(st_index),
+    KINDF(kind_of_envelope_part, NIFFI_K_PARTS, RULE), BYKIND(envelope_part_index, kind_of_envelope_part, NIFFI_K_PARTS, RULE), U32(vtx_index), U32(st_index),
     U32(vtx_nv_index), U32(vtx_color_index), U32(weight_index), END};
 static RECORD(envelope_vtx_rec, "EnvelopeVtx", envelope_vtx_fields);
 #undef ST
 
 #define ST niff_envelope_tri
 static const niffi_field envelope_tri_fields[] = {
-    TAG("envelope_tri_tag", NIFF_TAG_ENVELOPE_TRI), U32(this_envelope_tri_index),
-    SIZE(envelope_tri_size), U32(kind_of_envelope_for_tri), U32(envelope_part_index_for_tri),
+    TAG("envelope_tri_tag", NIFF_TAG_ENVELOPE_TRI), THIS(this_envelope_tri_index),
+    SIZE(envelope_tri_size), KINDF(kind_of_envelope_for_tri, NIFFI_K_PARTS, RULE), BYKIND(envelope_part_index_for_tri, kind_of_envelope_for_tri, NIFFI_K_PARTS, RULE),
     U32(tri_nv_index), U32(tri_color_index), U32(weight_index_tri),
     INLINE_RECS(envelope_vtx, 3, envelope_vtx_rec), END};
 ELEMENT(niffi_t_envelope_tri, "EnvelopeTri", envelope_tri_fields);
@@ -539,8 +565,8 @@ ELEMENT(niffi_t_envelope_tri, "EnvelopeTri", envelope_tri_fields);
 
 #define ST niff_envelope
 static const niffi_field envelope_fields[] = {
-    TAG("envelope_tag", NIFF_TAG_ENVELOPE), U32(this_envelope_index), SIZE(envelope_size),
-    U32(envelope_name_index), U32(envelope_type), U32(full_weighted_part_num),
+    TAG("envelope_tag", NIFF_TAG_ENVELOPE), THIS(this_envelope_index), SIZE(envelope_size),
+    NAMEREF(envelope_name_index), U32(envelope_type), U32(full_weighted_part_num),
     U32(weighted_part_num), U32(morph_part_num), U32(envelope_tri_num), NEBSIZE, UEBSIZE,
     ELEMS(full_weighted_part, full_weighted_part_num, niffi_t_full_weighted_part),
     ELEMS(weighted_part, weighted_part_num, niffi_t_weighted_part),
@@ -552,8 +578,8 @@ ELEMENT(niffi_t_envelope, "Envelope", envelope_fields);
 /* ---- WeightList (§4.6) --------------------------------------------------- */
 #define ST niff_weight_group
 static const niffi_field weight_group_fields[] = {
-    TAG("weight_group_tag", NIFF_TAG_WEIGHT_GROUP), U32(this_weight_group_index),
-    SIZE(weight_group_size), U32(weight_group_name_index), U32(weight_num), NEBSIZE, UEBSIZE,
+    TAG("weight_group_tag", NIFF_TAG_WEIGHT_GROUP), THIS(this_weight_group_index),
+    SIZE(weight_group_size), NAMEREF(weight_group_name_index), U32(weight_num), NEBSIZE, UEBSIZE,
     AF32(weight, weight_num), NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_weight_group, "WeightGroup", weight_group_fields);
 #undef ST
@@ -561,17 +587,17 @@ ELEMENT(niffi_t_weight_group, "WeightGroup", weight_group_fields);
 /* ---- ClusterList (§4.7) -------------------------------------------------- */
 #define ST niff_cluster
 static const niffi_field cluster_fields[] = {
-    TAG("cluster_tag", NIFF_TAG_CLUSTER), U32(this_cluster_index), SIZE(cluster_size),
-    U32(cluster_name_index), U32(kind_of_transform_node), U32(transform_node_index),
-    U32(external_transform_obj_file_name_index), U32(external_transform_obj_name_index),
-    U32(cluster_vtx_group_index), U32(cluster_vtx_nv_group_index),
-    U32(cluster_tri_nv_group_index), U32(cluster_vtx_color_group_index),
-    U32(cluster_tri_color_group_index), U32(cluster_st_group_index), END};
+    TAG("cluster_tag", NIFF_TAG_CLUSTER), THIS(this_cluster_index), SIZE(cluster_size),
+    NAMEREF(cluster_name_index), KINDF(kind_of_transform_node, NIFFI_K_OBJ | NIFFI_K_EXTERNAL, 0), BYKIND(transform_node_index, kind_of_transform_node, NIFFI_K_OBJ | NIFFI_K_EXTERNAL, 0),
+    EXTREF(external_transform_obj_file_name_index), EXTREF(external_transform_obj_name_index),
+    LINK(cluster_vtx_group_index, VTX_GROUP, N), LINK(cluster_vtx_nv_group_index, VTX_NV_GROUP, N),
+    LINK(cluster_tri_nv_group_index, TRI_NV_GROUP, N), LINK(cluster_vtx_color_group_index, VTX_COLOR_GROUP, N),
+    LINK(cluster_tri_color_group_index, TRI_COLOR_GROUP, N), LINK(cluster_st_group_index, ST_GROUP, N), END};
 ELEMENT(niffi_t_cluster, "Cluster", cluster_fields);
 #undef ST
 
 #define ST niff_cluster_vtx
-static const niffi_field cluster_vtx_fields[] = {U32(kind_of_cluster), U32(cluster_index),
+static const niffi_field cluster_vtx_fields[] = {KINDF(kind_of_cluster, NIFFI_K_CLUSTER, RULE), BYKIND(cluster_index, kind_of_cluster, NIFFI_K_CLUSTER, RULE),
                                                  U32(vtx_index), U32(st_index),
                                                  U32(vtx_nv_index), U32(vtx_color_index), END};
 static RECORD(cluster_vtx_rec, "ClusterVtx", cluster_vtx_fields);
@@ -579,16 +605,16 @@ static RECORD(cluster_vtx_rec, "ClusterVtx", cluster_vtx_fields);
 
 #define ST niff_cluster_tri
 static const niffi_field cluster_tri_fields[] = {
-    TAG("cluster_tri_tag", NIFF_TAG_CLUSTER_TRI), U32(this_cluster_tri_index),
-    SIZE(cluster_tri_size), U32(kind_of_cluster_for_tri), U32(cluster_index_for_tri),
+    TAG("cluster_tri_tag", NIFF_TAG_CLUSTER_TRI), THIS(this_cluster_tri_index),
+    SIZE(cluster_tri_size), KINDF(kind_of_cluster_for_tri, NIFFI_K_CLUSTER, RULE), BYKIND(cluster_index_for_tri, kind_of_cluster_for_tri, NIFFI_K_CLUSTER, RULE),
     U32(tri_nv_index), U32(tri_color_index), INLINE_RECS(cluster_vtx, 3, cluster_vtx_rec), END};
 ELEMENT(niffi_t_cluster_tri, "ClusterTri", cluster_tri_fields);
 #undef ST
 
 #define ST niff_cluster_shape
 static const niffi_field cluster_shape_fields[] = {
-    TAG("cluster_shape_tag", NIFF_TAG_CLUSTER_SHAPE), U32(this_cluster_shape_index),
-    SIZE(cluster_shape_size), U32(cluster_shape_name_index), U32(cluster_shape_type),
+    TAG("cluster_shape_tag", NIFF_TAG_CLUSTER_SHAPE), THIS(this_cluster_shape_index),
+    SIZE(cluster_shape_size), NAMEREF(cluster_shape_name_index), U32(cluster_shape_type),
     U32(cluster_num), U32(cluster_tri_num), NEBSIZE, UEBSIZE,
     ELEMS(cluster, cluster_num, niffi_t_cluster),
     ELEMS(cluster_tri, cluster_tri_num, niffi_t_cluster_tri), NEB, NEB_END, UEB, END};
@@ -597,32 +623,32 @@ ELEMENT(niffi_t_cluster_shape, "ClusterShape", cluster_shape_fields);
 
 /* ---- ChainRoot, Joint, Effector (§4.8) --------------------------------- */
 #define IK_ARRAYS                                                              \
-    AU32(obj_index, obj_num), AU32(external_obj_file_name_index, external_obj_num), \
-        AU32(external_obj_name_index, external_obj_num)
+    ALINK(obj_index, obj_num, OBJ, 0), AEXTREF(external_obj_file_name_index, external_obj_num), \
+        AEXTREF(external_obj_name_index, external_obj_num)
 
 #define ST niff_chain_root
 static const niffi_field chain_root_fields[] = {
-    TAG("chain_root_tag", NIFF_TAG_CHAIN_ROOT), U32(this_chain_root_index), SIZE(chain_root_size),
-    U32(chain_root_name_index), U32(chain_root_type), U32(obj_num), U32(external_obj_num),
-    U32(anim_index), U32(joint_index), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
+    TAG("chain_root_tag", NIFF_TAG_CHAIN_ROOT), THIS(this_chain_root_index), SIZE(chain_root_size),
+    NAMEREF(chain_root_name_index), U32(chain_root_type), U32(obj_num), U32(external_obj_num),
+    LINK(anim_index, ANIM_GROUP, N), LINK(joint_index, JOINT, N), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_chain_root, "ChainRoot", chain_root_fields);
 #undef ST
 
 #define ST niff_joint
 static const niffi_field joint_fields[] = {
-    TAG("joint_tag", NIFF_TAG_JOINT), U32(this_joint_index), SIZE(joint_size),
-    U32(joint_name_index), U32(joint_type), F32(joint_length), F32(resplane_axis_x),
+    TAG("joint_tag", NIFF_TAG_JOINT), THIS(this_joint_index), SIZE(joint_size),
+    NAMEREF(joint_name_index), U32(joint_type), F32(joint_length), F32(resplane_axis_x),
     F32(resplane_axis_y), F32(resplane_axis_z), U32(obj_num), U32(external_obj_num),
-    U32(joint_index), U32(effector_index), U32(anim_index), NEBSIZE, UEBSIZE, IK_ARRAYS,
+    LINK(joint_index, JOINT, N), LINK(effector_index, EFFECTOR, N), LINK(anim_index, ANIM_GROUP, N), NEBSIZE, UEBSIZE, IK_ARRAYS,
     NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_joint, "Joint", joint_fields);
 #undef ST
 
 #define ST niff_effector
 static const niffi_field effector_fields[] = {
-    TAG("effector_tag", NIFF_TAG_EFFECTOR), U32(this_effector_index), SIZE(effector_size),
-    U32(effector_name_index), U32(effector_type), U32(obj_num), U32(external_obj_num),
-    U32(anim_index), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
+    TAG("effector_tag", NIFF_TAG_EFFECTOR), THIS(this_effector_index), SIZE(effector_size),
+    NAMEREF(effector_name_index), U32(effector_type), U32(obj_num), U32(external_obj_num),
+    LINK(anim_index, ANIM_GROUP, N), NEBSIZE, UEBSIZE, IK_ARRAYS, NEB, NEB_END, UEB, END};
 ELEMENT(niffi_t_effector, "Effector", effector_fields);
 #undef ST
 #undef IK_ARRAYS
@@ -748,5 +774,68 @@ const niffi_list_desc niffi_lists[NIFF_LIST_COUNT] = {
     L(EXTERNAL_NAME, "ExternalNameList", external_name, external_name_list_type),
 };
 #undef L
+
+/* ---- link targets and kinds ------------------------------------------------ */
+/* [REF_<code> - REF_NAME]: list, unit, element, its entries; the list
+ * struct niff_<x>_list, its count and array members, and for a group list
+ * the member that counts one group's entries. */
+#define T(code, lname, unit, ename, entries, x, num, arr, len)                                      \
+    [NIFF_E_REF_##code - NIFF_E_REF_NAME] = {NIFF_E_REF_##code, lname, #arr, unit, ename, entries,   \
+        offsetof(niff_file, x##_list), M_IN(niff_##x##_list, num), M_IN(niff_##x##_list, arr),      \
+        sizeof(*((niff_##x##_list *)0)->arr), len}
+#define GLEN(st, m) M_IN(st, m)
+static const niffi_target targets[] = {
+    T(NAME, "NameList", "names", "Name", "entries", name, name_num, name, NO),
+    T(EXTERNAL_NAME, "ExternalNameList", "external names", "ExternalName", "entries", external_name, external_name_num, external_name, NO),
+    T(VTX_GROUP, "VtxList", "groups", "VtxGroup", "vertices", vtx, vtx_group_num, vtx_group, GLEN(niff_vtx_group, vtx_num)),
+    T(VTX_NV_GROUP, "VectorList", "VtxNvGroups", "VtxNvGroup", "normals", vector, vtx_nv_group_num, vtx_nv_group, GLEN(niff_vtx_nv_group, vtx_nv_num)),
+    T(TRI_NV_GROUP, "VectorList", "TriNvGroups", "TriNvGroup", "normals", vector, tri_nv_group_num, tri_nv_group, GLEN(niff_tri_nv_group, tri_nv_num)),
+    T(VTX_COLOR_GROUP, "ColorList", "VtxColorGroups", "VtxColorGroup", "colours", color, vtx_color_group_num, vtx_color_group, GLEN(niff_vtx_color_group, vtx_color_num)),
+    T(TRI_COLOR_GROUP, "ColorList", "TriColorGroups", "TriColorGroup", "colours", color, tri_color_group_num, tri_color_group, GLEN(niff_tri_color_group, tri_color_num)),
+    T(ST_GROUP, "StList", "groups", "StGroup", "St entries", st, st_group_num, st_group, GLEN(niff_st_group, st_num)),
+    T(OBJ, "ObjList", "Objs", "Obj", "entries", obj, obj_num, obj, NO),
+    T(CHAIN_ROOT, "ChainRootList", "ChainRoots", "ChainRoot", "entries", chain_root, chain_root_num, chain_root, NO),
+    T(JOINT, "JointList", "Joints", "Joint", "entries", joint, joint_num, joint, NO),
+    T(WEIGHT_GROUP, "WeightList", "groups", "WeightGroup", "weights", weight, weight_group_num, weight_group, GLEN(niff_weight_group, weight_num)),
+    T(EFFECTOR, "EffectorList", "Effectors", "Effector", "entries", effector, effector_num, effector, NO),
+    T(SHAPE, "ShapeList", "Shapes", "Shape", "entries", shape, shape_num, shape, NO),
+    T(PART, "PartList", "Parts", "Part", "entries", part, part_num, part, NO),
+    T(MAT, "MatList", "Mats", "Mat", "entries", mat, mat_num, mat, NO),
+    T(TEX, "TexList", "Texs", "Tex", "entries", tex, tex_num, tex, NO),
+    T(TEX_IMG, "TexImgList", "TexImgs", "TexImg", "entries", tex_img, tex_img_num, tex_img, NO),
+    T(ANIM_GROUP, "AnimList", "AnimGroups", "AnimGroup", "entries", anim, anim_group_num, anim_group, NO),
+    T(TRI_GROUP, "TriList", "TriGroups", "TriGroup", "entries", tri, tri_group_num, tri_group, NO),
+    T(ENVELOPE, "EnvelopeList", "Envelopes", "Envelope", "entries", envelope, envelope_num, envelope, NO),
+    T(CLUSTER_SHAPE, "ClusterList", "ClusterShapes", "ClusterShape", "entries", cluster, cluster_shape_num, cluster_shape, NO),
+    T(ENV, "EnvList", "Envs", "Env", "entries", env, env_num, env, NO),
+    T(CAM, "CamList", "Cams", "Cam", "entries", cam, cam_num, cam, NO),
+    T(LIGHT, "LightList", "Lights", "Light", "entries", light, light_num, light, NO),
+    T(COLL_GROUP, "CollList", "CollGroups", "CollGroup", "entries", coll, coll_group_num, coll_group, NO),
+    T(SWITCH, "SwitchList", "Switches", "Switch", "entries", switch, switch_num, switch_, NO),
+    T(COLOR_PALETTE, "ColorPaletteList", "ColorPalettes", "ColorPalette", "entries", color_palette, color_palette_num, color_palette, NO),
+};
+#undef GLEN
+#undef T
+
+const niffi_target *niffi_target_of(niff_code code)
+{
+    uint32_t i = (uint32_t)code - (uint32_t)NIFF_E_REF_NAME;
+    return i < sizeof targets / sizeof targets[0] ? &targets[i] : NULL;
+}
+
+const niffi_kind_tag niffi_kinds[NIFFI_K_NUM] = {
+    {NIFF_TAG_OBJ_LIST, "TAG_OBJ_LIST", NIFF_E_REF_OBJ},
+    {NIFF_TAG_CHAIN_ROOT_LIST, "TAG_CHAIN_ROOT_LIST", NIFF_E_REF_CHAIN_ROOT},
+    {NIFF_TAG_JOINT_LIST, "TAG_JOINT_LIST", NIFF_E_REF_JOINT},
+    {NIFF_TAG_EFFECTOR_LIST, "TAG_EFFECTOR_LIST", NIFF_E_REF_EFFECTOR},
+    {NIFF_NONE, "0xffffffff (external)", NIFF_E_OK},
+    {NIFF_TAG_TRI_GROUP, "TAG_TRI_GROUP", NIFF_E_REF_TRI_GROUP},
+    {NIFF_TAG_ENVELOPE, "TAG_ENVELOPE", NIFF_E_REF_ENVELOPE},
+    {NIFF_TAG_CLUSTER_SHAPE, "TAG_CLUSTER_SHAPE", NIFF_E_REF_CLUSTER_SHAPE},
+    {NIFF_TAG_FULL_WEIGHTED_PART, "TAG_FULL_WEIGHTED_PART", NIFF_E_OK},
+    {NIFF_TAG_WEIGHTED_PART, "TAG_WEIGHTED_PART", NIFF_E_OK},
+    {NIFF_TAG_MORPH_PART, "TAG_MORPH_PART", NIFF_E_OK},
+    {NIFF_TAG_CLUSTER, "TAG_CLUSTER", NIFF_E_OK},
+};
 
 /* clang-format on */

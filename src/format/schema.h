@@ -56,6 +56,56 @@ typedef struct niffi_variant {
     const struct niffi_type *type;
 } niffi_variant;
 
+/* ---- links: what an index field points at ----------------------------------------
+ *
+ * A U32 or ARR_U32 field that indexes another list says so in the schema:
+ * its target (the REF_* code of that list, NIFF_E_OK for none), how
+ * 0xffffffff and the other special values are read, and for an index whose
+ * list a kind_of_* word picks, that word's field and the kinds it may
+ * name. The rules (src/rules/links.c) resolve a link from these facts; the
+ * checker, builder, evaluator and exporter ask them. */
+enum {
+    NIFFI_LINK_NONE_OK = 1u << 0,   /* 0xffffffff: no link (else NONE_NOT_ALLOWED) */
+    NIFFI_LINK_SWITCH = 1u << 1,    /* 0x80000000 | N names Switch N instead (§3.15) */
+    NIFFI_LINK_SHAPE_MAT = 1u << 2, /* 0x80000000: the Shape's Mat (Part mat_index, §3.10) */
+    NIFFI_LINK_BY_KIND = 1u << 3,   /* the list is the one kind_member names (`ref` unused) */
+    NIFFI_LINK_KIND = 1u << 4,      /* the field is a kind_of_* word: one of `kinds` */
+    NIFFI_LINK_THIS = 1u << 5,      /* this_*_index: the element's own position */
+    NIFFI_LINK_RULE = 1u << 6,      /* a rule of rules/ or check/ decides more than the range */
+    NIFFI_LINK_EXTERNAL = 1u << 7   /* an ExternalNameList index of an external reference */
+};
+
+/* The values a kind_of_* word may take, as bits of niffi_field.kinds, in
+ * the order messages list them (niffi_kinds[] gives each bit's tag). */
+enum {
+    NIFFI_K_OBJ = 1u << 0,           /* TAG_OBJ_LIST */
+    NIFFI_K_CHAIN_ROOT = 1u << 1,    /* TAG_CHAIN_ROOT_LIST */
+    NIFFI_K_JOINT = 1u << 2,         /* TAG_JOINT_LIST */
+    NIFFI_K_EFFECTOR = 1u << 3,      /* TAG_EFFECTOR_LIST */
+    NIFFI_K_EXTERNAL = 1u << 4,      /* 0xffffffff: an external node (or none) */
+    NIFFI_K_TRI_GROUP = 1u << 5,     /* TAG_TRI_GROUP */
+    NIFFI_K_ENVELOPE = 1u << 6,      /* TAG_ENVELOPE */
+    NIFFI_K_CLUSTER_SHAPE = 1u << 7, /* TAG_CLUSTER_SHAPE */
+    NIFFI_K_FULL_WEIGHTED = 1u << 8, /* TAG_FULL_WEIGHTED_PART */
+    NIFFI_K_WEIGHTED = 1u << 9,      /* TAG_WEIGHTED_PART */
+    NIFFI_K_MORPH = 1u << 10,        /* TAG_MORPH_PART */
+    NIFFI_K_CLUSTER = 1u << 11,      /* TAG_CLUSTER */
+    NIFFI_K_NUM = 12,
+    NIFFI_K_NODES = NIFFI_K_OBJ | NIFFI_K_CHAIN_ROOT | NIFFI_K_JOINT | NIFFI_K_EFFECTOR,
+    NIFFI_K_GEOMETRY = NIFFI_K_TRI_GROUP | NIFFI_K_ENVELOPE | NIFFI_K_CLUSTER_SHAPE,
+    NIFFI_K_PARTS = NIFFI_K_FULL_WEIGHTED | NIFFI_K_WEIGHTED | NIFFI_K_MORPH
+};
+
+/* One kind bit: its tag word, its name in messages, and the REF_* code of
+ * the list its index then points into (NIFF_E_OK when the element is not a
+ * list element of its own: an envelope part, a Cluster). */
+typedef struct niffi_kind_tag {
+    uint32_t tag;
+    const char *name; /* "TAG_JOINT_LIST" */
+    niff_code ref;
+} niffi_kind_tag;
+extern const niffi_kind_tag niffi_kinds[NIFFI_K_NUM];
+
 typedef struct niffi_field {
     niffi_kind kind;
     const char *name; /* spec field name (for REFAREA: the area's prefix, e.g. "vtx") */
@@ -66,7 +116,30 @@ typedef struct niffi_field {
     const struct niffi_type *type;
     niffi_count_fn count_fn; /* overrides count/count2 */
     const niffi_variant *variants;
+    /* links (0 for a field that is no index) */
+    uint16_t ref;   /* niff_code REF_* of the target list (0: no target) */
+    uint16_t link;  /* NIFFI_LINK_* */
+    uint16_t kinds; /* NIFFI_K_*: the kinds a KIND field (or the kind of a BY_KIND one) allows */
+    uint16_t kind_member; /* BY_KIND: offsetof the kind_of_* word (its entry k for an array) */
 } niffi_field;
+
+/* The list a REF_* code names: where its elements are and what messages
+ * call them. Group lists also say how many entries one group has. */
+typedef struct niffi_target {
+    niff_code code;         /* NIFF_E_REF_VTX_NV_GROUP */
+    const char *list_name;  /* "VectorList" */
+    const char *array_name; /* "vtx_nv_group": the element array's spec name */
+    const char *unit;       /* "VtxNvGroups": the elements, in messages */
+    const char *elem_name;  /* "VtxNvGroup" */
+    const char *entries;    /* "normals": what a group holds ("entries" for no group) */
+    size_t list_member;     /* offsetof(niff_file, vector_list) */
+    uint16_t count_member;  /* offsetof the element count in the list struct */
+    uint16_t array_member;  /* offsetof the element array in the list struct */
+    size_t elem_size;       /* bytes of one element */
+    uint16_t len_member;    /* groups: offsetof the entry count in one element, else NO_MEMBER */
+} niffi_target;
+/* The target of a REF_* code (NIFF_E_REF_NAME ... NIFF_E_REF_COLOR_PALETTE), or NULL. */
+const niffi_target *niffi_target_of(niff_code code);
 
 typedef struct niffi_type {
     const char *name;       /* spec structure name ("WeightedPart") */
@@ -132,6 +205,9 @@ static inline uint32_t niffi_get_u32(const void *elem, uint16_t off)
 {
     return *(const uint32_t *)niffi_member(elem, off);
 }
+
+/* The field of `t` at struct member `member`, or NULL. */
+const niffi_field *niffi_field_of(const niffi_type *t, size_t member);
 
 /* Bytes of one untagged record on disk (every field is one word). */
 uint32_t niffi_record_bytes(const niffi_type *t);

@@ -77,6 +77,13 @@ uint32_t niffi_field_count(const niffi_field *f, const void *elem)
     return n;
 }
 
+const niffi_field *niffi_field_of(const niffi_type *t, size_t member)
+{
+    for (const niffi_field *f = t->fields; f->kind != NIFFI_END; f++)
+        if (f->member == member) return f;
+    return NULL;
+}
+
 uint32_t niffi_record_bytes(const niffi_type *t)
 {
     uint32_t n = 0;

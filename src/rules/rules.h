@@ -16,6 +16,61 @@
 #include "niff/codes.h"
 #include "niff/model.h"
 
+#include "format/schema.h"
+
+/* ---- links (links.c): the link facts of the schema, resolved ----------------------- */
+
+/* Elements in the list of a REF_* code (0 for a code that names no list). */
+uint32_t niffi_target_count(const niff_file *f, niff_code ref);
+/* Element i of that list, or NULL when out of range. */
+const void *niffi_target_elem(const niff_file *f, niff_code ref, uint32_t i);
+
+/* The NIFFI_K_* bit of a kind_of_* word (0 for a word that is no kind). */
+uint32_t niffi_kind_bit(uint32_t tag);
+/* REF_* code of the list a kind word names (NIFF_E_OK: none, or no list). */
+niff_code niffi_kind_ref(uint32_t tag);
+/* "TAG_JOINT_LIST"; "0xffffffff (external)"; "?" for other words. */
+const char *niffi_kind_name(uint32_t tag);
+/* The tags of the NIFFI_K_* bits in `kinds`, in message order, into
+ * out[NIFFI_K_NUM]; returns how many. */
+uint32_t niffi_kind_tags(uint32_t kinds, uint32_t *out);
+
+/* Value of a U32 field, or entry k of an ARR_U32 one (NIFF_NONE when the
+ * array is missing). */
+uint32_t niffi_link_value(const niffi_field *fl, const void *elem, uint32_t k);
+
+/* What an index field holds, read with its link facts. */
+typedef enum niffi_link_state {
+    NIFFI_LINK_OK,            /* an element of the target: out->elem */
+    NIFFI_LINK_ABSENT,        /* 0xffffffff where the field allows it */
+    NIFFI_LINK_NONE_BAD,      /* 0xffffffff where it does not */
+    NIFFI_LINK_RANGE,         /* out of range of the target (out->count elements) */
+    NIFFI_LINK_TO_SWITCH,     /* 0x80000000 | N: Switch N (out->index) */
+    NIFFI_LINK_SWITCH_RANGE,  /* that, with N out of range of SwitchList */
+    NIFFI_LINK_USE_SHAPE_MAT, /* 0x80000000 in Part mat_index: the Shape's Mat */
+    NIFFI_LINK_BAD_KIND,      /* the kind_of_* word is not among the allowed kinds */
+    NIFFI_LINK_EXT_NODE,      /* kind 0xffffffff and index 0xffffffff: an external node */
+    NIFFI_LINK_EXT_NODE_BAD,  /* kind 0xffffffff but the index is not 0xffffffff */
+    NIFFI_LINK_NOT_LIST       /* no list target (a link the rules resolve in context) */
+} niffi_link_state;
+
+typedef struct niffi_link_at {
+    niff_code ref;  /* the target's REF_* code (by kind for BY_KIND) */
+    uint32_t value; /* the field's value */
+    uint32_t kind;  /* BY_KIND: the kind_of_* word */
+    uint32_t index; /* the element (or Switch) it names */
+    uint32_t count; /* elements in the target */
+    const void *elem;
+} niffi_link_at;
+
+/* Resolve entry k (any k for a scalar) of link field fl of element elem. */
+niffi_link_state niffi_link_resolve(const niff_file *f, const niffi_field *fl, const void *elem,
+                                    uint32_t k, niffi_link_at *out);
+/* The same for a value not (yet) in a model: `value` for a field of `ref`
+ * with NIFFI_LINK_* flags (the builder's arguments). */
+niffi_link_state niffi_link_check(const niff_file *f, niff_code ref, uint32_t flags,
+                                  uint32_t value);
+
 /* ---- groups ---------------------------------------------------------------------- */
 
 /* The group lists are named by the REF_* code of an index into them
