@@ -100,7 +100,7 @@ int cli_is_stdio(const char *path);
 const char *cli_input_name(const char *path);
 const char *cli_output_name(const char *path);
 
-/* All bytes of the input `path` (malloc'd; free them), *size their count.
+/* niff_read_bytes of the input `path` ("-": standard input; malloc'd, free them).
  * NULL with *err filled on failure: NIFF_E_IO (cannot open or read, with the
  * system's reason), NIFF_E_LIMIT_FILE_SIZE (more than
  * NIFF_DEFAULT_MAX_FILE_SIZE bytes) or NIFF_E_OUT_OF_MEMORY. */

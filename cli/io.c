@@ -44,46 +44,8 @@ static void set_error(niff_error *err, niff_code code, const char *fmt, ...)
 
 void *cli_load(const char *path, size_t *size, niff_error *err)
 {
-    const char *name = cli_input_name(path);
-    const size_t limit = NIFF_DEFAULT_MAX_FILE_SIZE;
-    FILE *fp = cli_is_stdio(path) ? stdin : fopen(path, "rb");
-    if (!fp) {
-        set_error(err, NIFF_E_IO, "cannot open %s: %s", name, strerror(errno));
-        return NULL;
-    }
-    size_t cap = (size_t)1 << 16, n = 0;
-    unsigned char *buf = malloc(cap);
-    int read_errno = 0;
-    while (buf) {
-        errno = 0;
-        n += fread(buf + n, 1, cap - n, fp);
-        if (n < cap) { /* the end of the input, or an error */
-            read_errno = errno;
-            break;
-        }
-        if (n > limit) break; /* one byte over is enough to know */
-        size_t grow = cap > limit / 2 ? limit + 1 : cap * 2;
-        unsigned char *b = realloc(buf, grow);
-        if (!b) free(buf);
-        buf = b;
-        cap = grow;
-    }
-    int bad = ferror(fp);
-    if (fp != stdin) fclose(fp);
-    if (!buf) {
-        set_error(err, NIFF_E_OUT_OF_MEMORY, "out of memory reading %s", name);
-    } else if (bad) {
-        set_error(err, NIFF_E_IO, "cannot read %s: %s", name,
-                  strerror(read_errno ? read_errno : EIO));
-    } else if (n > limit) {
-        set_error(err, NIFF_E_LIMIT_FILE_SIZE,
-                  "%s is larger than the max_file_size limit, %zu bytes", name, limit);
-    } else {
-        *size = n;
-        return buf;
-    }
-    free(buf);
-    return NULL;
+    return niff_read_bytes(cli_is_stdio(path) ? NULL : path, NIFF_DEFAULT_MAX_FILE_SIZE, NULL, size,
+                           err);
 }
 
 niff_file *cli_read_err(const char *path, niff_error *err)

@@ -226,6 +226,40 @@ static void test_errors(void)
     CHECK_EQ_INT(entries_in(dir), 2);
 }
 
+/* niff_read_bytes: the whole file, the size limit (one byte over is refused), the
+ * system's reason for a file that cannot be read, and an empty file. */
+static void test_read_bytes(void)
+{
+    char dir[512], a[600], empty[600];
+    niff_error err;
+    size_t size = 99;
+    fresh_dir(dir, sizeof dir, "read");
+    snprintf(a, sizeof a, "%s/a", dir);
+    snprintf(empty, sizeof empty, "%s/empty", dir);
+    spit(a, old_bytes);
+    spit(empty, "");
+    char *got = niff_read_bytes(a, 0, NULL, &size, &err);
+    CHECK(got && size == strlen(old_bytes) && memcmp(got, old_bytes, size) == 0);
+    free(got);
+    got = niff_read_bytes(a, strlen(old_bytes), NULL, &size, &err);
+    CHECK(got && size == strlen(old_bytes));
+    free(got);
+    CHECK(niff_read_bytes(a, strlen(old_bytes) - 1, NULL, &size, &err) == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_LIMIT_FILE_SIZE);
+    CHECK_EQ_U64(size, 0);
+    char want[800];
+    snprintf(want, sizeof want, "%s is larger than the max_file_size limit, %zu bytes", a,
+             strlen(old_bytes) - 1);
+    CHECK_STR(err.message, want);
+    CHECK(niff_read_bytes(dir, 0, NULL, &size, &err) == NULL);
+    CHECK_EQ_INT(err.code, NIFF_E_IO);
+    snprintf(want, sizeof want, "cannot read %s: Is a directory", dir);
+    CHECK_STR(err.message, want);
+    got = niff_read_bytes(empty, 0, NULL, &size, &err);
+    CHECK(got != NULL && size == 0);
+    free(got);
+}
+
 /* A FIFO is written in place: a reader on it gets the bytes, and it stays a FIFO. */
 static void test_fifo_written_directly(void)
 {
@@ -681,6 +715,7 @@ int main(void)
     RUN(test_symlinks_followed);
     RUN(test_dangling_symlink_creates_target);
     RUN(test_errors);
+    RUN(test_read_bytes);
     RUN(test_fifo_written_directly);
     RUN(test_devices_written_directly);
     RUN(test_failed_write_keeps_old_file);

@@ -158,6 +158,17 @@ size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, voi
 int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
                     niff_error *err);
 
+/* The whole of a file, for a program on libniff that reads other files too
+ * (the niff tool reads every input with it): `path`, or standard input when
+ * path is NULL (called <stdin> in messages). At most max_size bytes (0:
+ * NIFF_DEFAULT_MAX_FILE_SIZE); memory from `allocator` (NULL or zero: the C
+ * library), freed by the caller with it. Returns the bytes and *size, or
+ * NULL with *err set: NIFF_E_IO (naming the file and the system's reason),
+ * NIFF_E_LIMIT_FILE_SIZE, NIFF_E_OUT_OF_MEMORY. An empty file gives a
+ * non-NULL block and *size 0. */
+void *niff_read_bytes(const char *path, size_t max_size, const niff_allocator *allocator,
+                      size_t *size, niff_error *err);
+
 /* Write `size` bytes to `path` the way niff_write_file() writes a model, for
  * the other files a program on libniff writes (the niff tool's OBJ, glTF, PNG):
  * - a regular file is replaced atomically: a temporary file beside it is

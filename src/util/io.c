@@ -37,49 +37,65 @@
 int niffi_read_bytes(const niff_allocator *a, const char *path, size_t limit, uint8_t **out,
                      size_t *out_size, niff_error *err)
 {
+    const char *name = path ? path : "<stdin>";
     *out = NULL;
     *out_size = 0;
-    FILE *fp = fopen(path, "rb");
+    FILE *fp = path ? fopen(path, "rb") : stdin;
     if (!fp) {
-        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot open %s: %s", path, strerror(errno));
+        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot open %s: %s", name, strerror(errno));
         return -1;
     }
-    size_t cap = 1 << 16, n = 0;
+    size_t cap = (size_t)1 << 16, n = 0;
     uint8_t *buf = niffi_malloc(a, cap);
     int read_errno = 0;
-    for (;;) {
-        if (!buf) break;
+    while (buf) {
         errno = 0;
         n += fread(buf + n, 1, cap - n, fp);
-        if (n < cap) {
+        if (n < cap) { /* the end of the input, or an error */
             read_errno = errno;
             break;
         }
-        if (cap > limit) break; /* over the limit: stop reading, report below */
-        uint8_t *nb = niffi_realloc(a, buf, cap * 2);
-        if (!nb) {
-            niffi_free(a, buf);
-            buf = NULL;
-            break;
-        }
+        if (n > limit) break; /* one byte over is enough to know */
+        size_t grow = cap > limit / 2 ? limit + 1 : cap * 2;
+        uint8_t *nb = niffi_realloc(a, buf, grow);
+        if (!nb) niffi_free(a, buf);
         buf = nb;
-        cap *= 2;
+        cap = grow;
     }
     int bad = ferror(fp);
-    fclose(fp);
+    if (fp != stdin) fclose(fp);
     if (!buf) {
-        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory reading %s", path);
+        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory reading %s", name);
         return -1;
     }
     if (bad) {
         niffi_free(a, buf);
-        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s: %s", path,
+        niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot read %s: %s", name,
                         strerror(read_errno ? read_errno : EIO));
         return -1;
     }
     *out = buf;
     *out_size = n;
     return 0;
+}
+
+void *niff_read_bytes(const char *path, size_t max_size, const niff_allocator *allocator,
+                      size_t *size, niff_error *err)
+{
+    size_t limit = max_size ? max_size : NIFF_DEFAULT_MAX_FILE_SIZE;
+    uint8_t *buf;
+    size_t n;
+    *size = 0;
+    if (niffi_read_bytes(allocator, path, limit, &buf, &n, err) != 0) return NULL;
+    if (n > limit) {
+        niffi_free(allocator, buf);
+        niffi_error_set(err, NIFF_E_LIMIT_FILE_SIZE, 0, 0, "",
+                        "%s is larger than the max_file_size limit, %zu bytes",
+                        path ? path : "<stdin>", limit);
+        return NULL;
+    }
+    *size = n;
+    return buf;
 }
 
 /* ------------------------------------------------------------------ writing */

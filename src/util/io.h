@@ -9,10 +9,11 @@
 
 #include "niff/niff.h"
 
-/* Read `path` whole into *out (from `a`; the caller frees it with `a`).
- * Reading stops once more than `limit` bytes are in, so a file over the limit
- * comes back as a prefix longer than `limit` for the caller to refuse (the
- * reader's own size check names the limit). Returns 0, or -1 with *err set
+/* Read `path` (NULL: standard input) whole into *out (from `a`; the caller
+ * frees it with `a`). Reading stops at `limit` + 1 bytes, so a file over the
+ * limit comes back as a prefix longer than `limit` for the caller to refuse
+ * (niff_read_file lets the reader's own size check name the limit,
+ * niff_read_bytes says it itself). Returns 0, or -1 with *err set
  * (NIFF_E_IO naming the path and the system's reason, NIFF_E_OUT_OF_MEMORY)
  * and *out NULL. */
 int niffi_read_bytes(const niff_allocator *a, const char *path, size_t limit, uint8_t **out,
