@@ -211,12 +211,27 @@ void json_end_array(json_writer *w)
     close_container(w, ']');
 }
 
+/* "00" to "99": two decimal digits a step. */
+static const char digit_pairs[201] = "00010203040506070809101112131415161718192021222324"
+                                     "25262728293031323334353637383940414243444546474849"
+                                     "50515253545556575859606162636465666768697071727374"
+                                     "75767778798081828384858687888990919293949596979899";
+
 /* v in decimal, without printf. */
 static void u64_item(json_writer *w, const char *key, uint64_t v)
 {
     char buf[24], *p = buf + sizeof buf;
-    do *--p = (char)('0' + v % 10);
-    while (v /= 10);
+    while (v >= 100) {
+        p -= 2;
+        memcpy(p, digit_pairs + 2 * (v % 100), 2);
+        v /= 100;
+    }
+    if (v >= 10) {
+        p -= 2;
+        memcpy(p, digit_pairs + 2 * v, 2);
+    } else {
+        *--p = (char)('0' + v);
+    }
     item_value(w, key, p, (size_t)(buf + sizeof buf - p));
 }
 
@@ -530,15 +545,18 @@ void json_hex(json_writer *w, const char *key, const void *data, size_t size)
 {
     const unsigned char *p = data;
     item(w, key);
-    static const char hex[] = "0123456789abcdef";
-    char buf[512];
+    /* each byte's two digits, one 2-byte copy a byte */
+#define HEX_ROW(h) \
+    h "0" h "1" h "2" h "3" h "4" h "5" h "6" h "7" h "8" h "9" h "a" h "b" h "c" h "d" h "e" h "f"
+    static const char pairs[513] = HEX_ROW("0") HEX_ROW("1") HEX_ROW("2") HEX_ROW("3") HEX_ROW("4")
+        HEX_ROW("5") HEX_ROW("6") HEX_ROW("7") HEX_ROW("8") HEX_ROW("9") HEX_ROW("a") HEX_ROW("b")
+            HEX_ROW("c") HEX_ROW("d") HEX_ROW("e") HEX_ROW("f");
+#undef HEX_ROW
+    char buf[4096];
     emit_char(w, '"');
     for (size_t i = 0; i < size;) {
         size_t n = 0;
-        for (; i < size && n < sizeof buf; i++) {
-            buf[n++] = hex[p[i] >> 4];
-            buf[n++] = hex[p[i] & 15];
-        }
+        for (; i < size && n < sizeof buf; i++, n += 2) memcpy(buf + n, pairs + 2 * p[i], 2);
         emit(w, buf, n);
     }
     emit_char(w, '"');
