@@ -392,6 +392,9 @@ int main(void) { void *p = malloc(1); free(p); return 0; }" NIFF_HAVE_LD_WRAP)
     if(TARGET test_optimize AND TARGET niff_assimp)
         target_compile_definitions(test_optimize PRIVATE NIFF_TEST_HAVE_ASSIMP=1)
     endif()
+    if(TARGET test_raw AND TARGET niff_assimp)
+        target_compile_definitions(test_raw PRIVATE NIFF_TEST_HAVE_ASSIMP=1)
+    endif()
     # tests/assimp/: niff import on Debian's assimp-testmodels, against poses computed from
     # Assimp's own scene (needs the front end, and libcjson to read niff pose --json).
     if(TARGET niff_assimp AND TARGET niff_cli)

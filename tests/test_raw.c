@@ -305,6 +305,57 @@ static void test_no_header(void)
     run_free(&r);
 }
 
+/* Files niff import writes (Assimp's test models): the walk covers every byte
+ * and agrees with the reader, and a copy cut in half dumps its FileHeader and
+ * says where it stops. */
+static void test_imported(void)
+{
+    NEED_CLI();
+#ifndef NIFF_TEST_HAVE_ASSIMP
+    SKIP("no Assimp front end");
+#else
+    static const char *const models[] = {
+        "/usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf",
+        "/usr/share/assimp/models/X/anim_test.x",
+        "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf"};
+    int done = 0;
+    for (size_t i = 0; i < sizeof models / sizeof models[0]; i++) {
+        FILE *fp = fopen(models[i], "rb");
+        if (!fp) continue;
+        fclose(fp);
+        char out[512], cut[512];
+        snprintf(out, sizeof out, "%s/import%zu.niff", tmpdir, i);
+        run_result r = run_cli(ARGS("import", models[i], "-o", out));
+        CHECK_EQ_INT(r.status, 0);
+        run_free(&r);
+        check_file(out, models[i]);
+        size_t size;
+        void *data = read_file(out, &size);
+        CHECK(data != NULL);
+        if (!data) continue;
+        snprintf(cut, sizeof cut, "%s/import%zu_cut.niff", tmpdir, i);
+        fp = fopen(cut, "wb");
+        CHECK(fp != NULL);
+        if (fp) {
+            CHECK_EQ_U64(fwrite(data, 1, size / 2, fp), size / 2);
+            fclose(fp);
+            r = run_cli(ARGS("dump", cut));
+            CHECK_EQ_INT(r.status, 1);
+            CHECK(r.out.data && strstr(r.out.data, "FileHeader"));
+            CHECK(r.err.data && strstr(r.err.data, " error E01"));
+            run_free(&r);
+            r = run_cli(ARGS("dump", "--raw", cut));
+            CHECK_EQ_INT(r.status, 0);
+            CHECK(r.out.data && strstr(r.out.data, "note: "));
+            run_free(&r);
+        }
+        free(data);
+        done++;
+    }
+    if (!done) SKIP("no assimp-testmodels");
+#endif
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_raw") != 0) return 1;
@@ -313,6 +364,7 @@ int main(void)
     RUN(test_json);
     RUN(test_damaged);
     RUN(test_no_header);
+    RUN(test_imported);
     remove_tmpdir();
     return test_summary();
 }
