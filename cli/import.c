@@ -22,7 +22,7 @@
 #define IMPORT_USAGE                                                                   \
     "MODEL -o OUT.niff [--min-weight PERCENT] [--max-nodes N] [--morph[=TABLE_NUM]]\n" \
     "       [--animation N|all | --no-animation] [--fps F | --fps source] [--json]\n"  \
-    "       [--format EXT] [--time-limit SECONDS]\n"                                   \
+    "       [--format EXT] [--time-limit SECONDS] [--verify]\n"                        \
     "       [--target n64[:scale=S,cache=N] [--scale K] [--texture-format F]]"
 
 static const char import_help[] =
@@ -53,6 +53,8 @@ static const char import_help[] =
     "  --format EXT        MODEL - is in this format (glb, fbx, smd, ...: the file\n"
     "                      extension Assimp knows it by); only with MODEL -\n"
     "  --time-limit S      stop reading after S seconds (default 300; 0: none)\n"
+    "  --verify            run the checker on the bytes written; an error refuses\n"
+    "                      them (exit 1, nothing written)\n"
     "  --target n64[:scale=S,cache=N]\n"
     "                      make it fit the N64 (docs/n64.md): one model scale so that\n"
     "                      positions fit s16 at niff2nvf's scale S (default 20) with\n"
@@ -77,6 +79,7 @@ typedef struct import_args {
     const char *model, *out;
     const char *format; /* --format: the extension for MODEL -, or NULL */
     int json;
+    int verify;        /* --verify: check the serialised bytes (docs/decisions.md) */
     double time_limit; /* seconds; 0: none */
     niff_import_opts opts;
 } import_args;
@@ -174,6 +177,8 @@ static int parse_args(int argc, char **argv, import_args *a)
             a->time_limit = x;
         } else if (strcmp(arg, "--no-animation") == 0) {
             a->opts.flags |= NIFF_IMPORT_NO_ANIMATION;
+        } else if (strcmp(arg, "--verify") == 0) {
+            a->verify = 1;
         } else if (strcmp(arg, "--json") == 0) {
             a->json = 1;
         } else if (missing) {
@@ -345,13 +350,17 @@ int cli_import(int argc, char **argv)
     }
     rc = CLI_INVALID;
     int fitted = cli_n64_import_fit(&n64, name, f) == 0; /* (prints its error) */
-    size_t size = fitted ? niff_write_memory(f, NULL, NULL, 0, &err) : 0;
+    /* the checker runs on request only, and then once (docs/decisions.md,
+     * "The import's self-check") */
+    niff_write_opts check = {.flags = a.verify ? NIFF_WRITE_CHECK : NIFF_WRITE_NO_CHECK};
+    niff_write_opts no_check = {.flags = NIFF_WRITE_NO_CHECK};
+    size_t size = fitted ? niff_write_memory(f, &check, NULL, 0, &err) : 0;
     void *data = size ? malloc(size) : NULL;
     if (size == 0) {
         if (fitted) cli_print_diagnostic(stderr, name, &err);
     } else if (!data) {
         cli_report(name, NIFF_E_OUT_OF_MEMORY, "out of memory");
-    } else if (niff_write_memory(f, NULL, data, size, &err) != size) {
+    } else if (niff_write_memory(f, &no_check, data, size, &err) != size) {
         cli_print_diagnostic(stderr, name, &err);
     } else {
         rc = cli_write(a.out, data, size);

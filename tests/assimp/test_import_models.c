@@ -929,6 +929,32 @@ static void test_bad_models(void)
     run_free(&rr);
 }
 
+/* --verify runs the checker on the bytes written (docs/decisions.md, "The
+ * import's self-check"): the same bytes as without it, and a file that
+ * `niff check` passes without an error. */
+static void test_verify(void)
+{
+    NEED_CLI();
+    NEED_MODEL(MODELS "/X/anim_test.x");
+    char plain[512], verified[512];
+    tmp_path(plain, sizeof plain, "plain.niff");
+    tmp_path(verified, sizeof verified, "verified.niff");
+    run_result rr = run_cli(ARGS("import", MODELS "/X/anim_test.x", "-o", plain));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    rr = run_cli(ARGS("import", "--verify", MODELS "/X/anim_test.x", "-o", verified));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+    size_t na = 0, nb = 0;
+    uint8_t *a = read_file(plain, &na), *b = read_file(verified, &nb);
+    CHECK(a && b && na == nb && na > 0 && memcmp(a, b, na) == 0);
+    free(a);
+    free(b);
+    rr = run_cli(ARGS("check", plain));
+    CHECK_EQ_INT(rr.status, 0);
+    run_free(&rr);
+}
+
 /* --fps: a value that is not a positive number or "source" is a usage
  * error (exit 2); one the library cannot use exits 1 with E0206 naming the
  * option or the key; nothing is written either way. */
@@ -1436,6 +1462,7 @@ int main(void)
     RUN(test_names_clip_end_morph_note);
     RUN(test_morph_targets);
     RUN(test_all_animations);
+    RUN(test_verify);
     remove_tmpdir();
     return test_summary();
 }
