@@ -598,7 +598,9 @@ static void put_vertex_groups(ev *e, const niff_view_primitive *pr, const ev_bat
         }
         for (uint32_t k = 0; k < most; k++) {
             for (uint32_t kind = 0; kind < EV_KINDS; kind++) {
-                ev_pieces view = {b->piece[kind].v + from[kind], num[kind], 0};
+                /* a kind with no pieces has no array (NULL + 0 is undefined) */
+                ev_pieces view = {b->piece[kind].v ? b->piece[kind].v + from[kind] : NULL,
+                                  num[kind], 0};
                 put_piece(o, &view, k);
             }
             for (int z = 0; z < 4; z++) nvfo_u8(o, 0); /* no modifications */
