@@ -51,10 +51,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     niff_error err;
     niff_file *f = niff_read_memory(data, size, NULL, &err);
     if (!f) {
-        if (rc != 1 || r.diag_num != 1 || r.error_num != 1 || r.warning_num != 0) abort();
-        const niff_error *d = &r.diag[0];
-        if (d->code != err.code || d->offset != err.offset || strcmp(d->path, err.path) != 0)
-            abort();
+        /* check reads on past a damaged list (W1004), so the reader's
+         * error is one of its diagnostics, not the only one */
+        if (rc != 1 || r.error_num < 1) abort();
+        int found = 0;
+        for (uint32_t i = 0; i < r.diag_num && !found; i++) {
+            const niff_error *d = &r.diag[i];
+            found =
+                d->code == err.code && d->offset == err.offset && strcmp(d->path, err.path) == 0;
+        }
+        if (!found) abort();
         niff_diag_list_free(&r);
         return 0;
     }
