@@ -50,7 +50,7 @@ for name in "${targets[@]}"; do
         for a in "$work/artifacts/$name-"*; do
             [[ -e "$a" ]] || continue
             echo "-- $(basename "$a") ($(wc -c <"$a") bytes), as hex:" >&2
-            od -An -tx1 -v "$a" | head -n 64 >&2
+            od -An -tx1 -v "$a" >&2 # whole: CI prints nothing else to replay it from
         done
         failed+=("$name")
     fi

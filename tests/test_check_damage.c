@@ -129,10 +129,60 @@ static void test_truncated(void)
     free(data);
 }
 
+/* FileHeader.file_size is the file's word, not a promise: a damaged one must
+ * not size what the writer (the checker's rewrite) allocates. A fuzz find: 0x80001618
+ * made the writer ask for 4 GiB at once. */
+static size_t largest_request;
+static void *big_alloc(void *user, size_t size)
+{
+    (void)user;
+    if (size > largest_request) largest_request = size;
+    return malloc(size);
+}
+static void *big_realloc(void *user, void *ptr, size_t size)
+{
+    (void)user;
+    if (size > largest_request) largest_request = size;
+    return realloc(ptr, size);
+}
+static void big_free(void *user, void *ptr)
+{
+    (void)user;
+    free(ptr);
+}
+
+static void test_file_size_is_no_promise(void)
+{
+    niff_error err;
+    niff_file *f = make_arm(&err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint8_t *data = NULL;
+    size_t size = 0;
+    CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, &size, &err), 0);
+    const uint32_t lies[] = {0x80001618u, 0xfffffff0u, 0xffffffffu, 0x01000000u};
+    for (size_t i = 0; i < sizeof lies / sizeof lies[0]; i++) {
+        f->file_header.file_size = lies[i];
+        niff_allocator a = {big_alloc, big_realloc, big_free, NULL};
+        largest_request = 0;
+        uint8_t *out = NULL;
+        size_t out_size = 0;
+        CHECK_EQ_INT(niffi_write_buffer(f, 0, &a, &out, &out_size, &err), 0);
+        /* the arm is 16 KiB; the writer's first block is at most 1 MiB */
+        CHECK(largest_request <= ((size_t)1 << 20));
+        CHECK_EQ_INT((long)out_size, (long)size);
+        CHECK(out && memcmp(out, data, size) == 0); /* file_size is recomputed */
+        big_free(NULL, out);
+    }
+    niff_free(f);
+    free(data);
+}
+
 int main(void)
 {
     RUN(test_every_word_arm);
     RUN(test_every_word_cube);
     RUN(test_truncated);
+    RUN(test_file_size_is_no_promise);
     return test_summary();
 }

@@ -42,6 +42,9 @@ static int fail(wr *w, niff_code code, const char *fmt, ...)
     return 0;
 }
 
+/* the largest first block a FileHeader.file_size may ask for (1 MiB) */
+#define NIFFI_WRITE_HINT_MAX ((size_t)1 << 20)
+
 static int reserve(wr *w, size_t n)
 {
     if (w->failed) return 0;
@@ -370,8 +373,11 @@ int niffi_write_buffer(const niff_file *f, uint32_t flags, const niff_allocator 
     w.err = err;
     w.flags = flags;
     w.niff2 = niffi_is_niff2(f);
-    /* a model read from a file says how large it will be */
-    if (f->file_header.file_size && !reserve(&w, f->file_header.file_size)) return -1;
+    /* a model read from a file says how large it will be; the field is the
+     * file's word, not a promise, so it only sizes the first block */
+    size_t hint = f->file_header.file_size;
+    if (hint > NIFFI_WRITE_HINT_MAX) hint = NIFFI_WRITE_HINT_MAX;
+    if (hint && !reserve(&w, hint)) return -1;
     uint32_t niff = NIFF_VERSION_NIFF(f->file_header.version);
     if (niff != NIFF_VERSION_1_0 && niff != NIFF_VERSION_2_0) {
         niffi_error_set(err, NIFF_E_VERSION, 1, 0, "FileHeader.version",
