@@ -220,9 +220,34 @@ static void expect_lines(const test_buf *err, const char *const *want)
     if (*p) TEST_FAIL_("more lines than expected: '%.*s'", (int)strcspn(p, "\n"), p);
 }
 
+/* Which corners of `part` (an array of parts with "positions") differ
+ * between two poses, as text (the shortest float: equal text, equal bits):
+ * the count, and the first differing part and vertex. */
+static uint32_t differing_positions(niffi_json *a, niffi_json *b, uint32_t *first_part,
+                                    uint32_t *first_vtx)
+{
+    uint32_t n = 0;
+    CHECK(a && b && a->num == b->num);
+    if (!a || !b || a->num != b->num) return 0xffffffffu;
+    for (uint32_t p = 0; p < a->num; p++) {
+        niffi_json *pa = member(item(a, p), "positions"), *pb = member(item(b, p), "positions");
+        CHECK(pa && pb && pa->num == pb->num);
+        if (!pa || !pb || pa->num != pb->num) return 0xffffffffu;
+        for (uint32_t v = 0; v < pa->num; v++)
+            for (uint32_t k = 0; k < 3; k++)
+                if (strcmp(item(item(pa, v), k)->str, item(item(pb, v), k)->str) != 0) {
+                    if (!n) *first_part = p, *first_vtx = v;
+                    n++;
+                    break;
+                }
+    }
+    return n;
+}
+
 /* kirikobu: the Obj "kirikabu_1" renamed, weight 1 of WeightGroup 0 from
  * 46.6341 to 50: checks with 0 errors, info shows the name, the notes name
- * each size the longer name moved. */
+ * each size the longer name moved, and pose moves the one corner that
+ * weight blends (WeightedPart 0, vertex 1) and nothing else. */
 static void test_edit_rename_and_weight(void)
 {
     NEED_CLI();
@@ -282,6 +307,32 @@ static void test_edit_rename_and_weight(void)
     CHECK_EQ_INT(r.status, 0);
     CHECK(r.out.data && strstr(r.out.data, "\"stump_of_the_tree\""));
     run_free(&r);
+    /* the weight shows in the pose: at frame 10 only that corner moves */
+    run_result before = run_cli(ARGS("pose", REAL_DIR "/kirikobu.niff", "--time", "10", "--json"));
+    run_result after = run_cli(ARGS("pose", out, "--time", "10", "--json"));
+    CHECK_EQ_INT(before.status, 0);
+    CHECK_EQ_INT(after.status, 0);
+    niffi_json *pb = before.out.data ? (niffi_json *)niffi_json_parse(before.out.data,
+                                                                      before.out.size, arena, &err)
+                                     : NULL;
+    niffi_json *pa =
+        after.out.data ? (niffi_json *)niffi_json_parse(after.out.data, after.out.size, arena, &err)
+                       : NULL;
+    CHECK(pb && pa);
+    if (pb && pa) {
+        niffi_json *eb = item(member(pb, "envelopes"), 0), *ea = item(member(pa, "envelopes"), 0);
+        uint32_t part = 0xffffffffu, vtx = 0xffffffffu;
+        CHECK_EQ_U32(differing_positions(member(eb, "weighted_parts"), member(ea, "weighted_parts"),
+                                         &part, &vtx),
+                     1);
+        CHECK_EQ_U32(part, 0);
+        CHECK_EQ_U32(vtx, 1);
+        CHECK_EQ_U32(differing_positions(member(eb, "full_weighted_parts"),
+                                         member(ea, "full_weighted_parts"), &part, &vtx),
+                     0);
+    }
+    run_free(&before);
+    run_free(&after);
     niffi_arena_free(arena);
     free(text);
 }
