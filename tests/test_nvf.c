@@ -110,6 +110,16 @@ static int nvfrun(const char *nvf, const float *times, int time_num, pts *drawn)
     return load;
 }
 
+static int nvfrun_load(const char *nvf)
+{
+    pts none[1];
+    memset(none, 0, sizeof none);
+    float t = 0;
+    int load = nvfrun(nvf, &t, 1, none);
+    pts_free(&none[0]);
+    return load;
+}
+
 static int nvfdec_clean(const char *nvf)
 {
     char cmd[1024];
@@ -407,12 +417,14 @@ static void test_constraints(void)
     niff_nvf_result r;
     niff_error err;
     CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    /* one of each, and the camera's POSC and DRUC */
     static const char *const kinds[] = {"ORIC", "POSC", "DIRC", "DRUC"};
+    static const uint32_t want[] = {1, 2, 1, 2};
     for (int k = 0; k < 4; k++) {
         uint32_t n = 0;
         for (uint32_t i = 0; i < r.chunk_type_num; i++)
             if (strcmp(r.chunk[i].type, kinds[k]) == 0) n = r.chunk[i].count;
-        CHECK_EQ_U32(n, 1);
+        CHECK_EQ_U32(n, want[k]);
     }
     niff_nvf_result_free(&r);
     /* the constraints move what they constrain: towel1 turns with head1 */
@@ -432,6 +444,72 @@ static void test_constraints(void)
     }
     case_file cf = {"constrained/bathroom.niff", 0, NIFF_E_OK};
     judge_file(cf.path, f, &cf, 1);
+    niff_free(f);
+}
+
+/* ---- cameras --------------------------------------------------------------- */
+
+/* The lines of `cmd`'s output that contain `want`, concatenated. */
+static void grep_lines(const char *cmd, const char *want, char *out, size_t size)
+{
+    out[0] = '\0';
+    FILE *p = popen(cmd, "r");
+    if (!p) return;
+    char line[2048];
+    while (fgets(line, sizeof line, p))
+        if (strstr(line, want) && strlen(out) + strlen(line) < size) strcat(out, line);
+    pclose(p);
+}
+
+/* env_animal's Cam as PCAM under POSC -> DRUC, fed by its Objs' taps. nvfrun
+ * prints no camera, so the decoder's fields are the judge: the lens as the
+ * Cam has it (near and far x scale), and the wiring by name. */
+static void test_camera(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/env_animal.niff");
+    if (!f) SKIP_SHARED("real/env_animal.niff is absent");
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    char path[600], cmd[1400], got[8192];
+    snprintf(path, sizeof path, "%s/camera.nvf", tmpdir);
+    CHECK_EQ_INT(write_bytes(path, r.data, r.size), 0);
+    CHECK(nvfdec_clean(path));
+    snprintf(cmd, sizeof cmd, "python3 %s/nvfdec.py %s -v", NVF_DIR, path);
+    grep_lines(cmd, " PCAM @", got, sizeof got);
+    const char *lens = strstr(got, "size 40  ");
+    CHECK_STR(lens ? lens : got,
+              "size 40  {'name': 'Camera.PCAM', 'fovy': 41.0, 'aspect': 1.3333330154418945, "
+              "'near': 200.0, 'far': 655360.0, 'tan': [-160.0, 160.0, 120.0, -120.0], "
+              "'group_mask': 4294967295}\n");
+    snprintf(cmd, sizeof cmd, "python3 %s/nvfdec.py %s --tree", NVF_DIR, path);
+    grep_lines(cmd, "'Camera.", got, sizeof got);
+    /* node numbers differ with the rest of the file: compare from the names on */
+    char names[8192] = "";
+    for (char *l = strtok(got, "\n"); l; l = strtok(NULL, "\n")) {
+        char *q = strchr(l, '\'');
+        char *arrow = strstr(l, "<-");
+        if (arrow) {
+            char *q2 = strchr(arrow, '\'');
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%.*s<- %s\n",
+                     (int)(strchr(q + 1, '\'') - q + 1), q, q2 ? q2 : "");
+        } else if (q) {
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s\n", q);
+        }
+    }
+    CHECK_STR(names, "'Camera.POSC' [0.0, 0.0, 0.0]\n"
+                     "'Camera.up.XLAT' [0.0, 1.0, 0.0]\n"
+                     "'Camera.up.XFMI'\n"
+                     "'Camera.DRUC' [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n"
+                     "'Camera.PCAM'\n"
+                     "'Camera.up.XLAT'<- 'Camera_up.XFMI' .2(position)[0]  x3 type 0\n"
+                     "'Camera.DRUC'<- 'Camera_int.XFMI' .2(position)[0]  x3 type 0\n"
+                     "'Camera.DRUC'<- 'Camera.up.XFMI' .2(position)[0]  x3 type 0\n"
+                     "'Camera.POSC'<- 'Camera_pos.XFMI' .2(position)[0]  x3 type 0\n");
+    CHECK_EQ_INT(nvfrun_load(path), 0);
+    unlink(path);
+    niff_nvf_result_free(&r);
     niff_free(f);
 }
 
@@ -519,10 +597,13 @@ static size_t node_chunks(const uint8_t *d, size_t n, chunk_name *out, size_t ma
     "ANMF foot_null1_Animation.ROTX.0.ANMF\n" \
     "ANMF foot_null1_Animation.ROTZ.0.ANMF\n" \
     "BGCL Background.BGCL\n"                  \
+    "DRUC Camera.DRUC\n"                      \
     "FNCL \n"                                 \
     "FNCL \n"                                 \
     "FNCL \n"                                 \
     "FNCL \n"                                 \
+    "PCAM Camera.PCAM\n"                      \
+    "POSC Camera.POSC\n"                      \
     "ROTX Camera_int_Animation.ROTX\n"        \
     "ROTX Camera_pos_Animation.ROTX\n"        \
     "ROTX Camera_up_Animation.ROTX\n"         \
@@ -543,7 +624,12 @@ static size_t node_chunks(const uint8_t *d, size_t n, chunk_name *out, size_t ma
     "SCAL Camera_up_Animation.SCAL\n"         \
     "SCAL NIFF_Scene_Root_Animation.SCAL\n"   \
     "SCAL eff2_Animation.SCAL\n"              \
+    "XFMI Camera.up.XFMI\n"                   \
+    "XFMI Camera_int.XFMI\n"                  \
+    "XFMI Camera_pos.XFMI\n"                  \
+    "XFMI Camera_up.XFMI\n"                   \
     "XFMI envelope_origin.XFMI\n"             \
+    "XLAT Camera.up.XLAT\n"                   \
     "XLAT Camera_int_Animation.XLAT\n"        \
     "XLAT Camera_pos_Animation.XLAT\n"        \
     "XLAT Camera_up_Animation.XLAT\n"         \
@@ -608,6 +694,7 @@ int main(void)
     RUN(test_runtime);
     RUN(test_animal);
     RUN(test_constraints);
+    RUN(test_camera);
     rmdir(tmpdir);
     return test_summary();
 }

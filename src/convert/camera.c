@@ -32,6 +32,19 @@ static int orientation(const niff_mat34 *w, float x[3], float y[3], float z[3])
     return 1;
 }
 
+int niffi_cam_up_is_point(const float eye[3], const float back[3], const float up[3])
+{
+    float rel[3];
+    niffi_sub3f(up, eye, rel);
+    const float *z = back, *u = up;
+    double cu = fabs((double)u[0] * z[0] + (double)u[1] * z[1] + (double)u[2] * z[2]) /
+                (sqrt((double)u[0] * u[0] + (double)u[1] * u[1] + (double)u[2] * u[2]) + 1e-300);
+    double cr = fabs((double)rel[0] * z[0] + (double)rel[1] * z[1] + (double)rel[2] * z[2]) /
+                (sqrt((double)rel[0] * rel[0] + (double)rel[1] * rel[1] + (double)rel[2] * rel[2]) +
+                 1e-300);
+    return cr < cu;
+}
+
 /* The camera sits at the eye Obj and looks at the look-at Obj; its up is
  * the up Obj's position read as a direction (creators 2 and 3: the up Obj
  * at (0, 1, 0)) or as the eye plus the direction (creator 5), whichever is
@@ -61,14 +74,7 @@ int niffi_cam_frame(const niff_file *f, const niff_cam *cam, const niff_mat34 *w
         float u[3], rel[3];
         world_pos(&world[cam->cam_up_obj], u);
         niffi_sub3f(u, eye, rel);
-        double cu =
-            fabs((double)u[0] * z[0] + (double)u[1] * z[1] + (double)u[2] * z[2]) /
-            (sqrt((double)u[0] * u[0] + (double)u[1] * u[1] + (double)u[2] * u[2]) + 1e-300);
-        double cr =
-            fabs((double)rel[0] * z[0] + (double)rel[1] * z[1] + (double)rel[2] * z[2]) /
-            (sqrt((double)rel[0] * rel[0] + (double)rel[1] * rel[1] + (double)rel[2] * rel[2]) +
-             1e-300);
-        memcpy(up, cr < cu ? rel : u, sizeof up);
+        memcpy(up, niffi_cam_up_is_point(eye, z, u) ? rel : u, sizeof up);
     }
     niffi_cross3f(up, z, x);
     if (!niffi_unit3f(x, 1e-12f)) {

@@ -24,6 +24,11 @@ enum {
 int niffi_cam_frame(const niff_file *f, const niff_cam *cam, const niff_mat34 *world, float eye[3],
                     float x[3], float y[3], float z[3]);
 
+/* Whether the up Obj's world position `up` reads as a point (the up is
+ * up - eye) rather than as a direction, for a camera at `eye` whose
+ * backwards axis is `back`: the reading nearer perpendicular to the view. */
+int niffi_cam_up_is_point(const float eye[3], const float back[3], const float up[3]);
+
 typedef struct niffi_cam_lens {
     int ortho;         /* cam_type 1 */
     float yfov;        /* perspective: radians (45 degrees where cam_fovy is none) */

@@ -803,6 +803,7 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
                     if (m->part[pi].node[j] < c->node_num) c->tap[m->part[pi].node[j]] = 0;
     }
 
+    nvf_camera_taps(c);
     c->origin_tap = NIFF_NONE;
     c->vtx_mul = 1.0f;
     c->flot_index = flot(c, " index");
@@ -815,7 +816,8 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
             if (top != NIFF_NONE) nvfo_root(&c->out, top);
         }
     if (c->failed) goto done;
-    if (c->f->cam_list.cam_num) nvf_note(c, "cameras left out (PCAM is not written yet)");
+    nvf_cameras(c);
+    if (c->failed) goto done;
     if (c->view->hidden_shape_num)
         nvf_note(c,
                  "%u Shapes under LOD levels other than the nearest left out (LODD is not "

@@ -33,6 +33,7 @@
 #define NVF_TEX_FILTER_BILERP 1u
 #define NVF_TEX_CLAMP         2u
 #define NVF_TEX_MIRROR        1u
+#define NVF_PCAM_ALL_GROUPS   0xffffffffu /* a PCAM's group mask: every SHAP group */
 
 /* The writer's state. */
 typedef struct nvf_cv {
@@ -89,6 +90,12 @@ void nvf_texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h);
 /* The ENVG (and its EVVN / EVVC) of primitive `pi` of envelope mesh m,
  * named base.ENVG; NIFF_NONE when failed. */
 uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const char *base);
+
+/* Cameras (camera.c): nvf_camera_taps marks the Objs the Cams read as
+ * wanting an XFMI (before the hierarchy is written), nvf_cameras writes a
+ * PCAM chain per perspective Cam. */
+void nvf_camera_taps(nvf_cv *c);
+void nvf_cameras(nvf_cv *c);
 
 /* The SHAPs of view mesh `m` (one per primitive), appended to kids. */
 void nvf_mesh_shapes(nvf_cv *c, const niff_view_mesh *m, nvfo_u32s *kids);
