@@ -29,7 +29,9 @@
 #include "niff/view.h"
 #include "niff/wavefront.h"
 #include "test_util.h"
+#include "util/alloc.h"
 #include "util/diag.h"
+#include "util/grow.h"
 
 #define NIFF_EXAMPLES_NO_MAIN
 #include "../examples/make_examples.c"
@@ -564,6 +566,36 @@ static void test_allocator_defaults(void)
     free(data);
 }
 
+/* niffi_grow: doubling from `first`, the last step cut at the limit, the
+ * limit and a refused allocation told apart, the array kept on failure. */
+static void test_grow(void)
+{
+    counting c = {0};
+    niff_allocator a = allocator(&c);
+    uint32_t *v = NULL;
+    size_t cap = 0;
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 1, 8, 0), NIFF_E_OK);
+    CHECK_EQ_U64(cap, 8);
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 8, 8, 0), NIFF_E_OK); /* room already */
+    CHECK_EQ_INT(c.count, 1);
+    v[7] = 77;
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 9, 8, 40 * sizeof *v), NIFF_E_OK);
+    CHECK_EQ_U64(cap, 16);
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 17, 8, 40 * sizeof *v), NIFF_E_OK);
+    CHECK_EQ_U64(cap, 32);
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 33, 8, 40 * sizeof *v), NIFF_E_OK);
+    CHECK_EQ_U64(cap, 40); /* not 64: the limit holds 40 */
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 41, 8, 40 * sizeof *v), NIFF_E_LIMIT_ALLOC);
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, SIZE_MAX, 8, SIZE_MAX), NIFF_E_LIMIT_ALLOC);
+    c.fail_at = c.count + 1;
+    CHECK_EQ_INT(niffi_grow(&a, &v, &cap, 41, 8, 0), NIFF_E_OUT_OF_MEMORY);
+    CHECK_EQ_U64(cap, 40);
+    CHECK_EQ_U32(v[7], 77);
+    CHECK_EQ_INT(c.live, 1);
+    niffi_free(&a, v);
+    CHECK_EQ_INT(c.live, 0);
+}
+
 /* The checker's promise, sorted by offset and stable, also when the sort
  * gets no buffer: the in-place merges, on runs of equal offsets. */
 static void test_diag_sort_without_memory(void)
@@ -647,6 +679,7 @@ int main(void)
 {
     if (make_tmpdir("niff_alloc") != 0) return 1;
     RUN(test_allocator_defaults);
+    RUN(test_grow);
     RUN(test_diag_sort_without_memory);
     RUN(test_png_encode);
     RUN(test_examples);

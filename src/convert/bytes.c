@@ -1,6 +1,7 @@
 #include "convert/bytes.h"
 
 #include "util/alloc.h"
+#include "util/grow.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -24,19 +25,13 @@ int niffi_bytes_reserve(niffi_bytes *b, size_t n)
 {
     if (b->failed) return 0;
     if (n <= b->cap - b->size) return 1;
-    if (n > SIZE_MAX / 2 - b->size || (b->limit && b->size + n > b->limit)) {
-        b->failed = NIFFI_BYTES_OVER_LIMIT;
+    niff_code rc = n > SIZE_MAX - b->size
+                       ? NIFF_E_LIMIT_ALLOC
+                       : niffi_grow(b->alloc, &b->data, &b->cap, b->size + n, 256, b->limit);
+    if (rc != NIFF_E_OK) {
+        b->failed = rc == NIFF_E_LIMIT_ALLOC ? NIFFI_BYTES_OVER_LIMIT : 1;
         return 0;
     }
-    size_t cap = b->cap ? b->cap : 256;
-    while (cap < b->size + n) cap *= 2;
-    uint8_t *p = niffi_realloc(b->alloc, b->data, cap);
-    if (!p) {
-        b->failed = 1;
-        return 0;
-    }
-    b->data = p;
-    b->cap = cap;
     return 1;
 }
 

@@ -16,7 +16,7 @@ typedef struct niffi_bytes {
     const niff_allocator *alloc; /* NULL: the C library */
     uint8_t *data;
     size_t size, cap;
-    size_t limit; /* 0: none; growing past it fails the buffer */
+    size_t limit; /* 0: NIFF_DEFAULT_MAX_ALLOC; growing past it fails the buffer */
     int failed;   /* 0, 1 (out of memory) or NIFFI_BYTES_OVER_LIMIT */
 } niffi_bytes;
 

@@ -262,13 +262,7 @@ void gltf_node_name(const gltf_ctx *c, uint32_t node, char *buf, size_t size)
 
 gltf_extra_node *gltf_add_extra(gltf_ctx *c, const char *name)
 {
-    if (c->extra_num == c->extra_cap) {
-        uint32_t cap = c->extra_cap ? 2 * c->extra_cap : 8;
-        gltf_extra_node *n = niffi_realloc(GA(c), c->extra, cap * sizeof *n);
-        if (!n) return NULL;
-        c->extra = n;
-        c->extra_cap = cap;
-    }
+    if (gltf_grow(c, &c->extra, &c->extra_cap, (size_t)c->extra_num + 1, 8) != 0) return NULL;
     gltf_extra_node *e = &c->extra[c->extra_num++];
     memset(e, 0, sizeof *e);
     snprintf(e->name, sizeof e->name, "%s", name);
@@ -418,11 +412,11 @@ uint32_t gltf_material(gltf_ctx *c, uint32_t m, int untextured)
                   name);
     c->gl_material[slot] = c->material_num + 1;
     if (c->gl_material_textured_num <= c->material_num) {
-        uint8_t *t = niffi_realloc(GA(c), c->gl_material_textured, c->material_num + 1u);
-        if (!t) return NIFF_NONE;
-        memset(t + c->gl_material_textured_num, 0,
+        if (gltf_grow(c, &c->gl_material_textured, &c->gl_material_textured_cap,
+                      (size_t)c->material_num + 1, 16) != 0)
+            return NIFF_NONE;
+        memset(c->gl_material_textured + c->gl_material_textured_num, 0,
                c->material_num + 1u - c->gl_material_textured_num);
-        c->gl_material_textured = t;
         c->gl_material_textured_num = c->material_num + 1u;
     }
     c->gl_material_textured[c->material_num] = texture != NIFF_NONE;
@@ -727,7 +721,7 @@ niff_gltf *niff_gltf_export(const niff_file *f, const niff_gltf_opts *opts, niff
     niffi_bytes_free(&json);
     if (rc != 0) {
         niffi_bytes_free(&file);
-        int over = 0;
+        int over = c.over_limit;
         for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
             over |= bufs[i]->failed == NIFFI_BYTES_OVER_LIMIT;
         return fail(&c, err, over ? NIFF_E_LIMIT_ALLOC : NIFF_E_OUT_OF_MEMORY,

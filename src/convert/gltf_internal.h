@@ -14,6 +14,7 @@
 #include "niff/gltf.h"
 #include "niff/view.h"
 #include "util/alloc.h"
+#include "util/grow.h"
 
 /* glTF constants */
 #define GLTF_FLOAT          5126u
@@ -83,20 +84,36 @@ typedef struct gltf_ctx {
     uint32_t *gl_material;         /* per view material x 2 (textured, untextured): glTF + 1 */
     uint8_t *gl_material_textured; /* per glTF material: it has a texture */
     uint32_t gl_material_textured_num;
+    size_t gl_material_textured_cap;
     uint32_t *gl_texture; /* per view texture: glTF texture + 1 (NIFF_NONE: unusable) */
     uint32_t *gl_image;   /* per view image: glTF image + 1 */
     uint32_t gl_sampler[3 * 3 * 2];
     gltf_extra_node *extra;
-    uint32_t extra_num, extra_cap;
+    uint32_t extra_num;
+    size_t extra_cap;
     gltf_weights_channel *weights;
-    uint32_t weights_num, weights_cap;
+    uint32_t weights_num;
+    size_t weights_cap;
     uint32_t time_accessor; /* frames as seconds, NIFF_NONE until made */
     int used_unlit, non_finite;
+    int over_limit; /* a growth went past max_alloc: NIFF_E_LIMIT_ALLOC */
     uint32_t zero_normals;
 } gltf_ctx;
 
 /* The export's allocator (opts.allocator). */
 #define GA(c) (&(c)->opts.allocator)
+
+/* niffi_grow with the export's allocator and max_alloc: 0, or -1 (past
+ * max_alloc marks the export, which then fails with NIFF_E_LIMIT_ALLOC). */
+static inline int gltf_grow_(gltf_ctx *c, void *items, size_t elem, size_t *cap, size_t need,
+                             size_t first)
+{
+    niff_code rc = niffi_grow_(GA(c), items, elem, cap, need, first, c->opts.max_alloc);
+    if (rc == NIFF_E_LIMIT_ALLOC) c->over_limit = 1;
+    return rc == NIFF_E_OK ? 0 : -1;
+}
+#define gltf_grow(c, items, cap, need, first) \
+    gltf_grow_((c), (items), sizeof **(items), (cap), (need), (first))
 
 /* gltf.c */
 void gltf_note(gltf_ctx *c, const char *fmt, ...)

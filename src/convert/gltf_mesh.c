@@ -200,15 +200,12 @@ static void bind_vertex(gltf_ctx *c, const niff_view_mesh *m, uint32_t v, const 
 static int add_targets(gltf_ctx *c, mesh_arrays *a, uint32_t extra, uint32_t vtx_num, int normals)
 {
     uint32_t n = a->target_num + extra;
-    float **tp = niffi_realloc(GA(c), a->target_pos, n * sizeof *tp);
-    if (!tp) return -1;
-    a->target_pos = tp;
-    float **tn = niffi_realloc(GA(c), a->target_nrm, n * sizeof *tn);
-    if (!tn) return -1;
-    a->target_nrm = tn;
-    float *dw = niffi_realloc(GA(c), a->default_weights, n * sizeof *dw);
-    if (!dw) return -1;
-    a->default_weights = dw;
+    /* the three arrays hold exactly target_num: each grows from there */
+    size_t pos_cap = a->target_num, nrm_cap = a->target_num, weights_cap = a->target_num;
+    if (gltf_grow(c, &a->target_pos, &pos_cap, n, n) != 0 ||
+        gltf_grow(c, &a->target_nrm, &nrm_cap, n, n) != 0 ||
+        gltf_grow(c, &a->default_weights, &weights_cap, n, n) != 0)
+        return -1;
     for (uint32_t t = a->target_num; t < n; t++) {
         a->target_pos[t] = niffi_calloc(GA(c), (size_t)vtx_num * 3 + 1, sizeof(float));
         a->target_nrm[t] =
@@ -245,13 +242,7 @@ static void morph_weights(const gltf_ctx *c, uint32_t table_num, float deg, floa
 
 static gltf_weights_channel *add_weights(gltf_ctx *c, uint32_t node, uint32_t targets, uint32_t n)
 {
-    if (c->weights_num == c->weights_cap) {
-        uint32_t cap = c->weights_cap ? 2 * c->weights_cap : 4;
-        gltf_weights_channel *w = niffi_realloc(GA(c), c->weights, cap * sizeof *w);
-        if (!w) return NULL;
-        c->weights = w;
-        c->weights_cap = cap;
-    }
+    if (gltf_grow(c, &c->weights, &c->weights_cap, (size_t)c->weights_num + 1, 4) != 0) return NULL;
     gltf_weights_channel *w = &c->weights[c->weights_num++];
     w->node = node;
     w->target_num = targets;

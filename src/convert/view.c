@@ -289,13 +289,7 @@ static int add_mesh(niff_view *s, uint32_t obj, uint32_t shape_index)
         return 0;
     }
 
-    if (s->mesh_num == in->mesh_cap) {
-        uint32_t cap = in->mesh_cap ? 2 * in->mesh_cap : 8;
-        niff_view_mesh *nm = niffi_realloc(VA(s), s->mesh, cap * sizeof *nm);
-        if (!nm) return -1;
-        s->mesh = nm;
-        in->mesh_cap = cap;
-    }
+    if (niffi_view_grow(s, &s->mesh, &in->mesh_cap, (size_t)s->mesh_num + 1, 8) != 0) return -1;
     niff_view_mesh *m = &s->mesh[s->mesh_num];
     memset(m, 0, sizeof *m);
     m->obj = obj;
@@ -343,8 +337,9 @@ static int add_mesh(niff_view *s, uint32_t obj, uint32_t shape_index)
 
 static niff_view *fail(niff_view *s, niff_error *err)
 {
-    int over =
-        s && s->internal_ && s->internal_->arena && niffi_arena_over_budget(s->internal_->arena);
+    int over = s && s->internal_ &&
+               (s->internal_->over_limit ||
+                (s->internal_->arena && niffi_arena_over_budget(s->internal_->arena)));
     if (over)
         niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
                         "the scene would take more than max_alloc bytes");

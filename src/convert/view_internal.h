@@ -10,6 +10,7 @@
 #include "niff/view.h"
 #include "util/alloc.h"
 #include "util/arena.h"
+#include "util/grow.h"
 
 /* Tags of the spec's flag words the gathering reads (nifftags.h values);
  * mat_type and the MAT_TYPE_NIFF combiner bits are niff/model.h's. */
@@ -43,7 +44,8 @@ typedef struct niffi_view {
     niffi_arena *arena;
     niff_view_opts opts;
     /* growable arrays (malloc), moved into the arena at the end */
-    uint32_t mesh_cap, material_cap, texture_cap, image_cap;
+    size_t mesh_cap, material_cap, texture_cap, image_cap;
+    int over_limit; /* a growth went past max_alloc: NIFF_E_LIMIT_ALLOC */
     /* per Tex: scene texture + 1 (0: not made yet) */
     uint32_t *tex_texture;
     /* per (Mat, variant): scene material + 1 (view_material.c) */
@@ -73,6 +75,18 @@ typedef struct niffi_mesh_build {
 
 /* The view's allocator (s is the niff_view being built). */
 #define VA(s) (&(s)->allocator_)
+
+/* niffi_grow with the view's allocator and max_alloc: 0, or -1 (a growth
+ * past max_alloc marks the view, which then fails with NIFF_E_LIMIT_ALLOC). */
+static inline int niffi_view_grow_(niff_view *s, void *items, size_t elem, size_t *cap, size_t need,
+                                   size_t first)
+{
+    niff_code rc = niffi_grow_(VA(s), items, elem, cap, need, first, s->internal_->opts.max_alloc);
+    if (rc == NIFF_E_LIMIT_ALLOC) s->internal_->over_limit = 1;
+    return rc == NIFF_E_OK ? 0 : -1;
+}
+#define niffi_view_grow(s, items, cap, need, first) \
+    niffi_view_grow_((s), (items), sizeof **(items), (cap), (need), (first))
 
 /* view.c */
 void niffi_view_note(niff_view *s, const char *fmt, ...)

@@ -38,13 +38,8 @@ static uint32_t add_image(niff_view *s, uint32_t kind, uint32_t index, uint32_t 
                           uint32_t h, uint8_t *rgba)
 {
     niffi_view *in = s->internal_;
-    if (s->image_num == in->image_cap) {
-        uint32_t cap = in->image_cap ? 2 * in->image_cap : 4;
-        niff_view_image *ni = niffi_realloc(VA(s), s->image, cap * sizeof *ni);
-        if (!ni) return NIFF_NONE;
-        s->image = ni;
-        in->image_cap = cap;
-    }
+    if (niffi_view_grow(s, &s->image, &in->image_cap, (size_t)s->image_num + 1, 4) != 0)
+        return NIFF_NONE;
     niff_view_image *img = &s->image[s->image_num];
     img->source_kind = kind;
     img->source_index = index;
@@ -186,15 +181,9 @@ static uint32_t texture_of(niff_view *s, uint32_t t, int *oom)
         img = teximg_image(s, t, first, a->tex_img_width, a->tex_img_height, oom);
     if (*oom) return NIFF_NONE;
 
-    if (s->texture_num == in->texture_cap) {
-        uint32_t cap = in->texture_cap ? 2 * in->texture_cap : 4;
-        niff_view_texture *nt = niffi_realloc(VA(s), s->texture, cap * sizeof *nt);
-        if (!nt) {
-            *oom = 1;
-            return NIFF_NONE;
-        }
-        s->texture = nt;
-        in->texture_cap = cap;
+    if (niffi_view_grow(s, &s->texture, &in->texture_cap, (size_t)s->texture_num + 1, 4) != 0) {
+        *oom = 1;
+        return NIFF_NONE;
     }
     niff_view_texture *st = &s->texture[s->texture_num];
     st->tex = t;
@@ -404,14 +393,12 @@ uint32_t niffi_view_material(niff_view *s, uint32_t obj_index, uint32_t shape_in
     if (*slot) return *slot - 1;
 
     if (s->material_num == in->material_cap) {
-        uint32_t cap = in->material_cap ? 2 * in->material_cap : 8;
-        niff_view_material *nm = niffi_realloc(VA(s), s->material, cap * sizeof *nm);
-        if (!nm) return NIFF_NONE;
-        s->material = nm;
-        niffi_corner_needs *nn = niffi_realloc(VA(s), in->needs, cap * sizeof *nn);
-        if (!nn) return NIFF_NONE;
-        in->needs = nn;
-        in->material_cap = cap;
+        /* two arrays of one length: the shorter capacity is theirs */
+        size_t cap = in->material_cap, needs_cap = in->material_cap, need = cap + 1;
+        if (niffi_view_grow(s, &s->material, &cap, need, 8) != 0 ||
+            niffi_view_grow(s, &in->needs, &needs_cap, need, 8) != 0)
+            return NIFF_NONE;
+        in->material_cap = cap < needs_cap ? cap : needs_cap;
     }
     niff_view_material sm;
     niffi_corner_needs needs;

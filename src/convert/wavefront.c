@@ -7,6 +7,7 @@
 #include "niff/wavefront.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/grow.h"
 
 typedef struct obj_ctx {
     const niff_view *view;
@@ -18,6 +19,7 @@ typedef struct obj_ctx {
     uint8_t *image_used; /* per view image: PNG written (1) or failed (2) */
     unsigned long v_base, vt_base, vn_base;
     niff_wavefront *result;
+    size_t file_cap; /* result->file has room for */
 } obj_ctx;
 
 /* " %.6f", never " -0.000000". */
@@ -247,9 +249,8 @@ static int name_materials(obj_ctx *c)
 static int add_file(obj_ctx *c, const char *name, niffi_bytes *b)
 {
     niff_wavefront *r = c->result;
-    niff_wavefront_file *nf = niffi_realloc(c->alloc, r->file, (r->file_num + 1u) * sizeof *nf);
-    if (!nf) return -1;
-    r->file = nf;
+    if (niffi_grow(c->alloc, &r->file, &c->file_cap, (size_t)r->file_num + 1, 4, 0) != NIFF_E_OK)
+        return -1;
     niff_wavefront_file *f = &r->file[r->file_num];
     f->name = dup_name(c, name);
     f->data = niffi_bytes_take(b, &f->size);

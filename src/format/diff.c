@@ -5,6 +5,7 @@
 
 #include "niff/niff.h"
 #include "util/alloc.h"
+#include "util/grow.h"
 #include "util/path.h"
 
 /* b is flattened into its sequence of values, then a is walked against it. */
@@ -26,15 +27,9 @@ static int flat_add(void *user, const char *name, uint32_t index, niff_value_kin
 {
     (void)name, (void)index, (void)offset;
     flat *fl = user;
-    if (fl->n == fl->cap) {
-        size_t cap = fl->cap ? fl->cap * 2 : 1024;
-        flat_value *nv = niffi_realloc(fl->alloc, fl->v, cap * sizeof *nv);
-        if (!nv) {
-            fl->oom = 1;
-            return 1;
-        }
-        fl->v = nv;
-        fl->cap = cap;
+    if (niffi_grow(fl->alloc, &fl->v, &fl->cap, fl->n + 1, 1024, 0) != NIFF_E_OK) {
+        fl->oom = 1;
+        return 1;
     }
     if (kind == NIFF_VALUE_STRING) size = (uint32_t)strlen(value);
     fl->v[fl->n++] =

@@ -11,6 +11,7 @@
 #include "util/alloc.h"
 #include "util/be.h"
 #include "util/error.h"
+#include "util/grow.h"
 #include "util/path.h"
 
 typedef struct wr {
@@ -51,12 +52,8 @@ static int reserve(wr *w, size_t n)
     /* every size field is 32 bits: a file cannot be larger */
     if (n > (size_t)UINT32_MAX - w->size) return fail(w, NIFF_E_MODEL, "file would exceed 4 GiB");
     if (w->cap - w->size >= n) return 1;
-    size_t cap = w->cap ? w->cap : 4096;
-    while (cap - w->size < n) cap *= 2;
-    uint8_t *nb = niffi_realloc(w->alloc, w->buf, cap);
-    if (!nb) return fail(w, NIFF_E_OUT_OF_MEMORY, "out of memory");
-    w->buf = nb;
-    w->cap = cap;
+    niff_code rc = niffi_grow(w->alloc, &w->buf, &w->cap, w->size + n, 4096, 0);
+    if (rc != NIFF_E_OK) return fail(w, rc, "%s", niffi_grow_message(rc));
     return 1;
 }
 

@@ -35,6 +35,7 @@
 
 #include "import/internal.h"
 #include "util/alloc.h"
+#include "util/grow.h"
 
 #define ROT_TOL   1e-6 /* radians: the largest rotation error a fitted segment may have */
 #define SLOPE_EPS 1e-7 /* radians per frame: slopes this close are one */
@@ -172,22 +173,17 @@ typedef struct rot_fit {
     const niff_allocator *alloc;
     uint32_t order;
     rot_key *key;
-    uint32_t num, cap;
+    uint32_t num;
+    size_t cap;
     double worst;
     int oom;
 } rot_fit;
 
 static void push_key(rot_fit *fit, uint32_t frame, const double e[3], const double d[3])
 {
-    if (fit->num == fit->cap) {
-        uint32_t cap = fit->cap ? fit->cap * 2 : 16;
-        rot_key *k = niffi_realloc(fit->alloc, fit->key, (size_t)cap * sizeof *k);
-        if (!k) {
-            fit->oom = 1;
-            return;
-        }
-        fit->key = k;
-        fit->cap = cap;
+    if (niffi_grow(fit->alloc, &fit->key, &fit->cap, (size_t)fit->num + 1, 16, 0) != NIFF_E_OK) {
+        fit->oom = 1;
+        return;
     }
     rot_key *k = &fit->key[fit->num++];
     k->frame = frame;

@@ -20,6 +20,7 @@
 #include "nvf/nvf_internal.h"
 #include "rules/n64.h"
 #include "util/alloc.h"
+#include "util/grow.h"
 
 enum { EV_RIGID = 0, EV_MORPH = 1, EV_COMBINE = 2, EV_KINDS = 3 };
 
@@ -57,7 +58,8 @@ typedef struct ev {
     uint32_t tw, th;
     uint32_t joint_num;
     uint32_t joint[256]; /* node ids, the envelope's node order */
-    uint32_t group_num, group_cap;
+    uint32_t group_num;
+    size_t group_cap;
     ev_group *group;
     ev_vtx *vi;
     uint32_t *map; /* scratch: vertex / coordinate -> index, NIFF_NONE */
@@ -104,15 +106,10 @@ static uint32_t find_group(ev *e, const ev_group *key)
             memcmp(h->set, key->set, key->set_num * sizeof *key->set) == 0)
             return g;
     }
-    if (e->group_num == e->group_cap) {
-        uint32_t cap = e->group_cap ? 2 * e->group_cap : 16;
-        ev_group *p = niffi_realloc(e->c->al, e->group, cap * sizeof *p);
-        if (!p) {
-            nvf_fail(e->c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
-            return NIFF_NONE;
-        }
-        e->group = p;
-        e->group_cap = cap;
+    niff_code rc = niffi_grow(e->c->al, &e->group, &e->group_cap, (size_t)e->group_num + 1, 16, 0);
+    if (rc != NIFF_E_OK) {
+        nvf_fail(e->c, rc, NULL, "%s", niffi_grow_message(rc));
+        return NIFF_NONE;
     }
     e->group[e->group_num] = *key;
     return e->group_num++;
@@ -466,20 +463,16 @@ typedef struct ev_piece {
 
 typedef struct ev_pieces {
     ev_piece *v;
-    uint32_t n, cap;
+    uint32_t n;
+    size_t cap;
 } ev_pieces;
 
 static int piece_add(ev *e, ev_pieces *a, ev_piece p)
 {
-    if (a->n == a->cap) {
-        uint32_t cap = a->cap ? 2 * a->cap : 8;
-        ev_piece *q = niffi_realloc(e->c->al, a->v, cap * sizeof *q);
-        if (!q) {
-            nvf_fail(e->c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
-            return -1;
-        }
-        a->v = q;
-        a->cap = cap;
+    niff_code rc = niffi_grow(e->c->al, &a->v, &a->cap, (size_t)a->n + 1, 8, 0);
+    if (rc != NIFF_E_OK) {
+        nvf_fail(e->c, rc, NULL, "%s", niffi_grow_message(rc));
+        return -1;
     }
     a->v[a->n++] = p;
     return 0;

@@ -4,6 +4,7 @@
 
 #include "util/alloc.h"
 #include "util/be.h"
+#include "util/grow.h"
 
 void nvfo_free(nvfo *o)
 {
@@ -17,15 +18,9 @@ void nvfo_free(nvfo *o)
 
 int nvfo_u32s_push(nvfo *o, nvfo_u32s *a, uint32_t v)
 {
-    if (a->n == a->cap) {
-        uint32_t cap = a->cap ? a->cap * 2 : 16;
-        uint32_t *p = niffi_realloc(o->al, a->v, (size_t)cap * sizeof *p);
-        if (!p) {
-            o->failed = 1;
-            return -1;
-        }
-        a->v = p;
-        a->cap = cap;
+    if (niffi_grow(o->al, &a->v, &a->cap, (size_t)a->n + 1, 16, 0) != NIFF_E_OK) {
+        o->failed = 1;
+        return -1;
     }
     a->v[a->n++] = v;
     return 0;
@@ -132,15 +127,9 @@ void nvfo_root(nvfo *o, uint32_t node)
 void nvfo_ref_add(nvfo *o, uint16_t type, uint16_t size, uint32_t target, uint16_t tfield,
                   uint16_t tindex, uint32_t source, uint16_t sfield, uint16_t sindex)
 {
-    if (o->ref_num == o->ref_cap) {
-        uint32_t cap = o->ref_cap ? o->ref_cap * 2 : 32;
-        nvfo_ref *p = niffi_realloc(o->al, o->ref, (size_t)cap * sizeof *p);
-        if (!p) {
-            o->failed = 1;
-            return;
-        }
-        o->ref = p;
-        o->ref_cap = cap;
+    if (niffi_grow(o->al, &o->ref, &o->ref_cap, (size_t)o->ref_num + 1, 32, 0) != NIFF_E_OK) {
+        o->failed = 1;
+        return;
     }
     o->ref[o->ref_num++] = (nvfo_ref){type, size, target, tfield, tindex, source, sfield, sindex};
 }

@@ -24,7 +24,8 @@ typedef struct nvfo_ref {
 
 typedef struct nvfo_u32s {
     uint32_t *v;
-    uint32_t n, cap;
+    uint32_t n;
+    size_t cap;
 } nvfo_u32s;
 
 typedef struct nvfo {
@@ -35,7 +36,8 @@ typedef struct nvfo {
     size_t open_at; /* where the open chunk starts in nodes */
     nvfo_u32s roots;
     nvfo_ref *ref;
-    uint32_t ref_num, ref_cap;
+    uint32_t ref_num;
+    size_t ref_cap;
     int failed;
     niff_nvf_result *result; /* chunk counts */
 } nvfo;

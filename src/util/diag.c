@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "util/alloc.h"
+#include "util/grow.h"
 
 void niffi_diag_init(niff_diag_list *l, const niff_allocator *a)
 {
@@ -26,14 +27,11 @@ int niffi_diag_push(niff_diag_list *l, niff_code code, niff_severity severity, n
     else
         l->error_num++;
     if (l->diag_num >= NIFF_DIAG_MAX) return 1;
-    if (l->diag_num == l->cap_) {
-        uint32_t cap = l->cap_ ? l->cap_ * 2 : 32;
-        if (cap > NIFF_DIAG_MAX) cap = NIFF_DIAG_MAX;
-        niff_error *d = niffi_realloc(&l->allocator_, l->diag, (size_t)cap * sizeof *d);
-        if (!d) return 0;
-        l->diag = d;
-        l->cap_ = cap;
-    }
+    size_t cap = l->cap_;
+    if (niffi_grow(&l->allocator_, &l->diag, &cap, l->diag_num + 1u, 32,
+                   NIFF_DIAG_MAX * sizeof *l->diag) != NIFF_E_OK)
+        return 0;
+    l->cap_ = (uint32_t)cap;
     niff_error *e = &l->diag[l->diag_num++];
     memset(e, 0, sizeof *e);
     e->code = code;

@@ -33,6 +33,7 @@
 #include "niff/niff.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/grow.h"
 
 int niffi_read_bytes(const niff_allocator *a, const char *path, size_t limit, uint8_t **out,
                      size_t *out_size, niff_error *err)
@@ -45,22 +46,24 @@ int niffi_read_bytes(const niff_allocator *a, const char *path, size_t limit, ui
         niffi_error_set(err, NIFF_E_IO, 0, 0, "", "cannot open %s: %s", name, strerror(errno));
         return -1;
     }
-    size_t cap = (size_t)1 << 16, n = 0;
-    uint8_t *buf = niffi_malloc(a, cap);
+    size_t cap = 0, n = 0;
+    uint8_t *buf = NULL;
     int read_errno = 0;
-    while (buf) {
+    /* one byte over the limit is enough to know */
+    size_t most = limit < SIZE_MAX ? limit + 1 : limit;
+    for (;;) {
+        if (niffi_grow(a, &buf, &cap, n + 1, (size_t)1 << 16, most) != NIFF_E_OK) {
+            niffi_free(a, buf);
+            buf = NULL;
+            break;
+        }
         errno = 0;
         n += fread(buf + n, 1, cap - n, fp);
         if (n < cap) { /* the end of the input, or an error */
             read_errno = errno;
             break;
         }
-        if (n > limit) break; /* one byte over is enough to know */
-        size_t grow = cap > limit / 2 ? limit + 1 : cap * 2;
-        uint8_t *nb = niffi_realloc(a, buf, grow);
-        if (!nb) niffi_free(a, buf);
-        buf = nb;
-        cap = grow;
+        if (n > limit) break;
     }
     int bad = ferror(fp);
     if (fp != stdin) fclose(fp);
@@ -114,10 +117,16 @@ static int io_error(niff_error *err, const char *what, const char *path, int e)
  * set on failure. */
 static char *read_link(const niff_allocator *a, const char *link)
 {
-    size_t cap = 256;
+    size_t cap = 0;
+    char *target = NULL;
     for (;;) {
-        char *target = niffi_malloc(a, cap);
-        if (!target) return NULL;
+        /* a target is at most 2 MiB long */
+        niff_code rc = niffi_grow(a, &target, &cap, cap + 1, 256, (size_t)1 << 21);
+        if (rc != NIFF_E_OK) {
+            niffi_free(a, target);
+            errno = rc == NIFF_E_LIMIT_ALLOC ? ENAMETOOLONG : ENOMEM;
+            return NULL;
+        }
         ssize_t n = readlink(link, target, cap);
         if (n < 0) {
             niffi_free(a, target);
@@ -136,12 +145,6 @@ static char *read_link(const niff_allocator *a, const char *link)
             niffi_free(a, target);
             return joined;
         }
-        niffi_free(a, target);
-        if (cap > (size_t)1 << 20) {
-            errno = ENAMETOOLONG;
-            return NULL;
-        }
-        cap *= 2;
     }
 }
 
