@@ -14,6 +14,7 @@
 
 #include "eval/pose_internal.h"
 #include "util/alloc.h"
+#include "util/bytes.h"
 #include "util/diag.h"
 #include "util/error.h"
 
@@ -143,6 +144,16 @@ void niff_pose_set_time(niff_pose *p, float frame)
     for (uint32_t id = 0; id < p->node_num; id++) {
         niff_local_transform l, *dst = &p->local[id];
         uint32_t mask = p->override_mask[id], g = p->internal_->anim[id];
+        if (!mask) { /* nothing to keep: straight into the pose */
+            if (g == NIFF_NONE)
+                niffi_local_identity(dst);
+            else if (p->internal_->is_fixed[g])
+                *dst = p->internal_->fixed[g];
+            else
+                niffi_sample_group(&f->anim_list.anim_group[g], &p->internal_->key_order[g], frame,
+                                   dst);
+            continue;
+        }
         if (g == NIFF_NONE)
             niffi_local_identity(&l);
         else if (p->internal_->is_fixed[g])
@@ -260,8 +271,8 @@ static const niffi_m3 *local_rotation(niff_pose *p, uint32_t n, const niff_local
     struct niffi_pose *in = p->internal_;
     niffi_rot_memo *m = &in->rot[n];
     if (!in->rot_valid[n] || m->order != l->anim_rot_mtx_order ||
-        memcmp(m->rotate, l->rotate, sizeof m->rotate) != 0 ||
-        memcmp(m->rotate_matrix, l->rotate_matrix, sizeof m->rotate_matrix) != 0) {
+        !niffi_same_bytes(m->rotate, l->rotate, sizeof m->rotate) ||
+        !niffi_same_bytes(m->rotate_matrix, l->rotate_matrix, sizeof m->rotate_matrix)) {
         niffi_local_rotation(l, &m->rot);
         memcpy(m->rotate, l->rotate, sizeof m->rotate);
         memcpy(m->rotate_matrix, l->rotate_matrix, sizeof m->rotate_matrix);
@@ -321,7 +332,7 @@ static int must_update(const niff_pose *p, uint32_t n, int all)
 {
     const struct niffi_pose *in = p->internal_;
     if (all || in->always[n] || p->override_mask[n] != in->seen_mask[n] ||
-        memcmp(&p->local[n], &in->seen_local[n], sizeof p->local[n]) != 0)
+        !niffi_same_bytes(&p->local[n], &in->seen_local[n], sizeof p->local[n]))
         return 1;
     for (uint32_t d = 0; d < in->dep_num[n]; d++)
         if (in->moved[in->dep[n][d]]) return 1;
@@ -334,16 +345,19 @@ void niff_pose_update(niff_pose *p)
     int all = !in->updated || in->seen_flags != p->flags;
     for (uint32_t k = 0; k < p->node_num; k++) {
         uint32_t n = in->order[k];
-        niffi_xf before;
         if (!must_update(p, n, all)) {
             in->moved[n] = 0;
             continue;
         }
-        before = in->xf[n];
-        update_node(p, n);
-        /* the solver writes the states of a whole chain: count them moved */
-        in->moved[n] = (unsigned char)(all || in->chain_of[n] != NIFF_NONE ||
-                                       memcmp(&before, &in->xf[n], sizeof before) != 0);
+        if (all || in->chain_of[n] != NIFF_NONE) {
+            /* the solver writes the states of a whole chain: count them moved */
+            update_node(p, n);
+            in->moved[n] = 1;
+        } else {
+            niffi_xf before = in->xf[n];
+            update_node(p, n);
+            in->moved[n] = (unsigned char)!niffi_same_bytes(&before, &in->xf[n], sizeof before);
+        }
         in->seen_local[n] = p->local[n];
         in->seen_mask[n] = p->override_mask[n];
         if (in->moved[n]) niffi_xf_world(&in->xf[n], &p->world[n]);

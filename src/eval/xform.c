@@ -14,6 +14,7 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "util/bytes.h"
 #include "util/vec3.h"
 
 #define EPS 1e-6 /* the runtime's: shorter vectors have no direction */
@@ -82,8 +83,14 @@ void niffi_xf_apply_local(niffi_xf *x, const niff_local_transform *l, const niff
         for (int r = 0; r < 3; r++)
             x->p[r] += x->a.m[r][0] * t[0] + x->a.m[r][1] * t[1] + x->a.m[r][2] * t[2];
     }
-    mul33(&x->r, &x->r, rot);
-    mul33(&x->a, &x->a, rot);
+    /* a = r (no classical scale above): one product serves both, bit for bit */
+    if (niffi_same_bytes(&x->a, &x->r, sizeof x->a)) {
+        mul33(&x->r, &x->r, rot);
+        x->a = x->r;
+    } else {
+        mul33(&x->r, &x->r, rot);
+        mul33(&x->a, &x->a, rot);
+    }
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) x->a.m[r][c] *= l->scale[c];
     for (int k = 0; k < 3; k++) x->s[k] *= l->unique_scale[k];
