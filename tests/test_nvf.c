@@ -320,8 +320,8 @@ static const struct {
 } imported[] = {
     {"X/test_cube_text.x", 1},
     {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1},
-    {"glTF2/simple_skin/simple_skin.gltf", 0},
-    {"X/anim_test.x", 0},
+    {"glTF2/simple_skin/simple_skin.gltf", 1},
+    {"X/anim_test.x", 1},
 };
 
 static void run_imported(int judge)

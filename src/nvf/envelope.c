@@ -344,52 +344,145 @@ fail:
     return -1;
 }
 
+/* The runtime's combine sum, measured with nvfrun on hand-made files
+ * (docs/nvf.md, "The runtime's combine sum"): coordinate k of a combine
+ * vertex is sum_j floor((sum_i F_j[i][k] C_j[i] + W_j P_j[k]) / 65536) over
+ * the group's joints, with F = trunc(65536 m + 0.5) of the joint's scaled
+ * axes, C the loaded s16 coordinate, W = min(65535, trunc(65536 w + 0.5))
+ * and P = trunc(p + 0.5) of the joint's position in NVF units; exact when
+ * the group's first joint is at the origin (the origin joint, listed first
+ * with weight 0, adds its own coordinate unchanged). */
+static int32_t rt_fixed(float v)
+{
+    double x = (double)v * 65536.0 + 0.5;
+    if (x > 2147483647.0) x = 2147483647.0;
+    if (x < -2147483647.0) x = -2147483647.0;
+    return (int32_t)x; /* truncates */
+}
+
+static int64_t rt_floor16(int64_t v)
+{
+    return v >= 0 ? v / 65536 : -((-v + 65535) / 65536);
+}
+
+/* One joint at one frame as the runtime holds it. */
+typedef struct ev_rt_joint {
+    int32_t f[3][3]; /* f[i][k]: axis i, component k, 16.16 */
+    int64_t wp[3];   /* W * P per component */
+} ev_rt_joint;
+
+/* The squared error over the frames of coordinate choice `cc` (set_num
+ * joints, 3 each) against the exact positions `want` (3 per frame), with
+ * the origin joint's offset chosen best (returned in off). */
+static double combine_cost(const ev_rt_joint *rt, uint32_t set_num, uint32_t frames,
+                           const float *want, const int32_t *cc, int32_t off[3])
+{
+    double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
+    for (uint32_t f = 0; f < frames; f++)
+        for (int k = 0; k < 3; k++) {
+            int64_t got = 0;
+            for (uint32_t s = 0; s < set_num; s++) {
+                const ev_rt_joint *j = &rt[(size_t)f * set_num + s];
+                int64_t v = j->wp[k];
+                for (int i = 0; i < 3; i++) v += (int64_t)j->f[i][k] * cc[3 * s + (uint32_t)i];
+                got += rt_floor16(v);
+            }
+            double r = (double)want[3 * (size_t)f + (size_t)k] - (double)got;
+            sum[k] += r;
+            sq[k] += r * r;
+        }
+    double cost = 0;
+    for (int k = 0; k < 3; k++) {
+        double o = floor(sum[k] / frames + 0.5);
+        off[k] = (int32_t)o;
+        /* sum (r - o)^2 = sq - 2 o sum + n o^2 */
+        cost += sq[k] - 2.0 * o * sum[k] + (double)frames * o * o;
+    }
+    return cost;
+}
+
 /* The stored coordinates of a combine group: joint set member s, coordinate
- * i at val[3 * (s * ncoord + i)], integers. Each joint's term comes out of
- * the runtime as floor(R_j c_j + w_j round(p_j)) (above); the writer picks
- * each c_j for the joints' matrices at frame 0 so that the term is the
- * nearest to its exact value, with the error of the terms before it carried
- * over, so that the joints' roundings do not pile up. */
+ * i at val[3 * (s * ncoord + i)], the origin joint's at s = set_num;
+ * integers. Each joint's coordinate starts as its copy times the weight,
+ * rounded; then, over every sampled frame with the runtime's sum above, the
+ * writer moves single components by one unit while that brings the drawn
+ * vertex nearer to niff's, and gives the origin joint the mean remaining
+ * offset (the runtime's floors lose half a unit per joint on average). */
 static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *val)
 {
+    nvf_cv *c = e->c;
     const niff_view_part *p = &e->m->part[g->part];
-    niff_mat34 inv[EV_SET_MAX];
-    float scale = e->c->o.scale;
-    for (uint32_t s = 0; s < g->set_num; s++) {
-        const niff_mat34 *m = &e->c->pose->world[p->node[g->set[s]]];
-        if (!niffi_mat34_inverse(&inv[s], m)) memset(&inv[s], 0, sizeof inv[s]);
+    uint32_t frames = c->frame_num ? c->frame_num : 1, n = g->set_num;
+    float scale = c->o.scale;
+    ev_rt_joint *rt = niffi_calloc(c->al, (size_t)frames * n + 1, sizeof *rt);
+    float *want = niffi_calloc(c->al, 3 * (size_t)frames + 1, sizeof *want);
+    int rc = -1;
+    if (!rt || !want) {
+        nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
+        goto done;
     }
     for (uint32_t i = 0; i < x->coord.n; i++) {
         uint32_t k = x->coord.v[i];
-        float carry[3] = {0, 0, 0}; /* world error so far, NVF units */
-        for (uint32_t s = 0; s < g->set_num; s++) {
-            uint32_t j = g->set[s];
-            const niff_mat34 *m = &e->c->pose->world[p->node[j]];
-            float w = p->weight[(size_t)j * p->vtx_num + k], exact[3], pw[3], want[3];
-            const float *q = &p->position[j][3 * (size_t)k];
-            float *out = &val[3 * ((size_t)s * x->coord.n + i)];
-            for (int a = 0; a < 3; a++) {
-                exact[a] = q[a] * scale * w;
-                float pj = m->m[a][3] * scale;
-                pw[a] = w * roundf(pj);
-                /* the term should be exact + w p_j - carry; it is floor(R c + pw) */
-                want[a] = w * pj - carry[a] - pw[a] + 0.5f;
+        int32_t cc[3 * EV_SET_MAX], off[3];
+        memset(want, 0, 3 * (size_t)frames * sizeof *want);
+        for (uint32_t f = 0; f < frames; f++)
+            for (uint32_t s = 0; s < n; s++) {
+                uint32_t j = g->set[s];
+                const niff_mat34 *m = c->world ? &c->world[(size_t)f * c->node_num + p->node[j]]
+                                               : &c->pose->world[p->node[j]];
+                float w = p->weight[(size_t)j * p->vtx_num + k];
+                const float *q = &p->position[j][3 * (size_t)k];
+                ev_rt_joint *r = &rt[(size_t)f * n + s];
+                int32_t wq = rt_fixed(w);
+                if (wq > 65535) wq = 65535;
+                if (wq < 0) wq = 0;
+                for (int a = 0; a < 3; a++) {
+                    float pos = m->m[a][0] * q[0] + m->m[a][1] * q[1] + m->m[a][2] * q[2] +
+                                m->m[a][3];
+                    want[3 * (size_t)f + (size_t)a] += w * pos * scale;
+                    for (int b = 0; b < 3; b++) r->f[b][a] = rt_fixed(m->m[a][b]);
+                    r->wp[a] = (int64_t)wq * (int64_t)truncf(m->m[a][3] * scale + 0.5f);
+                }
+                if (f == 0)
+                    for (int a = 0; a < 3; a++) {
+                        float t = q[a] * scale * w;
+                        if (!range_ok(c, t)) goto done;
+                        cc[3 * s + (uint32_t)a] = (int32_t)roundf(t);
+                    }
             }
-            for (int a = 0; a < 3; a++) {
-                float t = exact[a] + inv[s].m[a][0] * want[0] + inv[s].m[a][1] * want[1] +
-                          inv[s].m[a][2] * want[2];
-                if (!range_ok(e->c, t)) return -1;
-                out[a] = roundf(t);
-            }
-            for (int a = 0; a < 3; a++) {
-                float rc = m->m[a][0] * out[0] + m->m[a][1] * out[1] + m->m[a][2] * out[2];
-                float ex = m->m[a][0] * exact[0] + m->m[a][1] * exact[1] + m->m[a][2] * exact[2] +
-                           w * m->m[a][3] * scale;
-                carry[a] += floorf(rc + pw[a]) - ex;
-            }
+        double best = combine_cost(rt, n, frames, want, cc, off);
+        for (int pass = 0; pass < 4; pass++) {
+            int moved = 0;
+            for (uint32_t s = 0; s < n; s++)
+                for (int a = 0; a < 3; a++)
+                    for (int d = -1; d <= 1; d += 2) {
+                        int32_t *v = &cc[3 * s + (uint32_t)a], keep = *v, o2[3];
+                        if (*v + d < NIFFI_N64_S16_MIN || *v + d > NIFFI_N64_S16_MAX) continue;
+                        *v += d;
+                        double cost = combine_cost(rt, n, frames, want, cc, o2);
+                        if (cost < best - 1e-9) {
+                            best = cost;
+                            moved = 1;
+                        } else {
+                            *v = keep;
+                        }
+                    }
+            if (!moved) break;
+        }
+        combine_cost(rt, n, frames, want, cc, off);
+        for (uint32_t s = 0; s < n; s++)
+            for (int a = 0; a < 3; a++)
+                val[3 * ((size_t)s * x->coord.n + i) + (size_t)a] = (float)cc[3 * s + (uint32_t)a];
+        for (int a = 0; a < 3; a++) {
+            if (!range_ok(c, (float)off[a])) goto done;
+            val[3 * ((size_t)n * x->coord.n + i) + (size_t)a] = (float)off[a];
         }
     }
-    return 0;
+    rc = 0;
+done:
+    niffi_free(c->al, rt);
+    niffi_free(c->al, want);
+    return rc;
 }
 
 static int put_combine(ev *e, const ev_group *g, int lit)
@@ -399,7 +492,7 @@ static int put_combine(ev *e, const ev_group *g, int lit)
     memset(&x, 0, sizeof x);
     float *val = NULL;
     if (index_group(e, g, &x)) goto fail;
-    val = niffi_calloc(e->c->al, 3 * (size_t)g->set_num * x.coord.n + 1, sizeof *val);
+    val = niffi_calloc(e->c->al, 3 * ((size_t)g->set_num + 1) * x.coord.n + 1, sizeof *val);
     if (!val) {
         nvf_fail(e->c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
         goto fail;
@@ -416,7 +509,9 @@ static int put_combine(ev *e, const ev_group *g, int lit)
         if (lit) nvfo_u16(o, x.norm.n);
         for (uint32_t i = 0; i < x.coord.n; i++) {
             nvfo_u16(o, i);
-            for (int a = 0; a < 4; a++) nvfo_f32(o, 0.0f);
+            for (int a = 0; a < 3; a++)
+                nvfo_f32(o, runtime_float(val[3 * ((size_t)g->set_num * x.coord.n + i) + (size_t)a]));
+            nvfo_f32(o, 0.0f);
         }
         if (lit)
             for (uint32_t i = 0; i < x.norm.n; i++) {

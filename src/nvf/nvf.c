@@ -152,7 +152,8 @@ static int sample(nvf_cv *c)
         return -1;
     }
     c->max_scale = niffi_calloc(c->al, c->node_num + 1, sizeof *c->max_scale);
-    if (!c->max_scale) {
+    c->world = niffi_calloc(c->al, n ? n : 1, sizeof *c->world);
+    if (!c->max_scale || !c->world) {
         nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
         return -1;
     }
@@ -161,6 +162,8 @@ static int sample(nvf_cv *c)
         memcpy(&c->sample[(size_t)fr * c->node_num], c->pose->local,
                c->node_num * sizeof *c->sample);
         niff_pose_update(c->pose);
+        memcpy(&c->world[(size_t)fr * c->node_num], c->pose->world,
+               c->node_num * sizeof *c->world);
         for (uint32_t n2 = 0; n2 < c->node_num; n2++)
             for (int k = 0; k < 3; k++) {
                 const niff_mat34 *w = &c->pose->world[n2];
@@ -841,6 +844,7 @@ done:
     nvfo_free(&c->out);
     niffi_free(c->al, c->sample);
     niffi_free(c->al, c->max_scale);
+    niffi_free(c->al, c->world);
     niffi_free(c->al, c->tap);
     niffi_free(c->al, c->mtrl);
     niffi_free(c->al, c->txtr);

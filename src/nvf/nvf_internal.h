@@ -55,6 +55,7 @@ typedef struct nvf_cv {
     uint32_t *txtr;      /* per view texture */
     uint32_t *ltst;      /* per Light: its LTST, NIFF_NONE */
     float *max_scale;    /* per node: its world matrix's largest axis over the frames */
+    niff_mat34 *world;   /* frame_num * node_num: every node's world matrix per frame */
     float vtx_mul;       /* GEOM coordinates are stored times this (geom.c) */
     uint32_t origin_tap; /* an XFMI at the world origin (envelope.c), NIFF_NONE until needed */
 } nvf_cv;
