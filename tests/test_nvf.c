@@ -171,15 +171,29 @@ static int cmp_float(const void *a, const void *b)
 #define BOUND_BLENDED 3.0f /* WeightedPart / MorphPart corners */
 #define BOUND_MEDIAN  0.6f
 
-/* Nearest-neighbour distances of a's corners to b's: the median, and the
- * worst of the corners the bound of `bound_of` (a or b, whichever knows
- * which corners are blended: the nearest one's kind for b) puts at 1 and 3. */
-static void nearest(const pts *a, const pts *b, int kinds_in_a, float *rigid_max,
-                    float *blended_max, float *median)
+/* What the judge measures: nearest-neighbour distances, their worst for
+ * static / rigid and for blended corners, the median of all, and the median
+ * of each kind. */
+typedef struct nn_stats {
+    float rigid_max, blended_max, median, rigid_median, blended_median;
+} nn_stats;
+
+static float median_of(float *d, size_t n)
 {
-    float *d = malloc((a->n + 1) * sizeof *d);
-    if (!d) abort();
-    *rigid_max = *blended_max = 0;
+    qsort(d, n, sizeof *d, cmp_float);
+    return n ? d[n / 2] : 0;
+}
+
+/* The distances of a's corners to the nearest of b's (kinds_in_a: a knows
+ * which corners are blended; otherwise the nearest one of b says). */
+static nn_stats nearest(const pts *a, const pts *b, int kinds_in_a)
+{
+    nn_stats st = {0, 0, 0, 0, 0};
+    float *d = malloc((a->n + 1) * sizeof *d), *dk[2];
+    dk[0] = malloc((a->n + 1) * sizeof *d);
+    dk[1] = malloc((a->n + 1) * sizeof *d);
+    if (!d || !dk[0] || !dk[1]) abort();
+    size_t nk[2] = {0, 0};
     for (size_t i = 0; i < a->n; i++) {
         float best = INFINITY;
         size_t at = 0;
@@ -194,12 +208,25 @@ static void nearest(const pts *a, const pts *b, int kinds_in_a, float *rigid_max
         }
         d[i] = sqrtf(best);
         int blended = kinds_in_a ? a->blended[i] : b->n ? b->blended[at] : 0;
-        float *mx = blended ? blended_max : rigid_max;
+        float *mx = blended ? &st.blended_max : &st.rigid_max;
         if (d[i] > *mx) *mx = d[i];
+        dk[blended][nk[blended]++] = d[i];
     }
-    qsort(d, a->n, sizeof *d, cmp_float);
-    *median = a->n ? d[a->n / 2] : 0;
+    st.median = median_of(d, a->n);
+    st.rigid_median = median_of(dk[0], nk[0]);
+    st.blended_median = median_of(dk[1], nk[1]);
     free(d);
+    free(dk[0]);
+    free(dk[1]);
+    return st;
+}
+
+static void stats_max(nn_stats *to, const nn_stats *a)
+{
+    float *t = &to->rigid_max;
+    const float *f = &a->rigid_max;
+    for (int k = 0; k < 5; k++)
+        if (f[k] > t[k]) t[k] = f[k];
 }
 
 /* ---- the files ----------------------------------------------------------- */
@@ -220,7 +247,14 @@ static const case_file cases[] = {
 };
 #define CASE_NUM (sizeof cases / sizeof cases[0])
 
-static void judge_file(const char *label, const niff_file *f, const case_file *cf, int judge)
+/* Numbers a file's judgement must give (frames 0, mid and last together). */
+typedef struct judge_pin {
+    uint64_t corners;
+    float rigid_max, blended_max, median;
+} judge_pin;
+
+static void judge_file(const char *label, const niff_file *f, const case_file *cf, int judge,
+                       const judge_pin *pin)
 {
     niff_nvf_result r;
     niff_error err;
@@ -262,29 +296,38 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     memset(drawn, 0, sizeof drawn);
     int load = nvfrun(path, times, tn, drawn);
     CHECK_EQ_INT(load, 0);
-    float worst = 0, worst_blended = 0, worst_median = 0;
+    nn_stats worst = {0, 0, 0, 0, 0};
+    uint64_t corners = 0;
     for (int k = 0; k < tn && load == 0; k++) {
         pts ref = {NULL, NULL, 0, 0};
         niff_corners(f, frames[k], r.scale, &ref);
         CHECK_EQ_U64(drawn[k].n, ref.n);
-        float r1, b1, d1, r2, b2, d2;
-        nearest(&drawn[k], &ref, 0, &r1, &b1, &d1);
-        nearest(&ref, &drawn[k], 1, &r2, &b2, &d2);
-        float rmax = r1 > r2 ? r1 : r2, bmax = b1 > b2 ? b1 : b2, md = d1 > d2 ? d1 : d2;
-        if (rmax > BOUND_RIGID || bmax > BOUND_BLENDED || md > BOUND_MEDIAN)
+        corners += ref.n;
+        nn_stats s1 = nearest(&drawn[k], &ref, 0), s2 = nearest(&ref, &drawn[k], 1);
+        stats_max(&s1, &s2);
+        if (s1.rigid_max > BOUND_RIGID || s1.blended_max > BOUND_BLENDED ||
+            s1.median > BOUND_MEDIAN)
             TEST_FAIL_("%s frame %g: rigid corners %g apart at most (allowed %g), blended %g "
                        "(allowed %g), median %g (allowed %g)",
-                       label, (double)frames[k], (double)rmax, (double)BOUND_RIGID, (double)bmax,
-                       (double)BOUND_BLENDED, (double)md, (double)BOUND_MEDIAN);
-        if (rmax > worst) worst = rmax;
-        if (bmax > worst_blended) worst_blended = bmax;
-        if (md > worst_median) worst_median = md;
+                       label, (double)frames[k], (double)s1.rigid_max, (double)BOUND_RIGID,
+                       (double)s1.blended_max, (double)BOUND_BLENDED, (double)s1.median,
+                       (double)BOUND_MEDIAN);
+        stats_max(&worst, &s1);
         pts_free(&ref);
     }
-    printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d frames: "
-           "max %.3f rigid, %.3f blended, median %.3f NVF units\n",
-           label, (unsigned)r.size, (unsigned)r.node_num, tn, (double)worst, (double)worst_blended,
-           (double)worst_median);
+    printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d frames, %u "
+           "corners: max %.3f rigid, %.3f blended, median %.3f (rigid %.3f, blended %.3f) NVF "
+           "units\n",
+           label, (unsigned)r.size, (unsigned)r.node_num, tn, (unsigned)corners,
+           (double)worst.rigid_max, (double)worst.blended_max, (double)worst.median,
+           (double)worst.rigid_median, (double)worst.blended_median);
+    if (pin && load == 0) {
+        /* the measured numbers, pinned to the printed precision */
+        CHECK_EQ_U64(corners, pin->corners);
+        CHECK(fabsf(worst.rigid_max - pin->rigid_max) < 0.0015f);
+        CHECK(fabsf(worst.blended_max - pin->blended_max) < 0.0015f);
+        CHECK(fabsf(worst.median - pin->median) < 0.0015f);
+    }
     for (int k = 0; k < MAX_TIMES; k++) pts_free(&drawn[k]);
     unlink(path);
     niff_nvf_result_free(&r);
@@ -304,7 +347,7 @@ static void run_cases(int judge)
         niff_file *f = read_path(path);
         CHECK(f != NULL);
         if (!f) continue;
-        judge_file(cases[i].path, f, &cases[i], judge);
+        judge_file(cases[i].path, f, &cases[i], judge, NULL);
         niff_free(f);
     }
 }
@@ -316,16 +359,19 @@ static void run_cases(int judge)
 
 static const struct {
     const char *model;
-    int judged; /* 0: converted and checked, not judged (docs/nvf.md, "The judge") */
+    judge_pin pin; /* the skinned ones: the judge's numbers (docs/nvf.md, "The judge") */
 } imported[] = {
-    {"X/test_cube_text.x", 1},
-    {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1},
-    {"glTF2/simple_skin/simple_skin.gltf", 1},
-    {"X/anim_test.x", 1},
+    {"X/test_cube_text.x", {0, 0, 0, 0}},
+    {"glTF2/BoxTextured-glTF/BoxTextured.gltf", {0, 0, 0, 0}},
+    {"glTF2/simple_skin/simple_skin.gltf", {72, 0.0f, 1.0f, 0.0f}},
+    {"X/anim_test.x", {7560, 0.647f, 1.351f, 0.587f}},
 };
 
 static void run_imported(int judge)
 {
+    if (judge && NIFF_EMULATOR[0] == '\0' && access(MODELS, R_OK) != 0 && test_require_shared())
+        TEST_FAIL_("assimp-testmodels are absent, and NIFF_REQUIRE_REAL=1 (the skinned imports "
+                   "are judged)");
     if (NIFF_CLI_PATH[0] == '\0' || NIFF_EMULATOR[0] != '\0' || access(MODELS, R_OK) != 0) {
         printf("to-nvf: imported models left out (no CLI, an emulated run or no "
                "assimp-testmodels)\n");
@@ -356,7 +402,7 @@ static void run_imported(int judge)
             char label[200];
             snprintf(label, sizeof label, "import/%s", strrchr(imported[i].model, '/') + 1);
             case_file cf = {label, 0, NIFF_E_OK};
-            judge_file(label, f, &cf, judge && imported[i].judged);
+            judge_file(label, f, &cf, judge, imported[i].pin.corners ? &imported[i].pin : NULL);
             niff_free(f);
         }
         unlink(out);
@@ -373,7 +419,8 @@ static void test_convert(void)
 /* What converts, judged by the runtime. */
 static void test_runtime(void)
 {
-    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    if (NIFF_EMULATOR[0] != '\0') SKIP("an emulated run (the runtime needs qemu-mips itself)");
+    if (!have_tools()) SKIP_SHARED("qemu-mips, python3 or ../shared/nvf absent");
     run_cases(1);
     run_imported(1);
 }
@@ -443,7 +490,7 @@ static void test_constraints(void)
         niff_pose_free(p);
     }
     case_file cf = {"constrained/bathroom.niff", 0, NIFF_E_OK};
-    judge_file(cf.path, f, &cf, 1);
+    judge_file(cf.path, f, &cf, 1, NULL);
     niff_free(f);
 }
 

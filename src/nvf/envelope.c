@@ -26,12 +26,10 @@ enum { EV_RIGID = 0, EV_MORPH = 1, EV_COMBINE = 2, EV_KINDS = 3 };
 
 #define EV_SET_MAX 16u /* joints one combine group blends */
 
-/* The joint at the world origin. The runtime computes a combine vertex
- * relative to its group's first joint's position p0, as
- * p0 + sum_j floor(R_j c_j + w_j (round(p_j) - p0)) (tested with nvfrun on
- * hand-made files), which is niff's sum_j w_j M_j v_j only when the weights
- * sum to 1. Every combine group lists this joint first, with zero
- * coordinates and weights, so that p0 is the origin. */
+/* The joint at the world origin. The runtime's combine sum (combine_coords)
+ * is exact only when a group's first joint is at the origin; every combine
+ * group lists this joint first, with weight 0, its coordinate an integer
+ * offset per vertex. */
 #define EV_ORIGIN 0xfffffffeu
 
 typedef struct ev_group {
@@ -437,8 +435,8 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
                 if (wq > 65535) wq = 65535;
                 if (wq < 0) wq = 0;
                 for (int a = 0; a < 3; a++) {
-                    float pos = m->m[a][0] * q[0] + m->m[a][1] * q[1] + m->m[a][2] * q[2] +
-                                m->m[a][3];
+                    float pos =
+                        m->m[a][0] * q[0] + m->m[a][1] * q[1] + m->m[a][2] * q[2] + m->m[a][3];
                     want[3 * (size_t)f + (size_t)a] += w * pos * scale;
                     for (int b = 0; b < 3; b++) r->f[b][a] = rt_fixed(m->m[a][b]);
                     r->wp[a] = (int64_t)wq * (int64_t)truncf(m->m[a][3] * scale + 0.5f);
@@ -510,7 +508,8 @@ static int put_combine(ev *e, const ev_group *g, int lit)
         for (uint32_t i = 0; i < x.coord.n; i++) {
             nvfo_u16(o, i);
             for (int a = 0; a < 3; a++)
-                nvfo_f32(o, runtime_float(val[3 * ((size_t)g->set_num * x.coord.n + i) + (size_t)a]));
+                nvfo_f32(o,
+                         runtime_float(val[3 * ((size_t)g->set_num * x.coord.n + i) + (size_t)a]));
             nvfo_f32(o, 0.0f);
         }
         if (lit)

@@ -162,8 +162,7 @@ static int sample(nvf_cv *c)
         memcpy(&c->sample[(size_t)fr * c->node_num], c->pose->local,
                c->node_num * sizeof *c->sample);
         niff_pose_update(c->pose);
-        memcpy(&c->world[(size_t)fr * c->node_num], c->pose->world,
-               c->node_num * sizeof *c->world);
+        memcpy(&c->world[(size_t)fr * c->node_num], c->pose->world, c->node_num * sizeof *c->world);
         for (uint32_t n2 = 0; n2 < c->node_num; n2++)
             for (int k = 0; k < 3; k++) {
                 const niff_mat34 *w = &c->pose->world[n2];
