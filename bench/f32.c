@@ -4,6 +4,8 @@
  *
  *   bench_f32                 time both on 2^20 bit patterns spread over every exponent
  *   bench_f32 --check A B     check every bit pattern in [A, B) (hex), see below
+ *   bench_f32 --check-digits A B   the one-step decimal digits against the limb
+ *                             version for every float in [A, B) and its midpoints
  *
  * --check is the exhaustive test (docs/bench.md records the run over every
  * finite positive float; a negative float is the same text after a '-').
@@ -81,17 +83,43 @@ static int check_one(uint32_t bits)
     return 0;
 }
 
+/* The one-step digits (dec_digits_fast) against the limb version for the
+ * float `bits` and the midpoints to its neighbours, as json_format_f32
+ * asks for them; 1 on a mismatch. */
+static int check_digits_one(uint32_t bits)
+{
+    uint32_t biased = bits >> 23 & 0xff, frac = bits & 0x7fffff;
+    uint32_t mant = biased ? frac | 0x800000u : frac;
+    int e2 = (biased ? (int)biased : 1) - 150;
+    uint32_t below = biased > 1 && frac == 0 ? 1 : 2;
+    const uint32_t m[3] = {mant, 4 * mant - below, 4 * mant + 2};
+    const int e[3] = {e2, e2 - 2, e2 - 2};
+    if (mant == 0) return 0;
+    for (int i = 0; i < 3; i++) {
+        dec a, b;
+        if (!dec_digits_fast(m[i], e[i], &a)) continue;
+        dec_digits_limbs(m[i], e[i], &b);
+        if (a.v != b.v || a.exp10 != b.exp10 || a.sticky != b.sticky)
+            return printf("%08x (%d): %llu e%d %d, limbs %llu e%d %d\n", (unsigned)bits, i,
+                          (unsigned long long)a.v, a.exp10, a.sticky, (unsigned long long)b.v,
+                          b.exp10, b.sticky),
+                   1;
+    }
+    return 0;
+}
+
 static volatile char sink;
 
 int main(int argc, char **argv)
 {
-    if (argc == 4 && strcmp(argv[1], "--check") == 0) {
+    if (argc == 4 && (strcmp(argv[1], "--check") == 0 || strcmp(argv[1], "--check-digits") == 0)) {
         uint64_t a = strtoull(argv[2], NULL, 16), b = strtoull(argv[3], NULL, 16);
         uint64_t bad = 0;
+        int digits = strcmp(argv[1], "--check-digits") == 0;
         double t0 = now();
         for (uint64_t u = a; u < b; u++) {
             if (((uint32_t)u & 0x7f800000u) == 0x7f800000u) continue; /* inf, NaN */
-            bad += (uint64_t)check_one((uint32_t)u);
+            bad += (uint64_t)(digits ? check_digits_one((uint32_t)u) : check_one((uint32_t)u));
             if (bad > 20) break;
         }
         printf("bench_f32: [%08llx, %08llx): %llu mismatches, %.0f s\n", (unsigned long long)a,

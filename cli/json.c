@@ -321,7 +321,7 @@ static int integer_digits(uint32_t *n, int len, unsigned char *digits)
     return k;
 }
 
-static void dec_digits(uint32_t mant, int e2, dec *out)
+static void dec_digits_limbs(uint32_t mant, int e2, dec *out)
 {
     int n = 0;
     out->sticky = 0;
@@ -403,6 +403,99 @@ static void dec_digits(uint32_t mant, int e2, dec *out)
     while (n < DEC_DIGITS) out->v *= 10, n++;
 }
 
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef unsigned __int128 u128;
+
+static const uint64_t pow5_u64[28] = {1u,
+                                      5u,
+                                      25u,
+                                      125u,
+                                      625u,
+                                      3125u,
+                                      15625u,
+                                      78125u,
+                                      390625u,
+                                      1953125u,
+                                      9765625u,
+                                      48828125u,
+                                      244140625u,
+                                      1220703125u,
+                                      6103515625u,
+                                      30517578125u,
+                                      152587890625u,
+                                      762939453125u,
+                                      3814697265625u,
+                                      19073486328125u,
+                                      95367431640625u,
+                                      476837158203125u,
+                                      2384185791015625u,
+                                      11920928955078125u,
+                                      59604644775390625u,
+                                      298023223876953125u,
+                                      1490116119384765625u,
+                                      7450580596923828125u};
+
+/* dec_digits in one step where 128-bit integers suffice (every float from
+ * 1e-18 to 2^63): with e = exp10's estimate from the bit length and
+ * s = 9 - e, v = floor(x * 10^s) = floor(mant * 5^s * 2^(e2 + s)), one
+ * multiply and one shift, sticky = the bits shifted out; one division by
+ * 10 when the estimate was one low. Returns 0 (out unset) outside that
+ * range, and where the estimate was too high (never seen; the limb
+ * version then answers). bench_f32 --check-digits compares the two. */
+static int dec_digits_fast(uint32_t mant, int e2, dec *out)
+{
+    int b = e2 + 31 - __builtin_clz(mant); /* 2^b <= x < 2^(b+1) */
+    /* floor(b * log10(2)) for |b| <= 300, within one below */
+    int e = b >= 0 ? (b * 78913) >> 18 : -((-b * 78913 + 262143) >> 18);
+    int s = 9 - e, sticky;
+    uint64_t v;
+    if (e2 >= 0) {
+        if (e2 > 36) return 0;
+        uint64_t t = (uint64_t)mant << e2; /* < 2^63 */
+        if (s >= 0) {
+            v = t * pow10_u64[s]; /* t < 10^(e + 2): v < 10^11 */
+            sticky = 0;
+        } else {
+            v = t / pow10_u64[-s];
+            sticky = t % pow10_u64[-s] != 0;
+        }
+    } else {
+        if (s < 0 || s > 27) return 0;
+        u128 p = (u128)mant * pow5_u64[s];
+        int sh = e2 + s;
+        if (sh >= 0) {
+            v = (uint64_t)(p << sh);
+            sticky = 0;
+        } else {
+            if (sh <= -100) return 0;
+            v = (uint64_t)(p >> -sh);
+            sticky = (p & (((u128)1 << -sh) - 1)) != 0;
+        }
+    }
+    while (v >= pow10_u64[DEC_DIGITS]) {
+        sticky |= v % 10 != 0;
+        v /= 10;
+        e++;
+    }
+    if (v < pow10_u64[DEC_DIGITS - 1]) return 0;
+    out->v = v;
+    out->exp10 = e;
+    out->sticky = sticky;
+    return 1;
+}
+#else
+static int dec_digits_fast(uint32_t mant, int e2, dec *out)
+{
+    (void)mant, (void)e2, (void)out;
+    return 0;
+}
+#endif
+
+static void dec_digits(uint32_t mant, int e2, dec *out)
+{
+    if (!dec_digits_fast(mant, e2, out)) dec_digits_limbs(mant, e2, out);
+}
+
 /* Compare the d-digit number q (10^(d-1) <= q < 10^d, power exp10 of its
  * first digit) with x: -1, 0, 1. */
 static int dec_cmp(uint64_t q, int d, int exp10, const dec *x)
@@ -427,6 +520,16 @@ static uint64_t dec_round(const dec *x, int d, int *exp10)
         }
     }
     return q;
+}
+
+/* 1 when x rounded to d digits (*q, *exp10) lies between the midpoints lo
+ * and hi (on one only when `even`): it reads back as x. */
+static inline int reads_back(const dec *x, const dec *lo, const dec *hi, int even, int d,
+                             uint64_t *q, int *exp10)
+{
+    *q = dec_round(x, d, exp10);
+    int a = dec_cmp(*q, d, *exp10, lo), b = dec_cmp(*q, d, *exp10, hi);
+    return (a > 0 || (a == 0 && even)) && (b < 0 || (b == 0 && even));
 }
 
 /* Writes digits c[0..d-1] (power exp10 of c[0]) as the printf search did:
@@ -487,14 +590,25 @@ const char *json_format_f32(char buf[JSON_F32_MAX], float v)
     dec_digits(4 * mant - below, e2 - 2, &lo);
     dec_digits(4 * mant + 2, e2 - 2, &hi);
     int even = !(mant & 1);
-    int d = 1, exp10 = 0;
+    int d, exp10 = 0;
     uint64_t q = 0;
-    for (; d <= 9; d++) {
-        q = dec_round(&x, d, &exp10);
-        int a = dec_cmp(q, d, exp10, &lo), b = dec_cmp(q, d, exp10, &hi);
-        if ((a > 0 || (a == 0 && even)) && (b < 0 || (b == 0 && even))) break;
+    /* d = 1, 2, .. 9 spelt out, so that every power of ten is a constant */
+#define TRY_DIGITS(n)                                    \
+    if (reads_back(&x, &lo, &hi, even, n, &q, &exp10)) { \
+        d = n;                                           \
+        goto found;                                      \
     }
-    if (d > 9) q = dec_round(&x, d = 9, &exp10); /* not reached: 9 digits always read back */
+    TRY_DIGITS(1)
+    TRY_DIGITS(2)
+    TRY_DIGITS(3)
+    TRY_DIGITS(4)
+    TRY_DIGITS(5)
+    TRY_DIGITS(6)
+    TRY_DIGITS(7)
+    TRY_DIGITS(8)
+#undef TRY_DIGITS
+    q = dec_round(&x, d = 9, &exp10); /* 9 digits always read back */
+found:;
     unsigned char c[DEC_DIGITS];
     for (int i = d - 1; i >= 0; i--, q /= 10) c[i] = (unsigned char)(q % 10);
     *put_number(p, c, d, exp10) = '\0';
