@@ -494,6 +494,98 @@ static void test_constraints(void)
     niff_free(f);
 }
 
+/* ---- SKP2 ------------------------------------------------------------------ */
+
+/* No real file has a PreferredAxis: kirikobu's chain with its Joint0's
+ * UpVector turned into a PreferredAxis on the same object is written as
+ * SKP2 (z_pos from that object's tap) and must draw as niff pose solves it. */
+static void test_skp2(void)
+{
+    if (NIFF_EMULATOR[0] != '\0') SKIP("an emulated run (the runtime needs qemu-mips itself)");
+    if (!have_tools()) SKIP_SHARED("qemu-mips, python3 or ../shared/nvf absent");
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/kirikobu.niff");
+    if (!f) SKIP_SHARED("real/kirikobu.niff is absent");
+    uint32_t moved = 0;
+    for (uint32_t j = 0; j < f->joint_list.joint_num; j++) {
+        uint32_t a = f->joint_list.joint[j].anim_index;
+        if (a >= f->anim_list.anim_group_num) continue;
+        niff_anim_group *g = &f->anim_list.anim_group[a];
+        if (!(g->use_animation_channel & NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT)) continue;
+        g->use_animation_channel &= ~NIFF2_ANIM_CHANNEL_UPVECTOR_CONSTRAINT;
+        g->use_animation_channel |= NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT;
+        g->kind_of_preferred_axis_constraint_node = g->kind_of_upvector_constraint_node;
+        g->preferred_axis_constraint_node = g->upvector_constraint_node;
+        moved++;
+    }
+    CHECK_EQ_U32(moved, 1);
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    uint32_t skp2 = 0, sku2 = 0;
+    for (uint32_t i = 0; i < r.chunk_type_num; i++) {
+        if (strcmp(r.chunk[i].type, "SKP2") == 0) skp2 = r.chunk[i].count;
+        if (strcmp(r.chunk[i].type, "SKU2") == 0) sku2 = r.chunk[i].count;
+    }
+    CHECK_EQ_U32(skp2, 1);
+    CHECK_EQ_U32(sku2, 0);
+    /* the rule matters: the knee is elsewhere than with the UpVector */
+    niff_file *orig = read_path(NIFF_SHARED_DIR "/real/kirikobu.niff");
+    niff_pose *pa = niff_pose_create(f, NULL, &err),
+              *pb = orig ? niff_pose_create(orig, NULL, &err) : NULL;
+    CHECK(pa && pb);
+    float apart = 0;
+    for (uint32_t fr = 0; pa && pb && fr <= r.last_frame; fr++) {
+        niff_pose_set_time(pa, (float)fr);
+        niff_pose_set_time(pb, (float)fr);
+        niff_pose_update(pa);
+        niff_pose_update(pb);
+        for (uint32_t n = 0; n < pa->node_num; n++) {
+            float d = 0;
+            for (int k = 0; k < 3; k++) {
+                float e = (pa->world[n].m[k][3] - pb->world[n].m[k][3]) * r.scale;
+                d += e * e;
+            }
+            if (sqrtf(d) > apart) apart = sqrtf(d);
+        }
+    }
+    printf("to-nvf preferred/kirikobu.niff: nodes up to %.3f NVF units from the UpVector's pose\n",
+           (double)apart);
+    CHECK(apart > 10.0f);
+    niff_pose_free(pa);
+    niff_pose_free(pb);
+    niff_free(orig);
+    niff_nvf_result_free(&r);
+    case_file cf = {"preferred/kirikobu.niff", 0, NIFF_E_OK};
+    judge_file(cf.path, f, &cf, 1, NULL);
+    niff_free(f);
+}
+
+/* A PreferredAxis off an IK chain's Joint0 (beside a direction target) has
+ * no NVF node: E0907 with the AnimGroup's path, nothing written. */
+static void test_preferred_refused(void)
+{
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/bathroom.niff");
+    if (!f) SKIP_SHARED("real/bathroom.niff is absent");
+    constrain(f, "rope", NIFF2_ANIM_CHANNEL_DIRECTION_CONSTRAINT, "water");
+    uint32_t o = niff_node_find(f, "rope"), t = niff_node_find(f, "head1");
+    CHECK(o < f->obj_list.obj_num && t < f->obj_list.obj_num);
+    if (o < f->obj_list.obj_num && t < f->obj_list.obj_num) {
+        uint32_t a = f->obj_list.obj[o].obj_anim_link;
+        niff_anim_group *g = &f->anim_list.anim_group[a];
+        g->use_animation_channel |= NIFF2_ANIM_CHANNEL_PREFERRED_AXIS_CONSTRAINT;
+        g->kind_of_preferred_axis_constraint_node = NIFF_TAG_OBJ_LIST;
+        g->preferred_axis_constraint_node = t;
+        niff_nvf_result r;
+        niff_error err;
+        CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), -1);
+        CHECK_EQ_INT((int)err.code, (int)NIFF_E_NVF_CONSTRAINT);
+        char want[96];
+        snprintf(want, sizeof want, "AnimList.anim_group[%u].use_animation_channel", (unsigned)a);
+        CHECK_STR(err.path, want);
+    }
+    niff_free(f);
+}
+
 /* ---- cameras --------------------------------------------------------------- */
 
 /* The lines of `cmd`'s output that contain `want`, concatenated. */
@@ -741,6 +833,8 @@ int main(void)
     RUN(test_runtime);
     RUN(test_animal);
     RUN(test_constraints);
+    RUN(test_skp2);
+    RUN(test_preferred_refused);
     RUN(test_camera);
     rmdir(tmpdir);
     return test_summary();

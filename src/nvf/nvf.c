@@ -88,16 +88,18 @@ static void refuse_unsupported(nvf_cv *c)
                      (unsigned)i);
             return;
         }
-    /* constraints: an UpVector on a chain's Joint0 (SKU2) and a position
-     * target of its Effector (the goal) are written; the others not yet */
+    /* constraints: an UpVector (SKU2) or a PreferredAxis (SKP2) on a chain's
+     * Joint0 and a position target of its Effector (the goal) are written;
+     * the others not yet */
     const struct niffi_pose *in = c->pose->internal_;
     for (uint32_t n = 0; n < c->node_num; n++)
         for (int k = 0; k < NIFFI_C_NUM; k++) {
             if (in->target[n][k] == NIFF_NONE) continue;
             uint32_t ci = in->chain_of[n];
             const niffi_chain *ch = ci == NIFF_NONE ? NULL : &in->chain[ci];
-            if (ch && ((k == NIFFI_C_UPVECTOR && n == ch->joint0) ||
-                       (k == NIFFI_C_POSITION && n == ch->effector)))
+            if (ch &&
+                (((k == NIFFI_C_UPVECTOR || k == NIFFI_C_PREFERRED_AXIS) && n == ch->joint0) ||
+                 (k == NIFFI_C_POSITION && n == ch->effector)))
                 continue;
             /* on other nodes: ORIC, POSC, DIRC and DRUC (an UpVector with a direction) */
             int joint = ch && (n == ch->joint0 || n == ch->joint1);
@@ -109,8 +111,8 @@ static void refuse_unsupported(nvf_cv *c)
                      (unsigned)niffi_node_anim(f, n));
             nvf_fail(c, NIFF_E_NVF_CONSTRAINT, path,
                      "node %s: this constraint has no NVF node the writer uses (scale "
-                     "constraints, a PreferredAxis, an UpVector without a direction, a "
-                     "constraint on an IK Joint)",
+                     "constraints, a PreferredAxis off an IK chain's first Joint, an UpVector "
+                     "without a direction, another constraint on an IK Joint)",
                      niff_node_name(f, n));
             return;
         }
@@ -471,8 +473,9 @@ static void animate_values(nvf_cv *c, const float *vals, uint32_t width, uint32_
     nvfo_ref_add(&c->out, 0, 1, an, 1, 0, c->flot_time, 0, 0);
 }
 
-/* SK22 (SKU2 with an UpVector on Joint0) for chain ch, as animal.nvf has
- * it: under the ChainRoot; children1 / children2 hold what hangs from the
+/* SK22 (SKU2 with an UpVector on Joint0, SKP2 with a PreferredAxis and no
+ * UpVector, niff pose's precedence) for chain ch, as animal.nvf has it:
+ * under the ChainRoot; children1 / children2 hold what hangs from the
  * two Joints (and their taps), children_e the Effector's rotations and what
  * hangs from it. The goal is a root chain XLAT -> SCAL -> XFMI of the
  * Effector's translation (world space), or the Effector's position
@@ -482,6 +485,9 @@ static uint32_t skeleton(nvf_cv *c, const niffi_chain *ch, int depth)
     nvfo_u32s k1 = {NULL, 0, 0}, k2 = {NULL, 0, 0}, ke = {NULL, 0, 0}, goal = {NULL, 0, 0};
     const struct niffi_pose *in = c->pose->internal_;
     uint32_t up = in->target[ch->joint0][NIFFI_C_UPVECTOR];
+    uint32_t pref = up == NIFF_NONE ? in->target[ch->joint0][NIFFI_C_PREFERRED_AXIS] : NIFF_NONE;
+    uint32_t plane = up != NIFF_NONE ? up : pref; /* field 5's point */
+    const char *kind = up != NIFF_NONE ? "SKU2" : pref != NIFF_NONE ? "SKP2" : "SK22";
     uint32_t pos = in->target[ch->effector][NIFFI_C_POSITION];
     uint32_t sk = NIFF_NONE, e_top = NIFF_NONE, goal_tap = NIFF_NONE;
     float *js = NULL;
@@ -537,12 +543,11 @@ static uint32_t skeleton(nvf_cv *c, const niffi_chain *ch, int depth)
         }
     }
     char fallback[32], name[220];
-    snprintf(name, sizeof name, "%s.%s", node_base(c, ch->root, fallback, sizeof fallback),
-             up != NIFF_NONE ? "SKU2" : "SK22");
-    sk = nvfo_begin(&c->out, up != NIFF_NONE ? "SKU2" : "SK22", name);
-    if (up != NIFF_NONE) {
+    snprintf(name, sizeof name, "%s.%s", node_base(c, ch->root, fallback, sizeof fallback), kind);
+    sk = nvfo_begin(&c->out, kind, name);
+    if (plane != NIFF_NONE) {
         float zero[3] = {0, 0, 0};
-        nvfo_f32s(&c->out, zero, 3); /* resplane_pos, from the up node's tap */
+        nvfo_f32s(&c->out, zero, 3); /* resplane_pos / z_pos, from the node's tap */
     }
     nvfo_u32(&c->out, (uint32_t)ch->flip);
     nvfo_f32s(&c->out, bl, 2);
@@ -555,15 +560,13 @@ static uint32_t skeleton(nvf_cv *c, const niffi_chain *ch, int depth)
     nvfo_nodes(&c->out, k2.v, k2.n);
     nvfo_nodes(&c->out, &e_top, 1);
     nvfo_end(&c->out);
-    if (up != NIFF_NONE) {
-        nvfo_ref_add(&c->out, 0, 3, sk, 5, 0, NVFO_TAP_BIT | up, 2, 0);
-    }
+    if (plane != NIFF_NONE) nvfo_ref_add(&c->out, 0, 3, sk, 5, 0, NVFO_TAP_BIT | plane, 2, 0);
     nvfo_ref_add(&c->out, 0, 3, sk, 3, 0, pos == NIFF_NONE ? goal_tap : NVFO_TAP_BIT | pos, 2, 0);
     for (int j = 0; j < 3; j++)
         if (moves[j]) {
             char full[240];
-            snprintf(full, sizeof full, "%s.%s.%d.ANMF", node_base(c, ch->root, fallback, 32),
-                     up != NIFF_NONE ? "SKU2" : "SK22", (j + 1) % 3);
+            snprintf(full, sizeof full, "%s.%s.%d.ANMF", node_base(c, ch->root, fallback, 32), kind,
+                     (j + 1) % 3);
             if (j < 2)
                 animate_values(c, &js[3 * (size_t)j * c->frame_num], 3, sk, (uint16_t)(1 + j),
                                full);
