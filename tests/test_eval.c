@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eval/envelope.h"
 #include "niff/build.h"
 #include "niff/eval.h"
 #include "niff/niff.h"
@@ -724,6 +725,89 @@ static void test_animal_evaluate(void)
     niff_free(f);
 }
 
+/* The results of every part of ce in a and b are the same bits. */
+static void check_same_results(const niff_compiled_envelope *ce, const float *a, const float *b)
+{
+    for (uint32_t k = 0; k < ce->part_num; k++) {
+        const niff_eval_part *p = &ce->part[k];
+        CHECK_MEM(a + p->x, b + p->x, p->vtx_num * sizeof(float));
+        CHECK_MEM(a + p->y, b + p->y, p->vtx_num * sizeof(float));
+        CHECK_MEM(a + p->z, b + p->z, p->vtx_num * sizeof(float));
+        CHECK_MEM(a + p->nx, b + p->nx, p->nv_num * sizeof(float));
+        CHECK_MEM(a + p->ny, b + p->ny, p->nv_num * sizeof(float));
+        CHECK_MEM(a + p->nz, b + p->nz, p->nv_num * sizeof(float));
+    }
+}
+
+/* A buffer evaluated frame after frame keeps the normal matrices of the
+ * nodes that did not move (sweep.c): its results are those of a fresh
+ * buffer, bit for bit, also when another envelope (kirikobu's, another
+ * layout) used the buffer in between, or a node's matrix is changed by hand. */
+static void test_kept_normal_matrices(void)
+{
+    niff_file *f = read_animal(), *g;
+    niff_error err;
+    if (!f) SKIP_SHARED("../shared/real/env_animal.niff is absent");
+    g = niff_read_file(NIFF_SHARED_DIR "/real/kirikobu.niff", NULL, &err);
+    if (!g) {
+        niff_free(f);
+        SKIP_SHARED("../shared/real/kirikobu.niff is absent");
+    }
+    niff_pose *pose = niff_pose_create(f, NULL, &err), *gpose = niff_pose_create(g, NULL, &err);
+    niff_compiled_envelope *ce = compile(f, 0, NULL, &err), *ge = compile(g, 0, NULL, &err);
+    CHECK(pose && gpose && ce && ge);
+    if (pose && gpose && ce && ge) {
+        size_t floats = niff_envelope_output_floats(ce);
+        if (niff_envelope_output_floats(ge) > floats) floats = niff_envelope_output_floats(ge);
+        float *kept = calloc(floats, sizeof(float)), *fresh = malloc(floats * sizeof(float));
+        niff_mat34 *world = malloc(ce->node_num * sizeof *world);
+        for (int step = 0; step < 40; step++) {
+            niff_pose_set_time(pose, 0.37f * (float)step);
+            niff_pose_update(pose);
+            memcpy(world, pose->world, ce->node_num * sizeof *world);
+            if (step % 7 == 3) world[ce->part[0].node[0]].m[1][1] *= 1.5f; /* by hand */
+            if (step % 5 == 4) {
+                niff_pose_set_time(gpose, 0.37f * (float)step);
+                niff_pose_update(gpose);
+                niff_envelope_evaluate(ge, gpose->world, kept);
+            }
+            memset(fresh, 0xff, floats * sizeof(float));
+            niff_envelope_evaluate(ce, world, fresh);
+            niff_envelope_evaluate(ce, world, kept);
+            check_same_results(ce, fresh, kept);
+        }
+        /* the working space is evaluate's: a slot whose matrix is the world
+         * matrix is trusted while the stamp after the slots holds, and
+         * recomputed once it does not */
+        const struct niffi_compiled_envelope *in = ce->internal_;
+        niffi_skin_mat *slot = (niffi_skin_mat *)(void *)(kept + in->mat_at);
+        uint32_t *stamp =
+            (uint32_t *)(void *)(kept + in->mat_at + in->mat_num * NIFFI_SKIN_MAT_FLOATS);
+        uint32_t node = in->mat_node[0];
+        slot[0].n.m[0][0] += 1.0f;
+        niff_envelope_evaluate(ce, world, kept);
+        int differs = 0;
+        for (uint32_t k = 0; k < ce->part_num; k++)
+            if (ce->part[k].node_num == 1 && ce->part[k].node[0] == node && ce->part[k].nv_num)
+                differs |= memcmp(kept + ce->part[k].nx, fresh + ce->part[k].nx,
+                                  ce->part[k].nv_num * sizeof(float)) != 0;
+        CHECK(differs);
+        slot[0].n.m[0][0] += 1.0f;
+        stamp[0] ^= 1u;
+        niff_envelope_evaluate(ce, world, kept);
+        check_same_results(ce, fresh, kept);
+        free(world);
+        free(kept);
+        free(fresh);
+    }
+    niff_envelope_free(ce);
+    niff_envelope_free(ge);
+    niff_pose_free(pose);
+    niff_pose_free(gpose);
+    niff_free(f);
+    niff_free(g);
+}
+
 static void test_animal_cli_json(void)
 {
     char cmd[2048], buf[256];
@@ -1174,6 +1258,7 @@ int main(void)
             RUN(test_parallel);
             RUN(test_animal_evaluate);
             RUN(test_animal_copies_per_node);
+            RUN(test_kept_normal_matrices);
         }
     RUN(test_simd_choice);
     RUN(test_animal_weighted_copies);

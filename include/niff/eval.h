@@ -449,7 +449,11 @@ const niff_eval_part *niff_envelope_part(const niff_compiled_envelope *env, uint
 /* Deforms every part: node_world[id] is the world matrix of node id
  * (env->node_num of them, e.g. pose->world); `out` holds output_floats
  * floats and must not overlap node_world. Writes the positions, normals and
- * morph angles at the offsets of env->part[]. No allocation, no checks. */
+ * morph angles at the offsets of env->part[]. No allocation, no checks.
+ * The working space keeps each node's matrices for the next call with the
+ * same buffer: a node whose world matrix is unchanged (bit for bit) keeps
+ * its normal matrix. A buffer last used by another envelope is recognised;
+ * one whose working space the caller wrote into is not. */
 void niff_envelope_evaluate(const niff_compiled_envelope *env, const niff_mat34 *node_world,
                             float *out);
 

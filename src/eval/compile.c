@@ -134,10 +134,9 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     }
     if (c.failed) goto fail;
     if (!niffi_compile_make_units(&c)) goto oom;
-    /* working space after the results: the node matrices */
+    /* working space after the results: the node matrices, their stamp */
     in->mat_at = niffi_compile_round_up(c.out_used);
-    env->output_floats =
-        in->mat_at + (size_t)in->mat_num * (sizeof(niffi_skin_mat) / sizeof(float));
+    env->output_floats = in->mat_at + (size_t)in->mat_num * NIFFI_SKIN_MAT_FLOATS + NIFFI_MAT_STAMP;
     niffi_free(&o.allocator, c.wplan);
     niffi_free(&o.allocator, c.slot_of);
     return env;

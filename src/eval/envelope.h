@@ -11,7 +11,10 @@
  *
  * Per evaluation the node matrices (and their normal matrices, computed
  * once per node, not per part) go into the output buffer's working space
- * at mat_at: mat_num niffi_skin_mat, slot s for node mat_node[s]. */
+ * at mat_at: mat_num niffi_skin_mat, slot s for node mat_node[s], then a
+ * stamp of NIFFI_MAT_STAMP words (sweep.c) that says the slots hold what
+ * an evaluation with this layout wrote: a node whose world matrix is the
+ * one in its slot keeps its normal matrix. */
 #ifndef NIFF_ENVELOPE_H
 #define NIFF_ENVELOPE_H
 
@@ -30,6 +33,10 @@ enum { NIFFI_STREAM_RIGID, NIFFI_STREAM_MORPH, NIFFI_STREAM_BLEND, NIFFI_STREAM_
 /* Most nodes of a one-copy WeightedPart whose copies need transforms: the
  * products matrix · copy transform are made per unit on the stack. */
 #define NIFFI_BLEND_COPY_MAX 8u
+
+/* Floats of one matrix slot, and 32-bit words of the stamp after them. */
+#define NIFFI_SKIN_MAT_FLOATS (sizeof(niffi_skin_mat) / sizeof(float))
+#define NIFFI_MAT_STAMP       4u
 
 typedef struct niffi_stream {
     uint32_t kind;  /* NIFFI_STREAM_* */

@@ -13,16 +13,39 @@
 #include "eval/envelope.h"
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "util/bytes.h"
 
-/* The node matrices of an evaluation, and the angle of every MorphPart. */
+/* The stamp after the matrices (envelope.h): a buffer whose stamp says so
+ * holds, in every slot, a matrix and its normal matrix from an earlier
+ * evaluation with this layout. */
+static void make_stamp(const struct niffi_compiled_envelope *in, uint32_t stamp[NIFFI_MAT_STAMP])
+{
+    uint64_t at = (uint64_t)in->mat_at;
+    stamp[0] = 0x4e4d4331u; /* "NMC1" */
+    stamp[1] = in->mat_num;
+    stamp[2] = (uint32_t)at;
+    stamp[3] = (uint32_t)(at >> 16 >> 16);
+}
+
+/* The node matrices of an evaluation, and the angle of every MorphPart. A
+ * node whose world matrix is, bit for bit, the one already in its slot
+ * keeps its normal matrix: the same function of the same bits. */
 static void prepare(const niff_compiled_envelope *env, const niff_mat34 *world, float *out)
 {
     const struct niffi_compiled_envelope *in = env->internal_;
     niffi_skin_mat *mat = (niffi_skin_mat *)(void *)(out + in->mat_at);
+    float *stamp_at = out + in->mat_at + (size_t)in->mat_num * NIFFI_SKIN_MAT_FLOATS;
+    uint32_t stamp[NIFFI_MAT_STAMP];
+    int kept;
+    make_stamp(in, stamp);
+    kept = niffi_same_bytes(stamp_at, stamp, sizeof stamp);
     for (uint32_t s = 0; s < in->mat_num; s++) {
-        memcpy(mat[s].m.m, world[in->mat_node[s]].m, sizeof mat[s].m.m);
+        const niff_mat34 *w = &world[in->mat_node[s]];
+        if (kept && niffi_same_bytes(mat[s].m.m, w->m, sizeof w->m)) continue;
+        memcpy(mat[s].m.m, w->m, sizeof mat[s].m.m);
         niffi_mat34_normal(&mat[s].n, &mat[s].m);
     }
+    if (!kept) memcpy(stamp_at, stamp, sizeof stamp);
     for (uint32_t k = env->full_weighted_part_num + env->weighted_part_num; k < env->part_num;
          k++) {
         const niff_eval_part *p = &env->part[k];
@@ -48,18 +71,22 @@ static void run_unit(const niff_compiled_envelope *env, const niffi_unit *u,
     const niffi_stream *s = &in->stream[u->stream];
     size_t table = (size_t)s->chunks * s->arrays * NIFFI_SKIN_CHUNK;
     size_t first = (size_t)u->first * s->arrays * NIFFI_SKIN_CHUNK;
+    size_t at = (size_t)u->first * NIFFI_SKIN_CHUNK;
+    int pos = (s->attrs & NIFFI_SKIN_POS) != 0, nrm = (s->attrs & NIFFI_SKIN_NRM) != 0;
     niffi_skin_job jb;
     niffi_skin_mat local[NIFFI_BLEND_COPY_MAX];
-    memset(&jb, 0, sizeof jb);
     jb.in = s->data + first;
+    jb.in_b = NULL;
+    jb.frac = 0.0f;
     jb.chunks = u->count;
     jb.attrs = s->attrs;
     jb.node_num = s->node_num;
     jb.mat = mat;
     jb.slot = s->slot;
-    for (int a = 0; a < 6; a++)
-        if (s->attrs & (a < 3 ? NIFFI_SKIN_POS : NIFFI_SKIN_NRM))
-            jb.out[a] = out + s->out[a] + (size_t)u->first * NIFFI_SKIN_CHUNK;
+    for (int a = 0; a < 3; a++) {
+        jb.out[a] = pos ? out + s->out[a] + at : NULL;
+        jb.out[a + 3] = nrm ? out + s->out[a + 3] + at : NULL;
+    }
     switch (s->kind) {
     case NIFFI_STREAM_RIGID:
         jb.mat = &mat[s->slot[0]];
