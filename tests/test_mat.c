@@ -108,15 +108,15 @@ static void test_rot_order_known(void)
         uint32_t order;
         float x, y, z;
     } cases[] = {
-        {NIFFI_ROT_ORDER_XYZ, 3, 2, -1}, {NIFFI_ROT_ORDER_XZY, 2, 1, -3},
-        {NIFFI_ROT_ORDER_YXZ, -1, 3, 2}, {NIFFI_ROT_ORDER_YZX, -2, 1, 3},
-        {NIFFI_ROT_ORDER_ZXY, 1, -3, 2}, {NIFFI_ROT_ORDER_ZYX, 3, -2, 1},
+        {NIFF_ANIM_ROT_ORDER_XYZ, 3, 2, -1}, {NIFF_ANIM_ROT_ORDER_XZY, 2, 1, -3},
+        {NIFF_ANIM_ROT_ORDER_YXZ, -1, 3, 2}, {NIFF_ANIM_ROT_ORDER_YZX, -2, 1, 3},
+        {NIFF_ANIM_ROT_ORDER_ZXY, 1, -3, 2}, {NIFF_ANIM_ROT_ORDER_ZYX, 3, -2, 1},
     };
     float t[3] = {0, 0, 0}, r[3] = {DEG(90), DEG(90), DEG(90)}, s[3] = {1, 1, 1};
     float p[3] = {1, 2, 3}, o[3];
     size_t k;
-    CHECK_EQ_U32(NIFFI_ROT_ORDER_XYZ, 0x00010203u);
-    CHECK_EQ_U32(NIFFI_ROT_ORDER_ZYX, 0x00030201u);
+    CHECK_EQ_U32(NIFF_ANIM_ROT_ORDER_XYZ, 0x00010203u);
+    CHECK_EQ_U32(NIFF_ANIM_ROT_ORDER_ZYX, 0x00030201u);
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         niff_mat34 m;
         CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, cases[k].order), 1);
@@ -137,9 +137,9 @@ static void test_rot_order_products(void)
         uint32_t order;
         int first, mid, last; /* 0 = X, 1 = Y, 2 = Z */
     } cases[] = {
-        {NIFFI_ROT_ORDER_XYZ, 0, 1, 2}, {NIFFI_ROT_ORDER_XZY, 0, 2, 1},
-        {NIFFI_ROT_ORDER_YXZ, 1, 0, 2}, {NIFFI_ROT_ORDER_YZX, 1, 2, 0},
-        {NIFFI_ROT_ORDER_ZXY, 2, 0, 1}, {NIFFI_ROT_ORDER_ZYX, 2, 1, 0},
+        {NIFF_ANIM_ROT_ORDER_XYZ, 0, 1, 2}, {NIFF_ANIM_ROT_ORDER_XZY, 0, 2, 1},
+        {NIFF_ANIM_ROT_ORDER_YXZ, 1, 0, 2}, {NIFF_ANIM_ROT_ORDER_YZX, 1, 2, 0},
+        {NIFF_ANIM_ROT_ORDER_ZXY, 2, 0, 1}, {NIFF_ANIM_ROT_ORDER_ZYX, 2, 1, 0},
     };
     float t[3] = {0, 0, 0}, r[3] = {0.3f, -0.7f, 1.1f}, s[3] = {1, 1, 1};
     niff_mat34 axis[3];
@@ -161,7 +161,7 @@ static void test_from_trs(void)
     float t[3] = {10, 20, 30}, r[3] = {0, 0, DEG(90)}, s[3] = {2, 3, 4};
     float p[3] = {1, 1, 1}, o[3];
     niff_mat34 m, ts, rs, ss, want;
-    CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, NIFFI_ROT_ORDER_XYZ), 1);
+    CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ), 1);
     niffi_mat34_point(&m, p, o); /* S: (2,3,4); Rz 90: (-3,2,4); T: (7,22,34) */
     CHECK_VEC(o, 7, 22, 34, 1e-5);
 
@@ -170,7 +170,7 @@ static void test_from_trs(void)
     r[1] = -1.2f;
     r[2] = 2.5f;
     s[0] = -1.5f;
-    CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, NIFFI_ROT_ORDER_XYZ), 1);
+    CHECK_EQ_INT(niffi_mat34_from_trs(&m, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ), 1);
     ts = mat(1, 0, 0, t[0], 0, 1, 0, t[1], 0, 0, 1, t[2]);
     ss = mat(s[0], 0, 0, 0, 0, s[1], 0, 0, 0, 0, s[2], 0);
     niffi_mat34_rot_x(&rs, r[0]);
@@ -227,7 +227,7 @@ static void test_inverse(void)
     niff_mat34 m, inv, p, keep;
     size_t k;
     for (k = 0; k < sizeof trs / sizeof trs[0]; k++) {
-        CHECK(niffi_mat34_from_trs(&m, trs[k], trs[k] + 3, trs[k] + 6, NIFFI_ROT_ORDER_ZXY));
+        CHECK(niffi_mat34_from_trs(&m, trs[k], trs[k] + 3, trs[k] + 6, NIFF_ANIM_ROT_ORDER_ZXY));
         CHECK_EQ_INT(niffi_mat34_inverse(&inv, &m), 1);
         niffi_mat34_mul(&p, &inv, &m);
         check_inverse_product(&p, &m, &inv, __LINE__);
@@ -279,7 +279,7 @@ static void test_normal_matrix(void)
     CHECK_EQ_INT(niffi_mat34_normal(&n, &m), 1);
     CHECK_MAT(&n, &m, 0);
     /* a transformed normal stays perpendicular to a transformed tangent */
-    CHECK(niffi_mat34_from_trs(&m, t, r, s, NIFFI_ROT_ORDER_XYZ));
+    CHECK(niffi_mat34_from_trs(&m, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ));
     CHECK_EQ_INT(niffi_mat34_normal(&n, &m), 1);
     niffi_mat34_dir(&m, tan_, a);
     niffi_mat34_dir(&n, nrm, b);

@@ -12,6 +12,7 @@
 #include "niff/check.h"
 #include "niff/eval.h"
 #include "niff/niff.h"
+#include "rules/rules.h"
 #include "test_util.h"
 
 #define ARM NIFF_SOURCE_DIR "/examples/arm.niff"
@@ -251,6 +252,44 @@ static void test_write_null_file(void)
     if (fp) fclose(fp);
 }
 
+/* The six rotation orders, and words next to them. */
+static void test_rot_order_ok(void)
+{
+    static const uint32_t ok[6] = {0x00010203u, 0x00010302u, 0x00020103u,
+                                   0x00030102u, 0x00020301u, 0x00030201u};
+    for (int i = 0; i < 6; i++) CHECK_EQ_INT(niffi_rot_order_ok(ok[i]), 1);
+    CHECK_EQ_INT(niffi_rot_order_ok(0), 0);
+    CHECK_EQ_INT(niffi_rot_order_ok(0x00010101u), 0);
+    CHECK_EQ_INT(niffi_rot_order_ok(0x01010203u), 0);
+    CHECK_EQ_INT(niffi_rot_order_ok(0x00030303u), 0);
+    CHECK_EQ_INT(niffi_rot_order_ok(NIFF_NONE), 0);
+}
+
+/* The NIFF 2.0 words of an AnimGroup without channels or constraints:
+ * every count 0, every constraint word 0xffffffff; the NIFF 1.0 words and
+ * the Anims stay as they were. */
+static void test_anim_group_niff2_defaults(void)
+{
+    niff_anim_group g;
+    memset(&g, 0x5a, sizeof g);
+    niffi_anim_group_niff2_defaults(&g);
+    CHECK_EQ_U32(g.use_animation_channel, 0);
+    CHECK_EQ_U32(g.rotate_axis_num + g.rotate_x_num + g.rotate_y_num + g.rotate_z_num, 0);
+    CHECK_EQ_U32(g.orientation_xy_num + g.translation_num + g.unique_scale_num, 0);
+    CHECK_EQ_U32(g.classical_scale_num, 0);
+    size_t first = offsetof(niff_anim_group, kind_of_orientation_constraint_node);
+    size_t last = offsetof(niff_anim_group, external_classical_scale_constraint_obj_name_index);
+    CHECK_EQ_U64(last - first, 27 * 4); /* 7 kinds + 7 nodes + 14 names, one word each */
+    for (size_t at = first; at <= last; at += 4) {
+        uint32_t w;
+        memcpy(&w, (const unsigned char *)&g + at, 4);
+        CHECK_EQ_U32(w, NIFF_NONE);
+    }
+    CHECK_EQ_U32(g.anim_type, 0x5a5a5a5au);
+    CHECK_EQ_U32(g.anim_num, 0x5a5a5a5au);
+    CHECK_EQ_U32(g.anim_rot_mtx_order, 0x5a5a5a5au);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_rules") != 0) return 1;
@@ -261,6 +300,8 @@ int main(void)
     RUN(test_error_offset_is_the_fields);
     RUN(test_table_num);
     RUN(test_write_null_file);
+    RUN(test_rot_order_ok);
+    RUN(test_anim_group_niff2_defaults);
     remove_tmpdir();
     return test_summary();
 }

@@ -31,7 +31,7 @@ static void rnd_mat(niffi_skin_mat *m)
         r[k] = rnd(-PI_F, PI_F);
         s[k] = rnd(0.5f, 1.5f) * (rnd(0, 1) < 0.2f ? -1.0f : 1.0f);
     }
-    niffi_mat34_from_trs(&m->m, t, r, s, NIFFI_ROT_ORDER_XYZ);
+    niffi_mat34_from_trs(&m->m, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ);
     niffi_mat34_normal(&m->n, &m->m);
 }
 
@@ -273,7 +273,7 @@ static void test_rigid_known(void)
     float t[3] = {1, 2, 3}, r[3] = {0, 0, DEG(90)}, s[3] = {1, 1, 1}, pos[3 * N], nrm[3 * N];
     niffi_skin_mat m;
     uint32_t i;
-    CHECK(niffi_mat34_from_trs(&m.m, t, r, s, NIFFI_ROT_ORDER_XYZ));
+    CHECK(niffi_mat34_from_trs(&m.m, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ));
     niffi_mat34_normal(&m.n, &m.m);
     for (i = 0; i < N; i++) {
         pos[3 * i] = (float)i, pos[3 * i + 1] = 2.0f * (float)i, pos[3 * i + 2] = -(float)i;
@@ -473,8 +473,8 @@ static void test_weighted_known(void)
     const uint32_t slot[2] = {0, 1};
     plain p;
     uint32_t i, j;
-    CHECK(niffi_mat34_from_trs(&m[0].m, t0, r0, s, NIFFI_ROT_ORDER_XYZ));
-    CHECK(niffi_mat34_from_trs(&m[1].m, t1, r1, s, NIFFI_ROT_ORDER_XYZ));
+    CHECK(niffi_mat34_from_trs(&m[0].m, t0, r0, s, NIFF_ANIM_ROT_ORDER_XYZ));
+    CHECK(niffi_mat34_from_trs(&m[1].m, t1, r1, s, NIFF_ANIM_ROT_ORDER_XYZ));
     niffi_mat34_normal(&m[0].n, &m[0].m);
     niffi_mat34_normal(&m[1].n, &m[1].m);
     plain_alloc(&p, 2, N);
@@ -622,7 +622,7 @@ static void pose_mats(niffi_skin_mat *mat, uint32_t nodes)
             r[k] = rnd(-0.5f, 0.5f);
             s[k] = rnd(0.8f, 1.2f);
         }
-        niffi_mat34_from_trs(&d, t, r, s, NIFFI_ROT_ORDER_XYZ);
+        niffi_mat34_from_trs(&d, t, r, s, NIFF_ANIM_ROT_ORDER_XYZ);
         niffi_mat34_mul(&mat[j].m, &base.m, &d);
         niffi_mat34_normal(&mat[j].n, &mat[j].m);
     }

@@ -51,29 +51,8 @@ extern "C" {
 #define NIFF_BUILD_VERSION(niff_version) \
     ((NIFF_BUILD_CREATOR << 24) | (NIFF_BUILD_TOOL << 16) | ((uint32_t)(niff_version)&0xffffu))
 
-/* Values the builder writes that the model header names only in comments. */
-#define NIFF_OBJ_STATE_ACTIVE            1u
-#define NIFF_OBJ_TYPE_NULL               0u
-#define NIFF_OBJ_TYPE_3D                 1u
-#define NIFF_OBJ_RENDER_PRI_OPA_SURF     0x00d00000u
-#define NIFF_SHAPE_TYPE_ZB               0x4u
-#define NIFF_SHAPE_TYPE_CULL_BACK        0x10u
-#define NIFF2_1ST_JOINT                  0x0u
-#define NIFF2_2ND_JOINT                  0x1u
-#define NIFF2_JOINT_DOWN                 0x10000u
-#define NIFF2_INTERPOLATION_TYPE_CONST   0u
-#define NIFF2_INTERPOLATION_TYPE_FULL    1u
-#define NIFF2_INTERPOLATION_TYPE_LINEAR  2u
-#define NIFF2_INTERPOLATION_TYPE_HERMITE 3u
-#define NIFF_TEX_FORM_RGBA               0x5u
-#define NIFF_TEX_DEPTH_16                0x200u
-#define NIFF_TEX_DEPTH_32                0x400u
-#define NIFF_TEX_WRAP                    0x0u /* tex_wrap_s / tex_wrap_t: 0 repeats */
-#define NIFF_TEX_CLAMP_S                 0x1u
-#define NIFF_TEX_MIRROR_S                0x2u
-#define NIFF_TEX_CLAMP_T                 0x100u
-#define NIFF_TEX_MIRROR_T                0x200u
-#define NIFF2_TEX_FILTER_BILERP          0x1u
+/* The values the builder writes (NIFF_OBJ_STATE_ACTIVE, NIFF_SHAPE_TYPE_ZB, ...) are
+ * spec constants: niff/model.h has them. */
 
 /* ---- the model ----------------------------------------------------------- */
 

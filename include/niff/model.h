@@ -186,6 +186,47 @@ extern "C" {
 #define NIFF2_ANIM_CHANNEL_UNIQUE_SCALE_CONSTRAINT    0x2000u
 #define NIFF2_ANIM_CHANNEL_CLASSICAL_SCALE_CONSTRAINT 0x4000u
 
+/* Values of flag and type words (§3.5-§3.13, §4.8) that the builder writes
+ * and the passes read. */
+#define NIFF_OBJ_STATE_ACTIVE            1u
+#define NIFF_OBJ_TYPE_NULL               0u
+#define NIFF_OBJ_TYPE_3D                 1u
+#define NIFF_OBJ_RENDER_PRI_OPA_SURF     0x00d00000u
+#define NIFF_SHAPE_TYPE_ZB               0x4u
+#define NIFF_SHAPE_TYPE_CULL_BACK        0x10u
+#define NIFF_SHAPE_TYPE_CULL_FRONT       0x20u
+#define NIFF2_1ST_JOINT                  0x0u
+#define NIFF2_2ND_JOINT                  0x1u
+#define NIFF2_JOINT_DOWN                 0x10000u
+#define NIFF2_INTERPOLATION_TYPE_CONST   0u
+#define NIFF2_INTERPOLATION_TYPE_FULL    1u
+#define NIFF2_INTERPOLATION_TYPE_LINEAR  2u
+#define NIFF2_INTERPOLATION_TYPE_HERMITE 3u
+#define NIFF_TEX_FORM_RGBA               0x5u
+#define NIFF_TEX_DEPTH_16                0x200u
+#define NIFF_TEX_DEPTH_32                0x400u
+#define NIFF_TEX_WRAP                    0x0u /* tex_wrap_s / tex_wrap_t: 0 repeats */
+#define NIFF_TEX_CLAMP_S                 0x1u
+#define NIFF_TEX_MIRROR_S                0x2u
+#define NIFF_TEX_CLAMP_T                 0x100u
+#define NIFF_TEX_MIRROR_T                0x200u
+#define NIFF2_TEX_FILTER_BILERP          0x1u
+
+/* Obj obj_render_pri (§3.5): a flag byte (0x00 NIFF, 0x04 N64GBI) over the
+ * render mode in the low 24 bits; obj_render_cycle_type 1 is two-cycle. */
+#define NIFF_OBJ_RENDER_FLAG_MASK  0xff000000u
+#define NIFF_OBJ_RENDER_MODE_MASK  0x00ffffffu
+#define NIFF_OBJ_RENDER_TEX_EDGE   0x700000u
+#define NIFF_OBJ_RENDER_XLU_SURF   0x500000u
+#define NIFF_OBJ_RENDER_XLU_INTER  0x300000u
+#define NIFF_OBJ_RENDER_XLU_DECAL  0x100000u
+#define NIFF_OBJ_RENDER_CYCLE_2CYC 1u
+
+/* Counts the spec bounds: an Obj has at most 32 children (§3.5), a Mat at
+ * most 2 textures (§3.11). */
+#define NIFF_OBJ_CHILD_MAX 32u
+#define NIFF_MAT_TEX_MAX   2u
+
 /* ---- shared pieces --------------------------------------------------- */
 
 /* Raw bytes kept verbatim (extension blocks, image data, unparsed lists). */

@@ -223,7 +223,7 @@ uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *
     if (!in_range(tex, f->tex_list.tex_num))
         return niffi_build_fail_arg(err, "no such Tex", "MatList.mat[%u].tex_index", mat);
     niff_mat *m = &f->mat_list.mat[mat];
-    if (m->tex_num >= 2)
+    if (m->tex_num >= NIFF_MAT_TEX_MAX)
         return niffi_build_fail_arg(err, "a Mat has at most 2 textures", "MatList.mat[%u].tex_num",
                                     mat);
     uint32_t slot =

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "build/build_internal.h"
+#include "rules/rules.h"
 #include "util/arena.h"
 
 /* ---- objects ----------------------------------------------------------------------- */
@@ -13,27 +14,7 @@ static void set_anim_group_defaults(niff_anim_group *g)
     g->anim_type = 0; /* ANIM_TYPE_STATIC */
     g->frame_rate = 30;
     g->anim_loop = 0; /* ANIM_LOOP_ENDLESS */
-    g->kind_of_orientation_constraint_node = g->orientation_constraint_node = NIFF_NONE;
-    g->kind_of_direction_constraint_node = g->direction_constraint_node = NIFF_NONE;
-    g->kind_of_upvector_constraint_node = g->upvector_constraint_node = NIFF_NONE;
-    g->kind_of_preferred_axis_constraint_node = g->preferred_axis_constraint_node = NIFF_NONE;
-    g->kind_of_position_constraint_node = g->position_constraint_node = NIFF_NONE;
-    g->kind_of_unique_scale_constraint_node = g->unique_scale_constraint_node = NIFF_NONE;
-    g->kind_of_classical_scale_constraint_node = g->classical_scale_constraint_node = NIFF_NONE;
-    g->external_orientation_constraint_file_name_index = NIFF_NONE;
-    g->external_orientation_constraint_obj_name_index = NIFF_NONE;
-    g->external_direction_constraint_file_name_index = NIFF_NONE;
-    g->external_direction_constraint_obj_name_index = NIFF_NONE;
-    g->external_upvector_constraint_file_name_index = NIFF_NONE;
-    g->external_upvector_constraint_obj_name_index = NIFF_NONE;
-    g->external_preferred_axis_constraint_file_name_index = NIFF_NONE;
-    g->external_preferred_axis_constraint_obj_name_index = NIFF_NONE;
-    g->external_position_constraint_file_name_index = NIFF_NONE;
-    g->external_position_constraint_obj_name_index = NIFF_NONE;
-    g->external_unique_scale_constraint_file_name_index = NIFF_NONE;
-    g->external_unique_scale_constraint_obj_name_index = NIFF_NONE;
-    g->external_classical_scale_constraint_file_name_index = NIFF_NONE;
-    g->external_classical_scale_constraint_obj_name_index = NIFF_NONE;
+    niffi_anim_group_niff2_defaults(g);
 }
 
 static void set_static_anim(niff_anim *a, const niff_transform *xf)
@@ -54,19 +35,6 @@ static void set_static_anim(niff_anim *a, const niff_transform *xf)
     a->lookat_obj_index = a->upper_obj_index = NIFF_NONE;
 }
 
-static int rot_order_ok(uint32_t order)
-{
-    switch (order) {
-    case NIFF_ANIM_ROT_ORDER_XYZ:
-    case NIFF_ANIM_ROT_ORDER_XZY:
-    case NIFF_ANIM_ROT_ORDER_YXZ:
-    case NIFF_ANIM_ROT_ORDER_YZX:
-    case NIFF_ANIM_ROT_ORDER_ZXY:
-    case NIFF_ANIM_ROT_ORDER_ZYX: return 1;
-    default: return 0;
-    }
-}
-
 /* An AnimGroup with one STATIC Anim; returns its index or NIFF_NONE. */
 static uint32_t add_static_anim_group(niff_file *f, uint32_t name_index, const niff_transform *xf,
                                       niff_error *err)
@@ -74,7 +42,7 @@ static uint32_t add_static_anim_group(niff_file *f, uint32_t name_index, const n
     niff_anim_list *l = &f->anim_list;
     uint32_t order =
         xf && xf->anim_rot_mtx_order ? xf->anim_rot_mtx_order : NIFF_ANIM_ROT_ORDER_XYZ;
-    if (!rot_order_ok(order))
+    if (!niffi_rot_order_ok(order))
         return niffi_build_fail_arg(err, "not an ANIM_ROT_ORDER_* value",
                                     "AnimList.anim_group[%u].anim_rot_mtx_order",
                                     l->anim_group_num);
@@ -130,7 +98,7 @@ uint32_t niff_add_obj(niff_file *f, uint32_t name_index, uint32_t parent, const 
     if (!none_or_in_range(parent, l->obj_num))
         return niffi_build_fail_arg(err, "no such parent Obj", "ObjList.obj[%u].obj_parent_link",
                                     index);
-    if (parent != NIFF_NONE && l->obj[parent].obj_child_num >= 32)
+    if (parent != NIFF_NONE && l->obj[parent].obj_child_num >= NIFF_OBJ_CHILD_MAX)
         return niffi_build_fail_arg(err, "an Obj has at most 32 children",
                                     "ObjList.obj[%u].obj_child_num", parent);
     /* Make room first so that no failure can leave a half-linked Obj. */

@@ -6,8 +6,6 @@
 #include "check/check_internal.h"
 #include "util/alloc.h"
 
-#define USE_SHAPE_MAT 0x80000000u /* Part mat_index: use the Shape's Mat (§3.10) */
-
 #define CC_VTX (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_VTX_ALPHA)
 #define CC_TRI (NIFF_MAT_CC_NIFF_TRI | NIFF_MAT_CC_NIFF_TRI_ALPHA)
 #define CC_TEX                                                                     \
@@ -80,7 +78,7 @@ unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n)
             uint32_t p = s->shape_part_link[k];
             if (p >= f->part_list.part_num) continue;
             uint32_t mi = f->part_list.part[p].mat_index;
-            if (mi == USE_SHAPE_MAT || mi == NIFF_NONE) mi = s->shape_mat_link;
+            if (mi == NIFF_USE_SHAPE_MAT || mi == NIFF_NONE) mi = s->shape_mat_link;
             u |= mat_reads(c, mi);
             if (mi == NIFF_NONE) open[i] = 1;
         }

@@ -48,7 +48,7 @@ static void objs_shapes_mats(niffi_check *c)
     niffi_at at;
     for (uint32_t i = 0; i < f->obj_list.obj_num; i++) {
         const niff_obj *o = &f->obj_list.obj[i];
-        if (o->obj_child_num <= 32) continue;
+        if (o->obj_child_num <= NIFF_OBJ_CHILD_MAX) continue;
         niffi_at_set(&at, &niffi_t_obj, o, NULL, "ObjList.obj", i);
         niffi_check_field(c, NIFF_E_OBJ_CHILD_NUM, &at, NIFFI_F(niff_obj, obj_child_num), NIFF_NONE,
                           "%u; an Obj has at most 32 children", o->obj_child_num);
@@ -64,7 +64,7 @@ static void objs_shapes_mats(niffi_check *c)
     }
     for (uint32_t i = 0; i < f->mat_list.mat_num; i++) {
         const niff_mat *m = &f->mat_list.mat[i];
-        if (m->tex_num <= 2) continue;
+        if (m->tex_num <= NIFF_MAT_TEX_MAX) continue;
         niffi_at_set(&at, &niffi_t_mat, m, NULL, "MatList.mat", i);
         niffi_check_field(c, NIFF_E_MAT_TEX_NUM, &at, NIFFI_F(niff_mat, tex_num), NIFF_NONE,
                           "%u; a Mat has 0, 1 or 2 textures", m->tex_num);

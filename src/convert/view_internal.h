@@ -12,14 +12,7 @@
 #include "util/arena.h"
 #include "util/grow.h"
 
-/* Tags of the spec's flag words the gathering reads (nifftags.h values);
- * mat_type and the MAT_TYPE_NIFF combiner bits are niff/model.h's. */
-#define NIFFI_USE_SHAPE_MAT        0x80000000u
-#define NIFFI_MAT_SHADE_LIGHT_MASK 0x3u
-#define NIFFI_MAT_SHADE_SMOOTH     0x10u
-#define NIFFI_SHAPE_CULL_BACK      0x10u
-#define NIFFI_SHAPE_CULL_FRONT     0x20u
-#define NIFFI_OBJ_RENDER_CYC_2CYC  1u
+/* The spec's flag words the gathering reads are niff/model.h's. */
 
 /* One triangle corner, resolved to values. */
 typedef struct niffi_corner {

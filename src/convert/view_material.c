@@ -8,12 +8,6 @@
 
 #include "convert/view_internal.h"
 
-/* Render modes of obj_render_pri's low 24 bits (spec §3.5). */
-#define RENDER_TEX_EDGE  0x700000u
-#define RENDER_XLU_SURF  0x500000u
-#define RENDER_XLU_INTER 0x300000u
-#define RENDER_XLU_DECAL 0x100000u
-
 #define TEX_ANIM_FLIPBOOK_ANY 0x3u
 #define TEX_ANIM_SCROLL_ANY   0x330u
 
@@ -23,11 +17,11 @@
 
 static uint32_t alpha_mode_of(uint32_t render_pri)
 {
-    switch (render_pri & 0xffffffu) {
-    case RENDER_TEX_EDGE: return NIFF_VIEW_ALPHA_MASK;
-    case RENDER_XLU_SURF:
-    case RENDER_XLU_INTER:
-    case RENDER_XLU_DECAL: return NIFF_VIEW_ALPHA_BLEND;
+    switch (render_pri & NIFF_OBJ_RENDER_MODE_MASK) {
+    case NIFF_OBJ_RENDER_TEX_EDGE: return NIFF_VIEW_ALPHA_MASK;
+    case NIFF_OBJ_RENDER_XLU_SURF:
+    case NIFF_OBJ_RENDER_XLU_INTER:
+    case NIFF_OBJ_RENDER_XLU_DECAL: return NIFF_VIEW_ALPHA_BLEND;
     default: return NIFF_VIEW_ALPHA_OPAQUE;
     }
 }
@@ -271,8 +265,8 @@ static void material_from_mat(niff_view *s, niff_view_material *sm, niffi_corner
     float prim[4] = {mat->prim_red, mat->prim_green, mat->prim_blue, mat->prim_alpha};
     int n64 = mat->mat_type == NIFF_MAT_TYPE_N64;
 
-    sm->lit = (mat->mat_shade_type & NIFFI_MAT_SHADE_LIGHT_MASK) != 0;
-    sm->flat = (mat->mat_shade_type & NIFFI_MAT_SHADE_SMOOTH) == 0;
+    sm->lit = (mat->mat_shade_type & NIFF_MAT_SHADE_LIGHT_MASK) != 0;
+    sm->flat = (mat->mat_shade_type & NIFF_MAT_SHADE_SMOOTH) == 0;
     if (mat->prim_color_anim_num && mat->prim_color_anim) {
         prim[0] = mat->prim_color_anim[0].prim_color_anim_red;
         prim[1] = mat->prim_color_anim[0].prim_color_anim_green;
@@ -372,12 +366,12 @@ uint32_t niffi_view_material(niff_view *s, uint32_t obj_index, uint32_t shape_in
     const niff_shape *shape = &f->shape_list.shape[shape_index];
     uint32_t mat = NIFF_NONE, cull = (shape->shape_type >> 4) & 3u;
     uint32_t alpha = alpha_mode_of(obj->obj_render_pri);
-    int two_cycle = obj->obj_render_cycle_type == NIFFI_OBJ_RENDER_CYC_2CYC;
+    int two_cycle = obj->obj_render_cycle_type == NIFF_OBJ_RENDER_CYCLE_2CYC;
     int oom = 0;
 
     if (part < f->part_list.part_num) {
         uint32_t pm = f->part_list.part[part].mat_index;
-        if (pm != NIFFI_USE_SHAPE_MAT && pm != NIFF_NONE) mat = pm;
+        if (pm != NIFF_USE_SHAPE_MAT && pm != NIFF_NONE) mat = pm;
     }
     if (mat == NIFF_NONE) mat = shape->shape_mat_link;
     if (mat == NIFF_NONE) mat = obj->obj_mat_link;

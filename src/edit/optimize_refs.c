@@ -8,12 +8,6 @@
 #include "util/alloc.h"
 #include "util/error.h"
 
-#define OBJ_RENDER_FLAG_MASK 0xff000000u /* obj_render_pri: NIFF 0x00 / N64GBI 0x04 (§3.5) */
-#define OBJ_RENDER_MODE_MASK 0x00ffffffu
-#define OBJ_RENDER_XLU_SURF  0x500000u
-#define OBJ_RENDER_XLU_INTER 0x300000u
-#define OBJ_RENDER_XLU_DECAL 0x100000u
-
 uint32_t niffi_opt_shape_kind(const niff_file *f, const niff_shape *s)
 {
     if (!niffi_is_niff2(f) || s->kind_of_node_for_geometry == 0) return NIFF_TAG_TRI_GROUP;
@@ -29,9 +23,9 @@ int niffi_opt_order_kept(const niff_file *f, uint32_t t)
         if (niffi_opt_shape_kind(f, s) != NIFF_TAG_TRI_GROUP || s->shape_tri_link != t) continue;
         uint32_t pri[2] = {o->obj_render_pri, o->obj_render_pri_for_fog};
         for (int k = 0; k < (niffi_is_niff2(f) ? 2 : 1); k++) {
-            uint32_t mode = pri[k] & OBJ_RENDER_MODE_MASK;
-            if ((pri[k] & OBJ_RENDER_FLAG_MASK) != 0 || mode == OBJ_RENDER_XLU_SURF ||
-                mode == OBJ_RENDER_XLU_INTER || mode == OBJ_RENDER_XLU_DECAL)
+            uint32_t mode = pri[k] & NIFF_OBJ_RENDER_MODE_MASK;
+            if ((pri[k] & NIFF_OBJ_RENDER_FLAG_MASK) != 0 || mode == NIFF_OBJ_RENDER_XLU_SURF ||
+                mode == NIFF_OBJ_RENDER_XLU_INTER || mode == NIFF_OBJ_RENDER_XLU_DECAL)
                 return 1;
         }
     }

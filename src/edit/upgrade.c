@@ -11,10 +11,11 @@
 #include <string.h>
 
 #include "niff/upgrade.h"
+#include "rules/rules.h"
 #include "util/error.h"
 
-#define NIFF2_TEX_FILTER_BILERP      1u /* the Tex page's default */
-#define NIFF2_PERSPECTIVE_CORRECTION 1u /* likewise */
+/* NIFF2_TEX_FILTER_BILERP (niff/model.h) is the Tex page's default, and so is: */
+#define NIFF2_PERSPECTIVE_CORRECTION 1u
 
 static void scene_defaults(niff_scene *s)
 {
@@ -76,36 +77,6 @@ static void tex_defaults(niff_tex *t)
     t->external_tex_img_num = 0;
 }
 
-/* The 1.0 Anims stay the animation: no channel, no constraint. */
-static void anim_group_defaults(niff_anim_group *g)
-{
-    g->use_animation_channel = 0;
-    g->rotate_axis_num = g->rotate_x_num = g->rotate_y_num = g->rotate_z_num = 0;
-    g->orientation_xy_num = g->translation_num = g->unique_scale_num = 0;
-    g->classical_scale_num = 0;
-    g->kind_of_orientation_constraint_node = g->orientation_constraint_node = NIFF_NONE;
-    g->kind_of_direction_constraint_node = g->direction_constraint_node = NIFF_NONE;
-    g->kind_of_upvector_constraint_node = g->upvector_constraint_node = NIFF_NONE;
-    g->kind_of_preferred_axis_constraint_node = g->preferred_axis_constraint_node = NIFF_NONE;
-    g->kind_of_position_constraint_node = g->position_constraint_node = NIFF_NONE;
-    g->kind_of_unique_scale_constraint_node = g->unique_scale_constraint_node = NIFF_NONE;
-    g->kind_of_classical_scale_constraint_node = g->classical_scale_constraint_node = NIFF_NONE;
-    g->external_orientation_constraint_file_name_index = NIFF_NONE;
-    g->external_orientation_constraint_obj_name_index = NIFF_NONE;
-    g->external_direction_constraint_file_name_index = NIFF_NONE;
-    g->external_direction_constraint_obj_name_index = NIFF_NONE;
-    g->external_upvector_constraint_file_name_index = NIFF_NONE;
-    g->external_upvector_constraint_obj_name_index = NIFF_NONE;
-    g->external_preferred_axis_constraint_file_name_index = NIFF_NONE;
-    g->external_preferred_axis_constraint_obj_name_index = NIFF_NONE;
-    g->external_position_constraint_file_name_index = NIFF_NONE;
-    g->external_position_constraint_obj_name_index = NIFF_NONE;
-    g->external_unique_scale_constraint_file_name_index = NIFF_NONE;
-    g->external_unique_scale_constraint_obj_name_index = NIFF_NONE;
-    g->external_classical_scale_constraint_file_name_index = NIFF_NONE;
-    g->external_classical_scale_constraint_obj_name_index = NIFF_NONE;
-}
-
 /* A NIFF 1.0 model holds no NIFF 2.0 list, and none of their elements. */
 static int holds_niff2_list(const niff_file *f)
 {
@@ -153,7 +124,7 @@ int niff_upgrade(niff_file *f, const niff_upgrade_opts *opts, niff_upgrade_repor
     for (uint32_t i = 0; i < f->tex_img_list.tex_img_num; i++)
         f->tex_img_list.tex_img[i].mipmap_max_level = 0; /* NIFF2_NO_MIPMAP */
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++)
-        anim_group_defaults(&f->anim_list.anim_group[i]);
+        niffi_anim_group_niff2_defaults(&f->anim_list.anim_group[i]); /* the 1.0 Anims stay */
     /* the nine lists, empty, in the order of their FileHeader fields (§2.1) */
     for (uint32_t id = NIFF_LIST_FIRST_NIFF2; id < NIFF_LIST_COUNT; id++) {
         if (f->list_order_num >= NIFF_LIST_COUNT) break;

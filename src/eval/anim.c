@@ -16,23 +16,12 @@
 #define INTERPOLATION_SLOWIN  2u
 #define INTERPOLATION_SLOWOUT 4u
 #define INTERPOLATION_SLOW    6u
-/* NIFF 2.0 channel interpolation. */
-#define NIFF2_INTERPOLATION_TYPE_CONST   0u
-#define NIFF2_INTERPOLATION_TYPE_FULL    1u
-#define NIFF2_INTERPOLATION_TYPE_LINEAR  2u
-#define NIFF2_INTERPOLATION_TYPE_HERMITE 3u
+/* NIFF 2.0 channel interpolation: NIFF2_INTERPOLATION_TYPE_* (niff/model.h). */
 /* AnimGroup anim_type. */
 #define ANIM_TYPE_STATIC        0u
 #define ANIM_TYPE_FULL          2u
 #define ANIM_TYPE_KEY           3u
 #define ANIM_TYPE_BILLBOARD_OBJ 4u
-
-int niffi_valid_rot_order(uint32_t order)
-{
-    return order == NIFF_ANIM_ROT_ORDER_XYZ || order == NIFF_ANIM_ROT_ORDER_XZY ||
-           order == NIFF_ANIM_ROT_ORDER_YXZ || order == NIFF_ANIM_ROT_ORDER_YZX ||
-           order == NIFF_ANIM_ROT_ORDER_ZXY || order == NIFF_ANIM_ROT_ORDER_ZYX;
-}
 
 void niffi_local_identity(niff_local_transform *l)
 {

@@ -9,9 +9,9 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "rules/rules.h"
 
 #define OBJ_TYPE_BILLBOARD 2u
-#define JOINT_DOWN         0x10000u /* NIFF2_JOINT_DOWN of joint_type */
 
 /* -------------------------------------------------------------- parents */
 
@@ -266,7 +266,7 @@ static void find_chains(niff_pose *p)
                 c->joint0 = base[NIFFI_KIND_JOINT] + r->joint_index;
                 c->joint1 = base[NIFFI_KIND_JOINT] + j0->joint_index;
                 c->effector = base[NIFFI_KIND_EFFECTOR] + j1->effector_index;
-                c->flip = (j1->joint_type & JOINT_DOWN) != 0;
+                c->flip = (j1->joint_type & NIFF2_JOINT_DOWN) != 0;
                 if (p->parent[c->joint0] == c->root && p->parent[c->joint1] == c->joint0 &&
                     p->parent[c->effector] == c->joint1) {
                     in->chain_of[c->joint0] = in->chain_of[c->joint1] = i;
@@ -288,7 +288,7 @@ static void check_rot_orders(niff_pose *p)
     const niff_file *f = p->file;
     for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
         uint32_t order = f->anim_list.anim_group[g].anim_rot_mtx_order;
-        if (!niffi_valid_rot_order(order)) {
+        if (!niffi_rot_order_ok(order)) {
             char path[64];
             snprintf(path, sizeof path, "AnimList.anim_group[%u].anim_rot_mtx_order", (unsigned)g);
             niffi_pose_warn(p, NIFF_E_KIND, path, "0x%08x is no ANIM_ROT_ORDER_*; using XYZ",

@@ -15,18 +15,6 @@
 
 #include "niff/eval.h" /* niff_mat34: the one 3x4 matrix type, public and internal */
 
-/* anim_rot_mtx_order values (spec §3.14, ANIM_ROT_ORDER_*); the name lists
- * the axes in the order they are applied, so XYZ means X first, then Y, then
- * Z: R = Rz · Ry · Rx for column vectors. In the code, byte 2 (X), byte 1 (Y)
- * and byte 0 (Z) give each axis's rank 1..3 in that order (YZX = 0x00030102:
- * Y first, Z second, X third); byte 3 is 0. */
-#define NIFFI_ROT_ORDER_XYZ 0x00010203u
-#define NIFFI_ROT_ORDER_XZY 0x00010302u
-#define NIFFI_ROT_ORDER_YXZ 0x00020103u
-#define NIFFI_ROT_ORDER_YZX 0x00030102u
-#define NIFFI_ROT_ORDER_ZXY 0x00020301u
-#define NIFFI_ROT_ORDER_ZYX 0x00030201u
-
 void niffi_mat34_identity(niff_mat34 *out);
 
 /* out = a · b (b applied first). */
@@ -59,8 +47,12 @@ void niffi_mat34_rot_z(niff_mat34 *out, float radians);
 /* Local transform of an Anim (spec §3.14): M = T · R · S, scale applied
  * first, then the rotation R built from r_radians (about the local X, Y, Z
  * axes) in the order rot_order names, then the translation. Returns 1, or 0
- * without writing *out when rot_order is not one of NIFFI_ROT_ORDER_*
- * (the caller reports it). */
+ * without writing *out when rot_order is not one of NIFF_ANIM_ROT_ORDER_*
+ * (niff/model.h; the caller reports it). The order's name lists the axes in
+ * the order they are applied, so XYZ means X first, then Y, then Z:
+ * R = Rz · Ry · Rx for column vectors; bytes 2 (X), 1 (Y) and 0 (Z) of the
+ * word give each axis's rank 1..3 (YZX = 0x00030102: Y first, Z second, X
+ * third), byte 3 is 0. */
 int niffi_mat34_from_trs(niff_mat34 *out, const float t[3], const float r_radians[3],
                          const float s[3], uint32_t rot_order);
 

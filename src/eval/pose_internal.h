@@ -155,7 +155,6 @@ void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char 
     NIFFI_PRINTF(4, 5);
 
 /* ---- anim.c */
-int niffi_valid_rot_order(uint32_t order);
 void niffi_local_identity(niff_local_transform *l);
 /* The local transform of AnimGroup g at `frame`; o from niffi_key_order_of
  * (NULL: every key list scanned from its first key, the same result). */

@@ -14,6 +14,7 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "rules/rules.h"
 #include "util/bytes.h"
 #include "util/vec3.h"
 
@@ -58,8 +59,8 @@ static void axis_rotation(int axis, double angle, niffi_m3 *m)
 
 void niffi_local_rotation(const niff_local_transform *l, niffi_m3 *out)
 {
-    uint32_t order = niffi_valid_rot_order(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order
-                                                                  : NIFF_ANIM_ROT_ORDER_XYZ;
+    uint32_t order =
+        niffi_rot_order_ok(l->anim_rot_mtx_order) ? l->anim_rot_mtx_order : NIFF_ANIM_ROT_ORDER_XYZ;
     niffi_m3 e = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, rm;
     /* the order word gives each axis its step: X in byte 2, Y in 1, Z in 0 */
     for (uint32_t step = 1; step <= 3; step++)

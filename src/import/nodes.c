@@ -15,7 +15,7 @@
 #include "import/internal.h"
 #include "util/alloc.h"
 
-#define CHILD_MAX 32u
+#define CHILD_MAX NIFF_OBJ_CHILD_MAX
 
 static int oom(niffi_import *im)
 {

@@ -159,4 +159,15 @@ typedef struct niffi_misalign {
 int niffi_align_check(const niff_file *f, const niffi_align_view *v, niffi_align_rule rule,
                       niffi_misalign *m);
 
+/* ---- AnimGroup (anim.c, §3.14) ------------------------------------------------- */
+
+/* anim_rot_mtx_order is one of the six NIFF_ANIM_ROT_ORDER_* values. */
+int niffi_rot_order_ok(uint32_t order);
+/* The NIFF 2.0 words of an AnimGroup whose Anims are its whole animation:
+ * no channel (use_animation_channel 0, every channel count 0) and no
+ * constraint (every kind_of_*_constraint_node, its node and its external
+ * name pair 0xffffffff). The builder's new AnimGroups and the upgrade of a
+ * NIFF 1.0 one both take them. */
+void niffi_anim_group_niff2_defaults(niff_anim_group *g);
+
 #endif
