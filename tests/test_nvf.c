@@ -586,6 +586,44 @@ static void test_preferred_refused(void)
     niff_free(f);
 }
 
+/* Weights the runtime cannot hold (200 %: it clamps them to 65535/65536)
+ * put blended vertices far from niff's pose once the joints move (a static
+ * offset the origin joint takes up): the writer says so in a note. */
+static void test_blend_note(void)
+{
+    niff_file *f = read_path(NIFF_SOURCE_DIR "/examples/arm_bend.niff");
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    int before = 0;
+    for (uint32_t i = 0; i < r.note_num; i++)
+        if (strstr(r.note[i], "a blended vertex")) before = 1;
+    CHECK_EQ_INT(before, 0);
+    niff_nvf_result_free(&r);
+    CHECK(f->envelope_list.envelope_num > 0 && f->envelope_list.envelope[0].weighted_part_num > 0);
+    if (f->envelope_list.envelope_num && f->envelope_list.envelope[0].weighted_part_num) {
+        uint32_t g = f->envelope_list.envelope[0].weighted_part[0].weight_group_index[1];
+        CHECK(g < f->weight_list.weight_group_num);
+        for (uint32_t i = 0;
+             g < f->weight_list.weight_group_num && i < f->weight_list.weight_group[g].weight_num;
+             i++)
+            f->weight_list.weight_group[g].weight[i] = 200.0f;
+        CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+        const char *note = NULL;
+        for (uint32_t i = 0; i < r.note_num; i++)
+            if (strstr(r.note[i], "a blended vertex")) note = r.note[i];
+        CHECK(note != NULL);
+        if (note)
+            CHECK_STR(note, "Shape 0: a blended vertex 5.6 NVF units off at frame 15 (the runtime "
+                            "floors each joint's term, clamps weights to 0..1)");
+        if (note) printf("to-nvf examples/arm_bend.niff, weights of 200 %%: %s\n", note);
+        niff_nvf_result_free(&r);
+    }
+    niff_free(f);
+}
+
 /* ---- cameras --------------------------------------------------------------- */
 
 /* The lines of `cmd`'s output that contain `want`, concatenated. */
@@ -835,6 +873,7 @@ int main(void)
     RUN(test_constraints);
     RUN(test_skp2);
     RUN(test_preferred_refused);
+    RUN(test_blend_note);
     RUN(test_camera);
     rmdir(tmpdir);
     return test_summary();

@@ -62,7 +62,12 @@ typedef struct ev {
     ev_vtx *vi;
     uint32_t *map; /* scratch: vertex / coordinate -> index, NIFF_NONE */
     size_t map_num;
+    double worst;         /* the farthest combine vertex from niff's, NVF units */
+    uint32_t worst_frame; /* at this frame */
 } ev;
+
+/* Combine vertices farther than this from niff's pose get a note. */
+#define EV_NOTE_DISTANCE 3.0
 
 /* The float the runtime's trunc(x + 0.5) turns into the integer nearest v. */
 static float runtime_float(float v)
@@ -468,6 +473,24 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
             if (!moved) break;
         }
         combine_cost(rt, n, frames, want, cc, off);
+        for (uint32_t f = 0; f < frames; f++) {
+            double d2 = 0;
+            for (int a = 0; a < 3; a++) {
+                int64_t got = off[a];
+                for (uint32_t s = 0; s < n; s++) {
+                    const ev_rt_joint *j = &rt[(size_t)f * n + s];
+                    int64_t v = j->wp[a];
+                    for (int b = 0; b < 3; b++) v += (int64_t)j->f[b][a] * cc[3 * s + (uint32_t)b];
+                    got += rt_floor16(v);
+                }
+                double r = (double)want[3 * (size_t)f + (size_t)a] - (double)got;
+                d2 += r * r;
+            }
+            if (sqrt(d2) > e->worst) {
+                e->worst = sqrt(d2);
+                e->worst_frame = f;
+            }
+        }
         for (uint32_t s = 0; s < n; s++)
             for (int a = 0; a < 3; a++)
                 val[3 * ((size_t)s * x->coord.n + i) + (size_t)a] = (float)cc[3 * s + (uint32_t)a];
@@ -827,6 +850,11 @@ uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const cha
         if (e.joint[j] == EV_ORIGIN) origin_tap(c);
     uint32_t evv = write_evv(&e, pr, base);
     if (evv == NIFF_NONE) goto done;
+    if (e.worst > EV_NOTE_DISTANCE)
+        nvf_note(c,
+                 "Shape %u: a blended vertex %.1f NVF units off at frame %u (the runtime floors "
+                 "each joint's term, clamps weights to 0..1)",
+                 (unsigned)m->shape, e.worst, (unsigned)e.worst_frame);
     char name[220];
     snprintf(name, sizeof name, "%s.ENVG", base);
     envg = nvfo_begin(&c->out, "ENVG", name);
