@@ -60,6 +60,7 @@ enum { NIFF_TARGET_NONE = 0, NIFF_TARGET_N64 = 1 };
 typedef struct niff_check_opts {
     float weight_sum_tolerance; /* percent points; 0 -> NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE */
     uint32_t flags;             /* NIFF_CHECK_* */
+    size_t max_alloc;           /* bytes the check may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator;   /* zero: the C library; the result keeps it */
     uint32_t target;            /* NIFF_TARGET_*: also check what the target refuses */
     niff_n64_opts n64;          /* with NIFF_TARGET_N64 */

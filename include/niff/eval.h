@@ -107,6 +107,7 @@ enum {
 
 typedef struct niff_pose_opts {
     uint32_t flags;           /* NIFF_POSE_* */
+    size_t max_alloc;         /* bytes the pose may take; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library; the pose keeps it */
 } niff_pose_opts;
 
@@ -239,6 +240,7 @@ typedef struct niff_copy_spread {
 } niff_copy_spread;
 
 typedef struct niff_copy_spread_opts {
+    size_t max_alloc;         /* bytes the measure may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library; the working memory of the measure */
 } niff_copy_spread_opts;
 
@@ -369,6 +371,7 @@ enum {
 typedef struct niff_eval_opts {
     uint32_t morph_angle;     /* niff_morph_angle; 0 = NIFF_MORPH_ANGLE_AXIS_DOT */
     uint32_t morph_interp;    /* niff_morph_interp; 0 = linear */
+    size_t max_alloc;         /* bytes the compiled envelope may take; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library; the compiled envelope keeps it */
     /* niff_simd; 0 = auto. A level this build or CPU lacks gives the best
      * one below it: niff_compiled_envelope.simd says which runs. */

@@ -222,6 +222,7 @@ typedef struct niff_import_opts {
                                  NIFF_IMPORT_ALL_ANIMATIONS */
     double seconds_per_frame; /* source seconds per NIFF frame, at least
                                  NIFF_IMPORT_MIN_SECONDS_PER_FRAME; 0: 1/30 s */
+    size_t max_alloc;         /* bytes the model may take; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* the importer's working memory and the model it returns (which
                                  keeps it, as niff_new_opts does; niff_free returns its blocks
                                  there); zero: the C library */

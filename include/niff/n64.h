@@ -52,6 +52,7 @@ typedef struct niff_n64_fit_opts {
     uint32_t flags;          /* NIFF_N64_FIT_* */
     niff_n64_order_fn order; /* NULL: the built-in greedy order */
     void *order_user;
+    size_t max_alloc;         /* scratch bytes the fit may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* scratch memory (the model's own comes from its arena) */
 } niff_n64_fit_opts;
 

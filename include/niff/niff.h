@@ -144,6 +144,7 @@ enum {
 
 typedef struct niff_write_opts {
     uint32_t flags;           /* NIFF_WRITE_* */
+    size_t max_alloc;         /* bytes a write may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library */
 } niff_write_opts;
 

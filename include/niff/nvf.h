@@ -41,6 +41,7 @@ typedef struct niff_nvf_opts {
     uint32_t vtx_cache;       /* vertex cache slots (2..80); 0: NIFF_NVF_DEFAULT_VTXCACHE */
     uint32_t vtx_load;        /* vertices one load may bring (1..vtx_cache); 0: the default */
     uint32_t flags;           /* NIFF_NVF_* */
+    size_t max_alloc;         /* bytes the conversion may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library */
 } niff_nvf_opts;
 

@@ -45,6 +45,7 @@ typedef struct niff_wavefront_opts {
     const char *mtl_name;     /* the MTL's file name, as mtllib names it (NULL: "scene.mtl") */
     const char *image_prefix; /* PNG names: prefix + image number + ".png" (NULL: "texture_") */
     const char *comment;      /* comment lines at the top (newlines start new ones), or NULL */
+    size_t max_alloc;         /* bytes the export may request; 0: NIFF_DEFAULT_MAX_ALLOC */
     niff_allocator allocator; /* zero: the C library; the result keeps it */
 } niff_wavefront_opts;
 

@@ -34,8 +34,9 @@ static int wants_check(const niff_file *f, const niff_write_opts *opts)
  * cannot be serialised, it is refused (the checker's first error in file
  * order, with its own code, offset and path), or the arguments are bad (f
  * NULL, both NIFF_WRITE_CHECK and NIFF_WRITE_NO_CHECK). */
-static int write_checked(const niff_file *f, const niff_write_opts *opts, uint8_t **out,
-                         size_t *out_size, niff_error *err)
+static int write_checked(const niff_file *f, const niff_write_opts *opts,
+                         const niff_allocator *alloc, uint8_t **out, size_t *out_size,
+                         niff_error *err)
 {
     *out = NULL;
     *out_size = 0;
@@ -49,7 +50,6 @@ static int write_checked(const niff_file *f, const niff_write_opts *opts, uint8_
                         "NIFF_WRITE_CHECK and NIFF_WRITE_NO_CHECK exclude each other");
         return -1;
     }
-    const niff_allocator *alloc = opts ? &opts->allocator : NULL;
     if (niffi_write_buffer(f, 0, alloc, out, out_size, err) != 0) return -1;
     if (!check) return 0;
     /* refuse what the checker rejects, reporting its first error in file
@@ -75,25 +75,45 @@ static int write_checked(const niff_file *f, const niff_write_opts *opts, uint8_
     return 0;
 }
 
+/* A failure of a write under `limit`: out of memory past max_alloc is
+ * NIFF_E_LIMIT_ALLOC. */
+static void limit_error(const niffi_limit *limit, niff_error *err)
+{
+    if (niffi_limit_over(limit))
+        niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                        "writing would request more than max_alloc bytes");
+}
+
 size_t niff_write_memory(const niff_file *file, const niff_write_opts *opts, void *buffer,
                          size_t capacity, niff_error *err)
 {
+    niffi_limit limit;
+    niff_allocator a =
+        niffi_limit_begin(&limit, opts ? &opts->allocator : NULL, opts ? opts->max_alloc : 0);
     uint8_t *buf;
     size_t size;
-    if (write_checked(file, opts, &buf, &size, err) != 0) return 0;
+    if (write_checked(file, opts, &a, &buf, &size, err) != 0) {
+        limit_error(&limit, err);
+        return 0;
+    }
     if (buffer) memcpy(buffer, buf, size < capacity ? size : capacity);
-    niffi_free(opts ? &opts->allocator : NULL, buf);
+    niffi_free(&a, buf);
     return size;
 }
 
 int niff_write_file(const niff_file *file, const char *path, const niff_write_opts *opts,
                     niff_error *err)
 {
-    const niff_allocator *a = opts ? &opts->allocator : NULL;
+    niffi_limit limit;
+    niff_allocator a =
+        niffi_limit_begin(&limit, opts ? &opts->allocator : NULL, opts ? opts->max_alloc : 0);
     uint8_t *buf;
     size_t size;
-    if (write_checked(file, opts, &buf, &size, err) != 0) return -1;
-    int rc = niffi_write_bytes(a, path, buf, size, err);
-    niffi_free(a, buf);
+    int rc = write_checked(file, opts, &a, &buf, &size, err);
+    if (rc == 0) {
+        rc = niffi_write_bytes(&a, path, buf, size, err);
+        niffi_free(&a, buf);
+    }
+    if (rc != 0) limit_error(&limit, err);
     return rc;
 }

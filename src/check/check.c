@@ -151,14 +151,19 @@ const char *niffi_check_value(uint32_t v, char buf[16])
 static void init(niffi_check *c, const niff_check_opts *opts, niff_check_result *out)
 {
     memset(c, 0, sizeof *c);
+    /* max_alloc bounds the working memory; the list, bounded by NIFF_DIAG_MAX,
+     * is outside it, so that it can say the check stopped at the limit */
     niffi_diag_init(out, opts ? &opts->allocator : NULL);
+    c->limited =
+        niffi_limit_begin(&c->limit, opts ? &opts->allocator : NULL, opts ? opts->max_alloc : 0);
     c->out = out;
-    c->alloc = &out->allocator_;
+    c->alloc = &c->limited;
     c->weight_sum_tolerance = NIFF_CHECK_DEFAULT_WEIGHT_SUM_TOLERANCE;
     if (opts) {
         /* a negative or NaN tolerance makes no sense: keep the default */
         if (opts->weight_sum_tolerance > 0) c->weight_sum_tolerance = opts->weight_sum_tolerance;
         c->flags = opts->flags;
+        c->max_alloc = opts->max_alloc;
         c->target = opts->target;
         c->n64 = opts->n64;
     }
@@ -169,7 +174,12 @@ static int finish(niffi_check *c)
     niff_check_result *r = c->out;
     /* report it even if warnings are off: the result is incomplete (it has
      * no offset, so it sorts first) */
-    if (c->oom) niffi_diag_out_of_memory(r, "out of memory: the check is incomplete");
+    if (c->oom && niffi_limit_over(&c->limit))
+        niffi_diag_incomplete(
+            r, NIFF_E_LIMIT_ALLOC,
+            "the check would request more than max_alloc bytes: it is incomplete");
+    else if (c->oom)
+        niffi_diag_incomplete(r, NIFF_E_OUT_OF_MEMORY, "out of memory: the check is incomplete");
     niffi_diag_sort(r);
     if (c->oom) return -1;
     return r->error_num ? 1 : 0;
@@ -236,6 +246,7 @@ static void check_bytes(niffi_check *c, const void *data, size_t size)
     niff_error err;
     niff_read_opts ro = {0};
     ro.allocator = *c->alloc;
+    ro.max_alloc = c->max_alloc;
     niff_file *g = niff_read_memory(data, size, &ro, &err);
     if (!g) {
         niffi_check_add_error(c, &err);

@@ -16,14 +16,18 @@
 #include "niff/check.h"
 #include "niff/niff.h"
 #include "rules/rules.h"
+#include "util/alloc.h"
 #include "util/error.h"
 #include "util/path.h"
 
 typedef struct niffi_check {
-    const niff_file *f;  /* the model the rules look at (read from bytes) */
-    int niff2;           /* NIFF 2.0 fields present */
-    int serialised;      /* the bytes came from our writer (niff_check), not from a file */
-    const uint8_t *data; /* the bytes f was read from */
+    niffi_limit limit;      /* max_alloc over the options' allocator */
+    niff_allocator limited; /* that limit's allocator, c->alloc */
+    size_t max_alloc;       /* the options' (also the reading's arena budget) */
+    const niff_file *f;     /* the model the rules look at (read from bytes) */
+    int niff2;              /* NIFF 2.0 fields present */
+    int serialised;         /* the bytes came from our writer (niff_check), not from a file */
+    const uint8_t *data;    /* the bytes f was read from */
     size_t size;
     float weight_sum_tolerance;
     uint32_t flags;

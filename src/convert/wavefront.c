@@ -338,14 +338,18 @@ niff_wavefront *niff_wavefront_export(const niff_view *view, const niff_wavefron
         return NULL;
     }
     if (opts) c.opts = *opts;
-    c.alloc = &c.opts.allocator;
+    /* the call's allocations count against max_alloc; the result keeps the
+     * caller's allocator */
+    niffi_limit limit;
+    niff_allocator limited = niffi_limit_begin(&limit, &c.opts.allocator, c.opts.max_alloc);
+    c.alloc = &limited;
     c.view = view;
     c.obj.alloc = c.mtl.alloc = c.alloc;
     c.result = niffi_calloc(c.alloc, 1, sizeof *c.result);
     c.mat_name = niffi_calloc(c.alloc, (size_t)view->material_num + 1, sizeof *c.mat_name);
     c.mat_used = niffi_calloc(c.alloc, (size_t)view->material_num + 1, 1);
     c.image_used = niffi_calloc(c.alloc, (size_t)view->image_num + 1, 1);
-    if (c.result) c.result->allocator_ = c.opts.allocator;
+    if (c.result) c.result->allocator_ = limit.inner;
     if (!c.result || !c.mat_name || !c.mat_used || !c.image_used || name_materials(&c) != 0)
         goto done;
     c.v_base = c.vt_base = c.vn_base = 1;
@@ -395,7 +399,11 @@ done:
     niffi_free(c.alloc, c.image_used);
     if (rc != 0) {
         niff_wavefront_free(c.result);
-        niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory writing the OBJ");
+        if (niffi_limit_over(&limit))
+            niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                            "the OBJ would request more than max_alloc bytes");
+        else
+            niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory writing the OBJ");
         return NULL;
     }
     return c.result;

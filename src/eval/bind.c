@@ -252,8 +252,14 @@ int niff_copy_spread_measure(const niff_file *f, const niff_mat34 *world,
         set_error(err, NIFF_E_INVALID_ARGUMENT, "no file, matrices or result");
         return -1;
     }
-    if (gather(&s, f, opts ? &opts->allocator : NULL, err) != 0) {
+    niffi_limit limit;
+    niff_allocator a =
+        niffi_limit_begin(&limit, opts ? &opts->allocator : NULL, opts ? opts->max_alloc : 0);
+    if (gather(&s, f, &a, err) != 0) {
         niffi_arena_free(s.arena);
+        if (niffi_limit_over(&limit))
+            set_error(err, NIFF_E_LIMIT_ALLOC,
+                      "the measure would request more than max_alloc bytes");
         return -1;
     }
     spread_of(&s, world, niff_node_num(f), out, NULL, NULL);

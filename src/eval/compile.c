@@ -48,7 +48,10 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
     env = niffi_calloc(&o.allocator, 1, sizeof *env);
     in = niffi_calloc(&o.allocator, 1, sizeof *in);
     if (env) env->opts = o, env->internal_ = in; /* opts first: the free uses its allocator */
-    if (!env || !in || !(in->arena = niffi_arena_new(SIZE_MAX, &o.allocator))) goto oom;
+    if (!env || !in ||
+        !(in->arena =
+              niffi_arena_new(o.max_alloc ? o.max_alloc : NIFF_DEFAULT_MAX_ALLOC, &o.allocator)))
+        goto oom;
     c.in = in;
     env->envelope_index = envelope_index;
     env->node_num = niff_node_num(f);
@@ -143,6 +146,10 @@ niff_compiled_envelope *niff_envelope_compile(const niff_file *f, uint32_t envel
 oom:
     niffi_compile_fail_at(&c, NIFF_E_OUT_OF_MEMORY, "", "out of memory compiling the envelope");
 fail:
+    if (err && err->code == NIFF_E_OUT_OF_MEMORY && in && in->arena &&
+        niffi_arena_over_budget(in->arena))
+        niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                        "compiling the envelope would take more than max_alloc bytes");
     niffi_free(&o.allocator, c.wplan);
     niffi_free(&o.allocator, c.slot_of);
     if (env)

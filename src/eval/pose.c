@@ -56,7 +56,8 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
     }
     p = niffi_calloc(&o.allocator, 1, sizeof *p);
     in = niffi_calloc(&o.allocator, 1, sizeof *in);
-    if (!p || !in || !(in->arena = niffi_arena_new(SIZE_MAX, &o.allocator))) {
+    size_t budget = o.max_alloc ? o.max_alloc : NIFF_DEFAULT_MAX_ALLOC;
+    if (!p || !in || !(in->arena = niffi_arena_new(budget, &o.allocator))) {
         niffi_free(&o.allocator, p);
         niffi_free(&o.allocator, in);
         goto oom_early;
@@ -119,6 +120,12 @@ niff_pose *niff_pose_create(const niff_file *f, const niff_pose_opts *opts, niff
     niff_pose_update(p);
     return p;
 oom:
+    if (niffi_arena_over_budget(in->arena)) {
+        niff_pose_free(p);
+        niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                        "the pose would take more than max_alloc bytes");
+        return NULL;
+    }
     niff_pose_free(p);
 oom_early:
     niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, "", "out of memory building the pose");

@@ -10,6 +10,7 @@
 
 #include "import/internal.h"
 #include "util/alloc.h"
+#include "util/arena.h"
 #include "util/error.h"
 
 int niffi_import_fail(niffi_import *im, niff_code code, const char *message, const char *path_fmt,
@@ -123,6 +124,7 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
         niff_build_opts bo;
         memset(&bo, 0, sizeof bo);
         bo.allocator = im.opts.allocator; /* the model's blocks too come from the caller's */
+        bo.max_alloc = im.opts.max_alloc;
         im.f = niff_new_opts(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &bo, im.err);
         ok = im.f != NULL;
     }
@@ -137,6 +139,9 @@ niff_file *niff_import(const niff_import_scene *scene, const niff_import_opts *o
     niffi_import_free_clips(&im);
     free_work(&im);
     if (!ok) {
+        if (im.err->code == NIFF_E_OUT_OF_MEMORY && im.f && niffi_arena_over_budget(im.f->arena_))
+            niffi_error_set(im.err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                            "the model would take more than max_alloc bytes");
         niff_free(im.f);
         return NULL;
     }

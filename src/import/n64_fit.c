@@ -235,6 +235,9 @@ static int order_meshes(niff_file *f, const niff_n64_fit_opts *o, uint32_t cache
 
 /* ---- the driver ----------------------------------------------------------------------- */
 
+static int fit(niff_file *f, const niff_n64_fit_opts *opts, double s, uint32_t cache,
+               niff_n64_fit_report *r, niff_error *err);
+
 int niff_n64_fit(niff_file *f, const niff_n64_fit_opts *opts, niff_n64_fit_report *r,
                  niff_error *err)
 {
@@ -257,6 +260,20 @@ int niff_n64_fit(niff_file *f, const niff_n64_fit_opts *opts, niff_n64_fit_repor
                              "scale >= 0, a NIFF_N64_TEX_* format)");
         return -1;
     }
+    niffi_limit limit;
+    o.allocator = niffi_limit_begin(&limit, &o.allocator, o.max_alloc);
+    if (fit(f, &o, s, cache, r, err) == 0) return 0;
+    if (niffi_limit_over(&limit))
+        niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, "",
+                        "the fit would request more than max_alloc bytes of scratch memory");
+    return -1;
+}
+
+/* The steps of niff_n64_fit, with its checked options. */
+static int fit(niff_file *f, const niff_n64_fit_opts *opts, double s, uint32_t cache,
+               niff_n64_fit_report *r, niff_error *err)
+{
+    niff_n64_fit_opts o = *opts;
     r->extent = extent_of(f);
     r->scale_chosen = !(o.model_scale > 0);
     r->model_scale = r->scale_chosen ? chosen_scale(f, s, r->extent) : o.model_scale;

@@ -738,7 +738,10 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     nvf_cv cv, *c = &cv;
     memset(c, 0, sizeof *c);
     if (options(opts, &c->o, err)) return -1;
-    result->allocator_ = niffi_allocator_of(&c->o.allocator);
+    /* the call's allocations count against max_alloc; the result keeps the
+     * caller's allocator */
+    niffi_limit limit;
+    result->allocator_ = niffi_limit_begin(&limit, &c->o.allocator, c->o.max_alloc);
     c->al = &result->allocator_;
     c->f = f;
     c->res = result;
@@ -751,7 +754,7 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     result->time_per_frame = time_per_frame(f);
 
     niff_error e2;
-    niff_pose_opts po = {0, result->allocator_};
+    niff_pose_opts po = {.allocator = result->allocator_};
     niff_view_opts vo;
     memset(&vo, 0, sizeof vo);
     vo.allocator = result->allocator_;
@@ -853,12 +856,17 @@ done:
     niffi_free(c->al, c->ltst);
     if (c->view) niff_view_free(c->view);
     if (c->pose) niff_pose_free(c->pose);
+    result->allocator_ = limit.inner;
     if (c->failed || !result->data) {
         niff_allocator keep = result->allocator_;
         niff_nvf_result_free(result);
         memset(result, 0, sizeof *result);
         result->allocator_ = keep;
-        if (!c->failed) niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, NULL, "out of memory");
+        if (niffi_limit_over(&limit))
+            niffi_error_set(err, NIFF_E_LIMIT_ALLOC, 0, 0, NULL,
+                            "the NVF conversion would request more than max_alloc bytes");
+        else if (!c->failed)
+            niffi_error_set(err, NIFF_E_OUT_OF_MEMORY, 0, 0, NULL, "out of memory");
         return -1;
     }
     return 0;

@@ -51,6 +51,48 @@ niff_allocator niffi_allocator_of(const niff_allocator *a)
     return out;
 }
 
+static void *limit_take(niffi_limit *l, size_t size)
+{
+    if (size > l->left) {
+        l->over = 1;
+        return NULL;
+    }
+    l->left -= size;
+    return l;
+}
+
+static void *limit_alloc(void *user, size_t size)
+{
+    niffi_limit *l = user;
+    return limit_take(l, size) ? niffi_malloc(&l->inner, size) : NULL;
+}
+
+static void *limit_realloc(void *user, void *ptr, size_t size)
+{
+    niffi_limit *l = user;
+    return limit_take(l, size) ? niffi_realloc(&l->inner, ptr, size) : NULL;
+}
+
+static void limit_free(void *user, void *ptr)
+{
+    niffi_limit *l = user;
+    niffi_free(&l->inner, ptr);
+}
+
+niff_allocator niffi_limit_begin(niffi_limit *l, const niff_allocator *inner, size_t max_alloc)
+{
+    l->inner = niffi_allocator_of(custom(inner) ? inner : NULL);
+    l->left = max_alloc ? max_alloc : NIFF_DEFAULT_MAX_ALLOC;
+    l->over = 0;
+    niff_allocator a = {limit_alloc, limit_realloc, limit_free, l};
+    return a;
+}
+
+int niffi_limit_over(const niffi_limit *l)
+{
+    return l->over;
+}
+
 niff_allocator niffi_allocator_nested(const niff_allocator *nested, const niff_allocator *outer)
 {
     return niffi_allocator_of(custom(nested) ? nested : outer);

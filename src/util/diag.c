@@ -63,16 +63,16 @@ int niffi_diag_add(niff_diag_list *l, niff_code code, niff_severity severity, in
     return ok;
 }
 
-void niffi_diag_out_of_memory(niff_diag_list *l, const char *message)
+void niffi_diag_incomplete(niff_diag_list *l, niff_code code, const char *message)
 {
     niff_error *e = NULL;
-    if (!niffi_diag_push(l, NIFF_E_OUT_OF_MEMORY, NIFF_SEVERITY_ERROR, &e) || !e) {
+    if (!niffi_diag_push(l, code, NIFF_SEVERITY_ERROR, &e) || !e) {
         /* counted; no room: it takes the last slot */
         if (l->diag_num > 0) e = &l->diag[l->diag_num - 1];
         if (!e) return;
     }
     memset(e, 0, sizeof *e);
-    e->code = NIFF_E_OUT_OF_MEMORY;
+    e->code = code;
     e->severity = NIFF_SEVERITY_ERROR;
     snprintf(e->message, sizeof e->message, "%s", message);
 }

@@ -25,10 +25,11 @@ int niffi_diag_add(niff_diag_list *l, niff_code code, niff_severity severity, in
 int niffi_diag_addv(niff_diag_list *l, niff_code code, niff_severity severity, int has_offset,
                     uint32_t offset, const char *path, const char *fmt, va_list ap);
 
-/* Records that the list is incomplete because memory ran out: one
- * NIFF_E_OUT_OF_MEMORY error with `message`, appended, or when that fails in
- * place of the last stored diagnostic (none stored: only counted). */
-void niffi_diag_out_of_memory(niff_diag_list *l, const char *message);
+/* Records that the list is incomplete because memory ran out: one error
+ * `code` (NIFF_E_OUT_OF_MEMORY, or NIFF_E_LIMIT_ALLOC past max_alloc) with
+ * `message`, appended, or when that fails in place of the last stored
+ * diagnostic (none stored: only counted). */
+void niffi_diag_incomplete(niff_diag_list *l, niff_code code, const char *message);
 
 /* Sorts the stored diagnostics by offset (those without one first), stably,
  * without allocating. */
