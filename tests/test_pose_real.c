@@ -432,14 +432,15 @@ static void test_kirikobu_poses_pinned(void)
 }
 
 /* niff_pose_update computes only the nodes whose inputs changed (pose.c):
- * a pose walked through a clip forwards, backwards, over the same frame
- * twice, with an override set and cleared, gives at every step the world
- * matrices bit for bit of a pose that computes every node (its flags
- * changed by a bit no rule reads, which makes the update a full one). */
+ * a pose walked through a clip forwards (in whole and in small steps),
+ * backwards, over the same frame twice, with an override set and cleared, gives at every step the
+ * world matrices bit for bit of a pose that computes every node (its flags changed by a bit no rule
+ * reads, which makes the update a full one). */
 static void check_incremental(const niff_file *f)
 {
     niff_error err;
-    static const float frames[] = {0, 1, 2, 2, 2.5f, 3.25f, 40, 39, 12.5f, 12.5f, 58, 59, 0, 7};
+    static const float frames[] = {0,  1,  2, 2, 2.5f,  3.25f, 40,    39,    12.5f, 12.5f,
+                                   58, 59, 0, 7, 7.37f, 7.74f, 8.11f, 8.48f, 30};
     const float turn[3] = {0.3f, -0.2f, 0.1f};
     int differ = 0;
     niff_pose *a = niff_pose_create(f, NULL, &err);
@@ -463,6 +464,8 @@ static void check_incremental(const niff_file *f)
         niff_pose_set_time(b, frames[i]);
         niff_pose_update(b);
         differ += memcmp(a->world, b->world, a->node_num * sizeof a->world[0]) != 0;
+        /* sampling tries the segment it found last first (anim.c): the same locals */
+        differ += memcmp(a->local, b->local, a->node_num * sizeof a->local[0]) != 0;
         niff_pose_free(b);
     }
     CHECK_EQ_INT(differ, 0);

@@ -103,15 +103,26 @@ static uint32_t keys_in_order(const void *keys, size_t stride, size_t off, uint3
  * first key finds it, keys in order or not: i such that key i + 1 is the
  * first key after key 0 that is later than `frame` (i = n - 1 when there is
  * none). The first `sorted` keys are in ascending order (keys_in_order),
- * so over them that key is found by binary search; only past them (a file
- * whose keys go back in time) is the scan needed. Flat in the time sampled:
- * a long clip costs log2(keys) steps at its end as at its start. */
+ * so over them that key is the first of [1, sorted) whose frame is later,
+ * one index whatever way it is found: the one the last call found
+ * (*cursor) or the next (forward play) when it is that key, else by binary
+ * search. Only past them (a file whose keys go back in time) is the scan
+ * needed. Flat in the time sampled: a long clip costs at most log2(keys)
+ * steps at its end as at its start. */
 static uint32_t find_later_key(const void *keys, size_t stride, size_t off, uint32_t n,
-                               uint32_t sorted, float frame)
+                               uint32_t sorted, uint32_t *cursor, float frame)
 {
     uint32_t end = sorted < n ? sorted : n, lo = 1, hi;
     if (end < 1) end = 1;
     hi = end;
+    for (uint32_t c = *cursor, t = 0; t < 2; t++, c++) {
+        if (c < 1 || c > end) break;
+        if ((c == 1 || !((float)key_frame(keys, stride, off, c - 1) > frame)) &&
+            (c == end || (float)key_frame(keys, stride, off, c) > frame)) {
+            lo = hi = c;
+            break;
+        }
+    }
     while (lo < hi) { /* the first in [lo, hi) later than frame, else hi */
         uint32_t mid = lo + (hi - lo) / 2;
         if ((float)key_frame(keys, stride, off, mid) > frame)
@@ -119,6 +130,7 @@ static uint32_t find_later_key(const void *keys, size_t stride, size_t off, uint
         else
             lo = mid + 1;
     }
+    *cursor = lo;
     if (lo == end)
         while (lo < n && !((float)key_frame(keys, stride, off, lo) > frame)) lo++;
     return lo - 1;
@@ -127,13 +139,13 @@ static uint32_t find_later_key(const void *keys, size_t stride, size_t off, uint
 /* Segment of `frame` among n keys: i with key(i) <= frame < key(i+1) and
  * u in [0, 1); u = 0 before the first key, i = n-1 (u = 0) at or after the
  * last. */
-static uint32_t find_segment(const niff_anim *keys, uint32_t n, uint32_t sorted, float frame,
-                             float *u)
+static uint32_t find_segment(const niff_anim *keys, uint32_t n, uint32_t sorted, uint32_t *cursor,
+                             float frame, float *u)
 {
     uint32_t i;
     *u = 0.0f;
     if (n == 0 || !(frame > (float)keys[0].key)) return 0;
-    i = find_later_key(keys, sizeof *keys, offsetof(niff_anim, key), n, sorted, frame);
+    i = find_later_key(keys, sizeof *keys, offsetof(niff_anim, key), n, sorted, cursor, frame);
     if (i + 1 < n) {
         float k0 = (float)keys[i].key, k1 = (float)keys[i + 1].key;
         if (k1 > k0) *u = (frame - k0) / (k1 - k0);
@@ -142,7 +154,7 @@ static uint32_t find_segment(const niff_anim *keys, uint32_t n, uint32_t sorted,
 }
 
 /* NIFF 1.0 Anims of a group at `frame` (spec §3.14). */
-static trs sample_anims(const niff_anim_group *g, uint32_t sorted, float frame)
+static trs sample_anims(const niff_anim_group *g, uint32_t sorted, uint32_t *cursor, float frame)
 {
     uint32_t type = g->anim_type, n = g->anim_num;
     trs a = anim_trs(&g->anim[0]);
@@ -167,7 +179,7 @@ static trs sample_anims(const niff_anim_group *g, uint32_t sorted, float frame)
     }
     if (type == ANIM_TYPE_KEY) {
         float u;
-        uint32_t i = find_segment(g->anim, n, sorted, frame, &u);
+        uint32_t i = find_segment(g->anim, n, sorted, cursor, frame, &u);
         a = anim_trs(&g->anim[i]);
         if (u > 0.0f) {
             trs b = anim_trs(&g->anim[i + 1]);
@@ -251,7 +263,7 @@ static void get_orientation_xy(const void *keys, uint32_t i, chan_key *o)
  * frame (docs/eval.md). Before the first key: the first value; at or after
  * the last: the last value. */
 static void sample_channel(const void *keys, uint32_t n, size_t stride, uint32_t sorted,
-                           chan_get_fn get, int dim, float frame, float *out)
+                           uint32_t *cursor, chan_get_fn get, int dim, float frame, float *out)
 {
     chan_key k0, k1;
     uint32_t i = 0;
@@ -260,7 +272,7 @@ static void sample_channel(const void *keys, uint32_t n, size_t stride, uint32_t
     get(keys, 0, &k0);
     if (frame > (float)k0.key) {
         /* every key type has its frame at the same place (KEY_OFF) */
-        i = find_later_key(keys, stride, KEY_OFF, n, sorted, frame);
+        i = find_later_key(keys, stride, KEY_OFF, n, sorted, cursor, frame);
         get(keys, i, &k0);
         if (i + 1 < n) get(keys, i + 1, &k1);
     }
@@ -355,6 +367,7 @@ static int chan_on(const niff_anim_group *g, uint32_t bit, uint32_t num)
 
 void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o)
 {
+    for (int k = 0; k < NIFFI_KEYS_NUM; k++) o->cursor[k] = 1;
     o->sorted[NIFFI_KEYS_ANIM] =
         keys_in_order(g->anim, sizeof *g->anim, offsetof(niff_anim, key), g->anim_num);
 #define IN_ORDER(slot, keys, num) \
@@ -376,22 +389,26 @@ int niffi_group_is_fixed(const niff_anim_group *g)
 /* The local transform of AnimGroup g at `frame` (docs/eval.md). The NIFF
  * 1.0 Anim scale is a unique scale in the runtime (inherited per local
  * axis), so it goes to unique_scale, as the UniqueScale channel does. */
-void niffi_sample_group(const niff_anim_group *g, const niffi_key_order *o, float frame,
+void niffi_sample_group(const niff_anim_group *g, niffi_key_order *o, float frame,
                         niff_local_transform *l)
 {
-    static const niffi_key_order none; /* every list scanned from its first key */
-    if (!o) o = &none;
+    niffi_key_order none; /* every list scanned from its first key */
+    if (!o) {
+        memset(&none, 0, sizeof none);
+        o = &none;
+    }
     niffi_local_identity(l);
     l->anim_rot_mtx_order = g->anim_rot_mtx_order;
     if (g->anim_num > 0 && !niffi_billboard_anim(g)) {
-        trs a = sample_anims(g, o->sorted[NIFFI_KEYS_ANIM], frame);
+        trs a = sample_anims(g, o->sorted[NIFFI_KEYS_ANIM], &o->cursor[NIFFI_KEYS_ANIM], frame);
         memcpy(l->translate, a.t, sizeof a.t);
         memcpy(l->rotate, a.r, sizeof a.r);
         memcpy(l->unique_scale, a.s, sizeof a.s);
     }
-#define CHANNEL(bit, keys, num, slot, get, dim, out) \
-    if (chan_on(g, bit, num))                        \
-    sample_channel(keys, num, sizeof *(keys), o->sorted[slot], get, dim, frame, out)
+#define CHANNEL(bit, keys, num, slot, get, dim, out)                                              \
+    if (chan_on(g, bit, num))                                                                     \
+    sample_channel(keys, num, sizeof *(keys), o->sorted[slot], &o->cursor[slot], get, dim, frame, \
+                   out)
     CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_X, g->rotate_x, g->rotate_x_num, NIFFI_KEYS_ROTATE_X,
             get_rotate, 1, &l->rotate[0]);
     CHANNEL(NIFF2_ANIM_CHANNEL_ROTATE_Y, g->rotate_y, g->rotate_y_num, NIFFI_KEYS_ROTATE_Y,

@@ -97,9 +97,11 @@ enum {
 
 /* How many keys of each list, from the first, are in ascending order of
  * frame (the whole list in a well-made file): sampling finds a segment
- * among them by binary search (anim.c). */
+ * among them by binary search (anim.c), after trying the one it found last
+ * (cursor: that segment's end key) and the next. */
 typedef struct niffi_key_order {
     uint32_t sorted[NIFFI_KEYS_NUM];
+    uint32_t cursor[NIFFI_KEYS_NUM];
 } niffi_key_order;
 
 /* A node's local rotation as last computed, and what it was computed from:
@@ -156,9 +158,10 @@ void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char 
 
 /* ---- anim.c */
 void niffi_local_identity(niff_local_transform *l);
-/* The local transform of AnimGroup g at `frame`; o from niffi_key_order_of
- * (NULL: every key list scanned from its first key, the same result). */
-void niffi_sample_group(const niff_anim_group *g, const niffi_key_order *o, float frame,
+/* The local transform of AnimGroup g at `frame`; o from niffi_key_order_of,
+ * its cursors updated (NULL: every key list scanned from its first key, the
+ * same result). */
+void niffi_sample_group(const niff_anim_group *g, niffi_key_order *o, float frame,
                         niff_local_transform *l);
 void niffi_key_order_of(const niff_anim_group *g, niffi_key_order *o);
 /* 1 when no key list of g has more than one key: its local transform is
