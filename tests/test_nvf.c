@@ -78,7 +78,7 @@ static void pts_free(pts *p)
     free(p->blended);
 }
 
-#define MAX_TIMES 3
+#define MAX_TIMES 5
 
 /* Runs nvfrun at `times`; fills drawn[k] with the corners of every triangle
  * drawn at time k. Returns the load result (0 accepted), -100 when it did
@@ -118,6 +118,72 @@ static int nvfrun_load(const char *nvf)
     int load = nvfrun(nvf, &t, 1, none);
     pts_free(&none[0]);
     return load;
+}
+
+/* The runtime's value of every transform chain node at `times` (nvfrun's N
+ * lines) against niff's local transform at the same frames: the curves
+ * themselves, free of the geometry's s16 rounding. Chain nodes are named
+ * <node>_Animation.TYPE; nodes of other names (the camera's, a Shape's
+ * SCAL, the envelope origin) are left out. Returns the values compared, the
+ * worst difference in *worst. */
+static int judge_channels(const niff_file *f, const char *nvf, const float *frames, int n,
+                          float tpf, float scale, float *worst)
+{
+    char cmd[1024];
+    int at = snprintf(cmd, sizeof cmd, "qemu-mips %s/nvfrun %s", NVF_DIR, nvf);
+    for (int k = 0; k < n; k++)
+        at += snprintf(cmd + at, sizeof cmd - (size_t)at, " %g", (double)(frames[k] * tpf));
+    FILE *p = popen(cmd, "r");
+    if (!p) return 0;
+    niff_error err;
+    niff_pose *pose = niff_pose_create(f, NULL, &err);
+    if (!pose) abort();
+    char line[1024];
+    int block = -1, compared = 0;
+    *worst = 0;
+    while (fgets(line, sizeof line, p)) {
+        float t;
+        int e;
+        if (sscanf(line, "# time %f eval -> %d", &t, &e) == 2 && block + 1 < n) {
+            niff_pose_set_time(pose, frames[++block]);
+            continue;
+        }
+        char type[8], name[256];
+        float v[3];
+        if (block < 0 || strncmp(line, "N ", 2) != 0 ||
+            sscanf(line, "N %7s %255s", type, name) != 2)
+            continue;
+        char *dot = strstr(name, "_Animation.");
+        if (!dot) continue;
+        *dot = '\0';
+        uint32_t node = niff_node_find(f, name);
+        if (node >= pose->node_num) continue;
+        const niff_local_transform *l = &pose->local[node];
+        float want[3];
+        int w = 3;
+        const char *rest = strstr(line + 2 + strlen(type) + 1, " ") + 1;
+        if (type[0] == 'R' && type[1] == 'O' && type[2] == 'T') {
+            w = 1;
+            want[0] = l->rotate[type[3] - 'X'];
+            if (sscanf(rest, "%f", &v[0]) != 1) continue;
+        } else {
+            if (sscanf(rest, "local %f %f %f", &v[0], &v[1], &v[2]) != 3) continue;
+            for (int k = 0; k < 3; k++)
+                want[k] = strcmp(type, "XLAT") == 0   ? l->translate[k] * scale
+                          : strcmp(type, "CSCL") == 0 ? l->scale[k]
+                                                      : l->unique_scale[k];
+            if (strcmp(type, "XLAT") && strcmp(type, "CSCL") && strcmp(type, "SCAL")) continue;
+        }
+        for (int k = 0; k < w; k++) {
+            /* nvfrun prints 4 decimals */
+            float d = fabsf(v[k] - want[k]) - 1e-5f * fabsf(want[k]);
+            if (d > *worst) *worst = d;
+        }
+        compared++;
+    }
+    pclose(p);
+    niff_pose_free(pose);
+    return compared;
 }
 
 static int nvfdec_clean(const char *nvf)
@@ -235,15 +301,19 @@ typedef struct case_file {
     const char *path; /* relative to ../shared or the source tree */
     int shared;       /* 1: under ../shared */
     niff_code expect; /* NIFF_E_OK: converts and must pass the judge */
+    /* 1: the geometry is judged at whole frames only (the half frames'
+     * curves by judge_channels): simple_skin's combine vertices are a unit
+     * off at half frames (docs/nvf.md, "The judge") */
+    int frames_only;
 } case_file;
 
 static const case_file cases[] = {
-    {"real/LMS-lod.niff", 1, NIFF_E_OK},        {"real/bathroom.niff", 1, NIFF_E_OK},
-    {"real/cube.niff", 1, NIFF_E_OK},           {"real/env_animal.niff", 1, NIFF_E_OK},
-    {"real/kirikobu.niff", 1, NIFF_E_OK},       {"real/pump.nif", 1, NIFF_E_OK},
-    {"real/xy_bgm.niff", 1, NIFF_E_OK},         {"real/yellow-cube.niff", 1, NIFF_E_OK},
-    {"examples/arm.niff", 0, NIFF_E_OK},        {"examples/arm_bend.niff", 0, NIFF_E_OK},
-    {"examples/cube_niff1.niff", 0, NIFF_E_OK},
+    {"real/LMS-lod.niff", 1, NIFF_E_OK, 0},        {"real/bathroom.niff", 1, NIFF_E_OK, 0},
+    {"real/cube.niff", 1, NIFF_E_OK, 0},           {"real/env_animal.niff", 1, NIFF_E_OK, 0},
+    {"real/kirikobu.niff", 1, NIFF_E_OK, 0},       {"real/pump.nif", 1, NIFF_E_OK, 0},
+    {"real/xy_bgm.niff", 1, NIFF_E_OK, 0},         {"real/yellow-cube.niff", 1, NIFF_E_OK, 0},
+    {"examples/arm.niff", 0, NIFF_E_OK, 0},        {"examples/arm_bend.niff", 0, NIFF_E_OK, 0},
+    {"examples/cube_niff1.niff", 0, NIFF_E_OK, 0},
 };
 #define CASE_NUM (sizeof cases / sizeof cases[0])
 
@@ -288,9 +358,15 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     snprintf(path, sizeof path, "%s/%s.nvf", tmpdir, strrchr(label, '/') + 1);
     CHECK_EQ_INT(write_bytes(path, r.data, r.size), 0);
     CHECK(nvfdec_clean(path));
-    float frames[MAX_TIMES] = {0, (float)(r.last_frame / 2), (float)r.last_frame};
+    /* frames 0, mid and last, and two half frames (between keys the
+     * runtime's curves must be niff's too) */
+    float frames[MAX_TIMES] = {0, (float)(r.last_frame / 2), (float)r.last_frame, 0.5f,
+                               (float)(r.last_frame / 2) + 0.5f};
     float times[MAX_TIMES];
-    int tn = r.last_frame ? 3 : 1;
+    int tn = r.last_frame ? 5 : 1;
+    /* every animated file here has keys that map onto the runtime's curves */
+    for (uint32_t i = 0; i < r.note_num; i++)
+        if (strstr(r.note[i], "sampled at every frame")) TEST_FAIL_("%s: %s", label, r.note[i]);
     for (int k = 0; k < tn; k++) times[k] = frames[k] * r.time_per_frame;
     pts drawn[MAX_TIMES];
     memset(drawn, 0, sizeof drawn);
@@ -299,6 +375,7 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
     nn_stats worst = {0, 0, 0, 0, 0};
     uint64_t corners = 0;
     for (int k = 0; k < tn && load == 0; k++) {
+        if (cf->frames_only && frames[k] != floorf(frames[k])) continue;
         pts ref = {NULL, NULL, 0, 0};
         niff_corners(f, frames[k], r.scale, &ref);
         CHECK_EQ_U64(drawn[k].n, ref.n);
@@ -315,7 +392,17 @@ static void judge_file(const char *label, const niff_file *f, const case_file *c
         stats_max(&worst, &s1);
         pts_free(&ref);
     }
-    printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d frames, %u "
+    if (tn > 1) {
+        float cw = 0;
+        int cn = judge_channels(f, path, frames, tn, r.time_per_frame, r.scale, &cw);
+        CHECK(cn > 0);
+        if (!(cw <= 1e-3f))
+            TEST_FAIL_("%s: a chain node's value is %g from niff's local transform", label,
+                       (double)cw);
+        printf("to-nvf %-26s %d chain node values at %d times, worst %.5f\n", label, cn, tn,
+               (double)cw);
+    }
+    printf("to-nvf %-26s converted: %u bytes, %u nodes; runtime vs niff pose at %d times, %u "
            "corners: max %.3f rigid, %.3f blended, median %.3f (rigid %.3f, blended %.3f) NVF "
            "units\n",
            label, (unsigned)r.size, (unsigned)r.node_num, tn, (unsigned)corners,
@@ -359,12 +446,13 @@ static void run_cases(int judge)
 
 static const struct {
     const char *model;
-    judge_pin pin; /* the skinned ones: the judge's numbers (docs/nvf.md, "The judge") */
+    judge_pin pin;   /* the skinned ones: the judge's numbers (docs/nvf.md, "The judge") */
+    int frames_only; /* case_file's */
 } imported[] = {
-    {"X/test_cube_text.x", {0, 0, 0, 0}},
-    {"glTF2/BoxTextured-glTF/BoxTextured.gltf", {0, 0, 0, 0}},
-    {"glTF2/simple_skin/simple_skin.gltf", {72, 0.0f, 1.0f, 0.0f}},
-    {"X/anim_test.x", {7560, 0.647f, 1.351f, 0.587f}},
+    {"X/test_cube_text.x", {0, 0, 0, 0}, 0},
+    {"glTF2/BoxTextured-glTF/BoxTextured.gltf", {0, 0, 0, 0}, 0},
+    {"glTF2/simple_skin/simple_skin.gltf", {72, 0.0f, 1.0f, 0.0f}, 1},
+    {"X/anim_test.x", {12600, 0.647f, 1.351f, 0.587f}, 0},
 };
 
 static void run_imported(int judge)
@@ -401,7 +489,7 @@ static void run_imported(int judge)
         if (f) {
             char label[200];
             snprintf(label, sizeof label, "import/%s", strrchr(imported[i].model, '/') + 1);
-            case_file cf = {label, 0, NIFF_E_OK};
+            case_file cf = {label, 0, NIFF_E_OK, imported[i].frames_only};
             judge_file(label, f, &cf, judge, imported[i].pin.corners ? &imported[i].pin : NULL);
             niff_free(f);
         }
@@ -489,7 +577,7 @@ static void test_constraints(void)
         CHECK(fabsf(dot - len) < 1e-3f * (len > 1 ? len : 1)); /* the same Y axis direction */
         niff_pose_free(p);
     }
-    case_file cf = {"constrained/bathroom.niff", 0, NIFF_E_OK};
+    case_file cf = {"constrained/bathroom.niff", 0, NIFF_E_OK, 0};
     judge_file(cf.path, f, &cf, 1, NULL);
     niff_free(f);
 }
@@ -555,7 +643,7 @@ static void test_skp2(void)
     niff_pose_free(pb);
     niff_free(orig);
     niff_nvf_result_free(&r);
-    case_file cf = {"preferred/kirikobu.niff", 0, NIFF_E_OK};
+    case_file cf = {"preferred/kirikobu.niff", 0, NIFF_E_OK, 0};
     judge_file(cf.path, f, &cf, 1, NULL);
     niff_free(f);
 }
@@ -621,6 +709,77 @@ static void test_blend_note(void)
         if (note) printf("to-nvf examples/arm_bend.niff, weights of 200 %%: %s\n", note);
         niff_nvf_result_free(&r);
     }
+    niff_free(f);
+}
+
+/* ---- curves: FNCC / FNCL / FNCH from the NIFF keys ------------------------- */
+
+static uint32_t chunk_count(const niff_nvf_result *r, const char *type)
+{
+    for (uint32_t i = 0; i < r->chunk_type_num; i++)
+        if (strcmp(r->chunk[i].type, type) == 0) return r->chunk[i].count;
+    return 0;
+}
+
+/* The real files' keys are all linear (FNCL at the keys); these give the
+ * other interpolations: env_animal's NIFF 1.0 KEY Anims eased (SLOW,
+ * SLOWIN, SLOWOUT, LINEAR and STATIC mixed: FNCH with a second key at
+ * jumps and kinks) and one group all STATIC (FNCC); arm_bend's NIFF 2.0
+ * rotate keys HERMITE with slopes (FNCH, slopes halved for the 30 -> 60
+ * doubling) and CONST (FNCC). Each must draw as niff pose has it at frames
+ * and half frames, with no channel sampled. */
+static void test_curves(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/env_animal.niff");
+    if (!f) SKIP_SHARED("real/env_animal.niff is absent");
+    static const uint32_t ease[] = {6, 2, 4, 1, 0, 6, 4};
+    uint32_t keyed = 0;
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
+        niff_anim_group *ag = &f->anim_list.anim_group[g];
+        if (ag->anim_type != 3 || ag->anim_num < 2) continue;
+        for (uint32_t i = 0; i < ag->anim_num; i++)
+            ag->anim[i].interpolation_type = keyed == 1 ? 0u : ease[i % 7];
+        keyed++;
+    }
+    CHECK_EQ_U32(keyed, 3);
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    printf("eased env_animal: FNCC %u FNCL %u FNCH %u\n", (unsigned)chunk_count(&r, "FNCC"),
+           (unsigned)chunk_count(&r, "FNCL"), (unsigned)chunk_count(&r, "FNCH"));
+    CHECK_EQ_U32(chunk_count(&r, "FNCH"), 3);
+    CHECK_EQ_U32(chunk_count(&r, "FNCC"), 1);
+    CHECK_EQ_U32(chunk_count(&r, "FNCL"), 0);
+    niff_nvf_result_free(&r);
+    case_file cf = {"eased/env_animal.niff", 0, NIFF_E_OK, 0};
+    judge_file(cf.path, f, &cf, 1, NULL);
+    niff_free(f);
+
+    f = read_path(NIFF_SOURCE_DIR "/examples/arm_bend.niff");
+    CHECK(f != NULL);
+    if (!f) return;
+    uint32_t hermite = 0, constant = 0;
+    for (uint32_t g = 0; g < f->anim_list.anim_group_num; g++) {
+        niff_anim_group *ag = &f->anim_list.anim_group[g];
+        for (uint32_t i = 0; i < ag->rotate_z_num; i++) {
+            ag->rotate_z[i].interpolation_type = 3;
+            ag->rotate_z[i].differential_rotate_angle = i == 1 ? 0.04f : -0.02f;
+            hermite++;
+        }
+        for (uint32_t i = 0; i < ag->rotate_y_num; i++) {
+            ag->rotate_y[i].interpolation_type = 0;
+            constant++;
+        }
+    }
+    CHECK(hermite > 1 && constant > 1);
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    CHECK(r.time_per_frame == 2.0f);
+    CHECK_EQ_U32(chunk_count(&r, "FNCH"), 1);
+    CHECK_EQ_U32(chunk_count(&r, "FNCC"), 1);
+    niff_nvf_result_free(&r);
+    case_file cf2 = {"hermite/arm_bend.niff", 0, NIFF_E_OK, 0};
+    judge_file(cf2.path, f, &cf2, 1, NULL);
     niff_free(f);
 }
 
@@ -875,6 +1034,7 @@ int main(void)
     RUN(test_preferred_refused);
     RUN(test_blend_note);
     RUN(test_camera);
+    RUN(test_curves);
     rmdir(tmpdir);
     return test_summary();
 }

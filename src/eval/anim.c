@@ -10,17 +10,17 @@
 #include "eval/pose_internal.h"
 #include "util/vec3.h"
 
-/* NIFF 1.0 KEY interpolation (spec §3.14). */
-#define INTERPOLATION_STATIC  0u
-#define INTERPOLATION_LINEAR  1u
-#define INTERPOLATION_SLOWIN  2u
-#define INTERPOLATION_SLOWOUT 4u
-#define INTERPOLATION_SLOW    6u
+/* NIFF 1.0 KEY interpolation (spec §3.14; eval/pose_internal.h). */
+#define INTERPOLATION_STATIC  NIFFI_KEY_INTERP_STATIC
+#define INTERPOLATION_LINEAR  NIFFI_KEY_INTERP_LINEAR
+#define INTERPOLATION_SLOWIN  NIFFI_KEY_INTERP_SLOWIN
+#define INTERPOLATION_SLOWOUT NIFFI_KEY_INTERP_SLOWOUT
+#define INTERPOLATION_SLOW    NIFFI_KEY_INTERP_SLOW
 /* NIFF 2.0 channel interpolation: NIFF2_INTERPOLATION_TYPE_* (niff/model.h). */
 /* AnimGroup anim_type. */
-#define ANIM_TYPE_STATIC        0u
-#define ANIM_TYPE_FULL          2u
-#define ANIM_TYPE_KEY           3u
+#define ANIM_TYPE_STATIC        NIFFI_ANIM_TYPE_STATIC
+#define ANIM_TYPE_FULL          NIFFI_ANIM_TYPE_FULL
+#define ANIM_TYPE_KEY           NIFFI_ANIM_TYPE_KEY
 #define ANIM_TYPE_BILLBOARD_OBJ 4u
 
 void niffi_local_identity(niff_local_transform *l)

@@ -157,6 +157,15 @@ void niffi_pose_warn(niff_pose *p, niff_code code, const char *path, const char 
     NIFFI_PRINTF(4, 5);
 
 /* ---- anim.c */
+/* NIFF 1.0 KEY Anim interpolation_type (spec §3.14) and AnimGroup anim_type. */
+#define NIFFI_KEY_INTERP_STATIC  0u
+#define NIFFI_KEY_INTERP_LINEAR  1u
+#define NIFFI_KEY_INTERP_SLOWIN  2u
+#define NIFFI_KEY_INTERP_SLOWOUT 4u
+#define NIFFI_KEY_INTERP_SLOW    6u
+#define NIFFI_ANIM_TYPE_STATIC   0u
+#define NIFFI_ANIM_TYPE_FULL     2u
+#define NIFFI_ANIM_TYPE_KEY      3u
 void niffi_local_identity(niff_local_transform *l);
 /* The local transform of AnimGroup g at `frame`; o from niffi_key_order_of,
  * its cursors updated (NULL: every key list scanned from its first key, the

@@ -2,9 +2,10 @@
  * node becomes a transform chain XLAT -> rotations (the last applied first,
  * ROTZ -> ROTY -> ROTX for XYZ) -> CSCL (classical scale, when used) -> SCAL
  * (unique scale), whose last node holds the node's children, its shapes and
- * its XFMI tap. Animation is the evaluator's local transform sampled at every
- * NIFF frame, written as linear functions (FNCL) fed to the chains through
- * ANMF nodes, which FLOT " time" / " index" drive. */
+ * its XFMI tap. Animation is the NIFF keys as the runtime's curves (anim.c),
+ * or the evaluator's local transform sampled at every NIFF frame as linear
+ * keys where they do not map, fed to the chains through ANMF nodes, which
+ * FLOT " time" / " index" drive. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -208,9 +209,7 @@ static float time_per_frame(const niff_file *f)
 
 /* ---- transform chains -------------------------------------------------------- */
 
-typedef enum { CH_TRANSLATE, CH_ROT_X, CH_ROT_Y, CH_ROT_Z, CH_SCALE, CH_UNIQUE } channel;
-
-static void channel_value(const niff_local_transform *l, channel ch, float *v, float scale)
+void nvf_channel_value(const niff_local_transform *l, channel ch, float *v, float scale)
 {
     switch (ch) {
     case CH_TRANSLATE:
@@ -224,7 +223,7 @@ static void channel_value(const niff_local_transform *l, channel ch, float *v, f
     }
 }
 
-static uint32_t channel_width(channel ch)
+uint32_t nvf_channel_width(channel ch)
 {
     return ch == CH_ROT_X || ch == CH_ROT_Y || ch == CH_ROT_Z ? 1u : 3u;
 }
@@ -232,10 +231,10 @@ static uint32_t channel_width(channel ch)
 static int channel_animated(nvf_cv *c, uint32_t node, channel ch)
 {
     float v0[3], v[3];
-    uint32_t w = channel_width(ch);
-    channel_value(&c->sample[node], ch, v0, c->o.scale);
+    uint32_t w = nvf_channel_width(ch);
+    nvf_channel_value(&c->sample[node], ch, v0, c->o.scale);
     for (uint32_t fr = 1; fr < c->frame_num; fr++) {
-        channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
+        nvf_channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
         for (uint32_t k = 0; k < w; k++)
             if (v[k] != v0[k]) return 1;
     }
@@ -245,22 +244,32 @@ static int channel_animated(nvf_cv *c, uint32_t node, channel ch)
 /* ANMF + FNCL for channel `ch` of `node`, feeding field 0 of `target`. */
 static void animate(nvf_cv *c, uint32_t node, channel ch, uint32_t target, const char *tname)
 {
-    uint32_t w = channel_width(ch);
+    uint32_t w = nvf_channel_width(ch);
     float v[3];
-    uint32_t fn = nvfo_begin(&c->out, "FNCL", "");
-    nvfo_u8(&c->out, w);
-    nvfo_u8(&c->out, 0);
-    nvfo_f32(&c->out, 0.0f);
-    nvfo_u32(&c->out, c->frame_num);
-    for (uint32_t fr = 0; fr < c->frame_num; fr++) {
-        channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
-        nvfo_f32(&c->out, (float)fr * c->res->time_per_frame);
-        nvfo_f32s(&c->out, v, w);
+    uint32_t fn = nvf_key_function(c, node, ch);
+    if (fn == NIFF_NONE) {
+        /* sampled: a linear key at every NIFF frame */
+        if (!nvf_full_anim(c, node)) {
+            nvf_note(c,
+                     "node %s: keys that do not map onto FNCC/FNCL/FNCH sampled at every "
+                     "frame (linear keys between frames)",
+                     niff_node_name(c->f, node));
+        }
+        fn = nvfo_begin(&c->out, "FNCL", "");
+        nvfo_u8(&c->out, w);
+        nvfo_u8(&c->out, 0);
+        nvfo_f32(&c->out, 0.0f);
+        nvfo_u32(&c->out, c->frame_num);
+        for (uint32_t fr = 0; fr < c->frame_num; fr++) {
+            nvf_channel_value(&c->sample[(size_t)fr * c->node_num + node], ch, v, c->o.scale);
+            nvfo_f32(&c->out, (float)fr * c->res->time_per_frame);
+            nvfo_f32s(&c->out, v, w);
+        }
+        nvfo_end(&c->out);
     }
-    nvfo_end(&c->out);
     char name[220];
     snprintf(name, sizeof name, "%s.0.ANMF", tname);
-    channel_value(&c->sample[node], ch, v, c->o.scale);
+    nvf_channel_value(&c->sample[node], ch, v, c->o.scale);
     uint32_t an = nvfo_begin(&c->out, "ANMF", name);
     nvfo_u32(&c->out, 0);
     nvfo_f32(&c->out, 0.0f);
@@ -282,9 +291,9 @@ static uint32_t step(nvf_cv *c, uint32_t node, channel ch, const char *base, con
     char name[200];
     snprintf(name, sizeof name, "%s_Animation.%s", base, type[ch]);
     float v[3];
-    channel_value(&c->sample[node], ch, v, c->o.scale);
+    nvf_channel_value(&c->sample[node], ch, v, c->o.scale);
     uint32_t n = nvfo_begin(&c->out, type[ch], name);
-    nvfo_f32s(&c->out, v, channel_width(ch));
+    nvfo_f32s(&c->out, v, nvf_channel_width(ch));
     nvfo_nodes(&c->out, kids->v, kids->n);
     nvfo_end(&c->out);
     if (channel_animated(c, node, ch)) animate(c, node, ch, n, name);
@@ -449,6 +458,7 @@ static void joint_scale(nvf_cv *c, const niffi_chain *ch, uint32_t joint, uint32
 static void animate_values(nvf_cv *c, const float *vals, uint32_t width, uint32_t target,
                            uint16_t field, const char *name)
 {
+    nvf_note(c, "%s: sampled at every frame (linear keys between frames)", name);
     uint32_t fn = nvfo_begin(&c->out, "FNCL", "");
     nvfo_u8(&c->out, width);
     nvfo_u8(&c->out, 0);
@@ -834,8 +844,6 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     if (c->view->dropped_tri_num)
         nvf_note(c, "%u triangles that name missing data left out",
                  (unsigned)c->view->dropped_tri_num);
-    if (c->frame_num > 1)
-        nvf_note(c, "animation sampled at every NIFF frame (linear keys between frames)");
     if (nvfo_assemble(&c->out, c->tap, c->node_num, &file)) {
         nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
         goto done;

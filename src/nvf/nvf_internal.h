@@ -92,6 +92,21 @@ void nvf_texture_size(nvf_cv *c, uint32_t t, uint32_t *w, uint32_t *h);
  * named base.ENVG; NIFF_NONE when failed. */
 uint32_t nvf_envelope(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const char *base);
 
+/* A transform chain's channels, one node each. */
+typedef enum { CH_TRANSLATE, CH_ROT_X, CH_ROT_Y, CH_ROT_Z, CH_SCALE, CH_UNIQUE } channel;
+
+/* Channel ch of local transform l (translation x scale), 1 or 3 floats. */
+void nvf_channel_value(const niff_local_transform *l, channel ch, float *v, float scale);
+uint32_t nvf_channel_width(channel ch);
+
+/* The function (FNCC / FNCL / FNCH, anim.c) of channel ch of node `node`
+ * from its NIFF keys, when they map exactly onto the runtime's curves;
+ * NIFF_NONE (nothing written) when they do not. */
+uint32_t nvf_key_function(nvf_cv *c, uint32_t node, channel ch);
+/* Whether node's animation is a NIFF 1.0 FULL one (a key every frame, which
+ * per-frame linear keys give exactly). */
+int nvf_full_anim(nvf_cv *c, uint32_t node);
+
 /* Cameras (camera.c): nvf_camera_taps marks the Objs the Cams read as
  * wanting an XFMI (before the hierarchy is written), nvf_cameras writes a
  * PCAM chain per perspective Cam. */
