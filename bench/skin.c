@@ -46,6 +46,7 @@
 
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "rules/rules.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -503,7 +504,8 @@ static void bench(const bench_case *bc, uint32_t n, uint32_t P, pool *pl)
     if (bc->morph) { /* the angle of part 0 (every part's differs; the ref uses this one) */
         const niff_eval_part *p0 = &s.env->part[0];
         run_eval(&s);
-        niffi_morph_select(MORPH_TAB, s.out[p0->angle], 0, &s.i0, &s.i1, &s.frac);
+        niffi_morph_select(MORPH_TAB, s.out[p0->angle], 0, NIFFI_MORPH_DOUBLE, &s.i0, &s.i1,
+                           &s.frac);
     }
     cc.bytes = (size_t)(bpv * n / 2.0);
     cc.src = xmalloc(cc.bytes);

@@ -290,6 +290,133 @@ static void test_anim_group_niff2_defaults(void)
     CHECK_EQ_U32(g.anim_rot_mtx_order, 0x5a5a5a5au);
 }
 
+/* The Mat of a triangle: Part, else Shape, else Obj. */
+static void test_mat_of(void)
+{
+    CHECK_EQ_U32(niffi_mat_of(3, 5, 7), 3);
+    CHECK_EQ_U32(niffi_mat_of(0, 5, 7), 0);
+    CHECK_EQ_U32(niffi_mat_of(NIFF_USE_SHAPE_MAT, 5, 7), 5);
+    CHECK_EQ_U32(niffi_mat_of(NIFF_NONE, 5, 7), 5);
+    CHECK_EQ_U32(niffi_mat_of(NIFF_USE_SHAPE_MAT, NIFF_NONE, 7), 7);
+    CHECK_EQ_U32(niffi_mat_of(NIFF_NONE, NIFF_NONE, NIFF_NONE), NIFF_NONE);
+    /* an out-of-range index is the caller's (its own error) */
+    CHECK_EQ_U32(niffi_mat_of(0x7fffffffu, 5, 7), 0x7fffffffu);
+}
+
+/* A MAT_TYPE_NIFF word's colour half and alpha half. */
+static void test_cc_niff_inputs(void)
+{
+    uint32_t w = NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_TEX0 | NIFF_MAT_CC_NIFF_PRIM_ALPHA |
+                 NIFF_MAT_CC_NIFF_TEX1_ALPHA;
+    CHECK_EQ_U32(niffi_cc_niff_inputs(w, 0), NIFFI_CC_VTX | NIFFI_CC_TEX0);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(w, 1), NIFFI_CC_PRIM | NIFFI_CC_TEX1);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(NIFF_MAT_CC_NIFF_TRI, 0), NIFFI_CC_TRI);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(NIFF_MAT_CC_NIFF_TRI, 1), 0);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(NIFF_NONE, 0), 0);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(NIFF_NONE, 1), 0);
+    /* bits outside the five inputs are no input */
+    CHECK_EQ_U32(niffi_cc_niff_inputs(0xffe0ffe0u, 0), 0);
+    CHECK_EQ_U32(niffi_cc_niff_inputs(0xffe0ffe0u, 1), 0);
+}
+
+static void test_name_chars(void)
+{
+    CHECK_EQ_INT(niffi_name_char_ok('!'), 1);
+    CHECK_EQ_INT(niffi_name_char_ok('~'), 1);
+    CHECK_EQ_INT(niffi_name_char_ok(' '), 0);
+    CHECK_EQ_INT(niffi_name_char_ok(0x7f), 0);
+    CHECK_EQ_INT(niffi_name_char_ok(0xe9), 0);
+    CHECK_EQ_U64(niffi_name_bad_char("arm_L.001"), NIFFI_NAME_OK);
+    CHECK_EQ_U64(niffi_name_bad_char(""), NIFFI_NAME_OK);
+    CHECK_EQ_U64(niffi_name_bad_char("left arm"), 4);
+    CHECK_EQ_U64(niffi_name_bad_char("a\tb c"), 1);
+}
+
+static niff_envelope_tri env_tri(uint32_t owner, uint32_t k0, uint32_t k1, uint32_t k2)
+{
+    niff_envelope_tri t;
+    memset(&t, 0, sizeof t);
+    t.kind_of_envelope_for_tri = owner;
+    uint32_t k[3] = {k0, k1, k2};
+    for (int c = 0; c < 3; c++) {
+        t.envelope_vtx[c].kind_of_envelope_part = k[c];
+        t.envelope_vtx[c].weight_index = 10u + (uint32_t)c;
+    }
+    return t;
+}
+
+/* weight_index_tri: the last WeightedPart corner's weight_index. */
+static void test_weight_index_tri(void)
+{
+    const uint32_t W = NIFF_TAG_WEIGHTED_PART, F = NIFF_TAG_FULL_WEIGHTED_PART,
+                   M = NIFF_TAG_MORPH_PART;
+    niff_envelope_tri t = env_tri(W, W, W, F);
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, NULL), 1);
+    CHECK_EQ_U32(niffi_weight_index_tri(&t), 11);
+    t = env_tri(M, F, M, W);
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, NULL), 2);
+    CHECK_EQ_U32(niffi_weight_index_tri(&t), 12);
+    t = env_tri(W, F, M, F);
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, NULL), -1);
+    CHECK_EQ_U32(niffi_weight_index_tri(&t), NIFF_NONE);
+    /* a FullWeightedPart owner: 0xffffffff whatever the corners */
+    t = env_tri(F, W, W, W);
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, NULL), 2);
+    CHECK_EQ_U32(niffi_weight_index_tri(&t), NIFF_NONE);
+    /* the checker passes the corners whose part resolved */
+    static const unsigned char first_two[3] = {1, 1, 0}, none[3] = {0, 0, 0};
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, first_two), 1);
+    CHECK_EQ_INT(niffi_weight_tri_corner(&t, none), -1);
+}
+
+static uint32_t f32_bits(float x)
+{
+    uint32_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+/* The table pick in both precisions: the same at table angles and halves,
+ * apart by the float rounding of f elsewhere. */
+static void test_morph_select_precisions(void)
+{
+    uint32_t i0, i1;
+    float frac;
+    for (int p = 0; p < 2; p++) {
+        niffi_morph_precision pr = p ? NIFFI_MORPH_FLOAT : NIFFI_MORPH_DOUBLE;
+        niffi_morph_select(9, 45.0f, 0, pr, &i0, &i1, &frac); /* entry 2 exactly */
+        CHECK_EQ_U32(i0, 2);
+        CHECK_EQ_U32(i1, 3);
+        CHECK_EQ_U32(f32_bits(frac), f32_bits(0.0f));
+        niffi_morph_select(9, 33.75f, 0, pr, &i0, &i1, &frac); /* 1.5 */
+        CHECK_EQ_U32(i0, 1);
+        CHECK_EQ_U32(i1, 2);
+        CHECK_EQ_U32(f32_bits(frac), f32_bits(0.5f));
+        niffi_morph_select(9, 33.75f, 1, pr, &i0, &i1, &frac); /* halves round up */
+        CHECK_EQ_U32(i0, 2);
+        CHECK_EQ_U32(i1, 2);
+        CHECK_EQ_U32(f32_bits(frac), f32_bits(0.0f));
+        niffi_morph_select(17, 180.0f, 0, pr, &i0, &i1, &frac); /* the last entry */
+        CHECK_EQ_U32(i0, 16);
+        CHECK_EQ_U32(i1, 16);
+        CHECK_EQ_U32(f32_bits(frac), f32_bits(0.0f));
+        niffi_morph_select(17, -1.0f, 0, pr, &i0, &i1, &frac);
+        CHECK_EQ_U32(i0, 0);
+        CHECK_EQ_U32(i1, 1);
+        CHECK_EQ_U32(f32_bits(frac), f32_bits(0.0f));
+    }
+    /* 100 degrees of 9 tables: f = 800 / 180 = 4.444...; in double
+     * frac rounds to 0x3ee38e39, in float f is 0x408e38e4 and frac 0x3ee38e40 */
+    niffi_morph_select(9, 100.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
+    CHECK_EQ_U32(i0, 4);
+    CHECK_EQ_U32(i1, 5);
+    CHECK_EQ_U32(f32_bits(frac), 0x3ee38e39u);
+    niffi_morph_select(9, 100.0f, 0, NIFFI_MORPH_FLOAT, &i0, &i1, &frac);
+    CHECK_EQ_U32(i0, 4);
+    CHECK_EQ_U32(i1, 5);
+    CHECK_EQ_U32(f32_bits(frac), 0x3ee38e40u);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_rules") != 0) return 1;
@@ -302,6 +429,11 @@ int main(void)
     RUN(test_write_null_file);
     RUN(test_rot_order_ok);
     RUN(test_anim_group_niff2_defaults);
+    RUN(test_mat_of);
+    RUN(test_cc_niff_inputs);
+    RUN(test_name_chars);
+    RUN(test_weight_index_tri);
+    RUN(test_morph_select_precisions);
     remove_tmpdir();
     return test_summary();
 }

@@ -8,6 +8,7 @@
 
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "rules/rules.h"
 #include "test.h"
 
 #define PI_F   3.14159265358979f
@@ -718,46 +719,46 @@ static void test_morph_select(void)
         uint32_t n = tables[k], last = n - 1, t, i0, i1;
         float step = 180.0f / (float)last, frac;
         /* ends */
-        niffi_morph_select(n, 0.0f, 0, &i0, &i1, &frac);
+        niffi_morph_select(n, 0.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 0 && i1 == 1 && frac == 0.0f);
-        niffi_morph_select(n, 0.0f, 1, &i0, &i1, &frac);
+        niffi_morph_select(n, 0.0f, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 0 && i1 == 0 && frac == 0.0f);
-        niffi_morph_select(n, 180.0f, 0, &i0, &i1, &frac);
+        niffi_morph_select(n, 180.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == last && i1 == last && frac == 0.0f);
-        niffi_morph_select(n, 180.0f, 1, &i0, &i1, &frac);
+        niffi_morph_select(n, 180.0f, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == last && i1 == last && frac == 0.0f);
         /* clamped, and NaN counts as 0 */
-        niffi_morph_select(n, -30.0f, 0, &i0, &i1, &frac);
+        niffi_morph_select(n, -30.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 0 && i1 == 1 && frac == 0.0f);
-        niffi_morph_select(n, 400.0f, 1, &i0, &i1, &frac);
+        niffi_morph_select(n, 400.0f, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == last && i1 == last && frac == 0.0f);
-        niffi_morph_select(n, (float)NAN, 0, &i0, &i1, &frac);
+        niffi_morph_select(n, (float)NAN, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 0 && i1 == 1 && frac == 0.0f);
         for (t = 0; t < last; t++) {
             float at = (float)t * step;
             /* exactly on entry t */
-            niffi_morph_select(n, at, 0, &i0, &i1, &frac);
+            niffi_morph_select(n, at, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             if (!(i0 == t && i1 == t + 1 && frac == 0.0f))
                 TEST_FAIL_("N %u at %g: linear got %u %u %g", (unsigned)n, at, (unsigned)i0,
                            (unsigned)i1, frac);
-            niffi_morph_select(n, at, 1, &i0, &i1, &frac);
+            niffi_morph_select(n, at, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t && i1 == t && frac == 0.0f);
             /* a quarter, a half (rounds up) and three quarters of a step on */
-            niffi_morph_select(n, at + 0.25f * step, 0, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.25f * step, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t && i1 == t + 1);
             CHECK_NEAR(frac, 0.25, 1e-6);
-            niffi_morph_select(n, at + 0.25f * step, 1, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.25f * step, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t && i1 == t && frac == 0.0f);
-            niffi_morph_select(n, at + 0.5f * step, 0, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.5f * step, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t && i1 == t + 1 && frac == 0.5f);
-            niffi_morph_select(n, at + 0.5f * step, 1, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.5f * step, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             if (!(i0 == t + 1 && i1 == t + 1 && frac == 0.0f))
                 TEST_FAIL_("N %u half past %u: nearest got %u %u %g", (unsigned)n, (unsigned)t,
                            (unsigned)i0, (unsigned)i1, frac);
-            niffi_morph_select(n, at + 0.75f * step, 0, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.75f * step, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t && i1 == t + 1);
             CHECK_NEAR(frac, 0.75, 1e-6);
-            niffi_morph_select(n, at + 0.75f * step, 1, &i0, &i1, &frac);
+            niffi_morph_select(n, at + 0.75f * step, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
             CHECK(i0 == t + 1 && i1 == t + 1 && frac == 0.0f);
         }
     }
@@ -765,12 +766,12 @@ static void test_morph_select(void)
     {
         uint32_t i0, i1;
         float frac;
-        niffi_morph_select(9, 30.0f, 0, &i0, &i1, &frac);
+        niffi_morph_select(9, 30.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 1 && i1 == 2);
         CHECK_NEAR(frac, 1.0 / 3.0, 1e-6);
-        niffi_morph_select(9, 30.0f, 1, &i0, &i1, &frac);
+        niffi_morph_select(9, 30.0f, 1, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 1 && i1 == 1 && frac == 0.0f);
-        niffi_morph_select(1, 90.0f, 0, &i0, &i1, &frac);
+        niffi_morph_select(1, 90.0f, 0, NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         CHECK(i0 == 0 && i1 == 0 && frac == 0.0f);
     }
 }

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "build/build_internal.h"
+#include "rules/rules.h"
 #include "util/arena.h"
 
 /* ---- the model ----------------------------------------------------------------- */
@@ -64,17 +65,10 @@ niff_file *niff_new_opts(uint32_t version, const niff_build_opts *opts, niff_err
 
 /* ---- names --------------------------------------------------------------------- */
 
-static int name_chars_ok(const char *s)
-{
-    for (; *s; s++)
-        if ((unsigned char)*s < 0x21 || (unsigned char)*s > 0x7e) return 0;
-    return 1;
-}
-
 /* Store `name` in `n` with the padding of new names (always >= 1 NUL). */
 static int store_name(niff_file *f, niff_name *n, const char *name, niff_error *err)
 {
-    if (!name || !name_chars_ok(name)) {
+    if (!name || niffi_name_bad_char(name) != NIFFI_NAME_OK) {
         niffi_build_fail_arg(err, "a name must be printable ASCII without spaces (0x21-0x7e)",
                              "NameList.name[%u].name", n->this_name_index);
         return 0;

@@ -313,17 +313,6 @@ static int envelope_vtx_ok(const niff_file *f, const niff_envelope *e, niff_enve
     return 1;
 }
 
-/* weight_index_tri as real files have it (spec §4.5). */
-static uint32_t weight_index_tri_of(const niff_envelope_tri *t)
-{
-    uint32_t w = NIFF_NONE;
-    if (t->kind_of_envelope_for_tri == NIFF_TAG_FULL_WEIGHTED_PART) return NIFF_NONE;
-    for (int c = 0; c < 3; c++)
-        if (t->envelope_vtx[c].kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART)
-            w = t->envelope_vtx[c].weight_index;
-    return w;
-}
-
 uint32_t niff_add_envelope_tri(niff_file *f, uint32_t envelope, const niff_envelope_tri *tri,
                                niff_error *err)
 {
@@ -347,7 +336,7 @@ uint32_t niff_add_envelope_tri(niff_file *f, uint32_t envelope, const niff_envel
     t.offset = 0;
     t.this_envelope_tri_index = index;
     t.envelope_tri_size = 0;
-    t.weight_index_tri = weight_index_tri_of(&t);
+    t.weight_index_tri = niffi_weight_index_tri(&t);
     e->envelope_tri[index] = t;
     return e->envelope_tri_num++;
 }

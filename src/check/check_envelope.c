@@ -249,17 +249,20 @@ static void env_tri(env_ctx *x, uint32_t t)
             x->c, niffi_index_code(x->reads, NIFFI_READS_TRI_COLOR, NIFF_E_ENV_TRI_INDEX), &ta,
             TRI_F(tri_color_index), NIFF_NONE, r->tri_color_index, &og->tri_color, multi, owner);
     }
-    const part_groups *last_wp = NULL;
-    uint32_t last_j = 0;
+    const part_groups *wp[3];
+    unsigned char usable[3];
     for (uint32_t j = 0; j < 3; j++) {
         niffi_at va;
         uint32_t at = 0;
         niffi_field_offset(x->c->f, &niffi_t_envelope_tri, r,
                            offsetof(niff_envelope_tri, envelope_vtx), j, &at);
         niffi_at_set_record(&va, at, &ta, "envelope_vtx", j);
-        const part_groups *g = env_vtx(x, &va, &r->envelope_vtx[j], t, j);
-        if (g) last_wp = g, last_j = j;
+        wp[j] = env_vtx(x, &va, &r->envelope_vtx[j], t, j); /* a WeightedPart's groups */
+        usable[j] = wp[j] != NULL;
     }
+    int corner = niffi_weight_tri_corner(r, usable);
+    const part_groups *last_wp = corner >= 0 ? wp[corner] : NULL;
+    uint32_t last_j = corner >= 0 ? (uint32_t)corner : 0;
 
     /* weight_index_tri (§4.5, R8): that of the last WeightedPart vertex;
      * 0xffffffff in a triangle a FullWeightedPart owns (it "is not a

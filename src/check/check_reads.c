@@ -6,12 +6,6 @@
 #include "check/check_internal.h"
 #include "util/alloc.h"
 
-#define CC_VTX (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_VTX_ALPHA)
-#define CC_TRI (NIFF_MAT_CC_NIFF_TRI | NIFF_MAT_CC_NIFF_TRI_ALPHA)
-#define CC_TEX                                                                     \
-    (NIFF_MAT_CC_NIFF_TEX0 | NIFF_MAT_CC_NIFF_TEX1 | NIFF_MAT_CC_NIFF_TEX0_ALPHA | \
-     NIFF_MAT_CC_NIFF_TEX1_ALPHA)
-
 uint32_t niffi_shape_kind(const niffi_check *c, const niff_shape *s)
 {
     /* NIFF 1.0 has no NEB: the geometry is a TriGroup (§3.6) */
@@ -41,10 +35,11 @@ static unsigned mat_reads(const niffi_check *c, uint32_t mi)
     }
     unsigned r = m->tex_num > 0 ? NIFFI_READS_ST : 0;
     for (int k = 0; k < n; k++) {
-        uint32_t v = w[k] == NIFF_NONE ? 0 : w[k];
-        if (v & CC_VTX) r |= NIFFI_READS_VTX_COLOR;
-        if (v & CC_TRI) r |= NIFFI_READS_TRI_COLOR;
-        if (v & CC_TEX) r |= NIFFI_READS_ST;
+        /* an input in either half of any word counts */
+        unsigned in = niffi_cc_niff_inputs(w[k], 0) | niffi_cc_niff_inputs(w[k], 1);
+        if (in & NIFFI_CC_VTX) r |= NIFFI_READS_VTX_COLOR;
+        if (in & NIFFI_CC_TRI) r |= NIFFI_READS_TRI_COLOR;
+        if (in & (NIFFI_CC_TEX0 | NIFFI_CC_TEX1)) r |= NIFFI_READS_ST;
     }
     return r;
 }
@@ -77,8 +72,8 @@ unsigned char *niffi_geometry_reads(niffi_check *c, uint32_t kind, uint32_t n)
         for (uint32_t k = 0; k < s->shape_part_num; k++) {
             uint32_t p = s->shape_part_link[k];
             if (p >= f->part_list.part_num) continue;
-            uint32_t mi = f->part_list.part[p].mat_index;
-            if (mi == NIFF_USE_SHAPE_MAT || mi == NIFF_NONE) mi = s->shape_mat_link;
+            uint32_t mi =
+                niffi_mat_of(f->part_list.part[p].mat_index, s->shape_mat_link, NIFF_NONE);
             u |= mat_reads(c, mi);
             if (mi == NIFF_NONE) open[i] = 1;
         }

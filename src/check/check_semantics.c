@@ -12,16 +12,13 @@
 static void name_chars(niffi_check *c, const niffi_type *t, const void *elem, size_t member,
                        const char *s, const char *path)
 {
-    if (!s) return;
-    for (size_t i = 0; s[i]; i++) {
-        unsigned char ch = (unsigned char)s[i];
-        if (ch >= 0x21 && ch <= 0x7e) continue;
-        uint32_t off = 0;
-        niffi_field_offset(c->f, t, elem, member, 0, &off);
-        niffi_check_add(c, NIFF_E_NAME_CHARS, 1, off + (uint32_t)i, path,
-                        "byte 0x%02x at position %zu; names are ASCII 0x21-0x7e", ch, i);
-        return;
-    }
+    size_t i = s ? niffi_name_bad_char(s) : NIFFI_NAME_OK;
+    if (i == NIFFI_NAME_OK) return;
+    uint32_t off = 0;
+    niffi_field_offset(c->f, t, elem, member, 0, &off);
+    niffi_check_add(c, NIFF_E_NAME_CHARS, 1, off + (uint32_t)i, path,
+                    "byte 0x%02x at position %zu; names are ASCII 0x21-0x7e", (unsigned char)s[i],
+                    i);
 }
 
 static void names(niffi_check *c)

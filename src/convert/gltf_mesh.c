@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "convert/gltf_internal.h"
+#include "rules/rules.h"
 
 #define MAX_INFLUENCES 8
 /* A WeightedPart vertex whose weights sum to less than 1 − this keeps them,
@@ -221,23 +222,14 @@ static int add_targets(gltf_ctx *c, mesh_arrays *a, uint32_t extra, uint32_t vtx
  * at angle `deg`, as niff_envelope_evaluate blends them. */
 static void morph_weights(const gltf_ctx *c, uint32_t table_num, float deg, float *w)
 {
-    float f = deg * (float)(table_num - 1) / 180.0f;
-    if (!(f > 0)) f = 0;
-    if (f > (float)(table_num - 1)) f = (float)(table_num - 1);
-    uint32_t i = (uint32_t)f;
-    float frac = f - (float)i;
-    if (i >= table_num - 1) {
-        i = table_num - 1;
-        frac = 0;
-    }
+    uint32_t i0, i1;
+    float frac;
+    niffi_morph_select(table_num, deg, c->opts.eval.morph_interp == NIFF_MORPH_INTERP_NEAREST,
+                       NIFFI_MORPH_FLOAT, &i0, &i1, &frac);
     for (uint32_t t = 0; t + 1 < table_num; t++) w[t] = 0;
-    if (c->opts.eval.morph_interp == NIFF_MORPH_INTERP_NEAREST) {
-        uint32_t k = frac >= 0.5f ? i + 1 : i;
-        if (k >= 1) w[k - 1] = 1;
-        return;
-    }
-    if (i >= 1) w[i - 1] = 1 - frac;
-    if (frac > 0 && i + 1 < table_num) w[i] = frac;
+    /* table 0 is the mesh itself, table t >= 1 is target t - 1 */
+    if (i0 >= 1) w[i0 - 1] = 1 - frac;
+    if (frac > 0 && i1 > i0) w[i1 - 1] = frac;
 }
 
 static gltf_weights_channel *add_weights(gltf_ctx *c, uint32_t node, uint32_t targets, uint32_t n)

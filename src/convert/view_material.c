@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "convert/view_internal.h"
+#include "rules/rules.h"
 
 #define TEX_ANIM_FLIPBOOK_ANY 0x3u
 #define TEX_ANIM_SCROLL_ANY   0x330u
@@ -291,16 +292,16 @@ static void material_from_mat(niff_view *s, niff_view_material *sm, niffi_corner
         needs->color_rgb = col.shade && !sm->lit;
         needs->color_alpha = alp.shade;
     } else {
-        uint32_t c = mat->mat_color_type0 == NIFF_NONE ? 0 : mat->mat_color_type0;
-        uint32_t a = mat->mat_alpha_type0 == NIFF_NONE ? 0 : mat->mat_alpha_type0;
-        col.prim = (c & NIFF_MAT_CC_NIFF_PRIM) != 0;
-        col.tex0 = (c & NIFF_MAT_CC_NIFF_TEX0) != 0;
-        col.tex1 = (c & NIFF_MAT_CC_NIFF_TEX1) != 0;
-        alp.prim = (a & NIFF_MAT_CC_NIFF_PRIM_ALPHA) != 0;
-        alp.tex0 = (a & NIFF_MAT_CC_NIFF_TEX0_ALPHA) != 0;
-        int vrgb = (c & (NIFF_MAT_CC_NIFF_VTX | NIFF_MAT_CC_NIFF_TRI)) != 0;
-        int valpha = (a & (NIFF_MAT_CC_NIFF_VTX_ALPHA | NIFF_MAT_CC_NIFF_TRI_ALPHA)) != 0;
-        int tri_first = (c & NIFF_MAT_CC_NIFF_TRI) && !(c & NIFF_MAT_CC_NIFF_VTX);
+        unsigned c = niffi_cc_niff_inputs(mat->mat_color_type0, 0);
+        unsigned a = niffi_cc_niff_inputs(mat->mat_alpha_type0, 1);
+        col.prim = (c & NIFFI_CC_PRIM) != 0;
+        col.tex0 = (c & NIFFI_CC_TEX0) != 0;
+        col.tex1 = (c & NIFFI_CC_TEX1) != 0;
+        alp.prim = (a & NIFFI_CC_PRIM) != 0;
+        alp.tex0 = (a & NIFFI_CC_TEX0) != 0;
+        int vrgb = (c & (NIFFI_CC_VTX | NIFFI_CC_TRI)) != 0;
+        int valpha = (a & (NIFFI_CC_VTX | NIFFI_CC_TRI)) != 0;
+        int tri_first = (c & NIFFI_CC_TRI) && !(c & NIFFI_CC_VTX);
         needs->vertex_color = tri_first ? 2 : 1;
         needs->color_rgb = vrgb;
         needs->color_alpha = valpha;
@@ -369,12 +370,8 @@ uint32_t niffi_view_material(niff_view *s, uint32_t obj_index, uint32_t shape_in
     int two_cycle = obj->obj_render_cycle_type == NIFF_OBJ_RENDER_CYCLE_2CYC;
     int oom = 0;
 
-    if (part < f->part_list.part_num) {
-        uint32_t pm = f->part_list.part[part].mat_index;
-        if (pm != NIFF_USE_SHAPE_MAT && pm != NIFF_NONE) mat = pm;
-    }
-    if (mat == NIFF_NONE) mat = shape->shape_mat_link;
-    if (mat == NIFF_NONE) mat = obj->obj_mat_link;
+    mat = niffi_mat_of(part < f->part_list.part_num ? f->part_list.part[part].mat_index : NIFF_NONE,
+                       shape->shape_mat_link, obj->obj_mat_link);
     if (mat >= f->mat_list.mat_num) mat = f->mat_list.mat_num; /* the default material */
 
     if (!in->mat_cache) {

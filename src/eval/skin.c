@@ -359,34 +359,3 @@ void niffi_skin_morph_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n,
         }
     }
 }
-
-/* ================================================================ morph */
-
-void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest, uint32_t *i0,
-                        uint32_t *i1, float *frac)
-{
-    double last, f, fl;
-    uint32_t k;
-    if (table_num < 2) {
-        *i0 = *i1 = 0;
-        *frac = 0.0f;
-        return;
-    }
-    last = (double)(table_num - 1u);
-    /* exact at every table angle: t·180/(N−1) · (N−1) / 180 rounds to t */
-    f = (double)theta_deg * last / 180.0;
-    if (!(f > 0.0)) f = 0.0; /* also NaN */
-    if (f > last) f = last;
-    if (nearest) {
-        k = (uint32_t)floor(f + 0.5);
-        if (k > table_num - 1u) k = table_num - 1u;
-        *i0 = *i1 = k;
-        *frac = 0.0f;
-        return;
-    }
-    fl = floor(f);
-    k = (uint32_t)fl;
-    *i0 = k;
-    *i1 = k + 1u < table_num ? k + 1u : k;
-    *frac = *i1 == k ? 0.0f : (float)(f - fl);
-}

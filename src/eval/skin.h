@@ -162,19 +162,4 @@ void niffi_skin_morph_ref(const niff_mat34 *m, const niff_mat34 *nm, uint32_t n,
                           const float *pos_a, const float *nrm_a, const float *pos_b,
                           const float *nrm_b, float *const out[6]);
 
-/* ------------------------------------------------------------ morph */
-
-/* MorphPart table selection (§4.4, §6): table_num ∈ {9, 17, 33, 65}
- * tables, entry t at angle t · 180 / (table_num − 1) degrees. For an angle
- * theta_deg (computed by the caller, §6.2): with
- * f = theta_deg · (table_num − 1) / 180 clamped to [0, table_num − 1]
- * (a NaN angle counts as 0),
- *   linear  (nearest == 0): i0 = ⌊f⌋, i1 = min(i0 + 1, table_num − 1),
- *                            frac = f − ⌊f⌋ (0 at the last entry)
- *   nearest (nearest != 0): i0 = i1 = ⌊f + 0.5⌋ (halves round up), frac = 0
- * table_num < 2 gives i0 = i1 = 0, frac = 0 (the caller validates
- * table_num; any value >= 2 works). */
-void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest, uint32_t *i0,
-                        uint32_t *i1, float *frac);
-
 #endif

@@ -13,6 +13,7 @@
 #include "eval/envelope.h"
 #include "eval/mat.h"
 #include "eval/skin.h"
+#include "rules/rules.h"
 #include "util/bytes.h"
 
 /* The stamp after the matrices (envelope.h): a buffer whose stamp says so
@@ -107,8 +108,8 @@ static void run_unit(const niff_compiled_envelope *env, const niffi_unit *u,
     default: { /* NIFFI_STREAM_MORPH */
         uint32_t i0, i1;
         float frac;
-        niffi_morph_select(s->table_num, out[env->part[s->part].angle], in->morph_nearest, &i0, &i1,
-                           &frac);
+        niffi_morph_select(s->table_num, out[env->part[s->part].angle], in->morph_nearest,
+                           NIFFI_MORPH_DOUBLE, &i0, &i1, &frac);
         jb.slot = NULL;
         jb.mat = &mat[s->slot[0]];
         if (!(frac > 0.0f) || i0 == i1) { /* an exact table entry */

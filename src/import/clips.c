@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "rules/rules.h"
 #include "util/alloc.h"
 
 typedef struct clip_at {
@@ -220,7 +221,7 @@ static int name_scene(niffi_import *im)
         size_t start = n;
         for (const char *p = c->name; *p; p++) {
             unsigned char b = (unsigned char)*p;
-            buf[n++] = b >= 0x21 && b <= 0x7e && b != ',' && b != '=' ? (char)b : '_';
+            buf[n++] = niffi_name_char_ok(b) && b != ',' && b != '=' ? (char)b : '_';
         }
         if (n == start) n += (size_t)snprintf(buf + n, cap - n, "animation%u", c->animation);
         n += (size_t)snprintf(buf + n, cap - n, "=%u-%u", c->first_frame, c->last_frame);

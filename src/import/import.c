@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "import/internal.h"
+#include "rules/rules.h"
 #include "util/alloc.h"
 #include "util/arena.h"
 #include "util/error.h"
@@ -44,7 +45,7 @@ uint32_t niffi_import_name(niffi_import *im, const char *name, const char *fallb
     if (name)
         for (; name[n] && n + 1 < sizeof buf; n++) {
             unsigned char c = (unsigned char)name[n];
-            buf[n] = (c >= 0x21 && c <= 0x7e) ? (char)c : '_';
+            buf[n] = niffi_name_char_ok(c) ? (char)c : '_';
         }
     if (n == 0)
         snprintf(buf, sizeof buf, "%s%u", fallback, (unsigned)index);

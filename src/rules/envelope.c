@@ -1,6 +1,7 @@
 /* The Envelope System's structural rules (§4.3, §4.4): table_num, and the
  * index alignment of a WeightedPart's per-node groups and of a MorphPart's
  * table entries (rules.h says how 0xffffffff counts). */
+#include <math.h>
 #include <string.h>
 
 #include "rules/rules.h"
@@ -8,6 +9,56 @@
 int niffi_table_num_ok(uint32_t t)
 {
     return t == 9 || t == 17 || t == 33 || t == 65;
+}
+
+void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest,
+                        niffi_morph_precision precision, uint32_t *i0, uint32_t *i1, float *frac)
+{
+    double last, f, fl;
+    uint32_t k;
+    if (table_num < 2) {
+        *i0 = *i1 = 0;
+        *frac = 0.0f;
+        return;
+    }
+    last = (double)(table_num - 1u);
+    if (precision == NIFFI_MORPH_FLOAT)
+        f = (double)(theta_deg * (float)(table_num - 1u) / 180.0f);
+    else
+        f = (double)theta_deg * last / 180.0;
+    if (!(f > 0.0)) f = 0.0; /* also NaN */
+    if (f > last) f = last;
+    if (nearest) {
+        k = (uint32_t)floor(f + 0.5);
+        if (k > table_num - 1u) k = table_num - 1u;
+        *i0 = *i1 = k;
+        *frac = 0.0f;
+        return;
+    }
+    fl = floor(f);
+    k = (uint32_t)fl;
+    *i0 = k;
+    *i1 = k + 1u < table_num ? k + 1u : k;
+    *frac = *i1 == k ? 0.0f : (float)(f - fl);
+}
+
+/* ---- weight_index_tri (§4.5, R8) --------------------------------------------------- */
+
+int niffi_weight_tri_corner(const niff_envelope_tri *t, const unsigned char usable[3])
+{
+    int last = -1;
+    for (int c = 0; c < 3; c++)
+        if (t->envelope_vtx[c].kind_of_envelope_part == NIFF_TAG_WEIGHTED_PART &&
+            (!usable || usable[c]))
+            last = c;
+    return last;
+}
+
+uint32_t niffi_weight_index_tri(const niff_envelope_tri *t)
+{
+    if (t->kind_of_envelope_for_tri == NIFF_TAG_FULL_WEIGHTED_PART) return NIFF_NONE;
+    int c = niffi_weight_tri_corner(t, NULL);
+    return c < 0 ? NIFF_NONE : t->envelope_vtx[c].weight_index;
 }
 
 /* ---- views ------------------------------------------------------------------------ */

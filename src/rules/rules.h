@@ -89,6 +89,41 @@ const char *niffi_group_unit(niff_code code);
 /* table_num is 9, 17, 33 or 65. */
 int niffi_table_num_ok(uint32_t table_num);
 
+/* ---- MorphPart table selection (envelope.c, §4.4, §6) ----------------------------
+ *
+ * table_num ∈ {9, 17, 33, 65} tables, entry t at angle t · 180 / (table_num − 1)
+ * degrees. For an angle theta_deg (computed by the caller, §6.2): with
+ * f = theta_deg · (table_num − 1) / 180 clamped to [0, table_num − 1]
+ * (a NaN angle counts as 0),
+ *   linear  (nearest == 0): i0 = ⌊f⌋, i1 = min(i0 + 1, table_num − 1),
+ *                            frac = f − ⌊f⌋ (0 at the last entry)
+ *   nearest (nearest != 0): i0 = i1 = ⌊f + 0.5⌋ (halves round up), frac = 0
+ * table_num < 2 gives i0 = i1 = 0, frac = 0 (the caller validates
+ * table_num; any value >= 2 works).
+ *
+ * One rule, two precisions for f: the evaluator computes it in double
+ * (exact at every table angle: t·180/(N−1) · (N−1) / 180 rounds to t); the
+ * glTF exporter's morph weights have always been computed in float, and its
+ * files stay byte-identical. Everything after f is exact in both. */
+typedef enum niffi_morph_precision {
+    NIFFI_MORPH_DOUBLE, /* f = (double)theta · (N − 1) / 180 (niff_envelope_evaluate) */
+    NIFFI_MORPH_FLOAT   /* f = theta · (float)(N − 1) / 180.0f (niff_gltf_export weights) */
+} niffi_morph_precision;
+void niffi_morph_select(uint32_t table_num, float theta_deg, int nearest,
+                        niffi_morph_precision precision, uint32_t *i0, uint32_t *i1, float *frac);
+
+/* ---- weight_index_tri (envelope.c, §4.5, R8) -------------------------------------
+ *
+ * An EnvelopeTri repeats the weight_index of its last corner in a
+ * WeightedPart; a triangle a FullWeightedPart owns, or one with no such
+ * corner, has 0xffffffff (what real files write). */
+
+/* The corner (0-2) whose weight_index weight_index_tri repeats: the last in a
+ * WeightedPart among those usable[] marks (NULL: all), or -1. */
+int niffi_weight_tri_corner(const niff_envelope_tri *t, const unsigned char usable[3]);
+/* The weight_index_tri of t. */
+uint32_t niffi_weight_index_tri(const niff_envelope_tri *t);
+
 /* ---- index alignment of per-node groups and table entries (§4.3, §4.4) ----------
  *
  * Vertex i of a WeightedPart is entry i of every per-node VtxGroup,
@@ -169,5 +204,35 @@ int niffi_rot_order_ok(uint32_t order);
  * name pair 0xffffffff). The builder's new AnimGroups and the upgrade of a
  * NIFF 1.0 one both take them. */
 void niffi_anim_group_niff2_defaults(niff_anim_group *g);
+
+/* ---- Mats (mat.c, §2-2, §3.10, §3.11) --------------------------------------------- */
+
+/* The Mat a triangle takes: its Part's mat_index unless that is
+ * NIFF_USE_SHAPE_MAT or 0xffffffff, else the Shape's shape_mat_link, else
+ * the Obj's obj_mat_link (the lowest level that gives one wins); 0xffffffff
+ * when none does. Pass NIFF_NONE for a level the caller looks at apart. */
+uint32_t niffi_mat_of(uint32_t part_mat, uint32_t shape_mat, uint32_t obj_mat);
+
+/* Inputs of a MAT_TYPE_NIFF combiner word, as the NIFF_MAT_CC_NIFF_* colour
+ * bits: vertex colour, triangle colour, primitive colour, texture 0, 1. */
+enum {
+    NIFFI_CC_VTX = 0x01u,
+    NIFFI_CC_TRI = 0x02u,
+    NIFFI_CC_PRIM = 0x04u,
+    NIFFI_CC_TEX0 = 0x08u,
+    NIFFI_CC_TEX1 = 0x10u,
+    NIFFI_CC_ALL = 0x1fu
+};
+/* The NIFFI_CC_* inputs word's colour bits (alpha == 0) or alpha bits
+ * (alpha != 0) name; 0 for 0xffffffff (no input). */
+unsigned niffi_cc_niff_inputs(uint32_t word, int alpha);
+
+/* ---- names (names.c, §3.16) ------------------------------------------------------ */
+
+/* A byte a name may hold: 0x21-0x7e. */
+int niffi_name_char_ok(unsigned char ch);
+/* Position of the first byte of s a name may not hold, or NIFFI_NAME_OK. */
+#define NIFFI_NAME_OK ((size_t)-1)
+size_t niffi_name_bad_char(const char *s);
 
 #endif
