@@ -20,8 +20,11 @@
  * multiply-adds), the single matrix of rigid and morph jobs is broadcast
  * once per call. */
 
-#define SKC   NIFFI_SKIN_CHUNK
-#define SK_AI __attribute__((always_inline)) static inline SK_TARGET
+#define SKC NIFFI_SKIN_CHUNK
+/* The one-copy blend kernels of 1..4 nodes look their matrices up once
+ * per call, not once per vertex: +15-17 % at k = 2 and 4 (docs/bench.md). */
+#define SK_MAT_HOIST 4
+#define SK_AI        __attribute__((always_inline)) static inline SK_TARGET
 
 /* The kernel `name`: its body made for what the job reads and writes. */
 #define SK_BY_ATTRS(name)                                    \
@@ -154,6 +157,8 @@ SK_AI void SK(blend_k)(const niffi_skin_job *jb, const int pos, const int nrm, c
     const uint32_t geom = (pos ? 3u : 0u) + (nrm ? 3u : 0u), arrays = geom + k;
     const size_t vo = pos ? 3 * SKC : 0;
     float *const *o = jb->out;
+    const niffi_skin_mat *mp[SK_MAT_HOIST];
+    for (uint32_t j = 0; kfix && j < kfix; j++) mp[j] = &jb->mat[jb->slot[j]];
     for (uint32_t c = 0; c < jb->chunks; c++) {
         const float *d = jb->in + (size_t)c * arrays * SKC, *wd = d + (size_t)geom * SKC;
         for (uint32_t s = 0; s < SKC; s += SK_W) {
@@ -166,7 +171,7 @@ SK_AI void SK(blend_k)(const niffi_skin_job *jb, const int pos, const int nrm, c
                 nx = sk_load(v), ny = sk_load(v + SKC), nz = sk_load(v + 2 * SKC);
             }
             for (uint32_t j = 0; j < k; j++) {
-                const niffi_skin_mat *mj = &jb->mat[jb->slot[j]];
+                const niffi_skin_mat *mj = kfix ? mp[j] : &jb->mat[jb->slot[j]];
                 sk_v w = sk_load(wd + (size_t)j * SKC + s);
                 if (pos) {
                     px = sk_fmadd(w, SK(mrowp)(&mj->m, 0, x, y, z), px);
@@ -253,5 +258,6 @@ const niffi_skin_kernels SK(niffi_skin) = {SK_LEVEL,  SK_NAME,   SK(rigid),
                                            SK(morph), SK(blend), SK(pernode)};
 
 #undef SKC
+#undef SK_MAT_HOIST
 #undef SK_AI
 #undef SK_BY_ATTRS
