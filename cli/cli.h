@@ -107,9 +107,11 @@ const char *cli_output_name(const char *path);
 void *cli_load(const char *path, size_t *size, niff_error *err);
 
 /* Reads the NIFF file `path`; on failure prints the diagnostic to stderr and
- * returns NULL. cli_read_err also gives the diagnostic in *err. */
+ * returns NULL. cli_read_err also gives the diagnostic in *err, the file's
+ * size in *size and, when bytes is not NULL, the file's bytes in *bytes
+ * (malloc'd, the caller frees them; only with a model). */
 niff_file *cli_read(const char *path);
-niff_file *cli_read_err(const char *path, niff_error *err);
+niff_file *cli_read_err(const char *path, niff_error *err, void **bytes, size_t *size);
 
 /* Writes `size` bytes to the output `path`: standard output for "-",
  * otherwise niff_write_bytes() (atomic replacement, symlinks followed,

@@ -701,7 +701,7 @@ static int info_one(const char *path, int json, int lists, int first)
 {
     const char *name = cli_input_name(path);
     niff_error err;
-    niff_file *f = cli_read_err(path, &err);
+    niff_file *f = cli_read_err(path, &err, NULL, NULL);
     if (!f) {
         if (json) print_json_error(name, &err);
         return CLI_INVALID;

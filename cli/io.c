@@ -48,21 +48,25 @@ void *cli_load(const char *path, size_t *size, niff_error *err)
                            err);
 }
 
-niff_file *cli_read_err(const char *path, niff_error *err)
+niff_file *cli_read_err(const char *path, niff_error *err, void **bytes, size_t *size)
 {
-    size_t size = 0;
+    size_t n = 0;
     niff_file *f = NULL;
-    void *data = cli_load(path, &size, err);
-    if (data) f = niff_read_memory(data, size, NULL, err);
-    free(data);
+    void *data = cli_load(path, &n, err);
+    if (data) f = niff_read_memory(data, n, NULL, err);
     if (!f) cli_print_diagnostic(stderr, cli_input_name(path), err);
+    if (size) *size = n;
+    if (f && bytes)
+        *bytes = data;
+    else
+        free(data);
     return f;
 }
 
 niff_file *cli_read(const char *path)
 {
     niff_error err;
-    return cli_read_err(path, &err);
+    return cli_read_err(path, &err, NULL, NULL);
 }
 
 /* cli_write has said that standard output failed (cli_finish then need not) */

@@ -140,13 +140,8 @@ int cli_optimize(int argc, char **argv)
     niff_error err;
     memset(&err, 0, sizeof err);
     size_t size;
-    void *data = cli_load(in, &size, &err);
-    niff_file *f = data ? niff_read_memory(data, size, NULL, &err) : NULL;
-    free(data);
-    if (!f) {
-        cli_print_diagnostic(stderr, name, &err);
-        return CLI_INVALID;
-    }
+    niff_file *f = cli_read_err(in, &err, NULL, &size);
+    if (!f) return CLI_INVALID;
     niff_optimize_opts o;
     memset(&o, 0, sizeof o);
     o.cache = cache;

@@ -67,17 +67,9 @@ int cli_upgrade(int argc, char **argv)
     niff_error err;
     memset(&err, 0, sizeof err);
     size_t size;
-    void *data = cli_load(in, &size, &err);
-    if (!data) {
-        cli_print_diagnostic(stderr, name, &err);
-        return CLI_INVALID;
-    }
-    niff_file *f = niff_read_memory(data, size, NULL, &err);
-    if (!f) {
-        cli_print_diagnostic(stderr, name, &err);
-        free(data);
-        return CLI_INVALID;
-    }
+    void *data;
+    niff_file *f = cli_read_err(in, &err, &data, &size);
+    if (!f) return CLI_INVALID;
     niff_upgrade_report r;
     rc = CLI_INVALID;
     if (niff_upgrade(f, NULL, &r, &err) != 0) {

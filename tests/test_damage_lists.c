@@ -208,28 +208,9 @@ static void sweep_file(const char *path, const char *name)
     free(b);
 }
 
-static int each_file(void (*fn)(const char *path, const char *name))
-{
-    int files = 0;
-    const char *dirs[] = {REAL_DIR, NIFF_SOURCE_DIR "/examples"};
-    for (int k = 0; k < 2; k++) {
-        DIR *d = opendir(dirs[k]);
-        if (!d) continue;
-        for (struct dirent *e; (e = readdir(d)) != NULL;) {
-            if (!strstr(e->d_name, ".nif")) continue;
-            char path[1024];
-            snprintf(path, sizeof path, "%s/%s", dirs[k], e->d_name);
-            fn(path, e->d_name);
-            files += k == 0;
-        }
-        closedir(d);
-    }
-    return files;
-}
-
 static void test_every_list(void)
 {
-    if (each_file(sweep_file) < 8) SKIP_SHARED("../shared/real is absent");
+    if (each_niff_file(sweep_file) < 8) SKIP_SHARED("../shared/real is absent");
 }
 
 /* ---- exact cases through the CLI ------------------------------------------------ */

@@ -14,6 +14,7 @@
 #error "#define _POSIX_C_SOURCE 200809L before the first #include"
 #endif
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +66,30 @@ static inline test_buf slurp(const char *path)
     b.data = read_file(path, &b.size);
     return b;
 }
+
+/* fn(path, name) for every .nif / .niff file of ../shared/real, then of
+ * examples/; returns how many came from ../shared/real (a test skips with
+ * SKIP_SHARED when that is too few). */
+#if defined(NIFF_SHARED_DIR) && defined(NIFF_SOURCE_DIR)
+static inline int each_niff_file(void (*fn)(const char *path, const char *name))
+{
+    int files = 0;
+    const char *dirs[] = {NIFF_SHARED_DIR "/real", NIFF_SOURCE_DIR "/examples"};
+    for (int k = 0; k < 2; k++) {
+        DIR *d = opendir(dirs[k]);
+        if (!d) continue;
+        for (struct dirent *e; (e = readdir(d)) != NULL;) {
+            if (!strstr(e->d_name, ".nif")) continue;
+            char path[1024];
+            snprintf(path, sizeof path, "%s/%s", dirs[k], e->d_name);
+            fn(path, e->d_name);
+            files += k == 0;
+        }
+        closedir(d);
+    }
+    return files;
+}
+#endif
 
 /* -------------------------------------------------------- scratch directory */
 
