@@ -451,7 +451,7 @@ static const struct {
 } imported[] = {
     {"X/test_cube_text.x", {0, 0, 0, 0}, 0},
     {"glTF2/BoxTextured-glTF/BoxTextured.gltf", {0, 0, 0, 0}, 0},
-    {"glTF2/simple_skin/simple_skin.gltf", {72, 0.0f, 1.0f, 0.0f}, 1},
+    {"glTF2/simple_skin/simple_skin.gltf", {72, 0.0f, 0.0f, 0.0f}, 1},
     {"X/anim_test.x", {12600, 0.647f, 1.351f, 0.587f}, 0},
 };
 

@@ -355,17 +355,33 @@ fail:
  * and P = trunc(p + 0.5) of the joint's position in NVF units; exact when
  * the group's first joint is at the origin (the origin joint, listed first
  * with weight 0, adds its own coordinate unchanged). */
-static int32_t rt_fixed(float v)
+static int32_t rt_trunc(double x)
 {
-    double x = (double)v * 65536.0 + 0.5;
+    if (!(x == x)) return 0; /* NaN */
     if (x > 2147483647.0) x = 2147483647.0;
     if (x < -2147483647.0) x = -2147483647.0;
     return (int32_t)x; /* truncates */
 }
 
+static int32_t rt_fixed(float v)
+{
+    return rt_trunc((double)v * 65536.0 + 0.5);
+}
+
 static int64_t rt_floor16(int64_t v)
 {
     return v >= 0 ? v / 65536 : -((-v + 65535) / 65536);
+}
+
+#define EV_FRAMES_MAX 64u /* frames a combine coordinate is chosen over */
+#define EV_WORK_MAX   2e8 /* products the choice may take per combine group */
+
+/* Frame f of the `frames` evenly spaced ones among `all`. */
+static uint32_t ev_frame(uint32_t f, uint32_t frames, uint32_t all)
+{
+    if (frames >= all) return f;
+    if (frames < 2) return 0;
+    return (uint32_t)(((uint64_t)f * (all - 1) + (frames - 1) / 2) / (frames - 1));
 }
 
 /* One joint at one frame as the runtime holds it. */
@@ -407,7 +423,8 @@ static double combine_cost(const ev_rt_joint *rt, uint32_t set_num, uint32_t fra
 /* The stored coordinates of a combine group: joint set member s, coordinate
  * i at val[3 * (s * ncoord + i)], the origin joint's at s = set_num;
  * integers. Each joint's coordinate starts as its copy times the weight,
- * rounded; then, over every sampled frame with the runtime's sum above, the
+ * rounded; then, over the sampled frames (at most 64, evenly spaced, fewer
+ * for very large groups) with the runtime's sum above, the
  * writer moves single components by one unit while that brings the drawn
  * vertex nearer to niff's, and gives the origin joint the mean remaining
  * offset (the runtime's floors lose half a unit per joint on average). */
@@ -415,7 +432,12 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
 {
     nvf_cv *c = e->c;
     const niff_view_part *p = &e->m->part[g->part];
-    uint32_t frames = c->frame_num ? c->frame_num : 1, n = g->set_num;
+    uint32_t all = c->frame_num ? c->frame_num : 1, n = g->set_num;
+    /* the frames the choice looks at: all, or evenly spaced ones within a
+     * budget of work (the search below is about 216 n^2 products a frame) */
+    double budget = EV_WORK_MAX / (216.0 * n * n * (x->coord.n ? x->coord.n : 1));
+    uint32_t frames = all < EV_FRAMES_MAX ? all : EV_FRAMES_MAX;
+    if ((double)frames > budget) frames = budget < 1.0 ? 1u : (uint32_t)budget;
     float scale = c->o.scale;
     ev_rt_joint *rt = niffi_calloc(c->al, (size_t)frames * n + 1, sizeof *rt);
     float *want = niffi_calloc(c->al, 3 * (size_t)frames + 1, sizeof *want);
@@ -431,8 +453,10 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
         for (uint32_t f = 0; f < frames; f++)
             for (uint32_t s = 0; s < n; s++) {
                 uint32_t j = g->set[s];
-                const niff_mat34 *m = c->world ? &c->world[(size_t)f * c->node_num + p->node[j]]
-                                               : &c->pose->world[p->node[j]];
+                const niff_mat34 *m =
+                    c->world
+                        ? &c->world[(size_t)ev_frame(f, frames, all) * c->node_num + p->node[j]]
+                        : &c->pose->world[p->node[j]];
                 float w = p->weight[(size_t)j * p->vtx_num + k];
                 const float *q = &p->position[j][3 * (size_t)k];
                 ev_rt_joint *r = &rt[(size_t)f * n + s];
@@ -444,7 +468,7 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
                         m->m[a][0] * q[0] + m->m[a][1] * q[1] + m->m[a][2] * q[2] + m->m[a][3];
                     want[3 * (size_t)f + (size_t)a] += w * pos * scale;
                     for (int b = 0; b < 3; b++) r->f[b][a] = rt_fixed(m->m[a][b]);
-                    r->wp[a] = (int64_t)wq * (int64_t)truncf(m->m[a][3] * scale + 0.5f);
+                    r->wp[a] = (int64_t)wq * rt_trunc((double)m->m[a][3] * scale + 0.5);
                 }
                 if (f == 0)
                     for (int a = 0; a < 3; a++) {
@@ -488,7 +512,7 @@ static int combine_coords(ev *e, const ev_group *g, const ev_index *x, float *va
             }
             if (sqrt(d2) > e->worst) {
                 e->worst = sqrt(d2);
-                e->worst_frame = f;
+                e->worst_frame = ev_frame(f, frames, all);
             }
         }
         for (uint32_t s = 0; s < n; s++)
