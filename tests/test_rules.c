@@ -417,6 +417,59 @@ static void test_morph_select_precisions(void)
     CHECK_EQ_U32(f32_bits(frac), 0x3ee38e40u);
 }
 
+/* A MorphPart's node is an Obj or a Joint (or external): the checker says
+ * E0441 for a ChainRoot or an Effector, and the compile step refuses them
+ * too (it took any node list; docs/decisions.md, "MorphPart node kinds"). */
+static void test_morph_part_node_kinds(void)
+{
+    niff_error err;
+    niff_file *f = niff_new(NIFF_BUILD_VERSION(NIFF_VERSION_2_0), &err);
+    CHECK(f != NULL);
+    if (!f) return;
+    uint32_t name = niff_add_name(f, "m", &err);
+    uint32_t o0 = niff_add_obj(f, name, NIFF_NONE, NULL, &err);
+    uint32_t o1 = niff_add_obj(f, name, o0, NULL, &err);
+    uint32_t root = niff_add_chain_root(f, name, o0, &err);
+    uint32_t j0 = niff_add_joint(f, name, NIFF2_1ST_JOINT, 1.0f, NIFF_TAG_CHAIN_ROOT_LIST, root,
+                                 &err);
+    CHECK_EQ_U32(niff_add_effector(f, name, j0, &err), 0);
+    uint32_t env = niff_add_envelope(f, name, &err);
+    niff_morph_table t[9];
+    for (int i = 0; i < 9; i++) {
+        niff_morph_table e = {NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE, NIFF_NONE};
+        t[i] = e;
+    }
+    CHECK_EQ_U32(niff_add_morph_part(f, env, name, NIFF_TAG_OBJ_LIST, o0, NIFF_TAG_JOINT_LIST, j0,
+                                     NIFF_NONE, t, 9, &err),
+                 0);
+    niff_compiled_envelope *ce = niff_envelope_compile(f, 0, NULL, &err);
+    CHECK(ce != NULL); /* Obj and Joint: taken */
+    niff_envelope_free(ce);
+    static const uint32_t refused[2] = {NIFF_TAG_CHAIN_ROOT_LIST, NIFF_TAG_EFFECTOR_LIST};
+    static const char *const names[2] = {"TAG_CHAIN_ROOT_LIST", "TAG_EFFECTOR_LIST"};
+    for (int k = 0; k < 2; k++) {
+        niff_morph_part *p = &f->envelope_list.envelope[0].morph_part[0];
+        p->kind_of_node1 = refused[k];
+        p->node_index1 = 0; /* a ChainRoot 0 and an Effector 0 exist */
+        niff_check_result r;
+        niff_check(f, NULL, &r);
+        const niff_error *d = find(&r, NIFF_E_KIND);
+        CHECK(d != NULL);
+        if (d) CHECK_STR(d->path, "EnvelopeList.envelope[0].morph_part[0].kind_of_node1");
+        niff_diag_list_free(&r);
+        ce = niff_envelope_compile(f, 0, NULL, &err);
+        CHECK(ce == NULL);
+        niff_envelope_free(ce);
+        CHECK_EQ_INT(err.code, NIFF_E_KIND);
+        CHECK_STR(err.path, "EnvelopeList.envelope[0].morph_part[0].node_index1");
+        char want[64];
+        snprintf(want, sizeof want, "kind %s is not allowed here", names[k]);
+        CHECK(strstr(err.message, want) != NULL);
+    }
+    (void)o1;
+    niff_free(f);
+}
+
 int main(void)
 {
     if (make_tmpdir("niff_rules") != 0) return 1;
@@ -434,6 +487,7 @@ int main(void)
     RUN(test_name_chars);
     RUN(test_weight_index_tri);
     RUN(test_morph_select_precisions);
+    RUN(test_morph_part_node_kinds);
     remove_tmpdir();
     return test_summary();
 }

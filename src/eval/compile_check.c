@@ -68,30 +68,39 @@ static void fail_field(compile_ctx *c, niff_code code, size_t member, const char
 
 /* ------------------------------------------------------------ group lookups */
 
-/* A node id from a kind / index pair, or fail (on the index field). */
-static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, size_t member,
-                         const char *field, uint32_t j)
+/* A node id from a kind / index pair whose kind is one of `kinds`
+ * (NIFFI_K_*, the schema's for the field), or fail (on the index field). */
+static uint32_t node_ref(compile_ctx *c, uint32_t kind, uint32_t index, uint32_t kinds,
+                         size_t member, const char *field, uint32_t j)
 {
-    static const niff_code ref_code[4] = {NIFF_E_REF_OBJ, NIFF_E_REF_CHAIN_ROOT, NIFF_E_REF_JOINT,
-                                          NIFF_E_REF_EFFECTOR};
-    static const uint32_t kinds[4] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_CHAIN_ROOT_LIST,
-                                      NIFF_TAG_JOINT_LIST, NIFF_TAG_EFFECTOR_LIST};
-    uint32_t id = niff_node_id(c->f, kind, index);
-    if (id != NIFF_NONE) return id;
-    if (kind == NIFF_NONE) {
+    uint32_t bit = niffi_kind_bit(kind);
+    if (bit & kinds & NIFFI_K_NODES) {
+        uint32_t id = niff_node_id(c->f, kind, index);
+        if (id != NIFF_NONE) return id;
+        fail_field(c, niffi_kind_ref(kind), member, field, j, "node index %u out of range",
+                   (unsigned)index);
+        return NIFF_NONE;
+    }
+    if (kind == NIFF_NONE) { /* external where allowed; where not, as unresolvable */
         fail_field(c, NIFF_E_EXTERNAL, member, field, j,
                    "external node (kind 0xffffffff): the evaluator does not resolve external "
                    "references");
         return NIFF_NONE;
     }
-    for (int k = 0; k < 4; k++)
-        if (kind == kinds[k]) {
-            fail_field(c, ref_code[k], member, field, j, "node index %u out of range",
-                       (unsigned)index);
-            return NIFF_NONE;
-        }
-    fail_field(c, NIFF_E_KIND, member, field, j, "kind 0x%08x is not a node list", (unsigned)kind);
+    if (bit & NIFFI_K_NODES) /* a node list, but not one this field may name */
+        fail_field(c, NIFF_E_KIND, member, field, j, "kind %s is not allowed here",
+                   niffi_kind_name(kind));
+    else
+        fail_field(c, NIFF_E_KIND, member, field, j, "kind 0x%08x is not a node list",
+                   (unsigned)kind);
     return NIFF_NONE;
+}
+
+/* The kinds the schema allows for a BY_KIND field of type t. */
+static uint32_t kinds_of(const niffi_type *t, size_t member)
+{
+    const niffi_field *fl = niffi_field_of(t, member);
+    return fl ? fl->kinds : 0;
 }
 
 /* VtxGroup `index`; NULL for NIFF_NONE (no vertices) or on failure. */
@@ -152,6 +161,8 @@ void niffi_compile_check_fw(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint
     const niff_vtx_nv_group *ng;
     set_part(c, &niffi_t_full_weighted_part, p, "full_weighted_part", k);
     uint32_t node = node_ref(c, p->kind_of_transform_node_full, p->transform_node_index_full,
+                             kinds_of(&niffi_t_full_weighted_part,
+                                      offsetof(niff_full_weighted_part, transform_node_index_full)),
                              FIELD_(niff_full_weighted_part, transform_node_index_full), NIFF_NONE);
     vg = vtx_group(c, p->full_weighted_vtx_group_index,
                    FIELD_(niff_full_weighted_part, full_weighted_vtx_group_index), NIFF_NONE);
@@ -184,6 +195,8 @@ void niffi_compile_check_w(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint3
     }
     for (j = 0; j < p->affected_node_num && !c->failed; j++) {
         node_store[j] = node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j],
+                                 kinds_of(&niffi_t_weighted_part,
+                                          offsetof(niff_weighted_part, affected_node_index)),
                                  FIELD_(niff_weighted_part, affected_node_index), j);
         vtx_group(c, p->weight_vtx_group_index[j],
                   FIELD_(niff_weighted_part, weight_vtx_group_index), j);
@@ -222,8 +235,10 @@ void niffi_compile_check_m(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint3
     uint32_t n, nn;
     set_part(c, &niffi_t_morph_part, p, "morph_part", k);
     node_store[0] = node_ref(c, p->kind_of_node0, p->node_index0,
+                             kinds_of(&niffi_t_morph_part, offsetof(niff_morph_part, node_index0)),
                              FIELD_(niff_morph_part, node_index0), NIFF_NONE);
     node_store[1] = node_ref(c, p->kind_of_node1, p->node_index1,
+                             kinds_of(&niffi_t_morph_part, offsetof(niff_morph_part, node_index1)),
                              FIELD_(niff_morph_part, node_index1), NIFF_NONE);
     if (c->failed) return;
     if (!niffi_table_num_ok(p->table_num)) {
