@@ -430,8 +430,8 @@ static void test_morph_part_node_kinds(void)
     uint32_t o0 = niff_add_obj(f, name, NIFF_NONE, NULL, &err);
     uint32_t o1 = niff_add_obj(f, name, o0, NULL, &err);
     uint32_t root = niff_add_chain_root(f, name, o0, &err);
-    uint32_t j0 = niff_add_joint(f, name, NIFF2_1ST_JOINT, 1.0f, NIFF_TAG_CHAIN_ROOT_LIST, root,
-                                 &err);
+    uint32_t j0 =
+        niff_add_joint(f, name, NIFF2_1ST_JOINT, 1.0f, NIFF_TAG_CHAIN_ROOT_LIST, root, &err);
     CHECK_EQ_U32(niff_add_effector(f, name, j0, &err), 0);
     uint32_t env = niff_add_envelope(f, name, &err);
     niff_morph_table t[9];

@@ -9,6 +9,7 @@
 
 #include "format/schema.h"
 #include "niff/build.h"
+#include "rules/rules.h"
 #include "util/error.h"
 
 /* Sets *err (the path is printf-style) and returns NIFF_NONE. */
@@ -32,6 +33,17 @@ static inline int in_range(uint32_t index, uint32_t num)
 static inline int none_or_in_range(uint32_t index, uint32_t num)
 {
     return index == NIFF_NONE || index < num;
+}
+/* The same against the list a REF_* code names, its count from the
+ * schema's target table (rules/links.c). */
+static inline int ref_ok(const niff_file *f, niff_code ref, uint32_t index)
+{
+    return niffi_link_check(f, ref, 0, index) == NIFFI_LINK_OK;
+}
+static inline int ref_or_none_ok(const niff_file *f, niff_code ref, uint32_t index)
+{
+    niffi_link_state s = niffi_link_check(f, ref, NIFFI_LINK_NONE_OK, index);
+    return s == NIFFI_LINK_OK || s == NIFFI_LINK_ABSENT;
 }
 
 int niffi_build_name_ok(const niff_file *f, uint32_t name_index);

@@ -60,35 +60,29 @@ int niffi_build_model_ok(const niff_file *f, int needs_niff2, niff_error *err)
 
 int niffi_build_name_ok(const niff_file *f, uint32_t name_index)
 {
-    return in_range(name_index, f->name_list.name_num);
+    return ref_ok(f, NIFF_E_REF_NAME, name_index);
 }
 
 /* Elements in the list a kind_of_* word names (0 for other kinds). */
 uint32_t niffi_build_node_list_num(const niff_file *f, uint32_t kind)
 {
-    switch (kind) {
-    case NIFF_TAG_OBJ_LIST: return f->obj_list.obj_num;
-    case NIFF_TAG_CHAIN_ROOT_LIST: return f->chain_root_list.chain_root_num;
-    case NIFF_TAG_JOINT_LIST: return f->joint_list.joint_num;
-    case NIFF_TAG_EFFECTOR_LIST: return f->effector_list.effector_num;
-    default: return 0;
-    }
+    return niffi_kind_bit(kind) & NIFFI_K_NODES ? niffi_target_count(f, niffi_kind_ref(kind)) : 0;
 }
 
 /* The member of `g` that names no group of its list, or NULL. The names
  * lack the prefix of the structure (full_weighted_, weight_, morph_). */
 const char *niffi_build_bad_group(const niff_file *f, const niff_groups *g)
 {
-    if (!none_or_in_range(g->vtx_group_index, f->vtx_list.vtx_group_num)) return "vtx_group_index";
-    if (!none_or_in_range(g->vtx_nv_group_index, f->vector_list.vtx_nv_group_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_VTX_GROUP, g->vtx_group_index)) return "vtx_group_index";
+    if (!ref_or_none_ok(f, NIFF_E_REF_VTX_NV_GROUP, g->vtx_nv_group_index))
         return "vtx_nv_group_index";
-    if (!none_or_in_range(g->tri_nv_group_index, f->vector_list.tri_nv_group_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_TRI_NV_GROUP, g->tri_nv_group_index))
         return "tri_nv_group_index";
-    if (!none_or_in_range(g->vtx_color_group_index, f->color_list.vtx_color_group_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_VTX_COLOR_GROUP, g->vtx_color_group_index))
         return "vtx_color_group_index";
-    if (!none_or_in_range(g->tri_color_group_index, f->color_list.tri_color_group_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_TRI_COLOR_GROUP, g->tri_color_group_index))
         return "tri_color_group_index";
-    if (!none_or_in_range(g->st_group_index, f->st_list.st_group_num)) return "st_group_index";
+    if (!ref_or_none_ok(f, NIFF_E_REF_ST_GROUP, g->st_group_index)) return "st_group_index";
     return NULL;
 }
 

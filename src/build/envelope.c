@@ -12,7 +12,7 @@
 static niff_envelope *envelope_at(niff_file *f, uint32_t envelope, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 1, err)) return NULL;
-    if (!in_range(envelope, f->envelope_list.envelope_num)) {
+    if (!ref_ok(f, NIFF_E_REF_ENVELOPE, envelope)) {
         niffi_build_fail_arg(err, "no such Envelope", "EnvelopeList.envelope[%u]", envelope);
         return NULL;
     }
@@ -93,8 +93,7 @@ static const char *bad_weighted_node(const niff_file *f, const niff_weighted_nod
     *prefix = "";
     if (!in_range(n->affected_node_index, niffi_build_node_list_num(f, n->kind_of_affected_node)))
         return "affected_node_index";
-    if (!in_range(n->weight_group_index, f->weight_list.weight_group_num))
-        return "weight_group_index";
+    if (!ref_ok(f, NIFF_E_REF_WEIGHT_GROUP, n->weight_group_index)) return "weight_group_index";
     *prefix = "weight_";
     return bad;
 }
@@ -148,7 +147,7 @@ uint32_t niff_add_weighted_part(niff_file *f, uint32_t envelope, uint32_t name_i
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT, "no such name", path, envelope, index,
                                 "weighted_part_name_index");
-    if (!none_or_in_range(weight_st_group_index, f->st_list.st_group_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_ST_GROUP, weight_st_group_index))
         return niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT, "no such StGroup", path, envelope,
                                 index, "weight_st_group_index");
     if (affected_node_num && !node)
@@ -253,7 +252,7 @@ uint32_t niff_add_morph_part(niff_file *f, uint32_t envelope, uint32_t name_inde
         bad = "node_index0";
     else if (!morph_node_ok(f, kind_of_node1, node_index1))
         bad = "node_index1";
-    else if (!none_or_in_range(morph_st_group_index, f->st_list.st_group_num))
+    else if (!ref_or_none_ok(f, NIFF_E_REF_ST_GROUP, morph_st_group_index))
         bad = "morph_st_group_index";
     else if (!niffi_table_num_ok(table_num) || !table)
         bad = "table_num";

@@ -43,11 +43,9 @@ uint32_t niff_add_mat(niff_file *f, uint32_t name_index, const niff_color *prim,
  * this version cannot have. */
 static int64_t geometry_num(const niff_file *f, uint32_t kind)
 {
-    if (kind == NIFF_TAG_TRI_GROUP) return f->tri_list.tri_group_num;
-    if (!niffi_is_niff2(f)) return -1;
-    if (kind == NIFF_TAG_ENVELOPE) return f->envelope_list.envelope_num;
-    if (kind == NIFF_TAG_CLUSTER_SHAPE) return f->cluster_list.cluster_shape_num;
-    return -1;
+    if (!(niffi_kind_bit(kind) & NIFFI_K_GEOMETRY)) return -1;
+    if (kind != NIFF_TAG_TRI_GROUP && !niffi_is_niff2(f)) return -1; /* NIFF 1.0: TriGroups */
+    return niffi_target_count(f, niffi_kind_ref(kind));
 }
 
 uint32_t niff_add_shape(niff_file *f, uint32_t name_index, uint32_t obj,
@@ -61,7 +59,7 @@ uint32_t niff_add_shape(niff_file *f, uint32_t name_index, uint32_t obj,
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name", "ShapeList.shape[%u].shape_name_index",
                                     index);
-    if (!none_or_in_range(obj, f->obj_list.obj_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_OBJ, obj))
         return niffi_build_fail_arg(err, "no such Obj", "ObjList.obj[%u].obj_shape_link", obj);
     if (geometry < 0)
         return niffi_build_fail_arg(err, "not a geometry kind of this NIFF version",
@@ -69,7 +67,7 @@ uint32_t niff_add_shape(niff_file *f, uint32_t name_index, uint32_t obj,
     if (shape_tri_link >= geometry)
         return niffi_build_fail_arg(err, "no such geometry", "ShapeList.shape[%u].shape_tri_link",
                                     index);
-    if (!none_or_in_range(shape_mat_link, f->mat_list.mat_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_MAT, shape_mat_link))
         return niffi_build_fail_arg(err, "no such Mat", "ShapeList.shape[%u].shape_mat_link",
                                     index);
     APPEND_(f, l->shape, l->shape_num, "ShapeList.shape", err);
@@ -108,9 +106,9 @@ uint32_t niff_add_part(niff_file *f, uint32_t name_index, uint32_t shape, uint32
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name", "PartList.part[%u].part_name_index",
                                     index);
-    if (!in_range(shape, f->shape_list.shape_num))
+    if (!ref_ok(f, NIFF_E_REF_SHAPE, shape))
         return niffi_build_fail_arg(err, "no such Shape", "ShapeList.shape[%u]", shape);
-    if (mat_index != NIFF_USE_SHAPE_MAT && !in_range(mat_index, f->mat_list.mat_num))
+    if (mat_index != NIFF_USE_SHAPE_MAT && !ref_ok(f, NIFF_E_REF_MAT, mat_index))
         return niffi_build_fail_arg(err, "no such Mat", "PartList.part[%u].mat_index", index);
     niff_shape *s = &f->shape_list.shape[shape];
     for (uint32_t i = 0; tri_index && i < part_tri_num; i++)
@@ -176,7 +174,7 @@ uint32_t niff_add_tex(niff_file *f, uint32_t name_index, uint32_t tex_img, uint3
     uint32_t index = l->tex_num;
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name", "TexList.tex[%u].tex_name_index", index);
-    if (!in_range(tex_img, f->tex_img_list.tex_img_num))
+    if (!ref_ok(f, NIFF_E_REF_TEX_IMG, tex_img))
         return niffi_build_fail_arg(err, "no such TexImg",
                                     "TexList.tex[%u].tex_data_area.tex_img_index", index);
     size_t bytes;
@@ -218,9 +216,9 @@ static void use_tex0(uint32_t *color, uint32_t *alpha)
 uint32_t niff_add_mat_tex(niff_file *f, uint32_t mat, uint32_t tex, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 0, err)) return NIFF_NONE;
-    if (!in_range(mat, f->mat_list.mat_num))
+    if (!ref_ok(f, NIFF_E_REF_MAT, mat))
         return niffi_build_fail_arg(err, "no such Mat", "MatList.mat[%u]", mat);
-    if (!in_range(tex, f->tex_list.tex_num))
+    if (!ref_ok(f, NIFF_E_REF_TEX, tex))
         return niffi_build_fail_arg(err, "no such Tex", "MatList.mat[%u].tex_index", mat);
     niff_mat *m = &f->mat_list.mat[mat];
     if (m->tex_num >= NIFF_MAT_TEX_MAX)
@@ -310,7 +308,7 @@ int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t
                                 const uint32_t *vtx_nv_group_index, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 0, err)) return -1;
-    if (!in_range(tri_group, f->tri_list.tri_group_num)) {
+    if (!ref_ok(f, NIFF_E_REF_TRI_GROUP, tri_group)) {
         niffi_build_fail_arg(err, "no such TriGroup", "TriList.tri_group[%u]", tri_group);
         return -1;
     }
@@ -334,8 +332,7 @@ int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t
             return -1;
         }
         uint32_t v = vtx_group_index[k];
-        if (!in_range(v, f->vtx_list.vtx_group_num) ||
-            f->vtx_list.vtx_group[v].vtx_num != vtx_num) {
+        if (!ref_ok(f, NIFF_E_REF_VTX_GROUP, v) || f->vtx_list.vtx_group[v].vtx_num != vtx_num) {
             niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT,
                              "not a VtxGroup of the TriGroup's vertex count",
                              "TriList.tri_group[%u].vtx_group_index[%u]", tri_group, k);
@@ -343,7 +340,7 @@ int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t
         }
         if (!vtx_nv_group_index) continue;
         uint32_t n = vtx_nv_group_index[k];
-        if (!in_range(n, f->vector_list.vtx_nv_group_num) ||
+        if (!ref_ok(f, NIFF_E_REF_VTX_NV_GROUP, n) ||
             f->vector_list.vtx_nv_group[n].vtx_nv_num != nv_num) {
             niffi_build_fail(err, NIFF_E_INVALID_ARGUMENT,
                              "not a VtxNvGroup of the TriGroup's normal count",
@@ -364,7 +361,7 @@ int niff_set_tri_group_vtx_keys(niff_file *f, uint32_t tri_group, const uint32_t
 uint32_t niff_add_tri(niff_file *f, uint32_t tri_group, const niff_tri *tri, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 0, err)) return NIFF_NONE;
-    if (!in_range(tri_group, f->tri_list.tri_group_num))
+    if (!ref_ok(f, NIFF_E_REF_TRI_GROUP, tri_group))
         return niffi_build_fail_arg(err, "no such TriGroup", "TriList.tri_group[%u]", tri_group);
     niff_tri_group *g = &f->tri_list.tri_group[tri_group];
     uint32_t vtx_num = niffi_build_vtx_num_of(f, g->vtx.group_index[0]);

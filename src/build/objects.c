@@ -95,7 +95,7 @@ uint32_t niff_add_obj(niff_file *f, uint32_t name_index, uint32_t parent, const 
     uint32_t index = l->obj_num;
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name", "ObjList.obj[%u].obj_name_index", index);
-    if (!none_or_in_range(parent, l->obj_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_OBJ, parent))
         return niffi_build_fail_arg(err, "no such parent Obj", "ObjList.obj[%u].obj_parent_link",
                                     index);
     if (parent != NIFF_NONE && l->obj[parent].obj_child_num >= NIFF_OBJ_CHILD_MAX)
@@ -128,7 +128,7 @@ uint32_t niff_add_chain_root(niff_file *f, uint32_t name_index, uint32_t obj, ni
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name",
                                     "ChainRootList.chain_root[%u].chain_root_name_index", index);
-    if (!none_or_in_range(obj, f->obj_list.obj_num))
+    if (!ref_or_none_ok(f, NIFF_E_REF_OBJ, obj))
         return niffi_build_fail_arg(err, "no such Obj", "ObjList.obj[%u].obj_chain_root_link", obj);
     APPEND_(f, l->chain_root, l->chain_root_num, "ChainRootList.chain_root", err);
     if (obj != NIFF_NONE) {
@@ -180,7 +180,7 @@ uint32_t niff_add_effector(niff_file *f, uint32_t name_index, uint32_t joint, ni
     if (!niffi_build_name_ok(f, name_index))
         return niffi_build_fail_arg(err, "no such name",
                                     "EffectorList.effector[%u].effector_name_index", index);
-    if (!in_range(joint, f->joint_list.joint_num))
+    if (!ref_ok(f, NIFF_E_REF_JOINT, joint))
         return niffi_build_fail_arg(err, "no such Joint", "JointList.joint[%u].effector_index",
                                     joint);
     APPEND_(f, l->effector, l->effector_num, "EffectorList.effector", err);
@@ -197,7 +197,7 @@ uint32_t niff_add_ik_obj(niff_file *f, uint32_t kind, uint32_t node_index, uint3
                          niff_error *err)
 {
     if (!niffi_build_model_ok(f, 1, err)) return NIFF_NONE;
-    if (!in_range(obj, f->obj_list.obj_num))
+    if (!ref_ok(f, NIFF_E_REF_OBJ, obj))
         return niffi_build_fail_arg(err, "no such Obj", "ObjList.obj[%u]", obj);
     if (kind == NIFF_TAG_OBJ_LIST || !in_range(node_index, niffi_build_node_list_num(f, kind)))
         return niffi_build_fail_arg(err, "no such ChainRoot, Joint or Effector",
@@ -226,7 +226,7 @@ uint32_t niff_add_ik_obj(niff_file *f, uint32_t kind, uint32_t node_index, uint3
 static niff_anim_group *anim_group_at(niff_file *f, uint32_t anim_group, niff_error *err)
 {
     if (!niffi_build_model_ok(f, 1, err)) return NULL;
-    if (!in_range(anim_group, f->anim_list.anim_group_num)) {
+    if (!ref_ok(f, NIFF_E_REF_ANIM_GROUP, anim_group)) {
         niffi_build_fail_arg(err, "no such AnimGroup", "AnimList.anim_group[%u]", anim_group);
         return NULL;
     }

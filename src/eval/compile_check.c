@@ -194,10 +194,10 @@ void niffi_compile_check_w(compile_ctx *c, uint32_t k, niff_eval_part *ep, uint3
         return;
     }
     for (j = 0; j < p->affected_node_num && !c->failed; j++) {
-        node_store[j] = node_ref(c, p->kind_of_affected_node[j], p->affected_node_index[j],
-                                 kinds_of(&niffi_t_weighted_part,
-                                          offsetof(niff_weighted_part, affected_node_index)),
-                                 FIELD_(niff_weighted_part, affected_node_index), j);
+        node_store[j] = node_ref(
+            c, p->kind_of_affected_node[j], p->affected_node_index[j],
+            kinds_of(&niffi_t_weighted_part, offsetof(niff_weighted_part, affected_node_index)),
+            FIELD_(niff_weighted_part, affected_node_index), j);
         vtx_group(c, p->weight_vtx_group_index[j],
                   FIELD_(niff_weighted_part, weight_vtx_group_index), j);
         nv_group(c, p->weight_vtx_nv_group_index[j],

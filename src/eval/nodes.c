@@ -6,19 +6,18 @@
 #include "niff/eval.h"
 
 #include "eval/pose_internal.h"
+#include "rules/rules.h"
 
-static const uint32_t kind_tag[NIFFI_KIND_NUM] = {NIFF_TAG_OBJ_LIST, NIFF_TAG_CHAIN_ROOT_LIST,
-                                                  NIFF_TAG_JOINT_LIST, NIFF_TAG_EFFECTOR_LIST};
+/* NIFFI_KIND_OBJ .. NIFFI_KIND_EFFECTOR are the first four kinds of the
+ * schema's kind table (niffi_kinds: Obj, ChainRoot, Joint, Effector), which
+ * gives each one's tag and list. */
+#define kind_tag(k) (niffi_kinds[k].tag)
 static const char *const kind_word[NIFFI_KIND_NUM] = {"obj", "chain_root", "joint", "effector"};
 
 uint32_t niffi_list_num(const niff_file *f, int kind)
 {
-    switch (kind) {
-    case NIFFI_KIND_OBJ: return f->obj_list.obj_num;
-    case NIFFI_KIND_CHAIN_ROOT: return f->chain_root_list.chain_root_num;
-    case NIFFI_KIND_JOINT: return f->joint_list.joint_num;
-    default: return f->effector_list.effector_num;
-    }
+    return niffi_target_count(
+        f, niffi_kinds[(unsigned)kind < NIFFI_KIND_NUM ? kind : NIFFI_KIND_EFFECTOR].ref);
 }
 
 int niffi_split_id(const niff_file *f, uint32_t node, uint32_t *index)
@@ -60,7 +59,7 @@ uint32_t niff_node_id(const niff_file *f, uint32_t kind, uint32_t index)
     uint32_t base = 0;
     for (int k = 0; k < NIFFI_KIND_NUM; k++) {
         uint32_t n = niffi_list_num(f, k);
-        if (kind == kind_tag[k]) return index < n ? base + index : NIFF_NONE;
+        if (kind == kind_tag(k)) return index < n ? base + index : NIFF_NONE;
         base += n;
     }
     return NIFF_NONE;
@@ -71,7 +70,7 @@ uint32_t niff_node_kind(const niff_file *f, uint32_t node, uint32_t *index)
     uint32_t i = 0;
     int k = niffi_split_id(f, node, &i);
     if (index) *index = i;
-    return k < 0 ? NIFF_NONE : kind_tag[k];
+    return k < 0 ? NIFF_NONE : kind_tag(k);
 }
 
 const char *niff_node_kind_name(const niff_file *f, uint32_t node)
@@ -115,7 +114,7 @@ uint32_t niff_node_find(const niff_file *f, const char *spec)
                 if (*p < '0' || *p > '9' || v > (UINT32_MAX - 9u) / 10u) return NIFF_NONE;
                 v = v * 10u + (uint32_t)(*p - '0');
             }
-            return niff_node_id(f, kind_tag[k], v);
+            return niff_node_id(f, kind_tag(k), v);
         }
     }
     for (uint32_t id = 0; id < n; id++)
