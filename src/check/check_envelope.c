@@ -28,6 +28,11 @@ typedef struct env_ctx {
     part_groups *fwp, *wp, *mp;
     unsigned reads; /* NIFFI_READS_*: what the Mats of the Envelope's Shapes read */
     uint32_t r10_num, r10_tri, r10_vtx;
+    /* the names diagnostics use, made when the kind or part changes (not
+     * per vertex): "WeightedParts in Envelope 0", "WeightedPart 3" */
+    char what[64], owner[64];
+    int what_set, owner_set;
+    uint32_t what_kind, owner_kind, owner_index;
 } env_ctx;
 
 static void groups_init(part_groups *g)
@@ -168,9 +173,11 @@ static part_groups *part_ref(env_ctx *x, const niffi_at *at, size_t km, const ch
     uint32_t n = kind == NIFF_TAG_FULL_WEIGHTED_PART ? e->full_weighted_part_num
                  : kind == NIFF_TAG_WEIGHTED_PART    ? e->weighted_part_num
                                                      : e->morph_part_num;
-    char what[64];
-    snprintf(what, sizeof what, "%ss in Envelope %u", kind_word(kind), x->index);
-    if (!niffi_check_ref_n(x->c, at, im, in, NIFF_NONE, index, NIFF_E_REF_ENVELOPE_PART, n, what,
+    if (!x->what_set || x->what_kind != kind) {
+        snprintf(x->what, sizeof x->what, "%ss in Envelope %u", kind_word(kind), x->index);
+        x->what_set = 1, x->what_kind = kind;
+    }
+    if (!niffi_check_ref_n(x->c, at, im, in, NIFF_NONE, index, NIFF_E_REF_ENVELOPE_PART, n, x->what,
                            0))
         return NULL;
     part_groups *g = kind == NIFF_TAG_FULL_WEIGHTED_PART ? &x->fwp[index]
@@ -189,7 +196,7 @@ static part_groups *part_ref(env_ctx *x, const niffi_at *at, size_t km, const ch
 static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_envelope_vtx *v,
                                   uint32_t t, uint32_t j)
 {
-    char owner[64], b[16];
+    char b[16];
     part_groups *g = part_ref(x, va, VTX_F(kind_of_envelope_part), v->kind_of_envelope_part,
                               VTX_F(envelope_part_index), v->envelope_part_index);
     if (!g) return NULL;
@@ -197,8 +204,14 @@ static const part_groups *env_vtx(env_ctx *x, const niffi_at *va, const niff_env
     /* per-node groups (and table entries) are aligned, or an alignment error
      * says so: an index any of them holds is not reported again */
     int multi = v->kind_of_envelope_part != NIFF_TAG_FULL_WEIGHTED_PART;
-    snprintf(owner, sizeof owner, "%s %u", kind_word(v->kind_of_envelope_part),
-             v->envelope_part_index);
+    if (!x->owner_set || x->owner_kind != v->kind_of_envelope_part ||
+        x->owner_index != v->envelope_part_index) {
+        snprintf(x->owner, sizeof x->owner, "%s %u", kind_word(v->kind_of_envelope_part),
+                 v->envelope_part_index);
+        x->owner_set = 1, x->owner_kind = v->kind_of_envelope_part;
+        x->owner_index = v->envelope_part_index;
+    }
+    const char *owner = x->owner;
     /* colours and ST no Mat of the Envelope reads: W0453 / W0456 */
     niff_code st = niffi_index_code(x->reads, NIFFI_READS_ST, NIFF_E_ENV_VTX_INDEX);
     niff_code color = niffi_index_code(x->reads, NIFFI_READS_VTX_COLOR, NIFF_E_ENV_VTX_INDEX);
