@@ -790,6 +790,46 @@ static void test_curves(void)
     niff_free(f);
 }
 
+/* ---- shape animation: AGEO + VTXI ----------------------------------------- */
+
+/* ../shared/models/AnimatedMorphCube.glb imported (two blend shapes: 127
+ * TriGroup shape keys, 30 a second) is a VTXI under an AGEO; it must draw
+ * as niff pose blends it at frames and half frames. Needs the CLI with
+ * Assimp. */
+static void test_shape_anim(void)
+{
+    if (!have_tools()) SKIP("qemu-mips, python3 or ../shared/nvf absent (or an emulated run)");
+    const char *model = NIFF_SHARED_DIR "/models/AnimatedMorphCube.glb";
+    if (access(model, R_OK) != 0) SKIP_SHARED("models/AnimatedMorphCube.glb is absent");
+    if (NIFF_CLI_PATH[0] == '\0') SKIP("no CLI");
+    char out[600], cmd[1400];
+    snprintf(out, sizeof out, "%s/morph.niff", tmpdir);
+    snprintf(cmd, sizeof cmd, "%s import '%s' -o '%s' >'%s.err' 2>&1", NIFF_CLI_PATH, model, out,
+             out);
+    int rc = system(cmd);
+    snprintf(cmd, sizeof cmd, "grep -q 'without Assimp' '%s.err'", out);
+    int no_assimp = rc != 0 && system(cmd) == 0;
+    snprintf(cmd, sizeof cmd, "%s.err", out);
+    unlink(cmd);
+    if (no_assimp) SKIP("niff built without Assimp");
+    CHECK_EQ_INT(rc, 0);
+    niff_file *f = read_path(out);
+    unlink(out);
+    CHECK(f != NULL);
+    if (!f) return;
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    CHECK_EQ_U32(chunk_count(&r, "VTXI"), 1);
+    CHECK_EQ_U32(chunk_count(&r, "AGEO"), 1);
+    CHECK_EQ_U32(chunk_count(&r, "GEOM"), 0);
+    CHECK_EQ_U32(r.last_frame, 126);
+    niff_nvf_result_free(&r);
+    case_file cf = {"import/AnimatedMorphCube.glb", 0, NIFF_E_OK, 0};
+    judge_file(cf.path, f, &cf, 1, NULL);
+    niff_free(f);
+}
+
 /* ---- cameras --------------------------------------------------------------- */
 
 /* The lines of `cmd`'s output that contain `want`, concatenated. */
@@ -1042,6 +1082,7 @@ int main(void)
     RUN(test_blend_note);
     RUN(test_camera);
     RUN(test_curves);
+    RUN(test_shape_anim);
     rmdir(tmpdir);
     return test_summary();
 }

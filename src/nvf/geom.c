@@ -353,7 +353,7 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
     uint32_t *order = niffi_calloc(c->al, tn * 3 + 1, sizeof *order);
     niffi_n64_batch *batch = niffi_calloc(c->al, tn + 1, sizeof *batch);
     uint8_t *tri_slot = niffi_calloc(c->al, tn * 3 + 1, 1);
-    uint32_t result = NIFF_NONE;
+    uint32_t result = NIFF_NONE, vtxi = NIFF_NONE;
     niffi_n64_loads loads;
     if (!slot || !order || !batch || !tri_slot) {
         nvf_fail(c, NIFF_E_OUT_OF_MEMORY, NULL, "out of memory");
@@ -377,13 +377,57 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
                 tri_slot[3 * (size_t)t + (size_t)k] =
                     (uint8_t)slot[pr->index[3 * (size_t)t + (size_t)k]];
     }
-    result = nvfo_begin(&c->out, "GEOM", name);
-    nvfo_u32(&c->out, NVF_SEGMENT_VTX);
-    nvfo_u32(&c->out, vn);
-    for (uint32_t i = 0; i < vn; i++) {
-        nvf_vtx v;
-        if (make_vtx(c, m, vm, order[i], tw, th, &v)) goto done;
-        nvf_put_vtx(c, &v);
+    if (m->key_num) {
+        /* shape-animated: VTXI (a table per key, linear between, as the
+         * view blends them) under an AGEO whose time is FLOT " time" */
+        char vname[220];
+        snprintf(vname, sizeof vname, "%s", name);
+        char *dot = strrchr(vname, '.');
+        if (dot) snprintf(dot, sizeof vname - (size_t)(dot - vname), ".VTXI");
+        vtxi = nvfo_begin(&c->out, "VTXI", vname);
+        nvfo_u32(&c->out, NVF_SEGMENT_VTX);
+        int normals = m->key[0].normal != NULL && vm->lit;
+        for (int table = 0; table < 3; table++) {
+            uint32_t num = table == 0 || (table == 1 && normals) ? m->key_num : 1;
+            nvfo_u16(&c->out, num > 1 ? NVF_VTXI_LINEAR : NVF_VTXI_CONSTANT);
+            nvfo_u16(&c->out, num);
+            nvfo_u16(&c->out, vn);
+            for (uint32_t k = 0; k < num; k++) {
+                const niff_view_shape_key *key = &m->key[k];
+                nvfo_f32(&c->out, key->frame * c->res->time_per_frame);
+                for (uint32_t i = 0; i < vn; i++) {
+                    nvf_vtx v;
+                    uint32_t vi = order[i];
+                    const float *nrm = key->normal ? &key->normal[3 * (size_t)vi]
+                                       : m->normal ? &m->normal[3 * (size_t)vi]
+                                                   : NULL;
+                    if (nvf_vtx14(c, m, vm, vi, &key->position[3 * (size_t)vi], nrm, tw, th, &v))
+                        goto done;
+                    if (table == 0) {
+                        nvfo_s16(&c->out, v.x);
+                        nvfo_s16(&c->out, v.y);
+                        nvfo_s16(&c->out, v.z);
+                    } else if (table == 1) {
+                        nvfo_raw(&c->out, v.cn, 4);
+                    } else {
+                        nvfo_s16(&c->out, v.s);
+                        nvfo_s16(&c->out, v.t);
+                    }
+                }
+            }
+        }
+        nvfo_u16(&c->out, vn);
+        for (uint32_t i = 0; i < vn; i++)
+            for (int k = 0; k < 3; k++) nvfo_u16(&c->out, i);
+    } else {
+        result = nvfo_begin(&c->out, "GEOM", name);
+        nvfo_u32(&c->out, NVF_SEGMENT_VTX);
+        nvfo_u32(&c->out, vn);
+        for (uint32_t i = 0; i < vn; i++) {
+            nvf_vtx v;
+            if (make_vtx(c, m, vm, order[i], tw, th, &v)) goto done;
+            nvf_put_vtx(c, &v);
+        }
     }
     uint32_t groups = 0;
     for (uint32_t b = 0; b < loads.batches; b++)
@@ -406,6 +450,17 @@ static uint32_t geometry(nvf_cv *c, const niff_view_mesh *m, uint32_t pi, const 
         }
     }
     nvfo_end(&c->out);
+    if (vtxi != NIFF_NONE) {
+        char aname[220];
+        snprintf(aname, sizeof aname, "%s", name);
+        char *dot = strrchr(aname, '.');
+        if (dot) snprintf(dot, sizeof aname - (size_t)(dot - aname), ".AGEO");
+        result = nvfo_begin(&c->out, "AGEO", aname);
+        nvfo_u32(&c->out, vtxi);
+        nvfo_f32(&c->out, 0.0f);
+        nvfo_end(&c->out);
+        nvfo_ref_add(&c->out, 0, 1, result, 0, 0, c->flot_time, 0, 0);
+    }
 done:
     niffi_free(c->al, slot);
     niffi_free(c->al, order);
@@ -451,10 +506,16 @@ static void shap(nvf_cv *c, const char *name, const niff_view_material *vm, uint
 static float precision(nvf_cv *c, const niff_view_mesh *m)
 {
     float most = c->max_scale[m->obj], k = 1.0f, extent = 0.0f;
-    if (m->geometry_kind != NIFF_TAG_TRI_GROUP || !(most > 1.0001f)) return 1.0f;
-    while (k < most && k < 1024.0f) k *= 2.0f;
+    if (m->geometry_kind != NIFF_TAG_TRI_GROUP || (!(most > 1.0001f) && !m->key_num)) return 1.0f;
+    /* a shape-animated one (VTXI) as finely as s16 allows over all its keys:
+     * the runtime blends its tables in whole s16 units (tested with nvfrun:
+     * tables one unit apart hold between keys) */
+    while ((k < most || m->key_num) && k < 1024.0f) k *= 2.0f;
     for (size_t i = 0; i < 3 * (size_t)m->vtx_num; i++)
         if (fabsf(m->position[i]) > extent) extent = fabsf(m->position[i]);
+    for (uint32_t q = 0; q < m->key_num; q++)
+        for (size_t i = 0; i < 3 * (size_t)m->vtx_num; i++)
+            if (fabsf(m->key[q].position[i]) > extent) extent = fabsf(m->key[q].position[i]);
     while (k > 1.0f && extent * c->o.scale * k > (float)NIFFI_N64_S16_MAX) k /= 2.0f;
     return k;
 }

@@ -130,10 +130,16 @@ static void refuse_unsupported(nvf_cv *c)
                 return;
             }
         }
-        if (m->key_num) {
+        if (m->key_num && m->geometry_kind != NIFF_TAG_TRI_GROUP) {
             nvf_fail(c, NIFF_E_NVF_SHAPE_ANIM, path,
-                     "Shape %u's TriGroup is shape-animated: AGEO/VTXI are not written yet",
+                     "Shape %u: shape animation of an envelope has no NVF chunk (AGEO/VTXI "
+                     "take static vertex groups)",
                      (unsigned)m->shape);
+            return;
+        }
+        if (m->key_num > 0xffffu) {
+            nvf_fail(c, NIFF_E_NVF_LIMIT, path, "Shape %u: %u shape keys (VTXI counts 65535)",
+                     (unsigned)m->shape, (unsigned)m->key_num);
             return;
         }
     }

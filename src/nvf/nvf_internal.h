@@ -33,6 +33,8 @@
 #define NVF_TEX_FILTER_BILERP 1u
 #define NVF_TEX_CLAMP         2u
 #define NVF_TEX_MIRROR        1u
+#define NVF_VTXI_CONSTANT     0u /* a VTXI table's interpolation */
+#define NVF_VTXI_LINEAR       1u
 #define NVF_PCAM_ALL_GROUPS   0xffffffffu /* a PCAM's group mask: every SHAP group */
 
 /* The writer's state. */
