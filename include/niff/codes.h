@@ -46,7 +46,7 @@
     X(NVF_RANGE, 901, ERROR, "coordinate outside the NVF s16 range at this scale")        \
     X(NVF_ENVELOPE, 902, ERROR, "the NVF writer cannot express this envelope")            \
     X(NVF_IK, 903, ERROR, "the NVF writer cannot express this IK chain")                  \
-    X(NVF_SHAPE_ANIM, 904, ERROR, "NVF writer: shape animation of an envelope")          \
+    X(NVF_SHAPE_ANIM, 904, ERROR, "NVF writer: shape animation of an envelope")           \
     X(NVF_BILLBOARD, 905, ERROR, "NVF has no billboard node")                             \
     X(NVF_ROTATION, 906, ERROR, "NVF writer: this rotation channel")                      \
     X(NVF_CONSTRAINT, 907, ERROR, "the NVF writer cannot express this constraint")        \
