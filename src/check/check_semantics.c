@@ -157,6 +157,26 @@ static uint16_t record_key_member(const niffi_type *t)
     return NIFFI_NO_MEMBER;
 }
 
+/* The latest frame of the group's KEY Anims and channel keys (0: none). */
+static uint32_t last_key_frame(const niff_anim_group *g)
+{
+    uint32_t last = 0;
+    for (uint32_t a = 0; a < g->anim_num; a++)
+        if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY && g->anim[a].key > last)
+            last = g->anim[a].key;
+    for (const niffi_field *fd = niffi_t_anim_group.fields; fd->kind != NIFFI_END; fd++) {
+        if (fd->kind != NIFFI_RECS) continue;
+        const uint8_t *arr = *(const uint8_t *const *)niffi_member(g, fd->member);
+        uint16_t km = record_key_member(fd->type);
+        uint32_t cnt = niffi_field_count(fd, g);
+        for (uint32_t j = 0; arr && km != NIFFI_NO_MEMBER && j < cnt; j++) {
+            uint32_t frame = niffi_get_u32(arr + (size_t)j * fd->type->struct_size, km);
+            if (frame > last) last = frame;
+        }
+    }
+    return last;
+}
+
 /* W0607: a key far beyond the AnimGroup's other keys (one frame set to
  * 0x7fffffff made a 68 KB file a 300 MB glTF, every frame sampled). The
  * group's keys are its KEY Anims and the keys of its NIFF 2.0 channel key
@@ -168,6 +188,10 @@ static void key_frames(niffi_check *c)
     const niffi_field *fields = niffi_t_anim_group.fields;
     for (uint32_t i = 0; i < f->anim_list.anim_group_num; i++) {
         const niff_anim_group *g = &f->anim_list.anim_group[i];
+        /* keys no later than the limit cannot be far from anything (every
+         * gap counts from frame 0 at least): one pass, no sort, for nearly
+         * every file (a mocap clip has ~465,000 keys) */
+        if (last_key_frame(g) <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
         size_t total = g->anim_num;
         for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++)
             if (fd->kind == NIFFI_RECS) total += niffi_field_count(fd, g);
