@@ -108,17 +108,28 @@ static void test_every_word_cube(void)
     sweep("cube_niff1", make_cube_niff1, 1);
 }
 
-/* Truncations at every word boundary: reader diagnostics, never a crash. */
-static void test_truncated(void)
+/* The arm example's bytes (the model too, when `model` is not NULL). */
+static uint8_t *arm_bytes(niff_file **model, size_t *size)
 {
     niff_error err;
     niff_file *f = make_arm(&err);
-    CHECK(f != NULL);
-    if (!f) return;
     uint8_t *data = NULL;
+    *size = 0;
+    CHECK(f != NULL);
+    if (f) CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, size, &err), 0);
+    if (model && data)
+        *model = f;
+    else
+        niff_free(f);
+    return data;
+}
+
+/* Truncations at every word boundary: reader diagnostics, never a crash. */
+static void test_truncated(void)
+{
     size_t size = 0;
-    CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, &size, &err), 0);
-    niff_free(f);
+    uint8_t *data = arm_bytes(NULL, &size);
+    if (!data) return;
     for (size_t n = 0; n < size; n += 4) {
         niff_check_result r;
         int rc = niff_check_memory(data, n, NULL, &r);
@@ -154,12 +165,10 @@ static void big_free(void *user, void *ptr)
 static void test_file_size_is_no_promise(void)
 {
     niff_error err;
-    niff_file *f = make_arm(&err);
-    CHECK(f != NULL);
-    if (!f) return;
-    uint8_t *data = NULL;
+    niff_file *f = NULL;
     size_t size = 0;
-    CHECK_EQ_INT(niffi_write_buffer(f, 0, NULL, &data, &size, &err), 0);
+    uint8_t *data = arm_bytes(&f, &size);
+    if (!data) return;
     const uint32_t lies[] = {0x80001618u, 0xfffffff0u, 0xffffffffu, 0x01000000u};
     for (size_t i = 0; i < sizeof lies / sizeof lies[0]; i++) {
         f->file_header.file_size = lies[i];

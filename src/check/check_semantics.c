@@ -157,24 +157,32 @@ static uint16_t record_key_member(const niffi_type *t)
     return NIFFI_NO_MEMBER;
 }
 
-/* The latest frame of the group's KEY Anims and channel keys (0: none). */
-static uint32_t last_key_frame(const niff_anim_group *g)
+/* The group's keys (KEY Anims, then each channel key list), into k when
+ * it is not NULL; returns how many and sets *last to the latest frame. */
+static size_t group_keys(const niff_anim_group *g, key_frame *k, uint32_t *last)
 {
-    uint32_t last = 0;
-    for (uint32_t a = 0; a < g->anim_num; a++)
-        if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY && g->anim[a].key > last)
-            last = g->anim[a].key;
-    for (const niffi_field *fd = niffi_t_anim_group.fields; fd->kind != NIFFI_END; fd++) {
+    const niffi_field *fields = niffi_t_anim_group.fields;
+    size_t n = 0;
+    *last = 0;
+    for (uint32_t a = 0; a < g->anim_num; a++) {
+        if (g->anim[a].anim_tag != NIFF_TAG_ANIM_KEY) continue;
+        if (k) k[n] = (key_frame){g->anim[a].key, 0, a};
+        if (g->anim[a].key > *last) *last = g->anim[a].key;
+        n++;
+    }
+    for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++) {
         if (fd->kind != NIFFI_RECS) continue;
         const uint8_t *arr = *(const uint8_t *const *)niffi_member(g, fd->member);
         uint16_t km = record_key_member(fd->type);
         uint32_t cnt = niffi_field_count(fd, g);
         for (uint32_t j = 0; arr && km != NIFFI_NO_MEMBER && j < cnt; j++) {
             uint32_t frame = niffi_get_u32(arr + (size_t)j * fd->type->struct_size, km);
-            if (frame > last) last = frame;
+            if (k) k[n] = (key_frame){frame, (uint32_t)(fd - fields) + 1, j};
+            if (frame > *last) *last = frame;
+            n++;
         }
     }
-    return last;
+    return n;
 }
 
 /* W0607: a key far beyond the AnimGroup's other keys (one frame set to
@@ -191,29 +199,15 @@ static void key_frames(niffi_check *c)
         /* keys no later than the limit cannot be far from anything (every
          * gap counts from frame 0 at least): one pass, no sort, for nearly
          * every file (a mocap clip has ~465,000 keys) */
-        if (last_key_frame(g) <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
-        size_t total = g->anim_num;
-        for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++)
-            if (fd->kind == NIFFI_RECS) total += niffi_field_count(fd, g);
-        key_frame *k = niffi_malloc(c->alloc, (total ? total : 1) * sizeof *k);
+        uint32_t last;
+        size_t total = group_keys(g, NULL, &last);
+        if (last <= NIFF_CHECK_FAR_KEY_FRAMES) continue;
+        key_frame *k = niffi_malloc(c->alloc, total * sizeof *k);
         if (!k) {
             c->oom = 1;
             return;
         }
-        size_t n = 0;
-        for (uint32_t a = 0; a < g->anim_num; a++)
-            if (g->anim[a].anim_tag == NIFF_TAG_ANIM_KEY)
-                k[n++] = (key_frame){g->anim[a].key, 0, a};
-        for (const niffi_field *fd = fields; fd->kind != NIFFI_END; fd++) {
-            if (fd->kind != NIFFI_RECS) continue;
-            const uint8_t *arr = *(const uint8_t *const *)niffi_member(g, fd->member);
-            uint16_t km = record_key_member(fd->type);
-            uint32_t cnt = niffi_field_count(fd, g);
-            for (uint32_t j = 0; arr && km != NIFFI_NO_MEMBER && j < cnt; j++) {
-                uint32_t frame = niffi_get_u32(arr + (size_t)j * fd->type->struct_size, km);
-                k[n++] = (key_frame){frame, (uint32_t)(fd - fields) + 1, j};
-            }
-        }
+        size_t n = group_keys(g, k, &last);
         qsort(k, n, sizeof *k, by_frame);
         for (size_t j = 0; j < n; j++) {
             uint32_t prev = j ? k[j - 1].frame : 0;
