@@ -896,6 +896,46 @@ static void test_camera(void)
     niff_free(f);
 }
 
+/* ---- LOD: the nearest level only ----------------------------------------- */
+
+/* LMS-lod's g1 has three levels (High: o3, o4; Mid: o10-o13; Low: o15). The
+ * writer keeps High and says so in a note; no LODD is written, because
+ * nvfrun cannot judge one (docs/nvf.md, "LOD"): an LODD over these levels
+ * draws nothing at the first evaluated time and level 0 after, whatever its
+ * ranges and the camera. At time 0 the runtime draws High's two Shapes:
+ * 24 + 52 triangles. */
+static void test_lod(void)
+{
+    niff_file *f = read_path(NIFF_SHARED_DIR "/real/LMS-lod.niff");
+    if (!f) SKIP_SHARED("real/LMS-lod.niff is absent");
+    niff_nvf_result r;
+    niff_error err;
+    CHECK_EQ_INT(niff_nvf_write(f, NULL, &r, &err), 0);
+    const char *note = NULL;
+    for (uint32_t i = 0; i < r.note_num; i++)
+        if (strstr(r.note[i], "LOD")) note = r.note[i];
+    CHECK_STR(note ? note : "",
+              "5 Shapes under LOD levels other than the nearest left out (nvfrun cannot judge "
+              "an LODD: docs/nvf.md)");
+    CHECK_EQ_U64(chunk_count(&r, "LODD"), 0);
+    CHECK_EQ_U64(chunk_count(&r, "SHAP"), 2);
+    if (have_tools()) {
+        char path[600];
+        snprintf(path, sizeof path, "%s/lod.nvf", tmpdir);
+        CHECK_EQ_INT(write_bytes(path, r.data, r.size), 0);
+        CHECK(nvfdec_clean(path));
+        pts drawn[1];
+        memset(drawn, 0, sizeof drawn);
+        float t = 0;
+        CHECK_EQ_INT(nvfrun(path, &t, 1, drawn), 0);
+        CHECK_EQ_U64(drawn[0].n, 3 * (24 + 52));
+        pts_free(&drawn[0]);
+        unlink(path);
+    }
+    niff_nvf_result_free(&r);
+    niff_free(f);
+}
+
 /* ---- env_animal.niff against animal.nvf ----------------------------------- */
 
 typedef struct chunk_name {
@@ -1083,6 +1123,7 @@ int main(void)
     RUN(test_camera);
     RUN(test_curves);
     RUN(test_shape_anim);
+    RUN(test_lod);
     rmdir(tmpdir);
     return test_summary();
 }
