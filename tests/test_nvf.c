@@ -901,9 +901,9 @@ static void test_camera(void)
 /* LMS-lod's g1 has three levels (High: o3, o4; Mid: o10-o13; Low: o15). The
  * writer keeps High and says so in a note; no LODD is written, because
  * nvfrun cannot judge one (docs/nvf.md, "LOD"): an LODD over these levels
- * draws nothing at the first evaluated time and level 0 after, whatever its
- * ranges and the camera. At time 0 the runtime draws High's two Shapes:
- * 24 + 52 triangles. */
+ * draws nothing at the first evaluated time, then a level that does not
+ * follow the distance from the eye. At time 0 the runtime draws High's two
+ * Shapes: 24 + 52 triangles. */
 static void test_lod(void)
 {
     niff_file *f = read_path(NIFF_SHARED_DIR "/real/LMS-lod.niff");
