@@ -915,8 +915,8 @@ static void test_lod(void)
     for (uint32_t i = 0; i < r.note_num; i++)
         if (strstr(r.note[i], "LOD")) note = r.note[i];
     CHECK_STR(note ? note : "",
-              "5 Shapes under LOD levels other than the nearest left out (nvfrun cannot judge "
-              "an LODD: docs/nvf.md)");
+              "5 Shapes under LOD levels other than the nearest left out (no LODD: how the "
+              "runtime picks a level is not known, docs/nvf.md \"LOD\")");
     CHECK_EQ_U64(chunk_count(&r, "LODD"), 0);
     CHECK_EQ_U64(chunk_count(&r, "SHAP"), 2);
     if (have_tools()) {

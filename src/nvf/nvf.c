@@ -844,8 +844,8 @@ int niff_nvf_write(const niff_file *f, const niff_nvf_opts *opts, niff_nvf_resul
     if (c->failed) goto done;
     if (c->view->hidden_shape_num)
         nvf_note(c,
-                 "%u Shapes under LOD levels other than the nearest left out (nvfrun cannot "
-                 "judge an LODD: docs/nvf.md)",
+                 "%u Shapes under LOD levels other than the nearest left out (no LODD: how the "
+                 "runtime picks a level is not known, docs/nvf.md \"LOD\")",
                  (unsigned)c->view->hidden_shape_num);
     if (c->view->dropped_tri_num)
         nvf_note(c, "%u triangles that name missing data left out",
